@@ -1,0 +1,39 @@
+"""urdfscrew: screw-theory analysis of URDF mechanisms, backed by Pinocchio.
+
+Conventions (used everywhere): ray coordinates, direction first. A line is ``(s ; r × s)``, a
+couple ``(0 ; s)``, a twist ``(ω ; v_O)``, a wrench ``(f ; m_O)``; the reciprocal product is
+``a ∘ b = a_s · b_0 + b_s · a_0``. Pinocchio's linear-first ``Motion`` is converted in
+:mod:`urdfscrew.pinocchio_adapter` only.
+"""
+
+from . import pairs
+from .errors import (
+    AnalysisError,
+    AssemblyError,
+    ModelError,
+    ScrewError,
+    UrdfScrewError,
+    UsageError,
+)
+from .screw_systems import DEFAULT_TOL, Scale, ScrewSystem
+from .screws import Screw, couple, line, reciprocal_product, screw
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "DEFAULT_TOL",
+    "AnalysisError",
+    "AssemblyError",
+    "ModelError",
+    "Scale",
+    "Screw",
+    "ScrewError",
+    "ScrewSystem",
+    "UrdfScrewError",
+    "UsageError",
+    "couple",
+    "line",
+    "pairs",
+    "reciprocal_product",
+    "screw",
+]

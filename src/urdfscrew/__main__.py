@@ -1,0 +1,7 @@
+"""``python -m urdfscrew``: the same as the ``urdfscrew`` command."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

@@ -1,0 +1,395 @@
+"""Screw systems: spans of screws, with their reciprocal, union and intersection.
+
+All rank decisions are made in a **normalised frame**, so that orders do not depend on the length
+unit or on where the world frame sits:
+
+1. the moment parts are taken about a centre ``c`` and divided by a characteristic length
+   ``L``: ``(s ; s0) -> (s ; (s0 - c × s) / L)``;
+2. every row is scaled to unit norm (a screw's amplitude does not change the span);
+3. the span's order is the number of singular values above ``tol × σ_max``.
+
+By default ``c`` is the centroid of the axes' feet of perpendicular (from the origin) and ``L``
+the larger of the RMS distance of those feet from ``c`` and the RMS pitch. When that is
+negligible (below 1e-9 of the largest distance or pitch in the data: all axes through one point,
+zero pitch), ``L`` is that largest length, and 1 model unit when every length is below 1e-12
+(then every moment is zero about ``c`` and ``L`` does not matter). A mechanism passes its own
+``length`` and ``centre`` so that all its systems share one frame.
+
+The reciprocal product of two normalised screws is ``(a ∘ b) / L``, so reciprocity is decided in
+the same frame. Intersections are computed as the reciprocal of the union of reciprocals.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ScrewError
+from .screws import Screw, as_vector, check_rows, check_vector, swap_halves
+
+#: Default relative tolerance of rank decisions (on singular values of unit-normalised rows).
+DEFAULT_TOL = 1e-9
+
+#: A decision is *marginal* when a singular value lies within this factor of the tolerance.
+MARGIN_FACTOR = 100.0
+
+
+@dataclass(frozen=True)
+class Scale:
+    """The normalised frame of rank decisions.
+
+    Attributes:
+        centre: shape (3,), the point moments are taken about (length units).
+        length: the characteristic length (length units, > 0).
+        explicit: True when given by the caller rather than derived from screws.
+    """
+
+    centre: tuple[float, float, float]
+    length: float
+    explicit: bool = False
+
+    @classmethod
+    def from_rows(cls, rows: np.ndarray) -> Scale:
+        """The default scale of a set of screws (see the module docstring)."""
+        if rows.shape[0] == 0:
+            return cls((0.0, 0.0, 0.0), 1.0)
+        s, s0 = rows[:, :3], rows[:, 3:]
+        ns2 = np.einsum("ij,ij->i", s, s)
+        nm = np.linalg.norm(s0, axis=1)
+        finite = ns2 > (1e-12 * nm) ** 2
+        finite &= ns2 > 0
+        if not np.any(finite):
+            return cls((0.0, 0.0, 0.0), 1.0)
+        feet = np.cross(s[finite], s0[finite]) / ns2[finite, None]
+        pitches = np.einsum("ij,ij->i", s[finite], s0[finite]) / ns2[finite]
+        centre = feet.mean(axis=0)
+        largest = max(float(np.abs(feet).max()), float(np.abs(pitches).max()))
+        if largest <= 1e-12:
+            return cls(tuple(float(x) for x in centre), 1.0)
+        spread = float(np.sqrt(np.mean(np.sum((feet - centre) ** 2, axis=1))))
+        spread = max(spread, float(np.sqrt(np.mean(pitches**2))))
+        if spread <= 1e-9 * largest:
+            spread = largest
+        return cls(tuple(float(x) for x in centre), spread)
+
+    @classmethod
+    def given(cls, length: float, centre: object = (0.0, 0.0, 0.0)) -> Scale:
+        """A caller-given scale.
+
+        Raises:
+            ScrewError: if ``length`` is not a positive finite number.
+        """
+        try:
+            val = float(length)
+        except (TypeError, ValueError) as exc:
+            raise ScrewError(f"length must be a positive number, got {length!r}") from exc
+        if not np.isfinite(val) or val <= 0:
+            raise ScrewError(f"length must be a positive finite number, got {length!r}")
+        c = check_vector(centre, 3, "centre")
+        return cls(tuple(float(x) for x in c), val, True)
+
+    def normalise(self, rows: np.ndarray) -> np.ndarray:
+        """Shape (k, 6) world rows -> normalised rows ``(s ; (s0 - c × s)/L)`` (not unit)."""
+        c = np.asarray(self.centre)
+        s = rows[:, :3]
+        return np.concatenate([s, (rows[:, 3:] - np.cross(c, s)) / self.length], axis=1)
+
+    def denormalise(self, rows: np.ndarray) -> np.ndarray:
+        """Inverse of :meth:`normalise`."""
+        c = np.asarray(self.centre)
+        s = rows[:, :3]
+        return np.concatenate([s, rows[:, 3:] * self.length + np.cross(c, s)], axis=1)
+
+
+def _unit_rows(rows: np.ndarray) -> np.ndarray:
+    norms = np.linalg.norm(rows, axis=1)
+    keep = norms > 0
+    return rows[keep] / norms[keep, None]
+
+
+def _common_scale(a: ScrewSystem, b: ScrewSystem) -> Scale:
+    if a.scale == b.scale:
+        return a.scale
+    if a.scale.explicit:
+        return a.scale
+    if b.scale.explicit:
+        return b.scale
+    return Scale.from_rows(np.vstack([a.basis, b.basis]))
+
+
+class ScrewSystem:
+    """The span of a set of screws (a *k-system*), with a well-conditioned basis.
+
+    Args:
+        rows: array-like (k, 6), screws in ray coordinates ``(s ; s0)``; any ``k >= 0``,
+            possibly dependent. A sequence of :class:`Screw` is accepted too.
+        length: characteristic length of the problem (length units); default derived from
+            the screws (module docstring).
+        centre: array-like (3,), the point moments are taken about in decisions; default derived.
+        tol: relative tolerance of rank decisions (default :data:`DEFAULT_TOL`).
+
+    Attributes:
+        order: the dimension of the span.
+        basis: shape (order, 6), a basis in world ray coordinates (orthonormal in the
+            normalised frame).
+        singular_values: shape (min(k, 6),), of the unit-normalised rows, behind the order.
+        scale: the :class:`Scale` used.
+        tol: the tolerance used.
+    """
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __init__(
+        self,
+        rows: object = (),
+        length: float | None = None,
+        centre: object | None = None,
+        tol: float | None = None,
+        *,
+        scale: Scale | None = None,
+    ) -> None:
+        arr = check_rows(rows)
+        if scale is None:
+            if length is None and centre is None:
+                scale = Scale.from_rows(arr)
+            elif length is None:
+                scale = Scale(tuple(check_vector(centre, 3, "centre")), Scale.from_rows(arr).length)
+            else:
+                scale = Scale.given(length, (0.0, 0.0, 0.0) if centre is None else centre)
+        self.tol = _check_tol(tol)
+        self.scale = scale
+        unit = _unit_rows(scale.normalise(arr))
+        if unit.shape[0] == 0:
+            self._nbasis = np.zeros((0, 6))
+            self.singular_values = np.zeros(0)
+        else:
+            _, sv, vt = np.linalg.svd(unit, full_matrices=False)
+            rank = int(np.sum(sv > self.tol * sv[0]))
+            self._nbasis = vt[:rank]
+            self.singular_values = sv
+        self._derived()
+
+    @classmethod
+    def _from_normalised(
+        cls, nbasis: np.ndarray, scale: Scale, tol: float, singular_values: np.ndarray
+    ) -> ScrewSystem:
+        obj = cls.__new__(cls)
+        obj.tol = tol
+        obj.scale = scale
+        obj._nbasis = nbasis
+        obj.singular_values = singular_values
+        obj._derived()
+        return obj
+
+    def _derived(self) -> None:
+        self._nbasis.setflags(write=False)
+        self.basis = self.scale.denormalise(self._nbasis)
+        self.basis.setflags(write=False)
+        self.singular_values.setflags(write=False)
+
+    # -- sizes ------------------------------------------------------------------------------
+    @property
+    def order(self) -> int:
+        """The dimension of the span."""
+        return int(self._nbasis.shape[0])
+
+    def __len__(self) -> int:
+        return self.order
+
+    @property
+    def normalised_basis(self) -> np.ndarray:
+        """Shape (order, 6): orthonormal basis in the normalised frame (see :class:`Scale`)."""
+        return self._nbasis
+
+    @property
+    def direction_singular_values(self) -> np.ndarray:
+        """Shape (order,): singular values of the direction parts of the normalised basis.
+
+        Those above ``tol`` count the rotations (or forces); the others, the couples inside.
+        """
+        if self.order == 0:
+            return np.zeros(0)
+        sv = np.linalg.svd(self._nbasis[:, :3], compute_uv=False)
+        return np.concatenate([sv, np.zeros(self.order - sv.size)])
+
+    @property
+    def rotations(self) -> int:
+        """``order - translations``: the dimension of the space of directions ``s`` in S."""
+        return int(np.sum(self.direction_singular_values > self.tol))
+
+    @property
+    def translations(self) -> int:
+        """``dim(S ∩ couples)``: pure translations (twists) or pure moments (wrenches) in S."""
+        return self.order - self.rotations
+
+    @property
+    def marginal(self) -> bool:
+        """True if a decision could flip with small noise.
+
+        That is, a singular value behind :attr:`order` or :attr:`translations` lies within
+        :data:`MARGIN_FACTOR` of the tolerance.
+        """
+        lo, hi = self.tol / MARGIN_FACTOR, self.tol * MARGIN_FACTOR
+        sv = self.singular_values
+        vals = np.concatenate([sv / sv[0] if sv.size else sv, self.direction_singular_values])
+        return bool(np.any((vals > lo) & (vals < hi)))
+
+    # -- algebra ----------------------------------------------------------------------------
+    def reciprocal(self) -> ScrewSystem:
+        """The reciprocal system: every screw ``y`` with ``x ∘ y = 0`` for all ``x`` in S.
+
+        Its order is ``6 - order``; it shares this system's scale and tolerance.
+        """
+        if self.order == 0:
+            nb = np.eye(6)
+        else:
+            # x∘y = swap(x) · y: the reciprocal is the orthogonal complement of swap(basis).
+            _, _, vt = np.linalg.svd(swap_halves(self._nbasis), full_matrices=True)
+            nb = vt[self.order :]
+        return ScrewSystem._from_normalised(nb.copy(), self.scale, self.tol, self.singular_values)
+
+    def _rescaled(self, scale: Scale) -> ScrewSystem:
+        if scale == self.scale:
+            return self
+        return ScrewSystem(self.basis, tol=self.tol, scale=scale)
+
+    def union(self, other: ScrewSystem) -> ScrewSystem:
+        """The span of both systems (the smallest system containing both)."""
+        _check_system(other)
+        scale = _common_scale(self, other)
+        rows = np.vstack([self._rescaled(scale).basis, other._rescaled(scale).basis])
+        return ScrewSystem(rows, tol=self.tol, scale=scale)
+
+    def intersection(self, other: ScrewSystem) -> ScrewSystem:
+        """The screws common to both systems: ``(S⊥ ∪ T⊥)⊥``."""
+        _check_system(other)
+        scale = _common_scale(self, other)
+        a, b = self._rescaled(scale), other._rescaled(scale)
+        return a.reciprocal().union(b.reciprocal()).reciprocal()
+
+    def residual(self, x: object) -> float:
+        """Distance of the unit-normalised screw ``x`` from S in the normalised frame (0..1)."""
+        v = self.scale.normalise(as_vector(x)[None, :])[0]
+        n = float(np.linalg.norm(v))
+        if n == 0.0:
+            return 0.0
+        v = v / n
+        return float(np.linalg.norm(v - self._nbasis.T @ (self._nbasis @ v)))
+
+    def contains(self, x: object) -> bool:
+        """True if the screw ``x`` (a Screw or a 6-vector) lies in S, to the tolerance."""
+        return self.residual(x) <= max(self.tol, 1e-12) * 10.0
+
+    def contains_system(self, other: ScrewSystem) -> bool:
+        """True if every screw of ``other`` lies in S."""
+        _check_system(other)
+        return all(self.contains(row) for row in other.basis)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, ScrewSystem):
+            return NotImplemented
+        if self.order != other.order:
+            return False
+        return self.contains_system(other) and other.contains_system(self)
+
+    # -- interpretation ---------------------------------------------------------------------
+    def interpretable_basis(self) -> tuple[Screw, ...]:
+        """A basis of couples first, then line vectors, then general screws only if needed.
+
+        The couples span ``S ∩ couples``. The lines are the most a basis can hold: members of S
+        with ``s · s0 = 0`` (the Klein quadric), found exactly: where S holds a couple ``c``
+        with ``s · c ≠ 0``, a member with direction ``s`` is brought to zero pitch by adding
+        that couple; otherwise the pitch is a quadratic form on the directions, and its
+        isotropic vectors (pairs of opposite-sign eigen-directions, and its null space) give
+        the lines. General screws remain only when that form is definite on a subspace.
+        Each screw is returned with unit amplitude (|s| = 1, or |s0| = 1 for a couple).
+        """
+        from .interpretation import interpretable_rows
+
+        rows = interpretable_rows(self._nbasis, self.tol)
+        out = []
+        for kind, row in rows:
+            w = self.scale.denormalise(row[None, :])[0]
+            s, s0 = w[:3], w[3:]
+            if kind == "couple":
+                out.append(Screw(np.zeros(3), s0 / np.linalg.norm(s0)))
+                continue
+            ns = float(np.linalg.norm(s))
+            s, s0 = s / ns, s0 / ns
+            if kind == "line":
+                s0 = s0 - s * float(s @ s0)
+            out.append(Screw(s, s0))
+        return tuple(out)
+
+    def kinds(self) -> tuple[str, ...]:
+        """The kinds of :meth:`interpretable_basis`, classified in this system's frame."""
+        from .interpretation import interpretable_rows
+
+        return tuple(k for k, _ in interpretable_rows(self._nbasis, self.tol))
+
+    def name(self, role: str | None = None) -> str:
+        """A geometric name for the whole system, e.g. "all forces through (0, 0, 0)".
+
+        Args:
+            role: ``"twist"``, ``"wrench"`` or None (plain "line"/"couple" words).
+        """
+        from .descriptions import name_system
+
+        return name_system(self, role)
+
+    def describe(self, role: str | None = None) -> list[str]:
+        """One sentence per screw of :meth:`interpretable_basis`."""
+        from .descriptions import describe_screw
+
+        return [
+            describe_screw(sc, role, length=self.scale.length) for sc in self.interpretable_basis()
+        ]
+
+    def transformed(self, rotation: object, translation: object) -> ScrewSystem:
+        """The system moved by the rigid motion ``x -> R x + p`` (scale moved alike)."""
+        screws = [Screw.from_vector(b).transformed(rotation, translation) for b in self.basis]
+        rows = np.array([sc.vector for sc in screws]).reshape(-1, 6)
+        c = np.asarray(rotation, dtype=float) @ np.asarray(self.scale.centre) + np.asarray(
+            translation, dtype=float
+        )
+        scale = Scale(tuple(float(x) for x in c), self.scale.length, self.scale.explicit)
+        return ScrewSystem(rows, tol=self.tol, scale=scale)
+
+    def to_dict(self, role: str | None = None) -> dict:
+        """JSON-ready summary: order, counts, interpretable basis, decision data."""
+        from .descriptions import screw_to_dict
+
+        return {
+            "order": self.order,
+            "translations": self.translations,
+            "rotations": self.rotations,
+            "name": self.name(role),
+            "screws": [
+                screw_to_dict(sc, role, self.scale.length) for sc in self.interpretable_basis()
+            ],
+            "singular_values": self.singular_values.tolist(),
+            "tol": self.tol,
+            "length": self.scale.length,
+            "marginal": self.marginal,
+        }
+
+    def __repr__(self) -> str:
+        return f"ScrewSystem(order={self.order}, {self.translations}T{self.rotations}R)"
+
+
+def _check_tol(tol: float | None) -> float:
+    if tol is None:
+        return DEFAULT_TOL
+    try:
+        val = float(tol)
+    except (TypeError, ValueError) as exc:
+        raise ScrewError(f"tol must be a number in (0, 1), got {tol!r}") from exc
+    if not (0.0 < val < 1.0):
+        raise ScrewError(f"tol must be a number in (0, 1), got {tol!r}")
+    return val
+
+
+def _check_system(other: object) -> None:
+    if not isinstance(other, ScrewSystem):
+        raise ScrewError(f"expected a ScrewSystem, got {type(other).__name__}")
