@@ -15,15 +15,25 @@ from .errors import (
     UrdfScrewError,
     UsageError,
 )
+from .assembly import ASSEMBLY_TOL, assemble
+from .description import LoopJointSpec, MechanismDescription, read_description
+from .loading import load
+from .mechanism import Configuration, JointScrew, Mechanism
 from .screw_systems import DEFAULT_TOL, Scale, ScrewSystem
 from .screws import Screw, couple, line, reciprocal_product, screw
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "ASSEMBLY_TOL",
     "DEFAULT_TOL",
     "AnalysisError",
     "AssemblyError",
+    "Configuration",
+    "JointScrew",
+    "LoopJointSpec",
+    "Mechanism",
+    "MechanismDescription",
     "ModelError",
     "Scale",
     "Screw",
@@ -31,9 +41,12 @@ __all__ = [
     "ScrewSystem",
     "UrdfScrewError",
     "UsageError",
+    "assemble",
     "couple",
     "line",
+    "load",
     "pairs",
+    "read_description",
     "reciprocal_product",
     "screw",
 ]

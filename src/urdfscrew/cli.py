@@ -46,6 +46,19 @@ def _cmd_pairs(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_models(args: argparse.Namespace) -> int:
+    from .models import model_names
+
+    names = model_names()
+    if args.json:
+        print(json.dumps({"models": names}, indent=2))
+        return 0
+    width = max(len(n) for n in names)
+    for name, origin in names.items():
+        print(f"{name:<{width}}  {origin}")
+    return 0
+
+
 def get_argument_parser() -> argparse.ArgumentParser:
     """The parser of every subcommand."""
     parser = _Parser(prog="urdfscrew", description=__doc__.splitlines()[0])
@@ -56,6 +69,9 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--pitch", type=float, default=0.1, help="helical pitch (default 0.1)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_pairs)
+    p = sub.add_parser("models", help="list the models that can be named")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=_cmd_models)
     return parser
 
 

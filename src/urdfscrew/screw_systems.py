@@ -171,6 +171,23 @@ class ScrewSystem:
         self._derived()
 
     @classmethod
+    def from_normalised_rows(cls, rows: np.ndarray, scale: Scale, tol: float | None = None
+                             ) -> ScrewSystem:
+        """The span of rows already in ``scale``'s normalised frame, *not* unit-normalised.
+
+        For rows whose magnitudes carry meaning (e.g. projections of an orthonormal null-space
+        basis): a singular value counts if it exceeds ``tol × max(1, σ_max)``, so that rows of
+        pure round-off give the zero system.
+        """
+        tol = _check_tol(tol)
+        arr = np.asarray(rows, dtype=float).reshape(-1, 6)
+        if arr.shape[0] == 0:
+            return cls._from_normalised(np.zeros((0, 6)), scale, tol, np.zeros(0))
+        _, sv, vt = np.linalg.svd(arr, full_matrices=False)
+        rank = int(np.sum(sv > tol * max(1.0, float(sv[0]))))
+        return cls._from_normalised(vt[:rank].copy(), scale, tol, sv)
+
+    @classmethod
     def _from_normalised(
         cls, nbasis: np.ndarray, scale: Scale, tol: float, singular_values: np.ndarray
     ) -> ScrewSystem:

@@ -1,0 +1,380 @@
+"""The mechanism description: an URDF tree plus loop joints, read and validated.
+
+The format is an ordinary URDF (or ``.urdf.xacro``) whose joint tree spans every link, plus
+three top-level elements that URDF parsers ignore::
+
+    <mechanism base="base" platform="platform"/>
+    <loop_joint name="S2" type="spherical">
+      <link1 link="leg2_rod" xyz="0 0 0.4" rpy="0 0 0"/>
+      <link2 link="platform" xyz="0.5 0 0" rpy="0 0 0"/>
+      <axis xyz="0 0 1"/>     <!-- revolute/continuous/prismatic/cylindrical axis, planar normal -->
+      <axis2 xyz="0 1 0"/>    <!-- universal only, in the link2 joint frame -->
+    </loop_joint>
+    <actuator joint="P1"/>
+
+Tree joints may be revolute, continuous, prismatic or fixed (and ``mimic`` them). URDF
+``planar`` and ``floating`` joints are refused: Pinocchio ignores a planar joint's axis, and a
+floating base has no place in a mechanism fixed to its base. Every check raises
+:class:`~urdfscrew.errors.ModelError` naming the file, the element and what is accepted.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import ModelError
+
+TREE_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")
+LOOP_JOINT_TYPES = (
+    "revolute", "continuous", "prismatic", "cylindrical", "universal", "spherical", "planar",
+    "fixed",
+)
+_AXIS_NEEDED = ("revolute", "continuous", "prismatic", "cylindrical", "universal", "planar")
+#: Largest coordinate accepted in xyz/rpy/axis attributes (model units).
+MAX_COORDINATE = 1e9
+
+
+@dataclass(frozen=True)
+class JointSpec:
+    """A tree joint of the URDF.
+
+    Attributes:
+        name, type, parent, child: as in the URDF.
+        xyz, rpy: the joint origin in the parent link frame (length units, radians).
+        axis: unit axis in the joint frame (``(1, 0, 0)`` where URDF omits it).
+        mimic: ``(joint, multiplier, offset)`` if the joint mimics another, else None.
+    """
+
+    name: str
+    type: str
+    parent: str
+    child: str
+    xyz: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    axis: tuple[float, float, float] = (1.0, 0.0, 0.0)
+    mimic: tuple[str, float, float] | None = None
+
+
+@dataclass(frozen=True)
+class LoopJointSpec:
+    """A joint closing a loop between two links (``<loop_joint>``).
+
+    Attributes:
+        name, type: the joint's name and one of :data:`LOOP_JOINT_TYPES`.
+        link1, xyz1, rpy1: the link holding the first joint frame, and that frame's origin.
+        link2, xyz2, rpy2: the same for the second frame.
+        axis: unit axis (revolute, continuous, prismatic, cylindrical; universal's first axis;
+            planar normal) in the link1 joint frame, or None.
+        axis2: universal only: unit second axis in the link2 joint frame, or None.
+    """
+
+    name: str
+    type: str
+    link1: str
+    xyz1: tuple[float, float, float]
+    rpy1: tuple[float, float, float]
+    link2: str
+    xyz2: tuple[float, float, float]
+    rpy2: tuple[float, float, float]
+    axis: tuple[float, float, float] | None = None
+    axis2: tuple[float, float, float] | None = None
+
+
+@dataclass(frozen=True)
+class MechanismDescription:
+    """A validated mechanism description.
+
+    Attributes:
+        source: the file or model name it was read from (for messages).
+        urdf: the URDF text (xacro rendered), including the extension elements.
+        links: link names in file order; ``root`` is the tree's root link.
+        joints: the tree joints.
+        base, platform: link names (platform None for a pure linkage).
+        loop_joints: the loop joints.
+        actuators: joint names from ``<actuator>`` elements.
+    """
+
+    source: str
+    urdf: str
+    links: tuple[str, ...]
+    root: str
+    joints: tuple[JointSpec, ...]
+    base: str
+    platform: str | None
+    loop_joints: tuple[LoopJointSpec, ...] = ()
+    actuators: tuple[str, ...] = ()
+    args: dict[str, str] = field(default_factory=dict)
+
+    def joint(self, name: str) -> JointSpec:
+        """The tree joint called ``name``."""
+        for j in self.joints:
+            if j.name == name:
+                return j
+        raise ModelError(f"no tree joint named '{name}'", self.source)
+
+
+def _numbers(text: str | None, n: int, what: str, src: str, default=None) -> tuple[float, ...]:
+    if text is None:
+        if default is None:
+            raise ModelError(f"{what} is missing; expected {n} numbers", src)
+        return tuple(default)
+    parts = text.split()
+    try:
+        vals = tuple(float(p) for p in parts)
+    except ValueError:
+        raise ModelError(f"{what}='{text}' is not {n} numbers", src) from None
+    if len(vals) != n:
+        raise ModelError(f"{what}='{text}' must have {n} numbers, has {len(vals)}", src)
+    if not all(math.isfinite(v) for v in vals):
+        raise ModelError(f"{what}='{text}' must be finite (no NaN or inf)", src)
+    if any(abs(v) > MAX_COORDINATE for v in vals):
+        raise ModelError(f"{what}='{text}' is out of range (|value| <= {MAX_COORDINATE:g})", src)
+    return vals
+
+
+def _unit_axis(text: str | None, what: str, src: str, default=None) -> tuple[float, float, float]:
+    v = np.array(_numbers(text, 3, what, src, default))
+    n = float(np.linalg.norm(v))
+    if n < 1e-12:
+        raise ModelError(f"{what}='{text}' is a zero vector; give a non-zero direction", src)
+    return tuple(float(x) for x in v / n)
+
+
+def _origin(el: ET.Element | None, what: str, src: str):
+    if el is None:
+        return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+    xyz = _numbers(el.get("xyz"), 3, f"{what} xyz", src, (0.0, 0.0, 0.0))
+    rpy = _numbers(el.get("rpy"), 3, f"{what} rpy", src, (0.0, 0.0, 0.0))
+    return xyz, rpy
+
+
+def parse_xml(text: str | bytes, src: str) -> ET.Element:
+    """Parse URDF text; the root must be ``<robot>``."""
+    if isinstance(text, bytes):
+        try:
+            text = text.decode("utf-8")
+        except UnicodeDecodeError:
+            raise ModelError("not a text file (it is not UTF-8); expected URDF XML", src) from None
+    if not text.strip():
+        raise ModelError("the file is empty; expected URDF XML with a <robot> root", src)
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError as exc:
+        raise ModelError(f"malformed XML: {exc}", src) from None
+    if root.tag != "robot":
+        raise ModelError(f"the root element is <{root.tag}>; expected <robot>", src)
+    return root
+
+
+def _tree_joints(root: ET.Element, links: list[str], src: str) -> list[JointSpec]:
+    joints: list[JointSpec] = []
+    names: set[str] = set()
+    for el in root.findall("joint"):
+        name = el.get("name")
+        if not name:
+            raise ModelError("a <joint> has no name attribute", src)
+        if name in names:
+            raise ModelError(f"duplicate joint name '{name}'", src)
+        names.add(name)
+        jtype = el.get("type")
+        if jtype == "planar":
+            raise ModelError(
+                f"joint '{name}': URDF planar joints are not supported (Pinocchio ignores their"
+                " axis); write two prismatic joints and a revolute joint, or use a planar"
+                " <loop_joint>", src)
+        if jtype == "floating":
+            raise ModelError(
+                f"joint '{name}': floating joints are not supported (a mechanism is fixed to"
+                " its base); remove it or use a fixed joint", src)
+        if jtype not in TREE_JOINT_TYPES:
+            raise ModelError(
+                f"joint '{name}' has type '{jtype}'; expected one of "
+                + ", ".join(TREE_JOINT_TYPES), src)
+        parent, child = el.find("parent"), el.find("child")
+        if parent is None or child is None or not parent.get("link") or not child.get("link"):
+            raise ModelError(f"joint '{name}' needs <parent link=...> and <child link=...>", src)
+        p, c = parent.get("link"), child.get("link")
+        for role, link in (("parent", p), ("child", c)):
+            if link not in links:
+                raise ModelError(f"joint '{name}': {role} link '{link}' does not exist", src)
+        xyz, rpy = _origin(el.find("origin"), f"joint '{name}' origin", src)
+        ax = el.find("axis")
+        axis = (1.0, 0.0, 0.0)
+        if jtype != "fixed":
+            axis = _unit_axis(None if ax is None else ax.get("xyz"), f"joint '{name}' axis", src,
+                              (1.0, 0.0, 0.0))
+        mimic = None
+        mel = el.find("mimic")
+        if mel is not None:
+            mult = _numbers(mel.get("multiplier"), 1, f"joint '{name}' mimic multiplier", src,
+                            (1.0,))[0]
+            off = _numbers(mel.get("offset"), 1, f"joint '{name}' mimic offset", src, (0.0,))[0]
+            mimic = (mel.get("joint") or "", mult, off)
+        joints.append(JointSpec(name, jtype, p, c, xyz, rpy, axis, mimic))
+    return joints
+
+
+def _check_tree(links: list[str], joints: list[JointSpec], src: str) -> str:
+    parent_of: dict[str, str] = {}
+    for j in joints:
+        if j.child in parent_of:
+            raise ModelError(
+                f"link '{j.child}' has two parents (joints '{parent_of[j.child]}' and "
+                f"'{j.name}'); close loops with a <loop_joint> instead", src)
+        parent_of[j.child] = j.name
+    roots = [ln for ln in links if ln not in parent_of]
+    if not roots:
+        raise ModelError("the joints form a cycle (no root link); close loops with <loop_joint>",
+                         src)
+    children: dict[str, list[str]] = {}
+    for j in joints:
+        children.setdefault(j.parent, []).append(j.child)
+    seen, stack = {roots[0]}, [roots[0]]
+    while stack:
+        for c in children.get(stack.pop(), []):
+            if c not in seen:
+                seen.add(c)
+                stack.append(c)
+    missing = [ln for ln in links if ln not in seen]
+    if missing:
+        cyc = [ln for ln in missing if ln in parent_of]
+        if len(roots) == 1 and cyc:
+            raise ModelError(f"the joints form a cycle through link '{cyc[0]}'; close loops with"
+                             " <loop_joint>", src)
+        raise ModelError(
+            f"link '{missing[0]}' is not connected to the tree rooted at '{roots[0]}'; every link"
+            " must be reached by tree joints from the root", src)
+    by_name = {j.name: j for j in joints}
+    for j in joints:
+        if j.mimic is not None:
+            target = by_name.get(j.mimic[0])
+            if target is None or target.type == "fixed" or target.mimic is not None:
+                raise ModelError(
+                    f"joint '{j.name}' mimics '{j.mimic[0]}', which is not a movable,"
+                    " non-mimic tree joint", src)
+    return roots[0]
+
+
+def _loop_joints(root: ET.Element, links: list[str], tree_names: set[str], src: str):
+    out: list[LoopJointSpec] = []
+    names = set(tree_names)
+    for el in root.findall("loop_joint"):
+        name = el.get("name")
+        if not name:
+            raise ModelError("a <loop_joint> has no name attribute", src)
+        if name in names:
+            raise ModelError(f"loop_joint name '{name}' is already used by another joint", src)
+        names.add(name)
+        ltype = el.get("type")
+        if ltype not in LOOP_JOINT_TYPES:
+            raise ModelError(f"loop_joint '{name}' has type '{ltype}'; expected one of "
+                             + ", ".join(LOOP_JOINT_TYPES), src)
+        frames = []
+        for tag in ("link1", "link2"):
+            fe = el.find(tag)
+            if fe is None or not fe.get("link"):
+                raise ModelError(f"loop_joint '{name}' needs <{tag} link=... xyz=... rpy=...>",
+                                 src)
+            link = fe.get("link")
+            if link not in links:
+                raise ModelError(f"loop_joint '{name}': {tag} link '{link}' does not exist", src)
+            frames.append((link, *_origin(fe, f"loop_joint '{name}' {tag}", src)))
+        if frames[0][0] == frames[1][0]:
+            raise ModelError(f"loop_joint '{name}' joins link '{frames[0][0]}' to itself", src)
+        axis = axis2 = None
+        ax = el.find("axis")
+        if ltype in _AXIS_NEEDED:
+            if ax is None:
+                raise ModelError(f"loop_joint '{name}' of type {ltype} needs <axis xyz=...>", src)
+            axis = _unit_axis(ax.get("xyz"), f"loop_joint '{name}' axis", src)
+        if ltype == "universal":
+            ax2 = el.find("axis2")
+            if ax2 is None:
+                raise ModelError(f"loop_joint '{name}' of type universal needs <axis2 xyz=...>",
+                                 src)
+            axis2 = _unit_axis(ax2.get("xyz"), f"loop_joint '{name}' axis2", src)
+        (l1, x1, r1), (l2, x2, r2) = frames
+        out.append(LoopJointSpec(name, ltype, l1, x1, r1, l2, x2, r2, axis, axis2))
+    return out
+
+
+def read_description(text: str | bytes, source: str, args: dict[str, str] | None = None,
+                     platform: str | None = None) -> MechanismDescription:
+    """Validate URDF text with the mechanism extensions.
+
+    Args:
+        text: the URDF (already xacro-rendered).
+        source: the file or model name, for messages.
+        args: the xacro arguments used (recorded only).
+        platform: the platform link when the file has no ``<mechanism>`` element (serial
+            robots); default: the leaf link with the most movable joints above it.
+
+    Raises:
+        ModelError: for every malformed or inconsistent element.
+    """
+    root = parse_xml(text, source)
+    links: list[str] = []
+    for el in root.findall("link"):
+        name = el.get("name")
+        if not name:
+            raise ModelError("a <link> has no name attribute", source)
+        if name in links:
+            raise ModelError(f"duplicate link name '{name}'", source)
+        links.append(name)
+    if not links:
+        raise ModelError("the robot has no <link>", source)
+    joints = _tree_joints(root, links, source)
+    tree_root = _check_tree(links, joints, source)
+    loops = _loop_joints(root, links, {j.name for j in joints}, source)
+    mechs = root.findall("mechanism")
+    if len(mechs) > 1:
+        raise ModelError("more than one <mechanism> element", source)
+    base, plat = tree_root, platform
+    if mechs:
+        base = mechs[0].get("base") or tree_root
+        plat = mechs[0].get("platform") or platform
+    for role, link in (("base", base), ("platform", plat)):
+        if link is not None and link not in links:
+            raise ModelError(f"<mechanism> {role} link '{link}' does not exist; links are: "
+                             + ", ".join(links[:12]) + (" ..." if len(links) > 12 else ""),
+                             source)
+    if base != tree_root:
+        raise ModelError(f"<mechanism> base '{base}' must be the root of the URDF tree"
+                         f" ('{tree_root}')", source)
+    if plat is None and not mechs:
+        plat = _default_platform(tree_root, joints)
+    if plat == base:
+        raise ModelError(f"the platform '{plat}' cannot be the base", source)
+    movable = {j.name for j in joints if j.type != "fixed" and j.mimic is None}
+    acts = []
+    for el in root.findall("actuator"):
+        jn = el.get("joint")
+        if jn not in movable:
+            raise ModelError(f"<actuator joint='{jn}'>: expected a movable, non-mimic tree joint"
+                             " (revolute, continuous or prismatic)", source)
+        if jn in acts:
+            raise ModelError(f"<actuator joint='{jn}'> is listed twice", source)
+        acts.append(jn)
+    text_str = text.decode("utf-8") if isinstance(text, bytes) else text
+    return MechanismDescription(source, text_str, tuple(links), tree_root, tuple(joints), base,
+                                plat, tuple(loops), tuple(acts), dict(args or {}))
+
+
+def _default_platform(root: str, joints: list[JointSpec]) -> str | None:
+    children = {j.parent: [] for j in joints}
+    for j in joints:
+        children[j.parent].append(j)
+    best, best_depth = None, 0
+    stack = [(root, 0)]
+    while stack:
+        link, depth = stack.pop()
+        kids = children.get(link, [])
+        if depth > best_depth:
+            best, best_depth = link, depth
+        for j in reversed(kids):
+            stack.append((j.child, depth + (j.type != "fixed" and j.mimic is None)))
+    return best

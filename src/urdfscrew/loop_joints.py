@@ -1,0 +1,157 @@
+"""Loop joints: their closure residuals, the residuals' Jacobians, and their screws.
+
+A loop joint holds a frame F1 fixed in ``link1`` and a frame F2 fixed in ``link2``. Let
+``M = M1⁻¹ M2 = (R, p)`` be F2 seen from F1, ``w = log3(R)`` (rad) and ``a, b, c`` an orthonormal
+triad with ``a`` the joint axis, all in F1 coordinates. The loop is closed when:
+
+============  ==============================================  =========
+type          residual                                         equations
+============  ==============================================  =========
+fixed         ``p``, ``w``                                      6
+revolute      ``p``, ``b·w``, ``c·w``                           5
+prismatic     ``b·p``, ``c·p``, ``w``                           5
+cylindrical   ``b·p``, ``c·p``, ``b·w``, ``c·w``                4
+universal     ``p``, ``a · R a2`` (a2: second axis, F2 frame)   4
+spherical     ``p``                                             3
+planar        ``a·p``, ``b·w``, ``c·w``                         3
+============  ==============================================  =========
+
+``b·w = c·w = 0`` holds exactly when the relative rotation is about ``a`` (angles below π).
+Angular rows are multiplied by the mechanism's characteristic length ``L`` so that every row is a
+length. Jacobians use Pinocchio's LOCAL frame Jacobians ``J1, J2`` (linear first, 6 × nv): the
+velocity of F2 relative to F1, in F2, is ``ξ = J2 − Ad(M⁻¹) J1``; then ``ṗ = R ξ_v`` and
+``ẇ = Jlog3(R) ξ_ω``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from .description import LoopJointSpec
+from .screws import Screw, couple, line
+
+#: Number of closure equations per loop-joint type.
+EQUATIONS = {"fixed": 6, "revolute": 5, "continuous": 5, "prismatic": 5, "cylindrical": 4,
+             "universal": 4, "spherical": 3, "planar": 3}
+
+
+def triad(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """An orthonormal ``(a, b, c)`` with ``a`` along ``axis`` (shape (3,) each)."""
+    a = np.asarray(axis, dtype=float)
+    a = a / np.linalg.norm(a)
+    helper = np.eye(3)[int(np.argmin(np.abs(a)))]
+    b = np.cross(a, helper)
+    b /= np.linalg.norm(b)
+    return a, b, np.cross(a, b)
+
+
+def placement(xyz, rpy) -> pin.SE3:
+    """The SE3 of an URDF origin (``xyz`` in length units, ``rpy`` in radians)."""
+    return pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.asarray(xyz, dtype=float))
+
+
+def residual(spec: LoopJointSpec, m1: pin.SE3, m2: pin.SE3, length: float) -> np.ndarray:
+    """Closure residual (length units), shape (EQUATIONS[type],).
+
+    Args:
+        spec: the loop joint.
+        m1, m2: world placements of F1 and F2.
+        length: characteristic length multiplying angular rows.
+    """
+    return _residual_and_jacobian(spec, m1, m2, None, None, length)[0]
+
+
+def residual_and_jacobian(spec: LoopJointSpec, m1: pin.SE3, m2: pin.SE3, j1: np.ndarray,
+                          j2: np.ndarray, length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Closure residual and its Jacobian with respect to the joint velocities.
+
+    Args:
+        spec: the loop joint.
+        m1, m2: world placements of F1 and F2.
+        j1, j2: LOCAL frame Jacobians of F1 and F2, shape (6, nv), Pinocchio's ``(v ; ω)``.
+        length: characteristic length multiplying angular rows.
+
+    Returns:
+        (r, J): shapes (m,) and (m, nv).
+    """
+    return _residual_and_jacobian(spec, m1, m2, j1, j2, length)
+
+
+def _residual_and_jacobian(spec, m1, m2, j1, j2, length):
+    m = m1.inverse() * m2
+    rot, p = m.rotation, m.translation
+    w = pin.log3(rot)
+    want_j = j1 is not None
+    if want_j:
+        xi = j2 - m.inverse().action @ j1
+        dp = rot @ xi[:3]
+        dw = pin.Jlog3(rot) @ xi[3:]
+    t = spec.type
+    rows: list[np.ndarray] = []
+    jrows: list[np.ndarray] = []
+
+    def add(val, jac):
+        rows.append(np.atleast_1d(val))
+        if want_j:
+            jrows.append(np.atleast_2d(jac))
+
+    if t == "fixed":
+        add(p, dp if want_j else None)
+        add(length * w, length * dw if want_j else None)
+    elif t == "spherical":
+        add(p, dp if want_j else None)
+    else:
+        a, b, c = triad(np.asarray(spec.axis))
+        bc = np.vstack([b, c])
+        if t in ("revolute", "continuous"):
+            add(p, dp if want_j else None)
+            add(length * bc @ w, length * bc @ dw if want_j else None)
+        elif t == "prismatic":
+            add(bc @ p, bc @ dp if want_j else None)
+            add(length * w, length * dw if want_j else None)
+        elif t == "cylindrical":
+            add(bc @ p, bc @ dp if want_j else None)
+            add(length * bc @ w, length * bc @ dw if want_j else None)
+        elif t == "universal":
+            a2 = np.asarray(spec.axis2)
+            add(p, dp if want_j else None)
+            val = float(a @ rot @ a2)
+            jac = (np.cross(a2, rot.T @ a) @ xi[3:]) if want_j else None
+            add(length * val, length * jac if want_j else None)
+        elif t == "planar":
+            add(float(a @ p), a @ dp if want_j else None)
+            add(length * bc @ w, length * bc @ dw if want_j else None)
+        else:  # pragma: no cover - validated in description
+            raise ValueError(t)
+    r = np.concatenate(rows)
+    jac = np.vstack(jrows) if want_j else None
+    return r, jac
+
+
+def joint_screws(spec: LoopJointSpec, m1: pin.SE3, m2: pin.SE3) -> list[tuple[str, Screw]]:
+    """World-frame twists of link2 relative to link1 allowed by the (closed) loop joint.
+
+    Returns:
+        ``(label, screw)`` per freedom, e.g. ``("S2[x]", line(...))``; none for ``fixed``.
+    """
+    r1, p1 = m1.rotation, m1.translation
+    t = spec.type
+    if t == "fixed":
+        return []
+    if t == "spherical":
+        return [(f"{spec.name}[{n}]", line(e, p1)) for n, e in zip("xyz", np.eye(3), strict=True)]
+    a, b, c = (r1 @ v for v in triad(np.asarray(spec.axis)))
+    if t in ("revolute", "continuous"):
+        return [(spec.name, line(a, p1))]
+    if t == "prismatic":
+        return [(spec.name, couple(a))]
+    if t == "cylindrical":
+        return [(f"{spec.name}[R]", line(a, p1)), (f"{spec.name}[P]", couple(a))]
+    if t == "universal":
+        a2 = m2.rotation @ np.asarray(spec.axis2)
+        return [(f"{spec.name}[1]", line(a, p1)), (f"{spec.name}[2]", line(a2, p1))]
+    if t == "planar":
+        return [(f"{spec.name}[Tb]", couple(b)), (f"{spec.name}[Tc]", couple(c)),
+                (f"{spec.name}[R]", line(a, p1))]
+    raise ValueError(t)  # pragma: no cover

@@ -1,0 +1,385 @@
+"""A mechanism: a Pinocchio model of the URDF tree plus its loop joints.
+
+Rigid bodies are Pinocchio's joint bodies (links merged through fixed joints); body 0 is the
+universe, which holds the URDF root, i.e. the base. Every movable tree joint and every loop joint
+is an edge of the :class:`~urdfscrew.kinematic_graph.KinematicGraph`. Joint twists come from
+``computeJointJacobians`` (world frame, about the origin) through
+:mod:`urdfscrew.pinocchio_adapter`; loop-joint screws from the frames of the closed loop.
+
+The **characteristic length** ``L`` is the RMS distance of the joint origins (movable tree joints
+and loop-joint frames) from their centroid at the reference configuration (the neutral q, or the
+assembled configuration the model was loaded with); rank decisions and closure tolerances are
+relative to it. The **centre** of decisions is that centroid at the configuration analysed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from .description import LoopJointSpec, MechanismDescription, read_description
+from .errors import ModelError, UsageError
+from .kinematic_graph import Edge, KinematicGraph, Limb, solve_motion, split_limbs
+from .loop_joints import joint_screws as loop_joint_screws
+from .loop_joints import placement
+from .pinocchio_adapter import twists_from_jacobian
+from .screw_systems import DEFAULT_TOL, Scale, ScrewSystem
+from .screws import Screw
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """An assembled configuration.
+
+    Attributes:
+        q: shape (nq,), Pinocchio configuration vector.
+        residual: largest loop-closure residual (length units, angles times ``L``).
+        residuals: per loop joint, the norm of its residual.
+        iterations: Newton iterations used to assemble it (0 if given as is).
+    """
+
+    q: np.ndarray
+    residual: float
+    residuals: dict[str, float] = field(default_factory=dict)
+    iterations: int = 0
+
+    def to_dict(self) -> dict:
+        """JSON-ready form."""
+        return {"q": self.q.tolist(), "residual": self.residual,
+                "residuals": dict(self.residuals), "iterations": self.iterations}
+
+
+@dataclass(frozen=True)
+class JointScrew:
+    """A labelled world-frame joint screw.
+
+    Attributes:
+        label: the joint name, with the freedom in brackets for multi-DOF loop joints.
+        joint: the joint name.
+        screw: the twist of the joint's child relative to its parent per unit rate.
+        loop: True for a loop joint.
+        mimics: for a mimic joint, the joint it follows and the multiplier.
+    """
+
+    label: str
+    joint: str
+    screw: Screw
+    loop: bool = False
+    mimics: tuple[str, float] | None = None
+
+
+class Mechanism:
+    """A closed- or open-chain mechanism.
+
+    Build it with :func:`urdfscrew.load`, :meth:`from_description` or :meth:`from_pinocchio`.
+
+    Attributes:
+        name: model name.
+        model: the Pinocchio model (with one extra frame per loop-joint side).
+        graph: bodies, edges, limbs.
+        base, platform: link names.
+        loop_joints: the loop joints.
+        actuators: default actuated joints (from ``<actuator>``).
+        length: the characteristic length ``L`` (length units).
+    """
+
+    def __init__(self, model: pin.Model, loop_joints: Sequence[LoopJointSpec], base: str,
+                 platform: str | None, actuators: Sequence[str] = (),
+                 mimic: Mapping[str, tuple[str, float, float]] | None = None,
+                 name: str = "mechanism", description: MechanismDescription | None = None):
+        self.name = name
+        self.description = description
+        self.model = model.copy()
+        self.loop_joints = tuple(loop_joints)
+        self.base, self.platform = base, platform
+        self.actuators = tuple(actuators)
+        self.mimic = dict(mimic or {})
+        self._check_links()
+        self._frames = [self._add_loop_frames(lj) for lj in self.loop_joints]
+        self.data = self.model.createData()
+        self.graph = self._build_graph()
+        self._q_ref = pin.neutral(self.model)
+        self.length = 1.0
+        self.length = self._characteristic_length(self._q_ref)
+
+    # -- construction -----------------------------------------------------------------------
+    @classmethod
+    def from_description(cls, desc: MechanismDescription) -> Mechanism:
+        """Build the Pinocchio model of a validated description."""
+        try:
+            model = pin.buildModelFromXML(desc.urdf)
+        except Exception as exc:  # Pinocchio raises RuntimeError/ValueError on bad URDF
+            msg = " ".join(str(exc).split())
+            raise ModelError(f"Pinocchio cannot read the URDF: {msg}", desc.source) from None
+        mimic = {j.name: j.mimic for j in desc.joints if j.mimic is not None}
+        return cls(model, desc.loop_joints, desc.base, desc.platform, desc.actuators, mimic,
+                   name=desc.source, description=desc)
+
+    @classmethod
+    def from_pinocchio(cls, model: pin.Model, loop_joints: Sequence[LoopJointSpec], base: str,
+                       platform: str | None, actuators: Sequence[str] = ()) -> Mechanism:
+        """A mechanism from an existing Pinocchio model (links are its BODY frames)."""
+        return cls(model, loop_joints, base, platform, actuators, name=model.name or "model")
+
+    @classmethod
+    def from_urdf_string(cls, text: str, source: str = "<string>",
+                         platform: str | None = None) -> Mechanism:
+        """A mechanism from URDF text with the mechanism extensions."""
+        return cls.from_description(read_description(text, source, platform=platform))
+
+    def _body_frame(self, link: str) -> int:
+        if not self.model.existBodyName(link):
+            raise ModelError(f"unknown link '{link}'", self.name)
+        return self.model.getBodyId(link)
+
+    def _check_links(self) -> None:
+        self._body_frame(self.base)
+        if self.platform is not None:
+            self._body_frame(self.platform)
+        names = {self.model.names[j] for j in range(1, self.model.njoints)}
+        for a in self.actuators:
+            if a not in names:
+                raise ModelError(f"actuator '{a}' is not a joint of the model", self.name)
+            if a in self.mimic:
+                raise ModelError(f"actuator '{a}' is a mimic joint; actuate the joint it"
+                                 " follows", self.name)
+
+    def _add_loop_frames(self, lj: LoopJointSpec) -> tuple[int, int]:
+        ids = []
+        for side, link, xyz, rpy in ((1, lj.link1, lj.xyz1, lj.rpy1),
+                                     (2, lj.link2, lj.xyz2, lj.rpy2)):
+            body = self.model.frames[self._body_frame(link)]
+            frame = pin.Frame(f"{lj.name}__frame{side}", body.parentJoint,
+                              self._body_frame(link), body.placement * placement(xyz, rpy),
+                              pin.FrameType.OP_FRAME)
+            ids.append(self.model.addFrame(frame, False))
+        return ids[0], ids[1]
+
+    def _build_graph(self) -> KinematicGraph:
+        m = self.model
+        bodies = []
+        for j in range(m.njoints):
+            bodies.append(tuple(f.name for f in m.frames
+                                if f.type == pin.FrameType.BODY and f.parentJoint == j))
+        index = {m.names[j]: j for j in range(1, m.njoints)}
+        edges: list[Edge] = []
+        for j in range(1, m.njoints):
+            name = m.names[j]
+            if m.joints[j].nv != 1:
+                raise ModelError(f"joint '{name}' has {m.joints[j].nv} velocity coordinates;"
+                                 " only 1-DOF tree joints are supported", self.name)
+            if name in self.mimic:
+                target, mult, _ = self.mimic[name]
+                if target not in index:
+                    raise ModelError(f"joint '{name}' mimics unknown joint '{target}'", self.name)
+                rate = (m.joints[index[target]].idx_v, float(mult))
+            else:
+                rate = (m.joints[j].idx_v, 1.0)
+            edges.append(Edge(name, int(m.parents[j]), j, (name,), (rate,)))
+        n_rates = m.nv
+        for lj, (f1, f2) in zip(self.loop_joints, self._frames, strict=True):
+            labels = [lab for lab, _ in loop_joint_screws(lj, pin.SE3.Identity(),
+                                                          pin.SE3.Identity())]
+            rates = tuple((n_rates + k, 1.0) for k in range(len(labels)))
+            n_rates += len(labels)
+            edges.append(Edge(lj.name, m.frames[f1].parentJoint, m.frames[f2].parentJoint,
+                              tuple(labels), rates, loop=True))
+        base = m.frames[self._body_frame(self.base)].parentJoint
+        plat = None if self.platform is None else m.frames[self._body_frame(self.platform)].parentJoint
+        if plat is not None and plat == base:
+            raise ModelError(f"the platform '{self.platform}' is rigidly fixed to the base",
+                             self.name)
+        limbs, apps = split_limbs(len(bodies), edges, base, plat)
+        return KinematicGraph(tuple(bodies), tuple(edges), base, plat, n_rates, tuple(limbs),
+                              tuple(apps))
+
+    # -- coordinates ------------------------------------------------------------------------
+    @property
+    def limbs(self) -> tuple[Limb, ...]:
+        """The limbs (each with its name, joints and number of internal loops)."""
+        return self.graph.limbs
+
+    @property
+    def joint_names(self) -> list[str]:
+        """Tree joint names, in Pinocchio order."""
+        return [self.model.names[j] for j in range(1, self.model.njoints)]
+
+    @property
+    def free_joints(self) -> list[str]:
+        """Tree joints with their own coordinate (mimic joints excluded)."""
+        return [n for n in self.joint_names if n not in self.mimic]
+
+    def reference_q(self) -> np.ndarray:
+        """The drawn configuration: Pinocchio's neutral q with mimic joints applied."""
+        return self.apply_mimic(self._q_ref.copy())
+
+    def apply_mimic(self, q: np.ndarray) -> np.ndarray:
+        """Set every mimic joint's coordinate from the joint it follows (in place; returned)."""
+        m = self.model
+        for name, (target, mult, off) in self.mimic.items():
+            jm, jt = m.joints[m.getJointId(name)], m.joints[m.getJointId(target)]
+            if jm.nq == 1 and jt.nq == 1:
+                q[jm.idx_q] = mult * q[jt.idx_q] + off
+        return q
+
+    def joint_value(self, q: np.ndarray, joint: str) -> float:
+        """The joint coordinate (rad or length units) of a 1-DOF tree joint."""
+        jm = self.model.joints[self._joint_id(joint)]
+        if jm.nq == 2:
+            return float(np.arctan2(q[jm.idx_q + 1], q[jm.idx_q]))
+        return float(q[jm.idx_q])
+
+    def set_joint_value(self, q: np.ndarray, joint: str, value: float) -> None:
+        """Set a 1-DOF tree joint's coordinate in ``q`` (in place)."""
+        jm = self.model.joints[self._joint_id(joint)]
+        if jm.nq == 2:
+            q[jm.idx_q: jm.idx_q + 2] = (np.cos(value), np.sin(value))
+        else:
+            q[jm.idx_q] = value
+
+    def _joint_id(self, joint: str) -> int:
+        if joint not in self.joint_names:
+            raise UsageError(f"unknown joint '{joint}'; joints are: " + ", ".join(self.free_joints))
+        return self.model.getJointId(joint)
+
+    def check_q(self, q: object) -> np.ndarray:
+        """Validate a configuration vector (shape (nq,), finite)."""
+        arr = np.asarray(q, dtype=float).reshape(-1)
+        if arr.shape != (self.model.nq,):
+            raise UsageError(f"q has {arr.size} values; this model needs {self.model.nq}"
+                             f" (joints: {', '.join(self.joint_names)})")
+        if not np.all(np.isfinite(arr)):
+            raise UsageError("q must be finite (no NaN or inf)")
+        return arr
+
+    # -- kinematics -------------------------------------------------------------------------
+    def update(self, q: np.ndarray) -> None:
+        """Forward kinematics, frame placements and joint Jacobians at ``q``."""
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+
+    def loop_frames(self, index: int) -> tuple[pin.SE3, pin.SE3]:
+        """World placements of loop joint ``index``'s two frames (after :meth:`update`)."""
+        f1, f2 = self._frames[index]
+        return self.data.oMf[f1], self.data.oMf[f2]
+
+    def loop_frame_ids(self, index: int) -> tuple[int, int]:
+        """Pinocchio frame ids of loop joint ``index``'s two frames."""
+        return self._frames[index]
+
+    def _points(self) -> np.ndarray:
+        pts = [self.data.oMi[j].translation for j in range(1, self.model.njoints)]
+        pts += [self.data.oMf[f].translation for pair in self._frames for f in pair]
+        return np.array(pts).reshape(-1, 3)
+
+    def _characteristic_length(self, q: np.ndarray) -> float:
+        self.update(q)
+        pts = self._points()
+        if pts.shape[0] == 0:
+            return 1.0
+        spread = float(np.sqrt(np.mean(np.sum((pts - pts.mean(axis=0)) ** 2, axis=1))))
+        if spread <= 1e-12 * max(1.0, float(np.abs(pts).max())):
+            spread = float(np.abs(pts).max()) or 1.0
+        return spread
+
+    def set_reference(self, q: np.ndarray) -> None:
+        """Use ``q`` as the reference configuration (recomputes ``L``)."""
+        self._q_ref = self.check_q(q).copy()
+        self.length = self._characteristic_length(self._q_ref)
+
+    def scale(self, state: Configuration | np.ndarray) -> Scale:
+        """The :class:`Scale` of rank decisions at a configuration."""
+        q = state.q if isinstance(state, Configuration) else state
+        self.update(q)
+        c = self._points().mean(axis=0) if self._points().size else np.zeros(3)
+        return Scale(tuple(float(x) for x in c), self.length, True)
+
+    def edge_screws(self, state: Configuration | np.ndarray) -> list[np.ndarray]:
+        """Per graph edge, shape (dofs, 6): its world-frame screws (ray coordinates)."""
+        q = state.q if isinstance(state, Configuration) else state
+        self.update(q)
+        twists = twists_from_jacobian(self.data.J)
+        out = []
+        for j in range(1, self.model.njoints):
+            out.append(twists[[self.model.joints[j].idx_v]])
+        for k, lj in enumerate(self.loop_joints):
+            m1, m2 = self.loop_frames(k)
+            scr = loop_joint_screws(lj, m1, m2)
+            out.append(np.array([s.vector for _, s in scr]).reshape(-1, 6))
+        return out
+
+    def joint_screws(self, state: Configuration | np.ndarray) -> list[JointScrew]:
+        """Labelled world-frame screws of every joint freedom, loop joints included."""
+        screws = self.edge_screws(state)
+        out = []
+        for e, rows in zip(self.graph.edges, screws, strict=True):
+            mim = self.mimic.get(e.name)
+            for label, row in zip(e.dofs, rows, strict=True):
+                out.append(JointScrew(label, e.name, Screw.from_vector(row), e.loop,
+                                      None if mim is None else (mim[0], mim[1])))
+        return out
+
+    # -- motion systems ---------------------------------------------------------------------
+    def _solve(self, state, edge_idx: Sequence[int], tol: float | None, locked=()):
+        tol = DEFAULT_TOL if tol is None else tol
+        scale = self.scale(state)
+        screws = self.edge_screws(state)
+        edges, rows = [], []
+        for i in edge_idx:
+            e = self.graph.edges[i]
+            if e.name in locked:
+                e = Edge(e.name, e.parent, e.child, (), (), e.loop)
+                rows.append(np.zeros((0, 6)))
+            else:
+                n = scale.normalise(screws[i])
+                rows.append(n)
+            edges.append(e)
+        sol = solve_motion(len(self.graph.bodies), edges, rows, self.graph.base,
+                           self.graph.n_rates, tol)
+        return sol, scale, tol
+
+    def body_motion(self, state, body: int, edge_idx: Sequence[int] | None = None,
+                    tol: float | None = None, locked: Sequence[str] = ()) -> ScrewSystem:
+        """The motion system (world twists) of ``body`` allowed by the given edges.
+
+        Args:
+            state: the configuration.
+            body: body index.
+            edge_idx: edges taking part (default: all).
+            tol: rank tolerance (default :data:`~urdfscrew.screw_systems.DEFAULT_TOL`).
+            locked: joint names held still.
+        """
+        idx = range(len(self.graph.edges)) if edge_idx is None else edge_idx
+        sol, scale, tol = self._solve(state, list(idx), tol, locked)
+        return ScrewSystem.from_normalised_rows(sol.twists[:, body, :], scale, tol)
+
+    def limb_motion(self, state, limb: Limb | int | str, tol: float | None = None,
+                    locked: Sequence[str] = ()) -> ScrewSystem:
+        """The platform twists a limb allows, its internal loops closed."""
+        lb = self._limb(limb)
+        if self.graph.platform is None:
+            raise UsageError("this mechanism has no platform")
+        return self.body_motion(state, self.graph.platform, lb.edges, tol, locked)
+
+    def _limb(self, limb: Limb | int | str) -> Limb:
+        if isinstance(limb, Limb):
+            return limb
+        for i, lb in enumerate(self.graph.limbs):
+            if limb in (i, lb.name):
+                return lb
+        raise UsageError(f"unknown limb {limb!r}; limbs are: "
+                         + ", ".join(lb.name for lb in self.graph.limbs))
+
+    def assemble(self, q: object | None = None, actuators: object | None = None,
+                 pose: object | None = None, **kwargs) -> Configuration:
+        """Close every loop; see :func:`urdfscrew.assembly.assemble`."""
+        from .assembly import assemble
+
+        return assemble(self, q=q, actuators=actuators, pose=pose, **kwargs)
+
+    def __repr__(self) -> str:
+        return (f"Mechanism({self.name!r}, {len(self.graph.limbs)} limbs,"
+                f" {len(self.loop_joints)} loop joints)")

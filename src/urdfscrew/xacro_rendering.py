@@ -1,0 +1,112 @@
+"""Rendering ``.xacro`` files with the PyPI ``xacro`` package, confined to known folders.
+
+xacro can include other files (``<xacro:include>``), read environment variables
+(``$(env VAR)``, ``$(optenv VAR)``) and locate ROS packages (``$(find pkg)``). Without ROS,
+urdfscrew resolves ``$(find pkg)`` itself, and **only** to:
+
+- the model's own folder, when ``pkg`` is that folder's name or its parent folder's name;
+- the bundled models folder, for ``pkg`` = ``urdfscrew`` or ``urdfscrew_models``;
+- a bundled model's folder, for ``pkg`` = its name;
+- installed example-robot-data: ``example-robot-data`` / ``example_robot_data`` (its
+  ``robots`` folder), or one of its ``*_description`` packages.
+
+Any other package is an error naming the accepted ones. Includes and environment variables are
+processed as xacro does; render only files you trust.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+
+from .errors import ModelError
+
+
+def _packages(model_path: Path) -> dict[str, Path]:
+    from .models import bundled_models_dir, example_robot_data_robots
+
+    pkgs: dict[str, Path] = {}
+    erd = example_robot_data_robots()
+    if erd is not None:
+        pkgs["example-robot-data"] = erd
+        pkgs["example_robot_data"] = erd
+        for child in sorted(erd.iterdir()):
+            if child.is_dir():
+                pkgs[child.name] = child
+    models = bundled_models_dir()
+    pkgs["urdfscrew"] = models
+    pkgs["urdfscrew_models"] = models
+    for child in sorted(models.iterdir()):
+        if child.is_dir() and not child.name.startswith(("_", ".")):
+            pkgs[child.name] = child
+    folder = model_path.resolve().parent
+    pkgs[folder.name] = folder
+    if folder.parent != folder:
+        pkgs.setdefault(folder.parent.name, folder.parent)
+    return pkgs
+
+
+@contextlib.contextmanager
+def _confined_find(model_path: Path) -> Iterator[None]:
+    from xacro import substitution_args as sa
+
+    pkgs = _packages(model_path)
+
+    def find(pkg: str) -> str:
+        if pkg not in pkgs:
+            accepted = ", ".join(sorted(k for k in pkgs if not k.endswith("_description")))
+            raise ModelError(
+                f"$(find {pkg}): unknown package '{pkg}'; urdfscrew resolves only {accepted}"
+                " and example-robot-data's *_description packages",
+                str(model_path),
+            )
+        return str(pkgs[pkg])
+
+    old_find, old_dict = sa._eval_find, sa._eval_dict.get("find")
+    sa._eval_find = find
+    sa._eval_dict["find"] = find
+    try:
+        yield
+    finally:
+        sa._eval_find = old_find
+        sa._eval_dict["find"] = old_dict
+
+
+def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None) -> str:
+    """Render the xacro file at ``path`` with ``name:=value`` arguments ``args``.
+
+    Returns:
+        The URDF text.
+
+    Raises:
+        ModelError: naming the file and xacro's message (syntax error, undefined property or
+            macro, missing ``$(arg)``, unknown package), on one line.
+    """
+    import xacro
+
+    p = Path(path)
+    mappings = {str(k): str(v) for k, v in (args or {}).items()}
+    try:
+        with _confined_find(p):
+            doc = xacro.process_file(str(p), mappings=mappings)
+        return doc.toprettyxml(indent="  ")
+    except ModelError:
+        raise
+    except Exception as exc:  # xacro raises many exception types, all input errors here
+        msg = " ".join(str(exc).split()) or type(exc).__name__
+        if type(exc).__name__ == "ArgException":
+            msg = f"undefined xacro argument '{exc}': pass it as {exc}:=VALUE"
+        raise ModelError(f"xacro error: {msg}", str(p)) from exc
+    finally:
+        _reset_xacro_state()
+
+
+def _reset_xacro_state() -> None:
+    import xacro
+
+    with contextlib.suppress(Exception):
+        xacro.substitution_args_context["arg"] = {}
+        xacro.filestack = []
+        xacro.macrostack = []
