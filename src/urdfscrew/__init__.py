@@ -15,10 +15,12 @@ from .errors import (
     UrdfScrewError,
     UsageError,
 )
+from .analysis import Analysis, analyse
 from .assembly import ASSEMBLY_TOL, assemble
 from .description import LoopJointSpec, MechanismDescription, read_description
 from .loading import load
 from .mechanism import Configuration, JointScrew, Mechanism
+from .mobility import LimbMobility, MobilityResult, lie_bracket, platform_mobility
 from .screw_systems import DEFAULT_TOL, Scale, ScrewSystem
 from .screws import Screw, couple, line, reciprocal_product, screw
 
@@ -27,13 +29,16 @@ __version__ = "0.1.0"
 __all__ = [
     "ASSEMBLY_TOL",
     "DEFAULT_TOL",
+    "Analysis",
     "AnalysisError",
     "AssemblyError",
     "Configuration",
     "JointScrew",
+    "LimbMobility",
     "LoopJointSpec",
     "Mechanism",
     "MechanismDescription",
+    "MobilityResult",
     "ModelError",
     "Scale",
     "Screw",
@@ -41,11 +46,14 @@ __all__ = [
     "ScrewSystem",
     "UrdfScrewError",
     "UsageError",
+    "analyse",
     "assemble",
     "couple",
+    "lie_bracket",
     "line",
     "load",
     "pairs",
+    "platform_mobility",
     "read_description",
     "reciprocal_product",
     "screw",

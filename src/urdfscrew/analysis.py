@@ -1,0 +1,121 @@
+"""``analyse``: the mobility of a mechanism at one assembled configuration.
+
+Ties the mechanism layer to :mod:`urdfscrew.mobility`: limb motion systems come from velocity
+closure over each limb's joints (internal loops closed), the mechanism's own mobility from the
+null space of all loop-closure equations (:mod:`urdfscrew.finite_motion`), and the
+Grübler–Kutzbach count from the kinematic graph: ``6 (n − 1 − j) + Σ f`` with ``n`` rigid
+bodies (base included), ``j`` joints and ``f`` their freedoms.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import AnalysisError, UsageError
+from .finite_motion import finite_motion, mechanism_freedoms
+from .mechanism import Configuration, Mechanism
+from .mobility import LimbMobility, MobilityResult, combine_limbs
+from .screw_systems import DEFAULT_TOL, _check_tol
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """The result of :func:`analyse`.
+
+    Attributes:
+        model: the mechanism's name.
+        configuration: where it was analysed.
+        actuators: the actuated joints used (empty: none).
+        mobility: the platform's mobility (with mechanism mobility, idle DOF, GK).
+    """
+
+    model: str
+    configuration: Configuration
+    actuators: tuple[str, ...]
+    mobility: MobilityResult
+
+    def to_dict(self) -> dict:
+        """The JSON of ``urdfscrew analyse --json`` (keys documented in the README)."""
+        d = {"model": self.model,
+             "configuration": {"q": self.configuration.q.tolist(),
+                               "residual": self.configuration.residual,
+                               "iterations": self.configuration.iterations},
+             "actuators": list(self.actuators)}
+        d.update(self.mobility.to_dict())
+        return d
+
+
+def grubler_kutzbach(mech: Mechanism) -> int:
+    """The spatial Grübler–Kutzbach mobility ``6 (n − 1 − j) + Σ f`` of the graph."""
+    g = mech.graph
+    n = len(g.bodies)
+    j = len(g.edges)
+    f = sum(len(e.dofs) for e in g.edges)
+    return 6 * (n - 1 - j) + f
+
+
+def resolve_actuators(mech: Mechanism, actuators: Sequence[str] | None) -> tuple[str, ...]:
+    """The actuators to use: the given ones (validated) or the model's ``<actuator>`` set."""
+    if actuators is None:
+        return tuple(mech.actuators)
+    acts = tuple(actuators)
+    for a in acts:
+        if a not in mech.free_joints:
+            raise UsageError(f"unknown actuator '{a}'; movable joints are: "
+                             + ", ".join(mech.free_joints))
+    if len(set(acts)) != len(acts):
+        raise UsageError("an actuator is listed twice")
+    return acts
+
+
+def analyse(mech: Mechanism, state: Configuration | None = None,
+            actuators: Sequence[str] | None = None, tol: float | None = None,
+            finite: bool = True) -> Analysis:
+    """Mobility analysis of ``mech`` at ``state`` (default: assembled from the drawn pose).
+
+    Args:
+        mech: the mechanism (it must have a platform).
+        state: an assembled configuration.
+        actuators: actuated joint names (default: the model's ``<actuator>`` elements; an
+            empty sequence for none).
+        tol: rank tolerance (default :data:`~urdfscrew.screw_systems.DEFAULT_TOL`).
+        finite: run the finite-motion check.
+
+    Raises:
+        AnalysisError: no platform, or no limb joins base and platform.
+    """
+    tol = _check_tol(tol if tol is not None else DEFAULT_TOL)
+    if mech.platform is None:
+        raise AnalysisError(f"{mech.name}: no platform; add <mechanism base=... platform=...>")
+    if state is None:
+        state = mech.assemble()
+    acts = resolve_actuators(mech, actuators)
+    limbs = []
+    for lb in mech.limbs:
+        motion = mech.limb_motion(state, lb, tol)
+        limbs.append(LimbMobility(lb.name, lb.joints, motion, motion.reciprocal()))
+    if not limbs:
+        raise AnalysisError(f"{mech.name}: no limb joins the base to the platform")
+    theta, sv = mechanism_freedoms(mech, state.q, tol)
+    extra: dict = {
+        "mechanism": int(theta.shape[0]),
+        "grubler_kutzbach": grubler_kutzbach(mech),
+        "mechanism_singular_values": tuple(float(x) for x in np.atleast_1d(sv)),
+    }
+    if acts:
+        locked = mech.body_motion(state, mech.graph.platform, tol=tol, locked=acts)
+        extra.update(actuated=acts, locked_dof=locked.order, locked_motion=locked)
+    if finite:
+        extra["finite"] = finite_motion(mech, state, tol)
+    result = combine_limbs(limbs, tol, mech.length, **extra)
+    result = _with_idle(result)
+    return Analysis(mech.name, state, acts, result)
+
+
+def _with_idle(r: MobilityResult) -> MobilityResult:
+    from dataclasses import replace
+
+    return replace(r, idle=None if r.mechanism is None else r.mechanism - r.dof)

@@ -1,0 +1,85 @@
+"""Finite-motion check: which first-order freedoms of a mechanism are real motions.
+
+Method. Let ``Θ`` (rows orthonormal) span the null space of the closure Jacobian at ``q``: the
+first-order freedoms, in joint coordinates where prismatic joints are divided by the
+characteristic length ``L`` (so every coordinate is an angle). For each row ``θ_k`` the
+configuration is stepped to ``q ⊕ ε θ_k`` (``ε = 1e-3`` by default) and re-assembled with the
+damped minimum-norm Newton iteration of :mod:`urdfscrew.assembly`, which returns a nearby closed
+configuration ``q_k``. If the solution set near ``q`` is a smooth manifold with tangent space
+``T``, then ``(q_k ⊖ q) / ε ≈ P_T θ_k`` up to ``O(ε)``. The singular values of the matrix of
+these displacements are therefore ≈ 1 along real (finite) freedoms and ≈ 0 along freedoms that
+exist to first order only (e.g. a triangle with three collinear joints, infinitesimally mobile
+but rigid). A freedom counts as finite when its singular value exceeds ``threshold = 0.5``.
+
+Limits: at a bifurcation (two branches of motion crossing) the displacements follow the branch
+nearest each step, and the count is that of the dominant branch; a freedom that is finite but
+of high order (a cusp) may be counted as first order only.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from .assembly import _reduction, assemble, closure_equations
+from .errors import AssemblyError
+from .mechanism import Configuration, Mechanism
+from .mobility import FiniteMotionResult
+
+
+def coordinate_scales(mech: Mechanism, held=()) -> np.ndarray:
+    """Per free (non-held) joint: ``L`` for prismatic joints, 1 for revolute ones."""
+    model = mech.model
+    out = []
+    for name in mech.free_joints:
+        if name in held:
+            continue
+        kind = model.joints[model.getJointId(name)].shortname()
+        prismatic = kind.startswith("JointModelP")  # PX, PY, PZ, PrismaticUnaligned
+        out.append(mech.length if prismatic else 1.0)
+    return np.array(out)
+
+
+def mechanism_freedoms(mech: Mechanism, q: np.ndarray, tol: float, held=()
+                       ) -> tuple[np.ndarray, np.ndarray]:
+    """First-order freedoms of the mechanism at ``q``.
+
+    Returns:
+        (Θ, σ): Θ shape (m, n_free), orthonormal rows in scaled coordinates (module docstring);
+        σ the singular values of the scaled closure Jacobian behind ``m``.
+    """
+    red = _reduction(mech, held)
+    w = coordinate_scales(mech, held)
+    eq = closure_equations(mech, q)
+    n = red.shape[1]
+    if eq.residual.size == 0 or n == 0:
+        return np.eye(n), np.zeros(0)
+    jac = eq.jacobian @ red * w[None, :] / mech.length
+    _, sv, vt = np.linalg.svd(jac, full_matrices=True)
+    rank = int(np.sum(sv > tol * max(1.0, float(sv[0]) if sv.size else 0.0)))
+    return vt[rank:], sv
+
+
+def finite_motion(mech: Mechanism, state: Configuration, tol: float, step: float = 1e-3,
+                  threshold: float = 0.5) -> FiniteMotionResult:
+    """Run the check of the module docstring at an assembled configuration."""
+    theta, _ = mechanism_freedoms(mech, state.q, tol)
+    m = theta.shape[0]
+    if not mech.loop_joints or m == 0:
+        return FiniteMotionResult(m, m, tuple([1.0] * m), step, threshold)
+    red = _reduction(mech, ())
+    w = coordinate_scales(mech)
+    pinv = np.linalg.pinv(red)
+    disp = []
+    for row in theta:
+        q1 = mech.apply_mimic(pin.integrate(mech.model, state.q, red @ (w * row) * step))
+        try:
+            q2 = assemble(mech, q1).q
+            d = pinv @ pin.difference(mech.model, state.q, q2)
+            disp.append(d / w / step)
+        except AssemblyError:
+            disp.append(np.zeros_like(row))
+    sv = np.linalg.svd(np.array(disp), compute_uv=False)
+    sv = np.concatenate([sv, np.zeros(m - sv.size)])
+    finite = int(np.sum(sv > threshold))
+    return FiniteMotionResult(m, finite, tuple(float(x) for x in sv), step, threshold)

@@ -1,0 +1,297 @@
+"""Mobility: the exact DOF of a platform, its type, and the constraints behind it (seed §4.2).
+
+The procedure of the seed's Fig. 9, at one configuration:
+
+1. each limb's motion system (internal loops closed) and its constraint system (reciprocal);
+2. the platform constraint system is the union of the limb constraint systems; the redundant
+   (common or over-) constraints number ``Σ limb constraint orders − platform constraint order``;
+3. the platform motion system is its reciprocal: ``dof = order``,
+   ``translations = dim(M ∩ couples)``, ``rotations = dof − translations``.
+
+Beyond that, for a mechanism: its own mobility from all loop-closure equations at once, the idle
+DOF (mechanism − platform), the spatial Grübler–Kutzbach count, whether the platform motion
+system is closed under the Lie bracket (the motion type persists: 3T, spherical, Schoenflies,
+planar) and a finite-motion check (:mod:`urdfscrew.finite_motion`).
+
+The Lie bracket of twists ``(ω ; v)`` is ``[ξ1, ξ2] = (ω1 × ω2 ; ω1 × v2 − ω2 × v1)``; it is
+tested in the normalised frame of the system (a shift of origin and a change of unit are Lie
+algebra automorphisms), a bracket counting as inside when its distance from the system is below
+``10 × tol`` times its norm.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .descriptions import screw_to_dict
+from .errors import AnalysisError, UsageError
+from .screw_systems import Scale, ScrewSystem
+from .screws import check_rows
+
+
+@dataclass(frozen=True)
+class LimbMobility:
+    """One limb's systems.
+
+    Attributes:
+        name: limb name.
+        joints: its joints' labels.
+        motion: platform twists the limb allows (internal loops closed).
+        constraint: the wrenches it exerts on the platform (reciprocal of ``motion``).
+    """
+
+    name: str
+    joints: tuple[str, ...]
+    motion: ScrewSystem
+    constraint: ScrewSystem
+
+    def to_dict(self) -> dict:
+        """JSON-ready form (keys of ``analyse --json``'s "limbs" entries)."""
+        L = self.constraint.scale.length
+        return {
+            "name": self.name,
+            "joints": list(self.joints),
+            "motion_order": self.motion.order,
+            "constraint_order": self.constraint.order,
+            "constraints": [screw_to_dict(s, "wrench", L)
+                            for s in self.constraint.interpretable_basis()],
+            "constraint_name": self.constraint.name("wrench"),
+            "singular_values": self.motion.singular_values.tolist(),
+        }
+
+
+@dataclass(frozen=True)
+class FiniteMotionResult:
+    """The finite-motion check (see :mod:`urdfscrew.finite_motion`).
+
+    Attributes:
+        first_order: mechanism DOF to first order.
+        finite: how many of them are real finite motions.
+        ratios: per first-order direction, the fraction of a small step that survives
+            re-assembly (≈1 finite, ≈0 first order only); sorted decreasing.
+        step: the step used (rad, or length / L for prismatic joints).
+        threshold: ratio above which a direction counts as finite.
+    """
+
+    first_order: int
+    finite: int
+    ratios: tuple[float, ...]
+    step: float
+    threshold: float
+
+    @property
+    def all_finite(self) -> bool:
+        """True when every first-order freedom is a finite motion."""
+        return self.finite == self.first_order
+
+    def to_dict(self) -> dict:
+        """JSON-ready form."""
+        return {"first_order": self.first_order, "finite": self.finite,
+                "ratios": list(self.ratios), "step": self.step, "threshold": self.threshold}
+
+
+@dataclass(frozen=True)
+class MobilityResult:
+    """The mobility of a platform.
+
+    Attributes:
+        limbs: per-limb systems.
+        platform_constraint: union of the limb constraint systems.
+        platform_motion: its reciprocal.
+        dof, translations, rotations: of ``platform_motion``.
+        constraint_order: order of ``platform_constraint``.
+        redundant_constraints: Σ limb constraint orders − ``constraint_order``.
+        lie_closed: ``platform_motion`` closed under the Lie bracket.
+        actuated: per limb, the actuated joint indices or labels (None if not given).
+        locked_dof: platform DOF with the actuated joints locked (None if not given).
+        locked_motion: the platform motion system with the actuators locked (or None).
+        mechanism: the mechanism's own mobility (None for screw-level input).
+        idle: ``mechanism − dof`` (None for screw-level input).
+        grubler_kutzbach: the spatial Grübler–Kutzbach count (None for screw-level input).
+        finite: the finite-motion check (None if not run).
+        tol: rank tolerance; length: characteristic length (model units).
+    """
+
+    limbs: tuple[LimbMobility, ...]
+    platform_constraint: ScrewSystem
+    platform_motion: ScrewSystem
+    redundant_constraints: int
+    lie_closed: bool
+    tol: float
+    length: float
+    actuated: tuple | None = None
+    locked_dof: int | None = None
+    locked_motion: ScrewSystem | None = None
+    mechanism: int | None = None
+    idle: int | None = None
+    grubler_kutzbach: int | None = None
+    finite: FiniteMotionResult | None = None
+    mechanism_singular_values: tuple[float, ...] = ()
+
+    @property
+    def dof(self) -> int:
+        """Platform degrees of freedom."""
+        return self.platform_motion.order
+
+    @property
+    def translations(self) -> int:
+        """Pure translations in the platform motion system."""
+        return self.platform_motion.translations
+
+    @property
+    def rotations(self) -> int:
+        """``dof − translations``."""
+        return self.platform_motion.rotations
+
+    @property
+    def constraint_order(self) -> int:
+        """Order of the platform constraint system."""
+        return self.platform_constraint.order
+
+    @property
+    def motion_type(self) -> str:
+        """E.g. ``"1T2R"``."""
+        return f"{self.translations}T{self.rotations}R"
+
+    @property
+    def marginal(self) -> bool:
+        """True if any rank decision behind the result lies near the tolerance."""
+        systems = [self.platform_motion, self.platform_constraint]
+        systems += [lb.motion for lb in self.limbs]
+        if self.locked_motion is not None:
+            systems.append(self.locked_motion)
+        return any(s.marginal for s in systems)
+
+    def to_dict(self) -> dict:
+        """JSON-ready form (the "mobility", "limbs", "platform" keys of ``analyse --json``)."""
+        L = self.length
+        return {
+            "mobility": {
+                "platform": self.dof,
+                "translations": self.translations,
+                "rotations": self.rotations,
+                "type": self.motion_type,
+                "mechanism": self.mechanism,
+                "idle": self.idle,
+                "redundant_constraints": self.redundant_constraints,
+                "grubler_kutzbach": self.grubler_kutzbach,
+                "lie_closed": self.lie_closed,
+                "finite": None if self.finite is None else self.finite.all_finite,
+                "locked_dof": self.locked_dof,
+                "marginal": self.marginal,
+            },
+            "limbs": [lb.to_dict() for lb in self.limbs],
+            "platform": {
+                "constraint_order": self.constraint_order,
+                "constraints": [screw_to_dict(s, "wrench", L)
+                                for s in self.platform_constraint.interpretable_basis()],
+                "constraint_name": self.platform_constraint.name("wrench"),
+                "motion_order": self.dof,
+                "motions": [screw_to_dict(s, "twist", L)
+                            for s in self.platform_motion.interpretable_basis()],
+                "motion_name": self.platform_motion.name("twist"),
+            },
+            "finite_motion": None if self.finite is None else self.finite.to_dict(),
+            "tolerance": {
+                "rank": self.tol,
+                "length": L,
+                "platform_constraint_singular_values":
+                    self.platform_constraint.singular_values.tolist(),
+                "platform_motion_direction_singular_values":
+                    self.platform_motion.direction_singular_values.tolist(),
+                "mechanism_singular_values": list(self.mechanism_singular_values),
+            },
+        }
+
+
+def lie_bracket(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Shape (..., 6): ``[ξa, ξb] = (ωa × ωb ; ωa × vb − ωb × va)`` of twists ``(ω ; v)``."""
+    wa, va, wb, vb = a[..., :3], a[..., 3:], b[..., :3], b[..., 3:]
+    return np.concatenate([np.cross(wa, wb), np.cross(wa, vb) - np.cross(wb, va)], axis=-1)
+
+
+def is_lie_closed(system: ScrewSystem) -> bool:
+    """True if every bracket of two members of ``system`` lies in it (a Lie subalgebra)."""
+    nb = system.normalised_basis
+    k = nb.shape[0]
+    for i in range(k):
+        for j in range(i + 1, k):
+            br = lie_bracket(nb[i], nb[j])
+            n = float(np.linalg.norm(br))
+            if n <= system.tol:
+                continue
+            res = br - nb.T @ (nb @ br)
+            if float(np.linalg.norm(res)) > 10.0 * system.tol * max(1.0, n):
+                return False
+    return True
+
+
+def combine_limbs(limbs: Sequence[LimbMobility], tol: float, length: float, **extra
+                  ) -> MobilityResult:
+    """Steps 2–3 of the procedure from the limb systems."""
+    if not limbs:
+        raise AnalysisError("no limb joins the base to the platform")
+    pc = limbs[0].constraint
+    for lb in limbs[1:]:
+        pc = pc.union(lb.constraint)
+    pm = pc.reciprocal()
+    redundant = sum(lb.constraint.order for lb in limbs) - pc.order
+    return MobilityResult(tuple(limbs), pc, pm, redundant, is_lie_closed(pm), tol, length,
+                          **extra)
+
+
+def platform_mobility(limbs: Sequence[object], actuated: Sequence[Sequence[int]] | None = None,
+                      length: float | None = None, centre: object | None = None,
+                      tol: float | None = None) -> MobilityResult:
+    """Mobility of a platform held by serial limbs given as joint screws.
+
+    Args:
+        limbs: per limb, array-like (k_i, 6): its joint twists in ray coordinates (world frame).
+            Each limb is taken as a serial chain: its motion system is their span.
+        actuated: per limb, indices of its actuated joints (or None).
+        length, centre: the normalised frame (default: derived from all the screws together).
+        tol: rank tolerance.
+
+    Returns:
+        A :class:`MobilityResult` (``mechanism``, ``idle``, ``grubler_kutzbach`` are None).
+    """
+    rows = [check_rows(lb, f"limb {i + 1} screws") for i, lb in enumerate(limbs)]
+    if not rows:
+        raise UsageError("platform_mobility needs at least one limb")
+    allrows = np.vstack(rows)
+    if length is None:
+        scale = Scale.from_rows(allrows)
+        if centre is not None:
+            scale = Scale.given(scale.length, centre)
+    else:
+        scale = Scale.given(length, (0.0, 0.0, 0.0) if centre is None else centre)
+    systems = []
+    for i, r in enumerate(rows):
+        m = ScrewSystem(r, tol=tol, scale=scale)
+        systems.append(LimbMobility(f"limb {i + 1}", tuple(str(k) for k in range(len(r))), m,
+                                    m.reciprocal()))
+    tol_used = systems[0].motion.tol
+    extra: dict = {}
+    if actuated is not None:
+        if len(actuated) != len(rows):
+            raise UsageError(f"actuated has {len(actuated)} entries for {len(rows)} limbs")
+        locked_limbs = []
+        for i, (r, act) in enumerate(zip(rows, actuated, strict=True)):
+            idx = [int(a) for a in (act or [])]
+            for a in idx:
+                if not 0 <= a < len(r):
+                    raise UsageError(f"limb {i + 1}: actuated joint index {a} out of range"
+                                     f" 0..{len(r) - 1}")
+            keep = [k for k in range(len(r)) if k not in idx]
+            m = ScrewSystem(r[keep], tol=tol, scale=scale)
+            locked_limbs.append(m.reciprocal())
+        lc = locked_limbs[0]
+        for c in locked_limbs[1:]:
+            lc = lc.union(c)
+        lm = lc.reciprocal()
+        extra = {"actuated": tuple(tuple(int(a) for a in (act or [])) for act in actuated),
+                 "locked_dof": lm.order, "locked_motion": lm}
+    return combine_limbs(systems, tol_used, scale.length, **extra)
