@@ -7,6 +7,9 @@ couple ``(0 ; s)``, a twist ``(ω ; v_O)``, a wrench ``(f ; m_O)``; the reciproc
 """
 
 from . import pairs
+from .analysis import Analysis, analyse
+from .assembly import ASSEMBLY_TOL, assemble
+from .description import LoopJointSpec, MechanismDescription, read_description
 from .errors import (
     AnalysisError,
     AssemblyError,
@@ -15,9 +18,6 @@ from .errors import (
     UrdfScrewError,
     UsageError,
 )
-from .analysis import Analysis, analyse
-from .assembly import ASSEMBLY_TOL, assemble
-from .description import LoopJointSpec, MechanismDescription, read_description
 from .loading import load
 from .mechanism import Configuration, JointScrew, Mechanism
 from .mobility import LimbMobility, MobilityResult, lie_bracket, platform_mobility

@@ -10,6 +10,7 @@ import argparse
 import json
 import os
 import sys
+import textwrap
 from collections.abc import Sequence
 
 from .errors import UrdfScrewError, UsageError
@@ -59,6 +60,131 @@ def _cmd_models(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parse_args_kv(items: Sequence[str] | None) -> dict[str, str]:
+    out = {}
+    for item in items or []:
+        name, sep, value = item.partition(":=")
+        if not sep or not name:
+            raise UsageError(f"--arg '{item}' must look like name:=value")
+        out[name] = value
+    return out
+
+
+def _split_joints(text: str | None) -> list[str] | None:
+    if text is None:
+        return None
+    names = [s.strip() for s in text.split(",") if s.strip()]
+    if text.strip() and not names:
+        raise UsageError("--actuators must be a comma-separated list of joint names")
+    return names
+
+
+def _configure(args: argparse.Namespace):
+    """Load the model and assemble the configuration the options ask for."""
+    from .loading import load
+
+    mech = load(args.model, _parse_args_kv(args.arg))
+    acts = _split_joints(args.actuators)
+    if args.actuator_values is not None:
+        names = list(mech.actuators) if acts is None else acts
+        if len(args.actuator_values) != len(names):
+            raise UsageError(f"--actuator-values has {len(args.actuator_values)} values for"
+                             f" {len(names)} actuators ({', '.join(names) or 'none'})")
+        state = mech.assemble(actuators=dict(zip(names, args.actuator_values, strict=True)))
+    elif args.pose is not None:
+        state = mech.assemble(pose=args.pose)
+    elif args.q is not None:
+        state = mech.assemble(q=mech.check_q(args.q))
+    else:
+        state = mech.assemble()
+    return mech, state, acts
+
+
+WIDTH = 100
+
+
+def _wrap(text: str, indent: str = "", more: str = "    ") -> list[str]:
+    return textwrap.wrap(text, WIDTH, initial_indent=indent, subsequent_indent=indent + more,
+                         break_on_hyphens=False) or [indent]
+
+
+def _bullets(lines: Sequence[str], indent: str = "    ") -> list[str]:
+    out: list[str] = []
+    for ln in lines:
+        out += _wrap(f"- {ln}", indent, "  ")
+    return out
+
+
+def _yes_no(flag: bool | None) -> str:
+    return "n/a" if flag is None else ("yes" if flag else "no")
+
+
+def format_analysis(a) -> str:
+    """Human-readable report of an :class:`~urdfscrew.analysis.Analysis` (≤ 100 columns)."""
+    r = a.mobility
+    c = a.configuration
+    out = [f"{a.model}: {len(r.limbs)} limbs; assembled with residual {c.residual:.2g}"
+           f" ({c.iterations} iterations); characteristic length {r.length:.4g}"]
+    for lb in r.limbs:
+        out += _wrap(f"{lb.name} ({', '.join(lb.joints)}):")
+        name = lb.constraint.name("wrench")
+        out += _wrap(f"motion {lb.motion.order}-system, constraint {lb.constraint.order}-system:"
+                     f" {name}", "  ")
+        described = lb.constraint.describe("wrench")
+        if described != [name]:
+            out += _bullets(described)
+    pc, pm = r.platform_constraint, r.platform_motion
+    out.append("platform:")
+    out += _wrap(f"constraint {pc.order}-system: {pc.name('wrench')}", "  ")
+    out += _bullets(pc.describe("wrench"))
+    out += _wrap(f"{r.dof} DOF: {r.motion_type} ({pm.name('twist')})", "  ")
+    out += _bullets(pm.describe("twist"))
+    out.append(f"  redundant constraints: {r.redundant_constraints}")
+    out.append(f"  mechanism mobility: {r.mechanism} (idle {r.idle});"
+               f" Grübler–Kutzbach: {r.grubler_kutzbach}")
+    lie = ("yes (the motion type persists)" if r.lie_closed
+           else "no (axes move with the pose: parasitic motion)")
+    out.append(f"  Lie closed: {lie}")
+    if r.finite is not None:
+        f = r.finite
+        out.append(f"  finite motion: {f.finite} of {f.first_order} first-order freedoms are"
+                   " finite" + ("" if f.all_finite else " (the rest are first order only)"))
+    if r.locked_dof is not None:
+        what = "fully controlled" if r.locked_dof == 0 else "uncontrolled motion remains"
+        out.append(f"  actuators ({', '.join(a.actuators)}): locked DOF {r.locked_dof} ({what})")
+        if r.locked_dof and r.locked_motion is not None:
+            out += _bullets(r.locked_motion.describe("twist"))
+    if r.marginal:
+        out.append("warning: a rank decision lies within a factor 100 of the tolerance"
+                   " (marginal); see --json 'tolerance'")
+    return "\n".join(out)
+
+
+def _cmd_analyse(args: argparse.Namespace) -> int:
+    from .analysis import analyse
+
+    mech, state, acts = _configure(args)
+    result = analyse(mech, state, acts, tol=args.tol, finite=not args.no_finite)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+    else:
+        print(format_analysis(result))
+    return 0
+
+
+def _add_configuration_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("model", help="bundled model name, robot name, or .urdf/.urdf.xacro path")
+    p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--q", nargs="+", type=float, metavar="V", help="Pinocchio q (initial guess)")
+    g.add_argument("--actuator-values", nargs="+", type=float, metavar="V",
+                   help="hold the actuated joints at these values (forward kinematics)")
+    g.add_argument("--pose", nargs=6, type=float, metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"),
+                   help="drive the platform to this pose (inverse kinematics)")
+    p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
+    p.add_argument("--tol", type=float, default=None, help="rank tolerance (default 1e-9)")
+
+
 def get_argument_parser() -> argparse.ArgumentParser:
     """The parser of every subcommand."""
     parser = _Parser(prog="urdfscrew", description=__doc__.splitlines()[0])
@@ -69,6 +195,11 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--pitch", type=float, default=0.1, help="helical pitch (default 0.1)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_pairs)
+    p = sub.add_parser("analyse", aliases=["analyze"], help="mobility analysis at a configuration")
+    _add_configuration_options(p)
+    p.add_argument("--no-finite", action="store_true", help="skip the finite-motion check")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=_cmd_analyse)
     p = sub.add_parser("models", help="list the models that can be named")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_models)

@@ -159,24 +159,34 @@ def name_system(system: ScrewSystem, role: str | None = None, _depth: int = 0) -
             c = np.asarray(system.scale.centre)
             pw = point * system.scale.length + c
             if r == 3:
-                parts.append(f"all {w['lines']} through {fmt_vec(pw)}")
+                parts.append(f"{_every(role, w)} through {fmt_vec(pw)}")
             elif r == 2:
                 dirs = [b.direction for b, kd in zip(basis, kinds, strict=True) if kd != "couple"]
                 n = np.cross(dirs[0], dirs[1])
                 n = _nice_direction(n / np.linalg.norm(n))
-                parts.append(
-                    f"the planar pencil of {w['lines']} through {fmt_vec(pw)} "
-                    f"in the plane normal to {fmt_vec(n)}"
-                )
+                normal = [i for i, c in enumerate(cdirs) if t == 1 and abs(float(c @ n)) > 0.999]
+                if normal:
+                    # A pencil plus the couple normal to its plane: every line of the plane.
+                    parts.append(f"{_every(role, w)} in the plane through {fmt_vec(pw)} "
+                                 f"normal to {fmt_vec(n)}")
+                    cdirs = np.delete(cdirs, normal[0], axis=0)
+                else:
+                    parts.append(
+                        f"the planar pencil of {w['lines']} through {fmt_vec(pw)} "
+                        f"in the plane normal to {fmt_vec(n)}"
+                    )
             else:
                 d = next(b for b, kd in zip(basis, kinds, strict=True) if kd != "couple")
-                noun = w["line"] if t == 0 else w["lines"]
+                noun = w["line"]
                 if t == 2 and abs(float(np.cross(cdirs[0], cdirs[1]) @ d.direction)) > 0.999:
                     dd = fmt_vec(_nice_direction(d.direction))
-                    parts.append(f"all {w['lines']} parallel to {dd}")
+                    parts.append(f"{_every(role, w)} parallel to {dd}")
                 else:
                     dd = fmt_vec(_nice_direction(d.direction))
-                    parts.append(f"the {noun} along {dd} through {fmt_vec(pw)}")
+                    prep = "about" if role == "twist" else "along"
+                    parts.append(
+                        f"{noun} {prep} the line through {fmt_vec(pw)} with direction {dd}"
+                    )
         elif _depth == 0:
             return f"reciprocal to: {name_system(system.reciprocal(), _flip(role), 1)}"
         else:
@@ -184,6 +194,11 @@ def name_system(system: ScrewSystem, role: str | None = None, _depth: int = 0) -
     if cdirs.shape[0]:
         parts.append(_couple_phrase(cdirs, w))
     return ", with ".join(parts) if len(parts) > 1 else parts[0]
+
+
+def _every(role: str | None, w: dict[str, str]) -> str:
+    """"all forces", "rotations about all lines" or "all lines": a family of lines."""
+    return "rotations about all lines" if role == "twist" else f"all {w['lines']}"
 
 
 def _flip(role: str | None) -> str | None:

@@ -188,7 +188,9 @@ class Mechanism:
             edges.append(Edge(lj.name, m.frames[f1].parentJoint, m.frames[f2].parentJoint,
                               tuple(labels), rates, loop=True))
         base = m.frames[self._body_frame(self.base)].parentJoint
-        plat = None if self.platform is None else m.frames[self._body_frame(self.platform)].parentJoint
+        plat = None
+        if self.platform is not None:
+            plat = m.frames[self._body_frame(self.platform)].parentJoint
         if plat is not None and plat == base:
             raise ModelError(f"the platform '{self.platform}' is rigidly fixed to the base",
                              self.name)
@@ -292,14 +294,14 @@ class Mechanism:
 
     def scale(self, state: Configuration | np.ndarray) -> Scale:
         """The :class:`Scale` of rank decisions at a configuration."""
-        q = state.q if isinstance(state, Configuration) else state
+        q = self.check_q(state.q if isinstance(state, Configuration) else state)
         self.update(q)
         c = self._points().mean(axis=0) if self._points().size else np.zeros(3)
         return Scale(tuple(float(x) for x in c), self.length, True)
 
     def edge_screws(self, state: Configuration | np.ndarray) -> list[np.ndarray]:
         """Per graph edge, shape (dofs, 6): its world-frame screws (ray coordinates)."""
-        q = state.q if isinstance(state, Configuration) else state
+        q = self.check_q(state.q if isinstance(state, Configuration) else state)
         self.update(q)
         twists = twists_from_jacobian(self.data.J)
         out = []

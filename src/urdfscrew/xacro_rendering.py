@@ -95,12 +95,27 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None)
     except ModelError:
         raise
     except Exception as exc:  # xacro raises many exception types, all input errors here
+        inner = _wrapped_cause(exc)
+        if isinstance(inner, ModelError):  # our $(find) refusal, wrapped by xacro
+            raise inner from None
         msg = " ".join(str(exc).split()) or type(exc).__name__
-        if type(exc).__name__ == "ArgException":
-            msg = f"undefined xacro argument '{exc}': pass it as {exc}:=VALUE"
+        if inner is not None:  # xacro wraps ArgException in XacroException(exc=...)
+            msg = f"undefined xacro argument '{inner}': pass it as {inner}:=VALUE"
         raise ModelError(f"xacro error: {msg}", str(p)) from exc
     finally:
         _reset_xacro_state()
+
+
+def _wrapped_cause(exc: BaseException) -> BaseException | None:
+    """The ModelError or xacro ArgException behind ``exc`` (xacro re-wraps errors), if any."""
+    seen: set[int] = set()
+    e: BaseException | None = exc
+    while e is not None and id(e) not in seen:
+        seen.add(id(e))
+        if isinstance(e, ModelError) or type(e).__name__ == "ArgException":
+            return e
+        e = getattr(e, "exc", None) or e.__cause__ or e.__context__
+    return None
 
 
 def _reset_xacro_state() -> None:
