@@ -14,11 +14,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .actuation import Actuation, actuation
 from .errors import AnalysisError, UsageError
 from .finite_motion import finite_motion, mechanism_freedoms
 from .mechanism import Configuration, Mechanism
 from .mobility import LimbMobility, MobilityResult, combine_limbs
 from .screw_systems import DEFAULT_TOL, _check_tol
+from .singularities import Singularity, classify
 
 
 @dataclass(frozen=True)
@@ -36,6 +38,8 @@ class Analysis:
     configuration: Configuration
     actuators: tuple[str, ...]
     mobility: MobilityResult
+    actuation: Actuation | None = None
+    singularity: Singularity | None = None
 
     def to_dict(self) -> dict:
         """The JSON of ``urdfscrew analyse --json`` (keys documented in the README)."""
@@ -45,6 +49,10 @@ class Analysis:
                                "iterations": self.configuration.iterations},
              "actuators": list(self.actuators)}
         d.update(self.mobility.to_dict())
+        if self.actuation is not None:
+            d["jacobian"] = self.actuation.to_dict()
+        if self.singularity is not None:
+            d["singularity"] = self.singularity.to_dict()
         return d
 
 
@@ -73,7 +81,8 @@ def resolve_actuators(mech: Mechanism, actuators: Sequence[str] | None) -> tuple
 
 def analyse(mech: Mechanism, state: Configuration | None = None,
             actuators: Sequence[str] | None = None, tol: float | None = None,
-            finite: bool = True) -> Analysis:
+            finite: bool = True, singularities: bool = True,
+            generic_constraint_order: int | None = None) -> Analysis:
     """Mobility analysis of ``mech`` at ``state`` (default: assembled from the drawn pose).
 
     Args:
@@ -83,6 +92,9 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
             empty sequence for none).
         tol: rank tolerance (default :data:`~urdfscrew.screw_systems.DEFAULT_TOL`).
         finite: run the finite-motion check.
+        singularities: classify singularities (always done when actuators are given).
+        generic_constraint_order: the platform constraint order away from constraint
+            singularities (default: found from nearby configurations).
 
     Raises:
         AnalysisError: no platform, or no limb joins base and platform.
@@ -112,7 +124,13 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
         extra["finite"] = finite_motion(mech, state, tol)
     result = combine_limbs(limbs, tol, mech.length, **extra)
     result = _with_idle(result)
-    return Analysis(mech.name, state, acts, result)
+    act = sing = None
+    if acts:
+        act = actuation(mech, state, acts, result.platform_constraint, tol)
+        sing = classify(mech, state, result, act, tol, generic_constraint_order)
+    elif singularities:
+        sing = classify(mech, state, result, None, tol, generic_constraint_order)
+    return Analysis(mech.name, state, acts, result, act, sing)
 
 
 def _with_idle(r: MobilityResult) -> MobilityResult:

@@ -154,6 +154,11 @@ def format_analysis(a) -> str:
         out.append(f"  actuators ({', '.join(a.actuators)}): locked DOF {r.locked_dof} ({what})")
         if r.locked_dof and r.locked_motion is not None:
             out += _bullets(r.locked_motion.describe("twist"))
+    s = a.singularity
+    if s is not None:
+        idx = ", ".join(f"{k} {v:.3g}" for k, v in sorted(s.indices.items()))
+        out += _wrap(f"singularity: {s.text}", "  ")
+        out += _wrap(f"indices (0 = singular, unit-free): {idx}", "    ")
     if r.marginal:
         out.append("warning: a rank decision lies within a factor 100 of the tolerance"
                    " (marginal); see --json 'tolerance'")

@@ -373,7 +373,7 @@ def _default_platform(root: str, joints: list[JointSpec]) -> str | None:
     while stack:
         link, depth = stack.pop()
         kids = children.get(link, [])
-        if depth > best_depth:
+        if not kids and depth > best_depth:  # a leaf (e.g. tool0 after a fixed joint)
             best, best_depth = link, depth
         for j in reversed(kids):
             stack.append((j.child, depth + (j.type != "fixed" and j.mimic is None)))

@@ -299,6 +299,14 @@ class Mechanism:
         c = self._points().mean(axis=0) if self._points().size else np.zeros(3)
         return Scale(tuple(float(x) for x in c), self.length, True)
 
+    def edge_points(self, state: Configuration | np.ndarray) -> list[np.ndarray]:
+        """Per graph edge, shape (3,): the joint's centre (tree joint origin, or loop frame 1)."""
+        q = state.q if isinstance(state, Configuration) else state
+        self.update(q)
+        pts = [self.data.oMi[j].translation.copy() for j in range(1, self.model.njoints)]
+        pts += [self.data.oMf[f1].translation.copy() for f1, _ in self._frames]
+        return pts
+
     def edge_screws(self, state: Configuration | np.ndarray) -> list[np.ndarray]:
         """Per graph edge, shape (dofs, 6): its world-frame screws (ray coordinates)."""
         q = self.check_q(state.q if isinstance(state, Configuration) else state)

@@ -1,0 +1,196 @@
+"""Singularities at a configuration: inverse (IKS), direct (DKS) and constraint (CS) (seed §4.4).
+
+- **IKS**: an actuator's elimination screw is reciprocal to its own joint screw (or none exists,
+  the limb having lost that motion). Index: the smallest transmission ``|Sa ∘ Se|`` over the
+  actuators, with ``Sa`` and ``Se`` unit rows of the normalised frame (0 at an IKS).
+- **DKS**: with the actuators locked the platform can still move beyond what under-actuation
+  explains: ``locked DOF > max(0, DOF − actuators)``. Index: ``σ_min / σ_max`` of the matrix of
+  unit-normalised wrenches (platform constraint basis and elimination screws), over its first
+  ``min(6, rows)`` singular values.
+- **CS**: the platform constraint order drops below its generic value, so the platform gains
+  motion with the actuators free. The generic value is the largest order found at this
+  configuration and at ``samples`` nearby assembled configurations (random steps of ``step`` rad,
+  prismatic joints scaled by ``L``, along the mechanism's first-order freedoms, from a fixed
+  seed), or a value the caller gives. Index: ``σ_g / σ_1`` of the stacked limb constraint bases
+  (normalised frame), ``g`` the generic order (0 at a CS).
+- **Under-actuation** (fewer actuators than DOF) is reported as such, not as a singularity.
+
+Every index is unit-free and invariant under rigid motions: all are computed in the normalised
+frame of :mod:`urdfscrew.screw_systems`. A flag is raised when its index is below ``tol``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .actuation import Actuation
+from .assembly import _reduction, assemble
+from .descriptions import describe_screw, screw_to_dict
+from .errors import AssemblyError
+from .finite_motion import coordinate_scales, mechanism_freedoms
+from .mechanism import Configuration, Mechanism
+from .mobility import MobilityResult
+from .screw_systems import ScrewSystem
+from .screws import Screw
+
+
+@dataclass(frozen=True)
+class Singularity:
+    """Singularity classification at one configuration.
+
+    Attributes:
+        inverse, direct, constraint, underactuated: the flags.
+        indices: "inverse", "direct", "constraint": closeness measures (module docstring).
+        generic_constraint_order: the platform constraint order away from a CS.
+        motions: the uncontrolled (DKS) and gained (CS) platform motions.
+        lost: actuators at an IKS.
+        text: a sentence per finding.
+    """
+
+    inverse: bool
+    direct: bool
+    constraint: bool
+    underactuated: bool
+    indices: dict[str, float]
+    generic_constraint_order: int
+    motions: tuple[Screw, ...]
+    lost: tuple[str, ...]
+    text: str
+    length: float = 1.0
+
+    def to_dict(self) -> dict:
+        """JSON-ready form (the "singularity" key of ``analyse --json``)."""
+        return {"inverse": self.inverse, "direct": self.direct, "constraint": self.constraint,
+                "underactuated": self.underactuated, "indices": dict(self.indices),
+                "generic_constraint_order": self.generic_constraint_order,
+                "motions": [screw_to_dict(s, "twist", self.length) for s in self.motions],
+                "lost": list(self.lost), "text": self.text}
+
+
+def constraint_stack(limb_constraints: list[ScrewSystem]) -> np.ndarray:
+    """Shape (Σk, 6): the limb constraint bases stacked, in their (shared) normalised frame."""
+    rows = [c.normalised_basis for c in limb_constraints]
+    return np.vstack(rows) if rows else np.zeros((0, 6))
+
+
+def ratio_index(rows: np.ndarray, k: int) -> float:
+    """``σ_k / σ_1`` of ``rows`` (0 if it has fewer than ``k`` singular values; 1 if k = 0)."""
+    if k <= 0:
+        return 1.0
+    if rows.shape[0] == 0:
+        return 0.0
+    sv = np.linalg.svd(rows, compute_uv=False)
+    if sv.size < k or sv[0] == 0:
+        return 0.0
+    return float(sv[k - 1] / sv[0])
+
+
+def nearby_configurations(mech: Mechanism, state: Configuration, tol: float, samples: int = 4,
+                          step: float = 1e-2, seed: int = 0) -> list[Configuration]:
+    """Assembled configurations a small random step away along the first-order freedoms."""
+    theta, _ = mechanism_freedoms(mech, state.q, tol)
+    if theta.shape[0] == 0:
+        return []
+    red, w = _reduction(mech, ()), coordinate_scales(mech)
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(samples):
+        c = rng.normal(size=theta.shape[0])
+        d = (c / np.linalg.norm(c)) @ theta
+        q1 = mech.apply_mimic(pin.integrate(mech.model, state.q, red @ (w * d) * step))
+        try:
+            out.append(assemble(mech, q1))
+        except AssemblyError:
+            continue
+    return out
+
+
+def generic_platform(mech: Mechanism, state: Configuration, tol: float, samples: int = 4
+                     ) -> tuple[int, ScrewSystem | None]:
+    """(generic platform constraint order, a nearby generic platform motion system or None)."""
+    best, best_motion = -1, None
+    for st in [state, *nearby_configurations(mech, state, tol, samples)]:
+        cons = [mech.limb_motion(st, lb, tol).reciprocal() for lb in mech.limbs]
+        pc = cons[0]
+        for c in cons[1:]:
+            pc = pc.union(c)
+        if pc.order > best:
+            best, best_motion = pc.order, pc.reciprocal()
+    return best, best_motion
+
+
+def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
+             act: Actuation | None, tol: float, generic_order: int | None = None,
+             generic_motion: ScrewSystem | None = None) -> Singularity:
+    """Classify the configuration (module docstring)."""
+    if generic_order is None:
+        generic_order, generic_motion = generic_platform(mech, state, tol)
+    scale = mech.scale(state)
+    texts, motions, lost = [], [], []
+    # Constraint singularity.
+    k_stack = constraint_stack([lb.constraint for lb in mobility.limbs])
+    cs_index = ratio_index(k_stack, generic_order)
+    cs = mobility.constraint_order < generic_order
+    if cs:
+        gained = _gained(mobility.platform_motion, generic_motion)
+        motions += gained
+        texts.append(f"constraint singularity: the platform constraint order drops from"
+                     f" {generic_order} to {mobility.constraint_order}; the platform gains "
+                     + "; ".join(describe_screw(g, "twist", mech.length) for g in gained))
+    n_act = 0 if act is None else len(act.actuators)
+    generic_dof = 6 - generic_order
+    under = act is not None and n_act < generic_dof
+    iks = dks = False
+    indices = {"constraint": cs_index}
+    if act is not None:
+        trans = list(act.transmission)
+        indices["inverse"] = float(min(trans)) if trans else 1.0
+        for a, se, t in zip(act.actuators, act.elimination_screws, trans, strict=True):
+            if se is None or t < tol:
+                lost.append(a)
+        if lost:
+            iks = True
+            who = ("actuator " + lost[0] + " cannot move the platform" if len(lost) == 1 else
+                   "actuators " + ", ".join(lost) + " cannot move the platform independently")
+            texts.append(f"inverse kinematic singularity: {who} (elimination screw reciprocal"
+                         " to the joint screw: the limb has lost a motion)")
+        rows = [c.vector for c in act.constraint_wrenches]
+        rows += [s.vector for s in act.elimination_screws if s is not None]
+        arr = scale.normalise(np.array(rows).reshape(-1, 6))
+        norms = np.linalg.norm(arr, axis=1)
+        arr = arr[norms > 0] / norms[norms > 0, None]
+        indices["direct"] = ratio_index(arr, min(6, arr.shape[0]))
+        locked = mobility.locked_dof or 0
+        allowed = max(0, mobility.dof - n_act)
+        if locked > allowed:
+            dks = True
+            lm = mobility.locked_motion
+            unc = list(lm.interpretable_basis()) if lm is not None else []
+            motions += unc
+            texts.append("direct kinematic singularity: with the actuators locked the platform"
+                         " can still move: "
+                         + "; ".join(describe_screw(u, "twist", mech.length) for u in unc))
+        if under:
+            texts.append(f"under-actuated: {n_act} actuators for {generic_dof} DOF"
+                         f" ({generic_dof - n_act} motion(s) uncontrolled by design)")
+    text = "; ".join(texts) if texts else "no singularity"
+    return Singularity(iks, dks, cs, under, indices, generic_order, tuple(motions),
+                       tuple(lost), text, mech.length)
+
+
+def _gained(here: ScrewSystem, generic: ScrewSystem | None) -> list[Screw]:
+    """Motions of ``here`` outside the nearby generic motion system."""
+    if generic is None or generic.order >= here.order:
+        return list(here.interpretable_basis())
+    b = here.normalised_basis
+    g = generic.normalised_basis
+    resid = b - (b @ g.T) @ g
+    _, _, vt = np.linalg.svd(resid, full_matrices=False)
+    extra = vt[: here.order - generic.order]
+    extra = extra - (extra @ g.T) @ g  # keep inside `here`, away from `generic`
+    extra = (extra @ b.T) @ b
+    sys_ = ScrewSystem.from_normalised_rows(extra, here.scale, here.tol)
+    return list(sys_.interpretable_basis())
