@@ -22,6 +22,7 @@ from .loading import load
 from .mechanism import Configuration, JointScrew, Mechanism
 from .mobility import LimbMobility, MobilityResult, lie_bracket, platform_mobility
 from .screw_systems import DEFAULT_TOL, Scale, ScrewSystem
+from .sweeps import Path, SweepEvent, SweepResult, linear_path, read_trajectory, sweep
 from .screws import Screw, couple, line, reciprocal_product, screw
 
 __version__ = "0.1.0"
@@ -40,10 +41,13 @@ __all__ = [
     "MechanismDescription",
     "MobilityResult",
     "ModelError",
+    "Path",
     "Scale",
     "Screw",
     "ScrewError",
     "ScrewSystem",
+    "SweepEvent",
+    "SweepResult",
     "UrdfScrewError",
     "UsageError",
     "analyse",
@@ -51,10 +55,13 @@ __all__ = [
     "couple",
     "lie_bracket",
     "line",
+    "linear_path",
     "load",
     "pairs",
     "platform_mobility",
     "read_description",
+    "read_trajectory",
     "reciprocal_product",
     "screw",
+    "sweep",
 ]

@@ -177,6 +177,65 @@ def _cmd_analyse(args: argparse.Namespace) -> int:
     return 0
 
 
+def _progress_bar(enabled: bool):
+    if not enabled:
+        return None
+
+    def show(i: int, n: int) -> None:
+        width = 40
+        done = int(width * i / max(n, 1))
+        sys.stderr.write(f"\r[{'#' * done}{'.' * (width - done)}] {i}/{n}")
+        if i >= n:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    return show
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .loading import load
+    from .sweeps import linear_path, read_trajectory, sweep
+
+    mech = load(args.model, _parse_args_kv(args.arg))
+    acts = _split_joints(args.actuators)
+    if args.from_pose is not None or args.to_pose is not None:
+        if args.from_pose is None or args.to_pose is None:
+            raise UsageError("--from-pose and --to-pose go together")
+        path = linear_path("pose", args.from_pose, args.to_pose, args.steps)
+    elif args.from_actuators is not None or args.to_actuators is not None:
+        if args.from_actuators is None or args.to_actuators is None:
+            raise UsageError("--from-actuators and --to-actuators go together")
+        names = list(mech.actuators) if acts is None else acts
+        if len(args.from_actuators) != len(names) or len(args.to_actuators) != len(names):
+            raise UsageError(f"--from-actuators/--to-actuators need {len(names)} values each"
+                             f" ({', '.join(names) or 'no actuators'})")
+        path = linear_path("actuators", args.from_actuators, args.to_actuators, args.steps,
+                           names)
+    elif args.trajectory is not None:
+        path = read_trajectory(args.trajectory, mech, acts or mech.actuators)
+    else:
+        raise UsageError("give a path: --from-pose/--to-pose, --from-actuators/--to-actuators"
+                         " or --trajectory FILE.csv")
+    show = _progress_bar(not args.quiet and sys.stderr.isatty())
+    result = sweep(mech, path, acts, tol=args.tol, progress=show)
+    if args.csv:
+        result.write_csv(args.csv)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+        return 0
+    out = [f"{result.model}: {result.t.size} samples, {len(result.failed)} failed to assemble;"
+           f" actuators {', '.join(result.actuators) or 'none'};"
+           f" generic platform constraint order {result.generic_constraint_order}"]
+    for t, msg in result.failed:
+        out += _wrap(f"failed at t = {t:.6g}: {msg}", "  ")
+    if not result.events:
+        out.append("no singularity found along the path")
+    for e in result.events:
+        out += _wrap(f"{e.kind} at t = {e.t:.10g} (index {e.index:.2g}): {e.text}", "  ")
+    print("\n".join(out))
+    return 0
+
+
 def _add_configuration_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("model", help="bundled model name, robot name, or .urdf/.urdf.xacro path")
     p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
@@ -205,6 +264,22 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-finite", action="store_true", help="skip the finite-motion check")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_analyse)
+    p = sub.add_parser("sweep", help="singularities along a path")
+    p.add_argument("model", help="bundled model name, robot name, or .urdf/.urdf.xacro path")
+    p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
+    six = ("X", "Y", "Z", "ROLL", "PITCH", "YAW")
+    p.add_argument("--from-pose", nargs=6, type=float, metavar=six, help="start pose")
+    p.add_argument("--to-pose", nargs=6, type=float, metavar=six, help="end pose")
+    p.add_argument("--from-actuators", nargs="+", type=float, metavar="V", help="start values")
+    p.add_argument("--to-actuators", nargs="+", type=float, metavar="V", help="end values")
+    p.add_argument("--trajectory", metavar="FILE.csv", help="CSV with t and pose/joint columns")
+    p.add_argument("--steps", type=int, default=50, help="intervals of a linear path (50)")
+    p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
+    p.add_argument("--tol", type=float, default=None, help="rank tolerance (default 1e-9)")
+    p.add_argument("--csv", metavar="OUT.csv", help="write the series to CSV")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_sweep)
     p = sub.add_parser("models", help="list the models that can be named")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_models)
