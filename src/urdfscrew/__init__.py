@@ -22,8 +22,8 @@ from .loading import load
 from .mechanism import Configuration, JointScrew, Mechanism
 from .mobility import LimbMobility, MobilityResult, lie_bracket, platform_mobility
 from .screw_systems import DEFAULT_TOL, Scale, ScrewSystem
-from .sweeps import Path, SweepEvent, SweepResult, linear_path, read_trajectory, sweep
 from .screws import Screw, couple, line, reciprocal_product, screw
+from .sweeps import Path, SweepEvent, SweepResult, linear_path, read_trajectory, sweep
 
 __version__ = "0.1.0"
 

@@ -217,9 +217,15 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         raise UsageError("give a path: --from-pose/--to-pose, --from-actuators/--to-actuators"
                          " or --trajectory FILE.csv")
     show = _progress_bar(not args.quiet and sys.stderr.isatty())
+    if args.plot and not args.plot.lower().endswith(".png"):
+        raise UsageError(f"--plot {args.plot}: the output must be a .png file")
     result = sweep(mech, path, acts, tol=args.tol, progress=show)
     if args.csv:
         result.write_csv(args.csv)
+    if args.plot:
+        from .pictures import plot_sweep, save
+
+        save(plot_sweep(result), args.plot)
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
         return 0
@@ -233,6 +239,20 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     for e in result.events:
         out += _wrap(f"{e.kind} at t = {e.t:.10g} (index {e.index:.2g}): {e.text}", "  ")
     print("\n".join(out))
+    return 0
+
+
+def _cmd_draw(args: argparse.Namespace) -> int:
+    from .pictures import draw, save
+
+    if not args.out:
+        raise UsageError("--out FIG.png is required")
+    if not args.out.lower().endswith(".png"):
+        raise UsageError(f"--out {args.out}: the output must be a .png file")
+    mech, state, acts = _configure(args)
+    fig = draw(mech, state, acts, show=args.show, tol=args.tol)
+    save(fig, args.out)
+    print(f"wrote {args.out} ({len(fig.urdfscrew.screws)} screws drawn)")
     return 0
 
 
@@ -278,8 +298,15 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--tol", type=float, default=None, help="rank tolerance (default 1e-9)")
     p.add_argument("--csv", metavar="OUT.csv", help="write the series to CSV")
     p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--plot", metavar="OUT.png", help="plot the indices against t")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_sweep)
+    p = sub.add_parser("draw", help="draw the mechanism with its screws (PNG)")
+    _add_configuration_options(p)
+    p.add_argument("--show", choices=("limb-constraints", "platform-motions", "elimination",
+                                      "all"), default="all", help="which screws (default all)")
+    p.add_argument("--out", metavar="FIG.png", help="output PNG")
+    p.set_defaults(func=_cmd_draw)
     p = sub.add_parser("models", help="list the models that can be named")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_models)

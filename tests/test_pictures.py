@@ -1,0 +1,115 @@
+"""Tests of urdfscrew.pictures: figures from data, the seed's convention, determinism."""
+
+import hashlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import urdfscrew as us
+from urdfscrew import pictures
+from urdfscrew.models import bundled_model_names
+
+PLATFORM_MODELS = [n for n in bundled_model_names() if n not in ("fourbar", "parallelogram")]
+
+
+@pytest.fixture(scope="module")
+def rps():
+    mech = us.load("3rps")
+    return mech, mech.assemble()
+
+
+@pytest.mark.parametrize("name", PLATFORM_MODELS)
+def test_every_bundled_platform_model_draws(name):
+    mech = us.load(name)
+    fig = pictures.draw(mech, show="platform-motions")
+    # The number of drawn screws is the platform DOF (one per basis screw of the motion system).
+    expected = us.analyse(mech, finite=False).mobility.dof
+    assert len(fig.urdfscrew.screws) == expected
+    assert all(d.role == "twist" for d in fig.urdfscrew.screws)
+    w, h = fig.get_size_inches() * fig.dpi
+    assert (round(w), round(h)) == (1200, 900)
+
+
+def test_drawn_counts_match_the_chosen_systems(rps):
+    mech, state = rps
+    a = us.analyse(mech, state, finite=False)
+    n_limb = sum(lb.constraint.order for lb in a.mobility.limbs)  # 3 × 1 force (seed Ex. 10)
+    n_motion = a.mobility.dof
+    n_elim = len(a.actuation.elimination_screws)
+    fig = pictures.draw(mech, state, show="all")
+    systems = [d.system for d in fig.urdfscrew.screws]
+    assert sum(s.endswith("constraint") for s in systems) == n_limb == 3
+    assert systems.count("platform motion") == n_motion == 3
+    assert sum(s.startswith("elimination") for s in systems) == n_elim == 3
+
+
+def test_line_vectors_are_drawn_on_their_axes(rps):
+    mech, state = rps
+    fig = pictures.draw(mech, state, show="all")
+    for d in fig.urdfscrew.screws:
+        sc = us.Screw.from_vector(d.plucker)
+        start, end = np.array(d.start), np.array(d.end)
+        seg = end - start
+        if d.kind == "couple":
+            # A free vector: drawn along its direction, arrow at `end`.
+            np.testing.assert_allclose(seg / np.linalg.norm(seg), sc.direction, atol=1e-12)
+            continue
+        # Both ends lie on the axis: distance from the line (p, u) is |(x - p) × u|.
+        p, u = sc.point, sc.direction
+        for x in (start, end):
+            assert np.linalg.norm(np.cross(x - p, u)) < 1e-9
+        # Arrow along the screw's direction.
+        assert seg @ u > 0
+
+
+def test_wrenches_solid_twists_dashed_and_legend_names_the_convention(rps):
+    mech, state = rps
+    fig = pictures.draw(mech, state, show="all")
+    assert "twists dashed, wrenches solid" in fig.urdfscrew.legend
+    assert "hollow arrowhead" in fig.urdfscrew.legend
+    ax = fig.axes[0]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "couple vector (hollow head)" in labels and "line vector (solid head)" in labels
+    styles = {ln.get_linestyle() for ln in ax.lines}
+    assert "--" in styles and "-" in styles
+
+
+def test_output_is_deterministic(tmp_path, rps):
+    mech, state = rps
+    digests = []
+    for k in range(2):
+        out = tmp_path / f"f{k}.png"
+        pictures.save(pictures.draw(mech, state, show="limb-constraints"), str(out))
+        digests.append(hashlib.sha256(out.read_bytes()).hexdigest())
+    assert digests[0] == digests[1]
+
+
+def test_couples_are_drawn_hollow_for_the_3upu():
+    # 3-UPU limbs each exert one couple (seed Ex. 5): three hollow-headed solid arrows.
+    fig = pictures.draw(us.load("3upu"), show="limb-constraints")
+    kinds = [d.kind for d in fig.urdfscrew.screws]
+    assert kinds == ["couple"] * 3
+
+
+def test_bad_options():
+    mech = us.load("3rps")
+    with pytest.raises(us.UsageError, match="show must be one of"):
+        pictures.draw(mech, show="everything")
+    with pytest.raises(us.UsageError, match=r"\.png"):
+        pictures.save(None, "figure.jpg")
+
+
+def test_cli_draw(tmp_path):
+    out = tmp_path / "f.png"
+    res = subprocess.run([sys.executable, "-m", "urdfscrew", "draw", "3rrr", "--out", str(out)],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    for args in (["draw", "3rrr"], ["draw", "3rrr", "--out", str(tmp_path / "x.jpg")],
+                 ["draw", "3rrr", "--show", "nope", "--out", str(out)]):
+        res = subprocess.run([sys.executable, "-m", "urdfscrew", *args], capture_output=True,
+                             text=True, timeout=300)
+        assert res.returncode == 2 and res.stdout == ""
+        assert res.stderr.startswith("urdfscrew: error:") and "Traceback" not in res.stderr
