@@ -45,8 +45,11 @@ class Actuation:
         actuation_screws: each actuator's joint twist ``Sa`` (world frame).
         elimination_screws: each actuator's ``Se`` (world-frame wrench), or None when none
             exists (the other joints already span the actuator's effect: the limb has lost it).
-        transmission: per actuator, ``|Sa ∘ Se|`` in the normalised frame with unit ``Sa``
-            and ``Se`` (unit-free; 0 at an inverse kinematic singularity).
+        transmission: per actuator, ``|Sa ∘ Se⊥|`` in the normalised frame with unit ``Sa``
+            and ``Se⊥`` (unit-free; 0 at an inverse kinematic singularity). ``Se⊥`` is the
+            canonical elimination screw: the unit member of ``W`` orthogonal to ``C`` in the
+            normalised frame, so the index does not depend on the representative chosen.
+        canonical: shape (n_act, 6): the ``Se⊥`` rows (normalised frame; zero rows where none).
         constraint_wrenches: basis of the platform constraint system.
         jx: shape (n_act + n_c, 6); jtheta: shape (n_act + n_c, n_act).
         length: characteristic length used in the normalisation.
@@ -57,6 +60,7 @@ class Actuation:
     actuation_screws: tuple[Screw, ...]
     elimination_screws: tuple[Screw | None, ...]
     transmission: tuple[float, ...]
+    canonical: np.ndarray
     constraint_wrenches: tuple[Screw, ...]
     jx: np.ndarray
     jtheta: np.ndarray
@@ -93,12 +97,28 @@ def _candidates(points: list[np.ndarray], dirs: list[np.ndarray], length: float)
             yield line(d, p)
 
 
+def canonical_elimination(w: np.ndarray, c: np.ndarray, tol: float) -> np.ndarray | None:
+    """The unit member of span(w) orthogonal to span(c) (orthonormal rows, normalised frame).
+
+    Returns None when span(w) ⊆ span(c) (no elimination screw exists).
+    """
+    resid = w - (w @ c.T) @ c if c.size else w
+    if resid.shape[0] == 0:
+        return None
+    _, sv, vt = np.linalg.svd(resid, full_matrices=False)
+    if sv[0] <= max(tol, 1e-12) * 10.0:
+        return None
+    v = vt[0]
+    j = int(np.argmax(np.abs(v)))
+    return v if v[j] >= 0 else -v
+
+
 def elimination_screw(mech: Mechanism, state: Configuration, limb, actuator: str,
-                      tol: float) -> tuple[Screw | None, Screw, float]:
+                      tol: float) -> tuple[Screw | None, Screw, float, np.ndarray | None]:
     """The elimination screw of ``actuator`` in ``limb`` (module docstring).
 
     Returns:
-        (Se or None, Sa, transmission index).
+        (Se or None, Sa, transmission index, canonical Se⊥ row or None).
     """
     lb = mech._limb(limb)
     scale = mech.scale(state)
@@ -111,8 +131,10 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb, actuator: str
     ia = next(i for i in lb.edges if mech.graph.edges[i].name == actuator)
     sa = Screw.from_vector(screws[ia][0])
     sa_n = _unit_normalised(scale, sa.vector)
-    if w.order <= c.order:
-        return None, sa, 0.0
+    perp = canonical_elimination(w.normalised_basis, c._rescaled(w.scale).normalised_basis, tol)
+    if w.order <= c.order or perp is None:
+        return None, sa, 0.0, None
+    transmission = abs(float(sa_n @ swap_halves(perp)))
     points, dirs = [], []
     for i, e in zip(lb.edges, edges, strict=True):
         if e.name == actuator:
@@ -130,10 +152,10 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb, actuator: str
 
     for cand in _candidates(points, dirs, mech.length):
         if w.contains(cand) and c.residual(cand) > 1e-6 and score(cand) > 1e3 * tol:
-            return cand, sa, score(cand)
+            return cand, sa, transmission, perp
     basis = w.interpretable_basis()
     best = max(basis, key=lambda b: (c.residual(b), b.classify(length=mech.length) == "line"))
-    return best, sa, score(best)
+    return best, sa, transmission, perp
 
 
 def actuation(mech: Mechanism, state: Configuration, actuators: Sequence[str],
@@ -147,11 +169,12 @@ def actuation(mech: Mechanism, state: Configuration, actuators: Sequence[str],
     for lb in mech.limbs:
         for j in lb.joints:
             limb_of.setdefault(j, lb)
-    rows_se, sas, ses, trans, limbs = [], [], [], [], []
+    rows_se, sas, ses, trans, limbs, perps = [], [], [], [], [], []
     for a in actuators:
         if a not in limb_of:
             raise UsageError(f"actuator '{a}' is not in a limb between base and platform")
-        se, sa, t = elimination_screw(mech, state, limb_of[a], a, tol)
+        se, sa, t, perp = elimination_screw(mech, state, limb_of[a], a, tol)
+        perps.append(np.zeros(6) if perp is None else perp)
         sas.append(sa)
         ses.append(se)
         trans.append(t)
@@ -166,4 +189,4 @@ def actuation(mech: Mechanism, state: Configuration, actuators: Sequence[str],
         if se is not None:
             jt[i, i] = float(sa.vector @ swap_halves(se.vector))
     return Actuation(tuple(actuators), tuple(limbs), tuple(sas), tuple(ses), tuple(trans),
-                     tuple(cw), jx, jt, mech.length)
+                     np.array(perps).reshape(-1, 6), tuple(cw), jx, jt, mech.length)

@@ -46,6 +46,12 @@ class ClosureEquations:
     slices: dict[str, slice]
 
 
+def _local_jacobian(mech: Mechanism, frame: int) -> np.ndarray:
+    """Shape (6, nv): LOCAL frame Jacobian (Eigen-to-numpy gives shape (6,) when nv = 1)."""
+    jac = pin.getFrameJacobian(mech.model, mech.data, frame, pin.ReferenceFrame.LOCAL)
+    return np.asarray(jac).reshape(6, mech.model.nv)
+
+
 def closure_equations(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = None
                       ) -> ClosureEquations:
     """The loop residuals (and pose residual if ``target``) and their Jacobian at ``q``."""
@@ -54,8 +60,7 @@ def closure_equations(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = N
     rows, jacs, slices, start = [], [], {}, 0
     for k, lj in enumerate(mech.loop_joints):
         f1, f2 = mech.loop_frame_ids(k)
-        j1 = pin.getFrameJacobian(model, data, f1, pin.ReferenceFrame.LOCAL)
-        j2 = pin.getFrameJacobian(model, data, f2, pin.ReferenceFrame.LOCAL)
+        j1, j2 = _local_jacobian(mech, f1), _local_jacobian(mech, f2)
         r, jac = residual_and_jacobian(lj, data.oMf[f1], data.oMf[f2], j1, j2, mech.length)
         rows.append(r)
         jacs.append(jac)
@@ -65,7 +70,7 @@ def closure_equations(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = N
         if mech.platform is None:
             raise UsageError("a pose was given but the mechanism has no platform")
         fp = model.getBodyId(mech.platform)
-        j2 = pin.getFrameJacobian(model, data, fp, pin.ReferenceFrame.LOCAL)
+        j2 = _local_jacobian(mech, fp)
         r, jac = residual_and_jacobian(_POSE_SPEC, target, data.oMf[fp], np.zeros_like(j2), j2,
                                        mech.length)
         rows.append(r)
@@ -88,6 +93,12 @@ def pose_se3(pose: object) -> pin.SE3:
     if not np.all(np.isfinite(arr)):
         raise UsageError("pose must be finite (no NaN or inf)")
     if arr.shape == (4, 4):
+        rot = arr[:3, :3]
+        if (not np.allclose(arr[3], [0.0, 0.0, 0.0, 1.0], atol=1e-9)
+                or not np.allclose(rot.T @ rot, np.eye(3), atol=1e-9)
+                or np.linalg.det(rot) < 0):
+            raise UsageError("a 4x4 pose must be a rigid transform: rotation block orthonormal"
+                             " with determinant +1, last row 0 0 0 1")
         return pin.SE3(arr)
     if arr.shape == (6,):
         return pin.SE3(pin.rpy.rpyToMatrix(*arr[3:]), arr[:3])
@@ -157,6 +168,10 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
         UsageError: malformed ``q``, actuator values or pose.
     """
     q0 = mech.reference_q() if q is None else mech.check_q(q).copy()
+    for name in hold:
+        if name not in mech.free_joints:
+            raise UsageError(f"cannot hold unknown or mimic joint '{name}'; free joints are: "
+                             + ", ".join(mech.free_joints))
     held = _held(mech, actuators, q0) + list(hold)
     q0 = mech.apply_mimic(q0)
     target = None if pose is None else pose_se3(pose)

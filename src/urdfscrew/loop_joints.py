@@ -29,7 +29,7 @@ import numpy as np
 import pinocchio as pin
 
 from .description import LoopJointSpec
-from .screws import Screw, couple, line
+from .screws import Screw
 
 #: Number of closure equations per loop-joint type.
 EQUATIONS = {"fixed": 6, "revolute": 5, "continuous": 5, "prismatic": 5, "cylindrical": 4,
@@ -129,29 +129,63 @@ def _residual_and_jacobian(spec, m1, m2, j1, j2, length):
     return r, jac
 
 
+def dof_labels(spec: LoopJointSpec) -> list[str]:
+    """Labels of the loop joint's freedoms, in the order of :func:`screw_rows`."""
+    t = spec.type
+    suffixes = {"fixed": [], "revolute": None, "continuous": None, "prismatic": None,
+                "cylindrical": ["R", "P"], "universal": ["1", "2"], "spherical": ["x", "y", "z"],
+                "planar": ["Tb", "Tc", "R"]}[t]
+    if suffixes is None:
+        return [spec.name]
+    return [f"{spec.name}[{s}]" for s in suffixes]
+
+
+def screw_rows(spec: LoopJointSpec, r1: np.ndarray, p1: np.ndarray, r2: np.ndarray
+               ) -> np.ndarray:
+    """World-frame twists of link2 relative to link1 allowed by the (closed) loop joint.
+
+    Args:
+        spec: the loop joint.
+        r1: shape (N, 3, 3), rotation of frame F1; p1: shape (N, 3), its origin (length units).
+        r2: shape (N, 3, 3), rotation of frame F2 (universal only).
+
+    Returns:
+        shape (N, dofs, 6), ray coordinates, unit directions; in :func:`dof_labels` order.
+    """
+    n = p1.shape[0]
+    t = spec.type
+
+    def lines(d):  # d: (N, 3) unit directions through p1
+        return np.concatenate([d, np.cross(p1, d)], axis=-1)
+
+    def couples(d):
+        return np.concatenate([np.zeros_like(d), d], axis=-1)
+
+    if t == "fixed":
+        return np.zeros((n, 0, 6))
+    if t == "spherical":
+        return np.stack([lines(np.broadcast_to(e, (n, 3))) for e in np.eye(3)], axis=1)
+    a, b, c = (r1 @ v for v in triad(np.asarray(spec.axis)))
+    if t in ("revolute", "continuous"):
+        rows = [lines(a)]
+    elif t == "prismatic":
+        rows = [couples(a)]
+    elif t == "cylindrical":
+        rows = [lines(a), couples(a)]
+    elif t == "universal":
+        rows = [lines(a), lines(r2 @ np.asarray(spec.axis2))]
+    elif t == "planar":
+        rows = [couples(b), couples(c), lines(a)]
+    else:  # pragma: no cover - validated in description
+        raise ValueError(t)
+    return np.stack(rows, axis=1)
+
+
 def joint_screws(spec: LoopJointSpec, m1: pin.SE3, m2: pin.SE3) -> list[tuple[str, Screw]]:
     """World-frame twists of link2 relative to link1 allowed by the (closed) loop joint.
 
     Returns:
         ``(label, screw)`` per freedom, e.g. ``("S2[x]", line(...))``; none for ``fixed``.
     """
-    r1, p1 = m1.rotation, m1.translation
-    t = spec.type
-    if t == "fixed":
-        return []
-    if t == "spherical":
-        return [(f"{spec.name}[{n}]", line(e, p1)) for n, e in zip("xyz", np.eye(3), strict=True)]
-    a, b, c = (r1 @ v for v in triad(np.asarray(spec.axis)))
-    if t in ("revolute", "continuous"):
-        return [(spec.name, line(a, p1))]
-    if t == "prismatic":
-        return [(spec.name, couple(a))]
-    if t == "cylindrical":
-        return [(f"{spec.name}[R]", line(a, p1)), (f"{spec.name}[P]", couple(a))]
-    if t == "universal":
-        a2 = m2.rotation @ np.asarray(spec.axis2)
-        return [(f"{spec.name}[1]", line(a, p1)), (f"{spec.name}[2]", line(a2, p1))]
-    if t == "planar":
-        return [(f"{spec.name}[Tb]", couple(b)), (f"{spec.name}[Tc]", couple(c)),
-                (f"{spec.name}[R]", line(a, p1))]
-    raise ValueError(t)  # pragma: no cover
+    rows = screw_rows(spec, m1.rotation[None], m1.translation[None], m2.rotation[None])[0]
+    return [(lab, Screw.from_vector(r)) for lab, r in zip(dof_labels(spec), rows, strict=True)]

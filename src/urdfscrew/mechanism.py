@@ -23,8 +23,7 @@ import pinocchio as pin
 from .description import LoopJointSpec, MechanismDescription, read_description
 from .errors import ModelError, UsageError
 from .kinematic_graph import Edge, KinematicGraph, Limb, solve_motion, split_limbs
-from .loop_joints import joint_screws as loop_joint_screws
-from .loop_joints import placement
+from .loop_joints import dof_labels, placement, screw_rows
 from .pinocchio_adapter import twists_from_jacobian
 from .screw_systems import DEFAULT_TOL, Scale, ScrewSystem
 from .screws import Screw
@@ -181,8 +180,7 @@ class Mechanism:
             edges.append(Edge(name, int(m.parents[j]), j, (name,), (rate,)))
         n_rates = m.nv
         for lj, (f1, f2) in zip(self.loop_joints, self._frames, strict=True):
-            labels = [lab for lab, _ in loop_joint_screws(lj, pin.SE3.Identity(),
-                                                          pin.SE3.Identity())]
+            labels = dof_labels(lj)
             rates = tuple((n_rates + k, 1.0) for k in range(len(labels)))
             n_rates += len(labels)
             edges.append(Edge(lj.name, m.frames[f1].parentJoint, m.frames[f2].parentJoint,
@@ -220,11 +218,9 @@ class Mechanism:
 
     def apply_mimic(self, q: np.ndarray) -> np.ndarray:
         """Set every mimic joint's coordinate from the joint it follows (in place; returned)."""
-        m = self.model
         for name, (target, mult, off) in self.mimic.items():
-            jm, jt = m.joints[m.getJointId(name)], m.joints[m.getJointId(target)]
-            if jm.nq == 1 and jt.nq == 1:
-                q[jm.idx_q] = mult * q[jt.idx_q] + off
+            # Through joint values, so that continuous joints (nq = 2: cos, sin) follow too.
+            self.set_joint_value(q, name, mult * self.joint_value(q, target) + off)
         return q
 
     def joint_value(self, q: np.ndarray, joint: str) -> float:
@@ -311,14 +307,15 @@ class Mechanism:
         """Per graph edge, shape (dofs, 6): its world-frame screws (ray coordinates)."""
         q = self.check_q(state.q if isinstance(state, Configuration) else state)
         self.update(q)
-        twists = twists_from_jacobian(self.data.J)
+        # Eigen-to-numpy turns a 6 x 1 Jacobian (nv = 1) into shape (6,): restore the columns.
+        twists = twists_from_jacobian(np.asarray(self.data.J).reshape(6, self.model.nv))
         out = []
         for j in range(1, self.model.njoints):
             out.append(twists[[self.model.joints[j].idx_v]])
         for k, lj in enumerate(self.loop_joints):
             m1, m2 = self.loop_frames(k)
-            scr = loop_joint_screws(lj, m1, m2)
-            out.append(np.array([s.vector for _, s in scr]).reshape(-1, 6))
+            out.append(screw_rows(lj, m1.rotation[None], m1.translation[None],
+                                  m2.rotation[None])[0])
         return out
 
     def joint_screws(self, state: Configuration | np.ndarray) -> list[JointScrew]:
@@ -369,9 +366,9 @@ class Mechanism:
     def limb_motion(self, state, limb: Limb | int | str, tol: float | None = None,
                     locked: Sequence[str] = ()) -> ScrewSystem:
         """The platform twists a limb allows, its internal loops closed."""
-        lb = self._limb(limb)
         if self.graph.platform is None:
             raise UsageError("this mechanism has no platform")
+        lb = self._limb(limb)
         return self.body_motion(state, self.graph.platform, lb.edges, tol, locked)
 
     def _limb(self, limb: Limb | int | str) -> Limb:

@@ -1,12 +1,13 @@
 """Singularities at a configuration: inverse (IKS), direct (DKS) and constraint (CS) (seed §4.4).
 
 - **IKS**: an actuator's elimination screw is reciprocal to its own joint screw (or none exists,
-  the limb having lost that motion). Index: the smallest transmission ``|Sa ∘ Se|`` over the
-  actuators, with ``Sa`` and ``Se`` unit rows of the normalised frame (0 at an IKS).
+  the limb having lost that motion). Index: the smallest transmission ``|Sa ∘ Se⊥|`` over the
+  actuators, with ``Sa`` and the canonical ``Se⊥`` (:mod:`urdfscrew.actuation`) unit rows of the
+  normalised frame (0 at an IKS).
 - **DKS**: with the actuators locked the platform can still move beyond what under-actuation
-  explains: ``locked DOF > max(0, DOF − actuators)``. Index: ``σ_min / σ_max`` of the matrix of
-  unit-normalised wrenches (platform constraint basis and elimination screws), over its first
-  ``min(6, rows)`` singular values.
+  explains: ``locked DOF > max(0, DOF − actuators)``. Index: ``σ_k / σ_1`` of the matrix of the
+  platform constraint's orthonormal basis and the canonical elimination screws ``Se⊥`` (normalised
+  frame), ``k = min(6, rows)``.
 - **CS**: the platform constraint order drops below its generic value, so the platform gains
   motion with the actuators free. The generic value is the largest order found at this
   configuration and at ``samples`` nearby assembled configurations (random steps of ``step`` rad,
@@ -157,11 +158,9 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
                    "actuators " + ", ".join(lost) + " cannot move the platform independently")
             texts.append(f"inverse kinematic singularity: {who} (elimination screw reciprocal"
                          " to the joint screw: the limb has lost a motion)")
-        rows = [c.vector for c in act.constraint_wrenches]
-        rows += [s.vector for s in act.elimination_screws if s is not None]
-        arr = scale.normalise(np.array(rows).reshape(-1, 6))
-        norms = np.linalg.norm(arr, axis=1)
-        arr = arr[norms > 0] / norms[norms > 0, None]
+        pc = mobility.platform_constraint._rescaled(scale)
+        perps = act.canonical[np.linalg.norm(act.canonical, axis=1) > 0]
+        arr = np.vstack([pc.normalised_basis, perps])
         indices["direct"] = ratio_index(arr, min(6, arr.shape[0]))
         locked = mobility.locked_dof or 0
         allowed = max(0, mobility.dof - n_act)
