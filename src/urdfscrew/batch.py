@@ -1,0 +1,348 @@
+"""Batched analysis: the mobility and singularity indices of many assembled configurations.
+
+The same decisions as :func:`urdfscrew.analysis.analyse` (per-limb systems, union, reciprocal,
+translations, Lie closure, locked DOF, the three singularity indices and flags), computed for
+``N`` configurations at once:
+
+1. one tight Pinocchio loop gathers every joint twist (``computeJointJacobians``), loop-frame
+   placement and joint origin into arrays; the loop-joint screws and the normalisation
+   (centre = centroid of the joint origins, length ``L``) are then vectorised;
+2. every span, reciprocal and union is a batched SVD (``numpy.linalg.svd`` on stacks), with
+   ranks decided per configuration by the same rule as :class:`~urdfscrew.ScrewSystem`;
+   variable orders are carried as fixed-size bases with masks.
+
+Limbs with internal loops or mimic joints use the batched velocity-closure null space
+(:mod:`urdfscrew.kinematic_graph`); serial limbs the span of their screws. The generic platform
+constraint order is the value given, else the largest order in the batch. Mechanism mobility and
+the finite-motion check are not batched (they need re-assembly); see :func:`analyse`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .analysis import resolve_actuators
+from .errors import AnalysisError, UsageError
+from .loop_joints import screw_rows
+from .mechanism import Mechanism
+from .pinocchio_adapter import twists_from_jacobian
+from .screw_systems import DEFAULT_TOL, _check_tol
+
+
+def _swap(a: np.ndarray) -> np.ndarray:
+    return np.concatenate([a[..., 3:], a[..., :3]], axis=-1)
+
+
+def _span(rows: np.ndarray, tol: float, absolute: bool = False):
+    """Batched span: rows (N, k, 6) -> (basis (N, 6, 6), mask (N, 6), σ (N, m)).
+
+    Relative rule (unit rows, σ > tol σ1) unless ``absolute`` (σ > tol max(1, σ1)).
+    """
+    n = rows.shape[0]
+    if rows.shape[1] == 0:
+        return np.zeros((n, 6, 6)), np.zeros((n, 6), dtype=bool), np.zeros((n, 0))
+    if not absolute:
+        norms = np.linalg.norm(rows, axis=-1, keepdims=True)
+        rows = np.divide(rows, norms, out=np.zeros_like(rows), where=norms > 0)
+    _, sv, vt = np.linalg.svd(rows, full_matrices=True)
+    ref = sv[:, :1] if not absolute else np.maximum(1.0, sv[:, :1])
+    rank = np.sum(sv > tol * ref, axis=1)
+    rank = np.where(sv[:, 0] > 0, rank, 0)
+    mask = np.arange(6)[None, :] < rank[:, None]
+    return vt, mask, sv
+
+
+def _reciprocal(basis: np.ndarray, mask: np.ndarray):
+    """Batched reciprocal of masked orthonormal bases: (N, 6, 6), (N, 6) -> same."""
+    rows = _swap(basis * mask[..., None])
+    _, _, vt = np.linalg.svd(rows, full_matrices=True)
+    order = mask.sum(axis=1)
+    rmask = np.arange(6)[None, :] >= order[:, None]
+    return vt, rmask
+
+
+def _masked(basis, mask):
+    return basis * mask[..., None]
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """Per-configuration results as arrays, shape (N,) each.
+
+    Attributes:
+        dof, translations, rotations, constraint_order, redundant_constraints: ints.
+        lie_closed: bools.
+        locked_dof: ints (-1 without actuators).
+        index_inverse, index_direct, index_constraint: floats (NaN where not defined).
+        inverse, direct, constraint, underactuated: bools.
+        limb_constraint_orders: shape (N, limbs).
+        generic_constraint_order: the value used.
+    """
+
+    dof: np.ndarray
+    translations: np.ndarray
+    rotations: np.ndarray
+    constraint_order: np.ndarray
+    redundant_constraints: np.ndarray
+    lie_closed: np.ndarray
+    locked_dof: np.ndarray
+    index_inverse: np.ndarray
+    index_direct: np.ndarray
+    index_constraint: np.ndarray
+    inverse: np.ndarray
+    direct: np.ndarray
+    constraint: np.ndarray
+    underactuated: np.ndarray
+    limb_constraint_orders: np.ndarray
+    generic_constraint_order: int
+    tol: float
+
+    def to_dict(self) -> dict:
+        """JSON-ready form (lists)."""
+        out = {}
+        for k, v in self.__dict__.items():
+            out[k] = v.tolist() if isinstance(v, np.ndarray) else v
+        return out
+
+
+class BatchPlan:
+    """The fixed structure of a mechanism for batched evaluation.
+
+    Args:
+        mech: the mechanism (with a platform).
+        actuators: actuated joints (default: the model's).
+    """
+
+    def __init__(self, mech: Mechanism, actuators: Sequence[str] | None = None) -> None:
+        if mech.platform is None:
+            raise AnalysisError(f"{mech.name}: no platform; batched analysis needs one")
+        self.mech = mech
+        self.actuators = resolve_actuators(mech, actuators)
+        g = mech.graph
+        model = mech.model
+        self.tree_v = [model.joints[j].idx_v for j in range(1, model.njoints)]
+        self.n_tree = len(self.tree_v)
+        slices, start = [], 0
+        for e in g.edges:
+            slices.append(slice(start, start + len(e.dofs)))
+            start += len(e.dofs)
+        self.edge_rows = slices
+        self.n_rows = start
+        self.frames = [mech.loop_frame_ids(k) for k in range(len(mech.loop_joints))]
+        self.limbs = []
+        for lb in g.limbs:
+            serial = lb.internal_loops == 0 and not any(
+                g.edges[i].name in mech.mimic for i in lb.edges)
+            rows = np.concatenate([np.arange(self.n_rows)[slices[i]] for i in lb.edges])
+            self.limbs.append((lb, serial, rows))
+        self.act_limb = []
+        for a in self.actuators:
+            for k, (lb, _, _) in enumerate(self.limbs):
+                if a in lb.joints:
+                    ei = next(i for i in lb.edges if g.edges[i].name == a)
+                    self.act_limb.append((a, k, ei))
+                    break
+            else:
+                raise UsageError(f"actuator '{a}' is not in a limb between base and platform")
+
+    # -- gathering --------------------------------------------------------------------------
+    def gather(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World screw rows (N, rows, 6) and normalisation centres (N, 3) at ``qs`` (N, nq)."""
+        mech, model, data = self.mech, self.mech.model, self.mech.data
+        n = qs.shape[0]
+        nj = model.njoints
+        jac = np.empty((n, 6, model.nv))
+        nf = len(self.frames)
+        r1 = np.empty((n, nf, 3, 3))
+        p1 = np.empty((n, nf, 3))
+        r2 = np.empty((n, nf, 3, 3))
+        p2 = np.empty((n, nf, 3))
+        pos = np.empty((n, nj - 1, 3))
+        for i in range(n):
+            pin.computeJointJacobians(model, data, qs[i])
+            jac[i] = np.asarray(data.J).reshape(6, model.nv)
+            for j in range(1, nj):
+                pos[i, j - 1] = data.oMi[j].translation
+            for k, (f1, f2) in enumerate(self.frames):
+                m1 = pin.updateFramePlacement(model, data, f1)
+                m2 = pin.updateFramePlacement(model, data, f2)
+                r1[i, k], p1[i, k] = m1.rotation, m1.translation
+                r2[i, k], p2[i, k] = m2.rotation, m2.translation
+        tw = twists_from_jacobian(jac)  # (N, nv, 6)
+        rows = np.empty((n, self.n_rows, 6))
+        rows[:, : self.n_tree] = tw[:, self.tree_v]
+        for k, lj in enumerate(mech.loop_joints):
+            sl = self.edge_rows[self.n_tree + k]
+            rows[:, sl] = screw_rows(lj, r1[:, k], p1[:, k], r2[:, k])
+        pts = np.concatenate([pos, p1, p2], axis=1)
+        centres = pts.mean(axis=1)
+        return rows, centres
+
+    def normalise(self, rows: np.ndarray, centres: np.ndarray) -> np.ndarray:
+        """(s ; (s0 − c × s)/L) for every row."""
+        s = rows[..., :3]
+        m = (rows[..., 3:] - np.cross(centres[:, None, :], s)) / self.mech.length
+        return np.concatenate([s, m], axis=-1)
+
+    # -- limb systems -----------------------------------------------------------------------
+    def limb_motion(self, k: int, nrows: np.ndarray, tol: float, locked: Sequence[int] = ()):
+        """Batched limb motion system (masked basis) in the normalised frame."""
+        lb, serial, rows = self.limbs[k]
+        if serial:
+            keep = [r for r in rows if r not in set(locked)]
+            return _span(nrows[:, keep], tol)[:2]
+        return self._graph_motion(lb, nrows, tol, locked)
+
+    def _graph_motion(self, lb, nrows, tol, locked):
+        g = self.mech.graph
+        n = nrows.shape[0]
+        edges = [g.edges[i] for i in lb.edges]
+        bodies = sorted({b for e in edges for b in (e.parent, e.child)} - {g.base})
+        col_of = {b: 6 * c for c, b in enumerate(bodies)}
+        rates = sorted({ri for e in edges for ri, _ in e.rates})
+        rate_col = {ri: 6 * len(bodies) + c for c, ri in enumerate(rates)}
+        nvar = 6 * len(bodies) + len(rates)
+        a = np.zeros((n, 6 * len(edges), nvar))
+        locked_set = set(locked)
+        for k, (ei, e) in enumerate(zip(lb.edges, edges, strict=True)):
+            r = slice(6 * k, 6 * k + 6)
+            if e.child in col_of:
+                a[:, r, col_of[e.child]: col_of[e.child] + 6] += np.eye(6)
+            if e.parent in col_of:
+                a[:, r, col_of[e.parent]: col_of[e.parent] + 6] -= np.eye(6)
+            sl = self.edge_rows[ei]
+            for d, (ri, mult) in enumerate(e.rates):
+                row = sl.start + d
+                if row in locked_set:
+                    continue
+                scr = nrows[:, row]
+                nrm = np.linalg.norm(scr, axis=-1, keepdims=True)
+                scr = np.divide(scr, nrm, out=np.zeros_like(scr), where=nrm > 0)
+                a[:, r, rate_col[ri]] -= mult * scr
+        _, sv, vt = np.linalg.svd(a, full_matrices=True)
+        rank = np.sum(sv > tol * np.maximum(1.0, sv[:, :1]), axis=1)
+        null_mask = np.arange(nvar)[None, :] >= rank[:, None]
+        pc = col_of[g.platform]
+        proj = vt[:, :, pc: pc + 6] * null_mask[..., None]
+        return _span(proj, tol, absolute=True)[:2]
+
+    # -- the analysis ------------------------------------------------------------------------
+    def analyse(self, qs: object, tol: float | None = None,
+                generic_constraint_order: int | None = None) -> BatchResult:
+        """Analyse configurations ``qs`` (N, nq), already assembled."""
+        tol = _check_tol(DEFAULT_TOL if tol is None else tol)
+        q = np.asarray(qs, dtype=float)
+        if q.ndim != 2 or q.shape[1] != self.mech.model.nq:
+            raise UsageError(f"qs must have shape (N, {self.mech.model.nq}), got {q.shape}")
+        if not np.all(np.isfinite(q)):
+            raise UsageError("qs must be finite (no NaN or inf)")
+        rows, centres = self.gather(q)
+        nrows = self.normalise(rows, centres)
+        n = q.shape[0]
+        limb_c = []
+        for k in range(len(self.limbs)):
+            mb, mm = self.limb_motion(k, nrows, tol)
+            limb_c.append(_reciprocal(mb, mm))
+        c_orders = np.stack([m.sum(axis=1) for _, m in limb_c], axis=1)
+        stack = np.concatenate([_masked(b, m) for b, m in limb_c], axis=1)
+        ub, um, _ = _span(stack, tol)
+        c_order = um.sum(axis=1)
+        mb, mm = _reciprocal(ub, um)
+        dof = mm.sum(axis=1)
+        motion = _masked(mb, mm)
+        dsv = np.linalg.svd(motion[..., :3], compute_uv=False)
+        rotations = np.sum(dsv > tol, axis=1)
+        translations = dof - rotations
+        lie = self._lie_closed(motion, mm, tol)
+        generic = int(c_order.max()) if generic_constraint_order is None \
+            else int(generic_constraint_order)
+        sv_stack = np.linalg.svd(stack, compute_uv=False)
+        if generic <= 0:
+            cs_index = np.ones(n)
+        elif sv_stack.shape[1] < generic:
+            cs_index = np.zeros(n)
+        else:
+            cs_index = np.where(sv_stack[:, 0] > 0, sv_stack[:, generic - 1] /
+                                np.where(sv_stack[:, 0] > 0, sv_stack[:, 0], 1.0), 0.0)
+        nan = np.full(n, np.nan)
+        res = dict(locked_dof=np.full(n, -1), index_inverse=nan.copy(), index_direct=nan.copy(),
+                   inverse=np.zeros(n, bool), direct=np.zeros(n, bool),
+                   underactuated=np.zeros(n, bool))
+        if self.actuators:
+            self._actuated(nrows, limb_c, ub, um, dof, generic, tol, res)
+        return BatchResult(dof, translations, rotations, c_order,
+                           c_orders.sum(axis=1) - c_order, lie, res["locked_dof"],
+                           res["index_inverse"], res["index_direct"], cs_index,
+                           res["inverse"], res["direct"], c_order < generic,
+                           res["underactuated"], c_orders, generic, tol)
+
+    def _lie_closed(self, motion, mask, tol):
+        n = motion.shape[0]
+        closed = np.ones(n, dtype=bool)
+        w, v = motion[..., :3], motion[..., 3:]
+        for i in range(6):
+            for j in range(i + 1, 6):
+                valid = mask[:, i] & mask[:, j]
+                if not valid.any():
+                    continue
+                br = np.concatenate([np.cross(w[:, i], w[:, j]),
+                                     np.cross(w[:, i], v[:, j]) - np.cross(w[:, j], v[:, i])],
+                                    axis=-1)
+                nb = np.linalg.norm(br, axis=-1)
+                proj = np.einsum("nkd,nd->nk", motion, br)
+                res = np.linalg.norm(br - np.einsum("nk,nkd->nd", proj, motion), axis=-1)
+                bad = valid & (nb > tol) & (res > 10.0 * tol * np.maximum(1.0, nb))
+                closed &= ~bad
+        return closed
+
+    def _actuated(self, nrows, limb_c, ub, um, dof, generic, tol, res):
+        n = nrows.shape[0]
+        locked_by_limb: dict[int, list[int]] = {}
+        trans, perps = [], []
+        for _name, k, ei in self.act_limb:
+            row = self.edge_rows[ei].start
+            locked_by_limb.setdefault(k, []).append(row)
+            wb, wm = _reciprocal(*self.limb_motion(k, nrows, tol, locked=[row]))
+            cb, cm = limb_c[k]
+            w_rows, c_rows = _masked(wb, wm), _masked(cb, cm)
+            resid = w_rows - np.einsum("nij,nkj,nkl->nil", w_rows, c_rows, c_rows)
+            _, sv, vt = np.linalg.svd(resid, full_matrices=False)
+            perp = vt[:, 0] * (sv[:, :1] > max(tol, 1e-12) * 10.0)
+            sa = nrows[:, row]
+            sa = sa / np.linalg.norm(sa, axis=-1, keepdims=True)
+            trans.append(np.abs(np.einsum("nd,nd->n", sa, _swap(perp))))
+            perps.append(perp)
+        lc = []
+        for k in range(len(self.limbs)):
+            if k in locked_by_limb:
+                lc.append(_reciprocal(*self.limb_motion(k, nrows, tol, locked_by_limb[k])))
+            else:
+                lc.append(limb_c[k])
+        lstack = np.concatenate([_masked(b, m) for b, m in lc], axis=1)
+        lb, lm, _ = _span(lstack, tol)
+        locked = 6 - lm.sum(axis=1)
+        n_act = len(self.act_limb)
+        trans = np.stack(trans, axis=1)
+        res["index_inverse"] = trans.min(axis=1)
+        res["inverse"] = trans.min(axis=1) < tol
+        rows = np.concatenate([_masked(ub, um), np.stack(perps, axis=1)], axis=1)
+        sv = np.linalg.svd(rows, compute_uv=False)
+        k = np.minimum(6, um.sum(axis=1) + (np.linalg.norm(np.stack(perps, 1), axis=-1) > 0)
+                       .sum(axis=1))
+        idx = np.take_along_axis(sv, np.maximum(k - 1, 0)[:, None], axis=1)[:, 0]
+        res["index_direct"] = np.where((k > 0) & (sv[:, 0] > 0), idx / np.where(
+            sv[:, 0] > 0, sv[:, 0], 1.0), 0.0)
+        res["locked_dof"] = locked
+        res["direct"] = locked > np.maximum(0, dof - n_act)
+        res["underactuated"] = np.full(n, n_act < 6 - generic)
+
+
+def analyse_batch(mech: Mechanism, qs: object, actuators: Sequence[str] | None = None,
+                  tol: float | None = None, generic_constraint_order: int | None = None
+                  ) -> BatchResult:
+    """Batched analysis of assembled configurations ``qs`` (N, nq); see the module docstring."""
+    return BatchPlan(mech, actuators).analyse(qs, tol, generic_constraint_order)
