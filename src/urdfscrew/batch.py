@@ -56,6 +56,26 @@ def _span(rows: np.ndarray, tol: float, absolute: bool = False):
     return vt, mask, sv
 
 
+def _reciprocal_of_rows(rows: np.ndarray, tol: float, absolute: bool = False):
+    """Batched reciprocal of span(rows) in one SVD of swap(rows).
+
+    Returns (vt (N, 6, 6), reciprocal mask (N, 6), span mask (N, 6), σ (N, m)): the span's
+    basis is ``swap(vt[span mask])``, the reciprocal's ``vt[reciprocal mask]``.
+    """
+    n = rows.shape[0]
+    if rows.shape[1] == 0:
+        return np.broadcast_to(np.eye(6), (n, 6, 6)).copy(), np.ones((n, 6), bool), \
+            np.zeros((n, 6), bool), np.zeros((n, 0))
+    if not absolute:
+        norms = np.linalg.norm(rows, axis=-1, keepdims=True)
+        rows = np.divide(rows, norms, out=np.zeros_like(rows), where=norms > 0)
+    _, sv, vt = np.linalg.svd(_swap(rows), full_matrices=True)
+    ref = sv[:, :1] if not absolute else np.maximum(1.0, sv[:, :1])
+    rank = np.where(sv[:, 0] > 0, np.sum(sv > tol * ref, axis=1), 0)
+    span = np.arange(6)[None, :] < rank[:, None]
+    return vt, ~span, span, sv
+
+
 def _reciprocal(basis: np.ndarray, mask: np.ndarray):
     """Batched reciprocal of masked orthonormal bases: (N, 6, 6), (N, 6) -> same."""
     rows = _swap(basis * mask[..., None])
@@ -189,15 +209,21 @@ class BatchPlan:
         return np.concatenate([s, m], axis=-1)
 
     # -- limb systems -----------------------------------------------------------------------
-    def limb_motion(self, k: int, nrows: np.ndarray, tol: float, locked: Sequence[int] = ()):
-        """Batched limb motion system (masked basis) in the normalised frame."""
+    def limb_constraint(self, k: int, nrows: np.ndarray, tol: float,
+                        locked: Sequence[int] = ()):
+        """Batched limb constraint system (masked basis (N, 6, 6), mask) in the normalised frame.
+
+        A serial limb's is the reciprocal of the span of its screws; a limb with internal loops
+        uses the velocity-closure null space.
+        """
         lb, serial, rows = self.limbs[k]
         if serial:
             keep = [r for r in rows if r not in set(locked)]
-            return _span(nrows[:, keep], tol)[:2]
-        return self._graph_motion(lb, nrows, tol, locked)
+            vt, rmask, _, _ = _reciprocal_of_rows(nrows[:, keep], tol)
+            return vt, rmask
+        return self._graph_constraint(lb, nrows, tol, locked)
 
-    def _graph_motion(self, lb, nrows, tol, locked):
+    def _graph_constraint(self, lb, nrows, tol, locked):
         g = self.mech.graph
         n = nrows.shape[0]
         edges = [g.edges[i] for i in lb.edges]
@@ -228,7 +254,8 @@ class BatchPlan:
         null_mask = np.arange(nvar)[None, :] >= rank[:, None]
         pc = col_of[g.platform]
         proj = vt[:, :, pc: pc + 6] * null_mask[..., None]
-        return _span(proj, tol, absolute=True)[:2]
+        vt6, rmask, _, _ = _reciprocal_of_rows(proj, tol, absolute=True)
+        return vt6, rmask
 
     # -- the analysis ------------------------------------------------------------------------
     def analyse(self, qs: object, tol: float | None = None,
@@ -243,15 +270,12 @@ class BatchPlan:
         rows, centres = self.gather(q)
         nrows = self.normalise(rows, centres)
         n = q.shape[0]
-        limb_c = []
-        for k in range(len(self.limbs)):
-            mb, mm = self.limb_motion(k, nrows, tol)
-            limb_c.append(_reciprocal(mb, mm))
+        limb_c = [self.limb_constraint(k, nrows, tol) for k in range(len(self.limbs))]
         c_orders = np.stack([m.sum(axis=1) for _, m in limb_c], axis=1)
         stack = np.concatenate([_masked(b, m) for b, m in limb_c], axis=1)
-        ub, um, _ = _span(stack, tol)
+        mb, mm, um, sv_stack = _reciprocal_of_rows(stack, tol)
+        ub = _swap(mb)
         c_order = um.sum(axis=1)
-        mb, mm = _reciprocal(ub, um)
         dof = mm.sum(axis=1)
         motion = _masked(mb, mm)
         dsv = np.linalg.svd(motion[..., :3], compute_uv=False)
@@ -260,7 +284,6 @@ class BatchPlan:
         lie = self._lie_closed(motion, mm, tol)
         generic = int(c_order.max()) if generic_constraint_order is None \
             else int(generic_constraint_order)
-        sv_stack = np.linalg.svd(stack, compute_uv=False)
         if generic <= 0:
             cs_index = np.ones(n)
         elif sv_stack.shape[1] < generic:
@@ -306,25 +329,27 @@ class BatchPlan:
         for _name, k, ei in self.act_limb:
             row = self.edge_rows[ei].start
             locked_by_limb.setdefault(k, []).append(row)
-            wb, wm = _reciprocal(*self.limb_motion(k, nrows, tol, locked=[row]))
+            wb, wm = self.limb_constraint(k, nrows, tol, locked=[row])
             cb, cm = limb_c[k]
             w_rows, c_rows = _masked(wb, wm), _masked(cb, cm)
-            resid = w_rows - np.einsum("nij,nkj,nkl->nil", w_rows, c_rows, c_rows)
-            _, sv, vt = np.linalg.svd(resid, full_matrices=False)
-            perp = vt[:, 0] * (sv[:, :1] > max(tol, 1e-12) * 10.0)
+            # dim W = dim C + 1: P_W − P_C = Se⊥ Se⊥ᵀ; its largest column, normalised, is Se⊥.
+            dp = np.einsum("nki,nkj->nij", w_rows, w_rows) - np.einsum("nki,nkj->nij",
+                                                                        c_rows, c_rows)
+            col = np.argmax(np.einsum("nii->ni", dp), axis=1)
+            v = np.take_along_axis(dp, col[:, None, None], axis=2)[..., 0]
+            nv = np.linalg.norm(v, axis=-1, keepdims=True)
+            ok = nv > max(tol, 1e-12) * 10.0
+            perp = np.divide(v, nv, out=np.zeros_like(v), where=ok)
             sa = nrows[:, row]
             sa = sa / np.linalg.norm(sa, axis=-1, keepdims=True)
             trans.append(np.abs(np.einsum("nd,nd->n", sa, _swap(perp))))
             perps.append(perp)
-        lc = []
-        for k in range(len(self.limbs)):
-            if k in locked_by_limb:
-                lc.append(_reciprocal(*self.limb_motion(k, nrows, tol, locked_by_limb[k])))
-            else:
-                lc.append(limb_c[k])
+        lc = [self.limb_constraint(k, nrows, tol, locked_by_limb[k]) if k in locked_by_limb
+              else limb_c[k] for k in range(len(self.limbs))]
         lstack = np.concatenate([_masked(b, m) for b, m in lc], axis=1)
-        lb, lm, _ = _span(lstack, tol)
-        locked = 6 - lm.sum(axis=1)
+        lsv = np.linalg.svd(lstack, compute_uv=False)
+        lrank = np.where(lsv[:, 0] > 0, np.sum(lsv > tol * lsv[:, :1], axis=1), 0)
+        locked = 6 - lrank
         n_act = len(self.act_limb)
         trans = np.stack(trans, axis=1)
         res["index_inverse"] = trans.min(axis=1)

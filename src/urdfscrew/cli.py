@@ -123,8 +123,8 @@ def format_analysis(a) -> str:
     """Human-readable report of an :class:`~urdfscrew.analysis.Analysis` (≤ 100 columns)."""
     r = a.mobility
     c = a.configuration
-    out = [f"{a.model}: {len(r.limbs)} limbs; assembled with residual {c.residual:.2g}"
-           f" ({c.iterations} iterations); characteristic length {r.length:.4g}"]
+    out = _wrap(f"{a.model}: {len(r.limbs)} limbs; assembled with residual {c.residual:.2g}"
+                f" ({c.iterations} iterations); characteristic length {r.length:.4g}")
     for lb in r.limbs:
         out += _wrap(f"{lb.name} ({', '.join(lb.joints)}):")
         name = lb.constraint.name("wrench")
@@ -151,7 +151,8 @@ def format_analysis(a) -> str:
                    " finite" + ("" if f.all_finite else " (the rest are first order only)"))
     if r.locked_dof is not None:
         what = "fully controlled" if r.locked_dof == 0 else "uncontrolled motion remains"
-        out.append(f"  actuators ({', '.join(a.actuators)}): locked DOF {r.locked_dof} ({what})")
+        out += _wrap(f"actuators ({', '.join(a.actuators)}): locked DOF {r.locked_dof} ({what})",
+                     "  ")
         if r.locked_dof and r.locked_motion is not None:
             out += _bullets(r.locked_motion.describe("twist"))
     s = a.singularity
@@ -256,6 +257,17 @@ def _cmd_draw(args: argparse.Namespace) -> int:
     return 0
 
 
+def _tol(text: str) -> float:
+    """The type of --tol: a number in (0, 1)."""
+    try:
+        val = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid number: '{text}'") from None
+    if not 0.0 < val < 1.0:
+        raise argparse.ArgumentTypeError(f"must be a number in (0, 1), got '{text}'")
+    return val
+
+
 def _add_configuration_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("model", help="bundled model name, robot name, or .urdf/.urdf.xacro path")
     p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
@@ -266,7 +278,7 @@ def _add_configuration_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--pose", nargs=6, type=float, metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"),
                    help="drive the platform to this pose (inverse kinematics)")
     p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
-    p.add_argument("--tol", type=float, default=None, help="rank tolerance (default 1e-9)")
+    p.add_argument("--tol", type=_tol, default=None, help="rank tolerance (default 1e-9)")
 
 
 def get_argument_parser() -> argparse.ArgumentParser:
@@ -295,7 +307,7 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--trajectory", metavar="FILE.csv", help="CSV with t and pose/joint columns")
     p.add_argument("--steps", type=int, default=50, help="intervals of a linear path (50)")
     p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
-    p.add_argument("--tol", type=float, default=None, help="rank tolerance (default 1e-9)")
+    p.add_argument("--tol", type=_tol, default=None, help="rank tolerance (default 1e-9)")
     p.add_argument("--csv", metavar="OUT.csv", help="write the series to CSV")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--plot", metavar="OUT.png", help="plot the indices against t")

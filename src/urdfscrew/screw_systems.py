@@ -8,11 +8,13 @@ unit or on where the world frame sits:
 2. every row is scaled to unit norm (a screw's amplitude does not change the span);
 3. the span's order is the number of singular values above ``tol × σ_max``.
 
-By default ``c`` is the centroid of the axes' feet of perpendicular (from the origin) and ``L``
-the larger of the RMS distance of those feet from ``c`` and the RMS pitch. When that is
-negligible (below 1e-9 of the largest distance or pitch in the data: all axes through one point,
-zero pitch), ``L`` is that largest length, and 1 model unit when every length is below 1e-12
-(then every moment is zero about ``c`` and ``L`` does not matter). A mechanism passes its own
+By default ``c`` is the point nearest to all the screws' axes in the least-squares sense (it
+moves with the screws under rigid motions; along directions where that point is not determined,
+such as the common direction of parallel axes, moments do not depend on it), and ``L`` is the
+larger of the RMS distance from ``c`` to the axes and the RMS pitch. When that is negligible
+(below 1e-9 of the largest coordinate or pitch in the data: all axes through one point, zero
+pitch), ``L`` is that largest length, and 1 model unit when every length is below 1e-12 (then
+every moment about ``c`` is zero and ``L`` does not matter). A mechanism passes its own
 ``length`` and ``centre`` so that all its systems share one frame.
 
 The reciprocal product of two normalised screws is ``(a ∘ b) / L``, so reciprocity is decided in
@@ -63,11 +65,17 @@ class Scale:
             return cls((0.0, 0.0, 0.0), 1.0)
         feet = np.cross(s[finite], s0[finite]) / ns2[finite, None]
         pitches = np.einsum("ij,ij->i", s[finite], s0[finite]) / ns2[finite]
-        centre = feet.mean(axis=0)
-        largest = max(float(np.abs(feet).max()), float(np.abs(pitches).max()))
+        u = s[finite] / np.sqrt(ns2[finite])[:, None]
+        proj = np.eye(3)[None] - u[:, :, None] * u[:, None, :]  # onto each axis' normal plane
+        a = proj.sum(axis=0)
+        b = np.einsum("nij,nj->i", proj, feet)
+        centre = np.linalg.lstsq(a, b, rcond=1e-9)[0]
+        largest = max(float(np.abs(feet).max()), float(np.abs(pitches).max()),
+                      float(np.abs(centre).max()))
         if largest <= 1e-12:
             return cls(tuple(float(x) for x in centre), 1.0)
-        spread = float(np.sqrt(np.mean(np.sum((feet - centre) ** 2, axis=1))))
+        dist = np.einsum("nij,nj->ni", proj, centre[None, :] - feet)
+        spread = float(np.sqrt(np.mean(np.sum(dist**2, axis=1))))
         spread = max(spread, float(np.sqrt(np.mean(pitches**2))))
         if spread <= 1e-9 * largest:
             spread = largest
