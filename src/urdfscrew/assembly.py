@@ -131,6 +131,16 @@ def _held(mech: Mechanism, actuators: object, q: np.ndarray) -> list[str]:
 
 def _reduction(mech: Mechanism, held: Sequence[str]) -> np.ndarray:
     """Shape (nv, n_free): joint velocities from the free rates (mimic folded, held removed)."""
+    key = tuple(sorted(set(held)))
+    cached = mech._reductions.get(key)
+    if cached is None:
+        cached = _build_reduction(mech, key)
+        cached.setflags(write=False)
+        mech._reductions[key] = cached
+    return cached
+
+
+def _build_reduction(mech: Mechanism, held: Sequence[str]) -> np.ndarray:
     model = mech.model
     cols = [n for n in mech.free_joints if n not in held]
     e = np.zeros((model.nv, len(cols)))

@@ -25,6 +25,8 @@ velocity of F2 relative to F1, in F2, is ``ξ = J2 − Ad(M⁻¹) J1``; then ``�
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pinocchio as pin
 
@@ -78,54 +80,44 @@ def residual_and_jacobian(spec: LoopJointSpec, m1: pin.SE3, m2: pin.SE3, j1: np.
     return _residual_and_jacobian(spec, m1, m2, j1, j2, length)
 
 
+@functools.lru_cache(maxsize=256)
+def _selection(jtype: str, axis: tuple[float, float, float] | None) -> np.ndarray:
+    """Shape (m, 6): the rows of ``(p ; L w)`` that form the residual (universal: 3 of them)."""
+    z3, i3 = np.zeros((3, 3)), np.eye(3)
+    if jtype == "fixed":
+        return np.eye(6)
+    if jtype in ("spherical", "universal"):
+        return np.hstack([i3, z3])
+    a, b, c = triad(np.asarray(axis))
+    bc = np.vstack([b, c])
+    z2 = np.zeros((2, 3))
+    blocks = {
+        "revolute": [[i3, z3], [z2, bc]],
+        "continuous": [[i3, z3], [z2, bc]],
+        "prismatic": [[bc, z2], [z3, i3]],
+        "cylindrical": [[bc, z2], [z2, bc]],
+        "planar": [[a[None, :], np.zeros((1, 3))], [z2, bc]],
+    }[jtype]
+    return np.block(blocks)
+
+
 def _residual_and_jacobian(spec, m1, m2, j1, j2, length):
     m = m1.inverse() * m2
     rot, p = m.rotation, m.translation
     w = pin.log3(rot)
-    want_j = j1 is not None
-    if want_j:
+    sel = _selection(spec.type, spec.axis)
+    r = sel @ np.concatenate([p, length * w])
+    jac = None
+    if j1 is not None:
         xi = j2 - m.inverse().action @ j1
-        dp = rot @ xi[:3]
-        dw = pin.Jlog3(rot) @ xi[3:]
-    t = spec.type
-    rows: list[np.ndarray] = []
-    jrows: list[np.ndarray] = []
-
-    def add(val, jac):
-        rows.append(np.atleast_1d(val))
-        if want_j:
-            jrows.append(np.atleast_2d(jac))
-
-    if t == "fixed":
-        add(p, dp if want_j else None)
-        add(length * w, length * dw if want_j else None)
-    elif t == "spherical":
-        add(p, dp if want_j else None)
-    else:
-        a, b, c = triad(np.asarray(spec.axis))
-        bc = np.vstack([b, c])
-        if t in ("revolute", "continuous"):
-            add(p, dp if want_j else None)
-            add(length * bc @ w, length * bc @ dw if want_j else None)
-        elif t == "prismatic":
-            add(bc @ p, bc @ dp if want_j else None)
-            add(length * w, length * dw if want_j else None)
-        elif t == "cylindrical":
-            add(bc @ p, bc @ dp if want_j else None)
-            add(length * bc @ w, length * bc @ dw if want_j else None)
-        elif t == "universal":
-            a2 = np.asarray(spec.axis2)
-            add(p, dp if want_j else None)
-            val = float(a @ rot @ a2)
-            jac = (np.cross(a2, rot.T @ a) @ xi[3:]) if want_j else None
-            add(length * val, length * jac if want_j else None)
-        elif t == "planar":
-            add(float(a @ p), a @ dp if want_j else None)
-            add(length * bc @ w, length * bc @ dw if want_j else None)
-        else:  # pragma: no cover - validated in description
-            raise ValueError(t)
-    r = np.concatenate(rows)
-    jac = np.vstack(jrows) if want_j else None
+        full = np.vstack([rot @ xi[:3], length * (pin.Jlog3(rot) @ xi[3:])])
+        jac = sel @ full
+    if spec.type == "universal":
+        a = triad(np.asarray(spec.axis))[0]
+        a2 = np.asarray(spec.axis2)
+        r = np.append(r, length * float(a @ rot @ a2))
+        if jac is not None:
+            jac = np.vstack([jac, length * (np.cross(a2, rot.T @ a) @ xi[3:])])
     return r, jac
 
 

@@ -100,6 +100,9 @@ class Mechanism:
         self._frames = [self._add_loop_frames(lj) for lj in self.loop_joints]
         self.data = self.model.createData()
         self.graph = self._build_graph()
+        self._joint_names = tuple(self.model.names[j] for j in range(1, self.model.njoints))
+        self._free_joints = tuple(n for n in self._joint_names if n not in self.mimic)
+        self._reductions: dict[tuple[str, ...], np.ndarray] = {}
         self._q_ref = pin.neutral(self.model)
         self.length = 1.0
         self.length = self._characteristic_length(self._q_ref)
@@ -205,12 +208,12 @@ class Mechanism:
     @property
     def joint_names(self) -> list[str]:
         """Tree joint names, in Pinocchio order."""
-        return [self.model.names[j] for j in range(1, self.model.njoints)]
+        return list(self._joint_names)
 
     @property
     def free_joints(self) -> list[str]:
         """Tree joints with their own coordinate (mimic joints excluded)."""
-        return [n for n in self.joint_names if n not in self.mimic]
+        return list(self._free_joints)
 
     def reference_q(self) -> np.ndarray:
         """The drawn configuration: Pinocchio's neutral q with mimic joints applied."""
