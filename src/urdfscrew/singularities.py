@@ -9,10 +9,10 @@
   platform constraint's orthonormal basis and the canonical elimination screws ``Se⊥`` (normalised
   frame), ``k = min(6, rows)``.
 - **CS**: the platform constraint order drops below its generic value, so the platform gains
-  motion with the actuators free. The generic value is the largest order found at this
-  configuration and at ``samples`` nearby assembled configurations (random steps of ``step`` rad,
-  prismatic joints scaled by ``L``, along the mechanism's first-order freedoms, from a fixed
-  seed), or a value the caller gives. Index: ``σ_g / σ_1`` of the stacked limb constraint bases
+  motion with the actuators free. The generic value is the most common order (ties: the larger)
+  at ``samples`` nearby assembled configurations (random steps of ``step`` rad, prismatic joints
+  scaled by ``L``, along the mechanism's first-order freedoms, from a fixed seed), or a value the
+  caller gives. Index: ``σ_g / σ_1`` of the stacked limb constraint bases
   (normalised frame), ``g`` the generic order (0 at a CS).
 - **Under-actuation** (fewer actuators than DOF) is reported as such, not as a singularity.
 
@@ -111,16 +111,28 @@ def nearby_configurations(mech: Mechanism, state: Configuration, tol: float, sam
 
 def generic_platform(mech: Mechanism, state: Configuration, tol: float, samples: int = 4
                      ) -> tuple[int, ScrewSystem | None]:
-    """(generic platform constraint order, a nearby generic platform motion system or None)."""
-    best, best_motion = -1, None
-    for st in [state, *nearby_configurations(mech, state, tol, samples)]:
+    """(generic platform constraint order, a nearby generic platform motion system or None).
+
+    The generic order is the most common order among the nearby configurations (ties: the
+    larger); this configuration's own order only when no nearby configuration assembles. So a
+    configuration whose constraint order is raised (e.g. a limb at an inverse singularity)
+    does not lift the generic value.
+    """
+    def platform(st):
         cons = [mech.limb_motion(st, lb, tol).reciprocal() for lb in mech.limbs]
         pc = cons[0]
         for c in cons[1:]:
             pc = pc.union(c)
-        if pc.order > best:
-            best, best_motion = pc.order, pc.reciprocal()
-    return best, best_motion
+        return pc
+
+    found = [platform(st) for st in nearby_configurations(mech, state, tol, samples)]
+    if not found:
+        pc = platform(state)
+        return pc.order, pc.reciprocal()
+    orders = [pc.order for pc in found]
+    generic = max(set(orders), key=lambda o: (orders.count(o), o))
+    pc = next(p for p in found if p.order == generic)
+    return generic, pc.reciprocal()
 
 
 def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
@@ -136,6 +148,8 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
     cs_index = ratio_index(k_stack, generic_order)
     cs = mobility.constraint_order < generic_order
     if cs:
+        if generic_motion is None:
+            _, generic_motion = generic_platform(mech, state, tol)
         gained = _gained(mobility.platform_motion, generic_motion)
         motions += gained
         texts.append(f"constraint singularity: the platform constraint order drops from"

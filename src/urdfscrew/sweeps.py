@@ -11,8 +11,8 @@ Per sample: platform DOF, platform constraint order, the singularity indices and
 sample, unless given). **Events**: where a flag switches on, or an index has a local minimum
 below ``event_threshold``, the parameter is refined by golden-section search on the index over
 the bracketing samples (re-assembling at every trial, warm-started), to ``t_tol``; an event is
-reported when the refined index is below ``zero_tol`` or the flag is on there, with ``t*``, the
-configuration, the kind and the motions in words.
+reported when the flag is on there (DKS, CS) or, for an IKS, the refined index is below
+``zero_tol``, with ``t*``, the configuration, the kind and the motions in words.
 """
 
 from __future__ import annotations
@@ -346,7 +346,10 @@ def _events(mech, path, acts, tol, generic, series, states, refine, threshold, z
                 st = states[i]
                 a = _evaluate(mech, st, acts, tol, generic)
             sing = a.singularity
-            if val < zero_tol or getattr(sing, key):
+            # DKS and CS need their flag on at t* (their indices can also dip where an
+            # elimination screw is ill-defined, e.g. at a serial robot's IKS); an IKS is its
+            # index reaching zero.
+            if getattr(sing, key) or (key == "inverse" and val < zero_tol):
                 if events and events[-1].kind == kind and abs(events[-1].t - t_star) < 1e3 * t_tol:
                     continue
                 motions = sing.motions
