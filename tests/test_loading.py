@@ -92,7 +92,7 @@ def test_load_plain_urdf_file(tmp_path):
 def test_args_for_plain_urdf_refused(tmp_path):
     p = tmp_path / "arm.urdf"
     p.write_text(robot(link("base"), link("a"), joint("J", "revolute", "base", "a")))
-    with pytest.raises(us.ModelError, match="xacro arguments were given but the model is not"):
+    with pytest.raises(us.UsageError, match="args were given but the model is not a .xacro"):
         us.load(str(p), args={"h": 1})
 
 

@@ -105,7 +105,7 @@ def test_resolve_directory(tmp_path):
 def test_read_plain_urdf_with_args_refused(tmp_path):
     p = tmp_path / "a.urdf"
     p.write_text('<robot name="r"><link name="a"/></robot>')
-    with pytest.raises(us.ModelError, match="xacro arguments were given but the model is not"):
+    with pytest.raises(us.UsageError, match="args were given but the model is not a .xacro"):
         read_model_text(resolve_model(str(p)), {"h": "1"})
 
 

@@ -11,7 +11,7 @@ import importlib.metadata
 from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import ModelError
+from .errors import ModelError, UsageError
 
 
 @dataclass(frozen=True)
@@ -141,8 +141,8 @@ def read_model_text(source: ModelSource, args: dict[str, str] | None = None) -> 
 
         return render_xacro(source.path, args)
     if args:
-        raise ModelError("xacro arguments were given but the model is not a .xacro file",
-                         source.name)
+        raise UsageError(f"{source.name}: --arg/args were given but the model is not a .xacro"
+                         " file; xacro arguments apply to .urdf.xacro models only")
     try:
         data = source.path.read_bytes()
     except OSError as exc:

@@ -1,9 +1,10 @@
 """Singularities at a configuration: inverse (IKS), direct (DKS) and constraint (CS) (seed §4.4).
 
-- **IKS**: an actuator's elimination screw is reciprocal to its own joint screw (or none exists,
-  the limb having lost that motion). Index: the smallest transmission ``|Sa ∘ Se⊥|`` over the
-  actuators, with ``Sa`` and the canonical ``Se⊥`` (:mod:`urdfscrew.actuation`) unit rows of the
-  normalised frame (0 at an IKS).
+- **IKS**: a limb loses motion (its motion order is below the most common order at nearby
+  configurations, found when the generic order is not given), or an actuator's elimination screw
+  is reciprocal to its own joint screw (or none exists, the limb having lost that motion).
+  Index: the smallest transmission ``|Sa ∘ Se⊥|`` over the actuators, with ``Sa`` and the
+  canonical ``Se⊥`` (:mod:`urdfscrew.actuation`) unit rows of the normalised frame (0 at an IKS).
 - **DKS**: with the actuators locked the platform can still move beyond what under-actuation
   explains: ``locked DOF > max(0, DOF − actuators)``. Index: ``σ_k / σ_1`` of the matrix of the
   platform constraint's orthonormal basis and the canonical elimination screws ``Se⊥`` (normalised
@@ -110,37 +111,45 @@ def nearby_configurations(mech: Mechanism, state: Configuration, tol: float, sam
 
 
 def generic_platform(mech: Mechanism, state: Configuration, tol: float, samples: int = 4
-                     ) -> tuple[int, ScrewSystem | None]:
-    """(generic platform constraint order, a nearby generic platform motion system or None).
+                     ) -> tuple[int, ScrewSystem | None, tuple[int, ...] | None]:
+    """Generic values near ``state``.
 
-    The generic order is the most common order among the nearby configurations (ties: the
-    larger); this configuration's own order only when no nearby configuration assembles. So a
-    configuration whose constraint order is raised (e.g. a limb at an inverse singularity)
-    does not lift the generic value.
+    Returns:
+        (platform constraint order, a nearby platform motion system of that order or None,
+        per-limb motion orders or None). Each generic value is the most common one among the
+        nearby configurations (ties: the larger); this configuration's own only when no nearby
+        configuration assembles. So a configuration whose constraint order is raised (e.g. a
+        limb at an inverse singularity) does not lift the generic value.
     """
-    def platform(st):
-        cons = [mech.limb_motion(st, lb, tol).reciprocal() for lb in mech.limbs]
-        pc = cons[0]
-        for c in cons[1:]:
-            pc = pc.union(c)
-        return pc
+    def systems(st):
+        motions = [mech.limb_motion(st, lb, tol) for lb in mech.limbs]
+        pc = motions[0].reciprocal()
+        for m in motions[1:]:
+            pc = pc.union(m.reciprocal())
+        return pc, tuple(m.order for m in motions)
 
-    found = [platform(st) for st in nearby_configurations(mech, state, tol, samples)]
+    found = [systems(st) for st in nearby_configurations(mech, state, tol, samples)]
     if not found:
-        pc = platform(state)
-        return pc.order, pc.reciprocal()
-    orders = [pc.order for pc in found]
-    generic = max(set(orders), key=lambda o: (orders.count(o), o))
-    pc = next(p for p in found if p.order == generic)
-    return generic, pc.reciprocal()
+        pc, limb_orders = systems(state)
+        return pc.order, pc.reciprocal(), limb_orders
+
+    def mode(values):
+        return max(set(values), key=lambda v: (values.count(v), v))
+
+    orders = [pc.order for pc, _ in found]
+    generic = mode(orders)
+    pc = next(p for p, _ in found if p.order == generic)
+    limbs = tuple(mode([lo[k] for _, lo in found]) for k in range(len(mech.limbs)))
+    return generic, pc.reciprocal(), limbs
 
 
 def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
              act: Actuation | None, tol: float, generic_order: int | None = None,
              generic_motion: ScrewSystem | None = None) -> Singularity:
     """Classify the configuration (module docstring)."""
+    limb_generic = None
     if generic_order is None:
-        generic_order, generic_motion = generic_platform(mech, state, tol)
+        generic_order, generic_motion, limb_generic = generic_platform(mech, state, tol)
     scale = mech.scale(state)
     texts, motions, lost = [], [], []
     # Constraint singularity.
@@ -149,16 +158,25 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
     cs = mobility.constraint_order < generic_order
     if cs:
         if generic_motion is None:
-            _, generic_motion = generic_platform(mech, state, tol)
+            _, generic_motion, _ = generic_platform(mech, state, tol)
         gained = _gained(mobility.platform_motion, generic_motion)
         motions += gained
         texts.append(f"constraint singularity: the platform constraint order drops from"
                      f" {generic_order} to {mobility.constraint_order}; the platform gains "
                      + "; ".join(describe_screw(g, "twist", mech.length) for g in gained))
+    losing = []
+    if limb_generic is not None:
+        for lb, g in zip(mobility.limbs, limb_generic, strict=True):
+            if lb.motion.order < g:
+                losing.append(f"{lb.name} loses {g - lb.motion.order} motion(s) (its motion"
+                              f" order drops from {g} to {lb.motion.order})")
     n_act = 0 if act is None else len(act.actuators)
     generic_dof = 6 - generic_order
     under = act is not None and n_act < generic_dof
-    iks = dks = False
+    iks = bool(losing)
+    dks = False
+    if losing:
+        texts.append("inverse kinematic singularity: " + "; ".join(losing))
     indices = {"constraint": cs_index}
     if act is not None:
         trans = list(act.transmission)

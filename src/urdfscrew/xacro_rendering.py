@@ -18,10 +18,11 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 
-from .errors import ModelError
+from .errors import ModelError, UsageError
 
 
 def _packages(model_path: Path) -> dict[str, Path]:
@@ -74,6 +75,17 @@ def _confined_find(model_path: Path) -> Iterator[None]:
         sa._eval_dict["find"] = old_dict
 
 
+def declared_args(path: Path) -> list[str]:
+    """Arguments the file at ``path`` knows: its ``<xacro:arg>`` names and ``$(arg NAME)`` uses."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return []
+    names = set(re.findall(r"<xacro:arg\s[^>]*?name\s*=\s*[\"']([^\"']+)[\"']", text))
+    names |= set(re.findall(r"\$\(arg\s+([^\s)]+)\s*\)", text))
+    return sorted(names)
+
+
 def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None) -> str:
     """Render the xacro file at ``path`` with ``name:=value`` arguments ``args``.
 
@@ -83,15 +95,17 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None)
     Raises:
         ModelError: naming the file and xacro's message (syntax error, undefined property or
             macro, missing ``$(arg)``, unknown package), on one line.
+        UsageError: an argument the file does not declare with ``<xacro:arg>``.
     """
     import xacro
 
     p = Path(path)
     mappings = {str(k): str(v) for k, v in (args or {}).items()}
+    given = dict(mappings)
     try:
         with _confined_find(p):
             doc = xacro.process_file(str(p), mappings=mappings)
-        return doc.toprettyxml(indent="  ")
+        text = doc.toprettyxml(indent="  ")
     except ModelError:
         raise
     except Exception as exc:  # xacro raises many exception types, all input errors here
@@ -104,6 +118,12 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None)
         raise ModelError(f"xacro error: {msg}", str(p)) from exc
     finally:
         _reset_xacro_state()
+    declared = declared_args(p)
+    unknown = sorted(set(given) - set(declared))
+    if unknown:
+        raise UsageError(f"{p}: unknown xacro argument '{unknown[0]}'; the model declares: "
+                         + (", ".join(declared) or "none"))
+    return text
 
 
 def _wrapped_cause(exc: BaseException) -> BaseException | None:
