@@ -82,7 +82,8 @@ def resolve_actuators(mech: Mechanism, actuators: Sequence[str] | None) -> tuple
 def analyse(mech: Mechanism, state: Configuration | None = None,
             actuators: Sequence[str] | None = None, tol: float | None = None,
             finite: bool = True, singularities: bool = True,
-            generic_constraint_order: int | None = None) -> Analysis:
+            generic_constraint_order: int | None = None,
+            generic_limb_orders: Sequence[int] | None = None) -> Analysis:
     """Mobility analysis of ``mech`` at ``state`` (default: assembled from the drawn pose).
 
     Args:
@@ -95,6 +96,9 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
         singularities: classify singularities (always done when actuators are given).
         generic_constraint_order: the platform constraint order away from constraint
             singularities (default: found from nearby configurations).
+        generic_limb_orders: per limb, its motion order away from singularities (with a given
+            ``generic_constraint_order``; default: found from nearby configurations, or not
+            checked when ``generic_constraint_order`` is given).
 
     Raises:
         AnalysisError: no platform, or no limb joins base and platform.
@@ -127,9 +131,11 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
     act = sing = None
     if acts:
         act = actuation(mech, state, acts, result.platform_constraint, tol)
-        sing = classify(mech, state, result, act, tol, generic_constraint_order)
+        sing = classify(mech, state, result, act, tol, generic_constraint_order,
+                        limb_generic=generic_limb_orders)
     elif singularities:
-        sing = classify(mech, state, result, None, tol, generic_constraint_order)
+        sing = classify(mech, state, result, None, tol, generic_constraint_order,
+                        limb_generic=generic_limb_orders)
     return Analysis(mech.name, state, acts, result, act, sing)
 
 

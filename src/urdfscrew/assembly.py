@@ -37,12 +37,13 @@ class ClosureEquations:
 
     Attributes:
         residual: shape (m,), length units.
-        jacobian: shape (m, nv), with respect to Pinocchio's joint velocities.
+        jacobian: shape (m, nv), with respect to Pinocchio's joint velocities (None when not
+            asked for).
         slices: per loop joint name (and "pose"), its rows.
     """
 
     residual: np.ndarray
-    jacobian: np.ndarray
+    jacobian: np.ndarray | None
     slices: dict[str, slice]
 
 
@@ -52,15 +53,24 @@ def _local_jacobian(mech: Mechanism, frame: int) -> np.ndarray:
     return np.asarray(jac).reshape(6, mech.model.nv)
 
 
-def closure_equations(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = None
-                      ) -> ClosureEquations:
-    """The loop residuals (and pose residual if ``target``) and their Jacobian at ``q``."""
+def closure_equations(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = None,
+                      jacobian: bool = True) -> ClosureEquations:
+    """The loop residuals (and pose residual if ``target``) and their Jacobian at ``q``.
+
+    With ``jacobian=False`` only forward kinematics runs and ``jacobian`` is None.
+    """
     model, data = mech.model, mech.data
-    mech.update(q)
+    if jacobian:
+        mech.update(q)
+    else:
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacements(model, data)
     rows, jacs, slices, start = [], [], {}, 0
     for k, lj in enumerate(mech.loop_joints):
         f1, f2 = mech.loop_frame_ids(k)
-        j1, j2 = _local_jacobian(mech, f1), _local_jacobian(mech, f2)
+        j1 = j2 = None
+        if jacobian:
+            j1, j2 = _local_jacobian(mech, f1), _local_jacobian(mech, f2)
         r, jac = residual_and_jacobian(lj, data.oMf[f1], data.oMf[f2], j1, j2, mech.length)
         rows.append(r)
         jacs.append(jac)
@@ -70,15 +80,15 @@ def closure_equations(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = N
         if mech.platform is None:
             raise UsageError("a pose was given but the mechanism has no platform")
         fp = model.getBodyId(mech.platform)
-        j2 = _local_jacobian(mech, fp)
-        r, jac = residual_and_jacobian(_POSE_SPEC, target, data.oMf[fp], np.zeros_like(j2), j2,
-                                       mech.length)
+        j2 = _local_jacobian(mech, fp) if jacobian else None
+        r, jac = residual_and_jacobian(_POSE_SPEC, target, data.oMf[fp],
+                                       None if j2 is None else np.zeros_like(j2), j2, mech.length)
         rows.append(r)
         jacs.append(jac)
         slices["pose"] = slice(start, start + 6)
     if not rows:
         return ClosureEquations(np.zeros(0), np.zeros((0, model.nv)), slices)
-    return ClosureEquations(np.concatenate(rows), np.vstack(jacs), slices)
+    return ClosureEquations(np.concatenate(rows), np.vstack(jacs) if jacobian else None, slices)
 
 
 def pose_se3(pose: object) -> pin.SE3:
@@ -202,10 +212,12 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
             continue
         step = -(jac.T @ y)
         q1 = mech.apply_mimic(pin.integrate(mech.model, q0, red @ step))
-        eq1 = closure_equations(mech, q1, target)
+        eq1 = closure_equations(mech, q1, target, jacobian=False)
         err1 = float(np.abs(eq1.residual).max(initial=0.0))
         if np.linalg.norm(eq1.residual) < np.linalg.norm(eq.residual):
-            q0, eq, err = q1, eq1, err1
+            q0, err = q1, err1
+            # The Jacobian is needed only if another step follows.
+            eq = eq1 if err1 <= thresh else closure_equations(mech, q1, target)
             mu = max(mu / 10.0, 1e-15)
         else:
             mu *= 10.0

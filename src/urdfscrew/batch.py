@@ -259,8 +259,18 @@ class BatchPlan:
 
     # -- the analysis ------------------------------------------------------------------------
     def analyse(self, qs: object, tol: float | None = None,
-                generic_constraint_order: int | None = None) -> BatchResult:
-        """Analyse configurations ``qs`` (N, nq), already assembled."""
+                generic_constraint_order: int | None = None,
+                generic_limb_orders: Sequence[int] | None = None) -> BatchResult:
+        """Analyse configurations ``qs`` (N, nq), already assembled.
+
+        Args:
+            qs: shape (N, nq), assembled Pinocchio configurations.
+            tol: rank tolerance.
+            generic_constraint_order: the platform constraint order away from constraint
+                singularities (default: the largest in the batch).
+            generic_limb_orders: per limb, the motion order away from singularities; a limb
+                below it is an inverse singularity (default: not checked).
+        """
         tol = _check_tol(DEFAULT_TOL if tol is None else tol)
         q = np.asarray(qs, dtype=float)
         if q.ndim != 2 or q.shape[1] != self.mech.model.nq:
@@ -297,6 +307,9 @@ class BatchPlan:
                    underactuated=np.zeros(n, bool))
         if self.actuators:
             self._actuated(nrows, limb_c, ub, um, dof, generic, tol, res)
+        if generic_limb_orders is not None:
+            g = np.asarray(generic_limb_orders, dtype=int)[None, :]
+            res["inverse"] = res["inverse"] | np.any(6 - c_orders < g, axis=1)
         return BatchResult(dof, translations, rotations, c_order,
                            c_orders.sum(axis=1) - c_order, lie, res["locked_dof"],
                            res["index_inverse"], res["index_direct"], cs_index,

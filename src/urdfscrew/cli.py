@@ -220,9 +220,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     show = _progress_bar(not args.quiet and sys.stderr.isatty())
     if args.plot and not args.plot.lower().endswith(".png"):
         raise UsageError(f"--plot {args.plot}: the output must be a .png file")
-    result = sweep(mech, path, acts, tol=args.tol, progress=show)
-    if args.csv:
-        result.write_csv(args.csv)
+    result = sweep(mech, path, acts, tol=args.tol, progress=show, workers=args.workers,
+                   csv_path=args.csv)
     if args.plot:
         from .pictures import plot_sweep, save
 
@@ -308,7 +307,8 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--steps", type=int, default=50, help="intervals of a linear path (50)")
     p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
     p.add_argument("--tol", type=_tol, default=None, help="rank tolerance (default 1e-9)")
-    p.add_argument("--csv", metavar="OUT.csv", help="write the series to CSV")
+    p.add_argument("--csv", metavar="OUT.csv", help="write the series to CSV (streamed)")
+    p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--plot", metavar="OUT.png", help="plot the indices against t")
     p.add_argument("--quiet", action="store_true", help="no progress bar")

@@ -23,6 +23,7 @@ frame of :mod:`urdfscrew.screw_systems`. A flag is raised when its index is belo
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -145,9 +146,9 @@ def generic_platform(mech: Mechanism, state: Configuration, tol: float, samples:
 
 def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
              act: Actuation | None, tol: float, generic_order: int | None = None,
-             generic_motion: ScrewSystem | None = None) -> Singularity:
+             generic_motion: ScrewSystem | None = None,
+             limb_generic: Sequence[int] | None = None) -> Singularity:
     """Classify the configuration (module docstring)."""
-    limb_generic = None
     if generic_order is None:
         generic_order, generic_motion, limb_generic = generic_platform(mech, state, tol)
     scale = mech.scale(state)

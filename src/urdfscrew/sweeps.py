@@ -23,6 +23,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 
 from .analysis import analyse, resolve_actuators
 from .descriptions import screw_to_dict
@@ -219,68 +220,188 @@ def _assemble_at(mech: Mechanism, path: Path, t: float, guess: np.ndarray) -> Co
 
 
 def _evaluate(mech, state, acts, tol, generic):
-    a = analyse(mech, state, acts, tol=tol, finite=False, singularities=True,
-                generic_constraint_order=generic[0])
-    return a
+    return analyse(mech, state, acts, tol=tol, finite=False, singularities=True,
+                   generic_constraint_order=generic[0], generic_limb_orders=generic[2])
+
+
+SERIES = ("dof", "translations", "rotations", "constraint_order", "locked_dof", "lie_closed",
+          "index_inverse", "index_direct", "index_constraint", "inverse", "direct", "constraint",
+          "underactuated")
+
+#: Samples per chunk, and the stride of the continuation pass that seeds the chunks.
+CHUNK = 256
+STRIDE = 16
+
+_JOB: dict = {}
+
+
+def _anchors(mech, path, n_chunks, chunk, stride):
+    """Sequential continuation over every ``stride``-th sample; the guess at each chunk start."""
+    guess = mech.reference_q()
+    anchors = []
+    last = guess
+    for i in range(0, path.t.size, stride):
+        if i % chunk == 0:
+            anchors.append(last.copy())
+        try:
+            last = _assemble_at(mech, path, float(path.t[i]), last).q
+        except AssemblyError:
+            continue
+        if i % chunk == 0:
+            anchors[-1] = last.copy()
+    while len(anchors) < n_chunks:  # pragma: no cover - stride divides chunk
+        anchors.append(last.copy())
+    return anchors
+
+
+def _run_chunk(k: int):
+    """Assemble and analyse chunk ``k`` (uses the job set up by :func:`sweep`)."""
+    mech, path, plan = _JOB["mech"], _JOB["path"], _JOB["plan"]
+    lo = k * _JOB["chunk"]
+    hi = min(path.t.size, lo + _JOB["chunk"])
+    guess = _JOB["anchors"][k]
+    qs = np.full((hi - lo, mech.model.nq), np.nan)
+    failed = []
+    prev = None
+    for i in range(lo, hi):
+        try:
+            st = _assemble_at(mech, path, float(path.t[i]), guess)
+        except AssemblyError as exc:
+            failed.append((float(path.t[i]), str(exc)))
+            prev = None
+            continue
+        qs[i - lo] = st.q
+        # Secant predictor from the last two samples (uniform steps): the next guess is
+        # second-order accurate, so one Newton step usually closes the loops.
+        guess = st.q if prev is None else pin.integrate(
+            mech.model, st.q, pin.difference(mech.model, prev, st.q))
+        prev = st.q
+    ok = ~np.isnan(qs[:, 0]) if qs.shape[1] else np.ones(hi - lo, bool)
+    series = {name: np.full(hi - lo, np.nan) for name in SERIES}
+    if ok.any():
+        g = _JOB["generic"]
+        b = plan.analyse(qs[ok], _JOB["tol"], g[0], g[2])
+        for name in SERIES:
+            series[name][ok] = np.asarray(getattr(b, name), dtype=float)
+    return k, qs, series, failed
 
 
 def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
           tol: float | None = None, generic_constraint_order: int | None = None,
           refine: bool = True, event_threshold: float = 0.05, zero_tol: float = 1e-6,
-          t_tol: float = 1e-10, progress: Callable[[int, int], None] | None = None
-          ) -> SweepResult:
-    """Sweep ``mech`` along ``path`` (module docstring)."""
+          t_tol: float = 1e-10, progress: Callable[[int, int], None] | None = None,
+          workers: int = 1, chunk: int = CHUNK, csv_path: str | None = None) -> SweepResult:
+    """Sweep ``mech`` along ``path`` (module docstring).
+
+    Samples are processed in chunks of ``chunk``: a continuation pass over every 16th sample
+    seeds each chunk, then every chunk is assembled sample by sample (warm-started) and analysed
+    in one batch (:mod:`urdfscrew.batch`). The arithmetic does not depend on ``workers``
+    (processes sharing the chunks), so results are identical for any number of workers.
+
+    Args:
+        mech: the mechanism.
+        path: the samples.
+        actuators: actuated joints (default: the model's).
+        tol: rank tolerance.
+        generic_constraint_order: platform constraint order away from constraint singularities
+            (default: found near the first sample).
+        refine: refine events by golden-section search.
+        event_threshold, zero_tol, t_tol: event detection (module docstring).
+        progress: called with (samples done, total).
+        workers: processes (1: in this process).
+        chunk: samples per chunk (a multiple of 16).
+        csv_path: stream the series to this CSV file as chunks finish.
+    """
     acts = resolve_actuators(mech, actuators)
     if path.kind == "actuators":
-        acts_path = tuple(path.columns)
-        for c in acts_path:
+        for c in path.columns:
             if c not in mech.free_joints:
                 raise UsageError(f"path column '{c}' is not a joint; joints: "
                                  + ", ".join(mech.free_joints))
+    if int(workers) < 1:
+        raise UsageError(f"workers must be at least 1, got {workers}")
+    chunk = int(chunk)
+    if chunk < STRIDE or chunk % STRIDE:
+        raise UsageError(f"chunk must be a positive multiple of {STRIDE}, got {chunk}")
+    from .batch import BatchPlan
     from .screw_systems import DEFAULT_TOL
 
     tol = DEFAULT_TOL if tol is None else float(tol)
+    plan = BatchPlan(mech, acts)
     n = path.t.size
-    names = ["dof", "constraint_order", "locked_dof", "index_inverse", "index_direct",
-             "index_constraint", "inverse", "direct", "constraint", "underactuated"]
-    series = {k: np.full(n, np.nan) for k in names}
-    qs = np.full((n, mech.model.nq), np.nan)
-    failed: list[tuple[float, str]] = []
-    guess = mech.reference_q()
-    generic: tuple[int | None, object] = (generic_constraint_order, None)
-    states: list[Configuration | None] = [None] * n
-    for i, t in enumerate(path.t):
+    n_chunks = (n + chunk - 1) // chunk
+    anchors = _anchors(mech, path, n_chunks, chunk, STRIDE)
+    generic = (generic_constraint_order, None, None)
+    if generic_constraint_order is None:
         try:
-            st = _assemble_at(mech, path, float(t), guess)
-        except AssemblyError as exc:
-            failed.append((float(t), str(exc)))
+            st0 = _assemble_at(mech, path, float(path.t[0]), anchors[0])
+            generic = generic_platform(mech, st0, tol)
+        except AssemblyError:
+            generic = (None, None, None)
+    _JOB.update(mech=mech, path=path, plan=plan, anchors=anchors, chunk=chunk, tol=tol,
+                generic=generic)
+    qs = np.full((n, mech.model.nq), np.nan)
+    series = {name: np.full(n, np.nan) for name in SERIES}
+    failed: list[tuple[float, str]] = []
+    writer = _CsvStream(csv_path) if csv_path else None
+    try:
+        results = _map_chunks(n_chunks, int(workers))
+        done = 0
+        for k, cq, cs, cf in results:
+            lo = k * chunk
+            qs[lo: lo + cq.shape[0]] = cq
+            for name in SERIES:
+                series[name][lo: lo + cq.shape[0]] = cs[name]
+            failed += cf
+            done += cq.shape[0]
+            if writer:
+                writer.write(path.t[lo: lo + cq.shape[0]], cs)
             if progress:
-                progress(i + 1, n)
-            continue
-        guess = st.q
-        states[i] = st
-        if generic[0] is None:
-            generic = generic_platform(mech, st, tol)
-        a = _evaluate(mech, st, acts, tol, generic)
-        _record(series, i, a)
-        qs[i] = st.q
-        if progress:
-            progress(i + 1, n)
+                progress(done, n)
+    finally:
+        if writer:
+            writer.close()
+        _JOB.clear()
+    states = [None if np.isnan(qs[i, 0]) else Configuration(qs[i], 0.0) for i in range(n)]
     events = _events(mech, path, acts, tol, generic, series, states, refine, event_threshold,
                      zero_tol, t_tol)
     return SweepResult(mech.name, acts, path.t.copy(), series, tuple(events), tuple(failed), qs,
                        int(generic[0]) if generic[0] is not None else -1, tol)
 
 
-def _record(series, i, a) -> None:
-    m, s = a.mobility, a.singularity
-    series["dof"][i] = m.dof
-    series["constraint_order"][i] = m.constraint_order
-    series["locked_dof"][i] = np.nan if m.locked_dof is None else m.locked_dof
-    for k in ("inverse", "direct", "constraint"):
-        series[f"index_{k}"][i] = s.indices.get(k, np.nan)
-        series[k][i] = float(getattr(s, k))
-    series["underactuated"][i] = float(s.underactuated)
+def _map_chunks(n_chunks: int, workers: int):
+    if workers == 1 or n_chunks == 1:
+        return (_run_chunk(k) for k in range(n_chunks))
+    import multiprocessing as mp
+
+    ctx = mp.get_context("fork")
+    pool = ctx.Pool(min(workers, n_chunks))
+
+    def gen():
+        try:
+            yield from pool.imap(_run_chunk, range(n_chunks))
+        finally:
+            pool.close()
+            pool.join()
+
+    return gen()
+
+
+class _CsvStream:
+    def __init__(self, path: str) -> None:
+        try:
+            self.fh = open(path, "w", newline="", encoding="utf-8")  # noqa: SIM115
+        except OSError as exc:
+            raise UsageError(f"{path}: cannot write the CSV: {exc.strerror}") from None
+        self.w = csv.writer(self.fh)
+        self.w.writerow(["t", *SERIES])
+
+    def write(self, t, series) -> None:
+        for i, tv in enumerate(t):
+            self.w.writerow([repr(float(tv))] + [repr(float(series[s][i])) for s in SERIES])
+
+    def close(self) -> None:
+        self.fh.close()
 
 
 def _golden(f, a: float, b: float, t_tol: float) -> tuple[float, float]:
