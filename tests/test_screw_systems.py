@@ -169,14 +169,18 @@ def test_random_systems_interpretable_bases_span_them():
     "system, role, expected",
     [
         (us.pairs.spherical([1, 2, 3]).constraint, "wrench", "all forces through (1, 2, 3)"),
-        (us.pairs.spherical([0, 0, 0]).motion, "twist", "rotations about all lines through (0, 0, 0)"),
+        (
+            us.pairs.spherical([0, 0, 0]).motion,
+            "twist",
+            "rotations about all lines through (0, 0, 0)",
+        ),
         (us.pairs.prismatic([0, 0, 1]).motion, "twist", "translation along (0, 0, 1)"),
         (us.ScrewSystem(np.eye(6)[3:]), "wrench", "all moments"),
         (
             us.pairs.planar([0, 0, 1]).motion,
             "twist",
-            "rotations about all lines parallel to (0, 0, 1), with all translations perpendicular to"
-         " (0, 0, 1)",
+            "rotations about all lines parallel to (0, 0, 1), with all translations"
+            " perpendicular to (0, 0, 1)",
         ),
         (
             us.pairs.universal([1, 0, 0], [0, 1, 0], [0, 0, 2]).motion,

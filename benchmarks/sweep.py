@@ -1,0 +1,165 @@
+"""Benchmark: urdfscrew's batched analysis and sweeps against a naive baseline, in one run.
+
+For each model (bundled 3-RPS and 6-UPS) and each N, on the same configurations:
+
+1. urdfscrew's batched analysis of pre-assembled configurations (configurations/s);
+2. urdfscrew's full sweep including assembly (configurations/s), serial and with 2 workers;
+3. a naive baseline written plainly here: per configuration, Pinocchio
+   ``computeJointJacobians``, then per limb ``scipy.linalg.null_space`` of the limb's screw
+   matrix (with the reciprocal swap), stack, ``null_space`` again, ``numpy.linalg.matrix_rank``
+   for the counts.
+
+It prints each throughput, the ratios (1)/(3) and (2)/(3), the peak resident memory, and checks
+that (1) and (3) agree on every configuration (DOF, translations, platform constraint order).
+Ratios are measured in the same run, so a noisy shared machine affects both sides alike.
+
+Usage::
+
+    python benchmarks/sweep.py            # N = 1e3, 1e4, 1e5
+    python benchmarks/sweep.py --quick    # N = 200 (used by the tests so the script cannot rot)
+    python benchmarks/sweep.py --million  # also a streamed 1e6-sample 3-RPS sweep
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import sys
+import tempfile
+import time
+
+import numpy as np
+import pinocchio as pin
+import scipy.linalg
+
+import urdfscrew as us
+from urdfscrew.batch import BatchPlan
+
+
+def peak_mb() -> float:
+    """Peak resident memory of this process (MB)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def actuator_path(mech, n: int, amplitude: float = 0.03) -> us.Path:
+    """A smooth closed path of the actuators (one loop of a Lissajous curve), N samples."""
+    k = len(mech.actuators)
+    t = np.linspace(0.0, 1.0, n)
+    phases = np.arange(k) * 2.0 * np.pi / k
+    values = amplitude * np.sin(2.0 * np.pi * t[:, None] + phases[None, :])
+    return us.Path("actuators", t, values, tuple(mech.actuators))
+
+
+# -- the naive baseline, written as a careful user would, without thinking of speed ----------
+def naive_limb_screws(mech, data, limb):
+    """The limb's joint screws (ray coordinates) from Pinocchio, one row per joint freedom."""
+    model = mech.model
+    rows = []
+    for joint in limb.joints:
+        if model.existJointName(joint):
+            j = model.joints[model.getJointId(joint)]
+            col = np.asarray(data.J)[:, j.idx_v]
+            rows.append(np.concatenate([col[3:], col[:3]]))  # (v ; w) -> (w ; v)
+        else:  # a loop joint: spherical (3 lines) or universal (2 lines) at frame 1
+            k = [lj.name for lj in mech.loop_joints].index(joint)
+            lj = mech.loop_joints[k]
+            f1, f2 = mech.loop_frame_ids(k)
+            p = data.oMf[f1].translation
+            if lj.type == "spherical":
+                axes = list(np.eye(3))
+            else:
+                axes = [data.oMf[f1].rotation @ np.array(lj.axis),
+                        data.oMf[f2].rotation @ np.array(lj.axis2)]
+            for a in axes:
+                rows.append(np.concatenate([a, np.cross(p, a)]))
+    return np.array(rows)
+
+
+def naive_analysis(mech, q):
+    """(dof, translations, constraint order) of one configuration, plainly."""
+    model, data = mech.model, mech.data
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    constraints = []
+    for limb in mech.limbs:
+        screws = naive_limb_screws(mech, data, limb)
+        swapped = np.hstack([screws[:, 3:], screws[:, :3]])
+        constraints.append(scipy.linalg.null_space(swapped).T)  # wrenches reciprocal to the limb
+    stacked = np.vstack(constraints)
+    if stacked.shape[0] == 0:  # no constraint at all (e.g. 6-UPS): every twist is allowed
+        return 6, 3, 0
+    order = np.linalg.matrix_rank(stacked, tol=1e-9 * max(1.0, np.abs(stacked).max()))
+    motion = scipy.linalg.null_space(np.hstack([stacked[:, 3:], stacked[:, :3]])).T
+    rot = np.linalg.matrix_rank(motion[:, :3], tol=1e-9) if motion.size else 0
+    return motion.shape[0], motion.shape[0] - rot, order
+
+
+def bench_model(name: str, sizes: list[int], workers: bool) -> list[str]:
+    mech = us.load(name)
+    lines = []
+    for n in sizes:
+        path = actuator_path(mech, n)
+        t0 = time.perf_counter()
+        sw = us.sweep(mech, path)
+        t_sweep = time.perf_counter() - t0
+        qs = sw.q[~np.isnan(sw.q[:, 0])]
+        plan = BatchPlan(mech)
+        plan.analyse(qs[:16])  # warm up
+        t0 = time.perf_counter()
+        b = plan.analyse(qs)
+        t_batch = time.perf_counter() - t0
+        m_naive = min(len(qs), 20000)
+        t0 = time.perf_counter()
+        naive = [naive_analysis(mech, q) for q in qs[:m_naive]]
+        t_naive = (time.perf_counter() - t0) * len(qs) / m_naive
+        agree = all((b.dof[i], b.translations[i], b.constraint_order[i]) == naive[i]
+                    for i in range(m_naive))
+        rate_b, rate_s, rate_n = len(qs) / t_batch, n / t_sweep, len(qs) / t_naive
+        line = (f"{name:5s} N={n:>7d}  batched {rate_b:9.0f}/s  sweep {rate_s:8.0f}/s  "
+                f"naive {rate_n:7.0f}/s  batched/naive {rate_b / rate_n:6.1f}x  "
+                f"sweep/naive {rate_s / rate_n:5.2f}x  agree({m_naive})={agree}  "
+                f"failed {len(sw.failed)}  peak {peak_mb():.0f} MB")
+        if workers and n >= 1000:
+            t0 = time.perf_counter()
+            sw2 = us.sweep(mech, path, workers=2)
+            t2 = time.perf_counter() - t0
+            same = all(np.array_equal(sw.series[k], sw2.series[k], equal_nan=True)
+                       for k in sw.series)
+            line += f"  workers=2 {n / t2:8.0f}/s ({t_sweep / t2:.2f}x, identical={same})"
+        lines.append(line)
+        print(line, flush=True)
+    return lines
+
+
+def million(n: int = 1_000_000) -> None:
+    mech = us.load("3rps")
+    path = actuator_path(mech, n)
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "sweep.csv")
+        t0 = time.perf_counter()
+        res = us.sweep(mech, path, csv_path=out)
+        dt = time.perf_counter() - t0
+        size = os.path.getsize(out) / 1e6
+    print(f"3rps  streamed sweep N={n}: {n / dt:.0f}/s, {dt:.0f} s, CSV {size:.0f} MB,"
+          f" events {len(res.events)}, failed {len(res.failed)}, peak {peak_mb():.0f} MB",
+          flush=True)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="N = 200 only (for tests)")
+    parser.add_argument("--million", action="store_true", help="also a 1e6-sample sweep")
+    args = parser.parse_args(argv)
+    sizes = [200] if args.quick else [1_000, 10_000, 100_000]
+    print(f"urdfscrew {us.__version__}, numpy {np.__version__}, pinocchio {pin.__version__},"
+          f" {os.cpu_count()} CPUs", flush=True)
+    for name in ("3rps", "6ups"):
+        bench_model(name, sizes, workers=not args.quick)
+    if args.million:
+        million()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
