@@ -219,9 +219,53 @@ class BatchPlan:
         lb, serial, rows = self.limbs[k]
         if serial:
             keep = [r for r in rows if r not in set(locked)]
+            if not locked:
+                return self._serial(k, nrows, tol)[:2]
             vt, rmask, _, _ = _reciprocal_of_rows(nrows[:, keep], tol)
             return vt, rmask
         return self._graph_constraint(lb, nrows, tol, locked)
+
+    def _serial(self, k: int, nrows: np.ndarray, tol: float):
+        """SVD of a serial limb's swapped unit screw rows (cached per call of :meth:`analyse`).
+
+        Returns (vt, reciprocal mask, u, σ, rank, rows): the reciprocal (constraint) basis is
+        ``vt[mask]``; ``u, σ, vt[:rank]`` give the pseudo-inverse used for elimination screws.
+        """
+        key = ("serial", k)
+        if key not in self._cache:
+            rows = self.limbs[k][2]
+            a = nrows[:, rows]
+            norms = np.linalg.norm(a, axis=-1, keepdims=True)
+            a = np.divide(a, norms, out=np.zeros_like(a), where=norms > 0)
+            u, sv, vt = np.linalg.svd(_swap(a), full_matrices=True)
+            rank = np.where(sv[:, 0] > 0, np.sum(sv > tol * sv[:, :1], axis=1), 0)
+            rmask = np.arange(6)[None, :] >= rank[:, None]
+            self._cache[key] = (vt, rmask, u, sv, rank, list(rows))
+        return self._cache[key]
+
+    def _dual(self, k: int, row: int, nrows: np.ndarray, tol: float) -> np.ndarray:
+        """Unit ``Se⊥`` of the joint row ``row`` of serial limb ``k``; zero where none exists.
+
+        The vector ``e`` of the limb screws' row space with ``swap(S_j) · e = δ_ja`` is
+        reciprocal to every other joint of the limb and orthogonal to its constraints, so
+        ``e / |e|`` is the canonical elimination screw, and ``1 / |e|`` the transmission.
+        """
+        vt, _, u, sv, rank, rows = self._serial(k, nrows, tol)
+        pos = rows.index(row)
+        m = sv.shape[1]
+        keep = np.arange(m)[None, :] < rank[:, None]
+        inv = np.divide(1.0, sv, out=np.zeros_like(sv), where=keep & (sv > 0))
+        coef = u[:, pos, :m] * inv  # (N, m): Σ⁺ Uᵀ e_a
+        e = np.einsum("nm,nmd->nd", coef, vt[:, :m, :])
+        a = nrows[:, rows]
+        norms = np.linalg.norm(a, axis=-1, keepdims=True)
+        a = np.divide(a, norms, out=np.zeros_like(a), where=norms > 0)
+        target = np.zeros(len(rows))
+        target[pos] = 1.0
+        resid = np.linalg.norm(np.einsum("nkd,nd->nk", _swap(a), e) - target[None, :], axis=1)
+        ne = np.linalg.norm(e, axis=-1, keepdims=True)
+        ok = (resid < 1e-6)[:, None] & (ne > 0)
+        return np.divide(e, ne, out=np.zeros_like(e), where=ok)
 
     def _graph_constraint(self, lb, nrows, tol, locked):
         g = self.mech.graph
@@ -279,6 +323,7 @@ class BatchPlan:
             raise UsageError("qs must be finite (no NaN or inf)")
         rows, centres = self.gather(q)
         nrows = self.normalise(rows, centres)
+        self._cache: dict = {}
         n = q.shape[0]
         limb_c = [self.limb_constraint(k, nrows, tol) for k in range(len(self.limbs))]
         c_orders = np.stack([m.sum(axis=1) for _, m in limb_c], axis=1)
@@ -339,27 +384,42 @@ class BatchPlan:
         n = nrows.shape[0]
         locked_by_limb: dict[int, list[int]] = {}
         trans, perps = [], []
+        extra: dict[int, list[np.ndarray]] = {}
         for _name, k, ei in self.act_limb:
             row = self.edge_rows[ei].start
             locked_by_limb.setdefault(k, []).append(row)
-            wb, wm = self.limb_constraint(k, nrows, tol, locked=[row])
-            cb, cm = limb_c[k]
-            w_rows, c_rows = _masked(wb, wm), _masked(cb, cm)
-            # dim W = dim C + 1: P_W − P_C = Se⊥ Se⊥ᵀ; its largest column, normalised, is Se⊥.
-            dp = np.einsum("nki,nkj->nij", w_rows, w_rows) - np.einsum("nki,nkj->nij",
-                                                                        c_rows, c_rows)
-            col = np.argmax(np.einsum("nii->ni", dp), axis=1)
-            v = np.take_along_axis(dp, col[:, None, None], axis=2)[..., 0]
-            nv = np.linalg.norm(v, axis=-1, keepdims=True)
-            ok = nv > max(tol, 1e-12) * 10.0
-            perp = np.divide(v, nv, out=np.zeros_like(v), where=ok)
+            if self.limbs[k][1]:
+                perp = self._dual(k, row, nrows, tol)
+                extra.setdefault(k, []).append(perp)
+            else:
+                wb, wm = self.limb_constraint(k, nrows, tol, locked=[row])
+                cb, cm = limb_c[k]
+                w_rows, c_rows = _masked(wb, wm), _masked(cb, cm)
+                # dim W = dim C + 1: P_W − P_C = Se⊥ Se⊥ᵀ; its largest column, normalised.
+                dp = np.einsum("nki,nkj->nij", w_rows, w_rows) - np.einsum("nki,nkj->nij",
+                                                                            c_rows, c_rows)
+                col = np.argmax(np.einsum("nii->ni", dp), axis=1)
+                v = np.take_along_axis(dp, col[:, None, None], axis=2)[..., 0]
+                nv = np.linalg.norm(v, axis=-1, keepdims=True)
+                ok = nv > max(tol, 1e-12) * 10.0
+                perp = np.divide(v, nv, out=np.zeros_like(v), where=ok)
             sa = nrows[:, row]
             sa = sa / np.linalg.norm(sa, axis=-1, keepdims=True)
             trans.append(np.abs(np.einsum("nd,nd->n", sa, _swap(perp))))
             perps.append(perp)
-        lc = [self.limb_constraint(k, nrows, tol, locked_by_limb[k]) if k in locked_by_limb
-              else limb_c[k] for k in range(len(self.limbs))]
-        lstack = np.concatenate([_masked(b, m) for b, m in lc], axis=1)
+        lc = []
+        for k in range(len(self.limbs)):
+            if k in locked_by_limb and self.limbs[k][1]:
+                # Locked serial limb: its constraints plus the elimination screws of its locked
+                # joints span the reciprocal of its other joints.
+                b, m = limb_c[k]
+                lc.append((np.concatenate([_masked(b, m), np.stack(extra[k], axis=1)], axis=1),
+                           None))
+            elif k in locked_by_limb:
+                lc.append(self.limb_constraint(k, nrows, tol, locked_by_limb[k]))
+            else:
+                lc.append(limb_c[k])
+        lstack = np.concatenate([b if m is None else _masked(b, m) for b, m in lc], axis=1)
         lsv = np.linalg.svd(lstack, compute_uv=False)
         lrank = np.where(lsv[:, 0] > 0, np.sum(lsv > tol * lsv[:, :1], axis=1), 0)
         locked = 6 - lrank
