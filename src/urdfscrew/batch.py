@@ -101,6 +101,9 @@ class BatchResult:
         inverse, direct, constraint, underactuated: bools.
         limb_constraint_orders: shape (N, limbs).
         generic_constraint_order: the value used.
+        tol: the rank tolerance used.
+        stack_singular_values: shape (N, m): singular values of the stacked limb constraint
+            bases (normalised frame), behind the platform constraint order and the CS index.
     """
 
     dof: np.ndarray
@@ -120,6 +123,7 @@ class BatchResult:
     limb_constraint_orders: np.ndarray
     generic_constraint_order: int
     tol: float
+    stack_singular_values: np.ndarray
 
     def to_dict(self) -> dict:
         """JSON-ready form (lists)."""
@@ -127,6 +131,25 @@ class BatchResult:
         for k, v in self.__dict__.items():
             out[k] = v.tolist() if isinstance(v, np.ndarray) else v
         return out
+
+
+def _cs_index(sv: np.ndarray, generic: int) -> np.ndarray:
+    """``σ_g / σ_1`` per row of ``sv`` (N, m); 1 for g = 0, 0 when fewer than g values."""
+    n = sv.shape[0]
+    if generic <= 0:
+        return np.ones(n)
+    if sv.shape[1] < generic:
+        return np.zeros(n)
+    top = sv[:, 0]
+    return np.where(top > 0, sv[:, generic - 1] / np.where(top > 0, top, 1.0), 0.0)
+
+
+def _pad(sv: np.ndarray, width: int) -> np.ndarray:
+    """Singular values padded with zeros to ``width`` columns (at least 6)."""
+    width = max(6, width)
+    out = np.zeros((sv.shape[0], width))
+    out[:, : min(width, sv.shape[1])] = sv[:, :width]
+    return out
 
 
 class BatchPlan:
@@ -304,7 +327,8 @@ class BatchPlan:
     # -- the analysis ------------------------------------------------------------------------
     def analyse(self, qs: object, tol: float | None = None,
                 generic_constraint_order: int | None = None,
-                generic_limb_orders: Sequence[int] | None = None) -> BatchResult:
+                generic_limb_orders: Sequence[int] | None = None,
+                chunk: int = 2048) -> BatchResult:
         """Analyse configurations ``qs`` (N, nq), already assembled.
 
         Args:
@@ -314,6 +338,7 @@ class BatchPlan:
                 singularities (default: the largest in the batch).
             generic_limb_orders: per limb, the motion order away from singularities; a limb
                 below it is an inverse singularity (default: not checked).
+            chunk: configurations per batched pass (bounds the memory).
         """
         tol = _check_tol(DEFAULT_TOL if tol is None else tol)
         q = np.asarray(qs, dtype=float)
@@ -321,6 +346,25 @@ class BatchPlan:
             raise UsageError(f"qs must have shape (N, {self.mech.model.nq}), got {q.shape}")
         if not np.all(np.isfinite(q)):
             raise UsageError("qs must be finite (no NaN or inf)")
+        parts = [self._analyse_chunk(q[i: i + chunk], tol, generic_constraint_order,
+                                     generic_limb_orders) for i in range(0, q.shape[0], chunk)]
+        if not parts:
+            raise UsageError("qs holds no configuration")
+        fields = {}
+        for name in BatchResult.__dataclass_fields__:
+            vals = [getattr(p, name) for p in parts]
+            fields[name] = np.concatenate(vals) if isinstance(vals[0], np.ndarray) else vals[0]
+        generic = (max(p.generic_constraint_order for p in parts)
+                   if generic_constraint_order is None else int(generic_constraint_order))
+        fields["generic_constraint_order"] = generic
+        fields["index_constraint"] = _cs_index(fields["stack_singular_values"], generic)
+        fields["constraint"] = fields["constraint_order"] < generic
+        if self.actuators:
+            fields["underactuated"] = np.full(q.shape[0], len(self.act_limb) < 6 - generic)
+        return BatchResult(**fields)
+
+    def _analyse_chunk(self, q: np.ndarray, tol: float, generic_constraint_order: int | None,
+                       generic_limb_orders: Sequence[int] | None) -> BatchResult:
         rows, centres = self.gather(q)
         nrows = self.normalise(rows, centres)
         self._cache: dict = {}
@@ -339,13 +383,7 @@ class BatchPlan:
         lie = self._lie_closed(motion, mm, tol)
         generic = int(c_order.max()) if generic_constraint_order is None \
             else int(generic_constraint_order)
-        if generic <= 0:
-            cs_index = np.ones(n)
-        elif sv_stack.shape[1] < generic:
-            cs_index = np.zeros(n)
-        else:
-            cs_index = np.where(sv_stack[:, 0] > 0, sv_stack[:, generic - 1] /
-                                np.where(sv_stack[:, 0] > 0, sv_stack[:, 0], 1.0), 0.0)
+        cs_index = _cs_index(sv_stack, generic)
         nan = np.full(n, np.nan)
         res = dict(locked_dof=np.full(n, -1), index_inverse=nan.copy(), index_direct=nan.copy(),
                    inverse=np.zeros(n, bool), direct=np.zeros(n, bool),
@@ -359,7 +397,8 @@ class BatchPlan:
                            c_orders.sum(axis=1) - c_order, lie, res["locked_dof"],
                            res["index_inverse"], res["index_direct"], cs_index,
                            res["inverse"], res["direct"], c_order < generic,
-                           res["underactuated"], c_orders, generic, tol)
+                           res["underactuated"], c_orders, generic, tol,
+                           _pad(sv_stack, stack.shape[1] if stack.shape[1] < 6 else 6))
 
     def _lie_closed(self, motion, mask, tol):
         n = motion.shape[0]
