@@ -26,7 +26,7 @@ def random_configurations(mech, n, seed):
 @pytest.mark.parametrize("name", MODELS)
 def test_batched_equals_per_configuration(name):
     mech = us.load(name)
-    qs = random_configurations(mech, 5, seed=hash(name) % 1000)
+    qs = random_configurations(mech, 5, seed=MODELS.index(name))
     b = analyse_batch(mech, qs)
     for i, q in enumerate(qs):
         a = us.analyse(mech, us.Configuration(q, 0.0), finite=False,
