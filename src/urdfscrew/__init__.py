@@ -21,6 +21,7 @@ from .errors import (
 from .loading import load
 from .mechanism import Configuration, JointScrew, Mechanism
 from .mobility import LimbMobility, MobilityResult, lie_bracket, platform_mobility
+from .pictures import draw, plot_sweep
 from .screw_systems import DEFAULT_TOL, Scale, ScrewSystem
 from .screws import Screw, couple, line, reciprocal_product, screw
 from .sweeps import Path, SweepEvent, SweepResult, linear_path, read_trajectory, sweep
@@ -53,12 +54,14 @@ __all__ = [
     "analyse",
     "assemble",
     "couple",
+    "draw",
     "lie_bracket",
     "line",
     "linear_path",
     "load",
     "pairs",
     "platform_mobility",
+    "plot_sweep",
     "read_description",
     "read_trajectory",
     "reciprocal_product",

@@ -353,6 +353,9 @@ def read_description(text: str | bytes, source: str, args: dict[str, str] | None
     acts = []
     for el in root.findall("actuator"):
         jn = el.get("joint")
+        if not jn:
+            raise ModelError("an <actuator> has no joint attribute; write <actuator joint=NAME/>",
+                             source)
         if jn not in movable:
             raise ModelError(f"<actuator joint='{jn}'>: expected a movable, non-mimic tree joint"
                              " (revolute, continuous or prismatic)", source)

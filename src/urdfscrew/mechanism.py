@@ -247,8 +247,13 @@ class Mechanism:
         return self.model.getJointId(joint)
 
     def check_q(self, q: object) -> np.ndarray:
-        """Validate a configuration vector (shape (nq,), finite)."""
-        arr = np.asarray(q, dtype=float).reshape(-1)
+        """Validate a configuration vector (shape (nq,), finite); a Configuration gives its q."""
+        if isinstance(q, Configuration):
+            q = q.q
+        try:
+            arr = np.asarray(q, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise UsageError(f"q must be {self.model.nq} numbers, got {q!r}") from None
         if arr.shape != (self.model.nq,):
             raise UsageError(f"q has {arr.size} values; this model needs {self.model.nq}"
                              f" (joints: {', '.join(self.joint_names)})")
