@@ -66,8 +66,17 @@ class Path:
         object.__setattr__(self, "values", v)
 
     def at(self, t: float) -> np.ndarray:
-        """Values at parameter ``t`` (linear interpolation)."""
-        return np.array([np.interp(t, self.t, col) for col in self.values.T])
+        """Values at parameter ``t`` (linear interpolation; clamped to the ends)."""
+        ts = self.t
+        i = int(np.searchsorted(ts, t, side="right")) - 1
+        if i < 0:
+            return self.values[0].copy()
+        if i >= ts.size - 1:
+            return self.values[-1].copy()
+        if t == ts[i]:
+            return self.values[i].copy()
+        w = (t - ts[i]) / (ts[i + 1] - ts[i])
+        return (1.0 - w) * self.values[i] + w * self.values[i + 1]
 
 
 def linear_path(kind: str, start: Sequence[float], end: Sequence[float], steps: int = 50,
