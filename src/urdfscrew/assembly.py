@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .description import LoopJointSpec
+from .description import MAX_COORDINATE, LoopJointSpec
 from .errors import AssemblyError, UsageError
 from .loop_joints import EQUATIONS, residual_and_jacobian
 from .mechanism import Configuration, Mechanism
@@ -102,6 +102,9 @@ def pose_se3(pose: object) -> pin.SE3:
     arr = np.asarray(pose, dtype=float)
     if not np.all(np.isfinite(arr)):
         raise UsageError("pose must be finite (no NaN or inf)")
+    if arr.size and float(np.abs(arr).max()) > MAX_COORDINATE:
+        raise UsageError(f"pose values must lie within ±{MAX_COORDINATE:g} (length units and"
+                         f" radians), got {float(np.abs(arr).max()):g}")
     if arr.shape == (4, 4):
         rot = arr[:3, :3]
         if (not np.allclose(arr[3], [0.0, 0.0, 0.0, 1.0], atol=1e-9)
@@ -134,6 +137,9 @@ def _held(mech: Mechanism, actuators: object, q: np.ndarray) -> list[str]:
         v = float(val)
         if not np.isfinite(v):
             raise UsageError(f"actuator value for '{name}' must be finite")
+        if abs(v) > MAX_COORDINATE:
+            raise UsageError(f"actuator value for '{name}' must lie within ±{MAX_COORDINATE:g},"
+                             f" got {v:g}")
         mech.set_joint_value(q, name, v)
         held.append(name)
     return held
@@ -224,7 +230,7 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
             if mu > 1e8:
                 break
     residuals = {name: float(np.linalg.norm(eq.residual[s])) for name, s in eq.slices.items()}
-    if err > thresh:
+    if not err <= thresh:  # also a NaN residual: never return it as assembled
         worst = max(residuals, key=residuals.get) if residuals else "?"
         what = "reach the pose" if worst == "pose" else f"close loop '{worst}'"
         raise AssemblyError(

@@ -21,6 +21,7 @@ floating base has no place in a mechanism fixed to its base. Every check raises
 from __future__ import annotations
 
 import math
+import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 
@@ -36,6 +37,8 @@ LOOP_JOINT_TYPES = (
 _AXIS_NEEDED = ("revolute", "continuous", "prismatic", "cylindrical", "universal", "planar")
 #: Largest coordinate accepted in xyz/rpy/axis attributes (model units).
 MAX_COORDINATE = 1e9
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+_NON_FINITE = re.compile(r"[+-]?(?:nan|inf|infinity)", re.IGNORECASE)
 
 
 @dataclass(frozen=True)
@@ -123,10 +126,11 @@ def _numbers(text: str | None, n: int, what: str, src: str, default=None) -> tup
             raise ModelError(f"{what} is missing; expected {n} numbers", src)
         return tuple(default)
     parts = text.split()
-    try:
-        vals = tuple(float(p) for p in parts)
-    except ValueError:
-        raise ModelError(f"{what}='{text}' is not {n} numbers", src) from None
+    # Plain decimal numbers only, as urdfdom reads them: Python's float() would also take
+    # "1_000", non-ASCII digits or "0x1p3", which Pinocchio refuses or reads differently.
+    if not all(_NUMBER.fullmatch(p) or _NON_FINITE.fullmatch(p) for p in parts):
+        raise ModelError(f"{what}='{text}' is not {n} numbers", src)
+    vals = tuple(float(p) for p in parts)
     if len(vals) != n:
         raise ModelError(f"{what}='{text}' must have {n} numbers, has {len(vals)}", src)
     if not all(math.isfinite(v) for v in vals):
@@ -181,6 +185,9 @@ def _tree_joints(root: ET.Element, links: list[str], src: str) -> list[JointSpec
             raise ModelError(f"duplicate joint name '{name}'", src)
         names.add(name)
         jtype = el.get("type")
+        if jtype is None:
+            raise ModelError(f"joint '{name}' has no type attribute; expected one of "
+                             + ", ".join(TREE_JOINT_TYPES), src)
         if jtype == "planar":
             raise ModelError(
                 f"joint '{name}': URDF planar joints are not supported (Pinocchio ignores their"
@@ -205,6 +212,11 @@ def _tree_joints(root: ET.Element, links: list[str], src: str) -> list[JointSpec
         ax = el.find("axis")
         axis = (1.0, 0.0, 0.0)
         if jtype != "fixed":
+            if ax is not None and ax.get("xyz") is None:
+                # urdfdom reads <axis/> without xyz as the zero vector (not the default 1 0 0)
+                raise ModelError(f"joint '{name}': <axis> has no xyz attribute; write"
+                                 " <axis xyz=\"x y z\"/> (or omit <axis> for the URDF default"
+                                 " 1 0 0)", src)
             axis = _unit_axis(None if ax is None else ax.get("xyz"), f"joint '{name}' axis", src,
                               (1.0, 0.0, 0.0))
         mimic = None
@@ -241,10 +253,11 @@ def _check_tree(links: list[str], joints: list[JointSpec], src: str) -> str:
                 stack.append(c)
     missing = [ln for ln in links if ln not in seen]
     if missing:
-        cyc = [ln for ln in missing if ln in parent_of]
+        cyc = _cycle([ln for ln in missing if ln in parent_of], parent_of, joints)
         if len(roots) == 1 and cyc:
-            raise ModelError(f"the joints form a cycle through link '{cyc[0]}'; close loops with"
-                             " <loop_joint>", src)
+            raise ModelError(f"the joints form a cycle through link '{cyc[0][0]}' (joints "
+                             + ", ".join(j for _, j in cyc) + "); close loops with <loop_joint>",
+                             src)
         raise ModelError(
             f"link '{missing[0]}' is not connected to the tree rooted at '{roots[0]}'; every link"
             " must be reached by tree joints from the root", src)
@@ -259,6 +272,21 @@ def _check_tree(links: list[str], joints: list[JointSpec], src: str) -> str:
     return roots[0]
 
 
+def _cycle(starts: list[str], parent_of: dict[str, str], joints: list[JointSpec]
+           ) -> list[tuple[str, str]]:
+    """A cycle of parent links reached from ``starts``: ``(link, joint to its parent)`` pairs."""
+    parent_link = {j.name: j.parent for j in joints}
+    for start in starts:
+        path: list[str] = []
+        link: str | None = start
+        while link is not None and link in parent_of and link not in path:
+            path.append(link)
+            link = parent_link[parent_of[link]]
+        if link is not None and link in path:
+            return [(ln, parent_of[ln]) for ln in path[path.index(link):]]
+    return []
+
+
 def _loop_joints(root: ET.Element, links: list[str], tree_names: set[str], src: str):
     out: list[LoopJointSpec] = []
     names = set(tree_names)
@@ -270,6 +298,9 @@ def _loop_joints(root: ET.Element, links: list[str], tree_names: set[str], src: 
             raise ModelError(f"loop_joint name '{name}' is already used by another joint", src)
         names.add(name)
         ltype = el.get("type")
+        if ltype is None:
+            raise ModelError(f"loop_joint '{name}' has no type attribute; expected one of "
+                             + ", ".join(LOOP_JOINT_TYPES), src)
         if ltype not in LOOP_JOINT_TYPES:
             raise ModelError(f"loop_joint '{name}' has type '{ltype}'; expected one of "
                              + ", ".join(LOOP_JOINT_TYPES), src)
@@ -357,8 +388,11 @@ def read_description(text: str | bytes, source: str, args: dict[str, str] | None
             raise ModelError("an <actuator> has no joint attribute; write <actuator joint=NAME/>",
                              source)
         if jn not in movable:
+            names = [j.name for j in joints if j.name in movable]
             raise ModelError(f"<actuator joint='{jn}'>: expected a movable, non-mimic tree joint"
-                             " (revolute, continuous or prismatic)", source)
+                             " (revolute, continuous or prismatic): "
+                             + (", ".join(names[:12]) + (" ..." if len(names) > 12 else "")
+                                or "the model has none"), source)
         if jn in acts:
             raise ModelError(f"<actuator joint='{jn}'> is listed twice", source)
         acts.append(jn)

@@ -14,13 +14,18 @@ relative to it. The **centre** of decisions is that centroid at the configuratio
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import contextlib
+import os
+import sys
+import tempfile
+import threading
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
 
-from .description import LoopJointSpec, MechanismDescription, read_description
+from .description import MAX_COORDINATE, LoopJointSpec, MechanismDescription, read_description
 from .errors import ModelError, UsageError
 from .kinematic_graph import Edge, KinematicGraph, Limb, solve_motion, split_limbs
 from .loop_joints import dof_labels, placement, screw_rows
@@ -70,6 +75,47 @@ class JointScrew:
     mimics: tuple[str, float] | None = None
 
 
+class _Console:
+    text = ""
+
+
+_CONSOLE_LOCK = threading.Lock()  # fd 2 is process-wide: one capture at a time
+
+
+@contextlib.contextmanager
+def _captured_stderr() -> Iterator[_Console]:
+    """Capture what native code writes to file descriptor 2 (urdfdom's console messages)."""
+    console = _Console()
+    with _CONSOLE_LOCK:
+        try:
+            sys.stderr.flush()
+            saved = os.dup(2)
+        except (OSError, ValueError, AttributeError):  # no usable fd 2: nothing to capture
+            yield console
+            return
+        with tempfile.TemporaryFile() as tmp:
+            os.dup2(tmp.fileno(), 2)
+            try:
+                yield console
+            finally:
+                os.dup2(saved, 2)
+                os.close(saved)
+                tmp.seek(0)
+                console.text = tmp.read().decode("utf-8", "replace")
+
+
+def _console_errors(text: str) -> list[str]:
+    """The distinct messages of urdfdom's ``Error:`` lines (without their ``at line`` lines)."""
+    out: list[str] = []
+    for line in text.splitlines():
+        msg = line.strip()
+        if msg.startswith("Error:"):
+            msg = " ".join(msg[len("Error:"):].split())
+            if msg and msg not in out:
+                out.append(msg)
+    return out
+
+
 class Mechanism:
     """A closed- or open-chain mechanism.
 
@@ -111,11 +157,22 @@ class Mechanism:
     @classmethod
     def from_description(cls, desc: MechanismDescription) -> Mechanism:
         """Build the Pinocchio model of a validated description."""
-        try:
-            model = pin.buildModelFromXML(desc.urdf)
-        except Exception as exc:  # Pinocchio raises RuntimeError/ValueError on bad URDF
-            msg = " ".join(str(exc).split())
-            raise ModelError(f"Pinocchio cannot read the URDF: {msg}", desc.source) from None
+        # urdfdom reports what it refuses on the process's stderr (several lines per problem,
+        # outside Python): capture it and put it in the one-line error instead.
+        failure = None
+        with _captured_stderr() as console:
+            try:
+                model = pin.buildModelFromXML(desc.urdf)
+            except Exception as exc:  # Pinocchio raises RuntimeError/ValueError on bad URDF
+                failure = " ".join(str(exc).split())
+        errors = _console_errors(console.text)
+        if failure is not None or errors:
+            # An urdfdom error with a model built anyway (e.g. a malformed <inertial>, replaced
+            # by zeros) is refused too: the file is not valid URDF.
+            msg = "; ".join(errors[:3]) or failure
+            raise ModelError(f"Pinocchio cannot read the URDF: {msg}", desc.source)
+        if console.text:
+            sys.stderr.write(console.text)
         mimic = {j.name: j.mimic for j in desc.joints if j.mimic is not None}
         return cls(model, desc.loop_joints, desc.base, desc.platform, desc.actuators, mimic,
                    name=desc.source, description=desc)
@@ -259,6 +316,9 @@ class Mechanism:
                              f" (joints: {', '.join(self.joint_names)})")
         if not np.all(np.isfinite(arr)):
             raise UsageError("q must be finite (no NaN or inf)")
+        if arr.size and float(np.abs(arr).max()) > MAX_COORDINATE:
+            raise UsageError(f"q values must lie within ±{MAX_COORDINATE:g} (radians and length"
+                             f" units), got {float(np.abs(arr).max()):g}")
         return arr
 
     # -- kinematics -------------------------------------------------------------------------

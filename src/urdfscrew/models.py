@@ -113,6 +113,10 @@ def resolve_model(name_or_path: str) -> ModelSource:
         if p.is_dir():
             raise ModelError("is a directory; expected a .urdf or .urdf.xacro file", text)
         if not p.exists():
+            for parent in p.parents:
+                if parent.exists() and not parent.is_dir():
+                    raise ModelError(f"cannot read the file: '{parent}' is not a directory",
+                                     text)
             raise ModelError("no such file; expected a .urdf or .urdf.xacro file, or a model"
                              " name (see 'urdfscrew models')", text)
         return ModelSource(text, p, p.suffix == ".xacro")

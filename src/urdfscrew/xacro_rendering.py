@@ -113,6 +113,13 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None)
         if isinstance(inner, ModelError):  # our $(find) refusal, wrapped by xacro
             raise inner from None
         msg = " ".join(str(exc).split()) or type(exc).__name__
+        e: BaseException | None = exc
+        for _ in range(20):  # xacro writes "<class '...'>: message message" for $(env) etc.
+            e = getattr(e, "exc", None)
+            if e is None:
+                break
+            doubled = " ".join(f"{type(e)}: {e} {e}".split())
+            msg = msg.replace(doubled, " ".join(str(e).split()))
         if inner is not None:  # xacro wraps ArgException in XacroException(exc=...)
             msg = f"undefined xacro argument '{inner}': pass it as {inner}:=VALUE"
         raise ModelError(f"xacro error: {msg}", str(p)) from exc

@@ -1,0 +1,936 @@
+"""A generated corpus of malformed inputs for urdfscrew, and a driver running them in one process.
+
+Every case is *generated* by mutating a valid base (the rendered 3-RPS, 3-UPU and 3-RRR URDFs,
+the bundled ``.urdf.xacro`` sources, or a valid command line): each generator walks the joints,
+links, attributes or byte offsets of its base, so the corpus grows with the bases. A case
+records the files to write, the command line, the exit code urdfscrew must give (2 usage, 1
+input or analysis failure), the substrings its one-line message must contain (the file or
+argument at fault, the element, what is accepted), and how the library is called on the same
+input (``lib``; None for argparse-only errors).
+
+``python tests/bad_inputs.py`` is the driver used by test_bad_input.py: it reads
+``{"root": DIR, "cases": [[id, argv], ...]}`` on stdin and, for each case, sets a fresh
+``sys.argv`` and calls ``urdfscrew.cli.main()`` (the code path of ``python -m urdfscrew``) with
+file descriptors 1 and 2 redirected, so that output written by native code (urdfdom) is caught
+too; it prints one JSON line per case: ``{"id", "code", "stdout", "stderr"}``.
+"""
+
+from __future__ import annotations
+
+import functools
+import gzip
+import os
+import random
+import re
+import xml.etree.ElementTree as ET
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+#: Where the bundled models live (the source tree; the tests run from it).
+MODELS = Path(__file__).resolve().parents[1] / "models"
+#: A pose path and a figure path that are valid, for sweep/draw variants.
+SWEEP_OK = ("--from-pose", "0", "0", "0.35", "0", "0", "0", "--to-pose", "0", "0", "0.36", "0",
+            "0", "0", "--steps", "2", "--quiet")
+NO_FIN = ("--no-finite",)
+
+
+@dataclass(frozen=True)
+class Case:
+    """One malformed input.
+
+    Attributes:
+        id: unique, ``category/detail``.
+        category: the kind of fault (the subprocess sample takes a few of each).
+        argv: the command line after ``urdfscrew``; ``{dir}`` stands for the case folder.
+        code: the exit code urdfscrew must give.
+        names: substrings the error message must contain (``{dir}`` substituted).
+        files: (relative path, bytes) to write into the case folder; a ``None`` content makes
+            a directory, ``b"<copy models>"`` copies the bundled models folder there.
+        lib: ``lib(case_dir)`` calls the library on the same input and must raise; None when
+            the fault exists only on the command line (argparse types, conflicts).
+        same_message: the library message must equal the CLI's (the load path).
+        chmod: a relative path to ``chmod 000``.
+    """
+
+    id: str
+    category: str
+    argv: tuple[str, ...]
+    code: int
+    names: tuple[str, ...] = ()
+    files: tuple[tuple[str, bytes | None], ...] = ()
+    lib: Callable[[Path], object] | None = field(default=None, compare=False)
+    same_message: bool = True
+    chmod: str | None = None
+
+    def argv_in(self, d: Path) -> list[str]:
+        return [a.replace("{dir}", str(d)) for a in self.argv]
+
+    def names_in(self, d: Path) -> list[str]:
+        return [n.replace("{dir}", str(d)) for n in self.names]
+
+
+# ------------------------------------------------------------------------------------------
+# Bases
+# ------------------------------------------------------------------------------------------
+@functools.cache
+def rendered(model: str) -> str:
+    """The URDF text of a bundled model with its default arguments (valid)."""
+    from urdfscrew.models import read_model_text, resolve_model
+
+    return read_model_text(resolve_model(model))
+
+
+def mutate(model: str, fn: Callable[[ET.Element], object]) -> bytes:
+    """The rendered model with ``fn`` applied to its parsed root."""
+    root = ET.fromstring(rendered(model))
+    fn(root)
+    return ET.tostring(root, encoding="unicode").encode()
+
+
+def joints(model: str) -> list[tuple[str, str]]:
+    """(name, type) of the tree joints of a rendered model, in file order."""
+    return [(j.get("name"), j.get("type")) for j in ET.fromstring(rendered(model)).iter("joint")]
+
+
+def links(model: str) -> list[str]:
+    return [ln.get("name") for ln in ET.fromstring(rendered(model)).iter("link")]
+
+
+def loop_joints(model: str) -> list[str]:
+    return [j.get("name") for j in ET.fromstring(rendered(model)).iter("loop_joint")]
+
+
+def find(root: ET.Element, tag: str, name: str) -> ET.Element:
+    return next(e for e in root.iter(tag) if e.get("name") == name)
+
+
+def children_of(model: str) -> dict[str, list[str]]:
+    out: dict[str, list[str]] = {}
+    for j in ET.fromstring(rendered(model)).iter("joint"):
+        out.setdefault(j.find("parent").get("link"), []).append(j.find("child").get("link"))
+    return out
+
+
+def _lib_load(rel: str, args: dict | None = None):
+    """The library path of ``urdfscrew analyse FILE``: load, then analyse (assembles)."""
+
+    def call(d: Path):
+        import urdfscrew as us
+
+        mech = us.load(f"{d}/{rel}" if rel else "", args)  # the very string of argv
+        return us.analyse(mech, finite=False)
+
+    return call
+
+
+def _file_case(cid: str, cat: str, content: bytes, names: tuple[str, ...], code: int = 1,
+               name: str = "model.urdf") -> Case:
+    return Case(cid, cat, ("analyse", f"{{dir}}/{name}"), code,
+                (f"{{dir}}/{name}", *names), ((name, content),), _lib_load(name))
+
+
+# ------------------------------------------------------------------------------------------
+# Generators of file faults (plain URDF)
+# ------------------------------------------------------------------------------------------
+def gen_empty() -> Iterator[Case]:
+    for k, text in enumerate([b"", b"   \n", b"\n\n\t\n", b"\r\n"]):
+        yield _file_case(f"empty/{k}", "empty", text, ("the file is empty", "expected URDF"))
+
+
+def gen_binary() -> Iterator[Case]:
+    rng = random.Random(1)
+    yield _file_case("binary/all-bytes", "binary", bytes(range(256)), ("not a text file",))
+    for k, n in enumerate([16, 300, 4096]):
+        data = b"\xff" + bytes(rng.randrange(256) for _ in range(n))
+        yield _file_case(f"binary/random-{k}", "binary", data, ("not a text file",))
+    yield _file_case("binary/utf16", "binary", rendered("3rps").encode("utf-16"),
+                     ("not a text file",))
+    yield _file_case("binary/gzip", "binary", gzip.compress(rendered("3rps").encode(), mtime=0),
+                     ("not a text file",))
+    yield _file_case("binary/nul", "binary", b"\x00\x00<robot name='x'/>", ("malformed XML",))
+    yield _file_case("binary/latin1", "binary", "<robot name='caf\xe9'/>".encode("latin-1"),
+                     ("not a text file",))
+
+
+def gen_truncated() -> Iterator[Case]:
+    text = rendered("3rps").encode()
+    end = text.rindex(b"</robot>")  # any cut before the closing tag leaves malformed XML
+    rng = random.Random(2)
+    offsets = sorted({1, 2, 10, end - 1, end, *range(50, end, end // 30),
+                      *(rng.randrange(1, end) for _ in range(10))})
+    for off in offsets:
+        yield _file_case(f"truncated/at-{off}", "truncated", text[:off], ("malformed XML",))
+
+
+def gen_wrong_root() -> Iterator[Case]:
+    body = rendered("3rps")
+    for tag in ["sdf", "urdf", "Robot", "html", "model"]:
+        text = re.sub(r"<robot\b", f"<{tag}", body, count=1).replace("</robot>", f"</{tag}>")
+        yield _file_case(f"root/{tag}", "root", text.encode(),
+                         (f"the root element is <{tag}>", "expected <robot>"))
+    text = body.replace('<robot name="3rps"', '<robot xmlns="http://example.com/ns" name="3rps"')
+    yield _file_case("root/namespaced", "root", text.encode(), ("expected <robot>",))
+
+
+def gen_duplicates() -> Iterator[Case]:
+    for ln in links("3rps"):
+        content = mutate("3rps", lambda r, ln=ln: r.append(ET.fromstring(
+            ET.tostring(find(r, "link", ln)))))
+        yield _file_case(f"duplicate/link-{ln}", "duplicate", content,
+                         (f"duplicate link name '{ln}'",))
+    for jn, _ in joints("3rps"):
+        content = mutate("3rps", lambda r, jn=jn: r.append(ET.fromstring(
+            ET.tostring(find(r, "joint", jn)))))
+        yield _file_case(f"duplicate/joint-{jn}", "duplicate", content,
+                         (f"duplicate joint name '{jn}'",))
+    for lj in loop_joints("3rps"):
+        content = mutate("3rps", lambda r, lj=lj: find(r, "loop_joint", lj).set("name", "P1"))
+        yield _file_case(f"duplicate/loop-joint-{lj}", "duplicate", content,
+                         ("loop_joint name 'P1' is already used",))
+
+
+def gen_missing_links() -> Iterator[Case]:
+    for jn, _ in joints("3rps"):
+        for role in ("parent", "child"):
+            content = mutate("3rps", lambda r, jn=jn, role=role: find(r, "joint", jn).find(
+                role).set("link", "ghost_link"))
+            yield _file_case(f"missing-link/{jn}-{role}", "missing-link", content,
+                             (f"joint '{jn}': {role} link 'ghost_link' does not exist",))
+    for jn, _ in joints("3rps")[:3]:
+        content = mutate("3rps", lambda r, jn=jn: find(r, "joint", jn).remove(
+            find(r, "joint", jn).find("parent")))
+        yield _file_case(f"missing-link/{jn}-no-parent-element", "missing-link", content,
+                         (f"joint '{jn}' needs <parent link=...> and <child link=...>",))
+        content = mutate("3rps", lambda r, jn=jn: find(r, "joint", jn).find("child").attrib.pop(
+            "link"))
+        yield _file_case(f"missing-link/{jn}-child-without-link", "missing-link", content,
+                         (f"joint '{jn}' needs <parent link=...> and <child link=...>",))
+
+
+def gen_two_parents() -> Iterator[Case]:
+    js = [jn for jn, _ in joints("3rps")]
+    for k, jn in enumerate(js):
+        other = js[(k + 1) % len(js)]
+
+        def fn(r, jn=jn, other=other):
+            find(r, "joint", jn).find("child").set(
+                "link", find(r, "joint", other).find("child").get("link"))
+
+        root = ET.fromstring(mutate("3rps", fn))
+        child = find(root, "joint", jn).find("child").get("link")
+        yield _file_case(f"two-parents/{jn}", "two-parents", mutate("3rps", fn),
+                         (f"link '{child}' has two parents", jn, other, "<loop_joint>"))
+
+
+def gen_cycles() -> Iterator[Case]:
+    kids = children_of("3rps")
+    for jn, _ in joints("3rps"):
+        root = ET.fromstring(rendered("3rps"))
+        child = find(root, "joint", jn).find("child").get("link")
+        grand = kids.get(child, [])
+        if not grand:
+            continue
+        content = mutate("3rps", lambda r, jn=jn, g=grand[0]: find(r, "joint", jn).find(
+            "parent").set("link", g))
+        yield _file_case(f"cycle/{jn}-under-{grand[0]}", "cycle", content,
+                         ("the joints form a cycle through link", jn, "<loop_joint>"))
+    for jn, _ in joints("3rps")[:2]:
+        content = mutate("3rps", lambda r, jn=jn: find(r, "joint", jn).find("parent").set(
+            "link", find(r, "joint", jn).find("child").get("link")))
+        yield _file_case(f"cycle/{jn}-self", "cycle", content,
+                         ("the joints form a cycle through link", jn))
+
+
+BAD_NUMBERS = {  # kind -> (value, expected phrase)
+    "text": ("a b c", "is not 3 numbers"),
+    "nan": ("0 nan 0", "must be finite (no NaN or inf)"),
+    "inf": ("-inf 0 0", "must be finite (no NaN or inf)"),
+    "huge": ("0 0 1e300", "is out of range (|value| <= 1e+09)"),
+}
+ODD_NUMBERS = {  # accepted by Python's float(), refused by urdfdom: refused everywhere
+    "underscore": ("1_0 0 0", "is not 3 numbers"),
+    "unicode-digit": ("\uff11 0 0", "is not 3 numbers"),
+    "hex": ("0x1 0 0", "is not 3 numbers"),
+    "count": ("0 0", "must have 3 numbers, has 2"),
+    "comma": ("0,0,0", "is not 3 numbers"),
+}
+
+
+def gen_numbers() -> Iterator[Case]:
+    """Every joint in turn: non-numeric, NaN, inf and huge values in xyz, rpy and axis."""
+    for k, (jn, jt) in enumerate(joints("3rps")):
+        slots = [("origin", "xyz", "origin xyz"), ("origin", "rpy", "origin rpy")]
+        if jt != "fixed":
+            slots.append(("axis", "xyz", "axis"))
+        kinds = dict(BAD_NUMBERS)
+        odd = list(ODD_NUMBERS.items())[k % len(ODD_NUMBERS)]  # one odd spelling per joint
+        kinds[odd[0]] = odd[1]
+        for tag, attr, what in slots:
+            for kind, (value, phrase) in kinds.items():
+                content = mutate("3rps", lambda r, jn=jn, tag=tag, attr=attr, v=value: find(
+                    r, "joint", jn).find(tag).set(attr, v))
+                yield _file_case(f"numbers/{jn}-{tag}-{attr}-{kind}", "numbers", content,
+                                 (f"joint '{jn}' {what}='{value}'", phrase))
+    for lj in loop_joints("3rps"):
+        for tag in ("link1", "link2"):
+            for attr in ("xyz", "rpy"):
+                for kind, (value, phrase) in BAD_NUMBERS.items():
+                    content = mutate("3rps", lambda r, lj=lj, tag=tag, attr=attr, v=value: find(
+                        r, "loop_joint", lj).find(tag).set(attr, v))
+                    yield _file_case(f"numbers/{lj}-{tag}-{attr}-{kind}", "numbers", content,
+                                     (f"loop_joint '{lj}' {tag} {attr}='{value}'", phrase))
+
+
+def gen_axes() -> Iterator[Case]:
+    movable = [jn for jn, jt in joints("3rps") if jt != "fixed"]
+    for jn in movable:
+        content = mutate("3rps", lambda r, jn=jn: find(r, "joint", jn).find("axis").set(
+            "xyz", "0 0 0"))
+        yield _file_case(f"zero-axis/{jn}", "zero-axis", content,
+                         (f"joint '{jn}' axis='0 0 0' is a zero vector", "non-zero direction"))
+        # <axis/> without xyz: urdfdom gives Pinocchio a zero axis (a silent wrong answer
+        # before the check in description.py).
+        content = mutate("3rps", lambda r, jn=jn: find(r, "joint", jn).find("axis").attrib.pop(
+            "xyz"))
+        yield _file_case(f"axis-without-xyz/{jn}", "axis-without-xyz", content,
+                         (f"joint '{jn}': <axis> has no xyz attribute", "<axis xyz="))
+    content = mutate("3rps", lambda r: find(r, "joint", "R1").find("axis").set("xyz",
+                                                                                "1e-13 0 0"))
+    yield _file_case("zero-axis/R1-tiny", "zero-axis", content, ("joint 'R1' axis", "zero"))
+    for lj in loop_joints("3upu"):
+        for tag in ("axis", "axis2"):
+            content = mutate("3upu", lambda r, lj=lj, tag=tag: find(r, "loop_joint", lj).find(
+                tag).set("xyz", "0 0 0"))
+            yield _file_case(f"zero-axis/{lj}-{tag}", "zero-axis", content,
+                             (f"loop_joint '{lj}' {tag}='0 0 0' is a zero vector",))
+
+
+BAD_TYPES = ["ball", "floating", "planar", "", None, "Revolute", "screw"]
+
+
+def _type_phrase(t: str | None) -> str:
+    if t is None:
+        return "has no type attribute; expected one of revolute, continuous, prismatic, fixed"
+    if t == "floating":
+        return "floating joints are not supported"
+    if t == "planar":
+        return "URDF planar joints are not supported"
+    return f"has type '{t}'; expected one of revolute, continuous, prismatic, fixed"
+
+
+def gen_types() -> Iterator[Case]:
+    def set_type(r, jn, t):
+        el = find(r, "joint", jn)
+        if t is None:
+            el.attrib.pop("type")
+        else:
+            el.set("type", t)
+
+    pairs = [(jn, BAD_TYPES[k % len(BAD_TYPES)]) for k, (jn, _) in enumerate(joints("3rps"))]
+    pairs += [("R2", t) for t in BAD_TYPES]
+    for jn, t in dict.fromkeys(pairs):
+        content = mutate("3rps", lambda r, jn=jn, t=t: set_type(r, jn, t))
+        yield _file_case(f"joint-type/{jn}-{t!r}", "joint-type", content,
+                         (f"joint '{jn}'", _type_phrase(t)))
+
+
+AXIS_TYPES = ["revolute", "continuous", "prismatic", "cylindrical", "planar", "universal"]
+
+
+def gen_loop_joints() -> Iterator[Case]:
+    for lj in loop_joints("3rps"):
+        for tag in ("link1", "link2"):
+            content = mutate("3rps", lambda r, lj=lj, tag=tag: find(r, "loop_joint", lj).find(
+                tag).set("link", "ghost_link"))
+            yield _file_case(f"loop-joint/{lj}-{tag}-missing-link", "loop-joint", content,
+                             (f"loop_joint '{lj}': {tag} link 'ghost_link' does not exist",))
+            content = mutate("3rps", lambda r, lj=lj, tag=tag: find(r, "loop_joint", lj).remove(
+                find(r, "loop_joint", lj).find(tag)))
+            yield _file_case(f"loop-joint/{lj}-no-{tag}", "loop-joint", content,
+                             (f"loop_joint '{lj}' needs <{tag} link=... xyz=... rpy=...>",))
+        for t in ("ball", "gear", "Spherical"):
+            content = mutate("3rps", lambda r, lj=lj, t=t: find(r, "loop_joint", lj).set(
+                "type", t))
+            yield _file_case(f"loop-joint/{lj}-type-{t}", "loop-joint", content,
+                             (f"loop_joint '{lj}' has type '{t}'; expected one of", "spherical"))
+        content = mutate("3rps", lambda r, lj=lj: find(r, "loop_joint", lj).attrib.pop("type"))
+        yield _file_case(f"loop-joint/{lj}-no-type", "loop-joint", content,
+                         (f"loop_joint '{lj}' has no type attribute; expected one of",))
+        for t in AXIS_TYPES:  # a type that needs <axis>, without one
+            content = mutate("3rps", lambda r, lj=lj, t=t: find(r, "loop_joint", lj).set(
+                "type", t))
+            yield _file_case(f"loop-joint/{lj}-{t}-without-axis", "loop-joint", content,
+                             (f"loop_joint '{lj}' of type {t} needs <axis xyz=...>",))
+        content = mutate("3rps", lambda r, lj=lj: find(r, "loop_joint", lj).find("link1").set(
+            "link", "platform"))
+        yield _file_case(f"loop-joint/{lj}-to-itself", "loop-joint", content,
+                         (f"loop_joint '{lj}' joins link 'platform' to itself",))
+    content = mutate("3rps", lambda r: find(r, "loop_joint", "S2").attrib.pop("name"))
+    yield _file_case("loop-joint/no-name", "loop-joint", content,
+                     ("a <loop_joint> has no name attribute",))
+    for lj in loop_joints("3upu"):
+        content = mutate("3upu", lambda r, lj=lj: find(r, "loop_joint", lj).remove(
+            find(r, "loop_joint", lj).find("axis2")))
+        yield _file_case(f"loop-joint/{lj}-universal-without-axis2", "loop-joint", content,
+                         (f"loop_joint '{lj}' of type universal needs <axis2 xyz=...>",))
+        content = mutate("3upu", lambda r, lj=lj: find(r, "loop_joint", lj).find("axis").set(
+            "xyz", "x 1 0"))
+        yield _file_case(f"loop-joint/{lj}-axis-text", "loop-joint", content,
+                         (f"loop_joint '{lj}' axis='x 1 0' is not 3 numbers",))
+
+
+def gen_cannot_close() -> Iterator[Case]:
+    """Loops that cannot close: a limb too short to reach its platform joint.
+
+    (A universal loop joint whose axes are written parallel is not in the corpus: whether it
+    closes depends on the configuration; test_bad_input.py checks what happens.)
+    """
+    for lj, xyz in [("R2_platform", "5 0 0"), ("R2_platform", "0 50 0"),
+                    ("R3_platform", "1000 0 0"), ("R3_platform", "0 0 3")]:
+        content = mutate("3rrr", lambda r, lj=lj, xyz=xyz: find(r, "loop_joint", lj).find(
+            "link2").set("xyz", xyz))
+        yield _file_case(f"cannot-close/3rrr-{lj}-{xyz.replace(' ', '_')}", "cannot-close",
+                         content, (f"cannot close loop '{lj}'", "residual", "unreachable"))
+
+
+def gen_mechanism() -> Iterator[Case]:
+    def set_attr(attr, value):
+        return lambda r: r.find("mechanism").set(attr, value)
+
+    all_links = links("3rps")
+    cases = [
+        ("base-missing", set_attr("base", "ghost_base"),
+         ("<mechanism> base link 'ghost_base' does not exist; links are: base",)),
+        ("platform-missing", set_attr("platform", "ghost_plate"),
+         ("<mechanism> platform link 'ghost_plate' does not exist; links are: base",)),
+        ("platform-is-base", set_attr("platform", "base"),
+         ("the platform 'base' cannot be the base",)),
+        ("two-mechanisms", lambda r: r.append(ET.Element("mechanism", base="base")),
+         ("more than one <mechanism> element",)),
+        ("no-platform", lambda r: r.find("mechanism").attrib.pop("platform"),
+         ("no platform; add <mechanism base=... platform=...>",)),
+    ]
+    for ln in all_links[2:5]:
+        cases.append((f"base-{ln}-not-root", set_attr("base", ln),
+                      (f"<mechanism> base '{ln}' must be the root of the URDF tree ('base')",)))
+
+    def fixed_plate(r):
+        r.append(ET.Element("link", name="plate"))
+        j = ET.SubElement(r, "joint", name="plate_mount", type="fixed")
+        ET.SubElement(j, "parent", link="base")
+        ET.SubElement(j, "child", link="plate")
+        r.find("mechanism").set("platform", "plate")
+
+    cases.append(("platform-fixed-to-base", fixed_plate,
+                  ("the platform 'plate' is rigidly fixed to the base",)))
+    for cid, fn, names in cases:
+        yield _file_case(f"mechanism/{cid}", "mechanism", mutate("3rps", fn), names)
+
+
+def gen_actuators() -> Iterator[Case]:
+    def set_acts(names):
+        def fn(r):
+            for a in r.findall("actuator"):
+                r.remove(a)
+            for n in names:
+                el = ET.SubElement(r, "actuator")
+                if n is not None:
+                    el.set("joint", n)
+        return fn
+
+    movable = "R1, P1, S1_x, S1_y, S1_z, R2, P2, R3, P3"
+    for bad in ["P9", "ghost_joint", "S2", "platform_mount", "p1"]:
+        yield _file_case(f"actuator/{bad}", "actuator", mutate("3rps", set_acts(["P1", bad])),
+                         (f"<actuator joint='{bad}'>: expected a movable, non-mimic tree joint",
+                          movable))
+    yield _file_case("actuator/no-joint-attribute", "actuator",
+                     mutate("3rps", set_acts([None])),
+                     ("an <actuator> has no joint attribute",))
+    yield _file_case("actuator/listed-twice", "actuator",
+                     mutate("3rps", set_acts(["P1", "P2", "P1"])),
+                     ("<actuator joint='P1'> is listed twice",))
+
+    def mimic_act(r):
+        ET.SubElement(find(r, "joint", "R2"), "mimic", joint="R1")
+        set_acts(["R2"])(r)
+
+    yield _file_case("actuator/mimic", "actuator", mutate("3rps", mimic_act),
+                     ("<actuator joint='R2'>: expected a movable, non-mimic tree joint",))
+
+
+def gen_mimic() -> Iterator[Case]:
+    for k, (target, extra, phrase) in enumerate([
+            ("ghost_joint", {}, "joint 'R2' mimics 'ghost_joint', which is not a movable"),
+            ("platform_mount", {}, "joint 'R2' mimics 'platform_mount', which is not a movable"),
+            ("R2", {}, "joint 'R2' mimics 'R2', which is not a movable"),
+            ("R1", {"multiplier": "nan"}, "joint 'R2' mimic multiplier='nan' must be finite"),
+            ("R1", {"offset": "one"}, "joint 'R2' mimic offset='one' is not 1 numbers"),
+            ("R1", {"multiplier": "1e300"}, "joint 'R2' mimic multiplier='1e300' is out of")]):
+        content = mutate("3rps", lambda r, t=target, e=extra: ET.SubElement(
+            find(r, "joint", "R2"), "mimic", joint=t, **e))
+        yield _file_case(f"mimic/{k}-{target}", "mimic", content, (phrase,))
+
+
+def gen_structure() -> Iterator[Case]:
+    yield _file_case("structure/no-links", "structure", b'<robot name="x"/>',
+                     ("the robot has no <link>",))
+    yield _file_case("structure/link-without-name", "structure",
+                     mutate("3rps", lambda r: find(r, "link", "leg2_lower").attrib.pop("name")),
+                     ("a <link> has no name attribute",))
+    yield _file_case("structure/joint-without-name", "structure",
+                     mutate("3rps", lambda r: find(r, "joint", "R2").attrib.pop("name")),
+                     ("a <joint> has no name attribute",))
+    yield _file_case("structure/one-link", "structure",
+                     b'<robot name="x"><link name="a"/></robot>',
+                     ("no platform; add <mechanism base=... platform=...>",))
+    yield _file_case("structure/island", "structure",
+                     mutate("3rps", lambda r: r.append(ET.Element("link", name="island"))),
+                     ("link 'island' is not connected to the tree rooted at 'base'",))
+
+
+def gen_urdfdom() -> Iterator[Case]:
+    """Faults only urdfdom (inside Pinocchio) sees; it reports them on fd 2, several lines."""
+    for jn, jt in joints("3rps"):
+        if jt == "fixed":
+            continue
+        content = mutate("3rps", lambda r, jn=jn: find(r, "joint", jn).remove(
+            find(r, "joint", jn).find("limit")))
+        yield _file_case(f"urdfdom/{jn}-no-limit", "urdfdom", content,
+                         ("Pinocchio cannot read the URDF", f"Joint [{jn}]", "limits"))
+    for jn, attr, value in [("R1", "lower", "nan"), ("P2", "upper", "abc"),
+                            ("R3", "effort", "1e999")]:
+        content = mutate("3rps", lambda r, jn=jn, a=attr, v=value: find(r, "joint", jn).find(
+            "limit").set(a, v))
+        yield _file_case(f"urdfdom/{jn}-limit-{attr}-{value}", "urdfdom", content,
+                         ("Pinocchio cannot read the URDF", f"joint [{jn}]"))
+    for ln, path, attr, value in [("leg2_lower", "inertial/mass", "value", "abc"),
+                                  ("leg3_upper", "inertial/inertia", "ixx", "nan"),
+                                  ("platform", "inertial/origin", "xyz", "0 x 0")]:
+        content = mutate("3rps", lambda r, ln=ln, p=path, a=attr, v=value: find(
+            r, "link", ln).find(p).set(a, v))
+        yield _file_case(f"urdfdom/{ln}-{attr}-{value}", "urdfdom", content,
+                         ("Pinocchio cannot read the URDF", f"Link [{ln}]"))
+    yield _file_case("urdfdom/robot-without-name", "urdfdom",
+                     mutate("3rps", lambda r: r.attrib.pop("name")),
+                     ("Pinocchio cannot read the URDF", "No name given for the robot"))
+
+
+# ------------------------------------------------------------------------------------------
+# xacro faults (a copy of the bundled models folder in the case folder)
+# ------------------------------------------------------------------------------------------
+def _xacro_source(model: str) -> str:
+    return (MODELS / model / f"{model}.urdf.xacro").read_text(encoding="utf-8")
+
+
+def _xacro_case(cid: str, model: str, text: str, names: tuple[str, ...], code: int = 1,
+                args: dict[str, str] | None = None) -> Case:
+    rel = f"models/{model}/{model}.urdf.xacro"
+    argv = ["analyse", f"{{dir}}/{rel}"]
+    for k, v in (args or {}).items():
+        argv += ["--arg", f"{k}:={v}"]
+    return Case(cid, cid.split("/")[0], tuple(argv), code, (f"{{dir}}/{rel}", *names),
+                (("models", b"<copy models>"), (rel, text.encode())), _lib_load(rel, args))
+
+
+def _model_names() -> list[str]:
+    return sorted(d.name for d in MODELS.iterdir() if (d / f"{d.name}.urdf.xacro").is_file())
+
+
+def _inject(text: str, snippet: str) -> str:
+    i = text.rindex("</robot>")
+    return text[:i] + snippet + "\n" + text[i:]
+
+
+def gen_xacro() -> Iterator[Case]:
+    src = _xacro_source("3rps")
+    end = src.rindex("</robot>")
+    rng = random.Random(3)
+    for off in sorted({1, 30, end - 1, *(rng.randrange(40, end) for _ in range(12))}):
+        yield _xacro_case(f"xacro-syntax/at-{off}", "3rps", src[:off], ("xacro error",))
+    for model in _model_names():
+        text = _xacro_source(model)
+        for arg in re.findall(r'<xacro:arg\s+name="([^"]+)"', text):
+            if f"$(arg {arg})" not in text:
+                continue
+            cut = re.sub(rf'<xacro:arg\s+name="{re.escape(arg)}"[^>]*/>', "", text)
+            yield _xacro_case(f"xacro-missing-arg/{model}-{arg}", model, cut,
+                              (f"undefined xacro argument '{arg}': pass it as {arg}:=VALUE",))
+        yield _xacro_case(f"xacro-undefined/{model}-property", model,
+                          _inject(text, '<link name="${no_such_property}"/>'),
+                          ("xacro error: name 'no_such_property' is not defined",))
+        yield _xacro_case(f"xacro-undefined/{model}-macro", model,
+                          _inject(text, "<xacro:no_such_macro/>"),
+                          ("xacro error: unknown macro name: xacro:no_such_macro",))
+        yield _xacro_case(f"xacro-syntax/{model}-unclosed", model,
+                          _inject(text, '<link name="open">'), ("xacro error", "mismatched tag"))
+        yield _xacro_case(f"xacro-syntax/{model}-expression", model,
+                          _inject(text, '<link name="${1 +}"/>'), ("xacro error",
+                                                                   "invalid syntax"))
+        yield _xacro_case(f"xacro-find/{model}-unknown-package", model,
+                          _inject(text, '<link name="$(find no_such_pkg)"/>'),
+                          ("$(find no_such_pkg): unknown package 'no_such_pkg'",
+                           "urdfscrew resolves only", "urdfscrew_models"))
+        args = re.findall(r'<xacro:arg\s+name="([^"]+)"', text)
+        yield _xacro_case(f"xacro-arg/{model}-unknown-name", model, text,
+                          ("unknown xacro argument 'no_such_arg'; the model declares: "
+                           + ", ".join(sorted(args)),), code=2, args={"no_such_arg": "1"})
+    yield _xacro_case("xacro-find/env-unset", "3rps",
+                      _inject(src, '<link name="$(env URDFSCREW_SURELY_UNSET_VARIABLE)"/>'),
+                      ("environment variable 'URDFSCREW_SURELY_UNSET_VARIABLE' is not set",))
+    yield _xacro_case("xacro-find/include-missing", "3rps",
+                      _inject(src, '<xacro:include filename="no_such_file.xacro"/>'),
+                      ("xacro error", "no_such_file.xacro"))
+    for arg, value, phrase in [("h", "abc", "xacro error"), ("rb", "nan", "must be finite"),
+                               ("rp", "", "xacro error"), ("h", "1e400", "must be finite")]:
+        yield _xacro_case(f"xacro-arg/3rps-{arg}-{value or 'empty'}", "3rps", src, (phrase,),
+                          args={arg: value})
+
+
+# ------------------------------------------------------------------------------------------
+# Paths
+# ------------------------------------------------------------------------------------------
+def gen_paths() -> Iterator[Case]:
+    ok = rendered("3rps").encode()
+    yield Case("path/missing-file", "path", ("analyse", "{dir}/nothere.urdf"), 1,
+               ("{dir}/nothere.urdf", "no such file", "model name"), (),
+               _lib_load("nothere.urdf"))
+    yield Case("path/missing-xacro", "path", ("analyse", "{dir}/nothere.urdf.xacro"), 1,
+               ("{dir}/nothere.urdf.xacro", "no such file"), (),
+               _lib_load("nothere.urdf.xacro"))
+    yield Case("path/directory", "path", ("analyse", "{dir}/adir.urdf"), 1,
+               ("{dir}/adir.urdf", "is a directory; expected a .urdf or .urdf.xacro file"),
+               (("adir.urdf", None),), _lib_load("adir.urdf"))
+    yield Case("path/directory-no-suffix", "path", ("analyse", "{dir}/adir/"), 1,
+               ("{dir}/adir", "is a directory"), (("adir", None),), _lib_load("adir/"))
+    # Tests run as root, where chmod 000 does not block reads: a path through a file instead.
+    yield Case("path/inside-a-file", "path", ("analyse", "{dir}/afile.urdf/model.urdf"), 1,
+               ("{dir}/afile.urdf/model.urdf", "'{dir}/afile.urdf' is not a directory"),
+               (("afile.urdf", ok),), _lib_load("afile.urdf/model.urdf"))
+    if os.geteuid() != 0:
+        yield Case("path/unreadable", "path", ("analyse", "{dir}/secret.urdf"), 1,
+                   ("{dir}/secret.urdf", "cannot read the file: Permission denied"),
+                   (("secret.urdf", ok),), _lib_load("secret.urdf"), chmod="secret.urdf")
+    yield Case("path/empty-name", "path", ("analyse", ""), 1,
+               ("empty model name", "bundled model"), (), _lib_load(""))
+
+    def unknown(d):
+        import urdfscrew as us
+
+        return us.load("no_such_model_xyz")
+
+    yield Case("path/unknown-model", "path", ("analyse", "no_such_model_xyz"), 1,
+               ("no_such_model_xyz: unknown model", "3rps"), (), unknown)
+
+    def plain_with_args(d):
+        import urdfscrew as us
+
+        return us.load(str(d / "model.urdf"), {"h": "0.4"})
+
+    yield Case("path/arg-on-plain-urdf", "path", ("analyse", "{dir}/model.urdf", "--arg",
+                                                  "h:=0.4"), 2,
+               ("{dir}/model.urdf", "--arg", "xacro arguments apply to .urdf.xacro models"),
+               (("model.urdf", ok),), plain_with_args)
+
+
+# ------------------------------------------------------------------------------------------
+# Command-line flags on a valid model
+# ------------------------------------------------------------------------------------------
+def _mech_call(fn: Callable) -> Callable[[Path], object]:
+    def call(d: Path):
+        import urdfscrew as us
+
+        return fn(us, us.load("3rps"))
+
+    return call
+
+
+def gen_flags() -> Iterator[Case]:
+    nq = 9
+    A = "analyse"
+
+    def flag(cid, argv, code, names, lib=None, same=True):
+        return Case(f"flags/{cid}", "flags", tuple(argv), code, tuple(names), (), lib, same)
+
+    # wrong types (argparse)
+    for opt, vals in [("--q", ["abc"]), ("--pose", ["0", "0", "x", "0", "0", "0"]),
+                      ("--actuator-values", ["0.1", "one", "0.1"]), ("--tol", ["abc"])]:
+        yield flag(f"type{opt}", [A, "3rps", opt, *vals], 2, [f"argument {opt}", "invalid"])
+    for tol in ["0", "1", "-0.5", "nan", "inf"]:
+        yield flag(f"tol-{tol}", [A, "3rps", "--tol", tol], 2,
+                   ["argument --tol", "must be a number in (0, 1)"],
+                   _mech_call(lambda us, m, t=tol: us.analyse(m, tol=float(t))), same=False)
+    # configuration of the wrong length
+    for n in [1, nq - 1, nq + 1, 3 * nq]:
+        yield flag(f"q-length-{n}", [A, "3rps", "--q", *["0"] * n, *NO_FIN], 2,
+                   [f"q has {n} values; this model needs {nq}", "joints: R1, P1"],
+                   _mech_call(lambda us, m, n=n: m.assemble(q=[0.0] * n)))
+    # non-finite and huge values, at every position
+    for i in range(nq):
+        bad = ["nan", "inf", "NaN"][i % 3]
+        q = ["0"] * nq
+        q[i] = bad
+        yield flag(f"q-{bad}-at-{i}", [A, "3rps", "--q", *q, *NO_FIN], 2,
+                   ["q must be finite (no NaN or inf)"],
+                   _mech_call(lambda us, m, q=q: m.assemble(q=[float(v) for v in q])))
+    # argparse takes "-1e-9" or "-inf" for an option (its negative-number pattern has no
+    # exponent form): still one usage line, though not the most helpful one.
+    yield flag("tol-negative-exponent", [A, "3rps", "--tol", "-1e-9"], 2,
+               ["argument --tol: expected one argument"])
+    yield flag("q-minus-inf", [A, "3rps", "--q", *["0"] * (nq - 1), "-inf"], 2,
+               ["unrecognized arguments: -inf"])
+    yield flag("q-huge", [A, "3rps", "--q", *["1e300"] * nq, *NO_FIN], 2,
+               ["q values must lie within"],
+               _mech_call(lambda us, m: m.assemble(q=[1e300] * 9)))
+    pose = ["0", "0", "0.35", "0", "0", "0"]
+    for i in range(6):
+        for kind, value, phrase in [("nan", "nan", "pose must be finite (no NaN or inf)"),
+                                    ("huge", "1e20", "pose values must lie within")]:
+            p = [value if k == i else v for k, v in enumerate(pose)]
+            yield flag(f"pose-{kind}-at-{i}", [A, "3rps", "--pose", *p, *NO_FIN], 2, [phrase],
+                       _mech_call(lambda us, m, p=p: m.assemble(pose=[float(v) for v in p])))
+    for n in [1, 3, 5]:
+        yield flag(f"pose-{n}-numbers", [A, "3rps", "--pose", *pose[:n]], 2,
+                   ["argument --pose", "expected 6 arguments"])
+    yield flag("pose-7-numbers", [A, "3rps", "--pose", *pose, "0"], 2,
+               ["unrecognized arguments: 0"])
+    for n in [1, 2, 4]:
+        yield flag(f"actuator-values-{n}", [A, "3rps", "--actuator-values", *["0.1"] * n], 2,
+                   [f"--actuator-values has {n} values for 3 actuators (P1, P2, P3)"],
+                   _mech_call(lambda us, m, n=n: m.assemble(actuators=[0.1] * n)), same=False)
+    for v in ["nan", "1e300"]:
+        yield flag(f"actuator-values-{v}", [A, "3rps", "--actuator-values", v, "0", "0"], 2,
+                   ["actuator value for 'P1' must"],
+                   _mech_call(lambda us, m, v=v: m.assemble(actuators=[float(v), 0, 0])))
+    # conflicting flags (one mutually exclusive group)
+    q0, acts = ["--q", *["0"] * nq], ["--actuator-values", "0", "0", "0"]
+    for cid, argv in [("q-pose", [*q0, "--pose", *pose]), ("q-actuator-values", [*q0, *acts]),
+                      ("pose-actuator-values", ["--pose", *pose, *acts])]:
+        yield flag(f"conflict-{cid}", [A, "3rps", *argv], 2, ["not allowed with argument"])
+    # unknown or malformed options
+    for cid, argv, names in [
+            ("unknown-flag", [A, "3rps", "--bogus"], ["unrecognized arguments: --bogus"]),
+            ("unknown-command", ["analyze-this", "3rps"], ["invalid choice: 'analyze-this'"]),
+            ("no-command", [], ["the following arguments are required: COMMAND"]),
+            ("no-model", [A], ["the following arguments are required: model"]),
+            ("arg-without-assign", [A, "3rps", "--arg", "h=0.4"],
+             ["--arg 'h=0.4' must look like name:=value"]),
+            ("arg-without-name", [A, "3rps", "--arg", ":=0.4"],
+             ["--arg ':=0.4' must look like name:=value"]),
+            ("empty-actuator-list", [A, "3rps", "--actuators", ","],
+             ["--actuators must be a comma-separated list of joint names"])]:
+        yield flag(cid, argv, 2, names)
+    for acts, phrase in [("Q1,Q2", "unknown actuator 'Q1'; movable joints are: R1, P1"),
+                         ("platform_mount", "unknown actuator 'platform_mount'"),
+                         ("P1,P1", "an actuator is listed twice")]:
+        yield flag(f"actuators-{acts}", [A, "3rps", "--actuators", acts, *NO_FIN], 2, [phrase],
+                   _mech_call(lambda us, m, a=acts: us.analyse(m, actuators=a.split(","),
+                                                               finite=False)))
+    # analysis and assembly failures reached from flags
+    yield flag("unreachable-actuator-values", [A, "3rps", "--actuator-values", "10", "0", "0",
+                                               *NO_FIN], 1,
+               ["3rps: cannot close loop", "unreachable"],
+               _mech_call(lambda us, m: m.assemble(actuators=[10, 0, 0])))
+    yield flag("unreachable-pose", [A, "3rps", "--pose", "5", "5", "5", "0", "0", "0",
+                                    *NO_FIN], 1,
+               ["3rps: cannot reach the pose"],
+               _mech_call(lambda us, m: m.assemble(pose=[5, 5, 5, 0, 0, 0])))
+
+
+# ------------------------------------------------------------------------------------------
+# sweep and draw: a subset of the file faults, and their own flags
+# ------------------------------------------------------------------------------------------
+def gen_sweep_draw(file_cases: list[Case]) -> Iterator[Case]:
+    picked: dict[str, Case] = {}
+    for c in file_cases:  # the first plain-file fault of each category
+        if c.argv[0] == "analyse" and len(c.argv) == 2 and c.files and c.category not in picked:
+            picked[c.category] = c
+    for c in list(picked.values())[:12]:
+        rel = c.argv[1]
+        yield Case(f"sweep-file/{c.id}", "sweep-file", ("sweep", rel, *SWEEP_OK), c.code,
+                   c.names, c.files, c.lib)
+        yield Case(f"draw-file/{c.id}", "draw-file",
+                   ("draw", rel, "--out", "{dir}/fig.png"), c.code, c.names, c.files, c.lib)
+    S = "sweep"
+    p0, p1 = list(SWEEP_OK[1:7]), list(SWEEP_OK[8:14])
+
+    def path_call(kind, a, b, steps):
+        def call(d):
+            import urdfscrew as us
+
+            return us.linear_path(kind, a, b, steps)
+        return call
+
+    for steps in ["0", "-3"]:
+        yield Case(f"sweep-flags/steps-{steps}", "sweep-flags",
+                   (S, "3rps", "--from-pose", *p0, "--to-pose", *p1, "--steps", steps), 2,
+                   (f"steps must be at least 1, got {steps}",),
+                   lib=path_call("pose", [0, 0, .35, 0, 0, 0], [0, 0, .36, 0, 0, 0],
+                                 int(steps)))
+    for cid, argv, code, names in [
+            ("steps-text", ["--from-pose", *p0, "--to-pose", *p1, "--steps", "x"], 2,
+             ["argument --steps: invalid int value: 'x'"]),
+            ("no-path", [], 2, ["give a path: --from-pose/--to-pose"]),
+            ("from-pose-alone", ["--from-pose", *p0], 2,
+             ["--from-pose and --to-pose go together"]),
+            ("to-actuators-alone", ["--to-actuators", "0", "0", "0"], 2,
+             ["--from-actuators and --to-actuators go together"]),
+            ("actuators-count", ["--from-actuators", "0", "0", "--to-actuators", "0", "0"], 2,
+             ["--from-actuators/--to-actuators need 3 values each (P1, P2, P3)"]),
+            ("to-pose-nan", ["--from-pose", *p0, "--to-pose", "0", "0", "nan", "0", "0", "0"],
+             2, ["finite"]),
+            ("trajectory-missing", ["--trajectory", "{dir}/none.csv"], 2,
+             ["{dir}/none.csv: cannot read the trajectory: No such file or directory"]),
+            ("trajectory-directory", ["--trajectory", "{dir}"], 2,
+             ["{dir}: cannot read the trajectory"]),
+            ("workers-0", ["--from-pose", *p0, "--to-pose", *p1, "--workers", "0"], 2,
+             ["workers must be at least 1, got 0"]),
+            ("workers-text", ["--from-pose", *p0, "--to-pose", *p1, "--workers", "two"], 2,
+             ["argument --workers: invalid int value: 'two'"]),
+            ("plot-not-png", ["--from-pose", *p0, "--to-pose", *p1, "--plot", "x.pdf"], 2,
+             ["--plot x.pdf: the output must be a .png file"]),
+            ("csv-in-missing-dir", [*SWEEP_OK[:14], "--steps", "1", "--csv",
+                                    "{dir}/no/dir/out.csv"], 2,
+             ["{dir}/no/dir/out.csv: cannot write the CSV"])]:
+        yield Case(f"sweep-flags/{cid}", "sweep-flags", (S, "3rps", *argv), code, tuple(names))
+    for cid, content, names in [
+            ("csv-too-short", b"t,x,y,z,roll,pitch,yaw\n0,0,0,0.35,0,0,0\n",
+             ["a trajectory needs a header and at least 2 rows"]),
+            ("csv-no-t", b"x,y,z,roll,pitch,yaw\n0,0,.35,0,0,0\n0,0,.36,0,0,0\n",
+             ["the header needs a 't' column"]),
+            ("csv-binary", b"\xff\xfe\x00\x01" * 20, ["not a text CSV file"]),
+            ("csv-columns", b"t,a,b\n0,1,2\n1,2,3\n", ["columns a, b are neither"]),
+            ("csv-bad-number", b"t,x,y,z,roll,pitch,yaw\n0,0,0,.35,0,0,0\n1,0,0,abc,0,0,0\n",
+             ["line 3: expected 7 numbers"]),
+            ("csv-t-decreasing", b"t,x,y,z,roll,pitch,yaw\n1,0,0,.35,0,0,0\n0,0,0,.36,0,0,0\n",
+             ["t must be strictly increasing"])]:
+        yield Case(f"sweep-flags/{cid}", "sweep-flags",
+                   (S, "3rps", "--trajectory", "{dir}/path.csv"), 2,
+                   ("{dir}/path.csv" if cid != "csv-t-decreasing" else "t", *names),
+                   (("path.csv", content),))
+    D = "draw"
+    for cid, argv, code, names in [
+            ("no-out", [D, "3rps"], 2, ["--out FIG.png is required"]),
+            ("out-not-png", [D, "3rps", "--out", "{dir}/fig.pdf"], 2,
+             ["--out {dir}/fig.pdf: the output must be a .png file"]),
+            ("out-in-missing-dir", [D, "3rps", "--out", "{dir}/no/dir/fig.png"], 2,
+             ["{dir}/no/dir/fig.png: cannot write the figure"]),
+            ("out-through-a-file", [D, "3rps", "--out", "{dir}/afile/fig.png"], 2,
+             ["{dir}/afile/fig.png: cannot write the figure"]),
+            ("show-bogus", [D, "3rps", "--out", "{dir}/fig.png", "--show", "bogus"], 2,
+             ["argument --show: invalid choice: 'bogus'"]),
+            ("no-platform", [D, "fourbar", "--out", "{dir}/fig.png"], 1,
+             ["fourbar: no platform"]),
+            ("q-length", [D, "3rps", "--out", "{dir}/fig.png", "--q", "0"], 2,
+             ["q has 1 values; this model needs 9"]),
+            ("pose-nan", [D, "3rps", "--out", "{dir}/fig.png", "--pose", "0", "0", "nan", "0",
+                          "0", "0"], 2, ["pose must be finite"])]:
+        yield Case(f"draw-flags/{cid}", "draw-flags", tuple(argv), code, tuple(names),
+                   (("afile", b"x"),))
+
+
+# ------------------------------------------------------------------------------------------
+# The corpus
+# ------------------------------------------------------------------------------------------
+FILE_GENERATORS = (gen_empty, gen_binary, gen_truncated, gen_wrong_root, gen_duplicates,
+                   gen_missing_links, gen_two_parents, gen_cycles, gen_numbers, gen_axes,
+                   gen_types, gen_loop_joints, gen_cannot_close, gen_mechanism, gen_actuators,
+                   gen_mimic, gen_structure, gen_urdfdom)
+
+
+@functools.cache
+def corpus() -> tuple[Case, ...]:
+    """Every case, in a deterministic order, ids unique."""
+    cases: list[Case] = []
+    for gen in FILE_GENERATORS:
+        cases += gen()
+    file_cases = list(cases)
+    cases += gen_xacro()
+    cases += gen_paths()
+    cases += gen_flags()
+    cases += gen_sweep_draw(file_cases)
+    ids = [c.id for c in cases]
+    dup = {i for i in ids if ids.count(i) > 1}
+    assert not dup, f"duplicate case ids: {sorted(dup)}"
+    return tuple(cases)
+
+
+def case_dir(root: Path, index: int) -> Path:
+    return root / f"case{index:04d}"
+
+
+def write_cases(root: Path, cases: tuple[Case, ...]) -> dict[str, Path]:
+    """Write every case's files under ``root``; returns id -> case folder."""
+    import shutil
+
+    out = {}
+    for i, c in enumerate(cases):
+        d = case_dir(root, i)
+        d.mkdir(parents=True)
+        for rel, content in c.files:
+            p = d / rel
+            if content is None:
+                p.mkdir(parents=True, exist_ok=True)
+            elif content == b"<copy models>":
+                shutil.copytree(MODELS, p, ignore=shutil.ignore_patterns("__pycache__"))
+            else:
+                p.parent.mkdir(parents=True, exist_ok=True)
+                p.write_bytes(content)
+        if c.chmod:
+            os.chmod(d / c.chmod, 0)
+        out[c.id] = d
+    return out
+
+
+# ------------------------------------------------------------------------------------------
+# The driver: many cases through urdfscrew.cli.main in one process
+# ------------------------------------------------------------------------------------------
+def _run_captured(argv: list[str]) -> tuple[object, str, str]:
+    import sys
+    import tempfile
+    import traceback
+
+    from urdfscrew.cli import main
+
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        saved = os.dup(1), os.dup(2)
+        os.dup2(out.fileno(), 1)
+        os.dup2(err.fileno(), 2)
+        sys.argv = ["urdfscrew", *argv]
+        try:
+            code: object = main()
+        except SystemExit as exc:
+            code = exc.code
+        except BaseException:  # an uncaught exception: what python -m urdfscrew would show
+            traceback.print_exc()
+            code = "uncaught"
+        finally:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os.dup2(saved[0], 1)
+            os.dup2(saved[1], 2)
+            os.close(saved[0])
+            os.close(saved[1])
+        out.seek(0)
+        err.seek(0)
+        return code, out.read().decode("utf-8", "replace"), err.read().decode("utf-8",
+                                                                                "replace")
+
+
+def _driver() -> None:
+    import json
+    import sys
+
+    job = json.loads(sys.stdin.read())
+    real_out = os.fdopen(os.dup(1), "w")
+    for cid, argv in job["cases"]:
+        code, out, err = _run_captured(argv)
+        real_out.write(json.dumps({"id": cid, "code": code, "stdout": out, "stderr": err})
+                       + "\n")
+        real_out.flush()
+
+
+if __name__ == "__main__":
+    _driver()
