@@ -673,10 +673,10 @@ def gen_flags() -> Iterator[Case]:
         yield flag(f"q-{bad}-at-{i}", [A, "3rps", "--q", *q, *NO_FIN], 2,
                    ["q must be finite (no NaN or inf)"],
                    _mech_call(lambda us, m, q=q: m.assemble(q=[float(v) for v in q])))
-    # argparse takes "-1e-9" or "-inf" for an option (its negative-number pattern has no
-    # exponent form): still one usage line, though not the most helpful one.
+    # "-1e-9" is read as a (negative) number, outside (0, 1); "-inf" is no number, so
+    # argparse takes it for an option: still one usage line.
     yield flag("tol-negative-exponent", [A, "3rps", "--tol", "-1e-9"], 2,
-               ["argument --tol: expected one argument"])
+               ["argument --tol: must be a number in (0, 1)"])
     yield flag("q-minus-inf", [A, "3rps", "--q", *["0"] * (nq - 1), "-inf"], 2,
                ["unrecognized arguments: -inf"])
     yield flag("q-huge", [A, "3rps", "--q", *["1e300"] * nq, *NO_FIN], 2,

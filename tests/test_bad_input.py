@@ -455,17 +455,12 @@ def test_docs_say_that_xacro_can_include_files_and_read_the_environment():
 
 
 # --------------------------------------------------------------------------------------------
-# Bugs found, not fixable here (cli.py / sweeps.py belong to other engineers): strict xfails
+# Bugs found by the corpus in cli.py / sweeps.py, now fixed: regression tests
 # --------------------------------------------------------------------------------------------
-@pytest.mark.xfail(strict=True, reason="cli.py: `pairs --pitch nan` exits 1 (ScrewError from "
-                   "standard_pairs) although a bad option value is a usage error (exit 2), as "
-                   "for --tol nan")
 def test_pairs_pitch_nan_is_a_usage_error(capsys):
     assert main(["pairs", "--pitch", "nan"]) == 2
 
 
-@pytest.mark.xfail(strict=True, reason="cli.py/sweeps.py: `sweep --steps 10**15` is not bounded:"
-                   " numpy raises MemoryError in linear_path and the CLI prints a traceback")
 def test_sweep_with_an_absurd_number_of_steps_is_a_one_line_usage_error():
     res = run_module(["sweep", "3rps", "--from-pose", "0", "0", "0.35", "0", "0", "0",
                       "--to-pose", "0", "0", "0.36", "0", "0", "0", "--steps", str(10 ** 15),
@@ -474,9 +469,6 @@ def test_sweep_with_an_absurd_number_of_steps_is_a_one_line_usage_error():
     assert len(res.stderr.splitlines()) == 1 and "Traceback" not in res.stderr
 
 
-@pytest.mark.xfail(strict=True, reason="sweeps.read_trajectory: the 'columns are neither' "
-                   "message calls str.format on text holding the CSV header, so a header with "
-                   "braces raises KeyError (traceback)")
 def test_trajectory_header_with_braces_is_a_one_line_error(tmp_path):
     p = tmp_path / "path.csv"
     p.write_text("t,{x}\n0,1\n1,2\n")
@@ -485,16 +477,16 @@ def test_trajectory_header_with_braces_is_a_one_line_error(tmp_path):
     assert len(res.stderr.splitlines()) == 1 and "Traceback" not in res.stderr
 
 
-@pytest.mark.xfail(strict=True, reason="cli.py: argparse takes '-1e-3' for an option (its "
-                   "negative-number pattern has no exponent form), so --pose/--q/--tol cannot "
-                   "be given negative numbers written with an exponent")
 def test_negative_numbers_with_an_exponent_are_accepted(capsys):
-    assert main(["analyse", "3rps", "--pose", "0", "0", "0.35", "-1e-3", "0", "0",
+    # The planar 3-RPR reaches any nearby planar pose (x, y, yaw); the drawn one is
+    # (0.02, 0.01, 0.3) (models/3rpr/README.md). A 3-RPS would not do: with its parasitic
+    # motion a general 6-D pose is out of reach.
+    assert main(["analyse", "3rpr", "--pose", "0.02", "-1e-3", "0", "0", "0", "3e-1",
                  "--no-finite", "--json"]) == 0
+    assert main(["analyse", "3rpr", "--tol", "1e-9", "--pose", "2e-2", "-1.5e-3", "0", "0",
+                 "0", "3e-1", "--no-finite"]) == 0
 
 
-@pytest.mark.xfail(strict=True, reason="`pairs --pitch 1e308` succeeds but NumPy prints an "
-                   "overflow RuntimeWarning on stderr (no bound on --pitch)")
 def test_huge_pitch_prints_no_warning():
     res = run_module(["pairs", "--pitch", "1e308"])
     assert res.returncode in (0, 2) and "Warning" not in res.stderr

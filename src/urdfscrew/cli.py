@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
+import re
 import sys
 import textwrap
 from collections.abc import Sequence
@@ -17,7 +19,15 @@ from .errors import UrdfScrewError, UsageError
 
 
 class _Parser(argparse.ArgumentParser):
-    """An argparse parser whose errors are one line and raise :class:`UsageError`."""
+    """An argparse parser whose errors are one line and raise :class:`UsageError`.
+
+    Negative numbers written with an exponent (``-1e-3``) are values, not options.
+    """
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(
+            r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?$")
 
     def error(self, message: str) -> None:  # type: ignore[override]
         raise UsageError(f"{message} (see '{self.prog} --help')")
@@ -256,6 +266,22 @@ def _cmd_draw(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Largest accepted magnitude of a length-like option value (as for file coordinates).
+MAX_VALUE = 1e9
+
+
+def _finite(text: str) -> float:
+    """The type of numeric options: a finite number of magnitude at most MAX_VALUE."""
+    try:
+        val = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid number: '{text}'") from None
+    if not math.isfinite(val) or abs(val) > MAX_VALUE:
+        raise argparse.ArgumentTypeError(
+            f"must be a finite number within ±{MAX_VALUE:g}, got '{text}'")
+    return val
+
+
 def _tol(text: str) -> float:
     """The type of --tol: a number in (0, 1)."""
     try:
@@ -287,7 +313,7 @@ def get_argument_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     p = sub.add_parser("pairs", help="motion and constraint systems of R P C U S E H")
-    p.add_argument("--pitch", type=float, default=0.1, help="helical pitch (default 0.1)")
+    p.add_argument("--pitch", type=_finite, default=0.1, help="helical pitch (default 0.1)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_pairs)
     p = sub.add_parser("analyse", aliases=["analyze"], help="mobility analysis at a configuration")

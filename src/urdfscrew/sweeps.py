@@ -32,6 +32,8 @@ from .mechanism import Configuration, Mechanism
 from .singularities import generic_platform
 
 KINDS = {"inverse": "IKS", "direct": "DKS", "constraint": "CS"}
+#: Largest number of intervals of a linear path.
+MAX_STEPS = 10_000_000
 POSE_COLUMNS = ("x", "y", "z", "roll", "pitch", "yaw")
 
 
@@ -87,6 +89,9 @@ def linear_path(kind: str, start: Sequence[float], end: Sequence[float], steps: 
         raise UsageError(f"start has {a.size} values and end {b.size}; they must match")
     if int(steps) < 1:
         raise UsageError(f"steps must be at least 1, got {steps}")
+    if int(steps) > MAX_STEPS:
+        raise UsageError(f"steps must be at most {MAX_STEPS:,}, got {steps}; sweep longer paths"
+                         " as several paths or a --trajectory file")
     t = np.linspace(0.0, 1.0, int(steps) + 1)
     cols = tuple(columns) if columns is not None else (
         POSE_COLUMNS if kind == "pose" else tuple(f"v{i}" for i in range(a.size)))
@@ -122,9 +127,10 @@ def read_trajectory(path: str, mech: Mechanism, actuators: Sequence[str]) -> Pat
     elif cols == [f"q{i}" for i in range(mech.model.nq)]:
         kind, order = "q", cols
     else:
-        raise UsageError(f"{path}: columns {', '.join(cols)} are neither {','.join(POSE_COLUMNS)},"
-                         " joint names, nor q0..q{} (all {} of them)".format(
-                             mech.model.nq - 1, mech.model.nq))
+        nq = mech.model.nq
+        raise UsageError(f"{path}: columns {', '.join(cols)} are neither"
+                         f" {','.join(POSE_COLUMNS)}, joint names, nor q0..q{nq - 1}"
+                         f" (all {nq} of them)")
     idx = [header.index(c) for c in ["t", *order]]
     data = []
     for k, row in enumerate(rows[1:], start=2):
