@@ -139,11 +139,6 @@ def test_clean_decision_prints_no_warning(capsys):
     assert "3 DOF: 1T2R" in out
 
 
-@pytest.mark.xfail(strict=True, reason="MobilityResult.marginal ignores the velocity-closure rank"
-                   " decisions (kinematic_graph.solve_motion's singular values are dropped by "
-                   "Mechanism.body_motion), so the locked-DOF decision of the 3-RPR δ = 1e-8 "
-                   "from its DKS (closure σ_min/σ_max = 6e-10, within 100 × tol) flips with no "
-                   "marginal flag or warning")
 @pytest.mark.parametrize("delta", [1e-8, 1e-10])
 def test_3rpr_near_its_direct_singularity_is_marginal(delta):
     mech = us.load("3rpr")
@@ -210,11 +205,6 @@ def test_3rpr_approaching_its_direct_singularity(rpr, sign):
     assert a.singularity.indices["inverse"] > 1e-2 and a.singularity.indices["constraint"] > 0.1
 
 
-@pytest.mark.xfail(strict=True, reason="3-RPR 1e-8 from its DKS (direct index 6.8e-9 > tol "
-                   "1e-9): the locked DOF is decided from the velocity-closure null space "
-                   "(σ_min/σ_max 6e-10 < tol) and becomes 1, so a DKS is reported while its "
-                   "index is above the tolerance (singularities.py: 'a flag is raised when its "
-                   "index is below tol')")
 def test_3rpr_1e8_from_its_direct_singularity_is_still_generic(rpr):
     a = rpr_at(rpr, 1e-8)
     assert a.singularity.indices["direct"] > TOL
@@ -241,11 +231,6 @@ def test_3rps_approaching_its_constraint_singularity(rps):
     assert len(s.motions) == 1
 
 
-@pytest.mark.xfail(strict=True, reason="3-RPS 1e-8 from its constraint singularity (constraint "
-                   "index 2.6e-9 > tol): the motion type reads 0T3R (the z translation, "
-                   "reciprocal to the three horizontal forces for every γ, is lost to the "
-                   "ill-conditioned reciprocal) and a DKS is flagged with direct index 0.18; "
-                   "the result is flagged marginal, but the orders are not the generic ones")
 def test_3rps_1e8_from_its_constraint_singularity_is_still_generic(rps):
     a = rps_at(rps, 1e-8)
     assert a.singularity.indices["constraint"] > TOL
@@ -258,10 +243,6 @@ def limb_exerting(force_dir, point) -> np.ndarray:
     return us.ScrewSystem([us.line(force_dir, point)]).reciprocal().basis
 
 
-@pytest.mark.xfail(strict=True, reason="mobility.combine_limbs unites the limb constraint "
-                   "systems pairwise and keeps only the last union's singular values, so a "
-                   "direction dropped (marginally) in an earlier union leaves no trace: the "
-                   "marginal flag depends on the order of the limbs")
 def test_marginal_flag_does_not_depend_on_the_limb_order():
     # Limbs 1 and 2 exert forces through the origin at an angle of 1e-10 (dropped: order 1,
     # within a factor 100 of tol); limb 3 a force along z elsewhere.

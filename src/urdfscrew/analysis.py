@@ -10,7 +10,7 @@ bodies (base included), ``j`` joints and ``f`` their freedoms.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -19,7 +19,7 @@ from .errors import AnalysisError, UsageError
 from .finite_motion import finite_motion, mechanism_freedoms
 from .mechanism import Configuration, Mechanism
 from .mobility import LimbMobility, MobilityResult, combine_limbs
-from .screw_systems import DEFAULT_TOL, _check_tol
+from .screw_systems import DEFAULT_TOL, MARGIN_FACTOR, ScrewSystem, _check_tol
 from .singularities import Singularity, classify
 
 
@@ -121,9 +121,6 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
         "grubler_kutzbach": grubler_kutzbach(mech),
         "mechanism_singular_values": tuple(float(x) for x in np.atleast_1d(sv)),
     }
-    if acts:
-        locked = mech.body_motion(state, mech.graph.platform, tol=tol, locked=acts)
-        extra.update(actuated=acts, locked_dof=locked.order, locked_motion=locked)
     if finite:
         extra["finite"] = finite_motion(mech, state, tol)
     result = combine_limbs(limbs, tol, mech.length, **extra)
@@ -131,6 +128,8 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
     act = sing = None
     if acts:
         act = actuation(mech, state, acts, result.platform_constraint, tol)
+        locked = locked_motion(mech, state, acts, result, act, tol)
+        result = replace(result, actuated=acts, locked_dof=locked.order, locked_motion=locked)
         sing = classify(mech, state, result, act, tol, generic_constraint_order,
                         limb_generic=generic_limb_orders)
     elif singularities:
@@ -139,7 +138,25 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
     return Analysis(mech.name, state, acts, result, act, sing)
 
 
-def _with_idle(r: MobilityResult) -> MobilityResult:
-    from dataclasses import replace
+def locked_motion(mech: Mechanism, state: Configuration, acts: Sequence[str],
+                  result: MobilityResult, act: Actuation, tol: float) -> ScrewSystem:
+    """The platform twists left with the actuators locked.
 
+    When every actuator transmits clearly (transmission above ``100 × tol``: its elimination
+    screw is well defined), the reciprocal of the platform constraints together with the
+    canonical elimination screws: the very matrix behind the direct singularity index, so the
+    locked DOF and the index decide alike. Otherwise (an actuator at or near an inverse
+    singularity) from velocity closure with the actuated joints locked.
+    """
+    perps = act.canonical
+    trans = np.asarray(act.transmission, dtype=float)
+    if perps.shape[0] and np.all(trans > MARGIN_FACTOR * tol):
+        scale = result.platform_constraint.scale
+        rows = np.vstack([result.platform_constraint.normalised_basis, perps])
+        wrenches = ScrewSystem(scale.denormalise(rows), tol=tol, scale=scale)
+        return wrenches.reciprocal()
+    return mech.body_motion(state, mech.graph.platform, tol=tol, locked=acts)
+
+
+def _with_idle(r: MobilityResult) -> MobilityResult:
     return replace(r, idle=None if r.mechanism is None else r.mechanism - r.dof)

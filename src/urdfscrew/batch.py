@@ -30,7 +30,7 @@ from .errors import AnalysisError, UsageError
 from .loop_joints import screw_rows
 from .mechanism import Mechanism
 from .pinocchio_adapter import twists_from_jacobian
-from .screw_systems import DEFAULT_TOL, _check_tol
+from .screw_systems import DEFAULT_TOL, DIRECTION_ERROR_FACTOR, MARGIN_FACTOR, _check_tol
 
 
 def _swap(a: np.ndarray) -> np.ndarray:
@@ -378,7 +378,13 @@ class BatchPlan:
         dof = mm.sum(axis=1)
         motion = _masked(mb, mm)
         dsv = np.linalg.svd(motion[..., :3], compute_uv=False)
-        rotations = np.sum(dsv > tol, axis=1)
+        r_idx = np.maximum(c_order - 1, 0)[:, None]
+        smallest = np.take_along_axis(sv_stack, r_idx, axis=1)[:, 0] if sv_stack.size \
+            else np.ones(n)
+        cond = np.where((c_order > 0) & (smallest > 0), sv_stack[:, 0] / np.where(
+            smallest > 0, smallest, 1.0), 1.0) if sv_stack.size else np.ones(n)
+        thresh = np.maximum(tol, DIRECTION_ERROR_FACTOR * np.finfo(float).eps * cond)
+        rotations = np.sum(dsv > thresh[:, None], axis=1)
         translations = dof - rotations
         lie = self._lie_closed(motion, mm, tol)
         generic = int(c_order.max()) if generic_constraint_order is None \
@@ -461,13 +467,17 @@ class BatchPlan:
         lstack = np.concatenate([b if m is None else _masked(b, m) for b, m in lc], axis=1)
         lsv = np.linalg.svd(lstack, compute_uv=False)
         lrank = np.where(lsv[:, 0] > 0, np.sum(lsv > tol * lsv[:, :1], axis=1), 0)
-        locked = 6 - lrank
         n_act = len(self.act_limb)
         trans = np.stack(trans, axis=1)
         res["index_inverse"] = trans.min(axis=1)
         res["inverse"] = trans.min(axis=1) < tol
         rows = np.concatenate([_masked(ub, um), np.stack(perps, axis=1)], axis=1)
         sv = np.linalg.svd(rows, compute_uv=False)
+        # Where every actuator transmits clearly, the locked DOF comes from the wrench matrix
+        # behind the direct index (as in analysis.locked_motion); elsewhere from the limbs.
+        wrank = np.where(sv[:, 0] > 0, np.sum(sv > tol * sv[:, :1], axis=1), 0)
+        clear = np.all(trans > MARGIN_FACTOR * tol, axis=1)
+        locked = 6 - np.where(clear, wrank, lrank)
         k = np.minimum(6, um.sum(axis=1) + (np.linalg.norm(np.stack(perps, 1), axis=-1) > 0)
                        .sum(axis=1))
         idx = np.take_along_axis(sv, np.maximum(k - 1, 0)[:, None], axis=1)[:, 0]

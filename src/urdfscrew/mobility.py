@@ -234,9 +234,12 @@ def combine_limbs(limbs: Sequence[LimbMobility], tol: float, length: float, **ex
     """Steps 2–3 of the procedure from the limb systems."""
     if not limbs:
         raise AnalysisError("no limb joins the base to the platform")
-    pc = limbs[0].constraint
-    for lb in limbs[1:]:
-        pc = pc.union(lb.constraint)
+    # One decision over all limb constraints at once (not pairwise unions), so the singular
+    # values behind the platform constraint order do not depend on the order of the limbs.
+    first = limbs[0].constraint
+    scale = first.scale
+    rows = np.vstack([lb.constraint._rescaled(scale).basis for lb in limbs]).reshape(-1, 6)
+    pc = ScrewSystem(rows, tol=first.tol, scale=scale)
     pm = pc.reciprocal()
     redundant = sum(lb.constraint.order for lb in limbs) - pc.order
     return MobilityResult(tuple(limbs), pc, pm, redundant, is_lie_closed(pm), tol, length,

@@ -36,6 +36,17 @@ DEFAULT_TOL = 1e-9
 #: A decision is *marginal* when a singular value lies within this factor of the tolerance.
 MARGIN_FACTOR = 100.0
 
+#: Translation counts treat a direction part below this multiple of the basis's round-off
+#: error (machine epsilon × the condition number of the decision that made the basis) as zero.
+DIRECTION_ERROR_FACTOR = 100.0
+
+
+def _conditioning(sv: np.ndarray, rank: int) -> float:
+    """``σ_1 / σ_rank`` of a decision (1 for rank 0)."""
+    if rank <= 0 or sv.size < rank or sv[0] <= 0:
+        return 1.0
+    return float(sv[0] / sv[rank - 1])
+
 
 @dataclass(frozen=True)
 class Scale:
@@ -142,6 +153,7 @@ class ScrewSystem:
         basis: shape (order, 6), a basis in world ray coordinates (orthonormal in the
             normalised frame).
         singular_values: shape (min(k, 6),), of the unit-normalised rows, behind the order.
+        conditioning: ``σ_1 / σ_order`` of that decision (inherited by the reciprocal).
         scale: the :class:`Scale` used.
         tol: the tolerance used.
     """
@@ -171,11 +183,13 @@ class ScrewSystem:
         if unit.shape[0] == 0:
             self._nbasis = np.zeros((0, 6))
             self.singular_values = np.zeros(0)
+            self.conditioning = 1.0
         else:
             _, sv, vt = np.linalg.svd(unit, full_matrices=False)
             rank = int(np.sum(sv > self.tol * sv[0]))
             self._nbasis = vt[:rank]
             self.singular_values = sv
+            self.conditioning = _conditioning(sv, rank)
         self._derived()
 
     @classmethod
@@ -190,20 +204,22 @@ class ScrewSystem:
         tol = _check_tol(tol)
         arr = np.asarray(rows, dtype=float).reshape(-1, 6)
         if arr.shape[0] == 0:
-            return cls._from_normalised(np.zeros((0, 6)), scale, tol, np.zeros(0))
+            return cls._from_normalised(np.zeros((0, 6)), scale, tol, np.zeros(0), 1.0)
         _, sv, vt = np.linalg.svd(arr, full_matrices=False)
         rank = int(np.sum(sv > tol * max(1.0, float(sv[0]))))
-        return cls._from_normalised(vt[:rank].copy(), scale, tol, sv)
+        return cls._from_normalised(vt[:rank].copy(), scale, tol, sv, _conditioning(sv, rank))
 
     @classmethod
     def _from_normalised(
-        cls, nbasis: np.ndarray, scale: Scale, tol: float, singular_values: np.ndarray
+        cls, nbasis: np.ndarray, scale: Scale, tol: float, singular_values: np.ndarray,
+        conditioning: float = 1.0,
     ) -> ScrewSystem:
         obj = cls.__new__(cls)
         obj.tol = tol
         obj.scale = scale
         obj._nbasis = nbasis
         obj.singular_values = singular_values
+        obj.conditioning = conditioning
         obj._derived()
         return obj
 
@@ -239,9 +255,20 @@ class ScrewSystem:
         return np.concatenate([sv, np.zeros(self.order - sv.size)])
 
     @property
+    def direction_threshold(self) -> float:
+        """Direction singular values at or below this count as zero (couples).
+
+        ``max(tol, 100 ε κ)``, with κ the :attr:`conditioning` of the decision that made the
+        basis: near a singularity the basis is known only to ``ε κ``, and a couple of the system
+        would otherwise show a spurious direction part of that size.
+        """
+        return max(self.tol, DIRECTION_ERROR_FACTOR * float(np.finfo(float).eps)
+                   * self.conditioning)
+
+    @property
     def rotations(self) -> int:
         """``order - translations``: the dimension of the space of directions ``s`` in S."""
-        return int(np.sum(self.direction_singular_values > self.tol))
+        return int(np.sum(self.direction_singular_values > self.direction_threshold))
 
     @property
     def translations(self) -> int:
@@ -257,8 +284,10 @@ class ScrewSystem:
         """
         lo, hi = self.tol / MARGIN_FACTOR, self.tol * MARGIN_FACTOR
         sv = self.singular_values
-        vals = np.concatenate([sv / sv[0] if sv.size else sv, self.direction_singular_values])
-        return bool(np.any((vals > lo) & (vals < hi)))
+        rel = sv / sv[0] if sv.size and sv[0] > 0 else sv
+        dsv, dt = self.direction_singular_values, self.direction_threshold
+        return bool(np.any((rel > lo) & (rel < hi))
+                    or np.any((dsv > dt / MARGIN_FACTOR) & (dsv < dt * MARGIN_FACTOR)))
 
     # -- algebra ----------------------------------------------------------------------------
     def reciprocal(self) -> ScrewSystem:
@@ -272,7 +301,8 @@ class ScrewSystem:
             # x∘y = swap(x) · y: the reciprocal is the orthogonal complement of swap(basis).
             _, _, vt = np.linalg.svd(swap_halves(self._nbasis), full_matrices=True)
             nb = vt[self.order :]
-        return ScrewSystem._from_normalised(nb.copy(), self.scale, self.tol, self.singular_values)
+        return ScrewSystem._from_normalised(nb.copy(), self.scale, self.tol, self.singular_values,
+                                            self.conditioning)
 
     def _rescaled(self, scale: Scale) -> ScrewSystem:
         if scale == self.scale:
