@@ -251,11 +251,6 @@ def test_the_3rps_constraint_force_of_limb_2_moves_to_the_transformed_line(setup
     assert np.linalg.norm(force.vector[3:] - np.cross(point, force.vector[:3])) < 1e-9
 
 
-@pytest.mark.xfail(strict=True, reason="singularities.nearby_configurations steps along "
-                   "c @ Θ with Θ an SVD basis of the closure null space, which is arbitrary "
-                   "(rotates with round-off) where the null space is degenerate, as at a "
-                   "constraint singularity; the generic sample, hence the 'gained' CS motion "
-                   "reported, changes when the whole mechanism is moved")
 def test_gained_motion_at_the_3rps_constraint_singularity_moves_with_the_mechanism(setups):
     mech, text, states = setups["3rps"]
     a1 = us.analyse(mech, states[-1], finite=False)

@@ -93,7 +93,12 @@ def ratio_index(rows: np.ndarray, k: int) -> float:
 
 def nearby_configurations(mech: Mechanism, state: Configuration, tol: float, samples: int = 4,
                           step: float = 1e-2, seed: int = 0) -> list[Configuration]:
-    """Assembled configurations a small random step away along the first-order freedoms."""
+    """Assembled configurations a small random step away along the first-order freedoms.
+
+    Each step is a fixed random joint-space vector (seeded) projected on the freedoms: the
+    projector does not depend on the (arbitrary) basis of the freedoms, so the samples, and
+    what is derived from them, move with the mechanism under rigid motions.
+    """
     theta, _ = mechanism_freedoms(mech, state.q, tol)
     if theta.shape[0] == 0:
         return []
@@ -101,8 +106,12 @@ def nearby_configurations(mech: Mechanism, state: Configuration, tol: float, sam
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(samples):
-        c = rng.normal(size=theta.shape[0])
-        d = (c / np.linalg.norm(c)) @ theta
+        g = rng.normal(size=theta.shape[1])
+        d = theta.T @ (theta @ g)
+        nd = float(np.linalg.norm(d))
+        if nd == 0.0:
+            continue
+        d = d / nd
         q1 = mech.apply_mimic(pin.integrate(mech.model, state.q, red @ (w * d) * step))
         try:
             out.append(assemble(mech, q1))
