@@ -380,3 +380,17 @@ def test_sweep_csv_output_has_a_header_and_one_row_per_sample(tmp_path, rpr):
     assert rows[0] == ["t", *res.series]
     assert len(rows) == 1 + res.t.size
     assert [float(r[0]) for r in rows[1:]] == pytest.approx(list(res.t))
+
+
+def test_trajectory_with_a_duplicate_column_is_refused(tmp_path):
+    p = tmp_path / "dup.csv"
+    p.write_text("t,x,x\n0,1,2\n1,2,3\n")
+    with pytest.raises(us.UsageError, match=r"dup\.csv: column 'x' appears more than once"):
+        us.read_trajectory(str(p), us.load("3rps"), ())
+
+
+def test_trajectory_errors_name_the_file(tmp_path):
+    p = tmp_path / "back.csv"
+    p.write_text("t,R1\n0,0\n0,0.1\n")
+    with pytest.raises(us.UsageError, match=r"back\.csv: path parameter t must be strictly"):
+        us.read_trajectory(str(p), us.load("3rps"), ("R1",))

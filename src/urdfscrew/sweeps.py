@@ -119,6 +119,9 @@ def read_trajectory(path: str, mech: Mechanism, actuators: Sequence[str]) -> Pat
     header = [h.strip() for h in rows[0]]
     if "t" not in header:
         raise UsageError(f"{path}: the header needs a 't' column, got {', '.join(header)}")
+    dup = sorted({h for h in header if header.count(h) > 1})
+    if dup:
+        raise UsageError(f"{path}: column '{dup[0]}' appears more than once in the header")
     cols = [h for h in header if h != "t"]
     if set(cols) == set(POSE_COLUMNS):
         kind, order = "pose", list(POSE_COLUMNS)
@@ -140,8 +143,11 @@ def read_trajectory(path: str, mech: Mechanism, actuators: Sequence[str]) -> Pat
             data.append([float(row[i]) for i in idx])
         except (ValueError, IndexError):
             raise UsageError(f"{path}: line {k}: expected {len(idx)} numbers") from None
-    arr = np.array(data)
-    return Path(kind, arr[:, 0], arr[:, 1:], tuple(order))
+    arr = np.array(data).reshape(-1, len(idx))
+    try:
+        return Path(kind, arr[:, 0], arr[:, 1:], tuple(order))
+    except UsageError as exc:
+        raise UsageError(f"{path}: {exc}") from None
 
 
 @dataclass(frozen=True)
