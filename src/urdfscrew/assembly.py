@@ -91,6 +91,28 @@ def closure_equations(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = N
     return ClosureEquations(np.concatenate(rows), np.vstack(jacs) if jacobian else None, slices)
 
 
+def closure_residual(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = None
+                     ) -> np.ndarray:
+    """Shape (m,): the stacked closure residual of :func:`closure_equations`, computed lean.
+
+    Only forward kinematics and the loop-joint frames (and the platform frame for a pose
+    target) are updated; no Jacobian.
+    """
+    model, data = mech.model, mech.data
+    pin.forwardKinematics(model, data, q)
+    rows = []
+    for k, lj in enumerate(mech.loop_joints):
+        f1, f2 = mech.loop_frame_ids(k)
+        m1 = pin.updateFramePlacement(model, data, f1)
+        m2 = pin.updateFramePlacement(model, data, f2)
+        rows.append(residual_and_jacobian(lj, m1, m2, None, None, mech.length)[0])
+    if target is not None:
+        fp = model.getBodyId(mech.platform)
+        mp = pin.updateFramePlacement(model, data, fp)
+        rows.append(residual_and_jacobian(_POSE_SPEC, target, mp, None, None, mech.length)[0])
+    return np.concatenate(rows) if rows else np.zeros(0)
+
+
 def pose_se3(pose: object) -> pin.SE3:
     """A platform pose: ``pin.SE3``, a 4×4 matrix, or ``(x, y, z, roll, pitch, yaw)``.
 

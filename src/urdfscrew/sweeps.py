@@ -26,6 +26,7 @@ import numpy as np
 import pinocchio as pin
 
 from .analysis import analyse, resolve_actuators
+from .continuation import Continuation
 from .descriptions import screw_to_dict
 from .errors import AssemblyError, UsageError
 from .mechanism import Configuration, Mechanism
@@ -284,9 +285,10 @@ def _run_chunk(k: int):
     qs = np.full((hi - lo, mech.model.nq), np.nan)
     failed = []
     prev = None
+    cont = Continuation(mech, path.kind, path.columns if path.kind == "actuators" else ())
     for i in range(lo, hi):
         try:
-            st = _assemble_at(mech, path, float(path.t[i]), guess)
+            st = cont.solve(path.values[i], guess)
         except AssemblyError as exc:
             failed.append((float(path.t[i]), str(exc)))
             prev = None
