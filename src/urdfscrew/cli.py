@@ -308,7 +308,10 @@ def _add_configuration_options(p: argparse.ArgumentParser) -> None:
 
 def get_argument_parser() -> argparse.ArgumentParser:
     """The parser of every subcommand."""
-    parser = _Parser(prog="urdfscrew", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="urdfscrew",
+                     description="Screw-theory mobility, constraint and singularity analysis of"
+                     " URDF mechanisms. Exit codes: 0 success, 1 input or analysis failure,"
+                     " 2 usage error.")
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
