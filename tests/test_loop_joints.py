@@ -21,7 +21,7 @@ from urdf_builders import (
     two_chain_loop,
 )
 from urdfscrew import loop_joints as lj_mod
-from urdfscrew.description import LOOP_JOINT_TYPES, LoopJointSpec
+from urdfscrew.mechanism_format import LOOP_JOINT_TYPES, LoopJointSpec
 
 #: Closure equations per type (6 minus the joint's degrees of freedom).
 COUNTS = {"fixed": 6, "revolute": 5, "continuous": 5, "prismatic": 5, "cylindrical": 4,

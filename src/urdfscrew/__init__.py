@@ -9,7 +9,6 @@ couple ``(0 ; s)``, a twist ``(ω ; v_O)``, a wrench ``(f ; m_O)``; the reciproc
 from . import pairs
 from .analysis import Analysis, analyse
 from .assembly import ASSEMBLY_TOL, assemble
-from .description import LoopJointSpec, MechanismDescription, read_description
 from .errors import (
     AnalysisError,
     AssemblyError,
@@ -20,6 +19,7 @@ from .errors import (
 )
 from .loading import load
 from .mechanism import Configuration, JointScrew, Mechanism
+from .mechanism_format import LoopJointSpec, MechanismDescription, read_description
 from .mobility import LimbMobility, MobilityResult, lie_bracket, platform_mobility
 from .pictures import draw, plot_sweep
 from .screw_systems import DEFAULT_TOL, Scale, ScrewSystem

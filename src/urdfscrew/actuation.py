@@ -28,11 +28,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .descriptions import screw_to_dict
 from .errors import UsageError
 from .mechanism import Configuration, Mechanism
 from .screw_systems import ScrewSystem
 from .screws import Screw, line, swap_halves
+from .wording import screw_to_dict
 
 
 @dataclass(frozen=True)
@@ -120,7 +120,7 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb, actuator: str
     Returns:
         (Se or None, Sa, transmission index, canonical Se⊥ row or None).
     """
-    lb = mech._limb(limb)
+    lb = mech.limb(limb)
     scale = mech.scale(state)
     full = mech.limb_motion(state, lb, tol)
     locked = mech.limb_motion(state, lb, tol, locked=[actuator])
@@ -131,7 +131,7 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb, actuator: str
     ia = next(i for i in lb.edges if mech.graph.edges[i].name == actuator)
     sa = Screw.from_vector(screws[ia][0])
     sa_n = _unit_normalised(scale, sa.vector)
-    perp = canonical_elimination(w.normalised_basis, c._rescaled(w.scale).normalised_basis, tol)
+    perp = canonical_elimination(w.normalised_basis, c.rescaled(w.scale).normalised_basis, tol)
     if w.order <= c.order or perp is None:
         return None, sa, 0.0, None
     transmission = abs(float(sa_n @ swap_halves(perp)))

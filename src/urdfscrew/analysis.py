@@ -19,7 +19,7 @@ from .errors import AnalysisError, UsageError
 from .finite_motion import finite_motion, mechanism_freedoms
 from .mechanism import Configuration, Mechanism
 from .mobility import LimbMobility, MobilityResult, combine_limbs
-from .screw_systems import DEFAULT_TOL, MARGIN_FACTOR, ScrewSystem, _check_tol
+from .screw_systems import DEFAULT_TOL, MARGIN_FACTOR, ScrewSystem, check_tol
 from .singularities import Singularity, classify
 
 
@@ -103,7 +103,7 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
     Raises:
         AnalysisError: no platform, or no limb joins base and platform.
     """
-    tol = _check_tol(tol if tol is not None else DEFAULT_TOL)
+    tol = check_tol(tol if tol is not None else DEFAULT_TOL)
     if mech.platform is None:
         raise AnalysisError(f"{mech.name}: no platform; add <mechanism base=... platform=...>")
     if state is None:

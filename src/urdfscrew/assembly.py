@@ -20,10 +20,10 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .description import MAX_COORDINATE, LoopJointSpec
 from .errors import AssemblyError, UsageError
 from .loop_joints import EQUATIONS, residual_and_jacobian
 from .mechanism import Configuration, Mechanism
+from .mechanism_format import MAX_COORDINATE, LoopJointSpec
 
 #: Default closure tolerance, relative to the characteristic length.
 ASSEMBLY_TOL = 1e-10
@@ -140,7 +140,18 @@ def pose_se3(pose: object) -> pin.SE3:
     raise UsageError(f"pose must be 6 numbers x y z roll pitch yaw, got shape {arr.shape}")
 
 
-def _held(mech: Mechanism, actuators: object, q: np.ndarray) -> list[str]:
+def hold_actuators(mech: Mechanism, actuators: object, q: np.ndarray) -> list[str]:
+    """Write the held actuator values into ``q`` (in place) and return the held joints.
+
+    Args:
+        mech: the mechanism.
+        actuators: None (nothing held), a sequence in the order of ``mech.actuators``, or a
+            mapping joint -> value (rad or length units).
+        q: shape (nq,), modified in place.
+
+    Raises:
+        UsageError: wrong count, unknown or mimic joint, non-finite or out-of-range value.
+    """
     if actuators is None:
         return []
     if isinstance(actuators, Mapping):
@@ -165,32 +176,6 @@ def _held(mech: Mechanism, actuators: object, q: np.ndarray) -> list[str]:
         mech.set_joint_value(q, name, v)
         held.append(name)
     return held
-
-
-def _reduction(mech: Mechanism, held: Sequence[str]) -> np.ndarray:
-    """Shape (nv, n_free): joint velocities from the free rates (mimic folded, held removed)."""
-    key = tuple(sorted(set(held)))
-    cached = mech._reductions.get(key)
-    if cached is None:
-        cached = _build_reduction(mech, key)
-        cached.setflags(write=False)
-        mech._reductions[key] = cached
-    return cached
-
-
-def _build_reduction(mech: Mechanism, held: Sequence[str]) -> np.ndarray:
-    model = mech.model
-    cols = [n for n in mech.free_joints if n not in held]
-    e = np.zeros((model.nv, len(cols)))
-    col_of = {}
-    for c, name in enumerate(cols):
-        iv = model.joints[model.getJointId(name)].idx_v
-        e[iv, c] = 1.0
-        col_of[name] = c
-    for name, (target, mult, _) in mech.mimic.items():
-        if target in col_of:
-            e[model.joints[model.getJointId(name)].idx_v, col_of[target]] = mult
-    return e
 
 
 def assemble(mech: Mechanism, q: object | None = None, actuators: object | None = None,
@@ -220,10 +205,10 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
         if name not in mech.free_joints:
             raise UsageError(f"cannot hold unknown or mimic joint '{name}'; free joints are: "
                              + ", ".join(mech.free_joints))
-    held = _held(mech, actuators, q0) + list(hold)
+    held = hold_actuators(mech, actuators, q0) + list(hold)
     q0 = mech.apply_mimic(q0)
     target = None if pose is None else pose_se3(pose)
-    red = _reduction(mech, held)
+    red = mech.rate_reduction(held)
     thresh = tol * mech.length
     eq = closure_equations(mech, q0, target)
     err = float(np.abs(eq.residual).max(initial=0.0))

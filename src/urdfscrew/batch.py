@@ -30,7 +30,7 @@ from .errors import AnalysisError, UsageError
 from .loop_joints import screw_rows
 from .mechanism import Mechanism
 from .pinocchio_adapter import twists_from_jacobian
-from .screw_systems import DEFAULT_TOL, DIRECTION_ERROR_FACTOR, MARGIN_FACTOR, _check_tol
+from .screw_systems import DEFAULT_TOL, DIRECTION_ERROR_FACTOR, MARGIN_FACTOR, check_tol
 
 
 def _swap(a: np.ndarray) -> np.ndarray:
@@ -340,7 +340,7 @@ class BatchPlan:
                 below it is an inverse singularity (default: not checked).
             chunk: configurations per batched pass (bounds the memory).
         """
-        tol = _check_tol(DEFAULT_TOL if tol is None else tol)
+        tol = check_tol(DEFAULT_TOL if tol is None else tol)
         q = np.asarray(qs, dtype=float)
         if q.ndim != 2 or q.shape[1] != self.mech.model.nq:
             raise UsageError(f"qs must have shape (N, {self.mech.model.nq}), got {q.shape}")

@@ -21,11 +21,10 @@ import pinocchio as pin
 
 from .assembly import (
     ASSEMBLY_TOL,
-    _held,
-    _reduction,
     assemble,
     closure_equations,
     closure_residual,
+    hold_actuators,
     pose_se3,
 )
 from .mechanism import Configuration, Mechanism
@@ -47,7 +46,7 @@ class Continuation:
                  tol: float = ASSEMBLY_TOL, max_chord: int = 6) -> None:
         self.mech, self.kind, self.columns = mech, kind, tuple(columns)
         self.tol, self.max_chord = tol, max_chord
-        self.red = _reduction(mech, self.columns if kind == "actuators" else ())
+        self.red = mech.rate_reduction(self.columns if kind == "actuators" else ())
         self._step_op: np.ndarray | None = None
         self._first = True
 
@@ -75,10 +74,10 @@ class Continuation:
         target = None
         if self.kind == "actuators":
             if self._first:  # validates names and values once, with the library's messages
-                _held(mech, dict(zip(self.columns, values, strict=True)), q)
+                hold_actuators(mech, dict(zip(self.columns, values, strict=True)), q)
                 self._first = False
             elif not np.all(np.isfinite(values)):
-                _held(mech, dict(zip(self.columns, values, strict=True)), q)  # raises
+                hold_actuators(mech, dict(zip(self.columns, values, strict=True)), q)  # raises
             for joint, v in zip(self.columns, values, strict=True):
                 mech.set_joint_value(q, joint, float(v))
             q = mech.apply_mimic(q)

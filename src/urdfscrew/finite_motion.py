@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from .assembly import _reduction, assemble, closure_equations
+from .assembly import assemble, closure_equations
 from .errors import AssemblyError
 from .mechanism import Configuration, Mechanism
 from .mobility import FiniteMotionResult
@@ -48,7 +48,7 @@ def mechanism_freedoms(mech: Mechanism, q: np.ndarray, tol: float, held=()
         (Θ, σ): Θ shape (m, n_free), orthonormal rows in scaled coordinates (module docstring);
         σ the singular values of the scaled closure Jacobian behind ``m``.
     """
-    red = _reduction(mech, held)
+    red = mech.rate_reduction(held)
     w = coordinate_scales(mech, held)
     eq = closure_equations(mech, q)
     n = red.shape[1]
@@ -67,7 +67,7 @@ def finite_motion(mech: Mechanism, state: Configuration, tol: float, step: float
     m = theta.shape[0]
     if not mech.loop_joints or m == 0:
         return FiniteMotionResult(m, m, tuple([1.0] * m), step, threshold)
-    red = _reduction(mech, ())
+    red = mech.rate_reduction()
     w = coordinate_scales(mech)
     pinv = np.linalg.pinv(red)
     disp = []

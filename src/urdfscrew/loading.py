@@ -1,16 +1,16 @@
 """``load``: from a model name or file to a :class:`~urdfscrew.mechanism.Mechanism`.
 
 Model name → file (:mod:`urdfscrew.models`) → URDF text (xacro rendered with ``args``) →
-validated description (:mod:`urdfscrew.description`) → Pinocchio model and kinematic graph.
+validated description (:mod:`urdfscrew.mechanism_format`) → Pinocchio model and kinematic graph.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 
-from .description import read_description
 from .errors import UsageError
 from .mechanism import Mechanism
+from .mechanism_format import read_description
 from .models import read_model_text, resolve_model
 
 

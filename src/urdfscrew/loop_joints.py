@@ -30,7 +30,7 @@ import functools
 import numpy as np
 import pinocchio as pin
 
-from .description import LoopJointSpec
+from .mechanism_format import LoopJointSpec
 from .screws import Screw
 
 #: Number of closure equations per loop-joint type.

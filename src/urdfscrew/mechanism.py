@@ -14,22 +14,18 @@ relative to it. The **centre** of decisions is that centroid at the configuratio
 
 from __future__ import annotations
 
-import contextlib
-import os
 import sys
-import tempfile
-import threading
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
 
-from .description import MAX_COORDINATE, LoopJointSpec, MechanismDescription, read_description
 from .errors import ModelError, UsageError
 from .kinematic_graph import Edge, KinematicGraph, Limb, solve_motion, split_limbs
 from .loop_joints import dof_labels, placement, screw_rows
-from .pinocchio_adapter import twists_from_jacobian
+from .mechanism_format import MAX_COORDINATE, LoopJointSpec, MechanismDescription, read_description
+from .pinocchio_adapter import model_from_urdf_xml, twists_from_jacobian
 from .screw_systems import DEFAULT_TOL, Scale, ScrewSystem
 from .screws import Screw
 
@@ -75,47 +71,6 @@ class JointScrew:
     mimics: tuple[str, float] | None = None
 
 
-class _Console:
-    text = ""
-
-
-_CONSOLE_LOCK = threading.Lock()  # fd 2 is process-wide: one capture at a time
-
-
-@contextlib.contextmanager
-def _captured_stderr() -> Iterator[_Console]:
-    """Capture what native code writes to file descriptor 2 (urdfdom's console messages)."""
-    console = _Console()
-    with _CONSOLE_LOCK:
-        try:
-            sys.stderr.flush()
-            saved = os.dup(2)
-        except (OSError, ValueError, AttributeError):  # no usable fd 2: nothing to capture
-            yield console
-            return
-        with tempfile.TemporaryFile() as tmp:
-            os.dup2(tmp.fileno(), 2)
-            try:
-                yield console
-            finally:
-                os.dup2(saved, 2)
-                os.close(saved)
-                tmp.seek(0)
-                console.text = tmp.read().decode("utf-8", "replace")
-
-
-def _console_errors(text: str) -> list[str]:
-    """The distinct messages of urdfdom's ``Error:`` lines (without their ``at line`` lines)."""
-    out: list[str] = []
-    for line in text.splitlines():
-        msg = line.strip()
-        if msg.startswith("Error:"):
-            msg = " ".join(msg[len("Error:"):].split())
-            if msg and msg not in out:
-                out.append(msg)
-    return out
-
-
 class Mechanism:
     """A closed- or open-chain mechanism.
 
@@ -157,22 +112,15 @@ class Mechanism:
     @classmethod
     def from_description(cls, desc: MechanismDescription) -> Mechanism:
         """Build the Pinocchio model of a validated description."""
-        # urdfdom reports what it refuses on the process's stderr (several lines per problem,
-        # outside Python): capture it and put it in the one-line error instead.
-        failure = None
-        with _captured_stderr() as console:
-            try:
-                model = pin.buildModelFromXML(desc.urdf)
-            except Exception as exc:  # Pinocchio raises RuntimeError/ValueError on bad URDF
-                failure = " ".join(str(exc).split())
-        errors = _console_errors(console.text)
-        if failure is not None or errors:
+        built = model_from_urdf_xml(desc.urdf)
+        if built.model is None or built.errors:
             # An urdfdom error with a model built anyway (e.g. a malformed <inertial>, replaced
             # by zeros) is refused too: the file is not valid URDF.
-            msg = "; ".join(errors[:3]) or failure
+            msg = "; ".join(built.errors[:3]) or built.failure
             raise ModelError(f"Pinocchio cannot read the URDF: {msg}", desc.source)
-        if console.text:
-            sys.stderr.write(console.text)
+        if built.console:
+            sys.stderr.write(built.console)
+        model = built.model
         mimic = {j.name: j.mimic for j in desc.joints if j.mimic is not None}
         return cls(model, desc.loop_joints, desc.base, desc.platform, desc.actuators, mimic,
                    name=desc.source, description=desc)
@@ -297,6 +245,35 @@ class Mechanism:
             q[jm.idx_q: jm.idx_q + 2] = (np.cos(value), np.sin(value))
         else:
             q[jm.idx_q] = value
+
+    def rate_reduction(self, held: Sequence[str] = ()) -> np.ndarray:
+        """Shape (nv, n_free): joint velocities from the free rates.
+
+        Columns are the free joints (mimic joints folded into their leader, ``held`` joints
+        removed), in :attr:`free_joints` order; row ``idx_v`` of a mimic joint carries its
+        multiplier. The matrix is cached per set of held joints and read-only.
+        """
+        key = tuple(sorted(set(held)))
+        cached = self._reductions.get(key)
+        if cached is None:
+            cached = self._build_reduction(key)
+            cached.setflags(write=False)
+            self._reductions[key] = cached
+        return cached
+
+    def _build_reduction(self, held: Sequence[str]) -> np.ndarray:
+        model = self.model
+        cols = [n for n in self.free_joints if n not in held]
+        e = np.zeros((model.nv, len(cols)))
+        col_of = {}
+        for c, name in enumerate(cols):
+            iv = model.joints[model.getJointId(name)].idx_v
+            e[iv, c] = 1.0
+            col_of[name] = c
+        for name, (target, mult, _) in self.mimic.items():
+            if target in col_of:
+                e[model.joints[model.getJointId(name)].idx_v, col_of[target]] = mult
+        return e
 
     def _joint_id(self, joint: str) -> int:
         if joint not in self.joint_names:
@@ -436,10 +413,15 @@ class Mechanism:
         """The platform twists a limb allows, its internal loops closed."""
         if self.graph.platform is None:
             raise UsageError("this mechanism has no platform")
-        lb = self._limb(limb)
+        lb = self.limb(limb)
         return self.body_motion(state, self.graph.platform, lb.edges, tol, locked)
 
-    def _limb(self, limb: Limb | int | str) -> Limb:
+    def limb(self, limb: Limb | int | str) -> Limb:
+        """The limb given by itself, its index or its name.
+
+        Raises:
+            UsageError: no such limb (the message lists the limbs).
+        """
         if isinstance(limb, Limb):
             return limb
         for i, lb in enumerate(self.graph.limbs):

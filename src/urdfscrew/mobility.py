@@ -26,10 +26,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .descriptions import screw_to_dict
 from .errors import AnalysisError, UsageError
 from .screw_systems import Scale, ScrewSystem
 from .screws import check_rows
+from .wording import screw_to_dict
 
 
 @dataclass(frozen=True)
@@ -238,7 +238,7 @@ def combine_limbs(limbs: Sequence[LimbMobility], tol: float, length: float, **ex
     # values behind the platform constraint order do not depend on the order of the limbs.
     first = limbs[0].constraint
     scale = first.scale
-    rows = np.vstack([lb.constraint._rescaled(scale).basis for lb in limbs]).reshape(-1, 6)
+    rows = np.vstack([lb.constraint.rescaled(scale).basis for lb in limbs]).reshape(-1, 6)
     pc = ScrewSystem(rows, tol=first.tol, scale=scale)
     pm = pc.reciprocal()
     redundant = sum(lb.constraint.order for lb in limbs) - pc.order

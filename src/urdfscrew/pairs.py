@@ -13,7 +13,7 @@ import numpy as np
 
 from .errors import ScrewError
 from .screw_systems import ScrewSystem
-from .screws import Screw, _unit, check_vector, couple, line, screw
+from .screws import Screw, check_vector, couple, line, screw, unit_vector
 
 
 @dataclass(frozen=True)
@@ -92,7 +92,7 @@ def universal(
     Raises:
         ScrewError: if the axes are parallel.
     """
-    a1, a2 = _unit(axis1, "first axis"), _unit(axis2, "second axis")
+    a1, a2 = unit_vector(axis1, "first axis"), unit_vector(axis2, "second axis")
     if np.linalg.norm(np.cross(a1, a2)) < 1e-9:
         raise ScrewError("universal pair axes must not be parallel")
     return _make("U", "universal", [line(a1, point), line(a2, point)], length)
@@ -111,7 +111,7 @@ def planar(
 
     ``point`` places the rotation axis; the span does not depend on it.
     """
-    n = _unit(normal, "plane normal")
+    n = unit_vector(normal, "plane normal")
     a, b = _perpendicular_pair(n)
     return _make("E", "planar", [couple(a), couple(b), line(n, point)], length)
 

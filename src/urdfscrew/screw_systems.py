@@ -177,7 +177,7 @@ class ScrewSystem:
                 scale = Scale(tuple(check_vector(centre, 3, "centre")), Scale.from_rows(arr).length)
             else:
                 scale = Scale.given(length, (0.0, 0.0, 0.0) if centre is None else centre)
-        self.tol = _check_tol(tol)
+        self.tol = check_tol(tol)
         self.scale = scale
         unit = _unit_rows(scale.normalise(arr))
         if unit.shape[0] == 0:
@@ -201,7 +201,7 @@ class ScrewSystem:
         basis): a singular value counts if it exceeds ``tol × max(1, σ_max)``, so that rows of
         pure round-off give the zero system.
         """
-        tol = _check_tol(tol)
+        tol = check_tol(tol)
         arr = np.asarray(rows, dtype=float).reshape(-1, 6)
         if arr.shape[0] == 0:
             return cls._from_normalised(np.zeros((0, 6)), scale, tol, np.zeros(0), 1.0)
@@ -304,7 +304,8 @@ class ScrewSystem:
         return ScrewSystem._from_normalised(nb.copy(), self.scale, self.tol, self.singular_values,
                                             self.conditioning)
 
-    def _rescaled(self, scale: Scale) -> ScrewSystem:
+    def rescaled(self, scale: Scale) -> ScrewSystem:
+        """The same system with its rank decisions made in ``scale``'s normalised frame."""
         if scale == self.scale:
             return self
         return ScrewSystem(self.basis, tol=self.tol, scale=scale)
@@ -313,14 +314,14 @@ class ScrewSystem:
         """The span of both systems (the smallest system containing both)."""
         _check_system(other)
         scale = _common_scale(self, other)
-        rows = np.vstack([self._rescaled(scale).basis, other._rescaled(scale).basis])
+        rows = np.vstack([self.rescaled(scale).basis, other.rescaled(scale).basis])
         return ScrewSystem(rows, tol=self.tol, scale=scale)
 
     def intersection(self, other: ScrewSystem) -> ScrewSystem:
         """The screws common to both systems: ``(S⊥ ∪ T⊥)⊥``."""
         _check_system(other)
         scale = _common_scale(self, other)
-        a, b = self._rescaled(scale), other._rescaled(scale)
+        a, b = self.rescaled(scale), other.rescaled(scale)
         return a.reciprocal().union(b.reciprocal()).reciprocal()
 
     def residual(self, x: object) -> float:
@@ -389,13 +390,13 @@ class ScrewSystem:
         Args:
             role: ``"twist"``, ``"wrench"`` or None (plain "line"/"couple" words).
         """
-        from .descriptions import name_system
+        from .wording import name_system
 
         return name_system(self, role)
 
     def describe(self, role: str | None = None) -> list[str]:
         """One sentence per screw of :meth:`interpretable_basis`."""
-        from .descriptions import describe_screw
+        from .wording import describe_screw
 
         return [
             describe_screw(sc, role, length=self.scale.length) for sc in self.interpretable_basis()
@@ -413,7 +414,7 @@ class ScrewSystem:
 
     def to_dict(self, role: str | None = None) -> dict:
         """JSON-ready summary: order, counts, interpretable basis, decision data."""
-        from .descriptions import screw_to_dict
+        from .wording import screw_to_dict
 
         return {
             "order": self.order,
@@ -433,7 +434,12 @@ class ScrewSystem:
         return f"ScrewSystem(order={self.order}, {self.translations}T{self.rotations}R)"
 
 
-def _check_tol(tol: float | None) -> float:
+def check_tol(tol: float | None) -> float:
+    """A validated rank tolerance in (0, 1); None gives :data:`DEFAULT_TOL`.
+
+    Raises:
+        ScrewError: not a number in (0, 1).
+    """
     if tol is None:
         return DEFAULT_TOL
     try:

@@ -77,7 +77,12 @@ def check_rows(value: object, name: str = "screws") -> np.ndarray:
     return arr
 
 
-def _unit(direction: object, name: str) -> np.ndarray:
+def unit_vector(direction: object, name: str) -> np.ndarray:
+    """Shape (3,): ``direction`` divided by its norm.
+
+    Raises:
+        ScrewError: not a finite, non-zero 3-vector (the message names ``name``).
+    """
     d = check_vector(direction, 3, name)
     n = float(np.linalg.norm(d))
     if n == 0.0 or not math.isfinite(n):
@@ -248,14 +253,14 @@ def line(direction: object, point: object) -> Screw:
         direction: array-like (3,), non-zero; normalised to unit length.
         point: array-like (3,), any point on the line (length units).
     """
-    s = _unit(direction, "line direction")
+    s = unit_vector(direction, "line direction")
     r = check_vector(point, 3, "line point")
     return Screw(s, np.cross(r, s))
 
 
 def couple(direction: object) -> Screw:
     """Unit couple vector (infinite pitch) along ``direction``: ``(0 ; s)``."""
-    s = _unit(direction, "couple direction")
+    s = unit_vector(direction, "couple direction")
     return Screw(np.zeros(3), s)
 
 
@@ -267,7 +272,7 @@ def screw(direction: object, point: object, pitch: float) -> Screw:
     h = float(pitch)
     if not math.isfinite(h):
         raise ScrewError(f"pitch must be finite (use couple() for infinite pitch), got {pitch!r}")
-    s = _unit(direction, "screw direction")
+    s = unit_vector(direction, "screw direction")
     r = check_vector(point, 3, "screw point")
     return Screw(s, np.cross(r, s) + h * s)
 

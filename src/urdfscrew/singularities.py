@@ -30,14 +30,14 @@ import numpy as np
 import pinocchio as pin
 
 from .actuation import Actuation
-from .assembly import _reduction, assemble
-from .descriptions import describe_screw, screw_to_dict
+from .assembly import assemble
 from .errors import AssemblyError
 from .finite_motion import coordinate_scales, mechanism_freedoms
 from .mechanism import Configuration, Mechanism
 from .mobility import MobilityResult
 from .screw_systems import ScrewSystem
 from .screws import Screw
+from .wording import describe_screw, screw_to_dict
 
 
 @dataclass(frozen=True)
@@ -102,7 +102,7 @@ def nearby_configurations(mech: Mechanism, state: Configuration, tol: float, sam
     theta, _ = mechanism_freedoms(mech, state.q, tol)
     if theta.shape[0] == 0:
         return []
-    red, w = _reduction(mech, ()), coordinate_scales(mech)
+    red, w = mech.rate_reduction(), coordinate_scales(mech)
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(samples):
@@ -200,7 +200,7 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
                    "actuators " + ", ".join(lost) + " cannot move the platform independently")
             texts.append(f"inverse kinematic singularity: {who} (elimination screw reciprocal"
                          " to the joint screw: the limb has lost a motion)")
-        pc = mobility.platform_constraint._rescaled(scale)
+        pc = mobility.platform_constraint.rescaled(scale)
         perps = act.canonical[np.linalg.norm(act.canonical, axis=1) > 0]
         arr = np.vstack([pc.normalised_basis, perps])
         indices["direct"] = ratio_index(arr, min(6, arr.shape[0]))

@@ -27,10 +27,10 @@ import pinocchio as pin
 
 from .analysis import analyse, resolve_actuators
 from .continuation import Continuation
-from .descriptions import screw_to_dict
 from .errors import AssemblyError, UsageError
 from .mechanism import Configuration, Mechanism
 from .singularities import generic_platform
+from .wording import screw_to_dict
 
 KINDS = {"inverse": "IKS", "direct": "DKS", "constraint": "CS"}
 #: Largest number of intervals of a linear path.

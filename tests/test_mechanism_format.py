@@ -1,4 +1,4 @@
-"""Tests of urdfscrew.description: reading and validating the mechanism format.
+"""Tests of urdfscrew.mechanism_format: reading and validating the mechanism format.
 
 Every bad input has its own test asserting the message; the good inputs check the parsed
 values against the XML written in the test.
@@ -10,7 +10,7 @@ import pytest
 
 import urdfscrew as us
 from urdf_builders import joint, link, loop_joint, robot
-from urdfscrew.description import LOOP_JOINT_TYPES, MAX_COORDINATE, read_description
+from urdfscrew.mechanism_format import LOOP_JOINT_TYPES, MAX_COORDINATE, read_description
 
 
 def chain(*extra: str, j1: str | None = None) -> str:
