@@ -31,7 +31,12 @@ import pytest
 import bad_inputs as bi
 import urdfscrew as us
 from urdfscrew.cli import main
-from urdfscrew.models import example_robot_data_robots, read_model_text, resolve_model
+from urdfscrew.models import (
+    example_robot_data_robots,
+    package_map,
+    read_model_text,
+    resolve_model,
+)
 from urdfscrew.xacro_rendering import render_xacro
 
 CASES = {c.id: c for c in bi.corpus()}
@@ -409,7 +414,7 @@ def test_find_of_example_robot_data_is_accepted(tmp_path, capsys, pkg, sub):
     p = write_xacro(tmp_path / "mine", body)
     assert main(["analyse", str(p), "--no-finite", "--json"]) == 0, capsys.readouterr().err
     assert json.loads(capsys.readouterr().out)["mobility"]["platform"] == 1
-    where = ET.fromstring(render_xacro(p)).find("mechanism").get("where")
+    where = ET.fromstring(render_xacro(p, packages=package_map())).find("mechanism").get("where")
     assert Path(where) == example_robot_data_robots() / sub
 
 

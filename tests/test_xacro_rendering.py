@@ -7,7 +7,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 import urdfscrew as us
-from urdfscrew.models import bundled_models_dir, example_robot_data_robots
+from urdfscrew.models import bundled_models_dir, example_robot_data_robots, package_map
 from urdfscrew.xacro_rendering import render_xacro
 
 NS = 'xmlns:xacro="http://www.ros.org/wiki/xacro"'
@@ -72,7 +72,7 @@ def test_find_bundled_models_and_use_their_macros(tmp_path, pkg):
     p = write(tmp_path, f'<xacro:include filename="$(find {pkg})/macros.urdf.xacro"/>'
                         '<xacro:body name="made_by_macro"/>'
                         '<link name="dir_$(find 3rps)"/>')
-    names = link_names(render_xacro(p))
+    names = link_names(render_xacro(p, packages=package_map()))
     assert names == ["made_by_macro", f"dir_{bundled_models_dir() / '3rps'}"]
 
 
@@ -81,13 +81,14 @@ def test_find_bundled_models_and_use_their_macros(tmp_path, pkg):
 def test_find_example_robot_data(tmp_path, pkg):
     p = write(tmp_path, f'<link name="at_$(find {pkg})"/><link name="ur_$(find ur_description)"/>')
     robots = example_robot_data_robots()
-    assert link_names(render_xacro(p)) == [f"at_{robots}", f"ur_{robots / 'ur_description'}"]
+    names = link_names(render_xacro(p, packages=package_map()))
+    assert names == [f"at_{robots}", f"ur_{robots / 'ur_description'}"]
 
 
 def test_find_unknown_package_refused(tmp_path):
     p = write(tmp_path, '<link name="$(find unknownpkg)"/>')
     with pytest.raises(us.ModelError) as info:
-        render_xacro(p)
+        render_xacro(p, packages=package_map())
     msg = str(info.value)
     assert msg.startswith(f"{p}: $(find unknownpkg): unknown package 'unknownpkg'")
     assert "urdfscrew resolves only" in msg and "urdfscrew_models" in msg and "mypkg" in msg

@@ -21,10 +21,12 @@ from .loading import load
 from .mechanism import Configuration, JointScrew, Mechanism
 from .mechanism_format import LoopJointSpec, MechanismDescription, read_description
 from .mobility import LimbMobility, MobilityResult, lie_bracket, platform_mobility
+from .paths import Path, linear_path, read_trajectory
 from .pictures import draw, plot_sweep
 from .screw_systems import DEFAULT_TOL, Scale, ScrewSystem
 from .screws import Screw, couple, line, reciprocal_product, screw
-from .sweeps import Path, SweepEvent, SweepResult, linear_path, read_trajectory, sweep
+from .sweep_events import SweepEvent
+from .sweeps import SweepResult, sweep
 
 __version__ = "0.1.0"
 

@@ -131,10 +131,10 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
         locked = locked_motion(mech, state, acts, result, act, tol)
         result = replace(result, actuated=acts, locked_dof=locked.order, locked_motion=locked)
         sing = classify(mech, state, result, act, tol, generic_constraint_order,
-                        limb_generic=generic_limb_orders)
+                        generic_limb_orders=generic_limb_orders)
     elif singularities:
         sing = classify(mech, state, result, None, tol, generic_constraint_order,
-                        limb_generic=generic_limb_orders)
+                        generic_limb_orders=generic_limb_orders)
     return Analysis(mech.name, state, acts, result, act, sing)
 
 

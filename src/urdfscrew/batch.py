@@ -21,12 +21,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from .analysis import resolve_actuators
 from .errors import AnalysisError, UsageError
+from .kinematic_graph import Limb
 from .loop_joints import screw_rows
 from .mechanism import Mechanism
 from .pinocchio_adapter import twists_from_jacobian
@@ -152,6 +154,29 @@ def _pad(sv: np.ndarray, width: int) -> np.ndarray:
     return out
 
 
+class LimbPlan(NamedTuple):
+    """A limb's place in the batched screw rows.
+
+    Attributes:
+        limb: the limb.
+        serial: True when its motion system is the span of its screws (no internal loop, no
+            mimic joint); otherwise it goes through velocity closure.
+        rows: indices of its joints' rows in the gathered screw array.
+    """
+
+    limb: Limb
+    serial: bool
+    rows: np.ndarray
+
+
+class ActuatorPlan(NamedTuple):
+    """An actuated joint's place: its name, its limb's index and its graph edge's index."""
+
+    joint: str
+    limb: int
+    edge: int
+
+
 class BatchPlan:
     """The fixed structure of a mechanism for batched evaluation.
 
@@ -176,18 +201,18 @@ class BatchPlan:
         self.edge_rows = slices
         self.n_rows = start
         self.frames = [mech.loop_frame_ids(k) for k in range(len(mech.loop_joints))]
-        self.limbs = []
+        self.limbs: list[LimbPlan] = []
         for lb in g.limbs:
             serial = lb.internal_loops == 0 and not any(
                 g.edges[i].name in mech.mimic for i in lb.edges)
             rows = np.concatenate([np.arange(self.n_rows)[slices[i]] for i in lb.edges])
-            self.limbs.append((lb, serial, rows))
-        self.act_limb = []
+            self.limbs.append(LimbPlan(lb, serial, rows))
+        self.actuator_plans: list[ActuatorPlan] = []
         for a in self.actuators:
-            for k, (lb, _, _) in enumerate(self.limbs):
-                if a in lb.joints:
-                    ei = next(i for i in lb.edges if g.edges[i].name == a)
-                    self.act_limb.append((a, k, ei))
+            for k, plan in enumerate(self.limbs):
+                if a in plan.limb.joints:
+                    ei = next(i for i in plan.limb.edges if g.edges[i].name == a)
+                    self.actuator_plans.append(ActuatorPlan(a, k, ei))
                     break
             else:
                 raise UsageError(f"actuator '{a}' is not in a limb between base and platform")
@@ -239,14 +264,14 @@ class BatchPlan:
         A serial limb's is the reciprocal of the span of its screws; a limb with internal loops
         uses the velocity-closure null space.
         """
-        lb, serial, rows = self.limbs[k]
-        if serial:
-            keep = [r for r in rows if r not in set(locked)]
+        plan = self.limbs[k]
+        if plan.serial:
+            keep = [r for r in plan.rows if r not in set(locked)]
             if not locked:
                 return self._serial(k, nrows, tol)[:2]
             vt, rmask, _, _ = _reciprocal_of_rows(nrows[:, keep], tol)
             return vt, rmask
-        return self._graph_constraint(lb, nrows, tol, locked)
+        return self._graph_constraint(plan.limb, nrows, tol, locked)
 
     def _serial(self, k: int, nrows: np.ndarray, tol: float):
         """SVD of a serial limb's swapped unit screw rows (cached per call of :meth:`analyse`).
@@ -256,7 +281,7 @@ class BatchPlan:
         """
         key = ("serial", k)
         if key not in self._cache:
-            rows = self.limbs[k][2]
+            rows = self.limbs[k].rows
             a = nrows[:, rows]
             norms = np.linalg.norm(a, axis=-1, keepdims=True)
             a = np.divide(a, norms, out=np.zeros_like(a), where=norms > 0)
@@ -360,7 +385,7 @@ class BatchPlan:
         fields["index_constraint"] = _cs_index(fields["stack_singular_values"], generic)
         fields["constraint"] = fields["constraint_order"] < generic
         if self.actuators:
-            fields["underactuated"] = np.full(q.shape[0], len(self.act_limb) < 6 - generic)
+            fields["underactuated"] = np.full(q.shape[0], len(self.actuator_plans) < 6 - generic)
         return BatchResult(**fields)
 
     def _analyse_chunk(self, q: np.ndarray, tol: float, generic_constraint_order: int | None,
@@ -430,10 +455,11 @@ class BatchPlan:
         locked_by_limb: dict[int, list[int]] = {}
         trans, perps = [], []
         extra: dict[int, list[np.ndarray]] = {}
-        for _name, k, ei in self.act_limb:
-            row = self.edge_rows[ei].start
+        for ap in self.actuator_plans:
+            k = ap.limb
+            row = self.edge_rows[ap.edge].start
             locked_by_limb.setdefault(k, []).append(row)
-            if self.limbs[k][1]:
+            if self.limbs[k].serial:
                 perp = self._dual(k, row, nrows, tol)
                 extra.setdefault(k, []).append(perp)
             else:
@@ -454,7 +480,7 @@ class BatchPlan:
             perps.append(perp)
         lc = []
         for k in range(len(self.limbs)):
-            if k in locked_by_limb and self.limbs[k][1]:
+            if k in locked_by_limb and self.limbs[k].serial:
                 # Locked serial limb: its constraints plus the elimination screws of its locked
                 # joints span the reciprocal of its other joints.
                 b, m = limb_c[k]
@@ -467,7 +493,7 @@ class BatchPlan:
         lstack = np.concatenate([b if m is None else _masked(b, m) for b, m in lc], axis=1)
         lsv = np.linalg.svd(lstack, compute_uv=False)
         lrank = np.where(lsv[:, 0] > 0, np.sum(lsv > tol * lsv[:, :1], axis=1), 0)
-        n_act = len(self.act_limb)
+        n_act = len(self.actuator_plans)
         trans = np.stack(trans, axis=1)
         res["index_inverse"] = trans.min(axis=1)
         res["inverse"] = trans.min(axis=1) < tol

@@ -205,7 +205,8 @@ def _progress_bar(enabled: bool):
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
     from .loading import load
-    from .sweeps import linear_path, read_trajectory, sweep
+    from .paths import linear_path, read_trajectory
+    from .sweeps import sweep
 
     mech = load(args.model, _parse_args_kv(args.arg))
     acts = _split_joints(args.actuators)

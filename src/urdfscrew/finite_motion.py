@@ -18,13 +18,44 @@ of high order (a cusp) may be counted as first order only.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pinocchio as pin
 
 from .assembly import assemble, closure_equations
 from .errors import AssemblyError
 from .mechanism import Configuration, Mechanism
-from .mobility import FiniteMotionResult
+
+
+@dataclass(frozen=True)
+class FiniteMotionResult:
+    """The finite-motion check (see :mod:`urdfscrew.finite_motion`).
+
+    Attributes:
+        first_order: mechanism DOF to first order.
+        finite: how many of them are real finite motions.
+        ratios: per first-order direction, the fraction of a small step that survives
+            re-assembly (≈1 finite, ≈0 first order only); sorted decreasing.
+        step: the step used (rad, or length / L for prismatic joints).
+        threshold: ratio above which a direction counts as finite.
+    """
+
+    first_order: int
+    finite: int
+    ratios: tuple[float, ...]
+    step: float
+    threshold: float
+
+    @property
+    def all_finite(self) -> bool:
+        """True when every first-order freedom is a finite motion."""
+        return self.finite == self.first_order
+
+    def to_dict(self) -> dict:
+        """JSON-ready form."""
+        return {"first_order": self.first_order, "finite": self.finite,
+                "ratios": list(self.ratios), "step": self.step, "threshold": self.threshold}
 
 
 def coordinate_scales(mech: Mechanism, held=()) -> np.ndarray:

@@ -23,11 +23,15 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .errors import AnalysisError, UsageError
 from .screw_systems import Scale, ScrewSystem
+
+if TYPE_CHECKING:
+    from .finite_motion import FiniteMotionResult
 from .screws import check_rows
 from .wording import screw_to_dict
 
@@ -61,36 +65,6 @@ class LimbMobility:
             "constraint_name": self.constraint.name("wrench"),
             "singular_values": self.motion.singular_values.tolist(),
         }
-
-
-@dataclass(frozen=True)
-class FiniteMotionResult:
-    """The finite-motion check (see :mod:`urdfscrew.finite_motion`).
-
-    Attributes:
-        first_order: mechanism DOF to first order.
-        finite: how many of them are real finite motions.
-        ratios: per first-order direction, the fraction of a small step that survives
-            re-assembly (≈1 finite, ≈0 first order only); sorted decreasing.
-        step: the step used (rad, or length / L for prismatic joints).
-        threshold: ratio above which a direction counts as finite.
-    """
-
-    first_order: int
-    finite: int
-    ratios: tuple[float, ...]
-    step: float
-    threshold: float
-
-    @property
-    def all_finite(self) -> bool:
-        """True when every first-order freedom is a finite motion."""
-        return self.finite == self.first_order
-
-    def to_dict(self) -> dict:
-        """JSON-ready form."""
-        return {"first_order": self.first_order, "finite": self.finite,
-                "ratios": list(self.ratios), "step": self.step, "threshold": self.threshold}
 
 
 @dataclass(frozen=True)

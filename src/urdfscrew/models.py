@@ -64,6 +64,30 @@ def example_robot_data_robots() -> Path | None:
     return None
 
 
+def package_map() -> dict[str, Path]:
+    """The packages ``$(find pkg)`` may name in a model: package name -> folder.
+
+    The bundled models folder (``urdfscrew``, ``urdfscrew_models``), each bundled model by its
+    name, and, when installed, example-robot-data's ``robots`` folder
+    (``example-robot-data``, ``example_robot_data``) and its ``*_description`` packages.
+    """
+    pkgs: dict[str, Path] = {}
+    erd = example_robot_data_robots()
+    if erd is not None:
+        pkgs["example-robot-data"] = erd
+        pkgs["example_robot_data"] = erd
+        for child in sorted(erd.iterdir()):
+            if child.is_dir():
+                pkgs[child.name] = child
+    models = bundled_models_dir()
+    pkgs["urdfscrew"] = models
+    pkgs["urdfscrew_models"] = models
+    for child in sorted(models.iterdir()):
+        if child.is_dir() and not child.name.startswith(("_", ".")):
+            pkgs[child.name] = child
+    return pkgs
+
+
 def bundled_model_names() -> list[str]:
     """Names of the bundled models, sorted."""
     root = bundled_models_dir()
@@ -90,7 +114,6 @@ class ModelSource:
         path: the file.
         is_xacro: True if it must be rendered with xacro.
         platform: platform link for files without ``<mechanism>``, or None.
-        package_dirs: folders for ``package://`` mesh URIs (not needed for kinematics).
     """
 
     name: str
@@ -143,7 +166,7 @@ def read_model_text(source: ModelSource, args: dict[str, str] | None = None) -> 
     if source.is_xacro:
         from .xacro_rendering import render_xacro
 
-        return render_xacro(source.path, args)
+        return render_xacro(source.path, args, package_map())
     if args:
         raise UsageError(f"{source.name}: --arg/args were given but the model is not a .xacro"
                          " file; xacro arguments apply to .urdf.xacro models only")

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -120,13 +121,26 @@ def nearby_configurations(mech: Mechanism, state: Configuration, tol: float, sam
     return out
 
 
+class GenericOrders(NamedTuple):
+    """The orders of a mechanism away from singularities, near a configuration.
+
+    Attributes:
+        generic_constraint_order: the platform constraint order.
+        generic_motion: a nearby platform motion system of that order, or None.
+        generic_limb_orders: per limb, its motion order, or None (not known).
+    """
+
+    generic_constraint_order: int | None
+    generic_motion: ScrewSystem | None = None
+    generic_limb_orders: tuple[int, ...] | None = None
+
+
 def generic_platform(mech: Mechanism, state: Configuration, tol: float, samples: int = 4
-                     ) -> tuple[int, ScrewSystem | None, tuple[int, ...] | None]:
+                     ) -> GenericOrders:
     """Generic values near ``state``.
 
     Returns:
-        (platform constraint order, a nearby platform motion system of that order or None,
-        per-limb motion orders or None). Each generic value is the most common one among the
+        The :class:`GenericOrders`. Each generic value is the most common one among the
         nearby configurations (ties: the larger); this configuration's own only when no nearby
         configuration assembles. So a configuration whose constraint order is raised (e.g. a
         limb at an inverse singularity) does not lift the generic value.
@@ -141,7 +155,7 @@ def generic_platform(mech: Mechanism, state: Configuration, tol: float, samples:
     found = [systems(st) for st in nearby_configurations(mech, state, tol, samples)]
     if not found:
         pc, limb_orders = systems(state)
-        return pc.order, pc.reciprocal(), limb_orders
+        return GenericOrders(pc.order, pc.reciprocal(), limb_orders)
 
     def mode(values):
         return max(set(values), key=lambda v: (values.count(v), v))
@@ -150,16 +164,19 @@ def generic_platform(mech: Mechanism, state: Configuration, tol: float, samples:
     generic = mode(orders)
     pc = next(p for p, _ in found if p.order == generic)
     limbs = tuple(mode([lo[k] for _, lo in found]) for k in range(len(mech.limbs)))
-    return generic, pc.reciprocal(), limbs
+    return GenericOrders(generic, pc.reciprocal(), limbs)
 
 
 def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
-             act: Actuation | None, tol: float, generic_order: int | None = None,
+             act: Actuation | None, tol: float, generic_constraint_order: int | None = None,
              generic_motion: ScrewSystem | None = None,
-             limb_generic: Sequence[int] | None = None) -> Singularity:
+             generic_limb_orders: Sequence[int] | None = None) -> Singularity:
     """Classify the configuration (module docstring)."""
-    if generic_order is None:
-        generic_order, generic_motion, limb_generic = generic_platform(mech, state, tol)
+    if generic_constraint_order is None:
+        generic_constraint_order, generic_motion, generic_limb_orders = generic_platform(
+            mech, state, tol)
+    generic_order = generic_constraint_order
+    limb_generic = generic_limb_orders
     scale = mech.scale(state)
     texts, motions, lost = [], [], []
     # Constraint singularity.
@@ -168,7 +185,7 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
     cs = mobility.constraint_order < generic_order
     if cs:
         if generic_motion is None:
-            _, generic_motion, _ = generic_platform(mech, state, tol)
+            generic_motion = generic_platform(mech, state, tol).generic_motion
         gained = _gained(mobility.platform_motion, generic_motion)
         motions += gained
         texts.append(f"constraint singularity: the platform constraint order drops from"

@@ -2,13 +2,11 @@
 
 xacro can include other files (``<xacro:include>``), read environment variables
 (``$(env VAR)``, ``$(optenv VAR)``) and locate ROS packages (``$(find pkg)``). Without ROS,
-urdfscrew resolves ``$(find pkg)`` itself, and **only** to:
-
-- the model's own folder, when ``pkg`` is that folder's name or its parent folder's name;
-- the bundled models folder, for ``pkg`` = ``urdfscrew`` or ``urdfscrew_models``;
-- a bundled model's folder, for ``pkg`` = its name;
-- installed example-robot-data: ``example-robot-data`` / ``example_robot_data`` (its
-  ``robots`` folder), or one of its ``*_description`` packages.
+urdfscrew resolves ``$(find pkg)`` itself, and **only** to the model's own folder (when ``pkg``
+is that folder's name or its parent folder's name) and to the packages the caller passes in
+(:func:`urdfscrew.models.package_map`: the bundled models folder as ``urdfscrew`` or
+``urdfscrew_models``, each bundled model by its name, and installed example-robot-data as
+``example-robot-data`` / ``example_robot_data`` or one of its ``*_description`` packages).
 
 Any other package is an error naming the accepted ones. Includes and environment variables are
 processed as xacro does; render only files you trust.
@@ -25,23 +23,9 @@ from pathlib import Path
 from .errors import ModelError, UsageError
 
 
-def _packages(model_path: Path) -> dict[str, Path]:
-    from .models import bundled_models_dir, example_robot_data_robots
-
-    pkgs: dict[str, Path] = {}
-    erd = example_robot_data_robots()
-    if erd is not None:
-        pkgs["example-robot-data"] = erd
-        pkgs["example_robot_data"] = erd
-        for child in sorted(erd.iterdir()):
-            if child.is_dir():
-                pkgs[child.name] = child
-    models = bundled_models_dir()
-    pkgs["urdfscrew"] = models
-    pkgs["urdfscrew_models"] = models
-    for child in sorted(models.iterdir()):
-        if child.is_dir() and not child.name.startswith(("_", ".")):
-            pkgs[child.name] = child
+def _packages(model_path: Path, packages: Mapping[str, Path]) -> dict[str, Path]:
+    """The given packages plus the model's own folder (by its name and its parent's)."""
+    pkgs = {str(k): Path(v) for k, v in packages.items()}
     folder = model_path.resolve().parent
     pkgs[folder.name] = folder
     if folder.parent != folder:
@@ -50,10 +34,10 @@ def _packages(model_path: Path) -> dict[str, Path]:
 
 
 @contextlib.contextmanager
-def _confined_find(model_path: Path) -> Iterator[None]:
+def _confined_find(model_path: Path, packages: Mapping[str, Path]) -> Iterator[None]:
     from xacro import substitution_args as sa
 
-    pkgs = _packages(model_path)
+    pkgs = _packages(model_path, packages)
 
     def find(pkg: str) -> str:
         if pkg not in pkgs:
@@ -86,8 +70,16 @@ def declared_args(path: Path) -> list[str]:
     return sorted(names)
 
 
-def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None) -> str:
+def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
+                 packages: Mapping[str, Path] | None = None) -> str:
     """Render the xacro file at ``path`` with ``name:=value`` arguments ``args``.
+
+    Args:
+        path: the ``.xacro`` file.
+        args: xacro arguments (values are turned into strings).
+        packages: package name -> folder that ``$(find pkg)`` may resolve to, besides the
+            model's own folder (:func:`urdfscrew.models.package_map` gives urdfscrew's set:
+            the bundled models and example-robot-data).
 
     Returns:
         The URDF text.
@@ -103,7 +95,7 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None)
     mappings = {str(k): str(v) for k, v in (args or {}).items()}
     given = dict(mappings)
     try:
-        with _confined_find(p):
+        with _confined_find(p, packages or {}):
             doc = xacro.process_file(str(p), mappings=mappings)
         text = doc.toprettyxml(indent="  ")
     except ModelError:
