@@ -52,6 +52,8 @@ VARIANTS: dict[str, list[dict[str, str]]] = {
     "fourbar": [{}, {"ground": "0.5", "crank": "0.1", "coupler": "0.45",
                      "rocker": "0.3", "theta": "2.0"}],
     "parallelogram": [{}, {"ground": "0.3", "crank": "0.2", "theta": "0.7"}],
+    "3prrr": [{}, {"l1": "0.2", "l2": "0.25", "r": "0.05"}],
+    "agileeye": [{}, {"r": "0.25"}],
 }
 
 # Degrees of freedom of each loop-joint type.

@@ -22,7 +22,8 @@ from urdfscrew.models import (
 )
 
 #: The table of models/README.md.
-README_MODELS = ["3rpr", "3rps", "3rrr", "3upu", "6ups", "fourbar", "parallelogram", "rdelta"]
+README_MODELS = ["3prrr", "3rpr", "3rps", "3rrr", "3upu", "6ups", "agileeye", "fourbar",
+                 "parallelogram", "rdelta"]
 HAVE_ERD = example_robot_data_robots() is not None
 needs_erd = pytest.mark.skipif(not HAVE_ERD, reason="example-robot-data is not installed")
 
@@ -87,7 +88,7 @@ def test_resolve_empty_name():
 
 def test_resolve_unknown_name_lists_the_known_ones():
     with pytest.raises(us.ModelError, match=r"nosuchmodel: unknown model; expected a file path"
-                                            r" or one of: 3rpr, 3rps, 3rrr"):
+                                            r" or one of: 3prrr, (3prs, )?3rpr, 3rps, 3rrr"):
         resolve_model("nosuchmodel")
 
 
@@ -146,6 +147,8 @@ VARIANTS = {
     "fourbar": {"ground": "0.5", "crank": "0.1", "coupler": "0.45", "rocker": "0.3",
                 "theta": "2.0"},
     "parallelogram": {"ground": "0.3", "crank": "0.2", "theta": "0.7"},
+    "3prrr": {"l1": "0.2", "l2": "0.25", "r": "0.05"},
+    "agileeye": {"r": "0.25"},
 }
 
 
