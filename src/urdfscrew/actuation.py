@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import UsageError
+from .kinematic_graph import Limb
 from .mechanism import Configuration, Mechanism
 from .screw_systems import ScrewSystem
 from .screws import Screw, line, swap_halves
@@ -113,7 +114,8 @@ def canonical_elimination(w: np.ndarray, c: np.ndarray, tol: float) -> np.ndarra
     return v if v[j] >= 0 else -v
 
 
-def elimination_screw(mech: Mechanism, state: Configuration, limb, actuator: str,
+def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | str,
+                      actuator: str,
                       tol: float) -> tuple[Screw | None, Screw, float, np.ndarray | None]:
     """The elimination screw of ``actuator`` in ``limb`` (module docstring).
 

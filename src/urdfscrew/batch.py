@@ -258,7 +258,7 @@ class BatchPlan:
 
     # -- limb systems -----------------------------------------------------------------------
     def limb_constraint(self, k: int, nrows: np.ndarray, tol: float,
-                        locked: Sequence[int] = ()):
+                        locked: Sequence[int] = ()) -> tuple[np.ndarray, np.ndarray]:
         """Batched limb constraint system (masked basis (N, 6, 6), mask) in the normalised frame.
 
         A serial limb's is the reciprocal of the span of its screws; a limb with internal loops

@@ -14,8 +14,12 @@ import re
 import sys
 import textwrap
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from .errors import UrdfScrewError, UsageError
+
+if TYPE_CHECKING:
+    from .analysis import Analysis
 
 
 class _Parser(argparse.ArgumentParser):
@@ -129,7 +133,7 @@ def _yes_no(flag: bool | None) -> str:
     return "n/a" if flag is None else ("yes" if flag else "no")
 
 
-def format_analysis(a) -> str:
+def format_analysis(a: Analysis) -> str:
     """Human-readable report of an :class:`~urdfscrew.analysis.Analysis` (≤ 100 columns)."""
     r = a.mobility
     c = a.configuration

@@ -18,6 +18,7 @@ of high order (a cusp) may be counted as first order only.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -58,7 +59,7 @@ class FiniteMotionResult:
                 "ratios": list(self.ratios), "step": self.step, "threshold": self.threshold}
 
 
-def coordinate_scales(mech: Mechanism, held=()) -> np.ndarray:
+def coordinate_scales(mech: Mechanism, held: Sequence[str] = ()) -> np.ndarray:
     """Per free (non-held) joint: ``L`` for prismatic joints, 1 for revolute ones."""
     model = mech.model
     out = []
@@ -71,7 +72,7 @@ def coordinate_scales(mech: Mechanism, held=()) -> np.ndarray:
     return np.array(out)
 
 
-def mechanism_freedoms(mech: Mechanism, q: np.ndarray, tol: float, held=()
+def mechanism_freedoms(mech: Mechanism, q: np.ndarray, tol: float, held: Sequence[str] = ()
                        ) -> tuple[np.ndarray, np.ndarray]:
     """First-order freedoms of the mechanism at ``q``.
 

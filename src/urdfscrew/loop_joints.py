@@ -26,6 +26,7 @@ velocity of F2 relative to F1, in F2, is ``ξ = J2 − Ad(M⁻¹) J1``; then ``�
 from __future__ import annotations
 
 import functools
+from collections.abc import Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -48,7 +49,7 @@ def triad(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return a, b, np.cross(a, b)
 
 
-def placement(xyz, rpy) -> pin.SE3:
+def placement(xyz: Sequence[float], rpy: Sequence[float]) -> pin.SE3:
     """The SE3 of an URDF origin (``xyz`` in length units, ``rpy`` in radians)."""
     return pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.asarray(xyz, dtype=float))
 

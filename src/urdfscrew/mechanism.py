@@ -393,8 +393,9 @@ class Mechanism:
                            self.graph.n_rates, tol)
         return sol, scale, tol
 
-    def body_motion(self, state, body: int, edge_idx: Sequence[int] | None = None,
-                    tol: float | None = None, locked: Sequence[str] = ()) -> ScrewSystem:
+    def body_motion(self, state: Configuration | np.ndarray, body: int,
+                    edge_idx: Sequence[int] | None = None, tol: float | None = None,
+                    locked: Sequence[str] = ()) -> ScrewSystem:
         """The motion system (world twists) of ``body`` allowed by the given edges.
 
         Args:
@@ -408,8 +409,8 @@ class Mechanism:
         sol, scale, tol = self._solve(state, list(idx), tol, locked)
         return ScrewSystem.from_normalised_rows(sol.twists[:, body, :], scale, tol)
 
-    def limb_motion(self, state, limb: Limb | int | str, tol: float | None = None,
-                    locked: Sequence[str] = ()) -> ScrewSystem:
+    def limb_motion(self, state: Configuration | np.ndarray, limb: Limb | int | str,
+                    tol: float | None = None, locked: Sequence[str] = ()) -> ScrewSystem:
         """The platform twists a limb allows, its internal loops closed."""
         if self.graph.platform is None:
             raise UsageError("this mechanism has no platform")

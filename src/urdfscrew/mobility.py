@@ -203,7 +203,7 @@ def is_lie_closed(system: ScrewSystem) -> bool:
     return True
 
 
-def combine_limbs(limbs: Sequence[LimbMobility], tol: float, length: float, **extra
+def combine_limbs(limbs: Sequence[LimbMobility], tol: float, length: float, **extra: object
                   ) -> MobilityResult:
     """Steps 2–3 of the procedure from the limb systems."""
     if not limbs:

@@ -14,11 +14,19 @@ deterministic for the same input. Each figure carries what was drawn in ``fig.ur
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .errors import UsageError
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from .mechanism import Configuration, Mechanism
+    from .sweeps import SweepResult
 
 SHOW_CHOICES = ("limb-constraints", "platform-motions", "elimination", "all")
 LEGEND = "twists dashed, wrenches solid; line vector: solid arrowhead, couple: hollow arrowhead"
@@ -107,7 +115,9 @@ def _arrow(ax, start, end, colour, dashed: bool, hollow: bool, lw=2.0):
                edgecolors=colour, depthshade=False)
 
 
-def draw(mech, state=None, actuators=None, show: str = "all", tol: float | None = None):
+def draw(mech: Mechanism, state: Configuration | None = None,
+         actuators: Sequence[str] | None = None, show: str = "all",
+         tol: float | None = None) -> Figure:
     """The mechanism with its screws; returns a matplotlib Figure.
 
     Args:
@@ -209,7 +219,7 @@ def draw(mech, state=None, actuators=None, show: str = "all", tol: float | None 
     return fig
 
 
-def plot_sweep(result):
+def plot_sweep(result: SweepResult) -> Figure:
     """Indices against ``t`` with the events marked; returns a matplotlib Figure."""
     plt = _mpl()
     fig = plt.figure(figsize=(12, 9), dpi=100)
@@ -232,7 +242,7 @@ def plot_sweep(result):
     return fig
 
 
-def save(fig, path: str) -> None:
+def save(fig: Figure, path: str) -> None:
     """Save a figure as PNG (deterministic metadata).
 
     Raises:

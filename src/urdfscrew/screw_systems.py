@@ -134,7 +134,20 @@ def _common_scale(a: ScrewSystem, b: ScrewSystem) -> Scale:
         return a.scale
     if b.scale.explicit:
         return b.scale
-    return Scale.from_rows(np.vstack([a.basis, b.basis]))
+    # Basis rows come out of SVDs: a couple carries round-off in its direction part (relative
+    # size ~1e-16 in its own normalised frame, far more once denormalised), which
+    # Scale.from_rows would read as a line ~1e12 L away. Decide couples in each system's own
+    # normalised frame, where rows have unit norm, before deriving the common scale.
+    rows = []
+    for sys_ in (a, b):
+        nb = sys_.normalised_basis.copy()
+        nb[np.linalg.norm(nb[:, :3], axis=1) <= _COUPLE_ROUNDOFF, :3] = 0.0
+        rows.append(sys_.scale.denormalise(nb))
+    return Scale.from_rows(np.vstack(rows))
+
+
+#: In a normalised frame (unit rows), a direction part this small is round-off: a couple.
+_COUPLE_ROUNDOFF = 1e-9
 
 
 class ScrewSystem:
