@@ -83,7 +83,8 @@ def parallel(a, b, tol=1e-9):
 def summary(res):
     return (res.dof, res.translations, res.rotations, res.constraint_order,
             res.redundant_constraints, tuple(lb.motion.order for lb in res.limbs),
-            tuple(lb.constraint.order for lb in res.limbs), res.lie_closed, res.locked_dof)
+            tuple(lb.constraint.order for lb in res.limbs), res.lie_closed, res.locked_dof,
+            res.mechanism, res.idle)
 
 
 # ---------------------------------------------------------------------------
@@ -188,7 +189,10 @@ def test_seed_delta_platform_is_3t():
     assert res.lie_closed  # translations commute
     for k in range(3):
         assert res.platform_motion.contains(us.couple(np.eye(3)[k]))
-    assert res.mechanism is None and res.idle is None and res.grubler_kutzbach is None
+    # Screw level: each limb is a serial chain of 7 joints whose screws span 5, so each has
+    # 7 - 5 = 2 joint-rate freedoms that leave the platform still: idle 6, mechanism 3 + 6 = 9.
+    assert (res.mechanism, res.idle) == (9, 6)
+    assert res.grubler_kutzbach is None
 
 
 def test_seed_delta_with_horizontal_limb_z_axes_loses_a_constraint():
@@ -382,16 +386,17 @@ def random_motions(n, seed):
 
 CASES = {
     # (limb screws, actuated, expected summary: dof, T, R, constraint order, redundant,
-    #  limb motion orders, limb constraint orders, lie closed, locked dof), derived above.
+    #  limb motion orders, limb constraint orders, lie closed, locked dof, mechanism, idle),
+    # derived above; every limb has 5 joints and motion order 5, so idle 0, mechanism = dof.
     "3rps": (lambda: rps_limbs(rps_generic_centres()), [[1], [1], [1]],
-             (3, 1, 2, 3, 0, (5, 5, 5), (1, 1, 1), False, 0)),
+             (3, 1, 2, 3, 0, (5, 5, 5), (1, 1, 1), False, 0, 3, 0)),
     # CS 4-system = rotations about lines through Q (+) the couple e_z (a line in the plane
     # z = h is a line through Q plus a z couple); [x-line through Q, couple z] = couple
     # x cross z = -y, not in it: not Lie closed.
     "3rps-cs": (lambda: rps_limbs(rps_flipped_centres(0.3)), None,
-                (4, 1, 3, 2, 1, (5, 5, 5), (1, 1, 1), False, None)),
+                (4, 1, 3, 2, 1, (5, 5, 5), (1, 1, 1), False, None, 4, 0)),
     "3upu": (upu_limbs, [[2], [2], [2]],
-             (4, 3, 1, 2, 1, (5, 5, 5), (1, 1, 1), True, 1)),
+             (4, 3, 1, 2, 1, (5, 5, 5), (1, 1, 1), True, 1, 4, 0)),
 }
 
 
@@ -491,6 +496,148 @@ def test_single_serial_limb_with_six_independent_screws_is_6dof():
     limb = np.vstack([rps_limb(0, rps_generic_centres()[0]), lvec(X, (0.0, 0.7, -0.2))])
     res = us.platform_mobility([limb])
     assert (res.dof, res.constraint_order, res.motion_type) == (6, 0, "3T3R")
+
+
+# ---------------------------------------------------------------------------
+# Mechanism (total first-order) mobility and idle freedoms from the screws alone
+# ---------------------------------------------------------------------------
+#
+# Limb i has joint screws S_i (n_i x 6, rows) and rates th_i; the limbs hold one platform
+# twist t when S_i^T th_i = t for every i. The solutions (th_1..th_k) number
+#   dim(M_1 n ... n M_k) + sum_i (n_i - rank S_i)
+# (t ranges over the platform motion system; each th_i is then fixed up to ker S_i^T).
+# `stacked_nullity` below is a separate numeric model: the null space of the whole linear
+# system in (t, th_1, .., th_k), by one SVD (lengths here are ~0.1-1, so no scaling needed).
+
+
+def stacked_nullity(limbs):
+    limbs = [np.asarray(lb, dtype=float) for lb in limbs]
+    n = [lb.shape[0] for lb in limbs]
+    a = np.zeros((6 * len(limbs), 6 + sum(n)))
+    col = 6
+    for i, lb in enumerate(limbs):
+        a[6 * i: 6 * i + 6, :6] = -np.eye(6)
+        a[6 * i: 6 * i + 6, col: col + n[i]] = lb.T
+        col += n[i]
+    sv = np.linalg.svd(a, compute_uv=False)
+    return a.shape[1] - int(np.sum(sv > 1e-9 * sv[0]))
+
+
+def sps_limbs():
+    """A Gough-Stewart 6-SPS: S = three lines through B_i, P = couple along P_i - B_i,
+    S = three lines through P_i (pairs of base and platform points, 0.5 m and 0.3 m radii)."""
+    limbs = []
+    for k in range(6):
+        b = 0.5 * radial(np.radians(60.0 * (k // 2) * 2 + (-10.0 if k % 2 else 10.0)))
+        p = 0.3 * radial(np.radians(60.0 * ((k + 1) // 2) * 2 - 60.0
+                                    + (10.0 if k % 2 else -10.0))) + 0.6 * Z
+        limbs.append(np.vstack([lvec(X, b), lvec(Y, b), lvec(Z, b), cvec(p - b),
+                                lvec(X, p), lvec(Y, p), lvec(Z, p)]))
+    return limbs
+
+
+def test_6sps_has_12_freedoms_6_of_them_idle_leg_spins():
+    # Each leg: the lines through B span the rotations about B (3); a line through P minus
+    # the parallel line through B is the couple (P - B) x s: the two couples normal to the leg
+    # d = P - B; the P joint adds the couple along d: rank 6 of 7 screws. The line along d
+    # through B and the one through P are the same line, so that rate combination (the leg
+    # spinning about its S-S line) moves nothing: n - rank = 1 per leg. The six limbs each
+    # allow every twist: platform 6 (3T3R), mechanism 6 + 6 = 12, idle 6.
+    limbs = sps_limbs()
+    res = us.platform_mobility(limbs)
+    assert [lb.motion.order for lb in res.limbs] == [6] * 6
+    assert (res.dof, res.motion_type) == (6, "3T3R")
+    assert (res.mechanism, res.idle) == (12, 6)
+    assert stacked_nullity(limbs) == 12
+
+
+def test_3rps_at_the_reference_has_no_idle_freedom():
+    # Each R-P-S limb: 5 screws, motion order 5 (test above): no idle rate; platform 3
+    # (1T2R): mechanism 3.
+    limbs = rps_limbs(rps_generic_centres())
+    res = us.platform_mobility(limbs)
+    assert (res.dof, res.mechanism, res.idle) == (3, 3, 0)
+    assert stacked_nullity(limbs) == 3
+
+
+def tsai_upu_limbs(offset=(0.0, 0.0, 0.0)):
+    """Tsai's translational 3-UPU: per leg B_i = 0.3 r_i, A_i = 0.15 r_i + 0.3 e_z + offset,
+    d = A - B. Base U: t_i (tangent, fixed in the base) then u_i = t_i x d / |t_i x d| (normal to
+    t_i and to the leg); P: couple along d; platform U: u_i then t_i through A_i (inner axes
+    parallel, outer axes parallel)."""
+    limbs = []
+    for th in THETAS:
+        b = 0.3 * radial(th)
+        a = 0.15 * radial(th) + 0.3 * Z + np.asarray(offset, dtype=float)
+        t = tangent(th)
+        u = np.cross(t, a - b)
+        limbs.append(np.vstack([lvec(t, b), lvec(u, b), cvec(a - b), lvec(u, a), lvec(t, a)]))
+    return limbs
+
+
+@pytest.mark.parametrize("offset", [(0.0, 0.0, 0.0), (0.04, -0.03, 0.05)])
+def test_tsai_3upu_is_3t_with_no_idle_freedom(offset):
+    # Per leg: lines t through B and A differ by the couple d x t, lines u by d x u, and the P
+    # couple d; t, u, d are independent (u is normal to t and d; t is not along d), so with
+    # the directions t, u the 5 screws are independent: motion order 5, no idle rate. The
+    # constraint is the couple m with m . t = m . u = 0 (reciprocal to the four lines; any
+    # couple is reciprocal to the P couple): m = t x u. The three m_i are independent here, so
+    # the platform constraint is every couple and the motion the three translations (3T):
+    # platform 3, mechanism 3, idle 0.
+    limbs = tsai_upu_limbs(offset)
+    res = us.platform_mobility(limbs)
+    assert [lb.motion.order for lb in res.limbs] == [5, 5, 5]
+    assert (res.dof, res.motion_type) == (3, "3T0R")
+    assert (res.mechanism, res.idle) == (3, 0)
+    assert stacked_nullity(limbs) == 3
+
+
+def test_a_7r_serial_limb_has_one_idle_self_motion():
+    # Seven revolute lines: x, y, z through O (the rotations about O); the x line through
+    # (0, 1, 0), the y line through (0, 0, 1) and the z line through (1, 0, 0), which minus
+    # the parallel line through O give the couples y x x = -z, z x y = -x, x x z = -y: the six
+    # span every twist; a seventh line is then dependent. One rate combination leaves the
+    # platform still (the self-motion): platform 6, mechanism 7, idle 1.
+    limb = np.vstack([lvec(X, O3), lvec(Y, O3), lvec(Z, O3), lvec(X, Y), lvec(Y, Z),
+                      lvec(Z, X), lvec((1.0, 1.0, 1.0), (0.2, 0.3, 0.0))])
+    res = us.platform_mobility([limb])
+    assert (res.dof, res.mechanism, res.idle) == (6, 7, 1)
+    assert stacked_nullity([limb]) == 7
+
+
+def planar_3rrr_limbs():
+    """A planar 3-RRR as spatial screws: three lines along e_z through A_i (base), B_i
+    (elbow), C_i (platform), all in the plane z = 0 and not collinear."""
+    limbs = []
+    for th in THETAS:
+        a = 0.5 * radial(th)
+        bb = 0.5 * radial(th) + 0.3 * radial(th + 1.2)
+        c = 0.15 * radial(th + np.pi)
+        limbs.append(np.vstack([lvec(Z, a), lvec(Z, bb), lvec(Z, c)]))
+    return limbs
+
+
+def test_planar_3rrr_as_spatial_screws_is_planar_3_with_no_idle_freedom():
+    # Per limb: the z line through A, and the differences (z line through B or C) - (z line
+    # through A) = the couples (B - A) x z, (C - A) x z, independent in the xy plane since A,
+    # B, C are not collinear: the planar system (z rotations, xy translations), order 3 = 3
+    # joints, no idle rate. The three limbs share that system, so the platform has it: 3
+    # (2T1R); constraint order 3 (z forces, xy couples), 9 - 3 = 6 redundant; mechanism 3.
+    limbs = planar_3rrr_limbs()
+    res = us.platform_mobility(limbs)
+    assert [lb.motion.order for lb in res.limbs] == [3, 3, 3]
+    assert (res.dof, res.motion_type, res.redundant_constraints) == (3, "2T1R", 6)
+    assert (res.mechanism, res.idle) == (3, 0)
+    assert stacked_nullity(limbs) == 3
+
+
+@pytest.mark.parametrize("build, expected", [(sps_limbs, (6, 12, 6)),
+                                             (planar_3rrr_limbs, (3, 3, 0))])
+def test_mechanism_mobility_is_invariant_under_motion_and_millimetres(build, expected):
+    for rot, p in random_motions(10, seed=17):
+        moved = [to_mm(move(lb, rot, 100.0 * p)) for lb in build()]
+        res = us.platform_mobility(moved)
+        assert (res.dof, res.mechanism, res.idle) == expected
 
 
 # ---------------------------------------------------------------------------

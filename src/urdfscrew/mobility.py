@@ -22,7 +22,7 @@ algebra automorphisms), a bracket counting as inside when its distance from the 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -82,8 +82,9 @@ class MobilityResult:
         actuated: per limb, the actuated joint indices or labels (None if not given).
         locked_dof: platform DOF with the actuated joints locked (None if not given).
         locked_motion: the platform motion system with the actuators locked (or None).
-        mechanism: the mechanism's own mobility (None for screw-level input).
-        idle: ``mechanism − dof`` (None for screw-level input).
+        mechanism: the mechanism's own first-order mobility (for screw-level input from the
+            screws alone: :func:`platform_mobility`).
+        idle: ``mechanism − dof``, the freedoms that leave the platform still.
         grubler_kutzbach: the spatial Grübler–Kutzbach count (None for screw-level input).
         finite: the finite-motion check (None if not run).
         tol: rank tolerance; length: characteristic length (model units).
@@ -233,7 +234,24 @@ def platform_mobility(limbs: Sequence[object], actuated: Sequence[Sequence[int]]
         tol: rank tolerance.
 
     Returns:
-        A :class:`MobilityResult` (``mechanism``, ``idle``, ``grubler_kutzbach`` are None).
+        A :class:`MobilityResult`; ``grubler_kutzbach`` is None.
+
+    The mechanism's first-order mobility and its idle freedoms come from the screws alone.
+    With ``S_i`` the ``n_i × 6`` matrix of limb ``i``'s joint screws (rows) and ``θ_i`` its joint
+    rates, the limbs hold one platform twist ``t`` when ``S_iᵀ θ_i = t`` for every ``i``; the
+    mechanism mobility is the dimension of the solutions ``(θ_1, …, θ_k)`` (``t`` is then
+    ``S_1ᵀ θ_1``). A twist ``t`` is reached by limb ``i`` iff it lies in the limb's motion system
+    ``M_i = span(S_i)``, so the twists of the solutions fill ``M = ∩ M_i``, the platform motion
+    system (reciprocal of the union of the limb constraints); for each such ``t`` the rates
+    ``θ_i`` are a particular solution plus ``ker S_iᵀ``, of dimension ``n_i − rank S_i``. Hence::
+
+        mechanism = dim M + Σ_i (n_i − rank S_i),    idle = mechanism − dof = Σ_i (n_i − rank S_i)
+
+    (``rank S_i`` = the limb's motion order): the idle freedoms move joints without moving the
+    platform, e.g. an S–P–S leg spinning about its S–S line, or the self-motion of a limb with
+    more joints than its motion order. Every rank is the order of a :class:`ScrewSystem` decided
+    in the common normalised frame with ``tol``, so ``idle`` is never negative and
+    ``mechanism − dof`` is exactly ``idle``.
     """
     rows = [check_rows(lb, f"limb {i + 1} screws") for i, lb in enumerate(limbs)]
     if not rows:
@@ -271,4 +289,6 @@ def platform_mobility(limbs: Sequence[object], actuated: Sequence[Sequence[int]]
         lm = lc.reciprocal()
         extra = {"actuated": tuple(tuple(int(a) for a in (act or [])) for act in actuated),
                  "locked_dof": lm.order, "locked_motion": lm}
-    return combine_limbs(systems, tol_used, scale.length, **extra)
+    idle = sum(len(r) - lb.motion.order for r, lb in zip(rows, systems, strict=True))
+    result = combine_limbs(systems, tol_used, scale.length, **extra)
+    return replace(result, mechanism=result.dof + idle, idle=idle)
