@@ -54,6 +54,9 @@ VARIANTS: dict[str, list[dict[str, str]]] = {
     "parallelogram": [{}, {"ground": "0.3", "crank": "0.2", "theta": "0.7"}],
     "3prrr": [{}, {"l1": "0.2", "l2": "0.25", "r": "0.05"}],
     "agileeye": [{}, {"r": "0.25"}],
+    "3prs": [{}, {"rb": "0.25", "rp": "0.1", "h": "0.3"}],
+    "fivebar": [{}, {"base": "0.3", "l1": "0.25", "l2": "0.3", "x": "-0.04", "y": "0.35",
+                     "elbow1": "-1", "elbow2": "1"}],
 }
 
 # Degrees of freedom of each loop-joint type.

@@ -22,8 +22,8 @@ from urdfscrew.models import (
 )
 
 #: The table of models/README.md.
-README_MODELS = ["3prrr", "3rpr", "3rps", "3rrr", "3upu", "6ups", "agileeye", "fourbar",
-                 "parallelogram", "rdelta"]
+README_MODELS = ["3prrr", "3prs", "3rpr", "3rps", "3rrr", "3upu", "6ups", "agileeye", "fivebar",
+                 "fourbar", "parallelogram", "rdelta"]
 HAVE_ERD = example_robot_data_robots() is not None
 needs_erd = pytest.mark.skipif(not HAVE_ERD, reason="example-robot-data is not installed")
 
@@ -149,6 +149,9 @@ VARIANTS = {
     "parallelogram": {"ground": "0.3", "crank": "0.2", "theta": "0.7"},
     "3prrr": {"l1": "0.2", "l2": "0.25", "r": "0.05"},
     "agileeye": {"r": "0.25"},
+    "3prs": {"rb": "0.25", "rp": "0.1", "h": "0.3"},
+    "fivebar": {"base": "0.3", "l1": "0.25", "l2": "0.3", "x": "-0.04", "y": "0.35",
+                "elbow1": "-1", "elbow2": "1"},
 }
 
 
