@@ -206,6 +206,54 @@ def test_actuator_path_with_an_unknown_column_is_a_usage_error():
         us.sweep(mech, us.linear_path("actuators", [0.0], [0.01], 2, ["nope"]))
 
 
+def test_actuator_path_without_columns_drives_the_actuators_in_order():
+    # No columns: the values are the mechanism's actuators in order, P1 P2 P3 for the bundled
+    # 3rps (its <actuator> elements), resolved at sweep time; the same sweep as with columns.
+    mech = us.load("3rps")
+    assert tuple(mech.actuators) == ("P1", "P2", "P3")
+    start, end = [0.0, 0.0, 0.0], [0.02, -0.01, 0.015]
+    bare = us.linear_path("actuators", start, end, 4)
+    assert bare.columns is None
+    named = us.sweep(mech, us.linear_path("actuators", start, end, 4, ["P1", "P2", "P3"]))
+    res = us.sweep(mech, bare)
+    assert res.failed == () and res.actuators == ("P1", "P2", "P3")
+    np.testing.assert_array_equal(res.q, named.q)
+    for i, t in enumerate(res.t):
+        for j, name in enumerate(("P1", "P2", "P3")):
+            want = start[j] + t * (end[j] - start[j])
+            assert mech.joint_value(res.q[i], name) == pytest.approx(want, abs=1e-12)
+    # The actuators given to sweep, in their order: the first value now drives P3.
+    rev = us.sweep(mech, bare, ["P3", "P2", "P1"])
+    assert rev.failed == ()
+    for i, t in enumerate(rev.t):
+        for j, name in enumerate(("P3", "P2", "P1")):
+            want = start[j] + t * (end[j] - start[j])
+            assert mech.joint_value(rev.q[i], name) == pytest.approx(want, abs=1e-12)
+
+
+def test_actuator_path_without_columns_needs_one_value_per_actuator():
+    mech = us.load("3rps")
+    two = us.linear_path("actuators", [0.0, 0.0], [0.01, 0.01], 4)
+    with pytest.raises(UsageError) as exc:
+        us.sweep(mech, two)
+    msg = str(exc.value)
+    assert "2 values per sample" in msg and "3 actuators (P1, P2, P3)" in msg
+    three = us.linear_path("actuators", [0.0] * 3, [0.01] * 3, 4)
+    with pytest.raises(UsageError, match=r"3 values per sample .* 2 actuators \(P1, P3\)"):
+        us.sweep(mech, three, ["P1", "P3"])
+    with pytest.raises(UsageError, match="no actuators"):
+        us.sweep(mech, three, [])
+
+
+def test_path_columns_must_match_the_values():
+    with pytest.raises(UsageError, match="3 values per sample but 2 column names"):
+        us.linear_path("actuators", [0.0] * 3, [0.01] * 3, 4, ["P1", "P2"])
+    with pytest.raises(UsageError, match="a pose path needs 6 values"):
+        us.linear_path("pose", [0.0] * 5, [0.1] * 5, 4)
+    p = us.linear_path("q", [0.0] * 3, [1.0] * 3, 2)
+    assert p.columns == ("q0", "q1", "q2")
+
+
 @pytest.mark.xfail(strict=True, reason="IKS at the workspace boundary not reported: reached by "
                    "pose assembly the stretched limb's transmission index is ~7e-6 (elbow angle "
                    "fixed only to ~sqrt(closure tol) at a fold), above zero_tol 1e-6")

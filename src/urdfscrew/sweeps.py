@@ -215,7 +215,8 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
 
     Args:
         mech: the mechanism.
-        path: the samples.
+        path: the samples; an actuator path without columns drives ``actuators`` in order
+            (:meth:`~urdfscrew.paths.Path.for_actuators`).
         actuators: actuated joints (default: the model's).
         tol: rank tolerance.
         generic_constraint_order: platform constraint order away from constraint singularities
@@ -228,6 +229,7 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
         csv_path: stream the series to this CSV file as chunks finish.
     """
     acts = resolve_actuators(mech, actuators)
+    path = path.for_actuators(acts)  # an actuator path without columns: these actuators
     if path.kind == "actuators":
         for c in path.columns:
             if c not in mech.free_joints:
