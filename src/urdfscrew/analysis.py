@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .actuation import Actuation, actuation
-from .errors import AnalysisError, UsageError
+from .errors import AnalysisError
 from .finite_motion import finite_motion, mechanism_freedoms
 from .mechanism import Configuration, Mechanism
 from .mobility import LimbMobility, MobilityResult, combine_limbs
@@ -65,20 +65,6 @@ def grubler_kutzbach(mech: Mechanism) -> int:
     return 6 * (n - 1 - j) + f
 
 
-def resolve_actuators(mech: Mechanism, actuators: Sequence[str] | None) -> tuple[str, ...]:
-    """The actuators to use: the given ones (validated) or the model's ``<actuator>`` set."""
-    if actuators is None:
-        return tuple(mech.actuators)
-    acts = tuple(actuators)
-    for a in acts:
-        if a not in mech.free_joints:
-            raise UsageError(f"unknown actuator '{a}'; movable joints are: "
-                             + ", ".join(mech.free_joints))
-    if len(set(acts)) != len(acts):
-        raise UsageError("an actuator is listed twice")
-    return acts
-
-
 def analyse(mech: Mechanism, state: Configuration | None = None,
             actuators: Sequence[str] | None = None, tol: float | None = None,
             finite: bool = True, singularities: bool = True,
@@ -108,7 +94,7 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
         raise AnalysisError(f"{mech.name}: no platform; add <mechanism base=... platform=...>")
     if state is None:
         state = mech.assemble()
-    acts = resolve_actuators(mech, actuators)
+    acts = mech.resolve_actuators(actuators)
     limbs = []
     for lb in mech.limbs:
         motion = mech.limb_motion(state, lb, tol)

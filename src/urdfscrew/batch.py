@@ -26,7 +26,6 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from .analysis import resolve_actuators
 from .errors import AnalysisError, UsageError
 from .kinematic_graph import Limb
 from .loop_joints import screw_rows
@@ -102,6 +101,8 @@ class BatchResult:
         index_inverse, index_direct, index_constraint: floats (NaN where not defined).
         inverse, direct, constraint, underactuated: bools.
         limb_constraint_orders: shape (N, limbs).
+        limb_motion_indices: shape (N, limbs): per limb, its motion index
+            (:meth:`BatchPlan.limb_motion_index`; 1 where the generic limb orders are not known).
         generic_constraint_order: the value used.
         tol: the rank tolerance used.
         stack_singular_values: shape (N, m): singular values of the stacked limb constraint
@@ -123,6 +124,7 @@ class BatchResult:
     constraint: np.ndarray
     underactuated: np.ndarray
     limb_constraint_orders: np.ndarray
+    limb_motion_indices: np.ndarray
     generic_constraint_order: int
     tol: float
     stack_singular_values: np.ndarray
@@ -189,7 +191,7 @@ class BatchPlan:
         if mech.platform is None:
             raise AnalysisError(f"{mech.name}: no platform; batched analysis needs one")
         self.mech = mech
-        self.actuators = resolve_actuators(mech, actuators)
+        self.actuators = mech.resolve_actuators(actuators)
         g = mech.graph
         model = mech.model
         self.tree_v = [model.joints[j].idx_v for j in range(1, model.njoints)]
@@ -256,6 +258,24 @@ class BatchPlan:
         m = (rows[..., 3:] - np.cross(centres[:, None, :], s)) / self.mech.length
         return np.concatenate([s, m], axis=-1)
 
+    def joint_bases(self, nrows: np.ndarray) -> np.ndarray:
+        """Normalised rows (N, rows, 6) with each multi-freedom loop joint's rows orthonormal.
+
+        A spherical, universal, cylindrical or planar loop joint's screws are one basis of its
+        motion system among many (a spherical one's lines run along arbitrary axes through its
+        centre). Replacing them by an orthonormal basis of the same span (normalised frame)
+        leaves every span unchanged and makes the singular values behind the limb decisions
+        depend on the joint, not on how its frame is written: ``Σ Bᵀ B`` of an orthonormal
+        block is the projector onto its span, whatever basis is chosen.
+        """
+        out = nrows.copy()
+        for k in range(len(self.mech.loop_joints)):
+            sl = self.edge_rows[self.n_tree + k]
+            if sl.stop - sl.start > 1:
+                q, _ = np.linalg.qr(np.swapaxes(out[:, sl], 1, 2))
+                out[:, sl] = np.swapaxes(q, 1, 2)
+        return out
+
     # -- limb systems -----------------------------------------------------------------------
     def limb_constraint(self, k: int, nrows: np.ndarray, tol: float,
                         locked: Sequence[int] = ()) -> tuple[np.ndarray, np.ndarray]:
@@ -271,7 +291,41 @@ class BatchPlan:
                 return self._serial(k, nrows, tol)[:2]
             vt, rmask, _, _ = _reciprocal_of_rows(nrows[:, keep], tol)
             return vt, rmask
-        return self._graph_constraint(plan.limb, nrows, tol, locked)
+        if not locked:
+            return self._graph_unlocked(k, nrows, tol)[:2]
+        return self._graph_constraint(plan.limb, nrows, tol, locked)[:2]
+
+    def _graph_unlocked(self, k: int, nrows: np.ndarray, tol: float):
+        """:meth:`_graph_constraint` of limb ``k`` with nothing locked (cached per pass)."""
+        key = ("graph", k)
+        if key not in self._cache:
+            self._cache[key] = self._graph_constraint(self.limbs[k].limb, nrows, tol, ())
+        return self._cache[key]
+
+    def limb_motion_index(self, k: int, nrows: np.ndarray, tol: float, generic: int
+                          ) -> np.ndarray:
+        """Shape (N,): how far limb ``k`` is from losing motion below order ``generic``.
+
+        ``σ_g / σ_1`` of the limb's motion decision (``g`` = ``generic``): for a serial limb
+        the singular values of its unit joint screws (normalised frame), for a limb with
+        internal loops those of its velocity-closure platform twists, against
+        ``max(1, σ_1)``. It is below ``tol`` exactly when the limb's motion order is below
+        ``generic`` (the same rule as the order), and goes continuously to 0 as the limb
+        approaches the loss. 1 where ``generic`` is 0.
+        """
+        n = nrows.shape[0]
+        if generic <= 0:
+            return np.ones(n)
+        plan = self.limbs[k]
+        if plan.serial:
+            sv = self._serial(k, nrows, tol)[3]
+            ref = sv[:, 0]
+        else:
+            sv = self._graph_unlocked(k, nrows, tol)[2]
+            ref = np.maximum(1.0, sv[:, 0]) if sv.shape[1] else np.ones(n)
+        if sv.shape[1] < generic:
+            return np.zeros(n)
+        return np.divide(sv[:, generic - 1], ref, out=np.zeros(n), where=ref > 0)
 
     def _serial(self, k: int, nrows: np.ndarray, tol: float):
         """SVD of a serial limb's swapped unit screw rows (cached per call of :meth:`analyse`).
@@ -346,8 +400,30 @@ class BatchPlan:
         null_mask = np.arange(nvar)[None, :] >= rank[:, None]
         pc = col_of[g.platform]
         proj = vt[:, :, pc: pc + 6] * null_mask[..., None]
-        vt6, rmask, _, _ = _reciprocal_of_rows(proj, tol, absolute=True)
-        return vt6, rmask
+        vt6, rmask, _, sv6 = _reciprocal_of_rows(proj, tol, absolute=True)
+        return vt6, rmask, sv6
+
+    def limb_motions(self, qs: np.ndarray, generic_limb_orders: Sequence[int], tol: float
+                     ) -> tuple[np.ndarray, np.ndarray]:
+        """Per configuration and limb, its motion order and motion index.
+
+        Args:
+            qs: shape (N, nq), assembled configurations.
+            generic_limb_orders: per limb, its motion order away from singularities.
+            tol: rank tolerance.
+
+        Returns:
+            (orders, indices), each shape (N, limbs); see :meth:`limb_motion_index`.
+        """
+        q = np.asarray(qs, dtype=float).reshape(-1, self.mech.model.nq)
+        rows, centres = self.gather(q)
+        nrows = self.joint_bases(self.normalise(rows, centres))
+        self._cache = {}
+        orders = np.stack([6 - self.limb_constraint(k, nrows, tol)[1].sum(axis=1)
+                           for k in range(len(self.limbs))], axis=1)
+        idx = np.stack([self.limb_motion_index(k, nrows, tol, int(g))
+                        for k, g in enumerate(generic_limb_orders)], axis=1)
+        return orders, idx
 
     # -- the analysis ------------------------------------------------------------------------
     def analyse(self, qs: object, tol: float | None = None,
@@ -391,7 +467,7 @@ class BatchPlan:
     def _analyse_chunk(self, q: np.ndarray, tol: float, generic_constraint_order: int | None,
                        generic_limb_orders: Sequence[int] | None) -> BatchResult:
         rows, centres = self.gather(q)
-        nrows = self.normalise(rows, centres)
+        nrows = self.joint_bases(self.normalise(rows, centres))
         self._cache: dict = {}
         n = q.shape[0]
         limb_c = [self.limb_constraint(k, nrows, tol) for k in range(len(self.limbs))]
@@ -421,14 +497,20 @@ class BatchPlan:
                    underactuated=np.zeros(n, bool))
         if self.actuators:
             self._actuated(nrows, limb_c, ub, um, dof, generic, tol, res)
+        limb_idx = np.ones((n, len(self.limbs)))
         if generic_limb_orders is not None:
-            g = np.asarray(generic_limb_orders, dtype=int)[None, :]
-            res["inverse"] = res["inverse"] | np.any(6 - c_orders < g, axis=1)
+            g = np.asarray(generic_limb_orders, dtype=int)
+            limb_idx = np.stack([self.limb_motion_index(k, nrows, tol, int(g[k]))
+                                 for k in range(len(self.limbs))], axis=1)
+            res["inverse"] = res["inverse"] | np.any(6 - c_orders < g[None, :], axis=1)
+            # The inverse index covers both causes: an actuator that stops transmitting and a
+            # limb that loses motion (NaN-free minimum: no actuators leaves only the limbs).
+            res["index_inverse"] = np.fmin(res["index_inverse"], limb_idx.min(axis=1))
         return BatchResult(dof, translations, rotations, c_order,
                            c_orders.sum(axis=1) - c_order, lie, res["locked_dof"],
                            res["index_inverse"], res["index_direct"], cs_index,
                            res["inverse"], res["direct"], c_order < generic,
-                           res["underactuated"], c_orders, generic, tol,
+                           res["underactuated"], c_orders, limb_idx, generic, tol,
                            _pad(sv_stack, stack.shape[1] if stack.shape[1] < 6 else 6))
 
     def _lie_closed(self, motion, mask, tol):

@@ -246,6 +246,23 @@ class Mechanism:
         else:
             q[jm.idx_q] = value
 
+    def resolve_actuators(self, actuators: Sequence[str] | None) -> tuple[str, ...]:
+        """The actuators to use: the given ones (validated) or the model's ``<actuator>`` set.
+
+        Raises:
+            UsageError: an unknown or mimic joint, or a joint listed twice.
+        """
+        if actuators is None:
+            return tuple(self.actuators)
+        acts = tuple(actuators)
+        for a in acts:
+            if a not in self.free_joints:
+                raise UsageError(f"unknown actuator '{a}'; movable joints are: "
+                                 + ", ".join(self.free_joints))
+        if len(set(acts)) != len(acts):
+            raise UsageError("an actuator is listed twice")
+        return acts
+
     def rate_reduction(self, held: Sequence[str] = ()) -> np.ndarray:
         """Shape (nv, n_free): joint velocities from the free rates.
 

@@ -3,8 +3,13 @@
 - **IKS**: a limb loses motion (its motion order is below the most common order at nearby
   configurations, found when the generic order is not given), or an actuator's elimination screw
   is reciprocal to its own joint screw (or none exists, the limb having lost that motion).
-  Index: the smallest transmission ``|Sa ∘ Se⊥|`` over the actuators, with ``Sa`` and the
-  canonical ``Se⊥`` (:mod:`urdfscrew.actuation`) unit rows of the normalised frame (0 at an IKS).
+  Index ``inverse``: the smallest of (a) the transmissions ``|Sa ∘ Se⊥|`` over the actuators,
+  with ``Sa`` and the canonical ``Se⊥`` (:mod:`urdfscrew.actuation`) unit rows of the
+  normalised frame, and (b) the *limb motion indices* ``σ_g / σ_1`` of each limb's motion
+  decision at its generic order ``g`` (:meth:`urdfscrew.batch.BatchPlan.limb_motion_index`;
+  below ``tol`` exactly when the limb's motion order is below ``g``). Both go continuously to
+  0 as the singularity is approached, so the index is 0 at every IKS, with or without
+  actuators. The per-limb values are in ``limb_indices``.
 - **DKS**: with the actuators locked the platform can still move beyond what under-actuation
   explains: ``locked DOF > max(0, DOF − actuators)``. Index: ``σ_k / σ_1`` of the matrix of the
   platform constraint's orthonormal basis and the canonical elimination screws ``Se⊥`` (normalised
@@ -32,6 +37,7 @@ import pinocchio as pin
 
 from .actuation import Actuation
 from .assembly import assemble
+from .batch import BatchPlan
 from .errors import AssemblyError
 from .finite_motion import coordinate_scales, mechanism_freedoms
 from .mechanism import Configuration, Mechanism
@@ -51,6 +57,8 @@ class Singularity:
         generic_constraint_order: the platform constraint order away from a CS.
         motions: the uncontrolled (DKS) and gained (CS) platform motions.
         lost: actuators at an IKS.
+        limb_indices: per limb, its motion index (empty when the generic limb orders are not
+            known).
         text: a sentence per finding.
     """
 
@@ -64,6 +72,7 @@ class Singularity:
     lost: tuple[str, ...]
     text: str
     length: float = 1.0
+    limb_indices: tuple[float, ...] = ()
 
     def to_dict(self) -> dict:
         """JSON-ready form (the "singularity" key of ``analyse --json``)."""
@@ -71,7 +80,8 @@ class Singularity:
                 "underactuated": self.underactuated, "indices": dict(self.indices),
                 "generic_constraint_order": self.generic_constraint_order,
                 "motions": [screw_to_dict(s, "twist", self.length) for s in self.motions],
-                "lost": list(self.lost), "text": self.text}
+                "lost": list(self.lost), "text": self.text,
+                "limb_indices": list(self.limb_indices)}
 
 
 def constraint_stack(limb_constraints: list[ScrewSystem]) -> np.ndarray:
@@ -192,11 +202,14 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
                      f" {generic_order} to {mobility.constraint_order}; the platform gains "
                      + "; ".join(describe_screw(g, "twist", mech.length) for g in gained))
     losing = []
+    limb_indices: tuple[float, ...] = ()
     if limb_generic is not None:
-        for lb, g in zip(mobility.limbs, limb_generic, strict=True):
-            if lb.motion.order < g:
-                losing.append(f"{lb.name} loses {g - lb.motion.order} motion(s) (its motion"
-                              f" order drops from {g} to {lb.motion.order})")
+        orders, limb_idx = BatchPlan(mech, ()).limb_motions(state.q[None], limb_generic, tol)
+        limb_indices = tuple(float(x) for x in limb_idx[0])
+        for lb, g, order in zip(mobility.limbs, limb_generic, orders[0], strict=True):
+            if order < g:
+                losing.append(f"{lb.name} loses {g - order} motion(s) (its motion"
+                              f" order drops from {g} to {order})")
     n_act = 0 if act is None else len(act.actuators)
     generic_dof = 6 - generic_order
     under = act is not None and n_act < generic_dof
@@ -205,9 +218,11 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
     if losing:
         texts.append("inverse kinematic singularity: " + "; ".join(losing))
     indices = {"constraint": cs_index}
+    if limb_indices:
+        indices["inverse"] = min(limb_indices)
     if act is not None:
         trans = list(act.transmission)
-        indices["inverse"] = float(min(trans)) if trans else 1.0
+        indices["inverse"] = min([*trans, *limb_indices, 1.0])
         for a, se, t in zip(act.actuators, act.elimination_screws, trans, strict=True):
             if se is None or t < tol:
                 lost.append(a)
@@ -236,7 +251,7 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
                          f" ({generic_dof - n_act} motion(s) uncontrolled by design)")
     text = "; ".join(texts) if texts else "no singularity"
     return Singularity(iks, dks, cs, under, indices, generic_order, tuple(motions),
-                       tuple(lost), text, mech.length)
+                       tuple(lost), text, mech.length, limb_indices)
 
 
 def _gained(here: ScrewSystem, generic: ScrewSystem | None) -> list[Screw]:

@@ -25,7 +25,6 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .analysis import resolve_actuators
 from .batch import BatchPlan
 from .continuation import Continuation
 from .errors import AssemblyError, UsageError
@@ -228,7 +227,7 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
         chunk: samples per chunk (a multiple of 16).
         csv_path: stream the series to this CSV file as chunks finish.
     """
-    acts = resolve_actuators(mech, actuators)
+    acts = mech.resolve_actuators(actuators)
     path = path.for_actuators(acts)  # an actuator path without columns: these actuators
     if path.kind == "actuators":
         for c in path.columns:
