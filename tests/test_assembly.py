@@ -7,6 +7,8 @@ type requires. Poses are checked with Pinocchio forward kinematics against rotat
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -116,6 +118,15 @@ IK_TARGETS = {
     "rdelta": ((0.01, 0.02, _rdelta_zp() - 0.01), (0.0, 0.0, 0.0)),
     # 3-RPS: 1T2R with parasitic x, y, yaw; drawn at (0, 0, 0.35).
     "3rps": _3rps_pose(0.37, 0.03, -0.02),
+    # 3-PRRR: 3T, platform at the origin at q = 0 (models/3prrr/README.md).
+    "3prrr": ((0.02, -0.01, 0.015), (0.0, 0.0, 0.0)),
+    # Agile Eye: 3R about O, the platform frame at O (models/agileeye/README.md).
+    "agileeye": ((0.0, 0.0, 0.0), (0.05, -0.03, 0.02)),
+    # 3-PRS (rb 0.3, rp 0.15, h 0.2; 1T2R, x and yaw parasitic): pitch 0.1 about y, the centre
+    # raised by 0.01 and shifted along x by the parasitic -rp/2 (1 - cos 0.1).
+    "3prs": ((-0.075 * (1.0 - math.cos(0.1)), 0.0, 0.21), (0.0, 0.1, 0.0)),
+    # Five-bar: distal link 1 turned about B1 by psi = 0.05 (models/fivebar/README.md).
+    "fivebar": ((0.0236877, 0.3107876, 0.0), (0.0, 0.0, 0.05)),
 }
 
 

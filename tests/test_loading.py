@@ -20,6 +20,12 @@ needs_erd = pytest.mark.skipif(example_robot_data_robots() is None,
 
 # From the model READMEs: Pinocchio nq, platform link, actuators, loop joints (name: type).
 README = {
+    "3prrr": (10, "platform", ("P1", "P2", "P3"),
+              {"R2_platform": "revolute", "R3_platform": "revolute"}),
+    "3prs": (9, "platform", ("P1", "P2", "P3"), {"S2": "spherical", "S3": "spherical"}),
+    "agileeye": (7, "platform", ("R1_base", "R2_base", "R3_base"),
+                 {"R2_platform": "revolute", "R3_platform": "revolute"}),
+    "fivebar": (4, "platform", ("R1_base", "R2_base"), {"R2_platform": "revolute"}),
     "3rps": (9, "platform", ("P1", "P2", "P3"), {"S2": "spherical", "S3": "spherical"}),
     "3upu": (11, "platform", ("P1", "P2", "P3"), {"Up2": "universal", "Up3": "universal"}),
     "rdelta": (16, "platform", ("limb1_R1", "limb2_R1", "limb3_R1"),
