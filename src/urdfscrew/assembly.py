@@ -10,6 +10,16 @@ assembly mode**; the damping ``μ`` shrinks after a successful step and grows af
 It stops when every residual is below ``tol × L`` (default ``tol = 1e-10``; ``L`` the
 mechanism's characteristic length; angular residuals are multiplied by ``L``), and raises
 :class:`~urdfscrew.errors.AssemblyError` with the residual per loop when it cannot get there.
+
+**Reaching a pose** is a prioritised least-squares problem (:func:`prioritised_step`): the loops
+are closed exactly, and within the closure manifold the platform's *free* pose coordinates
+(:mod:`urdfscrew.poses`: as many of x, y, z, roll, pitch, yaw as the platform has freedoms) are
+driven to the target, both to ``tol × L``; the *blocked* coordinates follow from them. The
+remaining **pose deviation** (the norm of the six coordinate differences, angles times ``L``) is
+reported in :attr:`Configuration.pose_deviation`; it is accepted up to ``pose_tol × L``
+(default :data:`POSE_TOL` = 1e-6), which admits targets typed to 8 significant digits (rounding
+moves a coordinate of size up to ``10 L`` by at most ``5e-7 L``) and refuses real mismatches.
+Beyond it, :class:`~urdfscrew.errors.AssemblyError` names the coordinates that are off.
 """
 
 from __future__ import annotations
@@ -24,9 +34,16 @@ from .errors import AssemblyError, UsageError
 from .loop_joints import EQUATIONS, residual_and_jacobian
 from .mechanism import Configuration, Mechanism
 from .mechanism_format import MAX_COORDINATE, LoopJointSpec
+from .poses import RANK_TOL, PoseGoal, deviation_message, free_coordinates
+from .poses import pose_se3 as pose_se3  # re-exported: where it used to live
 
 #: Default closure tolerance, relative to the characteristic length.
 ASSEMBLY_TOL = 1e-10
+#: Default acceptance threshold of a pose's deviation from the platform's motion, relative to
+#: the characteristic length (module docstring).
+POSE_TOL = 1e-6
+#: Relative singular-value floor of the closure Jacobian's null space (the platform's motion).
+NULL_TOL = 1e-8
 
 _POSE_SPEC = LoopJointSpec("pose", "fixed", "", (0, 0, 0), (0, 0, 0), "", (0, 0, 0), (0, 0, 0))
 
@@ -113,31 +130,182 @@ def closure_residual(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = No
     return np.concatenate(rows) if rows else np.zeros(0)
 
 
-def pose_se3(pose: object) -> pin.SE3:
-    """A platform pose: ``pin.SE3``, a 4×4 matrix, or ``(x, y, z, roll, pitch, yaw)``.
+def _platform_frame(mech: Mechanism) -> int:
+    if mech.platform is None:
+        raise UsageError("a pose was given but the mechanism has no platform")
+    return mech.model.getBodyId(mech.platform)
 
-    Raises:
-        UsageError: for any other shape, or non-finite values.
+
+def pose_equations(mech: Mechanism, q: np.ndarray, goal: PoseGoal, jacobian: bool = True
+                   ) -> tuple[ClosureEquations, np.ndarray, np.ndarray | None]:
+    """The loop equations and the platform's pose coordinates at ``q``.
+
+    Returns:
+        ``(eq, d, g)``: the closure equations, ``d`` shape (6,) (see
+        :class:`~urdfscrew.poses.PoseGoal`) and ``g = ∂d/∂v`` shape (6, nv), None without
+        ``jacobian``.
     """
-    if isinstance(pose, pin.SE3):
-        return pose
-    arr = np.asarray(pose, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise UsageError("pose must be finite (no NaN or inf)")
-    if arr.size and float(np.abs(arr).max()) > MAX_COORDINATE:
-        raise UsageError(f"pose values must lie within ±{MAX_COORDINATE:g} (length units and"
-                         f" radians), got {float(np.abs(arr).max()):g}")
-    if arr.shape == (4, 4):
-        rot = arr[:3, :3]
-        if (not np.allclose(arr[3], [0.0, 0.0, 0.0, 1.0], atol=1e-9)
-                or not np.allclose(rot.T @ rot, np.eye(3), atol=1e-9)
-                or np.linalg.det(rot) < 0):
-            raise UsageError("a 4x4 pose must be a rigid transform: rotation block orthonormal"
-                             " with determinant +1, last row 0 0 0 1")
-        return pin.SE3(arr)
-    if arr.shape == (6,):
-        return pin.SE3(pin.rpy.rpyToMatrix(*arr[3:]), arr[:3])
-    raise UsageError(f"pose must be 6 numbers x y z roll pitch yaw, got shape {arr.shape}")
+    fp = _platform_frame(mech)
+    eq = closure_equations(mech, q, None, jacobian)
+    m = mech.data.oMf[fp]
+    d = goal.error(m, mech.length)
+    g = goal.jacobian(m, _local_jacobian(mech, fp), mech.length) if jacobian else None
+    return eq, d, g
+
+
+def pose_residual(mech: Mechanism, q: np.ndarray, goal: PoseGoal
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """The loop residual and the pose coordinates ``d`` at ``q``, computed lean (no Jacobian)."""
+    fp = _platform_frame(mech)
+    r = closure_residual(mech, q)  # runs the forward kinematics the platform frame needs
+    return r, goal.error(pin.updateFramePlacement(mech.model, mech.data, fp), mech.length)
+
+
+@dataclass(frozen=True)
+class PoseStep:
+    """The prioritised Gauss-Newton step at one configuration.
+
+    Attributes:
+        operator: shape (n, m + len(free)): the step in reduced rates is
+            ``operator @ [closure residual; d[free]]``.
+        free: the free pose coordinates the step drives (:func:`~urdfscrew.poses.free_coordinates`).
+    """
+
+    operator: np.ndarray
+    free: tuple[int, ...]
+
+
+def _damped_pinv(a: np.ndarray, mu: float, rank_tol: float) -> np.ndarray:
+    """Shape (n, m): the damped pseudo-inverse ``a⁺``.
+
+    On the singular values above ``rank_tol`` times the largest, damped by ``mu`` times the
+    largest squared (at least ``mu``).
+    """
+    if a.size == 0:
+        return np.zeros((a.shape[1], a.shape[0]))
+    u, s, vt = np.linalg.svd(a, full_matrices=False)
+    smax = float(s[0]) if s.size else 0.0
+    r = int(np.sum(s > rank_tol * smax)) if smax > 0.0 else 0
+    inv = s[:r] / (s[:r] ** 2 + mu * max(1.0, smax ** 2))
+    return vt[:r].T @ (inv[:, None] * u[:, :r].T)
+
+
+def prioritised_step(jc: np.ndarray, g: np.ndarray, mu: float,
+                     previous: tuple[int, ...] | None = None,
+                     least_squares: bool = False) -> PoseStep:
+    """The step that closes the loops first and drives the free pose coordinates within them.
+
+    With the damped minimum-norm closure step ``Δc = −Jc⁺ c`` and ``Z`` an orthonormal basis of
+    the closure Jacobian's null space (singular values below :data:`NULL_TOL` times the largest),
+    the pose rows ``A = G Z`` give the free coordinates ``F``; the step is
+    ``Δ = Δc − Z A_F⁺ (d_F + G_F Δc)`` (``⁺``: damped by ``mu`` relative to the largest squared
+    singular value). The blocked coordinates are not driven: their value follows.
+
+    Args:
+        jc: shape (m, n), closure Jacobian in reduced rates.
+        g: shape (6, n), pose-coordinate Jacobian in reduced rates.
+        mu: relative damping.
+        previous: the free coordinates of the previous step, kept when they still apply.
+        least_squares: drive all six coordinates in the least-squares sense instead (``F`` is
+            every coordinate and ``A_F⁺`` the pseudo-inverse on ``A``'s rank).
+    """
+    n = jc.shape[1]
+    if jc.shape[0]:
+        u, s, vt = np.linalg.svd(jc, full_matrices=True)
+        smax = float(s[0]) if s.size else 0.0
+        r = int(np.sum(s > NULL_TOL * smax)) if smax > 0.0 else 0
+        inv = s[:r] / (s[:r] ** 2 + mu * max(1.0, smax ** 2))
+        pc = vt[:r].T @ (inv[:, None] * u[:, :r].T)
+        z = vt[r:].T
+    else:
+        pc, z = np.zeros((n, 0)), np.eye(n)
+    a = g @ z
+    free = tuple(range(6)) if least_squares else free_coordinates(a, previous)
+    za = z @ _damped_pinv(a[list(free)], mu, RANK_TOL)
+    op = np.hstack([-(pc - za @ (g[list(free)] @ pc)), -za])
+    return PoseStep(op, free)
+
+
+def _pose_newton(mech: Mechanism, q: np.ndarray, goal: PoseGoal, red: np.ndarray,
+                 thresh: float, max_iter: int, least_squares: bool
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, ClosureEquations, PoseStep, float,
+                            int]:
+    """Damped prioritised Gauss-Newton from ``q``: ``(q, c, d, eq, step, err, iterations)``.
+
+    It stops when the closure and the driven coordinates are within ``thresh`` (for
+    ``least_squares``: the closure within ``thresh`` and the step's pose change below it), or
+    when the damping or the iteration count runs out.
+    """
+    mu, it = 1e-12, 0
+    eq, d, g = pose_equations(mech, q, goal)
+    c = eq.residual
+    step = prioritised_step(eq.jacobian @ red, g @ red, mu, None, least_squares)
+    while True:
+        rows = list(step.free)
+        r = np.concatenate([c, d[rows]])
+        delta = step.operator @ r
+        err = float(np.abs(c).max(initial=0.0))
+        if least_squares:
+            pose_change = float(np.abs((g @ red)[rows] @ delta).max(initial=0.0))
+            done = err <= thresh and pose_change <= thresh
+        else:
+            err = max(err, float(np.abs(d[rows]).max(initial=0.0)))
+            done = err <= thresh
+        if done or it >= max_iter:
+            break
+        it += 1
+        q1 = mech.apply_mimic(pin.integrate(mech.model, q, red @ delta))
+        c1, d1 = pose_residual(mech, q1, goal)
+        r1 = np.concatenate([c1, d1[rows]])
+        if np.linalg.norm(r1) < np.linalg.norm(r):
+            q, c, d = q1, c1, d1
+            mu = max(mu / 10.0, 1e-15)
+            if not least_squares and float(np.abs(r1).max(initial=0.0)) <= thresh:
+                continue  # converged: no Jacobian needed
+            eq, d, g = pose_equations(mech, q, goal)
+        elif least_squares and err <= thresh and np.linalg.norm(r1) <= np.linalg.norm(r):
+            break  # stationary to rounding
+        else:
+            mu *= 10.0
+            if mu > 1e8:
+                break
+        step = prioritised_step(eq.jacobian @ red, g @ red, mu, step.free, least_squares)
+    return q, c, d, eq, step, err, it
+
+
+def _reach_pose(mech: Mechanism, q: np.ndarray, goal: PoseGoal, red: np.ndarray,
+                thresh: float, pose_tol: float, max_iter: int) -> Configuration:
+    """The pose part of :func:`assemble` (module docstring).
+
+    First the free coordinates are driven exactly; if the deviation left is above the limit,
+    all six coordinates are then driven in the least-squares sense from there (near a
+    singularity the free coordinates alone can settle on a neighbouring point of the motion).
+    """
+    limit = pose_tol * mech.length
+    q, c, d, eq, step, err, it = _pose_newton(mech, q, goal, red, thresh, max_iter, False)
+    residuals = {name: float(np.linalg.norm(c[s])) for name, s in eq.slices.items()}
+    residuals["pose"] = float(np.linalg.norm(d[list(step.free)]))
+    if not err <= thresh:  # also a NaN residual: never return it as assembled
+        worst = max(residuals, key=residuals.get)
+        what = "reach the pose" if worst == "pose" else f"close loop '{worst}'"
+        raise AssemblyError(
+            f"{mech.name}: cannot {what}: residual {err:.3g} after {it} iterations"
+            f" (tolerance {thresh:.3g}); the loop may be unreachable for these values",
+            residuals, it)
+    deviation = float(np.linalg.norm(d))
+    if not deviation <= limit:
+        q2, c2, d2, eq2, _, err2, it2 = _pose_newton(mech, q, goal, red, thresh, max_iter, True)
+        it += it2
+        dev2 = float(np.linalg.norm(d2))
+        if err2 <= thresh and dev2 <= limit:
+            residuals = {name: float(np.linalg.norm(c2[s])) for name, s in eq2.slices.items()}
+            residuals["pose"] = dev2
+            return Configuration(q2.copy(), err2, residuals, it, pose_deviation=dev2)
+        residuals["pose"] = deviation
+        raise AssemblyError(f"{mech.name}: cannot reach the pose: "
+                            + deviation_message(goal.names, d, step.free, mech.length, pose_tol),
+                            residuals, it)
+    return Configuration(q.copy(), err, residuals, it, pose_deviation=deviation)
 
 
 def hold_actuators(mech: Mechanism, actuators: object, q: np.ndarray) -> list[str]:
@@ -180,7 +348,7 @@ def hold_actuators(mech: Mechanism, actuators: object, q: np.ndarray) -> list[st
 
 def assemble(mech: Mechanism, q: object | None = None, actuators: object | None = None,
              pose: object | None = None, tol: float = ASSEMBLY_TOL, max_iter: int = 100,
-             hold: Sequence[str] = ()) -> Configuration:
+             hold: Sequence[str] = (), pose_tol: float = POSE_TOL) -> Configuration:
     """Close every loop of ``mech``, starting from ``q``.
 
     Args:
@@ -188,16 +356,24 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
         q: the initial guess, shape (nq,) (default: the model's drawn configuration).
         actuators: values of the actuated joints to hold (forward kinematics): a sequence in
             the order of ``mech.actuators``, or a mapping joint -> value (rad or length units).
-        pose: platform pose to reach (inverse kinematics); see :func:`pose_se3`.
+        pose: platform pose to reach (inverse kinematics): ``(x, y, z, roll, pitch, yaw)``
+            (URDF rpy about the fixed axes), a 4×4 matrix or a ``pin.SE3``; see
+            :func:`~urdfscrew.poses.pose_se3`. The free pose coordinates are met to ``tol``,
+            the blocked ones follow (module docstring).
         tol: closure tolerance relative to ``mech.length``.
         max_iter: Newton iteration limit.
         hold: further joints kept at their value in ``q``.
+        pose_tol: largest accepted deviation of the pose from the platform's motion, relative
+            to ``mech.length``.
 
     Returns:
-        The assembled :class:`~urdfscrew.mechanism.Configuration`.
+        The assembled :class:`~urdfscrew.mechanism.Configuration` (with ``pose_deviation``
+        when a pose was given).
 
     Raises:
-        AssemblyError: when the loops cannot be closed (residual per loop in the error).
+        AssemblyError: when the loops cannot be closed (residual per loop in the error), or the
+            pose is off the platform's motion by more than ``pose_tol × L`` (the message names
+            the coordinates that cannot be reached).
         UsageError: malformed ``q``, actuator values or pose.
     """
     q0 = mech.reference_q() if q is None else mech.check_q(q).copy()
@@ -207,10 +383,11 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
                              + ", ".join(mech.free_joints))
     held = hold_actuators(mech, actuators, q0) + list(hold)
     q0 = mech.apply_mimic(q0)
-    target = None if pose is None else pose_se3(pose)
     red = mech.rate_reduction(held)
     thresh = tol * mech.length
-    eq = closure_equations(mech, q0, target)
+    if pose is not None:
+        return _reach_pose(mech, q0, PoseGoal.of(pose), red, thresh, pose_tol, max_iter)
+    eq = closure_equations(mech, q0)
     err = float(np.abs(eq.residual).max(initial=0.0))
     mu, it = 1e-12, 0
     while err > thresh and it < max_iter:
@@ -225,12 +402,12 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
             continue
         step = -(jac.T @ y)
         q1 = mech.apply_mimic(pin.integrate(mech.model, q0, red @ step))
-        eq1 = closure_equations(mech, q1, target, jacobian=False)
+        eq1 = closure_equations(mech, q1, jacobian=False)
         err1 = float(np.abs(eq1.residual).max(initial=0.0))
         if np.linalg.norm(eq1.residual) < np.linalg.norm(eq.residual):
             q0, err = q1, err1
             # The Jacobian is needed only if another step follows.
-            eq = eq1 if err1 <= thresh else closure_equations(mech, q1, target)
+            eq = eq1 if err1 <= thresh else closure_equations(mech, q1)
             mu = max(mu / 10.0, 1e-15)
         else:
             mu *= 10.0
@@ -239,9 +416,8 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
     residuals = {name: float(np.linalg.norm(eq.residual[s])) for name, s in eq.slices.items()}
     if not err <= thresh:  # also a NaN residual: never return it as assembled
         worst = max(residuals, key=residuals.get) if residuals else "?"
-        what = "reach the pose" if worst == "pose" else f"close loop '{worst}'"
         raise AssemblyError(
-            f"{mech.name}: cannot {what}: residual {err:.3g} after {it} iterations"
+            f"{mech.name}: cannot close loop '{worst}': residual {err:.3g} after {it} iterations"
             f" (tolerance {thresh:.3g}); the loop may be unreachable for these values",
             residuals, it)
     return Configuration(q0.copy(), err, residuals, it)

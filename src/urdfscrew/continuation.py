@@ -25,9 +25,9 @@ from .assembly import (
     closure_equations,
     closure_residual,
     hold_actuators,
-    pose_se3,
 )
 from .mechanism import Configuration, Mechanism
+from .poses import pose_se3
 
 
 class Continuation:

@@ -39,17 +39,22 @@ class Configuration:
         residual: largest loop-closure residual (length units, angles times ``L``).
         residuals: per loop joint, the norm of its residual.
         iterations: Newton iterations used to assemble it (0 if given as is).
+        pose_deviation: after assembling to a pose, how far the target is off the platform's
+            motion (length units: the norm of the x, y, z, roll, pitch, yaw differences, angles
+            times ``L``; see :mod:`urdfscrew.assembly`); None otherwise.
     """
 
     q: np.ndarray
     residual: float
     residuals: dict[str, float] = field(default_factory=dict)
     iterations: int = 0
+    pose_deviation: float | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready form."""
         return {"q": self.q.tolist(), "residual": self.residual,
-                "residuals": dict(self.residuals), "iterations": self.iterations}
+                "residuals": dict(self.residuals), "iterations": self.iterations,
+                "pose_deviation": self.pose_deviation}
 
 
 @dataclass(frozen=True)
@@ -447,6 +452,38 @@ class Mechanism:
                 return lb
         raise UsageError(f"unknown limb {limb!r}; limbs are: "
                          + ", ".join(lb.name for lb in self.graph.limbs))
+
+    # -- platform pose ----------------------------------------------------------------------
+    def platform_pose(self, state: Configuration | np.ndarray) -> np.ndarray:
+        """Shape (4, 4): the platform's pose at ``state``, as a homogeneous transform.
+
+        The placement ``[[R, p], [0 0 0 1]]`` of the platform's link frame in the base frame
+        (the URDF root, Pinocchio's world): ``p`` its origin in the model's length units, the
+        columns of ``R`` its axes. It is the pose ``assemble(pose=...)`` reaches.
+
+        Raises:
+            UsageError: the mechanism has no platform, or ``state`` is not a valid q.
+        """
+        if self.platform is None:
+            raise UsageError("this mechanism has no platform")
+        q = self.check_q(state.q if isinstance(state, Configuration) else state)
+        pin.forwardKinematics(self.model, self.data, q)
+        frame = self.model.getBodyId(self.platform)
+        return pin.updateFramePlacement(self.model, self.data, frame).homogeneous.copy()
+
+    def platform_xyzrpy(self, state: Configuration | np.ndarray) -> np.ndarray:
+        """Shape (6,): the platform's pose at ``state`` as ``(x, y, z, roll, pitch, yaw)``.
+
+        :meth:`platform_pose` in the convention of ``assemble(pose=...)``
+        (:func:`urdfscrew.poses.pose_se3`): the origin in length units, then URDF roll-pitch-yaw
+        in radians about the base frame's fixed axes, ``R = Rz(yaw) Ry(pitch) Rx(roll)``, with
+        pitch in [−π/2, π/2] and roll, yaw in [−π, π].
+
+        Raises:
+            UsageError: the mechanism has no platform, or ``state`` is not a valid q.
+        """
+        m = self.platform_pose(state)
+        return np.concatenate([m[:3, 3], pin.rpy.matrixToRpy(m[:3, :3])])
 
     def assemble(self, q: object | None = None, actuators: object | None = None,
                  pose: object | None = None, **kwargs) -> Configuration:
