@@ -277,35 +277,43 @@ def _reach_pose(mech: Mechanism, q: np.ndarray, goal: PoseGoal, red: np.ndarray,
                 thresh: float, pose_tol: float, max_iter: int) -> Configuration:
     """The pose part of :func:`assemble` (module docstring).
 
-    First the free coordinates are driven exactly; if the deviation left is above the limit,
-    all six coordinates are then driven in the least-squares sense from there (near a
-    singularity the free coordinates alone can settle on a neighbouring point of the motion).
+    First the free coordinates are driven exactly. Unless that reaches the whole pose, all six
+    coordinates are then driven in the least-squares sense from there: near a singularity the
+    free coordinates alone can settle on a neighbouring point of the motion, and a pose reached
+    exactly that way is returned. Otherwise the first result stands: free coordinates exact and
+    the deviation within the limit, or an error. A target whose free coordinates cannot be met
+    (beyond the workspace boundary) is refused however close it is, so that the boundary stays
+    where assembly stops being possible; the error then gives the least-squares miss.
     """
     limit = pose_tol * mech.length
     q, c, d, eq, step, err, it = _pose_newton(mech, q, goal, red, thresh, max_iter, False)
     residuals = {name: float(np.linalg.norm(c[s])) for name, s in eq.slices.items()}
     residuals["pose"] = float(np.linalg.norm(d[list(step.free)]))
-    if not err <= thresh:  # also a NaN residual: never return it as assembled
-        worst = max(residuals, key=residuals.get)
-        what = "reach the pose" if worst == "pose" else f"close loop '{worst}'"
-        raise AssemblyError(
-            f"{mech.name}: cannot {what}: residual {err:.3g} after {it} iterations"
-            f" (tolerance {thresh:.3g}); the loop may be unreachable for these values",
-            residuals, it)
     deviation = float(np.linalg.norm(d))
-    if not deviation <= limit:
-        q2, c2, d2, eq2, _, err2, it2 = _pose_newton(mech, q, goal, red, thresh, max_iter, True)
-        it += it2
-        dev2 = float(np.linalg.norm(d2))
-        if err2 <= thresh and dev2 <= limit:
-            residuals = {name: float(np.linalg.norm(c2[s])) for name, s in eq2.slices.items()}
-            residuals["pose"] = dev2
-            return Configuration(q2.copy(), err2, residuals, it, pose_deviation=dev2)
+    if err <= thresh and deviation <= thresh:
+        return Configuration(q.copy(), err, residuals, it, pose_deviation=deviation)
+    q2, c2, d2, eq2, _, err2, it2 = _pose_newton(mech, q, goal, red, thresh, max_iter, True)
+    dev2 = float(np.linalg.norm(d2))
+    res2 = {name: float(np.linalg.norm(c2[s])) for name, s in eq2.slices.items()}
+    res2["pose"] = dev2
+    exact = err2 <= thresh and float(np.abs(d2).max()) <= thresh  # every coordinate met
+    if exact:
+        return Configuration(q2.copy(), err2, res2, it + it2, pose_deviation=dev2)
+    if err <= thresh:  # the free coordinates were met
+        if deviation <= limit:
+            return Configuration(q.copy(), err, residuals, it + it2, pose_deviation=deviation)
         residuals["pose"] = deviation
-        raise AssemblyError(f"{mech.name}: cannot reach the pose: "
-                            + deviation_message(goal.names, d, step.free, mech.length, pose_tol),
-                            residuals, it)
-    return Configuration(q.copy(), err, residuals, it, pose_deviation=deviation)
+        raise AssemblyError(f"{mech.name}: cannot reach the pose: " + deviation_message(
+            goal.names, d, step.free, mech.length, pose_tol), residuals, it + it2)
+    if err2 <= thresh:  # beyond the workspace: even the free coordinates are out of reach
+        raise AssemblyError(f"{mech.name}: cannot reach the pose: " + deviation_message(
+            goal.names, d2, step.free, mech.length, pose_tol, nearest=True), res2, it + it2)
+    worst = max(residuals, key=residuals.get)
+    what = "reach the pose" if worst == "pose" else f"close loop '{worst}'"
+    raise AssemblyError(
+        f"{mech.name}: cannot {what}: residual {err:.3g} after {it + it2} iterations"
+        f" (tolerance {thresh:.3g}); the loop may be unreachable for these values",
+        residuals, it + it2)
 
 
 def hold_actuators(mech: Mechanism, actuators: object, q: np.ndarray) -> list[str]:

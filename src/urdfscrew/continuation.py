@@ -8,6 +8,12 @@ at the current point; when that does not help either, the sample falls back to t
 :func:`urdfscrew.assembly.assemble`. It stops at the same tolerance (``tol × L``), so every
 returned configuration closes its loops as well as one from :func:`~urdfscrew.assembly.assemble`.
 
+For pose paths the operator is the prioritised step of
+:func:`~urdfscrew.assembly.prioritised_step` (loops first, then the platform's free pose
+coordinates within them), with the free coordinates kept from sample to sample while they apply;
+a sample whose pose deviation exceeds ``pose_tol × L`` goes to the robust assembly, which
+accepts it or raises the error naming the coordinates that cannot be reached.
+
 The result depends only on the sequence of calls, never on timing, so a sweep split into chunks
 gives the same numbers however the chunks are distributed over processes.
 """
@@ -21,13 +27,17 @@ import pinocchio as pin
 
 from .assembly import (
     ASSEMBLY_TOL,
+    POSE_TOL,
     assemble,
     closure_equations,
     closure_residual,
     hold_actuators,
+    pose_equations,
+    pose_residual,
+    prioritised_step,
 )
 from .mechanism import Configuration, Mechanism
-from .poses import pose_se3
+from .poses import PoseGoal
 
 
 class Continuation:
@@ -40,28 +50,45 @@ class Continuation:
         columns: the held joints for kind "actuators".
         tol: closure tolerance relative to ``mech.length``.
         max_chord: chord iterations before the Jacobian is recomputed.
+        pose_tol: for kind "pose", the accepted deviation of a pose from the platform's motion,
+            relative to ``mech.length`` (:func:`~urdfscrew.assembly.assemble`).
     """
 
     def __init__(self, mech: Mechanism, kind: str, columns: Sequence[str] = (),
-                 tol: float = ASSEMBLY_TOL, max_chord: int = 6) -> None:
+                 tol: float = ASSEMBLY_TOL, max_chord: int = 6,
+                 pose_tol: float = POSE_TOL) -> None:
         self.mech, self.kind, self.columns = mech, kind, tuple(columns)
-        self.tol, self.max_chord = tol, max_chord
+        self.tol, self.max_chord, self.pose_tol = tol, max_chord, pose_tol
         self.red = mech.rate_reduction(self.columns if kind == "actuators" else ())
         self._step_op: np.ndarray | None = None
+        self._free: tuple[int, ...] | None = None  # pose kind: the free pose coordinates
         self._first = True
 
     def reset(self) -> None:
         """Forget the cached Jacobian (the next sample computes a fresh one)."""
         self._step_op = None
 
-    def _operator(self, q: np.ndarray, target) -> tuple[np.ndarray, np.ndarray]:
-        eq = closure_equations(self.mech, q, target)
+    def _operator(self, q: np.ndarray, goal: PoseGoal | None
+                  ) -> tuple[np.ndarray, np.ndarray | None]:
+        """A fresh step operator at ``q``; returns the residual it applies to (and ``d``)."""
+        if goal is not None:  # the prioritised step of assemble; free coordinates kept
+            eq, d, g = pose_equations(self.mech, q, goal)
+            step = prioritised_step(eq.jacobian @ self.red, g @ self.red, 1e-12, self._free)
+            self._step_op, self._free = step.operator, step.free
+            return np.concatenate([eq.residual, d[list(step.free)]]), d
+        eq = closure_equations(self.mech, q)
         jac = eq.jacobian @ self.red
         jjt = jac @ jac.T
         damp = 1e-12 * max(1.0, float(np.trace(jjt)) / max(1, jjt.shape[0]))
-        op = -jac.T @ np.linalg.inv(jjt + damp * np.eye(jjt.shape[0]))
-        self._step_op = op
-        return op, eq.residual
+        self._step_op = -jac.T @ np.linalg.inv(jjt + damp * np.eye(jjt.shape[0]))
+        return eq.residual, None
+
+    def _residual(self, q: np.ndarray, goal: PoseGoal | None
+                  ) -> tuple[np.ndarray, np.ndarray | None]:
+        if goal is None:
+            return closure_residual(self.mech, q), None
+        c, d = pose_residual(self.mech, q, goal)
+        return np.concatenate([c, d[list(self._free)]]), d
 
     def solve(self, values: np.ndarray, guess: np.ndarray) -> Configuration:
         """Assemble the sample with path ``values`` from ``guess``.
@@ -71,7 +98,7 @@ class Continuation:
         """
         mech = self.mech
         q = guess.copy()
-        target = None
+        goal = None
         if self.kind == "actuators":
             if self._first:  # validates names and values once, with the library's messages
                 hold_actuators(mech, dict(zip(self.columns, values, strict=True)), q)
@@ -82,33 +109,42 @@ class Continuation:
                 mech.set_joint_value(q, joint, float(v))
             q = mech.apply_mimic(q)
         elif self.kind == "pose":
-            target = pose_se3(values)
+            goal = PoseGoal.of(values)
         else:
             q = mech.check_q(values).copy()
         thresh = self.tol * mech.length
-        r = closure_residual(mech, q, target)
-        err = float(np.abs(r).max(initial=0.0))
         chord, refreshes, total = 0, 0, 0
+        if goal is not None and self._free is None:  # the free coordinates come with a Jacobian
+            r, d = self._operator(q, goal)
+            refreshes = 1
+        else:
+            r, d = self._residual(q, goal)
+        err = float(np.abs(r).max(initial=0.0))
         while err > thresh:
             if self._step_op is None or chord >= self.max_chord:
                 if refreshes >= 2:
                     break
-                _, r = self._operator(q, target)
+                r, d = self._operator(q, goal)  # the free coordinates may change: r with them
+                err = float(np.abs(r).max(initial=0.0))
                 refreshes, chord = refreshes + 1, 0
             q1 = mech.apply_mimic(pin.integrate(mech.model, q, self.red @ (self._step_op @ r)))
-            r1 = closure_residual(mech, q1, target)
+            r1, d1 = self._residual(q1, goal)
             err1 = float(np.abs(r1).max(initial=0.0))
             chord, total = chord + 1, total + 1
             fast = bool(np.isfinite(err1) and err1 <= 0.5 * err)
             if np.isfinite(err1) and err1 < err:
-                q, r, err = q1, r1, err1
+                q, r, d, err = q1, r1, d1, err1
             if not fast:
                 self._step_op = None  # too slow or diverging: a fresh Jacobian here
         if err <= thresh:
-            return Configuration(q, err, {}, total)
+            if d is None:
+                return Configuration(q, err, {}, total)
+            deviation = float(np.linalg.norm(d))
+            if deviation <= self.pose_tol * mech.length:
+                return Configuration(q, err, {}, total, pose_deviation=deviation)
         self.reset()
         if self.kind == "actuators":
             return assemble(mech, q=guess, actuators=dict(zip(self.columns, values, strict=True)))
         if self.kind == "pose":
-            return assemble(mech, q=guess, pose=values)
+            return assemble(mech, q=guess, pose=values, pose_tol=self.pose_tol)
         return assemble(mech, q=values)

@@ -182,7 +182,7 @@ def _join(words: Sequence[str]) -> str:
 
 
 def deviation_message(names: Sequence[str], d: np.ndarray, free: Sequence[int],
-                      length: float, limit: float) -> str:
+                      length: float, limit: float, nearest: bool = False) -> str:
     """One line: which pose coordinates cannot be reached, by how much, and what moves.
 
     Args:
@@ -191,13 +191,16 @@ def deviation_message(names: Sequence[str], d: np.ndarray, free: Sequence[int],
         free: the free coordinates (:func:`free_coordinates`).
         length: the characteristic length.
         limit: the acceptance threshold relative to ``length``.
+        nearest: ``d`` is at the nearest reachable pose in the least-squares sense (the free
+            coordinates too could not be met): every coordinate that is off is named.
     """
-    blocked = [i for i in range(6) if i not in free]
-    worst = max((abs(d[i]) for i in blocked), default=0.0)
-    off = [i for i in blocked if abs(d[i]) >= 0.1 * worst] or [int(np.argmax(np.abs(d)))]
+    candidates = list(range(6)) if nearest else [i for i in range(6) if i not in free]
+    worst = max((abs(d[i]) for i in candidates), default=0.0)
+    off = [i for i in candidates if abs(d[i]) >= 0.1 * worst] or [int(np.argmax(np.abs(d)))]
     vals = [f"{abs(d[i]):.3g}" if i < 3 else f"{abs(d[i]) / length:.3g} rad" for i in off]
     verb = "is" if len(off) == 1 else "are"
+    where = "out of the platform's reach" if nearest else "off the platform's motion"
     moves = (f"the platform moves in {', '.join(names[i] for i in free)} here" if free
              else "the platform does not move here")
-    return (f"{_join([names[i] for i in off])} {verb} off the platform's motion by"
-            f" {_join(vals)} (limit {limit:g} L = {limit * length:.3g}); {moves}")
+    return (f"{_join([names[i] for i in off])} {verb} {where} by {_join(vals)}"
+            f" (limit {limit:g} L = {limit * length:.3g}); {moves}")
