@@ -8,6 +8,7 @@ type requires. Poses are checked with Pinocchio forward kinematics against rotat
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pinocchio as pin
@@ -15,7 +16,7 @@ import pytest
 
 import urdfscrew as us
 from urdf_builders import joint, link, loop_joint, robot, rpy_matrix, two_chain_loop
-from urdfscrew.assembly import closure_equations, pose_se3
+from urdfscrew.assembly import POSE_TOL, closure_equations, pose_se3
 from urdfscrew.models import bundled_model_names, example_robot_data_robots
 
 needs_erd = pytest.mark.skipif(example_robot_data_robots() is None,
@@ -417,3 +418,157 @@ def test_pose_matrix_that_is_not_rigid():
     for bad in (np.ones((4, 4)), np.diag([1.0, 1.0, -1.0, 1.0]), 2 * np.eye(4)):
         with pytest.raises(us.UsageError, match="a 4x4 pose must be a rigid transform"):
             mech.assemble(pose=bad)
+
+
+# -- the platform pose and poses off the platform's motion ------------------------------------
+# A pose typed to 8 significant digits is off a lower-mobility platform's motion by the rounding
+# of its blocked coordinates. Assembly meets the free coordinates exactly and reports the rest
+# as pose_deviation, accepted up to POSE_TOL × L; each expected value is derived here.
+def sig8(values) -> np.ndarray:
+    return np.array([float(f"{v:.8g}") for v in values])
+
+
+def test_platform_pose_and_xyzrpy_are_the_forward_kinematics():
+    mech = us.load("3rps")
+    xyz, rpy = _3rps_pose(0.3712345678901, 0.2712345678901, -0.1812345678901)
+    state = mech.assemble(pose=(*xyz, *rpy))
+    h = mech.platform_pose(state)
+    m = fk(mech, state.q).oMf[mech.model.getFrameId(mech.platform)]
+    assert h.shape == (4, 4)
+    np.testing.assert_allclose(h[:3, 3], m.translation, atol=1e-15)
+    np.testing.assert_allclose(h[:3, :3], m.rotation, atol=1e-15)
+    np.testing.assert_array_equal(h[3], [0, 0, 0, 1])
+    p = mech.platform_xyzrpy(state.q)
+    assert p.shape == (6,)
+    np.testing.assert_allclose(p[:3], xyz, atol=1e-12)
+    np.testing.assert_allclose(rpy_matrix(*p[3:]), m.rotation, atol=1e-14)  # Rz Ry Rx
+    np.testing.assert_allclose(p[3:], rpy, atol=1e-12)
+    with pytest.raises(us.UsageError, match="no platform"):
+        us.load("fourbar").platform_pose(us.load("fourbar").reference_q())
+
+
+@pytest.mark.parametrize("name", ["3rps", "3rrr", "6ups", "agileeye"])
+def test_pose_of_an_assembled_state_round_trips(name):
+    mech = us.load(name)
+    q0 = mech.reference_q()
+    deltas = [0.0123456789, -0.0213456, 0.017654321, 0.011, -0.012, 0.013]
+    state = mech.assemble(actuators=[mech.joint_value(q0, a) + deltas[k]
+                                     for k, a in enumerate(mech.actuators)])
+    for pose in (mech.platform_xyzrpy(state), mech.platform_pose(state)):
+        back = mech.assemble(q=q0, pose=pose)
+        np.testing.assert_allclose(pin.difference(mech.model, state.q, back.q), 0, atol=1e-9)
+        assert back.pose_deviation <= us.ASSEMBLY_TOL * mech.length
+
+
+def test_3rps_pose_typed_to_8_digits_meets_z_roll_pitch_exactly():
+    # Free: z, roll, pitch; x, y, yaw follow from t_i . A_i = 0 (_3rps_pose, derived above).
+    mech = us.load("3rps")
+    xyz, rpy = _3rps_pose(0.3712345678901, 0.4712345678901, -0.3812345678901)
+    state = mech.assemble(pose=(*xyz, *rpy))
+    target = sig8(mech.platform_xyzrpy(state))
+    got = mech.assemble(q=state.q, pose=target)
+    length = mech.length
+    p = mech.platform_xyzrpy(got)
+    np.testing.assert_allclose(p[[2, 3, 4]], target[[2, 3, 4]], atol=1e-12 * length)
+    # The blocked coordinates are those of the motion at the rounded z, roll, pitch ...
+    ref_xyz, ref_rpy = _3rps_pose(*target[[2, 3, 4]])
+    np.testing.assert_allclose(p[[0, 1, 5]], [ref_xyz[0], ref_xyz[1], ref_rpy[2]], atol=1e-12)
+    # ... and the deviation is how far the typed x, y, yaw are from them (angles times L).
+    off = np.array([ref_xyz[0] - target[0], ref_xyz[1] - target[1],
+                    length * (ref_rpy[2] - target[5])])
+    assert got.pose_deviation == pytest.approx(np.linalg.norm(off), rel=1e-3)
+    # Above the closure tolerance (the old exact-pose solver failed here), below the limit.
+    assert us.ASSEMBLY_TOL * length < got.pose_deviation < POSE_TOL * length
+    assert_loops_closed(mech, got.q)
+    assert got.to_dict()["pose_deviation"] == got.pose_deviation
+
+
+@pytest.mark.parametrize(("coord", "text"), [(0, "x is off the platform's motion by 0.01 "),
+                                             (1, "y is off the platform's motion by 0.01 "),
+                                             (5, "yaw is off the platform's motion by 0.01 rad")])
+def test_3rps_blocked_coordinate_off_by_1e_2_is_named(coord, text):
+    mech = us.load("3rps")
+    xyz, rpy = _3rps_pose(0.3712345678901, 0.4712345678901, -0.3812345678901)
+    target = np.array([*xyz, *rpy])
+    target[coord] += 1e-2
+    with pytest.raises(us.AssemblyError, match=re.escape(text) + r".*limit 1e-06 L.*; the"
+                       r" platform moves in z, roll, pitch here$") as info:
+        mech.assemble(pose=target)
+    assert info.value.residuals["pose"] == pytest.approx(1e-2 * (mech.length if coord == 5
+                                                                 else 1.0), rel=1e-6)
+
+
+def test_3rrr_pose_off_its_plane_by_rounding_is_met_in_the_plane():
+    # Planar: free x, y, yaw; z, roll, pitch are 0 on the motion. Typed to 8 digits they are
+    # exact, so an off-plane z = 4e-9 (rounding of a typed height) plays the blocked rounding.
+    mech = us.load("3rrr")
+    state = mech.assemble(pose=(0.0212345678901, 0.0112345678901, 0, 0, 0, 0.2312345678901))
+    target = sig8(mech.platform_xyzrpy(state))
+    exact = mech.assemble(q=state.q, pose=target)
+    np.testing.assert_allclose(mech.platform_xyzrpy(exact), target, atol=1e-12 * mech.length)
+    assert exact.pose_deviation <= us.ASSEMBLY_TOL * mech.length
+    target[2] = 4e-9
+    got = mech.assemble(q=state.q, pose=target)
+    p = mech.platform_xyzrpy(got)
+    np.testing.assert_allclose(p[[0, 1, 5]], target[[0, 1, 5]], atol=1e-12 * mech.length)
+    assert abs(p[2]) < 1e-15 and abs(p[3]) < 1e-15 and abs(p[4]) < 1e-15
+    assert got.pose_deviation == pytest.approx(4e-9, rel=1e-6)
+
+
+@pytest.mark.parametrize(("coord", "name"), [(2, "z"), (3, "roll"), (4, "pitch")])
+def test_3rrr_blocked_coordinate_off_by_1e_2_is_named(coord, name):
+    mech = us.load("3rrr")
+    target = np.array([0.0212345678901, 0.0112345678901, 0, 0, 0, 0.2312345678901])
+    target[coord] += 1e-2
+    with pytest.raises(us.AssemblyError, match=rf"3rrr: cannot reach the pose: {name} is off"
+                       r" the platform's motion by 0\.01.*; the platform moves in x, y, yaw here"):
+        mech.assemble(pose=target)
+
+
+def test_free_coordinates_out_of_reach_are_refused_however_close():
+    # 3-RRR limb 1 stretched at x* = rb - rp - (l1 + l2) = -0.22 (y = yaw = 0): x is free, so
+    # 1e-7 beyond it (below the limit 1e-6 L) is still out of the workspace, not a deviation.
+    mech = us.load("3rrr")
+    assert mech.assemble(pose=(-0.22 + 1e-4, 0, 0, 0, 0, 0)).pose_deviation < 1e-12
+    with pytest.raises(us.AssemblyError, match=r"x is out of the platform's reach by 1e-07"):
+        mech.assemble(pose=(-0.22 - 1e-7, 0, 0, 0, 0, 0))
+
+
+# Planar 5-bar, platform = distal link 1 with its frame at P (models/fivebar/README.md): A1 =
+# (-0.1, 0), l1 = 0.2, l2 = 0.25, drawn P0 = (0.03, 0.3); elbow 1 (+1) puts B1 left of A1 -> P.
+# Free: x, y (P); yaw = angle(P - B1) - angle(P0 - B1(P0)) follows.
+FIVEBAR_A1, FIVEBAR_L1, FIVEBAR_L2, FIVEBAR_P0 = np.array([-0.1, 0.0]), 0.2, 0.25, (0.03, 0.3)
+needs_fivebar = pytest.mark.skipif("fivebar" not in BUNDLED, reason="no fivebar model")
+
+
+def fivebar_yaw(x: float, y: float) -> float:
+    def b1(p):
+        d = np.linalg.norm(p - FIVEBAR_A1)
+        a = (FIVEBAR_L1**2 - FIVEBAR_L2**2 + d**2) / (2 * d)
+        u = (p - FIVEBAR_A1) / d
+        return FIVEBAR_A1 + a * u + math.sqrt(FIVEBAR_L1**2 - a**2) * np.array([-u[1], u[0]])
+
+    def ang(v):
+        return math.atan2(v[1], v[0])
+
+    p, p0 = np.array([x, y]), np.array(FIVEBAR_P0)
+    return ang(p - b1(p)) - ang(p0 - b1(p0))
+
+
+@needs_fivebar
+def test_fivebar_pose_typed_to_8_digits_meets_the_point_exactly():
+    mech = us.load("fivebar")
+    x, y = 0.0412345678901, 0.2912345678901
+    state = mech.assemble(pose=(x, y, 0, 0, 0, fivebar_yaw(x, y)))
+    target = sig8(mech.platform_xyzrpy(state))
+    got = mech.assemble(q=state.q, pose=target)
+    p = mech.platform_xyzrpy(got)
+    np.testing.assert_allclose(p[:2], target[:2], atol=1e-12 * mech.length)
+    assert p[5] == pytest.approx(fivebar_yaw(*target[:2]), abs=1e-12)
+    off = mech.length * abs(fivebar_yaw(*target[:2]) - target[5])
+    assert got.pose_deviation == pytest.approx(off, rel=1e-3)
+    assert us.ASSEMBLY_TOL * mech.length < got.pose_deviation < POSE_TOL * mech.length
+    target[5] += 1e-2
+    with pytest.raises(us.AssemblyError, match=r"yaw is off the platform's motion by 0\.01 rad"
+                       r" .*; the platform moves in x, y here"):
+        mech.assemble(q=state.q, pose=target)
