@@ -137,8 +137,9 @@ def format_analysis(a: Analysis) -> str:
     """Human-readable report of an :class:`~urdfscrew.analysis.Analysis` (≤ 100 columns)."""
     r = a.mobility
     c = a.configuration
+    dev = "" if c.pose_deviation is None else f"; pose deviation {c.pose_deviation:.2g}"
     out = _wrap(f"{a.model}: {len(r.limbs)} limbs; assembled with residual {c.residual:.2g}"
-                f" ({c.iterations} iterations); characteristic length {r.length:.4g}")
+                f" ({c.iterations} iterations){dev}; characteristic length {r.length:.4g}")
     for lb in r.limbs:
         out += _wrap(f"{lb.name} ({', '.join(lb.joints)}):")
         name = lb.constraint.name("wrench")
@@ -298,6 +299,13 @@ def _tol(text: str) -> float:
     return val
 
 
+POSE_HELP = ("the platform's link frame in the base frame: X Y Z in the model's length units,"
+             " ROLL PITCH YAW in radians, URDF roll-pitch-yaw about the fixed axes x, y, z"
+             " (R = Rz(yaw) Ry(pitch) Rx(roll)); the coordinates the platform moves in are met"
+             " exactly, the others may be off its motion by up to 1e-6 L (L the"
+             " characteristic length; the deviation is reported)")
+
+
 def _add_configuration_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("model", help="bundled model name, robot name, or .urdf/.urdf.xacro path")
     p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
@@ -306,7 +314,7 @@ def _add_configuration_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--actuator-values", nargs="+", type=float, metavar="V",
                    help="hold the actuated joints at these values (forward kinematics)")
     g.add_argument("--pose", nargs=6, type=float, metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"),
-                   help="drive the platform to this pose (inverse kinematics)")
+                   help="drive the platform to this pose (inverse kinematics); " + POSE_HELP)
     p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
     p.add_argument("--tol", type=_tol, default=None, help="rank tolerance (default 1e-9)")
 
@@ -333,8 +341,10 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("model", help="bundled model name, robot name, or .urdf/.urdf.xacro path")
     p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
     six = ("X", "Y", "Z", "ROLL", "PITCH", "YAW")
-    p.add_argument("--from-pose", nargs=6, type=float, metavar=six, help="start pose")
-    p.add_argument("--to-pose", nargs=6, type=float, metavar=six, help="end pose")
+    p.add_argument("--from-pose", nargs=6, type=float, metavar=six,
+                   help="start pose; " + POSE_HELP)
+    p.add_argument("--to-pose", nargs=6, type=float, metavar=six,
+                   help="end pose (the path is linear in the six numbers)")
     p.add_argument("--from-actuators", nargs="+", type=float, metavar="V", help="start values")
     p.add_argument("--to-actuators", nargs="+", type=float, metavar="V", help="end values")
     p.add_argument("--trajectory", metavar="FILE.csv", help="CSV with t and pose/joint columns")
