@@ -72,7 +72,7 @@ def test_sweep_human_output_names_the_event(capsys):
     args, t_star = crossing_args()
     assert main(["sweep", "3rpr", *args, "--steps", "6", "--quiet"]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("3rpr: 7 samples, 0 failed")
+    assert out.startswith("3rpr: 7 samples, 7 assembled, 0 failed")
     assert "DKS at t = 0.375" in out
 
 

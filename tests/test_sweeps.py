@@ -254,9 +254,6 @@ def test_path_columns_must_match_the_values():
     assert p.columns == ("q0", "q1", "q2")
 
 
-@pytest.mark.xfail(strict=True, reason="IKS at the workspace boundary not reported: reached by "
-                   "pose assembly the stretched limb's transmission index is ~7e-6 (elbow angle "
-                   "fixed only to ~sqrt(closure tol) at a fold), above zero_tol 1e-6")
 def test_sweep_to_the_workspace_boundary_reports_the_stretched_limb_iks():
     # 3-RRR, y = φ = 0, x from 0 to −0.3 in 15 steps: limb 1 is fully stretched at
     # x* = rb − rp − (l1 + l2) = −0.22 (t* = 0.22 / 0.3 = 0.7333..., sample 11), which is the
@@ -269,6 +266,7 @@ def test_sweep_to_the_workspace_boundary_reports_the_stretched_limb_iks():
     iks = [e for e in res.events if e.kind == "IKS"]
     assert len(iks) == 1
     assert abs(iks[0].t - t_star) < 1e-6
+    assert iks[0].boundary and iks[0].index < 1e-9
 
 
 # --------------------------------------------------------------------------------------------

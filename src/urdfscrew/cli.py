@@ -1,7 +1,8 @@
 """The ``urdfscrew`` command line: thin wrappers that format the library's results.
 
 Exit codes: 0 success, 1 analysis or input failure, 2 usage error. Errors are one line on
-stderr (``urdfscrew: error: ...``); ``--debug`` shows the traceback instead.
+stderr (``urdfscrew: error: ...``); ``--debug`` shows the traceback instead. ``sweep`` exits 0
+only when every sample was assembled; otherwise 1, after writing the whole report.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from .errors import UrdfScrewError, UsageError
 
 if TYPE_CHECKING:
     from .analysis import Analysis
+    from .sweeps import SweepResult
 
 
 class _Parser(argparse.ArgumentParser):
@@ -157,9 +159,11 @@ def format_analysis(a: Analysis) -> str:
     out.append(f"  redundant constraints: {r.redundant_constraints}")
     out.append(f"  mechanism mobility: {r.mechanism} (idle {r.idle});"
                f" Grübler–Kutzbach: {r.grubler_kutzbach}")
-    lie = ("yes (the motion type persists)" if r.lie_closed
-           else "no (axes move with the pose: parasitic motion)")
-    out.append(f"  Lie closed: {lie}")
+    lie = {None: "yes (the motion type persists)",
+           "parasitic": "no (axes move with the pose: parasitic motion)",
+           "singular": "no, at a singular configuration: the bracket test sees the motion lost"
+                       " or gained here, not parasitic motion"}[a.lie_reason]
+    out += _wrap(f"Lie closed: {lie}", "  ")
     if r.finite is not None:
         f = r.finite
         out.append(f"  finite motion: {f.finite} of {f.first_order} first-order freedoms are"
@@ -242,20 +246,38 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         from .pictures import plot_sweep, save
 
         save(plot_sweep(result), args.plot)
+    status = 0 if result.complete else 1
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
-        return 0
-    out = [f"{result.model}: {result.t.size} samples, {len(result.failed)} failed to assemble;"
-           f" actuators {', '.join(result.actuators) or 'none'};"
-           f" generic platform constraint order {result.generic_constraint_order}"]
-    for t, msg in result.failed:
-        out += _wrap(f"failed at t = {t:.6g}: {msg}", "  ")
-    if not result.events:
-        out.append("no singularity found along the path")
+        return status
+    print("\n".join(format_sweep(result)))
+    return status
+
+
+def format_sweep(result: SweepResult) -> list[str]:
+    """The human report of a sweep: a summary line, the failed runs, then the events."""
+    n, n_bad = result.t.size, len(result.failed)
+    head = (f"{result.model}: {n} samples, {n - n_bad} assembled, {n_bad} failed;"
+            f" actuators {', '.join(result.actuators) or 'none'}")
+    if result.generic_constraint_order is not None and n_bad < n:
+        head += f"; generic platform constraint order {result.generic_constraint_order}"
+    out = _wrap(head, "")
+    for r in result.failed_runs:
+        where = (f"t = {r.first:.10g}" if r.count == 1 else
+                 f"t = {r.first:.10g} .. {r.last:.10g}")
+        out += _wrap(f"failed: {r.count} sample(s) at {where}: {r.cause}; first error:"
+                     f" {r.message}", "  ")
     for e in result.events:
-        out += _wrap(f"{e.kind} at t = {e.t:.10g} (index {e.index:.2g}): {e.text}", "  ")
-    print("\n".join(out))
-    return 0
+        where = f"t = {e.t:.10g}"
+        if e.t_accuracy:
+            where += f" (±{e.t_accuracy:.1g})"
+        out += _wrap(f"{e.kind} at {where}, index {e.index:.2g}: {e.text}", "  ")
+    if n_bad == n:
+        out.append("no sample could be assembled: nothing was analysed")
+    elif not result.events:
+        out.append("no singularity found at the assembled samples or between them"
+                   if n_bad else "no singularity found along the path")
+    return out
 
 
 def _cmd_draw(args: argparse.Namespace) -> int:
@@ -337,7 +359,10 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-finite", action="store_true", help="skip the finite-motion check")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_analyse)
-    p = sub.add_parser("sweep", help="singularities along a path")
+    p = sub.add_parser("sweep", help="singularities along a path",
+                       description="Singularities along a path. Exits 0 when every sample was"
+                       " assembled, 1 otherwise (the report, --json, --csv and --plot are"
+                       " still written, with a summary of what failed and why).")
     p.add_argument("model", help="bundled model name, robot name, or .urdf/.urdf.xacro path")
     p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
     six = ("X", "Y", "Z", "ROLL", "PITCH", "YAW")

@@ -1,10 +1,26 @@
-"""Events of a sweep: singularities located between samples and refined.
+"""Events of a sweep: singularities located between samples, refined, and described.
 
-Where a flag switches on between samples, or an index has a local minimum below
-``threshold``, the path parameter is refined by golden-section search on the index over the
-bracketing samples (re-assembling at every trial, warm-started), to ``t_tol``. An event is
-reported when the flag is on there (DKS, CS) or, for an IKS, the refined index is below
-``zero_tol``, with ``t*``, the configuration, the kind and the motions in words.
+Three things raise a candidate, for each kind (inverse, direct, constraint):
+
+- **a flag switches on** between two assembled samples (or is on at the first sample, or at
+  the first sample after failed ones);
+- **an index has a local minimum** below ``threshold`` (a singularity crossed between samples,
+  with the flag on at no sample);
+- **the path leaves the reachable set**: an assembled sample is followed by one that cannot be
+  assembled. The boundary is located by bisection (re-assembling warm-started from the last
+  good point) and, where it is a fold, polished onto the fold itself
+  (:func:`urdfscrew.folds.polish_fold`); the kinds whose index is zero there are reported,
+  marked ``boundary``. A DKS fold of an actuator path and a limb stretched to its reach on a pose
+  path are the usual cases.
+
+Refinement (with ``refine``): a flag that switches on and stays on is bisected to its onset; an
+isolated flag or a dip is refined by golden-section search on the index over the bracketing
+samples, to ``t_tol``. An event is reported when its flag is on at the refined point or its
+index there is below ``zero_tol``. Refinement can stop a hair off the singular point (an index of
+``1e-9`` where the exact point has 0), so the event is **described at the limit approached**:
+its flags, motions and text are read with the rank tolerance raised to
+``max(tol, min(1e-4, 100 × index))`` (``describe_tol`` in the event). Each event's text is the
+finding of its own kind.
 """
 
 from __future__ import annotations
@@ -16,14 +32,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from .analysis import Analysis, analyse
+from .batch import BatchPlan, BatchResult
 from .errors import AssemblyError
+from .folds import polish_fold
 from .mechanism import Configuration, Mechanism
 from .paths import Path, assemble_at
+from .poses import pose_se3
 from .singularities import GenericOrders
 from .wording import screw_to_dict
 
 #: Singularity kinds: the flag and index name, and its abbreviation in events.
 KINDS = {"inverse": "IKS", "direct": "DKS", "constraint": "CS"}
+#: Describing an event at the limit approached: the rank tolerance is raised to
+#: ``max(tol, min(DESCRIBE_MAX, DESCRIBE_FACTOR × index))``.
+DESCRIBE_FACTOR = 100.0
+DESCRIBE_MAX = 1e-4
 
 
 @dataclass(frozen=True)
@@ -33,10 +56,14 @@ class SweepEvent:
     Attributes:
         kind: "IKS", "DKS" or "CS".
         t: the refined parameter value.
-        q: the configuration there.
-        index: the index value there.
-        motions: the uncontrolled / gained motions (twists).
-        text: the classification in words.
+        q: shape (nq,), the configuration there.
+        index: the index of this kind there (0 at the singular point).
+        motions: the uncontrolled (DKS) / gained (CS) motions (twists), read at the limit.
+        text: the finding of this kind, in words.
+        length: the mechanism's characteristic length (for the JSON of the motions).
+        t_accuracy: half-width of the final bracket (0 when not refined).
+        boundary: True where the path leaves (or re-enters) the reachable set here.
+        describe_tol: the rank tolerance the flags, motions and text were read with.
     """
 
     kind: str
@@ -46,13 +73,40 @@ class SweepEvent:
     motions: tuple
     text: str
     length: float = 1.0
+    t_accuracy: float = 0.0
+    boundary: bool = False
+    describe_tol: float = 0.0
 
     def to_dict(self) -> dict:
         """JSON-ready form."""
         return {"kind": self.kind, "t": self.t, "configuration": {"q": self.q.tolist()},
                 "index": self.index,
                 "motions": [screw_to_dict(m, "twist", self.length) for m in self.motions],
-                "text": self.text}
+                "text": self.text, "t_accuracy": self.t_accuracy, "boundary": self.boundary,
+                "describe_tol": self.describe_tol}
+
+
+@dataclass(frozen=True)
+class FailedRun:
+    """Consecutive samples that could not be assembled.
+
+    Attributes:
+        count: how many samples.
+        first, last: their first and last ``t``.
+        message: the first sample's assembly error.
+        cause: the likely cause in words (e.g. the path left the reachable set at a DKS).
+    """
+
+    count: int
+    first: float
+    last: float
+    message: str
+    cause: str
+
+    def to_dict(self) -> dict:
+        """JSON-ready form."""
+        return {"count": self.count, "first": self.first, "last": self.last,
+                "message": self.message, "cause": self.cause}
 
 
 def evaluate(mech: Mechanism, state: Configuration, acts: Sequence[str], tol: float,
@@ -82,6 +136,155 @@ def golden_section(f: Callable[[float], float], a: float, b: float, t_tol: float
     return t, f(t)
 
 
+class _Probe:
+    """Assembles and analyses points of the path, warm-started, and remembers them."""
+
+    def __init__(self, mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
+                 generic: GenericOrders) -> None:
+        self.mech, self.path, self.acts, self.tol, self.generic = mech, path, acts, tol, generic
+        self.plan = BatchPlan(mech, acts)
+        self.seen: dict[float, tuple[Configuration, Analysis]] = {}
+        self.quick: dict[float, tuple[Configuration, BatchResult] | None] = {}
+
+    def batched(self, t: float, guess: np.ndarray) -> tuple[Configuration, BatchResult] | None:
+        """The state at ``t`` and its batched analysis (the sweep's decisions, N = 1)."""
+        if t not in self.quick:
+            st = self.state(t, guess)
+            self.quick[t] = None if st is None else (st, self.plan.analyse(
+                st.q[None], self.tol, self.generic.generic_constraint_order,
+                self.generic.generic_limb_orders))
+        return self.quick[t]
+
+    def state(self, t: float, guess: np.ndarray) -> Configuration | None:
+        try:
+            return assemble_at(self.mech, self.path, t, guess)
+        except AssemblyError:
+            return None
+
+    def analysis(self, t: float, guess: np.ndarray) -> tuple[Configuration, Analysis] | None:
+        if t not in self.seen:
+            st = self.state(t, guess)
+            if st is None:
+                return None
+            self.seen[t] = (st, evaluate(self.mech, st, self.acts, self.tol, self.generic))
+        return self.seen[t]
+
+    def index(self, key: str, guess: np.ndarray) -> Callable[[float], float]:
+        """The index ``key`` along the path (batched: the same values as the sweep's series)."""
+        def f(t: float) -> float:
+            got = self.batched(t, guess)
+            if got is None:
+                return np.inf
+            val = float(getattr(got[1], f"index_{key}")[0])
+            return np.inf if np.isnan(val) else val
+        return f
+
+    def flag(self, key: str, t: float, guess: np.ndarray) -> tuple[Configuration, bool] | None:
+        """The state at ``t`` and whether the flag ``key`` is on there (batched)."""
+        got = self.batched(t, guess)
+        return None if got is None else (got[0], bool(getattr(got[1], key)[0]))
+
+    def polished(self, t: float, st: Configuration) -> Configuration:
+        """``st`` moved onto the fold it sits next to, when there is one."""
+        if self.path.kind == "actuators":
+            return polish_fold(self.mech, st.q, tuple(self.path.columns)) or st
+        if self.path.kind == "pose":
+            return polish_fold(self.mech, st.q, (), pose_se3(self.path.at(t))) or st
+        return st
+
+
+def _describe(probe: _Probe, key: str, kind: str, t: float, st: Configuration, a: Analysis,
+              accuracy: float, boundary: bool, zero_tol: float) -> SweepEvent | None:
+    """The event of kind ``key`` at ``t`` if it is singular there (or in the limit)."""
+    sing = a.singularity
+    val = float(sing.indices.get(key, np.inf))
+    if not (getattr(sing, key) or val < zero_tol):
+        return None
+    dtol = probe.tol
+    if not getattr(sing, key):
+        dtol = max(probe.tol, min(DESCRIBE_MAX, DESCRIBE_FACTOR * val))
+        sing = evaluate(probe.mech, st, probe.acts, dtol, probe.generic).singularity
+        if not getattr(sing, key):
+            # The index dips without the singularity in the limit (e.g. the direct index of a
+            # serial robot at its inverse singularity, where elimination screws degenerate).
+            return None
+    text = kind_text(sing, key)
+    if boundary:
+        text += "; the path leaves the reachable set here: the samples beyond cannot be assembled"
+    motions = sing.motions if key != "inverse" else ()
+    return SweepEvent(kind, float(t), st.q.copy(), val, tuple(motions), text,
+                      probe.mech.length, float(accuracy), boundary, float(dtol))
+
+
+def kind_text(sing: object, key: str) -> str:
+    """The finding of kind ``key`` in a singularity's text (its sentences of that kind)."""
+    findings = getattr(sing, "findings", ())
+    parts = [s for k, s in findings if k == key]
+    if parts:
+        return "; ".join(parts)
+    prefix = {"inverse": "inverse kinematic", "direct": "direct kinematic",
+              "constraint": "constraint"}[key]
+    sentences = [s for s in str(getattr(sing, "text", "")).split("; ") if s.startswith(prefix)]
+    return "; ".join(sentences) if sentences else f"{prefix} singularity"
+
+
+def _centre_of_floor(f: Callable[[float], float], lo: float, t: float, hi: float, tol: float,
+                     t_tol: float) -> float:
+    """The middle of the interval around ``t`` where ``f < tol``.
+
+    An index read through a rank decision is exactly 0 wherever the decision says singular
+    (a width of about ``tol`` over the index's slope), so the minimiser found there can be
+    anywhere in that floor; the singular point is its centre (the index is symmetric about
+    the point to first order). Bisects both edges to ``t_tol``.
+    """
+    def edge(inside: float, outside: float) -> float:
+        if f(outside) < tol:
+            return outside
+        while abs(outside - inside) > t_tol:
+            mid = 0.5 * (inside + outside)
+            if f(mid) < tol:
+                inside = mid
+            else:
+                outside = mid
+        return inside
+
+    return 0.5 * (edge(t, lo) + edge(t, hi))
+
+
+def _onset(probe: _Probe, key: str, lo: float, hi: float, st_lo: Configuration,
+           t_tol: float) -> tuple[float, Configuration, Analysis, float] | None:
+    """Bisect to where the flag ``key`` switches on in ``(lo, hi]`` (on at ``hi``)."""
+    guess = st_lo.q
+    while hi - lo > t_tol:
+        mid = 0.5 * (lo + hi)
+        got = probe.flag(key, mid, guess)
+        if got is None:
+            hi = mid
+            continue
+        st, on = got
+        if on:
+            hi = mid
+        else:
+            lo, guess = mid, st.q
+    found = probe.analysis(hi, guess)
+    if found is None:
+        return None
+    return hi, found[0], found[1], 0.5 * (hi - lo)
+
+
+def _boundary(probe: _Probe, lo: float, hi: float, st_lo: Configuration, t_tol: float
+              ) -> tuple[float, Configuration, float]:
+    """Bisect to the last point of ``[lo, hi)`` that assembles (``lo`` does, ``hi`` not)."""
+    while hi - lo > t_tol:
+        mid = 0.5 * (lo + hi)
+        st = probe.state(mid, st_lo.q)
+        if st is None:
+            hi = mid
+        else:
+            lo, st_lo = mid, st
+    return lo, probe.polished(lo, st_lo), 0.5 * (hi - lo)
+
+
 def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
                 generic: GenericOrders, series: dict[str, np.ndarray],
                 states: Sequence[Configuration | None], refine: bool, threshold: float,
@@ -92,59 +295,118 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
         series: the sweep's series (``index_<kind>`` and the flags), shape (N,) each.
         states: per sample, its assembled configuration or None where it failed.
     """
+    probe = _Probe(mech, path, acts, tol, generic)
+    ts = path.t
+    n = ts.size
+    ok = [s is not None for s in states]
     events: list[SweepEvent] = []
-    n = path.t.size
+
+    def add(ev: SweepEvent | None) -> None:
+        if ev is None:
+            return
+        for e in events:
+            if e.kind == ev.kind and abs(e.t - ev.t) <= max(1e3 * t_tol, e.t_accuracy,
+                                                            ev.t_accuracy):
+                if ev.boundary and not e.boundary:
+                    events[events.index(e)] = ev
+                return
+        events.append(ev)
+
     for key, kind in KINDS.items():
-        idx = series[f"index_{key}"]
-        flag = series[key]
-        if np.all(np.isnan(idx)):
-            continue
-        cands = set()
+        idx, flag = series[f"index_{key}"], series[key]
+
+        def on(i: int, flag=flag) -> bool:
+            return ok[i] and flag[i] == 1.0
+
         for i in range(n):
-            if np.isnan(idx[i]):
+            if not ok[i]:
                 continue
-            left = idx[i - 1] if i > 0 else np.inf
-            right = idx[i + 1] if i + 1 < n else np.inf
-            left = np.inf if np.isnan(left) else left
-            right = np.inf if np.isnan(right) else right
-            if idx[i] <= left and idx[i] <= right and idx[i] < threshold:
-                cands.add(i)
-            if i > 0 and flag[i] == 1.0 and flag[i - 1] == 0.0:
-                cands.add(i)
-        for i in sorted(cands):
-            lo, hi = max(0, i - 1), min(n - 1, i + 1)
-            base = states[i] if states[i] is not None else None
-            if base is None:
+            starts = on(i) and (i == 0 or not on(i - 1))
+            left = idx[i - 1] if i > 0 and ok[i - 1] else np.inf
+            right = idx[i + 1] if i + 1 < n and ok[i + 1] else np.inf
+            left, right = (np.inf if np.isnan(v) else v for v in (left, right))
+            dip = (not np.isnan(idx[i]) and idx[i] < threshold and idx[i] <= left
+                   and idx[i] <= right)
+            if not (starts or dip):
                 continue
-            cache: dict[float, tuple] = {}
-
-            def f(t, base=base, cache=cache, key=key):
-                try:
-                    st = assemble_at(mech, path, t, base.q)
-                except AssemblyError:
-                    return np.inf
-                a = evaluate(mech, st, acts, tol, generic)
-                cache[t] = (st, a)
-                return a.singularity.indices.get(key, np.inf)
-
-            if refine and hi > lo:
-                t_star, val = golden_section(f, float(path.t[lo]), float(path.t[hi]), t_tol)
-                if t_star not in cache:
-                    continue
-                st, a = cache[t_star]
+            st_i = states[i]
+            assert st_i is not None
+            prev_ok = i > 0 and ok[i - 1]
+            if not refine or (starts and not prev_ok and not dip):
+                got = probe.analysis(float(ts[i]), st_i.q)
+                if got is not None:
+                    add(_describe(probe, key, kind, float(ts[i]), got[0], got[1], 0.0, False,
+                                  zero_tol))
+                continue
+            if starts and prev_ok and i + 1 < n and on(i + 1):
+                st_prev = states[i - 1]
+                assert st_prev is not None
+                hit = _onset(probe, key, float(ts[i - 1]), float(ts[i]), st_prev, t_tol)
+                if hit is not None:
+                    add(_describe(probe, key, kind, hit[0], hit[1], hit[2], hit[3], False,
+                                  zero_tol))
+                continue
+            lo = float(ts[i - 1]) if prev_ok else float(ts[i])
+            hi = float(ts[i + 1]) if i + 1 < n else float(ts[i])
+            if hi <= lo:
+                got = probe.analysis(float(ts[i]), st_i.q)
+                if got is not None:
+                    add(_describe(probe, key, kind, float(ts[i]), got[0], got[1], 0.0, False,
+                                  zero_tol))
+                continue
+            f = probe.index(key, st_i.q)
+            t_star, val = golden_section(f, lo, hi, t_tol)
+            if val < tol:
+                t_star = _centre_of_floor(f, lo, t_star, hi, tol, t_tol)
+            got = probe.analysis(t_star, st_i.q)
+            if got is not None:
+                add(_describe(probe, key, kind, t_star, got[0], got[1], 0.5 * t_tol, False,
+                              zero_tol))
+    # Leaving the reachable set: an assembled sample followed by a failed one.
+    for i in range(n - 1):
+        if ok[i] and not ok[i + 1]:
+            st_i = states[i]
+            assert st_i is not None
+            if refine:
+                t_b, st_b, acc = _boundary(probe, float(ts[i]), float(ts[i + 1]), st_i, t_tol)
             else:
-                t_star, val = float(path.t[i]), float(idx[i])
-                st = states[i]
-                a = evaluate(mech, st, acts, tol, generic)
-            sing = a.singularity
-            # DKS and CS need their flag on at t* (their indices can also dip where an
-            # elimination screw is ill-defined, e.g. at a serial robot's IKS); an IKS is its
-            # index reaching zero.
-            if getattr(sing, key) or (key == "inverse" and val < zero_tol):
-                if events and events[-1].kind == kind and abs(events[-1].t - t_star) < 1e3 * t_tol:
-                    continue
-                motions = sing.motions
-                events.append(SweepEvent(kind, float(t_star), st.q.copy(), float(val),
-                                         tuple(motions), sing.text, mech.length))
-    events.sort(key=lambda e: e.t)
+                t_b, st_b, acc = float(ts[i]), probe.polished(float(ts[i]), st_i), 0.0
+            a_b = evaluate(mech, st_b, acts, tol, generic)
+            for key, kind in KINDS.items():
+                add(_describe(probe, key, kind, t_b, st_b, a_b, acc, True, zero_tol))
+    events.sort(key=lambda e: (e.t, e.kind))
     return events
+
+
+def failed_runs(path: Path, failed: Sequence[tuple[float, str]],
+                events: Sequence[SweepEvent]) -> tuple[FailedRun, ...]:
+    """Runs of consecutive failed samples, each with its likely cause."""
+    bad = {t: m for t, m in failed}
+    ts = path.t
+    runs: list[FailedRun] = []
+    i, n = 0, ts.size
+    while i < n:
+        if float(ts[i]) not in bad:
+            i += 1
+            continue
+        j = i
+        while j + 1 < n and float(ts[j + 1]) in bad:
+            j += 1
+        first, last = float(ts[i]), float(ts[j])
+        if i == 0 and j == n - 1:
+            cause = "no sample could be assembled (is the path reachable from the drawn pose?)"
+        else:
+            before = [e for e in events if e.boundary and e.t <= first]
+            if i > 0 and before:
+                kinds = "/".join(sorted({e.kind for e in before if e.t == before[-1].t}))
+                cause = (f"the path leaves the reachable set at t = {before[-1].t:.10g}"
+                         f" ({kinds} there)")
+            elif i > 0:
+                cause = ("assembly failed past t = "
+                         f"{float(ts[i - 1]):.10g} with no singularity at the boundary (a step"
+                         " too large for the assembly mode, or an unreachable target)")
+            else:
+                cause = "the path starts outside the reachable set"
+        runs.append(FailedRun(j - i + 1, first, last, bad[first], cause))
+        i = j + 1
+    return tuple(runs)

@@ -32,7 +32,7 @@ from .mechanism import Configuration, Mechanism
 from .paths import Path, assemble_at
 from .screw_systems import DEFAULT_TOL
 from .singularities import GenericOrders, generic_platform
-from .sweep_events import SweepEvent, find_events
+from .sweep_events import FailedRun, SweepEvent, failed_runs, find_events
 
 SERIES = ("dof", "translations", "rotations", "constraint_order", "locked_dof", "lie_closed",
           "index_inverse", "index_direct", "index_constraint", "inverse", "direct", "constraint",
@@ -89,7 +89,11 @@ class SweepResult:
         events: the located singularities.
         failed: ``(t, message)`` of samples that did not assemble.
         q: shape (N, nq), the assembled configurations (NaN rows where failed).
-        generic_constraint_order: used for constraint singularities.
+        generic_constraint_order: used for constraint singularities (None when no sample
+            assembled and none was given).
+        tol: the rank tolerance used.
+        failed_runs: the failed samples as runs of consecutive samples, each with its likely
+            cause.
     """
 
     model: str
@@ -99,8 +103,14 @@ class SweepResult:
     events: tuple[SweepEvent, ...]
     failed: tuple[tuple[float, str], ...]
     q: np.ndarray
-    generic_constraint_order: int
+    generic_constraint_order: int | None
     tol: float = 0.0
+    failed_runs: tuple[FailedRun, ...] = ()
+
+    @property
+    def complete(self) -> bool:
+        """True when every sample was assembled (``urdfscrew sweep`` exits 0 only then)."""
+        return not self.failed
 
     def to_dict(self) -> dict:
         """JSON of ``urdfscrew sweep --json``."""
@@ -112,6 +122,8 @@ class SweepResult:
                 "series": {k: clean(v) for k, v in self.series.items()},
                 "events": [e.to_dict() for e in self.events],
                 "failed": [{"t": t, "message": m} for t, m in self.failed],
+                "failed_runs": [r.to_dict() for r in self.failed_runs],
+                "complete": self.complete,
                 "generic_constraint_order": self.generic_constraint_order,
                 "tolerance": {"rank": self.tol}}
 
@@ -121,23 +133,31 @@ class SweepResult:
             out.write(self.t, self.series)
 
 
-def _anchors(mech, path, n_chunks, chunk, stride):
-    """Sequential continuation over every ``stride``-th sample; the guess at each chunk start."""
+def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int
+             ) -> tuple[list[np.ndarray], Configuration | None]:
+    """Sequential continuation over every ``stride``-th sample.
+
+    Returns:
+        (the guess at each chunk start, the first of those samples that assembled or None).
+    """
     guess = mech.reference_q()
     anchors = []
     last = guess
+    first = None
     for i in range(0, path.t.size, stride):
         if i % chunk == 0:
             anchors.append(last.copy())
         try:
-            last = assemble_at(mech, path, float(path.t[i]), last).q
+            st = assemble_at(mech, path, float(path.t[i]), last)
         except AssemblyError:
             continue
+        last = st.q
+        first = first or st
         if i % chunk == 0:
             anchors[-1] = last.copy()
     while len(anchors) < n_chunks:  # pragma: no cover - stride divides chunk
         anchors.append(last.copy())
-    return anchors
+    return anchors, first
 
 
 @dataclass(frozen=True)
@@ -243,14 +263,12 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
     plan = BatchPlan(mech, acts)
     n = path.t.size
     n_chunks = (n + chunk - 1) // chunk
-    anchors = _anchors(mech, path, n_chunks, chunk, STRIDE)
+    anchors, first = _anchors(mech, path, n_chunks, chunk, STRIDE)
     generic = GenericOrders(generic_constraint_order)
-    if generic_constraint_order is None:
-        try:
-            st0 = assemble_at(mech, path, float(path.t[0]), anchors[0])
-            generic = generic_platform(mech, st0, tol)
-        except AssemblyError:
-            generic = GenericOrders(None)
+    if generic_constraint_order is None and first is not None:
+        # Near the first sample that assembles (the generic limb orders too: a limb losing
+        # motion is an inverse singularity with or without actuators).
+        generic = generic_platform(mech, first, tol)
     job = _ChunkJob(mech, path, plan, anchors, chunk, tol, generic)
     qs = np.full((n, mech.model.nq), np.nan)
     series = {name: np.full(n, np.nan) for name in SERIES}
@@ -274,11 +292,12 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
         if writer:
             writer.close()
     states = [None if np.isnan(qs[i, 0]) else Configuration(qs[i], 0.0) for i in range(n)]
-    events = find_events(mech, path, acts, tol, generic, series, states, refine, event_threshold,
-                     zero_tol, t_tol)
+    events = find_events(mech, path, acts, tol, generic, series, states, refine,
+                         event_threshold, zero_tol, t_tol)
+    gco = generic.generic_constraint_order
     return SweepResult(mech.name, acts, path.t.copy(), series, tuple(events), tuple(failed), qs,
-                       -1 if generic.generic_constraint_order is None
-                       else int(generic.generic_constraint_order), tol)
+                       None if gco is None else int(gco), tol,
+                       failed_runs(path, failed, events))
 
 
 def _map_chunks(job: _ChunkJob, n_chunks: int, workers: int) -> Iterator[tuple]:

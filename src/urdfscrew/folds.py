@@ -1,0 +1,140 @@
+"""Folds: configurations where the closure, with the driven coordinates held, loses rank.
+
+At a fold (a limb stretched to its reach when a pose is driven, a direct singularity when the
+actuators are driven) the closure equations ``r(q) = 0`` have a double root. Newton's method
+converges there only linearly, and a residual ``ε`` leaves the coordinates ``O(√(ε / L))`` off
+the singular point: with the closure tolerance ``1e-10 L`` an index that is 0 at the fold reads
+about ``1e-5`` at the configuration Newton returns, far above the rank tolerance.
+
+:func:`polish_fold` locates the fold itself. It solves the extended (Moore–Spence) system
+
+    r(q) = 0,    J(q) v = 0,    N₀ᵀ v = 0,    vᵀ v = 1,
+
+for the configuration ``q`` and the lost direction ``v`` of the free coordinates, where ``J`` is
+the closure Jacobian with the held joints removed and ``N₀`` spans its exact null space at the
+start (idle freedoms, which have nothing to do with the fold). A fold is a regular solution of
+this system, so Gauss–Newton converges quadratically, to machine precision. Where the target is
+not on a fold (two nearby solutions rather than a double root) the system has no solution
+within the closure tolerance and the configuration is returned unchanged (None).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pinocchio as pin
+
+from .assembly import ASSEMBLY_TOL, closure_equations
+from .mechanism import Configuration, Mechanism
+
+#: Singular values of the held closure Jacobian below this fraction of the largest are exact
+#: zeros (idle or undriven freedoms); between it and :data:`NEAR_FOLD` they mark a nearby fold.
+EXACT_NULL = 1e-11
+NEAR_FOLD = 1e-3
+#: Largest move from ``q`` to the fold (free coordinates, rad or length / L): Newton stops
+#: ``O(√(tol))`` from a fold, so anything farther is another singular point.
+MAX_MOVE = 1e-3
+
+
+def fold_gap(jacobian: np.ndarray) -> tuple[float, int]:
+    """How close a held closure Jacobian is to losing rank.
+
+    Args:
+        jacobian: shape (m, n), the closure Jacobian with respect to the free coordinates.
+
+    Returns:
+        (ratio, k0): ``σ / σ_max`` of the smallest singular value above the exact null space
+        (1 if there is none), and the dimension ``k0`` of that exact null space.
+    """
+    if jacobian.size == 0:
+        return 1.0, jacobian.shape[1]
+    sv = np.linalg.svd(jacobian, compute_uv=False)
+    full = np.zeros(jacobian.shape[1])
+    full[: sv.size] = sv
+    top = float(full[0]) if full[0] > 0 else 1.0
+    k0 = int(np.sum(full <= EXACT_NULL * top))
+    live = full[full > EXACT_NULL * top]
+    return (float(live[-1] / top) if live.size else 1.0), k0
+
+
+def polish_fold(mech: Mechanism, q: np.ndarray, held: Sequence[str] = (),
+                target: pin.SE3 | None = None, tol: float = ASSEMBLY_TOL,
+                max_iter: int = 30) -> Configuration | None:
+    """The fold next to an assembled ``q``, or None if ``q``'s target is not on a fold.
+
+    Args:
+        mech: the mechanism.
+        q: shape (nq,), an assembled configuration (held joints at their values).
+        held: joints held at their value in ``q`` (e.g. the actuators of an actuator path).
+        target: the platform pose held (a pose path), or None.
+        tol: closure tolerance relative to ``mech.length`` (that of :func:`assemble`).
+        max_iter: Gauss–Newton iteration limit.
+
+    Returns:
+        The configuration at the fold (residuals below ``tol × L``, the held Jacobian's lost
+        singular value below ``1e-9`` of the largest), or None when the held Jacobian is not
+        near a fold (:data:`NEAR_FOLD`) or the extended system has no solution near ``q``.
+    """
+    red = mech.rate_reduction(held)
+    n = red.shape[1]
+    if n == 0:
+        return None
+    eq = closure_equations(mech, q, target)
+    jac = eq.jacobian @ red
+    if jac.shape[0] == 0:
+        return None
+    _, sv, vt = np.linalg.svd(jac, full_matrices=True)
+    full = np.zeros(n)
+    full[: sv.size] = sv
+    top = float(full[0])
+    if top <= 0:
+        return None
+    null0 = vt[full <= EXACT_NULL * top]
+    live = np.flatnonzero(full > EXACT_NULL * top)
+    if live.size == 0 or full[live[-1]] >= NEAR_FOLD * top:
+        return None
+    v = vt[live[-1]].copy()
+    thresh = tol * mech.length
+    m = jac.shape[0]
+    h = 1e-7
+    x = q.copy()
+    for _ in range(max_iter):
+        eq = closure_equations(mech, x, target)
+        jac = eq.jacobian @ red
+        jv = jac @ v
+        # d(J v)/dq by central differences along each free coordinate.
+        djv = np.empty((m, n))
+        for i in range(n):
+            step = red[:, i] * h
+            jp = closure_equations(mech, mech.apply_mimic(pin.integrate(mech.model, x, step)),
+                                   target).jacobian @ red
+            jm = closure_equations(mech, mech.apply_mimic(pin.integrate(mech.model, x, -step)),
+                                   target).jacobian @ red
+            djv[:, i] = (jp - jm) @ v / (2.0 * h)
+        k0 = null0.shape[0]
+        big = np.zeros((2 * m + 2 * k0 + 1, 2 * n))
+        big[:m, :n] = jac
+        big[m:2 * m, :n] = djv
+        big[m:2 * m, n:] = jac
+        big[2 * m:2 * m + k0, n:] = null0
+        # No sliding along the exact null space (idle or undriven freedoms): the fold is
+        # sought across it, next to q.
+        big[2 * m + k0:2 * m + 2 * k0, :n] = null0
+        big[-1, n:] = 2.0 * v
+        rhs = np.concatenate([eq.residual, jv / top, null0 @ v, np.zeros(k0), [v @ v - 1.0]])
+        big[m:2 * m] /= top
+        step = np.linalg.lstsq(big, -rhs, rcond=None)[0]
+        x = mech.apply_mimic(pin.integrate(mech.model, x, red @ step[:n]))
+        v = v + step[n:]
+        if np.linalg.norm(step) < 1e-15 * max(1.0, float(np.linalg.norm(x))):
+            break
+    eq = closure_equations(mech, x, target)
+    jac = eq.jacobian @ red
+    err = float(np.abs(eq.residual).max(initial=0.0))
+    lost = float(np.linalg.norm(jac @ v) / max(np.linalg.norm(v), 1e-300))
+    moved = float(np.linalg.norm(pin.difference(mech.model, q, x)))
+    if not (err <= thresh and lost <= 1e-9 * top and moved <= MAX_MOVE):
+        return None
+    residuals = {name: float(np.linalg.norm(eq.residual[s])) for name, s in eq.slices.items()}
+    return Configuration(x, err, residuals, 0)

@@ -1,0 +1,229 @@
+"""Sweeps you can trust: every singularity on the path found, no failure reported as clean.
+
+Each expected value is derived in the test from the geometry of the model (its README gives the
+dimensions), never from what the code printed.
+"""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import urdfscrew as us
+from urdfscrew.cli import main
+from urdfscrew.models import example_robot_data_robots
+
+Y = np.array([0.0, 1.0, 0.0])
+
+
+def dist_to_line(point, direction, p):
+    d = np.asarray(direction, float) / np.linalg.norm(direction)
+    w = np.asarray(p, float) - np.asarray(point, float)
+    return float(np.linalg.norm(w - (w @ d) * d))
+
+
+# --------------------------------------------------------------------------------------------
+# 3-PRS (models/3prs): actuators (σ, 0, 0). With P2 = P3 = 0 the vertices A2, A3 stay put, so
+# the platform hinges about the line A2A3 (along y through G = (−rp/2, 0, h)) and limb 1 is a
+# planar four-bar: |G R1| = l + 3 rp / 2 is the fold, at σ* = h − √((l + 3rp/2)² − (rb + rp/2)²)
+# (rb 0.3, rp 0.15, h 0.2, l = 0.25): σ* = 0.2 − 0.05 √34. Past it the legs cannot reach.
+# --------------------------------------------------------------------------------------------
+RB, RP, H, L_LEG = 0.3, 0.15, 0.2, 0.25
+SIGMA_FOLD = H - math.sqrt((L_LEG + 1.5 * RP) ** 2 - (RB + 0.5 * RP) ** 2)
+PRS_END = -0.15
+PRS_STEPS = 20
+T_FOLD = SIGMA_FOLD / PRS_END
+
+
+def test_hand_fold_value():
+    assert SIGMA_FOLD == pytest.approx(0.2 - 0.05 * math.sqrt(34), abs=1e-15)
+    assert 0.0 < T_FOLD < 1.0
+
+
+@pytest.fixture(scope="module")
+def prs_fold():
+    mech = us.load("3prs")
+    path = us.linear_path("actuators", [0, 0, 0], [PRS_END, 0, 0], PRS_STEPS)
+    return mech, us.sweep(mech, path)
+
+
+def test_actuator_space_fold_is_a_located_dks(prs_fold):
+    mech, res = prs_fold
+    dks = [e for e in res.events if e.kind == "DKS"]
+    assert len(dks) == 1
+    e = dks[0]
+    assert e.boundary is True
+    assert abs(e.t - T_FOLD) < 1e-8
+    assert "leaves the reachable set" in e.text
+    assert e.index < 1e-9
+    # With the actuators locked the platform turns about A2A3: the line along y through G.
+    assert len(e.motions) == 1
+    m = e.motions[0]
+    s = m.vector[:3] / np.linalg.norm(m.vector[:3])
+    assert abs(abs(s @ Y) - 1.0) < 1e-6
+    foot = np.cross(m.vector[:3], m.vector[3:]) / (m.vector[:3] @ m.vector[:3])
+    assert dist_to_line([-RP / 2, 0, H], Y, foot) < 1e-6
+
+
+def test_samples_past_the_fold_are_one_failed_run(prs_fold):
+    _, res = prs_fold
+    past = [float(t) for t in res.t if t > T_FOLD]
+    assert [t for t, _ in res.failed] == pytest.approx(past)
+    assert len(res.failed_runs) == 1
+    run = res.failed_runs[0]
+    assert run.count == len(past)
+    assert run.first == pytest.approx(past[0]) and run.last == pytest.approx(past[-1])
+    assert "leaves the reachable set" in run.cause and "DKS" in run.cause
+    assert res.complete is False
+
+
+def test_cli_fold_exit_1_with_one_line_summary(capsys, tmp_path):
+    out_csv = tmp_path / "s.csv"
+    args = ["sweep", "3prs", "--from-actuators", "0", "0", "0",
+            "--to-actuators", repr(PRS_END), "0", "0", "--steps", str(PRS_STEPS),
+            "--csv", str(out_csv)]
+    assert main(args) == 1
+    text = capsys.readouterr().out
+    lines = text.splitlines()
+    assert sum(1 for ln in lines if ln.lstrip().startswith("failed:")) == 1
+    assert "no singularity found" not in text
+    assert any(ln.lstrip().startswith("DKS at t = ") for ln in lines)
+    assert out_csv.read_text().count("\n") == PRS_STEPS + 2  # header + every sample
+    assert main([*args, "--json"]) == 1
+    d = json.loads(capsys.readouterr().out)
+    assert d["complete"] is False and len(d["failed_runs"]) == 1
+    assert [e["kind"] for e in d["events"]] == ["DKS"]
+
+
+def test_path_where_every_sample_fails_is_no_clean_report(capsys):
+    # The 3-RRR platform 5 m away: no leg reaches (l1 + l2 is a fraction of a metre).
+    args = ["sweep", "3rrr", "--from-pose", "5", "0", "0", "0", "0", "0",
+            "--to-pose", "6", "0", "0", "0", "0", "0", "--steps", "4"]
+    assert main(args) == 1
+    text = capsys.readouterr().out
+    assert "no singularity found" not in text
+    assert "generic platform constraint order" not in text
+    assert "order -1" not in text
+    assert "no sample could be assembled" in text
+    assert main([*args, "--json"]) == 1
+    d = json.loads(capsys.readouterr().out)
+    assert d["generic_constraint_order"] is None
+    assert d["events"] == [] and d["failed_runs"][0]["count"] == 5
+
+
+def test_complete_sweep_exits_0(capsys):
+    assert main(["sweep", "3prs", "--from-actuators", "0", "0", "0",
+                 "--to-actuators", "0.02", "0.01", "0", "--steps", "4"]) == 0
+    assert "no singularity found along the path" in capsys.readouterr().out
+
+
+# --------------------------------------------------------------------------------------------
+# 3-PRRR (models/3prrr, l1 0.15, l2 0.3): platform pose (0, t, 0). In limb 1's plane A1 =
+# (−l2, −l1) and C1 = (t, 0); the limb is stretched when (t + l2)² + l1² = (l1 + l2)², i.e.
+# t* = √(l2² + 2 l1 l2) − l2 = (√2 − 1) l2: the limb motion order drops 4 → 3 (IKS), and the
+# platform cannot go farther.
+# --------------------------------------------------------------------------------------------
+L1, L2 = 0.15, 0.3
+Y_STRETCH = math.sqrt(L2**2 + 2 * L1 * L2) - L2
+
+
+def test_limb_stretched_on_a_pose_path_is_an_iks_with_an_index():
+    mech = us.load("3prrr")
+    y_end = 0.2
+    res = us.sweep(mech, us.linear_path("pose", [0] * 6, [0, y_end, 0, 0, 0, 0], 10))
+    t_star = Y_STRETCH / y_end
+    iks = [e for e in res.events if e.kind == "IKS"]
+    assert len(iks) == 1
+    assert abs(iks[0].t - t_star) < 1e-8
+    assert iks[0].index < 1e-9
+    assert "limb 1 loses 1 motion" in iks[0].text
+    # The inverse index goes continuously to 0 on the way (no actuator loses transmission).
+    idx = res.series["index_inverse"]
+    good = ~np.isnan(idx)
+    before = idx[good & (res.t < t_star)]
+    assert np.all(np.diff(before[-4:]) < 0)
+    assert before[-1] < 0.5 * before[0]
+
+
+def test_flag_at_a_sample_always_has_its_index_below_tol():
+    # A sample exactly at the stretched limb (assembled from the closed-form joint values of
+    # models/3prrr/README.md is hard; the sweep sample nearest is enough): wherever a flag is
+    # on in the series its index is below the rank tolerance.
+    mech = us.load("3prrr")
+    res = us.sweep(mech, us.linear_path("pose", [0] * 6, [0, Y_STRETCH, 0, 0, 0, 0], 5))
+    for key in ("inverse", "direct", "constraint"):
+        flag, idx = res.series[key], res.series[f"index_{key}"]
+        on = flag == 1.0
+        assert np.all(idx[on] < res.tol), key
+
+
+# --------------------------------------------------------------------------------------------
+# UR5 on a q path: the elbow singularity at q_elbow = 0 (upper arm and forearm collinear) and
+# the wrist singularity at q_wrist2 = 0 (wrist_1 and wrist_3 axes parallel). The same verdict
+# with and without actuators.
+# --------------------------------------------------------------------------------------------
+needs_erd = pytest.mark.skipif(example_robot_data_robots() is None,
+                               reason="example-robot-data is not installed")
+
+
+@needs_erd
+@pytest.mark.parametrize("with_actuators", [False, True])
+def test_serial_robot_sweep_finds_elbow_and_wrist_with_or_without_actuators(with_actuators):
+    mech = us.load("ur5")
+    q0 = np.array([0.1, -0.9, -0.3, -0.4, -0.15, 0.3])
+    q1 = np.array([0.1, -0.9, 0.2, -0.4, 0.35, 0.3])
+    # elbow crosses 0 at t = 0.3 / 0.5 = 0.6; wrist_2 at t = 0.15 / 0.5 = 0.3.
+    acts = list(mech.joint_names) if with_actuators else []
+    res = us.sweep(mech, us.linear_path("q", q0, q1, 10), actuators=acts)
+    iks = sorted(e.t for e in res.events if e.kind == "IKS")
+    assert iks == pytest.approx([0.3, 0.6], abs=1e-8)
+    for e in res.events:
+        a = us.analyse(mech, us.Configuration(e.q, 0.0), actuators=acts, finite=False)
+        assert "loses" in a.singularity.text
+    assert res.complete
+
+
+# --------------------------------------------------------------------------------------------
+# Agile Eye (models/agileeye): actuators (0, 0, φ) turn the platform about z by φ; at φ = π/2
+# v1 = −u1: limb 1 loses a motion (IKS) and with the actuators locked the platform turns
+# about x (DKS): a combined singularity, each event printed once with its own finding.
+# --------------------------------------------------------------------------------------------
+def test_combined_singularity_gives_one_event_per_kind_with_its_own_text(capsys):
+    lo, hi = math.pi / 2 - 0.3, math.pi / 2 + 0.2
+    mech = us.load("agileeye")
+    res = us.sweep(mech, us.linear_path("actuators", [0, 0, lo], [0, 0, hi], 10))
+    t_star = 0.3 / 0.5
+    kinds = sorted(e.kind for e in res.events)
+    assert kinds == ["DKS", "IKS"]
+    for e in res.events:
+        assert abs(e.t - t_star) < 1e-7
+        assert "no singularity" not in e.text
+    by = {e.kind: e for e in res.events}
+    assert by["IKS"].text.startswith("inverse kinematic singularity")
+    assert "direct kinematic" not in by["IKS"].text
+    assert by["DKS"].text.startswith("direct kinematic singularity")
+    assert "inverse kinematic" not in by["DKS"].text
+    # The uncontrolled motion: the rotation about x through the centre O.
+    (m,) = by["DKS"].motions
+    s = m.vector[:3] / np.linalg.norm(m.vector[:3])
+    assert abs(abs(s[0]) - 1.0) < 1e-6
+    assert np.linalg.norm(m.vector[3:]) < 1e-6 * np.linalg.norm(m.vector[:3])
+    assert main(["sweep", "agileeye", "--from-actuators", "0", "0", repr(lo),
+                 "--to-actuators", "0", "0", repr(hi), "--steps", "10"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("IKS at t =") == 1 and out.count("DKS at t =") == 1
+
+
+def test_refined_events_are_described_at_the_singular_point():
+    # Every event, re-analysed at its configuration with its description tolerance, has its
+    # own flag on (the text of a refined event never says "no singularity").
+    mech = us.load("agileeye")
+    lo, hi = math.pi / 2 - 0.31, math.pi / 2 + 0.17
+    res = us.sweep(mech, us.linear_path("actuators", [0, 0, lo], [0, 0, hi], 7))
+    assert res.events
+    key = {"IKS": "inverse", "DKS": "direct", "CS": "constraint"}
+    for e in res.events:
+        a = us.analyse(mech, us.Configuration(e.q, 0.0), tol=e.describe_tol, finite=False)
+        assert getattr(a.singularity, key[e.kind]) is True
+        assert e.t == pytest.approx((math.pi / 2 - lo) / (hi - lo), abs=1e-7)
