@@ -58,6 +58,10 @@ LENGTH_ARGS = {
     "3rrr": ("rb", "rp", "l1", "l2", "x", "y"),
     "3rpr": ("rb", "rp", "x", "y"),
     "6ups": ("rb", "rp", "h"),
+    "3prrr": ("l1", "l2", "r"),
+    "3prs": ("rb", "rp", "h"),
+    "agileeye": ("r",),
+    "fivebar": ("base", "l1", "l2", "x", "y"),
 }
 MODELS = sorted(LENGTH_ARGS)
 TOL = us.DEFAULT_TOL
@@ -306,8 +310,9 @@ def test_millimetres_with_finite_motion(model):
     assert (f1.first_order, f1.finite) == (f2.first_order, f2.finite)
     # The ratios agree to O(step) only: re-assembly takes the minimum-norm Newton step in raw
     # joint coordinates (radians and length units), so "the nearest closed configuration"
-    # weighs prismatic joints differently in mm (differences up to 2e-4 seen; threshold 0.5).
-    np.testing.assert_allclose(f2.ratios, f1.ratios, atol=1e-3)
+    # weighs prismatic joints differently in mm (differences up to 1.4e-3 seen, for the 3-RPR,
+    # with the step ε = 1e-3; the decision threshold is 0.5).
+    np.testing.assert_allclose(f2.ratios, f1.ratios, atol=5e-3)
 
 
 # --------------------------------------------------------------------------------------------
@@ -365,15 +370,20 @@ def map_q(mech: us.Mechanism, other: us.Mechanism, q: np.ndarray, jmap: dict) ->
 @pytest.mark.parametrize("model", MODELS)
 def test_relabelling_and_reordering_do_not_change_results(model, setups):
     mech, text, states = setups[model]
-    new_text, jmap, lmap = relabel(text, seed=sum(map(ord, model)))
-    other = us.Mechanism.from_urdf_string(new_text, f"{model}-relabelled")
+    # Pinocchio orders q differently (the first of a few seeds that does so: with two limbs a
+    # relabelling can keep the order by chance), and the limbs are numbered differently
+    for seed in range(sum(map(ord, model)), sum(map(ord, model)) + 10):
+        new_text, jmap, lmap = relabel(text, seed=seed)
+        other = us.Mechanism.from_urdf_string(new_text, f"{model}-relabelled")
+        back = {v: k for k, v in jmap.items()}
+        if [back[n] for n in other.joint_names] != mech.joint_names:
+            break
+    else:
+        pytest.fail(f"{model}: no relabelling reorders q")
     assert other.platform == lmap[mech.platform] and other.base == lmap[mech.base]
     assert other.actuators == tuple(jmap[a] for a in mech.actuators)
     assert other.length == pytest.approx(mech.length, rel=1e-9)
     # limbs are found again, with their joints renamed (and numbered in the new file order)
-    back = {v: k for k, v in jmap.items()}
-    # Pinocchio orders q differently, and the limbs are numbered differently
-    assert [back[n] for n in other.joint_names] != mech.joint_names
     limbs1 = {frozenset(lb.joints): lb for lb in mech.limbs}
     limbs2 = {frozenset(back[j] for j in lb.joints): lb for lb in other.limbs}
     assert set(limbs1) == set(limbs2)
@@ -402,3 +412,201 @@ def test_relabelled_drawn_configuration_assembles_to_the_same_pose(model, setups
     for name in mech.free_joints:
         assert other.joint_value(s2.q, jmap[name]) == pytest.approx(
             mech.joint_value(s1.q, name), abs=1e-8)
+
+
+# --------------------------------------------------------------------------------------------
+# Frame placement: every revolute joint's frame slid along its own axis (issue 12, item 5)
+# --------------------------------------------------------------------------------------------
+def _xyz(text: str | None) -> np.ndarray:
+    return np.array([float(v) for v in (text or "0 0 0").split()])
+
+
+def _origin(elem: ET.Element) -> ET.Element:
+    origin = elem.find("origin")
+    return ET.SubElement(elem, "origin") if origin is None else origin
+
+
+def slide_revolute_frames(urdf: str, shifts: dict[str, float]) -> str:
+    """The same mechanism with each named revolute joint's frame moved by ``d`` along its axis.
+
+    The joint origin gets ``+ R_origin (d a)`` (``a`` the unit axis, in the joint frame); since
+    the joint rotates about ``a``, the child link's frame is then the old one translated by
+    ``d a`` at every q, so everything fixed in the child link (origins of its child joints,
+    loop-joint frames on it, inertial, visual and collision origins) gets ``− d a``, in the
+    child frame: every body, joint axis and centre of mass stays where it was.
+    """
+    root = ET.fromstring(urdf)
+    joints = {j.get("name"): j for j in root.iter("joint")}
+    for name, d in shifts.items():
+        j = joints[name]
+        assert j.get("type") in ("revolute", "continuous"), name
+        axis = _xyz(j.find("axis").get("xyz") if j.find("axis") is not None else "1 0 0")
+        shift = d * axis / np.linalg.norm(axis)
+        origin = _origin(j)
+        rot = pin.rpy.rpyToMatrix(*_xyz(origin.get("rpy")))
+        origin.set("xyz", " ".join(repr(float(v)) for v in _xyz(origin.get("xyz")) + rot @ shift))
+        child = j.find("child").get("link")
+
+        def back(elem: ET.Element, attr: str = "xyz", shift=shift) -> None:
+            elem.set(attr, " ".join(repr(float(v)) for v in _xyz(elem.get(attr)) - shift))
+
+        for k in root.iter("joint"):
+            if k.find("parent").get("link") == child:
+                back(_origin(k))
+        for lj in root.iter("loop_joint"):
+            for side in ("link1", "link2"):
+                if lj.find(side).get("link") == child:
+                    back(lj.find(side))
+        for ln in root.iter("link"):
+            if ln.get("name") == child:
+                for tag in ("inertial", "visual", "collision"):
+                    for e in ln.findall(tag):
+                        back(_origin(e))
+    return ET.tostring(root, encoding="unicode")
+
+
+def revolute_joints(urdf: str) -> list[str]:
+    return [j.get("name") for j in ET.fromstring(urdf).iter("joint")
+            if j.get("type") in ("revolute", "continuous")]
+
+
+#: Invariance to frame placement holds to round-off: compare to this (unit-free quantities,
+#: lengths relative to L).
+PLACEMENT_TOL = 1e-9
+
+
+@pytest.fixture(scope="module")
+def slid() -> dict:
+    """Per bundled model: (mechanism, the same with its revolute frames slid, configurations)."""
+    out = {}
+    for model in bundled_model_names():
+        text = read_model_text(resolve_model(model))
+        mech = us.Mechanism.from_urdf_string(text, model)
+        rng = np.random.default_rng(sum(map(ord, model)))
+        names = revolute_joints(text)
+        # a different amount per joint, of either sign, up to twice the characteristic length
+        amounts = rng.uniform(0.2, 2.0, len(names)) * rng.choice([-1.0, 1.0], len(names))
+        shifts = {n: float(a) * mech.length for n, a in zip(names, amounts, strict=True)}
+        other = us.Mechanism.from_urdf_string(slide_revolute_frames(text, shifts), model)
+        state = mech.assemble()
+        states = [state]
+        if mech.platform is not None:
+            states += nearby_configurations(mech, state, TOL, samples=3, step=0.05)
+        out[model] = (mech, other, states, shifts)
+    return out
+
+
+def test_the_slid_models_cover_every_bundled_model_and_move_every_revolute_frame(slid):
+    assert sorted(slid) == sorted(bundled_model_names())
+    for model, (mech, other, _, shifts) in slid.items():
+        assert shifts, model  # every bundled model has revolute joints
+        q = mech.reference_q()
+        mech.update(q)
+        other.update(q)
+        for name in shifts:  # the joint frame really moved, along its axis
+            j = mech.model.getJointId(name)
+            moved = other.data.oMi[j].translation - mech.data.oMi[j].translation
+            assert np.linalg.norm(moved) == pytest.approx(abs(shifts[name]), rel=1e-9)
+            axis = mech.joint_screws(q)[mech.joint_names.index(name)].screw.direction
+            assert np.linalg.norm(np.cross(moved, axis)) < 1e-12 * mech.length
+
+
+def _same_points(p1, p2, length: float) -> None:
+    assert (p1 is None) == (p2 is None)
+    if p1 is not None:
+        assert np.linalg.norm(np.asarray(p1) - np.asarray(p2)) <= PLACEMENT_TOL * length
+
+
+def _same_screw(s1, s2, length: float) -> None:
+    """The same screw, sign and amplitude included (ray coordinates, moments over L)."""
+    assert (s1 is None) == (s2 is None)
+    if s1 is not None:
+        scale = np.array([1, 1, 1, 1 / length, 1 / length, 1 / length])
+        v1, v2 = np.asarray(s1.vector) * scale, np.asarray(s2.vector) * scale
+        assert np.linalg.norm(v1 - v2) <= PLACEMENT_TOL * np.linalg.norm(v1), (v1, v2)
+
+
+def _same_system(a: us.ScrewSystem, b: us.ScrewSystem) -> None:
+    assert a.order == b.order and a.translations == b.translations
+    for row in a.basis:
+        assert b.residual(row) <= PLACEMENT_TOL
+    np.testing.assert_allclose(b.singular_values, a.singular_values, atol=PLACEMENT_TOL)
+
+
+def _same_described(a: us.ScrewSystem, b: us.ScrewSystem, length: float) -> None:
+    """The same system, described alike: its name, the kinds of its interpretable basis, the
+    span of its couples and of its lines; each screw itself where it is the only one of its
+    kind (within a subspace of several, the basis is any, chosen by round-off)."""
+    _same_system(a, b)
+    assert a.name("wrench") == b.name("wrench")
+    assert a.kinds() == b.kinds()
+    sa, sb = a.interpretable_basis(), b.interpretable_basis()
+    for kind in set(a.kinds()):
+        ka = [s for s, k in zip(sa, a.kinds(), strict=True) if k == kind]
+        kb = [s for s, k in zip(sb, b.kinds(), strict=True) if k == kind]
+        if len(ka) == 1:
+            _same_screw(ka[0], kb[0], length)
+        else:
+            _same_system(us.ScrewSystem([s.vector for s in ka], length=length),
+                         us.ScrewSystem([s.vector for s in kb], length=length))
+
+
+@pytest.mark.parametrize("model", bundled_model_names())
+def test_sliding_revolute_frames_changes_no_length_centre_or_joint_centre(model, slid):
+    mech, other, states, _ = slid[model]
+    assert other.length == pytest.approx(mech.length, rel=PLACEMENT_TOL)
+    for state in states:
+        st2 = other.assemble(q=state.q)
+        np.testing.assert_allclose(st2.q, state.q, atol=1e-12)
+        c1, c2 = mech.scale(state).centre, other.scale(st2).centre
+        _same_points(c1, c2, mech.length)
+        for p1, p2 in zip(mech.joint_centres(state), other.joint_centres(st2), strict=True):
+            _same_points(p1, p2, mech.length)
+        # where joints are drawn: centres, and for prismatic joints their neighbours' centres
+        for p1, p2 in zip(mech.edge_points(state), other.edge_points(st2), strict=True):
+            _same_points(p1, p2, mech.length)
+
+
+@pytest.mark.parametrize("model", [m for m in bundled_model_names()
+                                   if us.load(m).platform is not None])
+def test_sliding_revolute_frames_changes_no_order_index_or_reported_screw(model, slid):
+    mech, other, states, _ = slid[model]
+    L = mech.length
+    for state in states:
+        st2 = other.assemble(q=state.q)
+        a1, a2 = us.analyse(mech, state, finite=False), us.analyse(other, st2, finite=False)
+        assert facts(a2) == facts(a1)
+        i1, i2 = a1.singularity.indices, a2.singularity.indices
+        assert set(i1) == set(i2)
+        for k in i1:
+            assert abs(i1[k] - i2[k]) <= PLACEMENT_TOL, (k, i1[k], i2[k])
+        m1, m2 = a1.mobility, a2.mobility
+        _same_system(m1.platform_constraint, m2.platform_constraint)
+        _same_system(m1.platform_motion, m2.platform_motion)
+        for l1, l2 in zip(m1.limbs, m2.limbs, strict=True):
+            assert l1.joints == l2.joints
+            _same_system(l1.motion, l2.motion)
+            _same_described(l1.constraint, l2.constraint, L)
+        _same_described(m1.platform_constraint, m2.platform_constraint, L)
+        if a1.actuation is not None:
+            act1, act2 = a1.actuation, a2.actuation
+            for s1, s2 in zip(act1.elimination_screws, act2.elimination_screws, strict=True):
+                _same_screw(s1, s2, L)
+            for s1, s2 in zip(act1.actuation_screws, act2.actuation_screws, strict=True):
+                _same_screw(s1, s2, L)
+            np.testing.assert_allclose(act2.transmission, act1.transmission,
+                                       atol=PLACEMENT_TOL)
+            np.testing.assert_allclose(act2.canonical, act1.canonical, atol=PLACEMENT_TOL)
+        if a1.singularity.motions:
+            _same_system(us.ScrewSystem([t.vector for t in a1.singularity.motions]),
+                         us.ScrewSystem([t.vector for t in a2.singularity.motions]))
+    qs = np.array([s.q for s in states])
+    b1, b2 = BatchPlan(mech).analyse(qs), BatchPlan(other).analyse(qs)
+    for f in fields(b1):
+        x, y = getattr(b1, f.name), getattr(b2, f.name)
+        if isinstance(x, np.ndarray) and x.dtype.kind == "f":
+            np.testing.assert_allclose(y, x, atol=PLACEMENT_TOL, err_msg=f.name)
+        elif isinstance(x, np.ndarray):
+            np.testing.assert_array_equal(y, x, err_msg=f.name)
+        else:
+            assert y == x, f.name

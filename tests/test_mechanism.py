@@ -319,41 +319,98 @@ def test_unknown_joint_name():
 
 
 def test_characteristic_length_by_hand():
-    # Joint origins (0,0,0) and (1,0,0): centroid (0.5,0,0), RMS distance 0.5.
+    # Two parallel z-axes through (0,0,0) and (1,0,0): the point nearest both is (0.5, 0, z)
+    # (z free: taken from the mean of the centres of mass, all at z = 0), 0.5 from each axis.
     text = robot(link("base"), link("a"), link("b"),
                  joint("A", "revolute", "base", "a", axis="0 0 1"),
                  joint("B", "revolute", "a", "b", xyz="1 0 0", axis="0 0 1"))
     assert us.Mechanism.from_urdf_string(text).length == pytest.approx(0.5)
-    # Plus a spherical loop joint with both frames at (1,0,0): points 0, 1, 1, 1 on x:
-    # centroid 0.75, RMS sqrt((0.75^2 + 3 * 0.25^2) / 4) = sqrt(0.1875).
+    # Plus a spherical loop joint with both frames at P = (1,0,0): three more lines, along x,
+    # y, z through P. Σ (I − u uᵀ) = 3 diag(1,1,0) + diag(0,1,1) + diag(1,0,1) = diag(4,4,2),
+    # Σ (I − u uᵀ) f = (3,0,0) (the B, S_y and S_z lines through P), so c = (0.75, 0, 0), at
+    # distances 0.75, 0.25, 0 (the x-line through P contains c), 0.25, 0.25 from the five axes:
+    # L = sqrt((0.75² + 3 · 0.25²) / 5) = sqrt(0.15).
     text2 = text.replace("</robot>", loop_joint("S", "spherical", "b", "base", xyz2="1 0 0")
                          + "</robot>")
     mech = us.Mechanism.from_urdf_string(text2)
-    assert mech.length == pytest.approx(np.sqrt(0.1875))
-    # The reference can be moved: at A = pi (about z) joint B and loop frame 1 (on b) go to
-    # (-1,0,0) while frame 2 stays on the base at (1,0,0): points 0, -1, -1, 1.
+    assert mech.length == pytest.approx(np.sqrt(0.15))
+    np.testing.assert_allclose(mech.scale(mech.reference_q()).centre, [0.75, 0, 0], atol=1e-14)
+    # The reference can be moved: at A = pi (about z) B and the S lines (through loop frame 1,
+    # on b) go through (-1,0,0): the mirror image, c = (-0.75, 0, 0) and the same L.
     q = q_of(mech, A=np.pi)
     mech.set_reference(q)
-    pts = np.array([0.0, -1.0, -1.0, 1.0])
-    expected = np.sqrt(np.mean((pts - pts.mean()) ** 2))
-    assert mech.length == pytest.approx(expected)
+    assert mech.length == pytest.approx(np.sqrt(0.15))
+    np.testing.assert_allclose(mech.scale(q).centre, [-0.75, 0, 0], atol=1e-14)
 
 
-def test_characteristic_length_of_a_single_point():
+def test_characteristic_length_without_spread_between_the_axes():
+    # One axis (the x-axis, the joint at (2,0,0) on it): its points are all nearest to it, so c
+    # is on it, at the x of the anchor: the mean of the centres of mass 0 (base) and (2,0,0)
+    # (link a, at its origin): c = (1,0,0). The axes give no length; the centres of mass do:
+    # L = their RMS distance from c = 1.
     one = robot(link("base"), link("a"), joint("A", "revolute", "base", "a", xyz="2 0 0"))
-    assert us.Mechanism.from_urdf_string(one).length == pytest.approx(2.0)
+    mech = us.Mechanism.from_urdf_string(one)
+    assert mech.length == pytest.approx(1.0)
+    np.testing.assert_allclose(mech.scale(mech.reference_q()).centre, [1, 0, 0], atol=1e-14)
+    # Without masses the anchor is the base origin, c = 0, and only the joint frame's origin
+    # is left: L = its distance 2 from c.
+    massless = one.replace(link("base"), '<link name="base"/>').replace(link("a"),
+                                                                        '<link name="a"/>')
+    assert us.Mechanism.from_urdf_string(massless).length == pytest.approx(2.0)
+    # Nothing anywhere but the origin: L = 1 model unit.
     at_origin = robot(link("base"), link("a"), joint("A", "revolute", "base", "a"))
     assert us.Mechanism.from_urdf_string(at_origin).length == 1.0
 
 
-def test_scale_centre_is_the_centroid_of_the_joint_origins():
+def test_characteristic_length_of_a_spherical_mechanism_comes_from_its_centres_of_mass():
+    # Agile Eye (models/agileeye/README.md): all nine axes through O, so c = O and the axes give
+    # no length. Its bodies' centres of mass (each link's inertial at its frame, the frames at
+    # distance r from O on their axes): the base at O, proximal_i at r u_i, distal_i at r w_i,
+    # and tip1 (at r v_1) merged with the platform (at O) by a fixed joint, equal masses: at
+    # r v_1 / 2. L = r sqrt((6 + 1/4) / 8).
+    mech = us.load("agileeye")
+    np.testing.assert_allclose(mech.scale(mech.assemble()).centre, [0, 0, 0], atol=1e-14)
+    assert mech.length == pytest.approx(0.1 * np.sqrt(6.25 / 8), rel=1e-12)
+
+
+def test_scale_centre_is_the_point_nearest_the_joint_axes():
+    # Two z-axes, B's moved to (0,1,0) by A = pi/2: c = (0, 0.5, 0) (z from the centres of mass)
     text = robot(link("base"), link("a"), link("b"),
                  joint("A", "revolute", "base", "a", axis="0 0 1"),
                  joint("B", "revolute", "a", "b", xyz="1 0 0", axis="0 0 1"))
     mech = us.Mechanism.from_urdf_string(text)
-    sc = mech.scale(q_of(mech, A=HALF_PI))  # B moves to (0,1,0)
+    sc = mech.scale(q_of(mech, A=HALF_PI))
     np.testing.assert_allclose(sc.centre, [0, 0.5, 0], atol=1e-14)
     assert sc.length == pytest.approx(0.5)
+
+
+def test_joint_centres_come_from_the_axes():
+    # A U joint written as two revolutes meeting at U = (0,0,1) (frames drawn elsewhere on
+    # their axes), then a prismatic joint, then a revolute R whose axis (y, through
+    # (0.5,0,3)) meets neither: its centre is its point (0.5, t, 3) nearest the limb's other
+    # centre U: t = 0. The prismatic joint has none.
+    text = robot(link("base"), link("a"), link("b"), link("c"), link("d"),
+                 joint("U1", "revolute", "base", "a", xyz="0 0 0.4", axis="0 0 1"),
+                 joint("U2", "revolute", "a", "b", xyz="0.7 0 0.6", axis="1 0 0"),
+                 joint("P", "prismatic", "b", "c", xyz="-0.7 0 0.5", axis="0 0 1"),
+                 joint("R", "revolute", "c", "d", xyz="0.5 0.9 1.5", axis="0 1 0"))
+    mech = us.Mechanism.from_urdf_string(text)
+    centres = mech.joint_centres(mech.reference_q())
+    names = [e.name for e in mech.graph.edges]
+    np.testing.assert_allclose(centres[names.index("U1")], [0, 0, 1], atol=1e-14)
+    np.testing.assert_allclose(centres[names.index("U2")], [0, 0, 1], atol=1e-14)
+    assert centres[names.index("P")] is None
+    np.testing.assert_allclose(centres[names.index("R")], [0.5, 0, 3], atol=1e-14)
+    # drawn: the prismatic joint midway between the centres of its neighbours U2 and R
+    np.testing.assert_allclose(mech.edge_points(mech.reference_q())[names.index("P")],
+                               [0.25, 0, 2], atol=1e-14)
+    # U1 also meets an axis that is not next to it (R', along x through (0,0,3)): only its
+    # neighbour's axis counts (meeting non-neighbours is an accident of the configuration).
+    text2 = text.replace('axis="0 1 0"', 'axis="1 0 0"').replace("0.5 0.9 1.5", "0 0 1.5")
+    mech2 = us.Mechanism.from_urdf_string(text2)
+    centres2 = mech2.joint_centres(mech2.reference_q())
+    np.testing.assert_allclose(centres2[names.index("U1")], [0, 0, 1], atol=1e-14)
+    np.testing.assert_allclose(centres2[names.index("R")], [0, 0, 3], atol=1e-14)
 
 
 # -- construction errors ------------------------------------------------------------------------

@@ -107,8 +107,14 @@ def test_3rps_1e9_from_its_constraint_singularity_is_marginal():
     R, c = rps_symmetric_pose(np.pi - 1e-9, RPS["h"])
     state, _ = assemble_rps(mech, R, c)
     a = us.analyse(mech, state, finite=False)
-    # The constraint index is 2.6e-10: below tol, so the order is decided as 2 (a CS) ...
-    assert a.singularity.indices["constraint"] == pytest.approx(2.6e-10, rel=0.05)
+    # The constraint index goes to 0 linearly in the distance δ from the singularity
+    # (test_3rps_approaching_its_constraint_singularity): 1e-9 away it is 1e-9 times the slope
+    # seen 1e-4 away, below tol, so the order is decided as 2 (a CS) ...
+    R4, c4 = rps_symmetric_pose(np.pi - 1e-4, RPS["h"])
+    slope = us.analyse(mech, assemble_rps(mech, R4, c4)[0], finite=False).singularity.indices[
+        "constraint"] / 1e-4
+    assert a.singularity.indices["constraint"] == pytest.approx(slope * 1e-9, rel=1e-3)
+    assert a.singularity.indices["constraint"] < TOL
     assert a.mobility.constraint_order == 2
     # ... and the result says the decision is not clean.
     assert a.mobility.marginal is True
@@ -193,7 +199,9 @@ def test_3rpr_approaching_its_direct_singularity(rpr, sign):
             ratios.append(a.singularity.indices["direct"] / abs(d))
     # the index goes to zero linearly: index / |δ| is the same constant on both sides
     assert max(ratios) / min(ratios) < 1.01
-    assert ratios[0] == pytest.approx(0.68, abs=0.01)
+    # a unit-free slope of order one (its value depends on the normalised frame, see
+    # docs/analysis.md; its invariance is tested in test_invariance.py)
+    assert 0.1 < ratios[0] < 10.0
     # at the singular point itself the platform can turn: DKS, locked DOF 1
     a = rpr_at(rpr, 0.0, sign)
     s = summary(a)
@@ -220,7 +228,7 @@ def test_3rps_approaching_its_constraint_singularity(rps):
         assert summary(a) == summary(generic), delta
         ratios.append(a.singularity.indices["constraint"] / delta)
     assert max(ratios) / min(ratios) < 1.01
-    assert ratios[0] == pytest.approx(0.263, abs=0.005)
+    assert 0.1 < ratios[0] < 10.0  # unit-free, of order one (as for the 3-RPR above)
     # at γ = π: the forces are a planar pencil, the order drops to 2, the platform gains a DOF
     a = rps_at(rps, 0.0)
     m, s = a.mobility, a.singularity

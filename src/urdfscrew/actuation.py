@@ -8,7 +8,10 @@ Applying it to the limb's twist equation eliminates every other joint rate:
 simple one is chosen, in this order:
 
 1. the line through two of the other joints' centres (e.g. the seed's 3-RRR: the line through
-   the two passive joint centres; the 3-RPS with P actuated: the line along the leg);
+   the two passive joint centres; the 3-RPS with P actuated: the line along the leg). Centres
+   come from the axes (:meth:`~urdfscrew.Mechanism.joint_centres`: an S or U centre, the point
+   where a revolute axis meets its neighbours' axes, else the point of it nearest those
+   centres), never from where the URDF draws a joint frame; prismatic joints have none;
 2. a line through one of those centres along one of the other joints' axes;
 3. otherwise the member of an interpretable basis of ``W`` farthest from ``C``
    (a line where one exists; e.g. the 3-RPS with R actuated: the force through the S centre
@@ -129,7 +132,7 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | 
     c, w = full.reciprocal(), locked.reciprocal()
     edges = [mech.graph.edges[i] for i in lb.edges]
     screws = mech.edge_screws(state)
-    pts_all = mech.edge_points(state)
+    pts_all = mech.joint_centres(state)
     ia = next(i for i in lb.edges if mech.graph.edges[i].name == actuator)
     sa = Screw.from_vector(screws[ia][0])
     sa_n = _unit_normalised(scale, sa.vector)
@@ -142,7 +145,8 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | 
         if e.name == actuator:
             continue
         p = pts_all[i]
-        if not any(float(np.linalg.norm(p - q)) <= 1e-9 * mech.length for q in points):
+        if p is not None and not any(float(np.linalg.norm(p - q)) <= 1e-9 * mech.length
+                                     for q in points):
             points.append(p)
         for row in screws[i]:
             d = row[:3] if float(np.linalg.norm(row[:3])) > 1e-12 else row[3:]

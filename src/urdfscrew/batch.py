@@ -5,8 +5,10 @@ translations, Lie closure, locked DOF, the three singularity indices and flags),
 ``N`` configurations at once:
 
 1. one tight Pinocchio loop gathers every joint twist (``computeJointJacobians``), loop-frame
-   placement and joint origin into arrays; the loop-joint screws and the normalisation
-   (centre = centroid of the joint origins, length ``L``) are then vectorised;
+   placement and the mechanism's anchor point into arrays; the loop-joint screws and the
+   normalisation (the centre nearest the joint axes and the length ``L`` of
+   :mod:`urdfscrew.decision_frame`, the same function as for one configuration) are then
+   vectorised;
 2. every span, reciprocal and union is a batched SVD (``numpy.linalg.svd`` on stacks), with
    ranks decided per configuration by the same rule as :class:`~urdfscrew.ScrewSystem`;
    variable orders are carried as fixed-size bases with masks.
@@ -26,6 +28,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from .decision_frame import decision_centres
 from .errors import AnalysisError, UsageError
 from .kinematic_graph import Limb
 from .loop_joints import screw_rows
@@ -224,19 +227,17 @@ class BatchPlan:
         """World screw rows (N, rows, 6) and normalisation centres (N, 3) at ``qs`` (N, nq)."""
         mech, model, data = self.mech, self.mech.model, self.mech.data
         n = qs.shape[0]
-        nj = model.njoints
         jac = np.empty((n, 6, model.nv))
         nf = len(self.frames)
         r1 = np.empty((n, nf, 3, 3))
         p1 = np.empty((n, nf, 3))
         r2 = np.empty((n, nf, 3, 3))
         p2 = np.empty((n, nf, 3))
-        pos = np.empty((n, nj - 1, 3))
+        anchors = np.empty((n, 3))
         for i in range(n):
             pin.computeJointJacobians(model, data, qs[i])
             jac[i] = np.asarray(data.J).reshape(6, model.nv)
-            for j in range(1, nj):
-                pos[i, j - 1] = data.oMi[j].translation
+            anchors[i] = mech.frame_anchor(data)
             for k, (f1, f2) in enumerate(self.frames):
                 m1 = pin.updateFramePlacement(model, data, f1)
                 m2 = pin.updateFramePlacement(model, data, f2)
@@ -248,9 +249,7 @@ class BatchPlan:
         for k, lj in enumerate(mech.loop_joints):
             sl = self.edge_rows[self.n_tree + k]
             rows[:, sl] = screw_rows(lj, r1[:, k], p1[:, k], r2[:, k])
-        pts = np.concatenate([pos, p1, p2], axis=1)
-        centres = pts.mean(axis=1)
-        return rows, centres
+        return rows, decision_centres(rows, anchors)
 
     def normalise(self, rows: np.ndarray, centres: np.ndarray) -> np.ndarray:
         """(s ; (s0 − c × s)/L) for every row."""

@@ -6,10 +6,11 @@ is an edge of the :class:`~urdfscrew.kinematic_graph.KinematicGraph`. Joint twis
 ``computeJointJacobians`` (world frame, about the origin) through
 :mod:`urdfscrew.pinocchio_adapter`; loop-joint screws from the frames of the closed loop.
 
-The **characteristic length** ``L`` is the RMS distance of the joint origins (movable tree joints
-and loop-joint frames) from their centroid at the reference configuration (the neutral q, or the
-assembled configuration the model was loaded with); rank decisions and closure tolerances are
-relative to it. The **centre** of decisions is that centroid at the configuration analysed.
+The **characteristic length** ``L`` (at the reference configuration: the neutral q, or the
+assembled configuration the model was loaded with) and the **centre** of decisions (at the
+configuration analysed) come from the joint axes themselves, never from where joint frames are
+drawn (:mod:`urdfscrew.decision_frame`): rank decisions and closure tolerances are relative to
+them, so they depend on the mechanism, not on how its URDF is written.
 """
 
 from __future__ import annotations
@@ -21,6 +22,12 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
+from .decision_frame import (
+    anchor_point,
+    characteristic_length,
+    decision_centres,
+    joint_centres,
+)
 from .errors import ModelError, UsageError
 from .kinematic_graph import Edge, KinematicGraph, Limb, solve_motion, split_limbs
 from .loop_joints import dof_labels, placement, screw_rows
@@ -110,6 +117,11 @@ class Mechanism:
         self._free_joints = tuple(n for n in self._joint_names if n not in self.mimic)
         self._reductions: dict[tuple[str, ...], np.ndarray] = {}
         self._q_ref = pin.neutral(self.model)
+        self._base_frame = self._body_frame(self.base)
+        self._masses = tuple((j, inertia.lever.copy()) for j, inertia in
+                             enumerate(self.model.inertias) if inertia.mass > 0)
+        self._located = tuple(k for k, lj in enumerate(self.loop_joints)
+                              if lj.type in ("spherical", "universal"))
         self.length = 1.0
         self.length = self._characteristic_length(self._q_ref)
 
@@ -340,15 +352,39 @@ class Mechanism:
         pts += [self.data.oMf[f].translation for pair in self._frames for f in pair]
         return np.array(pts).reshape(-1, 3)
 
+    def fixed_points(self, data: pin.Data | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The points the mechanism fixes, and the base frame's origin, after forward kinematics.
+
+        Args:
+            data: Pinocchio data with joint placements at the configuration (default: this
+                mechanism's, after :meth:`update`).
+
+        Returns:
+            (F, base): shape (m, 3), the centres of the spherical and universal loop joints and
+            the centres of mass of the bodies with positive mass; shape (3,), the base origin.
+        """
+        data = self.data if data is None else data
+        frames = self.model.frames
+        pts = [data.oMi[frames[self._frames[k][0]].parentJoint].act(
+            frames[self._frames[k][0]].placement.translation) for k in self._located]
+        pts += [data.oMi[j].act(lever) for j, lever in self._masses]
+        base = frames[self._base_frame]
+        return (np.array(pts, dtype=float).reshape(-1, 3),
+                np.asarray(data.oMi[base.parentJoint].act(base.placement.translation)))
+
+    def frame_anchor(self, data: pin.Data | None = None) -> np.ndarray:
+        """The anchor (3,) of the decision centre (see :mod:`urdfscrew.decision_frame`)."""
+        return anchor_point(*self.fixed_points(data))
+
+    def _decision_centre(self, screws: list[np.ndarray]) -> np.ndarray:
+        rows = np.concatenate([np.zeros((0, 6)), *screws])
+        return decision_centres(rows[None], self.frame_anchor()[None])[0]
+
     def _characteristic_length(self, q: np.ndarray) -> float:
-        self.update(q)
-        pts = self._points()
-        if pts.shape[0] == 0:
-            return 1.0
-        spread = float(np.sqrt(np.mean(np.sum((pts - pts.mean(axis=0)) ** 2, axis=1))))
-        if spread <= 1e-12 * max(1.0, float(np.abs(pts).max())):
-            spread = float(np.abs(pts).max()) or 1.0
-        return spread
+        screws = self.edge_screws(q)
+        centre = self._decision_centre(screws)
+        return characteristic_length(np.concatenate([np.zeros((0, 6)), *screws]),
+                                     self.fixed_points()[0], self._points(), centre)
 
     def set_reference(self, q: np.ndarray) -> None:
         """Use ``q`` as the reference configuration (recomputes ``L``)."""
@@ -356,19 +392,58 @@ class Mechanism:
         self.length = self._characteristic_length(self._q_ref)
 
     def scale(self, state: Configuration | np.ndarray) -> Scale:
-        """The :class:`Scale` of rank decisions at a configuration."""
-        q = self.check_q(state.q if isinstance(state, Configuration) else state)
-        self.update(q)
-        c = self._points().mean(axis=0) if self._points().size else np.zeros(3)
+        """The :class:`Scale` of rank decisions at a configuration (centre from the axes)."""
+        c = self._decision_centre(self.edge_screws(state))
         return Scale(tuple(float(x) for x in c), self.length, True)
 
+    def joint_centres(self, state: Configuration | np.ndarray) -> list[np.ndarray | None]:
+        """Per graph edge, the joint's centre, or None for a joint without one.
+
+        From the axes, not from joint-frame origins (rules in :mod:`urdfscrew.decision_frame`):
+        S and U loop joints their centre, joints with an axis the point where it meets the
+        axes next to it (else nearest those centres of its limb, else nearest its axes, else
+        nearest the decision centre), prismatic and planar joints none.
+        """
+        screws = self.edge_screws(state)
+        centre = self._decision_centre(screws)
+        n_tree = self.model.njoints - 1
+        points: list[np.ndarray | None] = [None] * n_tree
+        axial = [True] * n_tree
+        for k, lj in enumerate(self.loop_joints):
+            m1, _ = self.loop_frames(k)
+            points.append(m1.translation.copy() if k in self._located else None)
+            axial.append(lj.type in ("revolute", "continuous", "cylindrical"))
+        groups, edges = self._edge_groups(), self.graph.edges
+        adjacent = [tuple(j for j in groups[i] if j != i and {edges[j].parent, edges[j].child}
+                          & {e.parent, e.child}) for i, e in enumerate(edges)]
+        return joint_centres(screws, points, axial, groups, adjacent, centre, self.length)
+
+    def _edge_groups(self) -> list[tuple[int, ...]]:
+        everything = tuple(range(len(self.graph.edges)))
+        groups = [everything] * len(everything)
+        for lb in self.graph.limbs:
+            for i in lb.edges:
+                groups[i] = tuple(lb.edges)
+        return groups
+
     def edge_points(self, state: Configuration | np.ndarray) -> list[np.ndarray]:
-        """Per graph edge, shape (3,): the joint's centre (tree joint origin, or loop frame 1)."""
-        q = state.q if isinstance(state, Configuration) else state
-        self.update(q)
-        pts = [self.data.oMi[j].translation.copy() for j in range(1, self.model.njoints)]
-        pts += [self.data.oMf[f1].translation.copy() for f1, _ in self._frames]
-        return pts
+        """Per graph edge, shape (3,): where the joint is drawn.
+
+        Its :meth:`joint_centres` entry; for a joint without a centre, the mean of the centres
+        of its limb's joints on the bodies it joins, else its frame origin.
+        """
+        centres = self.joint_centres(state)
+        origins = [self.data.oMi[j].translation.copy() for j in range(1, self.model.njoints)]
+        origins += [self.data.oMf[f1].translation.copy() for f1, _ in self._frames]
+        edges, groups = self.graph.edges, self._edge_groups()
+        out = []
+        for i, (c, e) in enumerate(zip(centres, edges, strict=True)):
+            if c is None:
+                near = [centres[j] for j in groups[i] if j != i and centres[j] is not None
+                        and {edges[j].parent, edges[j].child} & {e.parent, e.child}]
+                c = np.mean(near, axis=0) if near else origins[i]
+            out.append(c)
+        return out
 
     def edge_screws(self, state: Configuration | np.ndarray) -> list[np.ndarray]:
         """Per graph edge, shape (dofs, 6): its world-frame screws (ray coordinates)."""
