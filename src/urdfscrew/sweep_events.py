@@ -407,6 +407,9 @@ def failed_runs(path: Path, failed: Sequence[tuple[float, str]],
                          " too large for the assembly mode, or an unreachable target)")
             else:
                 cause = "the path starts outside the reachable set"
+        if i > 0 and j + 1 < n:
+            cause += (f"; assembly resumes at t = {float(ts[j + 1]):.10g}, warm-started across"
+                      " the gap: the assembly mode there may differ")
         runs.append(FailedRun(j - i + 1, first, last, bad[first], cause))
         i = j + 1
     return tuple(runs)
