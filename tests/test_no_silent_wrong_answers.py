@@ -236,7 +236,11 @@ def test_3rps_approaching_its_constraint_singularity(rps):
                                                                                   1)
     assert s.constraint is True and s.generic_constraint_order == 3
     assert s.indices["constraint"] < TOL
-    assert len(s.motions) == 1
+    # One freedom is gained. (Two motion modes meet at this CS; along one of them the direct
+    # index also goes to 0, so a DKS may be reported too, its uncontrolled motion listed
+    # after the gained one: singularity.uncontrolled.)
+    assert len(s.gained) == 1
+    assert len(s.motions) == 1 + len(s.uncontrolled)
 
 
 def test_3rps_1e8_from_its_constraint_singularity_is_still_generic(rps):

@@ -41,6 +41,31 @@ class Analysis:
     actuation: Actuation | None = None
     singularity: Singularity | None = None
 
+    @property
+    def singular(self) -> bool:
+        """True at a singular configuration.
+
+        A flag (IKS, DKS, CS) is on, or the platform DOF differs from its generic value
+        (``6 −`` the generic constraint order).
+        """
+        s = self.singularity
+        if s is None:
+            return False
+        return (s.inverse or s.direct or s.constraint
+                or self.mobility.dof != 6 - s.generic_constraint_order)
+
+    @property
+    def lie_reason(self) -> str | None:
+        """Why the platform motion is not Lie closed (the ``lie_reason`` of the JSON).
+
+        None when it is closed; ``"singular"`` at a singular configuration (:attr:`singular`),
+        where the bracket test sees the motion lost or gained there, not the motion type;
+        ``"parasitic"`` otherwise (the axes move with the pose).
+        """
+        if self.mobility.lie_closed:
+            return None
+        return "singular" if self.singular else "parasitic"
+
     def to_dict(self) -> dict:
         """The JSON of ``urdfscrew analyse --json`` (keys documented in the README)."""
         d = {"model": self.model,
@@ -49,6 +74,7 @@ class Analysis:
                                "iterations": self.configuration.iterations},
              "actuators": list(self.actuators)}
         d.update(self.mobility.to_dict())
+        d["mobility"]["lie_reason"] = self.lie_reason
         if self.actuation is not None:
             d["jacobian"] = self.actuation.to_dict()
         if self.singularity is not None:

@@ -29,6 +29,7 @@ import numpy as np
 import pinocchio as pin
 
 from .decision_frame import decision_centres
+from .direct_decision import direct_decision
 from .errors import AnalysisError, UsageError
 from .kinematic_graph import Limb
 from .loop_joints import screw_rows
@@ -585,13 +586,10 @@ class BatchPlan:
         wrank = np.where(sv[:, 0] > 0, np.sum(sv > tol * sv[:, :1], axis=1), 0)
         clear = np.all(trans > MARGIN_FACTOR * tol, axis=1)
         locked = 6 - np.where(clear, wrank, lrank)
-        k = np.minimum(6, um.sum(axis=1) + (np.linalg.norm(np.stack(perps, 1), axis=-1) > 0)
-                       .sum(axis=1))
-        idx = np.take_along_axis(sv, np.maximum(k - 1, 0)[:, None], axis=1)[:, 0]
-        res["index_direct"] = np.where((k > 0) & (sv[:, 0] > 0), idx / np.where(
-            sv[:, 0] > 0, sv[:, 0], 1.0), 0.0)
+        # The shared DKS rule, with the constraint here: no generic limit at a CS in a batch.
+        res["index_direct"], res["direct"] = direct_decision(
+            _masked(ub, um), np.stack(perps, axis=1), clear, locked, dof, 6 - generic, n_act, tol)
         res["locked_dof"] = locked
-        res["direct"] = locked > np.maximum(0, dof - n_act)
         res["underactuated"] = np.full(n, n_act < 6 - generic)
 
 

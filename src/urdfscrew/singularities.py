@@ -36,13 +36,15 @@ import numpy as np
 import pinocchio as pin
 
 from .actuation import Actuation
-from .assembly import assemble
+from .assembly import assemble, closure_equations
 from .batch import BatchPlan
+from .direct_decision import direct_decision
 from .errors import AssemblyError
 from .finite_motion import coordinate_scales, mechanism_freedoms
 from .mechanism import Configuration, Mechanism
-from .mobility import MobilityResult
-from .screw_systems import ScrewSystem
+from .mobility import MobilityResult, is_lie_closed
+from .motion_quotients import limit_subsystem, quotient_representatives, reference_point
+from .screw_systems import MARGIN_FACTOR, ScrewSystem
 from .screws import Screw
 from .wording import describe_screw, screw_to_dict
 
@@ -55,11 +57,16 @@ class Singularity:
         inverse, direct, constraint, underactuated: the flags.
         indices: "inverse", "direct", "constraint": closeness measures (module docstring).
         generic_constraint_order: the platform constraint order away from a CS.
-        motions: the uncontrolled (DKS) and gained (CS) platform motions.
+        motions: the gained (CS) then the uncontrolled (DKS) platform motions.
         lost: actuators at an IKS.
         limb_indices: per limb, its motion index (empty when the generic limb orders are not
             known).
         text: a sentence per finding.
+        gained: the CS part of ``motions``: one simplest screw per freedom gained beyond the
+            generic motion (:mod:`urdfscrew.motion_quotients`).
+        uncontrolled: the DKS part: one per locked freedom beyond what under-actuation allows.
+        generic_motion: the generic motion's limit here (the system the gained motions are
+            outside of), at a CS; else None.
     """
 
     inverse: bool
@@ -73,6 +80,9 @@ class Singularity:
     text: str
     length: float = 1.0
     limb_indices: tuple[float, ...] = ()
+    gained: tuple[Screw, ...] = ()
+    uncontrolled: tuple[Screw, ...] = ()
+    generic_motion: ScrewSystem | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready form (the "singularity" key of ``analyse --json``)."""
@@ -81,7 +91,12 @@ class Singularity:
                 "generic_constraint_order": self.generic_constraint_order,
                 "motions": [screw_to_dict(s, "twist", self.length) for s in self.motions],
                 "lost": list(self.lost), "text": self.text,
-                "limb_indices": list(self.limb_indices)}
+                "limb_indices": list(self.limb_indices),
+                "gained": [screw_to_dict(s, "twist", self.length) for s in self.gained],
+                "uncontrolled": [screw_to_dict(s, "twist", self.length)
+                                 for s in self.uncontrolled],
+                "generic_motion": None if self.generic_motion is None
+                else self.generic_motion.name("twist")}
 
 
 def constraint_stack(limb_constraints: list[ScrewSystem]) -> np.ndarray:
@@ -125,10 +140,28 @@ def nearby_configurations(mech: Mechanism, state: Configuration, tol: float, sam
         d = d / nd
         q1 = mech.apply_mimic(pin.integrate(mech.model, state.q, red @ (w * d) * step))
         try:
-            out.append(assemble(mech, q1))
+            out.append(assemble(mech, _scaled_newton(mech, q1, red, w)))
         except AssemblyError:
             continue
     return out
+
+
+def _scaled_newton(mech: Mechanism, q: np.ndarray, red: np.ndarray, w: np.ndarray,
+                   iterations: int = 30) -> np.ndarray:
+    """``q`` brought onto the closure set by minimum-norm Gauss–Newton in scaled coordinates.
+
+    Prismatic rates divided by ``L`` (as the freedoms): near a singularity, where several
+    assembly modes meet, the closed configuration reached does not depend on the length unit.
+    The result is only a starting point for :func:`urdfscrew.assembly.assemble`.
+    """
+    for _ in range(iterations):
+        eq = closure_equations(mech, q)
+        if eq.residual.size == 0 or float(np.abs(eq.residual).max()) < 1e-13 * mech.length:
+            break
+        jac = eq.jacobian @ red * w[None, :] / mech.length
+        dx = np.linalg.lstsq(jac, -eq.residual / mech.length, rcond=1e-12)[0]
+        q = mech.apply_mimic(pin.integrate(mech.model, q, red @ (w * dx)))
+    return q
 
 
 class GenericOrders(NamedTuple):
@@ -138,11 +171,23 @@ class GenericOrders(NamedTuple):
         generic_constraint_order: the platform constraint order.
         generic_motion: a nearby platform motion system of that order, or None.
         generic_limb_orders: per limb, its motion order, or None (not known).
+        nearby: the nearby configuration of ``generic_motion``, or None.
     """
 
     generic_constraint_order: int | None
     generic_motion: ScrewSystem | None = None
     generic_limb_orders: tuple[int, ...] | None = None
+    nearby: Configuration | None = None
+
+
+def platform_constraint(mech: Mechanism, state: Configuration, tol: float
+                        ) -> tuple[ScrewSystem, tuple[int, ...]]:
+    """The platform constraint system at ``state`` and the limb motion orders."""
+    motions = [mech.limb_motion(state, lb, tol) for lb in mech.limbs]
+    pc = motions[0].reciprocal()
+    for m in motions[1:]:
+        pc = pc.union(m.reciprocal())
+    return pc, tuple(m.order for m in motions)
 
 
 def generic_platform(mech: Mechanism, state: Configuration, tol: float, samples: int = 4
@@ -153,18 +198,16 @@ def generic_platform(mech: Mechanism, state: Configuration, tol: float, samples:
         The :class:`GenericOrders`. Each generic value is the most common one among the
         nearby configurations (ties: the larger); this configuration's own only when no nearby
         configuration assembles. So a configuration whose constraint order is raised (e.g. a
-        limb at an inverse singularity) does not lift the generic value.
+        limb at an inverse singularity) does not lift the generic value. The generic motion is
+        that of the first nearby configuration of the generic order whose motion system is
+        closed under the Lie bracket, else of the first: where nearby configurations lie on
+        different motion modes (a CS is often where modes meet), the mode whose motion type
+        persists (e.g. a wrist's spherical mode) is the generic one.
     """
-    def systems(st):
-        motions = [mech.limb_motion(st, lb, tol) for lb in mech.limbs]
-        pc = motions[0].reciprocal()
-        for m in motions[1:]:
-            pc = pc.union(m.reciprocal())
-        return pc, tuple(m.order for m in motions)
-
-    found = [systems(st) for st in nearby_configurations(mech, state, tol, samples)]
+    nearby = nearby_configurations(mech, state, tol, samples)
+    found = [platform_constraint(mech, st, tol) for st in nearby]
     if not found:
-        pc, limb_orders = systems(state)
+        pc, limb_orders = platform_constraint(mech, state, tol)
         return GenericOrders(pc.order, pc.reciprocal(), limb_orders)
 
     def mode(values):
@@ -172,9 +215,54 @@ def generic_platform(mech: Mechanism, state: Configuration, tol: float, samples:
 
     orders = [pc.order for pc, _ in found]
     generic = mode(orders)
-    pc = next(p for p, _ in found if p.order == generic)
+    cands = [(p.reciprocal(), st) for (p, _), st in zip(found, nearby, strict=True)
+             if p.order == generic]
+    motion, st = next(((m, st) for m, st in cands if is_lie_closed(m)), cands[0])
     limbs = tuple(mode([lo[k] for _, lo in found]) for k in range(len(mech.limbs)))
-    return GenericOrders(generic, pc.reciprocal(), limbs)
+    return GenericOrders(generic, motion, limbs, st)
+
+
+def generic_limit(mech: Mechanism, state: Configuration, here: ScrewSystem,
+                  generic: GenericOrders, tol: float) -> ScrewSystem | None:
+    """The generic platform motion at ``state``: the limit of the nearby systems, inside ``here``.
+
+    From the nearby configuration of ``generic`` (``ε`` away) and those closed from the
+    joint-space points at ``1/2`` and ``1/4`` of the way to it (``ε/2``, ``ε/4`` away on the same
+    side), all closed in scaled coordinates and to ``1e-14 L`` (near a CS the closure is
+    ill-conditioned along the gained motion, and the systems are sensitive to it), extrapolated
+    (:func:`urdfscrew.motion_quotients.limit_subsystem`). None without a nearby generic motion.
+    """
+    far, order = generic.generic_motion, generic.generic_constraint_order
+    if far is None or order is None or far.order != 6 - order:
+        return None
+    systems = [far]
+    if generic.nearby is not None:
+        polished = _tight_motion(mech, generic.nearby.q, order, tol)
+        if polished is not None:
+            systems = [polished]
+            for frac in (0.5, 0.25):
+                q = mech.apply_mimic(pin.interpolate(mech.model, state.q, generic.nearby.q, frac))
+                m = _tight_motion(mech, q, order, tol)
+                if m is None:
+                    break
+                systems.append(m)
+    return limit_subsystem(here, 6 - order, systems)
+
+
+def _tight_motion(mech: Mechanism, q: np.ndarray, order: int, tol: float
+                  ) -> ScrewSystem | None:
+    """The platform motion at ``q`` closed to ``1e-14 L``, if its constraint order is ``order``."""
+    red, w = mech.rate_reduction(), coordinate_scales(mech)
+    try:
+        st = assemble(mech, _scaled_newton(mech, q, red, w), tol=TIGHT_CLOSURE)
+    except AssemblyError:
+        return None
+    pc, _ = platform_constraint(mech, st, tol)
+    return pc.reciprocal() if pc.order == order else None
+
+
+#: Closure tolerance (relative to ``L``) of the configurations behind a generic limit.
+TIGHT_CLOSURE = 1e-14
 
 
 def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
@@ -182,25 +270,33 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
              generic_motion: ScrewSystem | None = None,
              generic_limb_orders: Sequence[int] | None = None) -> Singularity:
     """Classify the configuration (module docstring)."""
+    generic = GenericOrders(generic_constraint_order, generic_motion,
+                            None if generic_limb_orders is None else tuple(generic_limb_orders))
     if generic_constraint_order is None:
-        generic_constraint_order, generic_motion, generic_limb_orders = generic_platform(
-            mech, state, tol)
-    generic_order = generic_constraint_order
-    limb_generic = generic_limb_orders
+        generic = generic_platform(mech, state, tol)
+    generic_order = generic.generic_constraint_order
+    limb_generic = generic.generic_limb_orders
     scale = mech.scale(state)
-    texts, motions, lost = [], [], []
+    texts, lost = [], []
+    gained: tuple[Screw, ...] = ()
+    unc: tuple[Screw, ...] = ()
+    here = mobility.platform_motion
     # Constraint singularity.
     k_stack = constraint_stack([lb.constraint for lb in mobility.limbs])
     cs_index = ratio_index(k_stack, generic_order)
     cs = mobility.constraint_order < generic_order
+    limit = None
     if cs:
-        if generic_motion is None:
-            generic_motion = generic_platform(mech, state, tol).generic_motion
-        gained = _gained(mobility.platform_motion, generic_motion)
-        motions += gained
+        if generic.generic_motion is None or generic.nearby is None:
+            found = generic_platform(mech, state, tol)
+            if found.generic_constraint_order == generic_order:
+                generic = found._replace(generic_limb_orders=limb_generic)
+        limit = generic_limit(mech, state, here, generic, tol)
+        gained = quotient_representatives(here, limit)
+        beyond = "" if limit is None else f" beyond its generic motion ({limit.name('twist')})"
         texts.append(f"constraint singularity: the platform constraint order drops from"
-                     f" {generic_order} to {mobility.constraint_order}; the platform gains "
-                     + "; ".join(describe_screw(g, "twist", mech.length) for g in gained))
+                     f" {generic_order} to {mobility.constraint_order}; the platform gains"
+                     f"{beyond}: " + _describe(gained, here, mech.length))
     losing = []
     limb_indices: tuple[float, ...] = ()
     if limb_generic is not None:
@@ -232,38 +328,63 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
                    "actuators " + ", ".join(lost) + " cannot move the platform independently")
             texts.append(f"inverse kinematic singularity: {who} (elimination screw reciprocal"
                          " to the joint screw: the limb has lost a motion)")
-        pc = mobility.platform_constraint.rescaled(scale)
+        at_limit = cs and limit is not None
+        c_rows = (limit.reciprocal() if at_limit else mobility.platform_constraint
+                  ).rescaled(scale).normalised_basis
         perps = act.canonical[np.linalg.norm(act.canonical, axis=1) > 0]
-        arr = np.vstack([pc.normalised_basis, perps])
-        indices["direct"] = ratio_index(arr, min(6, arr.shape[0]))
-        locked = mobility.locked_dof or 0
-        allowed = max(0, mobility.dof - n_act)
-        if locked > allowed:
+        clear = bool(np.all(np.asarray(trans) > MARGIN_FACTOR * tol)) and perps.shape[0] > 0
+        index, flag = direct_decision(c_rows[None], perps[None], np.array([clear]),
+                                      np.array([mobility.locked_dof or 0]),
+                                      np.array([mobility.dof]), generic_dof, n_act, tol,
+                                      np.array([at_limit]))
+        indices["direct"] = float(index[0])
+        if flag[0]:
             dks = True
-            lm = mobility.locked_motion
-            unc = list(lm.interpretable_basis()) if lm is not None else []
-            motions += unc
+            allowed = max(0, (generic_dof if at_limit else mobility.dof) - n_act)
+            unc = _uncontrolled(mech, state, mobility, act, generic, c_rows, perps,
+                                clear and at_limit, allowed, scale, tol)
             texts.append("direct kinematic singularity: with the actuators locked the platform"
-                         " can still move: "
-                         + "; ".join(describe_screw(u, "twist", mech.length) for u in unc))
+                         " can still move" + (" (within its generic motion)" if cs else "")
+                         + ": " + _describe(unc, mobility.platform_motion, mech.length))
         if under:
             texts.append(f"under-actuated: {n_act} actuators for {generic_dof} DOF"
                          f" ({generic_dof - n_act} motion(s) uncontrolled by design)")
     text = "; ".join(texts) if texts else "no singularity"
-    return Singularity(iks, dks, cs, under, indices, generic_order, tuple(motions),
-                       tuple(lost), text, mech.length, limb_indices)
+    return Singularity(iks, dks, cs, under, indices, generic_order, gained + unc,
+                       tuple(lost), text, mech.length, limb_indices, gained, unc, limit)
 
 
-def _gained(here: ScrewSystem, generic: ScrewSystem | None) -> list[Screw]:
-    """Motions of ``here`` outside the nearby generic motion system."""
-    if generic is None or generic.order >= here.order:
-        return list(here.interpretable_basis())
-    b = here.normalised_basis
-    g = generic.normalised_basis
-    resid = b - (b @ g.T) @ g
-    _, _, vt = np.linalg.svd(resid, full_matrices=False)
-    extra = vt[: here.order - generic.order]
-    extra = extra - (extra @ g.T) @ g  # keep inside `here`, away from `generic`
-    extra = (extra @ b.T) @ b
-    sys_ = ScrewSystem.from_normalised_rows(extra, here.scale, here.tol)
-    return list(sys_.interpretable_basis())
+def _describe(screws: Sequence[Screw], system: ScrewSystem, length: float) -> str:
+    """The screws as twists, each axis point nearest the common point of ``system``'s lines."""
+    ref = reference_point(system)
+    return "; ".join(describe_screw(sc, "twist", length, reference=ref) for sc in screws)
+
+
+def _uncontrolled(mech: Mechanism, state: Configuration, mobility: MobilityResult,
+                  act: Actuation, generic: GenericOrders, c_rows: np.ndarray,
+                  perps: np.ndarray, at_limit: bool, allowed: int, scale, tol: float
+                  ) -> tuple[Screw, ...]:
+    """The locked motion beyond the allowance: one simplest screw per uncontrolled freedom.
+
+    The locked motion within the generic motion (reciprocal of the generic constraint and the
+    elimination screws; the velocity-closure locked motion where an actuator does not transmit
+    clearly), modulo the limit of the nearby locked motion when under-actuation allows some.
+    """
+    if at_limit:
+        rows = np.vstack([c_rows, perps])
+        # √tol: the generic limit's accuracy (urdfscrew.direct_decision)
+        locked = ScrewSystem(scale.denormalise(rows), tol=np.sqrt(tol), scale=scale).reciprocal()
+    elif mobility.locked_motion is not None:
+        locked = mobility.locked_motion
+    else:
+        return ()
+    allowed_sys = None
+    if allowed > 0:
+        if generic.nearby is None:
+            generic = generic_platform(mech, state, tol)
+        if generic.nearby is not None:
+            far = mech.body_motion(generic.nearby, mech.graph.platform, tol=tol,
+                                   locked=act.actuators)
+            if far.order == allowed:
+                allowed_sys = limit_subsystem(locked, allowed, [far])
+    return quotient_representatives(locked, allowed_sys)
