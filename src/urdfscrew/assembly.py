@@ -34,7 +34,7 @@ from .errors import AssemblyError, UsageError
 from .loop_joints import EQUATIONS, residual_and_jacobian
 from .mechanism import Configuration, Mechanism
 from .mechanism_format import MAX_COORDINATE, LoopJointSpec
-from .poses import RANK_TOL, PoseGoal, deviation_message, free_coordinates
+from .poses import RANK_TOL, PoseGoal, deviation_message, free_chart
 from .poses import pose_se3 as pose_se3  # re-exported: where it used to live
 
 #: Default closure tolerance, relative to the characteristic length.
@@ -176,18 +176,16 @@ class PoseStep:
 
 
 def _damped_pinv(a: np.ndarray, mu: float, rank_tol: float) -> np.ndarray:
-    """Shape (n, m): the damped pseudo-inverse ``a⁺``.
+    """Shape (n, m): the damped pseudo-inverse ``a⁺`` of a wide ``a`` (m ≤ 6 rows).
 
-    On the singular values above ``rank_tol`` times the largest, damped by ``mu`` times the
-    largest squared (at least ``mu``).
+    On the eigenvalues of ``a aᵀ`` above ``rank_tol²`` times the largest, each damped by
+    ``mu`` times the largest (at least ``mu``).
     """
-    if a.size == 0:
-        return np.zeros((a.shape[1], a.shape[0]))
-    u, s, vt = np.linalg.svd(a, full_matrices=False)
-    smax = float(s[0]) if s.size else 0.0
-    r = int(np.sum(s > rank_tol * smax)) if smax > 0.0 else 0
-    inv = s[:r] / (s[:r] ** 2 + mu * max(1.0, smax ** 2))
-    return vt[:r].T @ (inv[:, None] * u[:, :r].T)
+    w, u = np.linalg.eigh(a @ a.T)
+    top = float(w[-1]) if w.size else 0.0
+    keep = w > rank_tol ** 2 * top if top > 0.0 else np.zeros(w.size, bool)
+    inv = 1.0 / (w[keep] + mu * max(1.0, top))
+    return a.T @ (u[:, keep] * inv) @ u[:, keep].T
 
 
 def prioritised_step(jc: np.ndarray, g: np.ndarray, mu: float,
@@ -196,10 +194,12 @@ def prioritised_step(jc: np.ndarray, g: np.ndarray, mu: float,
     """The step that closes the loops first and drives the free pose coordinates within them.
 
     With the damped minimum-norm closure step ``Δc = −Jc⁺ c`` and ``Z`` an orthonormal basis of
-    the closure Jacobian's null space (singular values below :data:`NULL_TOL` times the largest),
-    the pose rows ``A = G Z`` give the free coordinates ``F``; the step is
-    ``Δ = Δc − Z A_F⁺ (d_F + G_F Δc)`` (``⁺``: damped by ``mu`` relative to the largest squared
-    singular value). The blocked coordinates are not driven: their value follows.
+    the closure Jacobian's null space (singular values below :data:`NULL_TOL` times the largest:
+    an exact null space, so the pose step keeps the loops closed to first order), the pose rows
+    ``A = G Z`` give the free coordinates ``F``; the step is
+    ``Δ = Δc − Z A_F⁺ (d_F + G_F Δc)`` (``⁺``: damped by ``mu`` relative to the mean squared
+    singular value, as in :func:`assemble`). The blocked coordinates are not driven: their
+    value follows.
 
     Args:
         jc: shape (m, n), closure Jacobian in reduced rates.
@@ -214,14 +214,18 @@ def prioritised_step(jc: np.ndarray, g: np.ndarray, mu: float,
         u, s, vt = np.linalg.svd(jc, full_matrices=True)
         smax = float(s[0]) if s.size else 0.0
         r = int(np.sum(s > NULL_TOL * smax)) if smax > 0.0 else 0
-        inv = s[:r] / (s[:r] ** 2 + mu * max(1.0, smax ** 2))
+        inv = s[:r] / (s[:r] ** 2 + mu * max(1.0, float(np.mean(s ** 2))))
         pc = vt[:r].T @ (inv[:, None] * u[:, :r].T)
         z = vt[r:].T
     else:
         pc, z = np.zeros((n, 0)), np.eye(n)
     a = g @ z
-    free = tuple(range(6)) if least_squares else free_coordinates(a, previous)
-    za = z @ _damped_pinv(a[list(free)], mu, RANK_TOL)
+    if least_squares:
+        free = tuple(range(6))
+        za = z @ _damped_pinv(a, mu, RANK_TOL)
+    else:
+        free, a_pinv = free_chart(a, previous, mu)
+        za = z @ a_pinv
     op = np.hstack([-(pc - za @ (g[list(free)] @ pc)), -za])
     return PoseStep(op, free)
 

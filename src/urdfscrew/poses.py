@@ -144,8 +144,9 @@ def free_coordinates(tangent: np.ndarray, previous: Sequence[int] | None = None
             closure's null space).
         previous: the free coordinates chosen at a nearby configuration. They are kept while
             they still parametrise the motion (the smallest singular value of their rows of the
-            orthonormal tangent basis at least 0.1), and also when the rank dropped (near a
-            singularity), so that they do not flicker along a path.
+            orthonormal tangent basis at least 0.1, checked through the Frobenius norm of the
+            inverse), and also when the rank dropped (near a singularity), so that they do not
+            flicker along a path.
 
     Returns:
         Indices into the six coordinates, increasing: as many as the rank of ``tangent``
@@ -153,28 +154,51 @@ def free_coordinates(tangent: np.ndarray, previous: Sequence[int] | None = None
         coordinate whose row of the orthonormal tangent basis is longest (after removing the
         chosen ones) first.
     """
-    if tangent.size == 0:
-        return () if previous is None else tuple(previous)
-    u, s, _ = np.linalg.svd(tangent, full_matrices=False)
-    rank = int(np.sum(s > RANK_TOL * s[0])) if s.size and s[0] > 0.0 else 0
-    basis = u[:, :rank]
+    return free_chart(tangent, previous)[0]
+
+
+def free_chart(tangent: np.ndarray, previous: Sequence[int] | None = None, mu: float = 0.0
+               ) -> tuple[tuple[int, ...], np.ndarray]:
+    """:func:`free_coordinates` and the damped pseudo-inverse of their rows of ``tangent``.
+
+    The orthonormal tangent basis comes from the eigenvectors of ``T Tᵀ`` (6 × 6: cheaper
+    than a singular value decomposition of ``T``).
+
+    Returns:
+        ``(free, pinv)``: ``pinv = T_Fᵀ (T_F T_Fᵀ + δ I)⁻¹``, shape (k, len(free)), with
+        ``δ = mu`` times the mean squared singular value of ``T_F`` (at least ``mu``).
+    """
+    k = tangent.shape[1]
+    gram = tangent @ tangent.T
+    w, vecs = np.linalg.eigh(gram)  # ascending
+    top = float(w[-1]) if w.size else 0.0
+    rank = int(np.sum(w > RANK_TOL ** 2 * top)) if top > 0.0 else 0
+    basis = vecs[:, w.size - rank:]
+    free: tuple[int, ...] | None = None
     if previous is not None:
-        prev = list(previous)
+        prev = tuple(previous)
         if len(prev) > rank:
-            return tuple(prev)
-        if len(prev) == rank and (rank == 0 or np.linalg.svd(basis[prev],
-                                                             compute_uv=False)[-1] >= 0.1):
-            return tuple(prev)
-    rows = basis.copy()
-    chosen: list[int] = []
-    for _ in range(rank):
-        norms = np.linalg.norm(rows, axis=1)
-        norms[chosen] = -1.0
-        i = int(np.argmax(norms))
-        chosen.append(i)
-        v = rows[i] / np.linalg.norm(rows[i])
-        rows -= np.outer(rows @ v, v)
-    return tuple(sorted(chosen))
+            free = prev
+        elif len(prev) == rank and (rank == 0 or np.linalg.norm(
+                np.linalg.inv(basis[list(prev)])) <= 10.0):
+            free = prev
+    if free is None:  # greedy = pivoted Cholesky of the leverage matrix B Bᵀ
+        lev = basis @ basis.T
+        chosen: list[int] = []
+        for _ in range(rank):
+            diag = lev.diagonal().copy()
+            diag[chosen] = -1.0
+            i = int(np.argmax(diag))
+            chosen.append(i)
+            col = lev[:, i] / np.sqrt(lev[i, i])
+            lev = lev - np.outer(col, col)
+        free = tuple(sorted(chosen))
+    if not free:
+        return free, np.zeros((k, 0))
+    idx = list(free)
+    sub = gram[idx][:, idx]
+    damp = mu * max(1.0, float(np.trace(sub)) / len(idx))
+    return free, np.linalg.solve(sub + damp * np.eye(len(idx)), tangent[idx]).T
 
 
 def _join(words: Sequence[str]) -> str:
