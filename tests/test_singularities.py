@@ -414,3 +414,176 @@ def test_rigid_motion_moves_the_example8_rotation_axis():
     assert s.direct is True
     assert is_line_through(s.motions[0].vector, T.translation, T.rotation @ Z,
                            length=mech.length, tol=1e-7)
+
+
+# --------------------------------------------------------------------------------------------
+# Gained and uncontrolled motions are quotients (issue 12, item 8)
+# --------------------------------------------------------------------------------------------
+# A 3-UPU spherical wrist, built inline. Limb i (azimuth th_i, radial u_i, tangent t_i = z × u_i):
+# base U centre B_i = rb u_i, first axis along B_i -> O (O = (0, 0, h0), the wrist centre), second
+# axis t_i; P along B_i -> A_i (A_i = rp u_i + hA z); platform U at A_i, first axis t_i (parallel to
+# the base U's second axis), second axis along A_i -> O. The two parallel axes and the P (⊥ them)
+# form a planar chain, so the limb's constraint is the force parallel to t_i that meets both
+# axes through O: the force through O along t_i (it meets the t_i axes at infinity). Three forces
+# through O in independent directions: the platform turns about O (3 rotations).
+# At the drawn configuration all three t_i are horizontal: the forces are a planar pencil
+# through O in the plane z = h0 (a 2-system), so the platform gains what is reciprocal to the
+# pencil and outside the rotations about O: the translation along z (a couple ⊥ the plane is
+# reciprocal to every force in it; no rotation about O is missing). With the legs (P) locked,
+# each limb also resists the force along its leg (the line through B_i and A_i meets all four U
+# axes). Every leg lies in the vertical plane of u_i and z, which contains the vertical through
+# O: each leg line meets it (or is parallel), and so does every force through O. So the
+# rotation about the vertical through O, a motion the wrist always has, is left free by the
+# locked legs: a DKS, coinciding with the CS.
+WRIST = {"rb": 0.3, "h0": 0.3, "rp": 0.15, "hA": 0.35}
+
+
+def wrist_urdf() -> str:
+    from urdf_builders import joint, link, loop_joint, robot
+
+    def v(x):
+        return " ".join(repr(float(c)) for c in x)
+
+    def unit(x):
+        return np.asarray(x, dtype=float) / np.linalg.norm(x)
+
+    rb, h0, rp, ha = WRIST["rb"], WRIST["h0"], WRIST["rp"], WRIST["hA"]
+    o = h0 * Z
+    parts = [link("base"), link("platform"), '<mechanism base="base" platform="platform"/>']
+    for i, th in enumerate(TH, start=1):
+        u = np.array([np.cos(th), np.sin(th), 0.0])
+        t = np.cross(Z, u)
+        b, a = rb * u, rp * u + ha * Z
+        parts += [link(f"l{i}a"), link(f"l{i}lo"), link(f"l{i}up"),
+                  joint(f"Ub{i}_1", "revolute", "base", f"l{i}a", xyz=v(b), axis=v(unit(o - b))),
+                  joint(f"Ub{i}_2", "revolute", f"l{i}a", f"l{i}lo", axis=v(t)),
+                  joint(f"P{i}", "prismatic", f"l{i}lo", f"l{i}up", axis=v(unit(a - b))),
+                  f'<actuator joint="P{i}"/>']
+        if i == 1:  # limb 1 carries the platform (frame at O, world-aligned)
+            parts += [link("l1b"), link("l1tip"),
+                      joint("Up1_1", "revolute", "l1up", "l1b", xyz=v(a - b), axis=v(t)),
+                      joint("Up1_2", "revolute", "l1b", "l1tip", axis=v(unit(o - a))),
+                      joint("mount", "fixed", "l1tip", "platform", xyz=v(o - a))]
+        else:
+            parts.append(loop_joint(f"Up{i}", "universal", f"l{i}up", "platform",
+                                    xyz1=v(a - b), xyz2=v(a - o), axis=v(t),
+                                    axis2=v(unit(o - a))))
+    return robot(*parts, name="upu_wrist")
+
+
+@pytest.fixture(scope="module")
+def wrist():
+    mech = us.Mechanism.from_urdf_string(wrist_urdf())
+    return mech, us.analyse(mech, finite=False)
+
+
+def test_wrist_constraint_singularity_gains_the_vertical_translation(wrist):
+    mech, a = wrist
+    o = WRIST["h0"] * Z
+    s = a.singularity
+    assert a.mobility.dof == 4 and s.generic_constraint_order == 3
+    assert s.constraint is True
+    # The generic motion (its limit here): the three rotations about O.
+    assert s.generic_motion is not None and s.generic_motion.order == 3
+    for e in np.eye(3):
+        assert s.generic_motion.contains(line(e, o))
+    # Gained: the translation along z, not a rotation the wrist already has.
+    assert len(s.gained) == 1
+    assert s.gained[0].kind == "couple"
+    assert same_screw(s.gained[0].vector, couple(Z), tol=1e-9)
+    assert s.motions[0] is s.gained[0]
+    assert "gains" in s.text and "translation along (0, 0, 1)" in s.text
+
+
+def test_wrist_direct_singularity_coincides_with_the_constraint_singularity(wrist):
+    mech, a = wrist
+    o = WRIST["h0"] * Z
+    s = a.singularity
+    assert s.direct is True
+    assert s.indices["direct"] < 1e-9
+    assert len(s.uncontrolled) == 1
+    assert is_line_through(s.uncontrolled[0].vector, o, Z, length=mech.length, tol=1e-9)
+    assert s.motions == s.gained + s.uncontrolled
+    # The locked motion here is that rotation too (5 independent wrenches: the pencil and the
+    # three legs), and it lies in the generic motion: a motion the wrist normally has.
+    assert a.mobility.locked_dof == 1
+    assert s.generic_motion.contains(s.uncontrolled[0].vector)
+
+
+def test_wrist_direct_index_goes_to_zero_at_the_cs_point(wrist):
+    # Turning the platform about the vertical through O by δ (the spherical mode) turns each
+    # platform U out of its leg plane, so the legs no longer meet the vertical: away from the
+    # DKS (and the CS). The index grows linearly from 0, with no jump at the CS point (where it
+    # was 0.43 when the decision used the constraint order here). (Turning about a horizontal
+    # axis instead keeps every first base-U angle 0, the forces horizontal: still CS and DKS.)
+    mech, a = wrist
+    assert a.singularity.indices["direct"] < 1e-9  # at the CS point itself
+    ratios = []
+    for delta in (1e-2, 1e-3, 1e-4):
+        st = mech.assemble(pose=[0, 0, WRIST["h0"], 0, 0, delta])
+        s = us.analyse(mech, st, finite=False).singularity
+        assert s.constraint is False and s.direct is False
+        ratios.append(s.indices["direct"] / delta)
+    assert max(ratios) / min(ratios) < 1.05
+
+
+def test_wrist_lie_closure_at_the_singular_configuration_is_not_called_parasitic(wrist, tmp_path,
+                                                                                 capsys):
+    # Rotations about O and the translation along z: [rotation about x, translation z] is the
+    # translation along x × z = −y, not in the system; the failure comes from the gained motion.
+    mech, a = wrist
+    assert a.mobility.lie_closed is False
+    assert a.lie_reason == "singular"
+    assert a.to_dict()["mobility"]["lie_reason"] == "singular"
+    from urdfscrew.cli import main
+
+    path = tmp_path / "wrist.urdf"
+    path.write_text(wrist_urdf())
+    assert main(["analyse", str(path), "--no-finite"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "Lie closed: no, at a singular configuration" in out
+    assert "parasitic motion)" not in out
+
+
+def test_generic_3rps_lie_failure_is_parasitic(rps):
+    a = us.analyse(rps, finite=False)
+    assert a.singularity.constraint is False and a.mobility.lie_closed is False
+    assert a.lie_reason == "parasitic"
+    assert us.analyse(us.load("3upu"), finite=False).lie_reason is None  # Schoenflies: closed
+
+
+def test_example10_gained_motion_is_a_rotation_about_a_line_through_p0(rps, upside_down):
+    # Hand derivation. Constraint lines f_i = (t_i ; A_i × t_i), all through P0 = (p, h) in the
+    # plane z = h, with A_i − P0 = −(p · t_i) t_i. Here: H = {lines through P0} ⊕ {translation z}
+    # (reciprocal to the pencil). The generic 3-system always holds the translation along z
+    # (every constraint force is horizontal), so no translation is gained: the gained freedom
+    # is a rotation about a line through P0. Which one: with Σ f_i = 0 here (Σ t_i = 0), the
+    # nearby constraint systems tend to the pencil plus the couple μ = Σ Ȧ_i × t_i, so the
+    # generic motion tends to M* = {x in H : s · μ = 0}. Along a generic motion, a rotation
+    # about the horizontal line through P0 with direction a (plus Rz, Tz parts, which give
+    # nothing): Ȧ_i = a × (A_i − P0) = (p · t_i)(a · u_i) z, hence μ = Σ (p · t_i)(a · u_i) u_i
+    # (with z × t_i = −u_i). The motion must lie in M*: a · μ = Σ (p · t_i)(a · u_i)² = 0; with
+    # p = 2 rp (cos φ, sin φ), a = (cos α, sin α): Σ sin(φ − θ_i)(1 + cos 2(α − θ_i)) / 2 =
+    # (3/2) sin(φ + 2α) ⇒ α = −φ/2 or π/2 − φ/2. Two motion modes meet here, tilting about
+    # a_1 = (cos φ/2, −sin φ/2, 0) or a_2 = z × a_1; on mode j, M*_j = span{rotations about the
+    # lines through P0 along a_j and z, translation z}, and μ_j ⊥ a_j, z is along the other a.
+    # The simplest representative of the gained class (direction ⊥ the generic directions, zero
+    # pitch, through the common point P0): the rotation about the line through P0 along the
+    # other mode's tilt axis.
+    state, R, c, p0 = upside_down
+    phi = 0.3
+    a1 = np.array([np.cos(phi / 2), -np.sin(phi / 2), 0.0])
+    a2 = np.cross(Z, a1)
+    s = us.analyse(rps, state, finite=False).singularity
+    assert s.constraint is True and len(s.gained) == 1
+    g = s.motions[0]
+    assert g.kind == "line"
+    assert is_line_through(g.vector, p0, length=rps.length, tol=1e-6)
+    d = g.direction
+    along = [np.linalg.norm(np.cross(d, ax)) < 1e-6 for ax in (a1, a2)]
+    assert sum(along) == 1
+    mode_axis = a2 if along[0] else a1
+    gm = s.generic_motion
+    for x in (couple(Z), line(Z, p0), line(mode_axis, p0)):
+        assert gm.residual(x) < 1e-6
+    assert gm.residual(g.vector) > 0.5
