@@ -610,3 +610,13 @@ def test_sliding_revolute_frames_changes_no_order_index_or_reported_screw(model,
             np.testing.assert_array_equal(y, x, err_msg=f.name)
         else:
             assert y == x, f.name
+
+
+@pytest.mark.parametrize("model", [m for m in bundled_model_names()
+                                   if us.load(m).platform is not None])
+def test_batched_and_single_configuration_centres_agree(model, slid):
+    # one rule (decision_frame.decision_centres) for both paths
+    mech, _, states, _ = slid[model]
+    _, centres = BatchPlan(mech).gather(np.array([s.q for s in states]))
+    for state, c in zip(states, centres, strict=True):
+        np.testing.assert_allclose(c, mech.scale(state).centre, atol=1e-12 * mech.length)

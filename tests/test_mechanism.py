@@ -362,6 +362,20 @@ def test_characteristic_length_without_spread_between_the_axes():
     assert us.Mechanism.from_urdf_string(at_origin).length == 1.0
 
 
+def test_prismatic_only_chain_takes_centre_and_length_from_its_centres_of_mass():
+    # Couples carry no location: c is the anchor, the mean of the centres of mass 0 (base),
+    # (1,0,0) and (1,2,0) (links at their frames): (2/3, 2/3, 0); L is their RMS distance
+    # from it: sqrt((8/9 + 5/9 + 17/9) / 3) = sqrt(10/9).
+    text = robot(link("base"), link("a"), link("b"),
+                 joint("X", "prismatic", "base", "a", xyz="1 0 0", axis="1 0 0"),
+                 joint("Y", "prismatic", "a", "b", xyz="0 2 0", axis="0 1 0"))
+    mech = us.Mechanism.from_urdf_string(text)
+    np.testing.assert_allclose(mech.scale(mech.reference_q()).centre, [2 / 3, 2 / 3, 0],
+                               atol=1e-14)
+    assert mech.length == pytest.approx(np.sqrt(10 / 9))
+    assert mech.joint_centres(mech.reference_q()) == [None, None]
+
+
 def test_characteristic_length_of_a_spherical_mechanism_comes_from_its_centres_of_mass():
     # Agile Eye (models/agileeye/README.md): all nine axes through O, so c = O and the axes give
     # no length. Its bodies' centres of mass (each link's inertial at its frame, the frames at
