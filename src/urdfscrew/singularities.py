@@ -11,15 +11,28 @@
   0 as the singularity is approached, so the index is 0 at every IKS, with or without
   actuators. The per-limb values are in ``limb_indices``.
 - **DKS**: with the actuators locked the platform can still move beyond what under-actuation
-  explains: ``locked DOF > max(0, DOF − actuators)``. Index: ``σ_k / σ_1`` of the matrix of the
-  platform constraint's orthonormal basis and the canonical elimination screws ``Se⊥`` (normalised
-  frame), ``k = min(6, rows)``.
+  explains (:mod:`urdfscrew.direct_decision`, shared with the batch). Index: ``σ_k / σ_1`` of
+  the matrix of the platform constraint's orthonormal basis and the canonical elimination
+  screws ``Se⊥`` (normalised frame), ``k = min(6, rows)``. Away from a CS: ``locked DOF >
+  max(0, DOF − actuators)``. At a CS the DOF itself rises and the gained motion is free
+  whatever the actuators do; so there the platform constraint in that matrix is the
+  *generic* one (the reciprocal of the generic motion's limit, :func:`generic_limit`), and
+  the DKS is a locked motion *within the generic motion* beyond ``max(0, generic DOF −
+  actuators)``: motion spaces compared, not counts. The index is then continuous through the
+  CS point (0 where a DKS coincides with the CS, as at a 3-UPU wrist whose legs all meet the
+  vertical through its centre). Uncontrolled motions: that locked motion, modulo the limit of
+  the nearby locked motion where under-actuation allows some, as simplest screws.
 - **CS**: the platform constraint order drops below its generic value, so the platform gains
   motion with the actuators free. The generic value is the most common order (ties: the larger)
   at ``samples`` nearby assembled configurations (random steps of ``step`` rad, prismatic joints
-  scaled by ``L``, along the mechanism's first-order freedoms, from a fixed seed), or a value the
-  caller gives. Index: ``σ_g / σ_1`` of the stacked limb constraint bases
-  (normalised frame), ``g`` the generic order (0 at a CS).
+  scaled by ``L``, along the mechanism's first-order freedoms, from a fixed seed, closed by
+  Gauss–Newton in those scaled coordinates), or a value the caller gives. Index: ``σ_g / σ_1``
+  of the stacked limb constraint bases (normalised frame), ``g`` the generic order (0 at a CS).
+  Gained motions: the quotient of the motion here by the generic motion's limit here
+  (:func:`generic_limit`: where nearby configurations lie on different motion modes, the mode
+  whose motion system is Lie closed is preferred, else the first), one simplest screw per
+  gained freedom: a translation where one is gained, else a rotation about a line through the
+  common point of the lines here (:mod:`urdfscrew.motion_quotients`).
 - **Under-actuation** (fewer actuators than DOF) is reported as such, not as a singularity.
 
 Every index is unit-free and invariant under rigid motions: all are computed in the normalised
