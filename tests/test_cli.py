@@ -4,6 +4,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from urdfscrew.cli import main
 
 
@@ -46,3 +48,17 @@ def test_usage_errors_are_one_line_exit_2():
         lines = res.stderr.strip().splitlines()
         assert len(lines) == 1 and lines[0].startswith("urdfscrew: error:")
         assert "Traceback" not in res.stderr
+
+
+def test_pose_options_document_the_convention_and_the_deviation(capsys):
+    for cmd, opt in (("analyse", "--pose"), ("sweep", "--from-pose")):
+        with pytest.raises(SystemExit):
+            main([cmd, "--help"])
+        out = " ".join(capsys.readouterr().out.split())
+        assert opt in out
+        assert "URDF roll-pitch-yaw about the fixed axes x, y, z" in out
+        assert "R = Rz(yaw) Ry(pitch) Rx(roll)" in out and "1e-6 L" in out
+    # An 8-digit pose of the tilted 3-RPS: accepted, the deviation printed with the residual.
+    assert main(["analyse", "3rps", "--pose", "0.00172039", "0.00445752", "0.37", "0.3", "-0.2",
+                 "-0.03032588", "--no-finite"]) == 0
+    assert "pose deviation" in capsys.readouterr().out.splitlines()[0]
