@@ -20,10 +20,14 @@ the locked motion within the generic motion, and
   index, from the same matrix, goes to 0 as a DKS is approached along the generic mode, and
   is ~1e-9 at a DKS that coincides with the CS.
 
-Elsewhere, or without the limit (the batch, which has no nearby configurations; an actuator that
-does not transmit clearly, transmission ≤ ``100 × tol``), ``W`` holds the constraint here and
-DKS ⇔ locked DOF ``> max(0, DOF − actuators)`` (the two agree off a CS, where the locked DOF is
-``6 − rank W``).
+Elsewhere, or without the limit (an actuator that does not transmit clearly, transmission
+≤ ``100 × tol``), ``W`` holds the constraint here and DKS ⇔ locked DOF ``> max(0, DOF −
+actuators)`` (the two agree off a CS, where the locked DOF is ``6 − rank W``). The batch has no
+nearby configurations, so it decides with the constraint here everywhere: it agrees with
+:func:`urdfscrew.analyse` except at an exact CS (measure zero on a path; near one, the constraint
+here already tends to the generic limit, and so does the index). The limit is extrapolated from
+nearby configurations, so at an exact CS the index repeats to ~1e-7 (relative) near the world
+origin and ~1e-5 for a mechanism 1000 m away (rounding of the closure, amplified near the CS).
 """
 
 from __future__ import annotations
@@ -68,3 +72,4 @@ def direct_decision(constraint_rows: np.ndarray, perps: np.ndarray, clear: np.nd
     rank = np.where(top > 0, np.sum(sv > (thr * top)[:, None], axis=1), 0)
     within = (6 - rank) > max(0, generic_dof - n_act)
     return index, np.where(limit & np.asarray(clear, bool), within, old)
+

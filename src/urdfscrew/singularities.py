@@ -80,6 +80,8 @@ class Singularity:
         uncontrolled: the DKS part: one per locked freedom beyond what under-actuation allows.
         generic_motion: the generic motion's limit here (the system the gained motions are
             outside of), at a CS; else None.
+        findings: ``(kind, sentence)`` per finding, kind "inverse", "direct", "constraint" or
+            "underactuated": the sentences of ``text``.
     """
 
     inverse: bool
@@ -96,6 +98,7 @@ class Singularity:
     gained: tuple[Screw, ...] = ()
     uncontrolled: tuple[Screw, ...] = ()
     generic_motion: ScrewSystem | None = None
+    findings: tuple[tuple[str, str], ...] = ()
 
     def to_dict(self) -> dict:
         """JSON-ready form (the "singularity" key of ``analyse --json``)."""
@@ -264,11 +267,20 @@ def generic_limit(mech: Mechanism, state: Configuration, here: ScrewSystem,
 
 def _tight_motion(mech: Mechanism, q: np.ndarray, order: int, tol: float
                   ) -> ScrewSystem | None:
-    """The platform motion at ``q`` closed to ``1e-14 L``, if its constraint order is ``order``."""
+    """The platform motion at ``q`` closed tightly, if its constraint order is ``order``.
+
+    Closed to ``1e-14 L``, or to the first of ``1e-13 L`` ... ``1e-10 L`` reachable (the rounding
+    floor of the closure grows with the distance of the mechanism from the world origin).
+    """
     red, w = mech.rate_reduction(), coordinate_scales(mech)
-    try:
-        st = assemble(mech, _scaled_newton(mech, q, red, w), tol=TIGHT_CLOSURE)
-    except AssemblyError:
+    q = _scaled_newton(mech, q, red, w)
+    for closure in (TIGHT_CLOSURE, 1e-13, 1e-12, 1e-11, 1e-10):
+        try:
+            st = assemble(mech, q, tol=closure)
+            break
+        except AssemblyError:
+            continue
+    else:
         return None
     pc, _ = platform_constraint(mech, st, tol)
     return pc.reciprocal() if pc.order == order else None
@@ -307,9 +319,9 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
         limit = generic_limit(mech, state, here, generic, tol)
         gained = quotient_representatives(here, limit)
         beyond = "" if limit is None else f" beyond its generic motion ({limit.name('twist')})"
-        texts.append(f"constraint singularity: the platform constraint order drops from"
-                     f" {generic_order} to {mobility.constraint_order}; the platform gains"
-                     f"{beyond}: " + _describe(gained, here, mech.length))
+        texts.append(("constraint", f"constraint singularity: the platform constraint order"
+                      f" drops from {generic_order} to {mobility.constraint_order}, and the"
+                      f" platform gains{beyond}: " + _describe(gained, here, mech.length)))
     losing = []
     limb_indices: tuple[float, ...] = ()
     if limb_generic is not None:
@@ -325,7 +337,7 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
     iks = bool(losing)
     dks = False
     if losing:
-        texts.append("inverse kinematic singularity: " + "; ".join(losing))
+        texts.append(("inverse", "inverse kinematic singularity: " + "; ".join(losing)))
     indices = {"constraint": cs_index}
     if limb_indices:
         indices["inverse"] = min(limb_indices)
@@ -339,8 +351,8 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
             iks = True
             who = ("actuator " + lost[0] + " cannot move the platform" if len(lost) == 1 else
                    "actuators " + ", ".join(lost) + " cannot move the platform independently")
-            texts.append(f"inverse kinematic singularity: {who} (elimination screw reciprocal"
-                         " to the joint screw: the limb has lost a motion)")
+            texts.append(("inverse", f"inverse kinematic singularity: {who} (elimination"
+                          " screw reciprocal to the joint screw: the limb has lost a motion)"))
         at_limit = cs and limit is not None
         c_rows = (limit.reciprocal() if at_limit else mobility.platform_constraint
                   ).rescaled(scale).normalised_basis
@@ -356,15 +368,18 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
             allowed = max(0, (generic_dof if at_limit else mobility.dof) - n_act)
             unc = _uncontrolled(mech, state, mobility, act, generic, c_rows, perps,
                                 clear and at_limit, allowed, scale, tol)
-            texts.append("direct kinematic singularity: with the actuators locked the platform"
-                         " can still move" + (" (within its generic motion)" if cs else "")
-                         + ": " + _describe(unc, mobility.platform_motion, mech.length))
+            texts.append(("direct", "direct kinematic singularity: with the actuators locked"
+                          " the platform can still move"
+                          + (" (within its generic motion)" if cs else "")
+                          + ": " + _describe(unc, mobility.platform_motion, mech.length)))
         if under:
-            texts.append(f"under-actuated: {n_act} actuators for {generic_dof} DOF"
-                         f" ({generic_dof - n_act} motion(s) uncontrolled by design)")
-    text = "; ".join(texts) if texts else "no singularity"
+            texts.append(("underactuated", f"under-actuated: {n_act} actuators for"
+                          f" {generic_dof} DOF ({generic_dof - n_act} motion(s) uncontrolled"
+                          " by design)"))
+    text = "; ".join(t for _, t in texts) if texts else "no singularity"
     return Singularity(iks, dks, cs, under, indices, generic_order, gained + unc,
-                       tuple(lost), text, mech.length, limb_indices, gained, unc, limit)
+                       tuple(lost), text, mech.length, limb_indices, gained, unc, limit,
+                       tuple(texts))
 
 
 def _describe(screws: Sequence[Screw], system: ScrewSystem, length: float) -> str:
