@@ -299,20 +299,19 @@ def test_rrr_generic_constraint_order_at_an_iks_is_the_ordinary_one():
     assert s.generic_constraint_order == 3
 
 
-@pytest.mark.xfail(strict=True, reason="IKS missed when the stretched limb is reached by pose "
-                   "assembly: at a fold the closure residual 1e-10 L only fixes the elbow angle "
-                   "to ~sqrt(1e-10), so the transmission index is ~6e-6, far above tol 1e-9")
 def test_rrr_stretched_limb_reached_by_pose_assembly_is_an_iks():
     # The same configuration as above, assembled from the drawn pose by inverse kinematics. The
     # platform pose (−0.22, 0, 0) admits only the stretched limb 1 (|A_1 − B_1| = l1 + l2), so
     # this is the same IKS; the closure equations have a double root here, and a position
-    # residual ε leaves an elbow angle error δ with l δ² / 2 ≈ ε.
+    # residual ε leaves an elbow angle error δ with l δ² / 2 ≈ ε: assembly polishes the
+    # configuration onto the fold (urdfscrew.folds), where the index is 0 to round-off.
     mech = us.load("3rrr")
     x = float(rrr_stretched_args()["x"])
     state = mech.assemble(pose=[x, 0, 0, 0, 0, 0])
     s = us.analyse(mech, state, finite=False).singularity
     assert s.inverse is True
     assert s.lost == ("R1_base",)
+    assert s.indices["inverse"] < 1e-12
 
 
 def test_3upu_with_three_p_actuators_is_underactuated_not_singular():

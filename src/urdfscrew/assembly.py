@@ -25,7 +25,7 @@ Beyond it, :class:`~urdfscrew.errors.AssemblyError` names the coordinates that a
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
@@ -398,7 +398,11 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
     red = mech.rate_reduction(held)
     thresh = tol * mech.length
     if pose is not None:
-        return _reach_pose(mech, q0, PoseGoal.of(pose), red, thresh, pose_tol, max_iter)
+        goal = PoseGoal.of(pose)
+        done = _reach_pose(mech, q0, goal, red, thresh, pose_tol, max_iter)
+        if done.pose_deviation is not None and done.pose_deviation <= thresh:
+            done = _at_fold(mech, done, held, goal.se3, tol)
+        return done
     eq = closure_equations(mech, q0)
     err = float(np.abs(eq.residual).max(initial=0.0))
     mu, it = 1e-12, 0
@@ -432,4 +436,21 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
             f"{mech.name}: cannot close loop '{worst}': residual {err:.3g} after {it} iterations"
             f" (tolerance {thresh:.3g}); the loop may be unreachable for these values",
             residuals, it)
-    return Configuration(q0.copy(), err, residuals, it)
+    done = Configuration(q0.copy(), err, residuals, it)
+    return _at_fold(mech, done, held, None, tol) if held else done
+
+
+def _at_fold(mech: Mechanism, done: Configuration, held: Sequence[str], target: pin.SE3 | None,
+             tol: float) -> Configuration:
+    """``done`` moved onto the fold it converged next to, if its target lies on one.
+
+    With joints held or a pose driven, a target on a fold (a double root of the closure) is
+    reached by Newton only to ``√(tol)``: :func:`urdfscrew.folds.polish_fold` locates the fold
+    to machine precision, so the singularity there reads as one. Elsewhere ``done`` is kept.
+    """
+    from .folds import polish_fold
+
+    polished = polish_fold(mech, done.q, held, target, tol)
+    if polished is None:
+        return done
+    return replace(polished, iterations=done.iterations, pose_deviation=done.pose_deviation)

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .analysis import Analysis, analyse
+from .assembly import ASSEMBLY_TOL
 from .batch import BatchPlan, BatchResult
 from .errors import AssemblyError
 from .folds import polish_fold
@@ -274,11 +275,20 @@ def _onset(probe: _Probe, key: str, lo: float, hi: float, st_lo: Configuration,
 
 def _boundary(probe: _Probe, lo: float, hi: float, st_lo: Configuration, t_tol: float
               ) -> tuple[float, Configuration, float]:
-    """Bisect to the last point of ``[lo, hi)`` that assembles (``lo`` does, ``hi`` not)."""
+    """Bisect to the last point of ``[lo, hi)`` that assembles (``lo`` does, ``hi`` not).
+
+    A pose a hair beyond the reach is met in the least-squares sense (deviation up to the pose
+    tolerance): past the boundary the deviation grows with the distance, so a point counts as
+    reached only while its deviation stays that of ``lo`` (plus the closure tolerance).
+    """
+    def dev(st: Configuration) -> float:
+        return 0.0 if st.pose_deviation is None else float(st.pose_deviation)
+
+    limit = ASSEMBLY_TOL * probe.mech.length + 2.0 * dev(st_lo)
     while hi - lo > t_tol:
         mid = 0.5 * (lo + hi)
         st = probe.state(mid, st_lo.q)
-        if st is None:
+        if st is None or dev(st) > limit:
             hi = mid
         else:
             lo, st_lo = mid, st
