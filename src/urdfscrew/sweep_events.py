@@ -217,6 +217,23 @@ def _describe(probe: _Probe, key: str, kind: str, t: float, st: Configuration, a
                       probe.mech.length, float(accuracy), boundary, float(dtol))
 
 
+def _describe_all(probe: _Probe, key: str, t: float, st: Configuration, a: Analysis,
+                  accuracy: float, zero_tol: float) -> list[SweepEvent]:
+    """The event of kind ``key`` at ``t``, and of every other kind whose flag is on there.
+
+    A singularity of another kind can coincide with this one (a DKS at a CS point, an IKS and a
+    DKS at a combined singularity) while the samples around it, on either side, show only one:
+    the analysis at the located point is the authority.
+    """
+    out = []
+    for other, kind in KINDS.items():
+        if other == key or getattr(a.singularity, other):
+            ev = _describe(probe, other, kind, t, st, a, accuracy, False, zero_tol)
+            if ev is not None:
+                out.append(ev)
+    return out
+
+
 def kind_text(sing: object, key: str) -> str:
     """The finding of kind ``key`` in a singularity's text (its sentences of that kind)."""
     findings = getattr(sing, "findings", ())
@@ -322,7 +339,7 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
                 return
         events.append(ev)
 
-    for key, kind in KINDS.items():
+    for key in KINDS:
         idx, flag = series[f"index_{key}"], series[key]
 
         def on(i: int, flag=flag) -> bool:
@@ -345,24 +362,27 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
             if not refine or (starts and not prev_ok and not dip):
                 got = probe.analysis(float(ts[i]), st_i.q)
                 if got is not None:
-                    add(_describe(probe, key, kind, float(ts[i]), got[0], got[1], 0.0, False,
-                                  zero_tol))
+                    for ev in _describe_all(probe, key, float(ts[i]), got[0], got[1], 0.0,
+                                            zero_tol):
+                        add(ev)
                 continue
             if starts and prev_ok and i + 1 < n and on(i + 1):
                 st_prev = states[i - 1]
                 assert st_prev is not None
                 hit = _onset(probe, key, float(ts[i - 1]), float(ts[i]), st_prev, t_tol)
                 if hit is not None:
-                    add(_describe(probe, key, kind, hit[0], hit[1], hit[2], hit[3], False,
-                                  zero_tol))
+                    for ev in _describe_all(probe, key, hit[0], hit[1], hit[2], hit[3],
+                                            zero_tol):
+                        add(ev)
                 continue
             lo = float(ts[i - 1]) if prev_ok else float(ts[i])
             hi = float(ts[i + 1]) if i + 1 < n else float(ts[i])
             if hi <= lo:
                 got = probe.analysis(float(ts[i]), st_i.q)
                 if got is not None:
-                    add(_describe(probe, key, kind, float(ts[i]), got[0], got[1], 0.0, False,
-                                  zero_tol))
+                    for ev in _describe_all(probe, key, float(ts[i]), got[0], got[1], 0.0,
+                                            zero_tol):
+                        add(ev)
                 continue
             f = probe.index(key, st_i.q)
             t_star, val = golden_section(f, lo, hi, t_tol)
@@ -370,8 +390,9 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
                 t_star = _centre_of_floor(f, lo, t_star, hi, tol, t_tol)
             got = probe.analysis(t_star, st_i.q)
             if got is not None:
-                add(_describe(probe, key, kind, t_star, got[0], got[1], 0.5 * t_tol, False,
-                              zero_tol))
+                for ev in _describe_all(probe, key, t_star, got[0], got[1], 0.5 * t_tol,
+                                        zero_tol):
+                    add(ev)
     # Leaving the reachable set: an assembled sample followed by a failed one.
     for i in range(n - 1):
         if ok[i] and not ok[i + 1]:
