@@ -227,3 +227,27 @@ def test_refined_events_are_described_at_the_singular_point():
         a = us.analyse(mech, us.Configuration(e.q, 0.0), tol=e.describe_tol, finite=False)
         assert getattr(a.singularity, key[e.kind]) is True
         assert e.t == pytest.approx((math.pi / 2 - lo) / (hi - lo), abs=1e-7)
+
+
+def test_dks_coinciding_with_a_cs_is_reported_by_a_sweep():
+    # The 3-UPU spherical wrist of tests/test_singularities.py at its drawn configuration: every
+    # leg line meets the vertical through O (DKS: with the legs locked the platform turns about
+    # it) and the constraint forces are horizontal (CS: the vertical translation is gained).
+    # Turning about the vertical (yaw) leaves both; the path crosses yaw = 0 at t* = 0.2 / 0.45.
+    from test_singularities import WRIST, wrist_urdf
+
+    mech = us.Mechanism.from_urdf_string(wrist_urdf())
+    h = WRIST["h0"]
+    res = us.sweep(mech, us.linear_path("pose", [0, 0, h, 0, 0, -0.2], [0, 0, h, 0, 0, 0.25], 9))
+    t_star = 0.2 / 0.45
+    by = {e.kind: e for e in res.events}
+    assert sorted(by) == ["CS", "DKS"]
+    assert abs(by["CS"].t - t_star) < 1e-8 and abs(by["DKS"].t - t_star) < 1e-8
+    (gained,) = by["CS"].motions  # the translation along z
+    assert np.allclose(gained.vector[:3], 0, atol=1e-9)
+    assert abs(abs(gained.vector[5]) - 1.0) < 1e-6
+    (turn,) = by["DKS"].motions  # the rotation about the vertical through O = (0, 0, h)
+    s = turn.vector[:3] / np.linalg.norm(turn.vector[:3])
+    assert abs(abs(s[2]) - 1.0) < 1e-6
+    foot = np.cross(turn.vector[:3], turn.vector[3:]) / (turn.vector[:3] @ turn.vector[:3])
+    assert np.linalg.norm(foot[:2]) < 1e-6

@@ -212,7 +212,8 @@ def _describe(probe: _Probe, key: str, kind: str, t: float, st: Configuration, a
     text = kind_text(sing, key)
     if boundary:
         text += "; the path leaves the reachable set here: the samples beyond cannot be assembled"
-    motions = sing.motions if key != "inverse" else ()
+    motions = {"constraint": getattr(sing, "gained", sing.motions),
+               "direct": getattr(sing, "uncontrolled", sing.motions)}.get(key, ())
     return SweepEvent(kind, float(t), st.q.copy(), val, tuple(motions), text,
                       probe.mech.length, float(accuracy), boundary, float(dtol))
 
