@@ -271,8 +271,12 @@ def _centre_of_floor(f: Callable[[float], float], lo: float, t: float, hi: float
 
 
 def _onset(probe: _Probe, key: str, lo: float, hi: float, st_lo: Configuration,
-           t_tol: float) -> tuple[float, Configuration, Analysis, float] | None:
-    """Bisect to where the flag ``key`` switches on in ``(lo, hi]`` (on at ``hi``)."""
+           t_tol: float) -> tuple[float, np.ndarray, float] | None:
+    """Bisect to where the flag ``key`` switches on in ``(lo, hi]`` (on at ``hi``).
+
+    Returns:
+        (t where it is on, a guess there, the half-width of the last bracket), or None.
+    """
     guess = st_lo.q
     while hi - lo > t_tol:
         mid = 0.5 * (lo + hi)
@@ -285,10 +289,7 @@ def _onset(probe: _Probe, key: str, lo: float, hi: float, st_lo: Configuration,
             hi = mid
         else:
             lo, guess = mid, st.q
-    found = probe.analysis(hi, guess)
-    if found is None:
-        return None
-    return hi, found[0], found[1], 0.5 * (hi - lo)
+    return hi, guess, 0.5 * (hi - lo)
 
 
 def _boundary(probe: _Probe, lo: float, hi: float, st_lo: Configuration, t_tol: float
@@ -360,38 +361,26 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
             st_i = states[i]
             assert st_i is not None
             prev_ok = i > 0 and ok[i - 1]
+            where: tuple[float, np.ndarray, float] | None  # (t, guess, accuracy)
             if not refine or (starts and not prev_ok and not dip):
-                got = probe.analysis(float(ts[i]), st_i.q)
-                if got is not None:
-                    for ev in _describe_all(probe, key, float(ts[i]), got[0], got[1], 0.0,
-                                            zero_tol):
-                        add(ev)
-                continue
-            if starts and prev_ok and i + 1 < n and on(i + 1):
+                where = (float(ts[i]), st_i.q, 0.0)
+            elif starts and prev_ok and i + 1 < n and on(i + 1):
                 st_prev = states[i - 1]
                 assert st_prev is not None
-                hit = _onset(probe, key, float(ts[i - 1]), float(ts[i]), st_prev, t_tol)
-                if hit is not None:
-                    for ev in _describe_all(probe, key, hit[0], hit[1], hit[2], hit[3],
-                                            zero_tol):
-                        add(ev)
-                continue
-            lo = float(ts[i - 1]) if prev_ok else float(ts[i])
-            hi = float(ts[i + 1]) if i + 1 < n else float(ts[i])
-            if hi <= lo:
-                got = probe.analysis(float(ts[i]), st_i.q)
-                if got is not None:
-                    for ev in _describe_all(probe, key, float(ts[i]), got[0], got[1], 0.0,
-                                            zero_tol):
-                        add(ev)
-                continue
-            f = probe.index(key, st_i.q)
-            t_star, val = golden_section(f, lo, hi, t_tol)
-            if val < tol:
-                t_star = _centre_of_floor(f, lo, t_star, hi, tol, t_tol)
-            got = probe.analysis(t_star, st_i.q)
-            if got is not None:
-                for ev in _describe_all(probe, key, t_star, got[0], got[1], 0.5 * t_tol,
+                where = _onset(probe, key, float(ts[i - 1]), float(ts[i]), st_prev, t_tol)
+            else:
+                lo = float(ts[i - 1]) if prev_ok else float(ts[i])
+                hi = float(ts[i + 1]) if i + 1 < n else float(ts[i])
+                where = (float(ts[i]), st_i.q, 0.0)
+                if hi > lo:
+                    f = probe.index(key, st_i.q)
+                    t_star, val = golden_section(f, lo, hi, t_tol)
+                    if val < tol:
+                        t_star = _centre_of_floor(f, lo, t_star, hi, tol, t_tol)
+                    where = (t_star, st_i.q, 0.5 * t_tol)
+            got = None if where is None else probe.analysis(where[0], where[1])
+            if where is not None and got is not None:
+                for ev in _describe_all(probe, key, where[0], got[0], got[1], where[2],
                                         zero_tol):
                     add(ev)
     # Leaving the reachable set: an assembled sample followed by a failed one.
