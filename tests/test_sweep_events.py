@@ -251,3 +251,18 @@ def test_dks_coinciding_with_a_cs_is_reported_by_a_sweep():
     assert abs(abs(s[2]) - 1.0) < 1e-6
     foot = np.cross(turn.vector[:3], turn.vector[3:]) / (turn.vector[:3] @ turn.vector[:3])
     assert np.linalg.norm(foot[:2]) < 1e-6
+
+
+@pytest.mark.parametrize("steps", [7, 20, 33])
+def test_fold_is_found_whatever_the_sampling(steps):
+    # models/fivebar/README.md: actuators (R1_base, R2_base) = (0, s) reach the fold where the
+    # distal links are aligned, |B1 B2| = 2 l2, at s* = -0.6096386601 (closed form there).
+    # The bisection stops a hair off the fold, where the held values are not on it: the fold
+    # system takes the path parameter as an unknown, so the event is found for any sampling.
+    s_star, s_end = -0.6096386601, -0.8
+    mech = us.load("fivebar")
+    res = us.sweep(mech, us.linear_path("actuators", [0, 0], [0, s_end], steps))
+    dks = [e for e in res.events if e.kind == "DKS"]
+    assert len(dks) == 1 and dks[0].boundary
+    assert abs(dks[0].t - s_star / s_end) < 1e-9
+    assert "leaves the reachable set" in res.failed_runs[0].cause

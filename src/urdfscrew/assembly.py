@@ -450,7 +450,7 @@ def _at_fold(mech: Mechanism, done: Configuration, held: Sequence[str], target: 
     """
     from .folds import polish_fold
 
-    polished = polish_fold(mech, done.q, held, target, tol)
-    if polished is None:
+    fold = polish_fold(mech, done.q, held, target, tol)
+    if fold is None:
         return done
-    return replace(polished, iterations=done.iterations, pose_deviation=done.pose_deviation)
+    return replace(fold.state, iterations=done.iterations, pose_deviation=done.pose_deviation)

@@ -20,7 +20,8 @@ within the closure tolerance and the configuration is returned unchanged (None).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -58,9 +59,21 @@ def fold_gap(jacobian: np.ndarray) -> tuple[float, int]:
     return (float(live[-1] / top) if live.size else 1.0), k0
 
 
+class FoldPoint(NamedTuple):
+    """A located fold: the configuration and, on a path, its parameter."""
+
+    state: Configuration
+    t: float
+
+
+#: The driven values of a path at ``t``: held joint values, and the target pose or None.
+Drive = Callable[[float], tuple[Mapping[str, float], "pin.SE3 | None"]]
+
+
 def polish_fold(mech: Mechanism, q: np.ndarray, held: Sequence[str] = (),
                 target: pin.SE3 | None = None, tol: float = ASSEMBLY_TOL,
-                max_iter: int = 30) -> Configuration | None:
+                max_iter: int = 30, drive: Drive | None = None, t: float = 0.0,
+                max_dt: float = 0.0) -> FoldPoint | None:
     """The fold next to an assembled ``q``, or None if ``q``'s target is not on a fold.
 
     Args:
@@ -70,17 +83,32 @@ def polish_fold(mech: Mechanism, q: np.ndarray, held: Sequence[str] = (),
         target: the platform pose held (a pose path), or None.
         tol: closure tolerance relative to ``mech.length`` (that of :func:`assemble`).
         max_iter: Gauss–Newton iteration limit.
+        drive: on a path, the held values and target as functions of the path parameter; the
+            parameter is then an unknown too (the fold is where the *path* meets it), started
+            at ``t`` and allowed to move by ``max_dt``.
+        t: the path parameter of ``q`` (with ``drive``).
+        max_dt: the largest move of the parameter (with ``drive``).
 
     Returns:
-        The configuration at the fold (residuals below ``tol × L``, the held Jacobian's lost
-        singular value below ``1e-9`` of the largest), or None when the held Jacobian is not
-        near a fold (:data:`NEAR_FOLD`) or the extended system has no solution near ``q``.
+        The fold (residuals below ``tol × L``, the held Jacobian's lost singular value below
+        ``1e-9`` of the largest) and its parameter, or None when the held Jacobian is not near
+        a fold (:data:`NEAR_FOLD`) or the extended system has no solution near ``q``.
     """
     red = mech.rate_reduction(held)
     n = red.shape[1]
     if n == 0:
         return None
-    eq = closure_equations(mech, q, target)
+
+    def at(x: np.ndarray, tv: float) -> tuple[np.ndarray, pin.SE3 | None]:
+        if drive is None:
+            return x, target
+        values, goal = drive(tv)
+        y = x.copy()
+        for name, val in values.items():
+            mech.set_joint_value(y, name, float(val))
+        return mech.apply_mimic(y), goal
+
+    eq = closure_equations(mech, *at(q, t))
     jac = eq.jacobian @ red
     if jac.shape[0] == 0:
         return None
@@ -97,44 +125,55 @@ def polish_fold(mech: Mechanism, q: np.ndarray, held: Sequence[str] = (),
     v = vt[live[-1]].copy()
     thresh = tol * mech.length
     m = jac.shape[0]
-    h = 1e-7
-    x = q.copy()
+    k0 = null0.shape[0]
+    nt = 0 if drive is None else 1
+    h, ht = 1e-7, 1e-7 * max(1.0, abs(t))
+    x, tv = at(q, t)[0], float(t)
     for _ in range(max_iter):
-        eq = closure_equations(mech, x, target)
+        xt, goal = at(x, tv)
+        eq = closure_equations(mech, xt, goal)
         jac = eq.jacobian @ red
         jv = jac @ v
-        # d(J v)/dq by central differences along each free coordinate.
+        # d(J v)/dq by central differences along each free coordinate (and along t).
         djv = np.empty((m, n))
         for i in range(n):
             step = red[:, i] * h
-            jp = closure_equations(mech, mech.apply_mimic(pin.integrate(mech.model, x, step)),
-                                   target).jacobian @ red
-            jm = closure_equations(mech, mech.apply_mimic(pin.integrate(mech.model, x, -step)),
-                                   target).jacobian @ red
+            jp = closure_equations(mech, mech.apply_mimic(pin.integrate(mech.model, xt, step)),
+                                   goal).jacobian @ red
+            jm = closure_equations(mech, mech.apply_mimic(pin.integrate(mech.model, xt, -step)),
+                                   goal).jacobian @ red
             djv[:, i] = (jp - jm) @ v / (2.0 * h)
-        k0 = null0.shape[0]
-        big = np.zeros((2 * m + 2 * k0 + 1, 2 * n))
+        big = np.zeros((2 * m + 2 * k0 + 1, 2 * n + nt))
         big[:m, :n] = jac
         big[m:2 * m, :n] = djv
-        big[m:2 * m, n:] = jac
-        big[2 * m:2 * m + k0, n:] = null0
+        big[m:2 * m, n:2 * n] = jac
+        if nt:
+            ep = closure_equations(mech, *at(xt, tv + ht))
+            em = closure_equations(mech, *at(xt, tv - ht))
+            big[:m, -1] = (ep.residual - em.residual) / (2.0 * ht)
+            big[m:2 * m, -1] = ((ep.jacobian - em.jacobian) @ red @ v) / (2.0 * ht)
+        big[2 * m:2 * m + k0, n:2 * n] = null0
         # No sliding along the exact null space (idle or undriven freedoms): the fold is
         # sought across it, next to q.
         big[2 * m + k0:2 * m + 2 * k0, :n] = null0
-        big[-1, n:] = 2.0 * v
+        big[-1, n:2 * n] = 2.0 * v
         rhs = np.concatenate([eq.residual, jv / top, null0 @ v, np.zeros(k0), [v @ v - 1.0]])
         big[m:2 * m] /= top
         step = np.linalg.lstsq(big, -rhs, rcond=None)[0]
-        x = mech.apply_mimic(pin.integrate(mech.model, x, red @ step[:n]))
-        v = v + step[n:]
+        x = mech.apply_mimic(pin.integrate(mech.model, xt, red @ step[:n]))
+        v = v + step[n:2 * n]
+        if nt:
+            tv += float(step[-1])
         if np.linalg.norm(step) < 1e-15 * max(1.0, float(np.linalg.norm(x))):
             break
-    eq = closure_equations(mech, x, target)
+    xt, goal = at(x, tv)
+    eq = closure_equations(mech, xt, goal)
     jac = eq.jacobian @ red
     err = float(np.abs(eq.residual).max(initial=0.0))
     lost = float(np.linalg.norm(jac @ v) / max(np.linalg.norm(v), 1e-300))
-    moved = float(np.linalg.norm(pin.difference(mech.model, q, x)))
-    if not (err <= thresh and lost <= 1e-9 * top and moved <= MAX_MOVE):
+    moved = float(np.linalg.norm(pin.difference(mech.model, q, xt)))
+    if not (err <= thresh and lost <= 1e-9 * top and moved <= MAX_MOVE
+            and abs(tv - t) <= max_dt):
         return None
     residuals = {name: float(np.linalg.norm(eq.residual[s])) for name, s in eq.slices.items()}
-    return Configuration(x, err, residuals, 0)
+    return FoldPoint(Configuration(xt, err, residuals, 0), tv)

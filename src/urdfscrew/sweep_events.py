@@ -30,6 +30,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from .analysis import Analysis, analyse
 from .assembly import ASSEMBLY_TOL
@@ -185,13 +186,26 @@ class _Probe:
         got = self.batched(t, guess)
         return None if got is None else (got[0], bool(getattr(got[1], key)[0]))
 
-    def polished(self, t: float, st: Configuration) -> Configuration:
-        """``st`` moved onto the fold it sits next to, when there is one."""
-        if self.path.kind == "actuators":
-            return polish_fold(self.mech, st.q, tuple(self.path.columns)) or st
-        if self.path.kind == "pose":
-            return polish_fold(self.mech, st.q, (), pose_se3(self.path.at(t))) or st
-        return st
+    def polished(self, t: float, st: Configuration, max_dt: float
+                 ) -> tuple[float, Configuration]:
+        """``(t, st)`` moved onto the fold of the path next to it, when there is one.
+
+        The path parameter is an unknown of the fold system (moving at most ``max_dt``): the
+        bisection leaves ``t`` a hair off the fold, where the driven values are not on it.
+        """
+        path = self.path
+        if path.kind == "q":
+            return t, st
+        cols = tuple(path.columns) if path.kind == "actuators" else ()
+
+        def drive(tv: float) -> tuple[dict[str, float], pin.SE3 | None]:
+            vals = path.at(tv)
+            if path.kind == "actuators":
+                return dict(zip(cols, vals, strict=True)), None
+            return {}, pose_se3(vals)
+
+        fold = polish_fold(self.mech, st.q, cols, drive=drive, t=t, max_dt=max_dt)
+        return (t, st) if fold is None else (fold.t, fold.state)
 
 
 def _describe(probe: _Probe, key: str, kind: str, t: float, st: Configuration, a: Analysis,
@@ -311,7 +325,8 @@ def _boundary(probe: _Probe, lo: float, hi: float, st_lo: Configuration, t_tol: 
             hi = mid
         else:
             lo, st_lo = mid, st
-    return lo, probe.polished(lo, st_lo), 0.5 * (hi - lo)
+    t_f, st_f = probe.polished(lo, st_lo, max(hi - lo, t_tol))
+    return t_f, st_f, 0.5 * (hi - lo)
 
 
 def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
@@ -391,7 +406,8 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
             if refine:
                 t_b, st_b, acc = _boundary(probe, float(ts[i]), float(ts[i + 1]), st_i, t_tol)
             else:
-                t_b, st_b, acc = float(ts[i]), probe.polished(float(ts[i]), st_i), 0.0
+                t_b, st_b = probe.polished(float(ts[i]), st_i, float(ts[i + 1] - ts[i]))
+                acc = 0.0
             a_b = evaluate(mech, st_b, acts, tol, generic)
             for key, kind in KINDS.items():
                 add(_describe(probe, key, kind, t_b, st_b, a_b, acc, True, zero_tol))
