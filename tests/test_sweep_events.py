@@ -266,3 +266,20 @@ def test_fold_is_found_whatever_the_sampling(steps):
     assert len(dks) == 1 and dks[0].boundary
     assert abs(dks[0].t - s_star / s_end) < 1e-9
     assert "leaves the reachable set" in res.failed_runs[0].cause
+
+
+def test_crossing_between_samples_found_when_no_sample_is_near_zero():
+    # The 3-RPR of seed Example 8 (tests/parallel_geometry.py): at x = y = 0 the DKS is at the
+    # orientation φ* where the three leg lines meet. From φ* − 0.3 to φ* + 0.5 in 4 steps the
+    # crossing (t* = 0.3 / 0.8 = 0.375) lies between samples 0.25 and 0.5, where the direct
+    # index reads about 0.07 on both sides, above any fixed "near zero" threshold; the index
+    # falls linearly, so the V through the samples reaches 0 between them.
+    from parallel_geometry import rpr_concurrent_phi
+
+    phs = rpr_concurrent_phi()
+    mech = us.load("3rpr")
+    res = us.sweep(mech, us.linear_path("pose", [0, 0, 0, 0, 0, phs - 0.3],
+                                        [0, 0, 0, 0, 0, phs + 0.5], 4))
+    assert np.nanmin(res.series["index_direct"]) > 0.05
+    dks = [e for e in res.events if e.kind == "DKS"]
+    assert len(dks) == 1 and abs(dks[0].t - 0.375) < 1e-8

@@ -261,6 +261,37 @@ def kind_text(sing: object, key: str) -> str:
     return "; ".join(sentences) if sentences else f"{prefix} singularity"
 
 
+def _dips(idx: np.ndarray, ok: Sequence[bool], i: int, threshold: float) -> bool:
+    """Whether sample ``i`` is a local minimum of the index that may hide a zero.
+
+    A minimum counts when it is below ``threshold``, or when the index falls to it at least as
+    fast as its own value: the V through it and its neighbours, extended, reaches 0 within one
+    sample spacing (an index that goes linearly to 0 between samples can read well above any
+    fixed threshold at the nearest sample). A plateau counts once, at its first sample, and a
+    plateau at 0 is a flag region, found at its onset instead.
+    """
+    here = idx[i]
+    if np.isnan(here):
+        return False
+    n = idx.size
+
+    def value(j: int) -> float:
+        return float(idx[j]) if 0 <= j < n and ok[j] and not np.isnan(idx[j]) else np.inf
+
+    left = value(i - 1)
+    j = i + 1
+    while j < n and value(j) == here:  # a plateau: look past it
+        j += 1
+    right = value(j)
+    if not (here < left and here < right):
+        return False
+    if here == 0.0 and j > i + 1:
+        return False
+    finite = [v for v in (left, right) if np.isfinite(v)]
+    rise = max(finite) if finite else np.inf
+    return here < threshold or rise - here >= here
+
+
 def _centre_of_floor(f: Callable[[float], float], lo: float, t: float, hi: float, tol: float,
                      t_tol: float) -> float:
     """The middle of the interval around ``t`` where ``f < tol``.
@@ -366,11 +397,7 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
             if not ok[i]:
                 continue
             starts = on(i) and (i == 0 or not on(i - 1))
-            left = idx[i - 1] if i > 0 and ok[i - 1] else np.inf
-            right = idx[i + 1] if i + 1 < n and ok[i + 1] else np.inf
-            left, right = (np.inf if np.isnan(v) else v for v in (left, right))
-            dip = (not np.isnan(idx[i]) and idx[i] < threshold and idx[i] <= left
-                   and idx[i] <= right)
+            dip = _dips(idx, ok, i, threshold)
             if not (starts or dip):
                 continue
             st_i = states[i]
