@@ -283,3 +283,69 @@ def test_crossing_between_samples_found_when_no_sample_is_near_zero():
     assert np.nanmin(res.series["index_direct"]) > 0.05
     dks = [e for e in res.events if e.kind == "DKS"]
     assert len(dks) == 1 and abs(dks[0].t - 0.375) < 1e-8
+
+
+def sarrus_urdf() -> str:
+    """A Sarrus linkage: 1 DOF (translation along z) where Grübler–Kutzbach gives 0.
+
+    Limb 1: three revolutes along x, links 0.2 and 0.2 in the y-z plane, from B1 = 0 to the
+    platform point P = (0, 0, z), z = 0.4 sin β (β the first link's elevation; β0 = 0.5 at
+    q = 0, so q(R11) = β − 0.5). Limb 2: three revolutes along y, links 0.3 and 0.3 in the x-z
+    plane, from (0.5, 0, −0.1) to (0.5, 0, z). R11 is actuated. At β = 0 (q = −0.5) limb 1 is
+    folded flat, R13 on R11's axis: R11 has no elimination screw (IKS) and, with R11 locked,
+    the platform still translates along z (DKS).
+    """
+    b0 = 0.5
+    y1, z1 = 0.2 * math.cos(b0), 0.2 * math.sin(b0)
+    z = 2 * z1
+    h2 = (z + 0.1) / 2
+    x2 = math.sqrt(0.3**2 - h2**2)
+    inertial = ('<inertial><mass value="0.001"/><inertia ixx="1e-6" iyy="1e-6" izz="1e-6"'
+                ' ixy="0" ixz="0" iyz="0"/></inertial>')
+    links = "".join(f'<link name="{n}">{inertial}</link>'
+                    for n in ("base", "L11", "L12", "tip1", "platform", "L21", "L22"))
+
+    def rev(name, parent, child, xyz, axis):
+        return (f'<joint name="{name}" type="revolute"><parent link="{parent}"/>'
+                f'<child link="{child}"/><origin xyz="{xyz}"/><axis xyz="{axis}"/>'
+                '<limit lower="-3.14" upper="3.14" effort="1" velocity="1"/></joint>')
+
+    return ('<robot name="sarrus"><mechanism base="base" platform="platform"/>' + links
+            + rev("R11", "base", "L11", "0 0 0", "1 0 0")
+            + rev("R12", "L11", "L12", f"0 {y1!r} {z1!r}", "1 0 0")
+            + rev("R13", "L12", "tip1", f"0 {-y1!r} {z1!r}", "1 0 0")
+            + '<joint name="platform_mount" type="fixed"><parent link="tip1"/>'
+              '<child link="platform"/></joint>'
+            + rev("R21", "base", "L21", "0.5 0 -0.1", "0 1 0")
+            + rev("R22", "L21", "L22", f"{x2!r} 0 {h2!r}", "0 1 0")
+            + '<loop_joint name="R23" type="revolute">'
+              f'<link1 link="L22" xyz="{-x2!r} 0 {h2!r}"/><link2 link="platform" xyz="0.5 0 0"/>'
+              '<axis xyz="0 1 0"/></loop_joint><actuator joint="R11"/></robot>')
+
+
+def test_dks_where_an_elimination_screw_does_not_exist_has_index_0():
+    mech = us.Mechanism.from_urdf_string(sarrus_urdf())
+    a = us.analyse(mech, finite=False)
+    assert a.mobility.dof == 1 and a.mobility.translations == 1
+    assert a.mobility.grubler_kutzbach == 0
+    s = us.analyse(mech, mech.assemble(actuators=[-0.5]), finite=False).singularity
+    assert s.inverse and s.direct
+    assert s.indices["direct"] < 1e-9 and s.indices["inverse"] < 1e-9
+    (m,) = s.uncontrolled  # the translation along z
+    assert np.allclose(m.vector[:3], 0, atol=1e-9) and abs(abs(m.vector[5]) - 1) < 1e-6
+
+
+@pytest.mark.parametrize(("model", "acts"), [
+    # Agile Eye at actuators (0, 0, π/2): limb 1 loses a motion (v1 = −u1, so R1_base has no
+    # elimination screw) and, locked, the platform turns about x: IKS and DKS together.
+    ("agileeye", [0.0, 0.0, math.pi / 2]),
+    # 3-PRS at its actuator fold σ* (above): DKS.
+    ("3prs", [SIGMA_FOLD, 0.0, 0.0]),
+])
+def test_every_flag_on_has_its_index_below_tol(model, acts):
+    mech = us.load(model)
+    s = us.analyse(mech, mech.assemble(actuators=acts), finite=False).singularity
+    flagged = [k for k in ("inverse", "direct", "constraint") if getattr(s, k)]
+    assert flagged
+    for k in flagged:
+        assert s.indices[k] < 1e-9, (k, s.indices)

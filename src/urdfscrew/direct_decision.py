@@ -3,7 +3,8 @@
 With the actuators locked the platform is held by its constraint wrenches and the canonical
 elimination screws ``Se⊥`` (:mod:`urdfscrew.actuation`): ``W`` = [platform constraint;
 ``Se⊥``] (normalised frame), and its locked motion is the reciprocal of ``W``. Index:
-``σ_k / σ_1`` of ``W``, ``k = min(6, rows of W)``. Under-actuation allows
+``σ_k / σ_1`` of ``W``, ``k = min(6, constraint rows + actuators)``: an actuator without an
+elimination screw (zero row) still counts, so the index is 0 there. Under-actuation allows
 ``max(0, DOF − actuators)`` locked freedoms; a DKS is a locked motion beyond that.
 
 At a constraint singularity (CS) the DOF itself rises and the gained motion is left free by the
@@ -65,7 +66,11 @@ def direct_decision(constraint_rows: np.ndarray, perps: np.ndarray, clear: np.nd
         return np.zeros(n), old
     sv = np.linalg.svd(rows, compute_uv=False)
     top = sv[:, 0]
-    k = np.minimum(6, (np.linalg.norm(rows, axis=-1) > 0).sum(axis=1))
+    # Every actuator counts, also one whose Se⊥ does not exist (zero row): locking it then adds
+    # no constraint, the platform keeps a motion the actuators should control, and σ_k = 0
+    # (the index is 0 where that DKS is flagged, not 1).
+    k = np.minimum(6, (np.linalg.norm(constraint_rows, axis=-1) > 0).sum(axis=1)
+                   + perps.shape[1])
     kth = np.take_along_axis(sv, np.maximum(k - 1, 0)[:, None], axis=1)[:, 0]
     index = np.where((k > 0) & (top > 0), kth / np.where(top > 0, top, 1.0), 0.0)
     thr = np.where(limit, np.sqrt(tol), tol)

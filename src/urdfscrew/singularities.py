@@ -358,7 +358,7 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
                   ).rescaled(scale).normalised_basis
         perps = act.canonical[np.linalg.norm(act.canonical, axis=1) > 0]
         clear = bool(np.all(np.asarray(trans) > MARGIN_FACTOR * tol)) and perps.shape[0] > 0
-        index, flag = direct_decision(c_rows[None], perps[None], np.array([clear]),
+        index, flag = direct_decision(c_rows[None], act.canonical[None], np.array([clear]),
                                       np.array([mobility.locked_dof or 0]),
                                       np.array([mobility.dof]), generic_dof, n_act, tol,
                                       np.array([at_limit]))
