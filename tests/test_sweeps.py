@@ -440,3 +440,17 @@ def test_trajectory_errors_name_the_file(tmp_path):
     p.write_text("t,R1\n0,0\n0,0.1\n")
     with pytest.raises(us.UsageError, match=r"back\.csv: path parameter t must be strictly"):
         us.read_trajectory(str(p), us.load("3rps"), ("R1",))
+
+
+def test_actuator_path_must_drive_exactly_the_actuators(tmp_path):
+    # A trajectory that gives only P1 and P2 of the 3-RPS (actuators P1, P2, P3) would leave P3
+    # free while analysing it as actuated: refused, naming both sets.
+    mech = us.load("3rps")
+    p = tmp_path / "two.csv"
+    p.write_text("t,P1,P2\n0,0,0\n1,0.01,0.01\n", encoding="utf-8")
+    path = us.read_trajectory(str(p), mech, mech.actuators)
+    with pytest.raises(UsageError, match="drives P1, P2 but the actuators are P1, P2, P3"):
+        us.sweep(mech, path)
+    # The same joints named as the actuators are accepted.
+    res = us.sweep(mech, path, actuators=["P1", "P2"])
+    assert res.complete

@@ -254,6 +254,13 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
             if c not in mech.free_joints:
                 raise UsageError(f"path column '{c}' is not a joint; joints: "
                                  + ", ".join(mech.free_joints))
+        if set(path.columns) != set(acts):
+            # Holding other joints than the actuators (or only some of them) would analyse
+            # joints left free as actuated, or actuators whose values the path does not give.
+            raise UsageError(
+                f"the actuator path drives {', '.join(path.columns)} but the actuators are"
+                f" {', '.join(acts) or '(none)'}; give one column per actuator, or name the"
+                " driven joints as the actuators (--actuators / actuators=)")
     if int(workers) < 1:
         raise UsageError(f"workers must be at least 1, got {workers}")
     chunk = int(chunk)
