@@ -53,7 +53,7 @@ def test_actuator_space_fold_is_a_located_dks(prs_fold):
     dks = [e for e in res.events if e.kind == "DKS"]
     assert len(dks) == 1
     e = dks[0]
-    assert e.boundary is True
+    assert e.boundary == "leaves"
     assert abs(e.t - T_FOLD) < 1e-8
     assert "leaves the reachable set" in e.text
     assert e.index < 1e-9
@@ -263,7 +263,7 @@ def test_fold_is_found_whatever_the_sampling(steps):
     mech = us.load("fivebar")
     res = us.sweep(mech, us.linear_path("actuators", [0, 0], [0, s_end], steps))
     dks = [e for e in res.events if e.kind == "DKS"]
-    assert len(dks) == 1 and dks[0].boundary
+    assert len(dks) == 1 and dks[0].boundary == "leaves"
     assert abs(dks[0].t - s_star / s_end) < 1e-9
     assert "leaves the reachable set" in res.failed_runs[0].cause
 
@@ -349,3 +349,18 @@ def test_every_flag_on_has_its_index_below_tol(model, acts):
     assert flagged
     for k in flagged:
         assert s.indices[k] < 1e-9, (k, s.indices)
+
+
+def test_entry_into_the_reachable_set_is_located():
+    # The five-bar fold of the test above, swept the other way: from s = -0.8 (unreachable)
+    # to 0; the path enters the reachable set at the fold, t* = (s* - s0) / (0 - s0).
+    s_star, s0 = -0.6096386601, -0.8
+    mech = us.load("fivebar")
+    res = us.sweep(mech, us.linear_path("actuators", [0, s0], [0, 0], 20))
+    t_star = (s_star - s0) / (0 - s0)
+    (dks,) = [e for e in res.events if e.kind == "DKS"]
+    assert dks.boundary == "enters" and abs(dks.t - t_star) < 1e-9
+    assert "enters the reachable set" in dks.text
+    (run,) = res.failed_runs
+    assert run.first == 0.0 and run.last < t_star
+    assert "enters the reachable set at t = " in run.cause

@@ -266,7 +266,7 @@ def test_sweep_to_the_workspace_boundary_reports_the_stretched_limb_iks():
     iks = [e for e in res.events if e.kind == "IKS"]
     assert len(iks) == 1
     assert abs(iks[0].t - t_star) < 1e-6
-    assert iks[0].boundary and iks[0].index < 1e-9
+    assert iks[0].boundary == "leaves" and iks[0].index < 1e-9
 
 
 # --------------------------------------------------------------------------------------------

@@ -64,7 +64,8 @@ class SweepEvent:
         text: the finding of this kind, in words.
         length: the mechanism's characteristic length (for the JSON of the motions).
         t_accuracy: half-width of the final bracket (0 when not refined).
-        boundary: True where the path leaves (or re-enters) the reachable set here.
+        boundary: "leaves" or "enters" where the path leaves or enters the reachable set here,
+            else None.
         describe_tol: the rank tolerance the flags, motions and text were read with.
     """
 
@@ -76,7 +77,7 @@ class SweepEvent:
     text: str
     length: float = 1.0
     t_accuracy: float = 0.0
-    boundary: bool = False
+    boundary: str | None = None
     describe_tol: float = 0.0
 
     def to_dict(self) -> dict:
@@ -209,7 +210,7 @@ class _Probe:
 
 
 def _describe(probe: _Probe, key: str, kind: str, t: float, st: Configuration, a: Analysis,
-              accuracy: float, boundary: bool, zero_tol: float) -> SweepEvent | None:
+              accuracy: float, boundary: str | None, zero_tol: float) -> SweepEvent | None:
     """The event of kind ``key`` at ``t`` if it is singular there (or in the limit)."""
     sing = a.singularity
     val = float(sing.indices.get(key, np.inf))
@@ -224,8 +225,10 @@ def _describe(probe: _Probe, key: str, kind: str, t: float, st: Configuration, a
             # serial robot at its inverse singularity, where elimination screws degenerate).
             return None
     text = kind_text(sing, key)
-    if boundary:
+    if boundary == "leaves":
         text += "; the path leaves the reachable set here: the samples beyond cannot be assembled"
+    elif boundary == "enters":
+        text += "; the path enters the reachable set here: the samples before cannot be assembled"
     motions = {"constraint": getattr(sing, "gained", sing.motions),
                "direct": getattr(sing, "uncontrolled", sing.motions)}.get(key, ())
     return SweepEvent(kind, float(t), st.q.copy(), val, tuple(motions), text,
@@ -243,7 +246,7 @@ def _describe_all(probe: _Probe, key: str, t: float, st: Configuration, a: Analy
     out = []
     for other, kind in KINDS.items():
         if other == key or getattr(a.singularity, other):
-            ev = _describe(probe, other, kind, t, st, a, accuracy, False, zero_tol)
+            ev = _describe(probe, other, kind, t, st, a, accuracy, None, zero_tol)
             if ev is not None:
                 out.append(ev)
     return out
@@ -339,7 +342,10 @@ def _onset(probe: _Probe, key: str, lo: float, hi: float, st_lo: Configuration,
 
 def _boundary(probe: _Probe, lo: float, hi: float, st_lo: Configuration, t_tol: float
               ) -> tuple[float, Configuration, float]:
-    """Bisect to the last point of ``[lo, hi)`` that assembles (``lo`` does, ``hi`` not).
+    """Bisect to the last point from ``lo`` towards ``hi`` that assembles.
+
+    ``lo`` assembles and ``hi`` does not; either may be the larger (leaving and entering the
+    reachable set).
 
     A pose a hair beyond the reach is met in the least-squares sense (deviation up to the pose
     tolerance): past the boundary the deviation grows with the distance, so a point counts as
@@ -349,15 +355,15 @@ def _boundary(probe: _Probe, lo: float, hi: float, st_lo: Configuration, t_tol: 
         return 0.0 if st.pose_deviation is None else float(st.pose_deviation)
 
     limit = ASSEMBLY_TOL * probe.mech.length + 2.0 * dev(st_lo)
-    while hi - lo > t_tol:
+    while abs(hi - lo) > t_tol:
         mid = 0.5 * (lo + hi)
         st = probe.state(mid, st_lo.q)
         if st is None or dev(st) > limit:
             hi = mid
         else:
             lo, st_lo = mid, st
-    t_f, st_f = probe.polished(lo, st_lo, max(hi - lo, t_tol))
-    return t_f, st_f, 0.5 * (hi - lo)
+    t_f, st_f = probe.polished(lo, st_lo, max(abs(hi - lo), t_tol))
+    return t_f, st_f, 0.5 * abs(hi - lo)
 
 
 def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
@@ -382,7 +388,7 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
         for e in events:
             if e.kind == ev.kind and abs(e.t - ev.t) <= max(1e3 * t_tol, e.t_accuracy,
                                                             ev.t_accuracy):
-                if ev.boundary and not e.boundary:
+                if ev.boundary and not e.boundary:  # the boundary event says more
                     events[events.index(e)] = ev
                 return
         events.append(ev)
@@ -425,19 +431,21 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
                 for ev in _describe_all(probe, key, where[0], got[0], got[1], where[2],
                                         zero_tol):
                     add(ev)
-    # Leaving the reachable set: an assembled sample followed by a failed one.
-    for i in range(n - 1):
-        if ok[i] and not ok[i + 1]:
+    # Leaving (an assembled sample, then a failed one) and entering the reachable set.
+    for i in range(n):
+        for j, side in ((i + 1, "leaves"), (i - 1, "enters")):
+            if not (0 <= j < n and ok[i] and not ok[j]):
+                continue
             st_i = states[i]
             assert st_i is not None
             if refine:
-                t_b, st_b, acc = _boundary(probe, float(ts[i]), float(ts[i + 1]), st_i, t_tol)
+                t_b, st_b, acc = _boundary(probe, float(ts[i]), float(ts[j]), st_i, t_tol)
             else:
-                t_b, st_b = probe.polished(float(ts[i]), st_i, float(ts[i + 1] - ts[i]))
+                t_b, st_b = probe.polished(float(ts[i]), st_i, abs(float(ts[j] - ts[i])))
                 acc = 0.0
             a_b = evaluate(mech, st_b, acts, tol, generic)
             for key, kind in KINDS.items():
-                add(_describe(probe, key, kind, t_b, st_b, a_b, acc, True, zero_tol))
+                add(_describe(probe, key, kind, t_b, st_b, a_b, acc, side, zero_tol))
     events.sort(key=lambda e: (e.t, e.kind))
     return events
 
@@ -460,7 +468,7 @@ def failed_runs(path: Path, failed: Sequence[tuple[float, str]],
         if i == 0 and j == n - 1:
             cause = "no sample could be assembled (is the path reachable from the drawn pose?)"
         else:
-            before = [e for e in events if e.boundary and e.t <= first]
+            before = [e for e in events if e.boundary == "leaves" and e.t <= first]
             if i > 0 and before:
                 kinds = "/".join(sorted({e.kind for e in before if e.t == before[-1].t}))
                 cause = (f"the path leaves the reachable set at t = {before[-1].t:.10g}"
@@ -471,6 +479,10 @@ def failed_runs(path: Path, failed: Sequence[tuple[float, str]],
                          " too large for the assembly mode, or an unreachable target)")
             else:
                 cause = "the path starts outside the reachable set"
+        after = [e for e in events if e.boundary == "enters" and e.t >= last]
+        if j + 1 < n and after:
+            kinds = "/".join(sorted({e.kind for e in after if e.t == after[0].t}))
+            cause += f"; it enters the reachable set at t = {after[0].t:.10g} ({kinds} there)"
         if i > 0 and j + 1 < n:
             cause += (f"; assembly resumes at t = {float(ts[j + 1]):.10g}, warm-started across"
                       " the gap: the assembly mode there may differ")
