@@ -351,8 +351,9 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
             iks = True
             who = ("actuator " + lost[0] + " cannot move the platform" if len(lost) == 1 else
                    "actuators " + ", ".join(lost) + " cannot move the platform independently")
-            texts.append(("inverse", f"inverse kinematic singularity: {who} (elimination"
-                          " screw reciprocal to the joint screw: the limb has lost a motion)"))
+            texts.append(("inverse", f"{'' if losing else 'inverse kinematic singularity: '}"
+                          f"{who} (elimination screw reciprocal to the joint screw: the limb"
+                          " has lost a motion)"))
         at_limit = cs and limit is not None
         c_rows = (limit.reciprocal() if at_limit else mobility.platform_constraint
                   ).rescaled(scale).normalised_basis

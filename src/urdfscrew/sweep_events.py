@@ -40,7 +40,7 @@ from .folds import polish_fold
 from .mechanism import Configuration, Mechanism
 from .paths import Path, assemble_at
 from .poses import pose_se3
-from .singularities import GenericOrders
+from .singularities import GenericOrders, Singularity
 from .wording import screw_to_dict
 
 #: Singularity kinds: the flag and index name, and its abbreviation in events.
@@ -252,16 +252,10 @@ def _describe_all(probe: _Probe, key: str, t: float, st: Configuration, a: Analy
     return out
 
 
-def kind_text(sing: object, key: str) -> str:
-    """The finding of kind ``key`` in a singularity's text (its sentences of that kind)."""
-    findings = getattr(sing, "findings", ())
-    parts = [s for k, s in findings if k == key]
-    if parts:
-        return "; ".join(parts)
-    prefix = {"inverse": "inverse kinematic", "direct": "direct kinematic",
-              "constraint": "constraint"}[key]
-    sentences = [s for s in str(getattr(sing, "text", "")).split("; ") if s.startswith(prefix)]
-    return "; ".join(sentences) if sentences else f"{prefix} singularity"
+def kind_text(sing: Singularity, key: str) -> str:
+    """The finding of kind ``key`` in a singularity's findings (its sentences of that kind)."""
+    parts = [s for k, s in sing.findings if k == key]
+    return "; ".join(parts) if parts else f"{key} singularity"
 
 
 def _dips(idx: np.ndarray, ok: Sequence[bool], i: int, threshold: float) -> bool:
