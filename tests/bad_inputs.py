@@ -722,7 +722,7 @@ def gen_flags() -> Iterator[Case]:
         yield flag(cid, argv, 2, names)
     for acts, phrase in [("Q1,Q2", "unknown actuator 'Q1'; movable joints are: R1, P1"),
                          ("platform_mount", "unknown actuator 'platform_mount'"),
-                         ("P1,P1", "an actuator is listed twice")]:
+                         ("P1,P1", "actuator 'P1' is listed twice")]:
         yield flag(f"actuators-{acts}", [A, "3rps", "--actuators", acts, *NO_FIN], 2, [phrase],
                    _mech_call(lambda us, m, a=acts: us.analyse(m, actuators=a.split(","),
                                                                finite=False)))

@@ -191,3 +191,14 @@ def test_analyse_json_at_a_dks_lists_the_motion(capsys):
     assert sing["indices"]["direct"] < 1e-6
     assert len(sing["motions"]) == 1
     assert same_screw(sing["motions"][0]["plucker"], line(Z, [0, 0, 0]), tol=1e-6)
+
+
+def test_mixed_path_kinds_and_loop_joint_actuators_are_usage_errors(capsys):
+    assert main(["sweep", "3rps", "--from-actuators", "0", "0", "0",
+                 "--to-pose", "0", "0", "0.4", "0", "0", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "give one kind of path" in err and err.count("\n") == 1
+    # S2 is a loop joint of the 3-RPS (models/3rps/README.md): not a joint one can actuate.
+    assert main(["analyse", "3rps", "--actuators", "P1,P2,S2", "--no-finite"]) == 2
+    err = capsys.readouterr().err
+    assert "actuator 'S2' is a loop joint" in err and err.count("\n") == 1

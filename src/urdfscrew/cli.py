@@ -219,6 +219,12 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
     mech = load(args.model, _parse_args_kv(args.arg))
     acts = _split_joints(args.actuators)
+    ends = {"pose": (args.from_pose, args.to_pose),
+            "actuators": (args.from_actuators, args.to_actuators)}
+    given = [k for k, (a, b) in ends.items() if a is not None or b is not None]
+    if len(given) > 1:
+        raise UsageError("give one kind of path: --from-pose/--to-pose or"
+                         " --from-actuators/--to-actuators, not both")
     if args.from_pose is not None or args.to_pose is not None:
         if args.from_pose is None or args.to_pose is None:
             raise UsageError("--from-pose and --to-pose go together")

@@ -272,12 +272,17 @@ class Mechanism:
         if actuators is None:
             return tuple(self.actuators)
         acts = tuple(actuators)
+        loops = {lj.name for lj in self.loop_joints}
         for a in acts:
+            if a in loops:
+                raise UsageError(f"actuator '{a}' is a loop joint; actuators are tree joints:"
+                                 f" {', '.join(self.free_joints)}")
             if a not in self.free_joints:
                 raise UsageError(f"unknown actuator '{a}'; movable joints are: "
                                  + ", ".join(self.free_joints))
-        if len(set(acts)) != len(acts):
-            raise UsageError("an actuator is listed twice")
+        twice = sorted({a for a in acts if acts.count(a) > 1})
+        if twice:
+            raise UsageError(f"actuator '{twice[0]}' is listed twice")
         return acts
 
     def rate_reduction(self, held: Sequence[str] = ()) -> np.ndarray:
