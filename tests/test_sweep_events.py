@@ -364,3 +364,32 @@ def test_entry_into_the_reachable_set_is_located():
     (run,) = res.failed_runs
     assert run.first == 0.0 and run.last < t_star
     assert "enters the reachable set at t = " in run.cause
+
+
+def test_sweep_starting_on_a_degenerate_branch_says_so():
+    # Sarrus (above): from the drawn configuration (β = 0.5), holding R11 at q = -0.8 (β = -0.3)
+    # the assembly folds limb 1 back onto its base point (z = 0 for every β): on that branch
+    # the platform cannot move at all (limb 1 and limb 2 constraints span all six wrenches).
+    mech = us.Mechanism.from_urdf_string(sarrus_urdf())
+    res = us.sweep(mech, us.linear_path("actuators", [-0.8], [-0.1], 10))
+    assert res.generic_constraint_order == 6
+    assert any("degenerate assembly branch" in n for n in res.notes)
+    # Started from the drawn configuration's own branch (β0 = 0.5 → 0.7, platform z > 0) the
+    # sweep is regular: no note.
+    res = us.sweep(mech, us.linear_path("actuators", [0.0], [0.2], 4),
+                   start=mech.reference_q())
+    assert res.notes == () and res.generic_constraint_order == 5
+
+
+def test_cli_start_q_is_the_first_guess(capsys):
+    mech = us.load("3rps")
+    q0 = " ".join(repr(float(v)) for v in mech.reference_q())
+    args = ["sweep", "3rps", "--from-actuators", "0", "0", "0", "--to-actuators", "0.01",
+            "0.01", "0.01", "--steps", "2", "--json"]
+    assert main(args) == 0
+    a = json.loads(capsys.readouterr().out)
+    assert main([*args, "--start-q", *q0.split()]) == 0
+    b = json.loads(capsys.readouterr().out)
+    assert a["series"] == b["series"]
+    assert main([*args[:-1], "--start-q", "1", "2"]) == 2
+    assert "q has 2 values" in capsys.readouterr().err

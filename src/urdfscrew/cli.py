@@ -247,7 +247,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.plot and not args.plot.lower().endswith(".png"):
         raise UsageError(f"--plot {args.plot}: the output must be a .png file")
     result = sweep(mech, path, acts, tol=args.tol, progress=show, workers=args.workers,
-                   csv_path=args.csv)
+                   csv_path=args.csv, start=args.start_q)
     if args.plot:
         from .pictures import plot_sweep, save
 
@@ -273,6 +273,8 @@ def format_sweep(result: SweepResult) -> list[str]:
                  f"t = {r.first:.10g} .. {r.last:.10g}")
         out += _wrap(f"failed: {r.count} sample(s) at {where}: {r.cause}; first error:"
                      f" {r.message}", "  ")
+    for note in result.notes:
+        out += _wrap(f"note: {note}", "  ")
     for e in result.events:
         where = f"t = {e.t:.10g}"
         if e.t_accuracy:
@@ -380,6 +382,9 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--to-actuators", nargs="+", type=float, metavar="V", help="end values")
     p.add_argument("--trajectory", metavar="FILE.csv", help="CSV with t and pose/joint columns")
     p.add_argument("--steps", type=int, default=50, help="intervals of a linear path (50)")
+    p.add_argument("--start-q", nargs="+", type=_finite, metavar="Q",
+                   help="initial guess of the first sample (Pinocchio q; default: the drawn"
+                   " configuration): picks the assembly mode followed")
     p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
     p.add_argument("--tol", type=_tol, default=None, help="rank tolerance (default 1e-9)")
     p.add_argument("--csv", metavar="OUT.csv", help="write the series to CSV (streamed)")

@@ -363,13 +363,17 @@ def _boundary(probe: _Probe, lo: float, hi: float, st_lo: Configuration, t_tol: 
 def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
                 generic: GenericOrders, series: dict[str, np.ndarray],
                 states: Sequence[Configuration | None], refine: bool, threshold: float,
-                zero_tol: float, t_tol: float) -> list[SweepEvent]:
-    """The located singularities of a sweep (module docstring).
+                zero_tol: float, t_tol: float) -> tuple[list[SweepEvent], list[str]]:
+    """The located singularities of a sweep (module docstring), and notes on what was not.
 
     Args:
         series: the sweep's series (``index_<kind>`` and the flags), shape (N,) each.
         states: per sample, its assembled configuration or None where it failed.
+
+    Returns:
+        (events sorted by ``t``, notes: refinements that left the samples' assembly branch).
     """
+    notes: list[str] = []
     probe = _Probe(mech, path, acts, tol, generic)
     ts = path.t
     n = ts.size
@@ -421,6 +425,11 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
                         t_star = _centre_of_floor(f, lo, t_star, hi, tol, t_tol)
                     where = (t_star, st_i.q, 0.5 * t_tol)
             got = None if where is None else probe.analysis(where[0], where[1])
+            if got is not None and not _on_branch(mech, got[0].q, states, i):
+                notes.append(f"near t = {where[0]:.10g} the refinement reached another assembly"
+                             f" branch (the configuration jumps away from the samples'); a"
+                             f" {KINDS[key]} found there is not reported")
+                got = None
             if where is not None and got is not None:
                 for ev in _describe_all(probe, key, where[0], got[0], got[1], where[2],
                                         zero_tol):
@@ -441,7 +450,24 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
             for key, kind in KINDS.items():
                 add(_describe(probe, key, kind, t_b, st_b, a_b, acc, side, zero_tol))
     events.sort(key=lambda e: (e.t, e.kind))
-    return events
+    return events, notes
+
+
+def _on_branch(mech: Mechanism, q: np.ndarray, states: Sequence[Configuration | None],
+               i: int) -> bool:
+    """Whether ``q``, found while refining next to sample ``i``, is on the samples' branch.
+
+    Refinement re-assembles between samples; near a bifurcation it can land on another
+    branch, where what it finds is not on the path swept. ``q`` is on the branch when it is no
+    farther from sample ``i`` than twice the distance to its neighbours (joint space).
+    """
+    base = states[i]
+    assert base is not None
+    near = [s.q for j in (i - 1, i + 1) if 0 <= j < len(states)
+            for s in (states[j],) if s is not None]
+    spacing = max((float(np.linalg.norm(pin.difference(mech.model, base.q, qj)))
+                   for qj in near), default=0.0)
+    return float(np.linalg.norm(pin.difference(mech.model, base.q, q))) <= 2.0 * spacing + 1e-9
 
 
 def failed_runs(path: Path, failed: Sequence[tuple[float, str]],

@@ -94,6 +94,8 @@ class SweepResult:
         tol: the rank tolerance used.
         failed_runs: the failed samples as runs of consecutive samples, each with its likely
             cause.
+        notes: warnings in words (a degenerate starting branch, a refinement that left the
+            samples' branch).
     """
 
     model: str
@@ -106,6 +108,7 @@ class SweepResult:
     generic_constraint_order: int | None
     tol: float = 0.0
     failed_runs: tuple[FailedRun, ...] = ()
+    notes: tuple[str, ...] = ()
 
     @property
     def complete(self) -> bool:
@@ -123,7 +126,7 @@ class SweepResult:
                 "events": [e.to_dict() for e in self.events],
                 "failed": [{"t": t, "message": m} for t, m in self.failed],
                 "failed_runs": [r.to_dict() for r in self.failed_runs],
-                "complete": self.complete,
+                "complete": self.complete, "notes": list(self.notes),
                 "generic_constraint_order": self.generic_constraint_order,
                 "tolerance": {"rank": self.tol}}
 
@@ -133,14 +136,13 @@ class SweepResult:
             out.write(self.t, self.series)
 
 
-def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int
-             ) -> tuple[list[np.ndarray], Configuration | None]:
+def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int,
+             guess: np.ndarray) -> tuple[list[np.ndarray], Configuration | None]:
     """Sequential continuation over every ``stride``-th sample.
 
     Returns:
         (the guess at each chunk start, the first of those samples that assembled or None).
     """
-    guess = mech.reference_q()
     anchors = []
     last = guess
     first = None
@@ -224,7 +226,8 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
           tol: float | None = None, generic_constraint_order: int | None = None,
           refine: bool = True, event_threshold: float = 0.05, zero_tol: float = 1e-6,
           t_tol: float = 1e-10, progress: Callable[[int, int], None] | None = None,
-          workers: int = 1, chunk: int = CHUNK, csv_path: str | None = None) -> SweepResult:
+          workers: int = 1, chunk: int = CHUNK, csv_path: str | None = None,
+          start: Configuration | np.ndarray | None = None) -> SweepResult:
     """Sweep ``mech`` along ``path`` (module docstring).
 
     Samples are processed in chunks of ``chunk``: a continuation pass over every 16th sample
@@ -246,6 +249,8 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
         workers: processes (1: in this process).
         chunk: samples per chunk (a multiple of 16).
         csv_path: stream the series to this CSV file as chunks finish.
+        start: the initial guess of the first sample, shape (nq,) (default: the drawn
+            configuration); it picks the assembly mode the sweep follows.
     """
     acts = mech.resolve_actuators(actuators)
     path = path.for_actuators(acts)  # an actuator path without columns: these actuators
@@ -270,7 +275,8 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
     plan = BatchPlan(mech, acts)
     n = path.t.size
     n_chunks = (n + chunk - 1) // chunk
-    anchors, first = _anchors(mech, path, n_chunks, chunk, STRIDE)
+    guess = mech.reference_q() if start is None else mech.check_q(start).copy()
+    anchors, first = _anchors(mech, path, n_chunks, chunk, STRIDE, guess)
     generic = GenericOrders(generic_constraint_order)
     if generic_constraint_order is None and first is not None:
         # Near the first sample that assembles (the generic limb orders too: a limb losing
@@ -299,12 +305,17 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
         if writer:
             writer.close()
     states = [None if np.isnan(qs[i, 0]) else Configuration(qs[i], 0.0) for i in range(n)]
-    events = find_events(mech, path, acts, tol, generic, series, states, refine,
-                         event_threshold, zero_tol, t_tol)
+    events, notes = find_events(mech, path, acts, tol, generic, series, states, refine,
+                                event_threshold, zero_tol, t_tol)
+    if first is not None and generic.generic_constraint_order is not None and int(
+            generic.generic_constraint_order) >= 6:
+        notes.insert(0, "the platform cannot move at the first assembled sample, nor at"
+                     " configurations near it: the path may follow a degenerate assembly branch"
+                     " (start it from another configuration with start=/--start-q)")
     gco = generic.generic_constraint_order
     return SweepResult(mech.name, acts, path.t.copy(), series, tuple(events), tuple(failed), qs,
                        None if gco is None else int(gco), tol,
-                       failed_runs(path, failed, events))
+                       failed_runs(path, failed, events), tuple(notes))
 
 
 def _map_chunks(job: _ChunkJob, n_chunks: int, workers: int) -> Iterator[tuple]:
