@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import re
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -174,33 +175,48 @@ def parse_xml(text: str | bytes, src: str) -> ET.Element:
     return root
 
 
+#: Tree joint types refused with a reason (and what to write instead).
+_REFUSED_TREE_TYPES = {
+    "planar": "URDF planar joints are not supported (Pinocchio ignores their axis); write two"
+              " prismatic joints and a revolute joint, or use a planar <loop_joint>",
+    "floating": "floating joints are not supported (a mechanism is fixed to its base); remove"
+                " it or use a fixed joint",
+}
+
+
+def _name_and_type(el: ET.Element, names: set[str], duplicate: str, types: Sequence[str],
+                   src: str, refused: Mapping[str, str] | None = None) -> tuple[str, str]:
+    """The name (new: added to ``names``) and type of a ``<joint>`` or ``<loop_joint>``.
+
+    Raises:
+        ModelError: no name, a name used before (``duplicate`` formatted with it), no type, a
+            type in ``refused`` (with its reason), or a type not in ``types``.
+    """
+    tag = el.tag
+    name = el.get("name")
+    if not name:
+        raise ModelError(f"a <{tag}> has no name attribute", src)
+    if name in names:
+        raise ModelError(duplicate.format(name), src)
+    names.add(name)
+    kind = el.get("type")
+    if kind is None:
+        raise ModelError(f"{tag} '{name}' has no type attribute; expected one of "
+                         + ", ".join(types), src)
+    if refused and kind in refused:
+        raise ModelError(f"{tag} '{name}': {refused[kind]}", src)
+    if kind not in types:
+        raise ModelError(f"{tag} '{name}' has type '{kind}'; expected one of "
+                         + ", ".join(types), src)
+    return name, kind
+
+
 def _tree_joints(root: ET.Element, links: list[str], src: str) -> list[JointSpec]:
     joints: list[JointSpec] = []
     names: set[str] = set()
     for el in root.findall("joint"):
-        name = el.get("name")
-        if not name:
-            raise ModelError("a <joint> has no name attribute", src)
-        if name in names:
-            raise ModelError(f"duplicate joint name '{name}'", src)
-        names.add(name)
-        jtype = el.get("type")
-        if jtype is None:
-            raise ModelError(f"joint '{name}' has no type attribute; expected one of "
-                             + ", ".join(TREE_JOINT_TYPES), src)
-        if jtype == "planar":
-            raise ModelError(
-                f"joint '{name}': URDF planar joints are not supported (Pinocchio ignores their"
-                " axis); write two prismatic joints and a revolute joint, or use a planar"
-                " <loop_joint>", src)
-        if jtype == "floating":
-            raise ModelError(
-                f"joint '{name}': floating joints are not supported (a mechanism is fixed to"
-                " its base); remove it or use a fixed joint", src)
-        if jtype not in TREE_JOINT_TYPES:
-            raise ModelError(
-                f"joint '{name}' has type '{jtype}'; expected one of "
-                + ", ".join(TREE_JOINT_TYPES), src)
+        name, jtype = _name_and_type(el, names, "duplicate joint name '{}'", TREE_JOINT_TYPES,
+                                     src, _REFUSED_TREE_TYPES)
         parent, child = el.find("parent"), el.find("child")
         if parent is None or child is None or not parent.get("link") or not child.get("link"):
             raise ModelError(f"joint '{name}' needs <parent link=...> and <child link=...>", src)
@@ -291,19 +307,9 @@ def _loop_joints(root: ET.Element, links: list[str], tree_names: set[str], src: 
     out: list[LoopJointSpec] = []
     names = set(tree_names)
     for el in root.findall("loop_joint"):
-        name = el.get("name")
-        if not name:
-            raise ModelError("a <loop_joint> has no name attribute", src)
-        if name in names:
-            raise ModelError(f"loop_joint name '{name}' is already used by another joint", src)
-        names.add(name)
-        ltype = el.get("type")
-        if ltype is None:
-            raise ModelError(f"loop_joint '{name}' has no type attribute; expected one of "
-                             + ", ".join(LOOP_JOINT_TYPES), src)
-        if ltype not in LOOP_JOINT_TYPES:
-            raise ModelError(f"loop_joint '{name}' has type '{ltype}'; expected one of "
-                             + ", ".join(LOOP_JOINT_TYPES), src)
+        name, ltype = _name_and_type(el, names,
+                                     "loop_joint name '{}' is already used by another joint",
+                                     LOOP_JOINT_TYPES, src)
         frames = []
         for tag in ("link1", "link2"):
             fe = el.find(tag)
