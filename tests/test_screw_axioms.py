@@ -252,6 +252,11 @@ def constructions(draw, centre: np.ndarray | None = None, family: str | None = N
             for _ in range(draw(st.integers(1, 3))):
                 coeffs = np.array([draw(UNIT_FLOAT) for _ in range(k)])
                 assume(np.linalg.norm(coeffs) > 0.3)
+                # Each screw in a combination clearly present or absent: a coefficient of 1e-7
+                # makes a row that is independent to 1e-7 only, or whose direction parts
+                # nearly cancel (read as a line millions of units away, which drags the default
+                # scale: see urdfscrew.screw_systems), and the claimed order is then marginal.
+                assume(all(c == 0.0 or abs(c) >= 1e-2 for c in coeffs))
                 screws.append(Screw.from_vector(coeffs @ base))
             if draw(st.booleans()):
                 screws.append(Screw(np.zeros(3), np.zeros(3)))

@@ -15,7 +15,10 @@ larger of the RMS distance from ``c`` to the axes and the RMS pitch. When that i
 (below 1e-9 of the largest coordinate or pitch in the data: all axes through one point, zero
 pitch), ``L`` is that largest length, and 1 model unit when every length is below 1e-12 (then
 every moment about ``c`` is zero and ``L`` does not matter). A mechanism passes its own
-``length`` and ``centre`` so that all its systems share one frame.
+``length`` and ``centre`` so that all its systems share one frame. The default frame reads a
+row whose direction part nearly cancels (``|s|`` below ~1e-6 of ``|s0|``, e.g. a combination of
+screws) as a line that far away and is dragged towards it: for such data pass ``length`` and
+``centre``.
 
 The reciprocal product of two normalised screws is ``(a ∘ b) / L``, so reciprocity is decided in
 the same frame. Intersections are computed as the reciprocal of the union of reciprocals.
