@@ -276,8 +276,10 @@ def _dips(idx: np.ndarray, ok: Sequence[bool], i: int, threshold: float) -> bool
         return float(idx[j]) if 0 <= j < n and ok[j] and not np.isnan(idx[j]) else np.inf
 
     left = value(i - 1)
+    if left == here:  # inside a plateau: counted at its first sample
+        return False
     j = i + 1
-    while j < n and value(j) == here:  # a plateau: look past it
+    while j < n and value(j) == here:  # a plateau: look past it (each scanned once)
         j += 1
     right = value(j)
     if not (here < left and here < right):
@@ -285,8 +287,9 @@ def _dips(idx: np.ndarray, ok: Sequence[bool], i: int, threshold: float) -> bool
     if here == 0.0 and j > i + 1:
         return False
     finite = [v for v in (left, right) if np.isfinite(v)]
-    rise = max(finite) if finite else np.inf
-    return here < threshold or rise - here >= here
+    if not finite:  # no assembled neighbour (or one plateau over the whole path)
+        return False
+    return here < threshold or max(finite) - here >= here
 
 
 def _centre_of_floor(f: Callable[[float], float], lo: float, t: float, hi: float, tol: float,
