@@ -147,7 +147,7 @@ HUMAN_FACTS = {
     "3rps": ["3 DOF: 1T2R", "redundant constraints: 0", "Grübler–Kutzbach: 3",
              "Lie closed: no"],
     "3upu": ["4 DOF: 3T1R", "redundant constraints: 1", "Grübler–Kutzbach: 3",
-             "Lie closed: yes", "locked DOF 1", "uncontrolled motion remains"],
+             "Lie closed: yes", "locked DOF 1", "the motion left free by under-actuation"],
     "rdelta": ["3 DOF: 3T0R", "redundant constraints: 3", "Grübler–Kutzbach: -9",
                "Lie closed: yes", "locked DOF 0"],
     "3rrr": ["3 DOF: 2T1R", "redundant constraints: 6", "Grübler–Kutzbach: -3"],

@@ -169,7 +169,16 @@ def format_analysis(a: Analysis) -> str:
         out.append(f"  finite motion: {f.finite} of {f.first_order} first-order freedoms are"
                    " finite" + ("" if f.all_finite else " (the rest are first order only)"))
     if r.locked_dof is not None:
-        what = "fully controlled" if r.locked_dof == 0 else "uncontrolled motion remains"
+        s = a.singularity
+        if r.locked_dof == 0:
+            what = "fully controlled"
+        elif s is not None and s.underactuated and not s.direct and not s.constraint:
+            what = "the motion left free by under-actuation"
+        elif s is not None and s.constraint and not s.direct:
+            what = ("motion gained at the constraint singularity; the actuators still control"
+                    " the generic motion")
+        else:
+            what = "uncontrolled motion remains"
         out += _wrap(f"actuators ({', '.join(a.actuators)}): locked DOF {r.locked_dof} ({what})",
                      "  ")
         if r.locked_dof and r.locked_motion is not None:
