@@ -38,27 +38,6 @@ NEAR_FOLD = 1e-3
 MAX_MOVE = 1e-3
 
 
-def fold_gap(jacobian: np.ndarray) -> tuple[float, int]:
-    """How close a held closure Jacobian is to losing rank.
-
-    Args:
-        jacobian: shape (m, n), the closure Jacobian with respect to the free coordinates.
-
-    Returns:
-        (ratio, k0): ``σ / σ_max`` of the smallest singular value above the exact null space
-        (1 if there is none), and the dimension ``k0`` of that exact null space.
-    """
-    if jacobian.size == 0:
-        return 1.0, jacobian.shape[1]
-    sv = np.linalg.svd(jacobian, compute_uv=False)
-    full = np.zeros(jacobian.shape[1])
-    full[: sv.size] = sv
-    top = float(full[0]) if full[0] > 0 else 1.0
-    k0 = int(np.sum(full <= EXACT_NULL * top))
-    live = full[full > EXACT_NULL * top]
-    return (float(live[-1] / top) if live.size else 1.0), k0
-
-
 class FoldPoint(NamedTuple):
     """A located fold: the configuration and, on a path, its parameter."""
 

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .decision_frame import axes, axis_spread, decision_centres
 from .errors import ScrewError
 from .screws import Screw, as_vector, check_rows, check_vector, swap_halves
 
@@ -67,30 +68,22 @@ class Scale:
 
     @classmethod
     def from_rows(cls, rows: np.ndarray) -> Scale:
-        """The default scale of a set of screws (see the module docstring)."""
+        """The default scale of a set of screws (see the module docstring).
+
+        The centre and spread are those of :mod:`urdfscrew.decision_frame` (the point nearest
+        the axes, free directions taken from the origin; RMS distance to the axes or pitch).
+        """
         if rows.shape[0] == 0:
             return cls((0.0, 0.0, 0.0), 1.0)
-        s, s0 = rows[:, :3], rows[:, 3:]
-        ns2 = np.einsum("ij,ij->i", s, s)
-        nm = np.linalg.norm(s0, axis=1)
-        finite = ns2 > (1e-12 * nm) ** 2
-        finite &= ns2 > 0
-        if not np.any(finite):
+        _, feet, pitches, is_line = axes(rows)
+        if not np.any(is_line):
             return cls((0.0, 0.0, 0.0), 1.0)
-        feet = np.cross(s[finite], s0[finite]) / ns2[finite, None]
-        pitches = np.einsum("ij,ij->i", s[finite], s0[finite]) / ns2[finite]
-        u = s[finite] / np.sqrt(ns2[finite])[:, None]
-        proj = np.eye(3)[None] - u[:, :, None] * u[:, None, :]  # onto each axis' normal plane
-        a = proj.sum(axis=0)
-        b = np.einsum("nij,nj->i", proj, feet)
-        centre = np.linalg.lstsq(a, b, rcond=1e-9)[0]
-        largest = max(float(np.abs(feet).max()), float(np.abs(pitches).max()),
+        centre = decision_centres(rows[None], np.zeros((1, 3)))[0]
+        largest = max(float(np.abs(feet[is_line]).max()), float(np.abs(pitches).max()),
                       float(np.abs(centre).max()))
         if largest <= 1e-12:
             return cls(tuple(float(x) for x in centre), 1.0)
-        dist = np.einsum("nij,nj->ni", proj, centre[None, :] - feet)
-        spread = float(np.sqrt(np.mean(np.sum(dist**2, axis=1))))
-        spread = max(spread, float(np.sqrt(np.mean(pitches**2))))
+        spread = max(axis_spread(rows, centre))
         if spread <= 1e-9 * largest:
             spread = largest
         return cls(tuple(float(x) for x in centre), spread)

@@ -165,8 +165,10 @@ class _Probe:
             return None
 
     def analysis(self, t: float, guess: np.ndarray) -> tuple[Configuration, Analysis] | None:
+        """The state at ``t`` and its full analysis (the state of :meth:`batched` reused)."""
         if t not in self.seen:
-            st = self.state(t, guess)
+            quick = self.quick.get(t)
+            st = quick[0] if quick is not None else self.state(t, guess)
             if st is None:
                 return None
             self.seen[t] = (st, evaluate(self.mech, st, self.acts, self.tol, self.generic))

@@ -154,7 +154,8 @@ def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int
         except AssemblyError:
             continue
         last = st.q
-        first = first or st
+        if first is None:
+            first = st
         if i % chunk == 0:
             anchors[-1] = last.copy()
     while len(anchors) < n_chunks:  # pragma: no cover - stride divides chunk
