@@ -193,3 +193,23 @@ def test_backends_decide_alike_near_a_direct_singularity(delta, backend):
                                                                rel=1e-6, abs=1e-13)
     if delta <= 1e-8:
         assert out["numpy"][2] < 1e-7  # the case is as marginal as intended
+
+
+@needs_numba
+def test_compiled_svd_of_degenerate_matrices_in_one_block():
+    # by hand: two equal rows (1, 0, ..) give σ = (√2, 0); a zero matrix σ = 0; rows e1, 2 e2,
+    # 3 e3 give (3, 2, 1) with right vectors ±e3, ±e2, ±e1 and the complement e4..e6.
+    a = np.zeros((40, 3, 6))  # 40 > one block of 32: the remainder block is exercised too
+    a[0, 0, 0] = a[0, 1, 0] = 1.0
+    a[2] = np.diag([1.0, 2.0, 3.0]) @ np.eye(6)[:3]
+    a[3:] = np.random.default_rng(3).normal(size=(37, 3, 6))
+    u, s, vt = small_svd.svd(a, True, True)
+    np.testing.assert_allclose(s[0], [np.sqrt(2.0), 0.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(s[1], [0.0, 0.0, 0.0], atol=0)
+    np.testing.assert_allclose(s[2], [3.0, 2.0, 1.0], rtol=1e-15)
+    np.testing.assert_allclose(np.abs(vt[2, :3]), np.eye(6)[[2, 1, 0]], atol=1e-15)
+    np.testing.assert_allclose(np.abs(vt[2, 3:]) @ np.eye(6)[:3].T, 0.0, atol=1e-15)
+    np.testing.assert_allclose(np.einsum("nij,nkj->nik", vt, vt),
+                               np.broadcast_to(np.eye(6), (40, 6, 6)), atol=1e-14)
+    np.testing.assert_allclose(s[3:], np.linalg.svd(a[3:], compute_uv=False), atol=1e-14)
+    np.testing.assert_allclose(np.einsum("nij,nj,njk->nik", u, s, vt[:, :3]), a, atol=1e-14)
