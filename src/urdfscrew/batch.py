@@ -322,15 +322,19 @@ class BatchPlan:
     def _serial(self, k: int, nrows: np.ndarray, tol: float):
         """SVD of a serial limb's swapped unit screw rows (cached per call of :meth:`analyse`).
 
-        Returns (vt, reciprocal mask, u, σ, rank, rows): the reciprocal (constraint) basis is
-        ``vt[mask]``; ``u, σ, vt[:rank]`` give the pseudo-inverse used for elimination screws.
+        Returns (vt, reciprocal mask, u, σ, rank, rows, unit rows): the reciprocal
+        (constraint) basis is ``vt[mask]``; ``u, σ, vt[:rank]`` give the pseudo-inverse used for
+        elimination screws. The decision is :func:`rank_decisions.span`'s, written out to keep
+        the unit rows.
         """
         key = ("serial", k)
         if key not in self._cache:
             rows = self.limbs[k].rows
-            u, sv, vt, rank = rd.span(nrows[:, rows], tol, swap=True, compute_u=True)
+            unit = rd.unit_rows(nrows[:, rows])
+            u, sv, vt = rd.svd(swap_halves(unit), compute_uv=True, compute_u=True)
+            rank = rd.rank(sv, tol)
             rmask = np.arange(6)[None, :] >= rank[:, None]
-            self._cache[key] = (vt, rmask, u, sv, rank, list(rows))
+            self._cache[key] = (vt, rmask, u, sv, rank, list(rows), unit)
         return self._cache[key]
 
     def _dual(self, k: int, row: int, nrows: np.ndarray, tol: float) -> np.ndarray:
@@ -340,14 +344,13 @@ class BatchPlan:
         reciprocal to every other joint of the limb and orthogonal to its constraints, so
         ``e / |e|`` is the canonical elimination screw, and ``1 / |e|`` the transmission.
         """
-        vt, _, u, sv, rank, rows = self._serial(k, nrows, tol)
+        vt, _, u, sv, rank, rows, a = self._serial(k, nrows, tol)
         pos = rows.index(row)
         m = sv.shape[1]
         keep = np.arange(m)[None, :] < rank[:, None]
         inv = np.divide(1.0, sv, out=np.zeros_like(sv), where=keep & (sv > 0))
         coef = u[:, pos, :m] * inv  # (N, m): Σ⁺ Uᵀ e_a
         e = np.einsum("nm,nmd->nd", coef, vt[:, :m, :])
-        a = rd.unit_rows(nrows[:, rows])
         target = np.zeros(len(rows))
         target[pos] = 1.0
         resid = np.linalg.norm(np.einsum("nkd,nd->nk", swap_halves(a), e) - target[None, :], axis=1)

@@ -290,7 +290,8 @@ def lie_closed(basis: np.ndarray, mask: np.ndarray | None, tol: float) -> np.nda
     """Whether the span of orthonormal rows (..., k, 6) is closed under the Lie bracket.
 
     A bracket ``b`` of two members (rows ``i < j`` kept by ``mask`` (..., k)) with
-    ``|b| > tol`` leaves the span when its residual exceeds ``10 tol max(1, |b|)``.
+    ``|b| > tol`` leaves the span when its residual exceeds ``10 tol max(1, |b|)``. A span of
+    order 6 is all twists, closed without a bracket. All pairs are bracketed in one step.
     """
     from .screws import lie_bracket
 
@@ -298,17 +299,19 @@ def lie_closed(basis: np.ndarray, mask: np.ndarray | None, tol: float) -> np.nda
     k = b.shape[-2]
     if mask is None:
         mask = np.ones(b.shape[:-1], dtype=bool)
-    span_rows = b * mask[..., None]
     closed = np.ones(b.shape[:-2], dtype=bool)
-    for i in range(k):
-        for j in range(i + 1, k):
-            valid = mask[..., i] & mask[..., j]
-            if not np.any(valid):
-                continue
-            br = lie_bracket(b[..., i, :], b[..., j, :])
-            nb = np.linalg.norm(br, axis=-1)
-            proj = np.einsum("...kd,...d->...k", span_rows, br)
-            res = np.linalg.norm(br - np.einsum("...k,...kd->...d", proj, span_rows), axis=-1)
-            leaves = res > LIE_RESIDUAL_FACTOR * tol * np.maximum(1.0, nb)
-            closed &= ~(valid & (nb > tol) & leaves)
+    first, second = np.triu_indices(k, 1)
+    if first.size == 0:
+        return closed[()]
+    valid = mask[..., first] & mask[..., second]  # (..., P)
+    valid &= (mask.sum(axis=-1) < 6)[..., None]
+    if not np.any(valid):
+        return closed[()]
+    span_rows = b * mask[..., None]
+    br = lie_bracket(b[..., first, :], b[..., second, :])  # (..., P, 6)
+    nb = np.linalg.norm(br, axis=-1)
+    proj = np.einsum("...kd,...pd->...pk", span_rows, br)
+    res = np.linalg.norm(br - np.einsum("...pk,...kd->...pd", proj, span_rows), axis=-1)
+    leaves = res > LIE_RESIDUAL_FACTOR * tol * np.maximum(1.0, nb)
+    closed &= ~np.any(valid & (nb > tol) & leaves, axis=-1)
     return closed[()]
