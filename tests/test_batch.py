@@ -101,3 +101,20 @@ def test_streamed_csv_has_every_sample(tmp_path):
     lines = out.read_text().splitlines()
     assert lines[0].split(",")[:3] == ["t", "dof", "translations"]
     assert len(lines) == 1 + 41
+
+
+def test_locked_dof_where_an_actuator_does_not_transmit_in_a_mixed_batch():
+    # 3-RRR with φ = 0, y = 0: limb 1 is stretched (|A1 − B1| = l1 + l2 = 0.5) when
+    # x + rp − rb = −0.5, i.e. x = −0.22 (models/3rrr/README.md: rb 0.4, rp 0.12, l1 = l2 =
+    # 0.25): its base actuator's elimination screw (the line E1 A1) passes through B1, so it
+    # transmits nothing (IKS). The locked DOF there comes from the locked limbs, decided only
+    # for the configurations that need it; it must match the analysis at each configuration.
+    mech = us.load("3rrr")
+    poses = [(0.0, 0, 0, 0, 0, 0), (-0.22, 0, 0, 0, 0, 0), (0.01, 0.02, 0, 0, 0, 0.1)]
+    qs = np.array([mech.assemble(pose=p).q for p in poses])
+    b = analyse_batch(mech, qs)
+    assert b.inverse.tolist() == [False, True, False]
+    for i, q in enumerate(qs):
+        a = us.analyse(mech, us.Configuration(q, 0.0), finite=False)
+        assert b.locked_dof[i] == a.mobility.locked_dof
+        assert b.direct[i] == a.singularity.direct

@@ -527,20 +527,6 @@ class BatchPlan:
             sa = sa / np.linalg.norm(sa, axis=-1, keepdims=True)
             trans.append(np.abs(np.einsum("nd,nd->n", sa, swap_halves(perp))))
             perps.append(perp)
-        lc = []
-        for k in range(len(self.limbs)):
-            if k in locked_by_limb and self.limbs[k].serial:
-                # Locked serial limb: its constraints plus the elimination screws of its locked
-                # joints span the reciprocal of its other joints.
-                b, m = limb_c[k]
-                lc.append((np.concatenate([_masked(b, m), np.stack(extra[k], axis=1)], axis=1),
-                           None))
-            elif k in locked_by_limb:
-                lc.append(self.limb_constraint(k, nrows, tol, locked_by_limb[k]))
-            else:
-                lc.append(limb_c[k])
-        lstack = np.concatenate([b if m is None else _masked(b, m) for b, m in lc], axis=1)
-        lrank = rd.rank(rd.svd(lstack, compute_uv=False), tol)
         n_act = len(self.actuator_plans)
         trans = np.stack(trans, axis=1)
         res["index_inverse"] = trans.min(axis=1)
@@ -551,6 +537,8 @@ class BatchPlan:
         # behind the direct index (as in analysis.locked_motion); elsewhere from the limbs.
         wrank = rd.rank(sv, tol)
         clear = np.all(rd.clearly_above(trans, tol), axis=1)
+        lrank = self._locked_rank(np.flatnonzero(~clear), nrows, limb_c, locked_by_limb, extra,
+                                  tol, n)
         locked = 6 - np.where(clear, wrank, lrank)
         # The shared DKS rule, with the constraint here: no generic limit at a CS in a batch.
         res["index_direct"], res["direct"] = direct_decision(
@@ -558,6 +546,30 @@ class BatchPlan:
             singular_values=sv)
         res["locked_dof"] = locked
         res["underactuated"] = np.full(n, n_act < 6 - generic)
+
+    def _locked_rank(self, idx, nrows, limb_c, locked_by_limb, extra, tol, n):
+        """Order (N,) of the limbs' constraints with the actuators locked, at rows ``idx``.
+
+        Only the configurations ``idx`` are decomposed (those where an actuator does not
+        transmit clearly); the others get 0 and are not used.
+        """
+        out = np.zeros(n, dtype=np.int64)
+        if idx.size == 0:
+            return out
+        lc = []
+        for k in range(len(self.limbs)):
+            b, m = limb_c[k]
+            if k in locked_by_limb and self.limbs[k].serial:
+                # Locked serial limb: its constraints plus the elimination screws of its locked
+                # joints span the reciprocal of its other joints.
+                lc.append(np.concatenate([_masked(b[idx], m[idx]),
+                                          np.stack(extra[k], axis=1)[idx]], axis=1))
+            elif k in locked_by_limb:
+                lc.append(_masked(*self.limb_constraint(k, nrows[idx], tol, locked_by_limb[k])))
+            else:
+                lc.append(_masked(b[idx], m[idx]))
+        out[idx] = rd.rank(rd.svd(np.concatenate(lc, axis=1), compute_uv=False), tol)
+        return out
 
 
 def analyse_batch(mech: Mechanism, qs: object, actuators: Sequence[str] | None = None,
