@@ -393,3 +393,25 @@ def test_cli_start_q_is_the_first_guess(capsys):
     assert a["series"] == b["series"]
     assert main([*args[:-1], "--start-q", "1", "2"]) == 2
     assert "q has 2 values" in capsys.readouterr().err
+
+
+def test_candidate_prefilter_keeps_every_dip_and_flag_onset():
+    # The scan decides only at the prefilter's samples; every sample where _dips holds or a
+    # flag region starts (the per-sample rules) must be among them. Random series with
+    # plateaus (values from a small set), NaN and failed samples.
+    from urdfscrew.sweep_events import _candidates, _dips
+
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        n = int(rng.integers(1, 30))
+        idx = rng.choice([0.0, 1e-12, 0.3, 0.5, 0.5, 1.0, np.nan], size=n)
+        flag = rng.choice([0.0, 1.0], size=n)
+        ok = rng.random(n) > 0.2
+        cand = set(_candidates(idx, flag, ok).tolist())
+        for i in range(n):
+            if not ok[i]:
+                continue
+            on = ok[i] and flag[i] == 1.0
+            starts = on and (i == 0 or not (ok[i - 1] and flag[i - 1] == 1.0))
+            if starts or _dips(idx, list(ok), i, 1e-6):
+                assert i in cand, (idx, flag, ok, i)

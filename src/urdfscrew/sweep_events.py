@@ -294,6 +294,23 @@ def _dips(idx: np.ndarray, ok: Sequence[bool], i: int, threshold: float) -> bool
     return here < threshold or max(finite) - here >= here
 
 
+def _candidates(idx: np.ndarray, flag: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """Samples where a flag region starts or :func:`_dips` may hold, in increasing order.
+
+    A superset of both, computed at once: a flag switching on after a sample that is not on,
+    and a sample whose index is below its left neighbour's and not above its right one's
+    (invalid neighbours read as +inf, as in :func:`_dips`); :func:`_dips` decides each.
+    """
+    on = ok & (flag == 1.0)
+    starts = on & ~np.concatenate([[False], on[:-1]])
+    valid = ok & ~np.isnan(idx)
+    val = np.where(valid, idx, np.inf)
+    left = np.concatenate([[np.inf], val[:-1]])
+    right = np.concatenate([val[1:], [np.inf]])
+    dips = valid & (val < left) & (val <= right)
+    return np.flatnonzero(ok & (starts | dips))
+
+
 def _centre_of_floor(f: Callable[[float], float], lo: float, t: float, hi: float, tol: float,
                      t_tol: float) -> float:
     """The middle of the interval around ``t`` where ``f < tol``.
@@ -383,6 +400,7 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
     ts = path.t
     n = ts.size
     ok = [s is not None for s in states]
+    ok_arr = np.array(ok, dtype=bool)
     events: list[SweepEvent] = []
 
     def add(ev: SweepEvent | None) -> None:
@@ -402,9 +420,7 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
         def on(i: int, flag=flag) -> bool:
             return ok[i] and flag[i] == 1.0
 
-        for i in range(n):
-            if not ok[i]:
-                continue
+        for i in _candidates(idx, flag, ok_arr):
             starts = on(i) and (i == 0 or not on(i - 1))
             dip = _dips(idx, ok, i, threshold)
             if not (starts or dip):
