@@ -479,6 +479,11 @@ def test_reciprocal_has_complementary_order_and_is_an_involution(family, data):
     rec = sys_.reciprocal()
     assert rec.order == 6 - con.order
     assert rec.basis.shape == (6 - con.order, 6)
+    # The basis is conditioned in the system's own frame. A system with no spread of its own (a
+    # line, concurrent lines) takes its distance from the world origin as its length; where
+    # that is ~1e-8 of the construction's unit, its couples are ~1e-8 of its forces seen from
+    # the construction frame, and their rank there is round-off, not geometry: not a fair draw.
+    assume(sys_.scale.length >= 1e-6)
     assert independent_rank(rec.basis, con.centre) == 6 - con.order
     back = rec.reciprocal()
     assert back.order == con.order

@@ -7,6 +7,8 @@ The algorithm is described in :mod:`urdfscrew.small_svd`.
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 
@@ -16,6 +18,9 @@ _BLOCK = 32  # matrices decomposed in step (the SIMD lanes' batch; fits the L1 c
 # Reassociation and contraction only: NaN and infinity keep their IEEE meaning (an overflowing
 # rotation parameter must still give the identity rotation).
 _FAST_MATH = {"nsz", "arcp", "contract", "reassoc"}
+# Column norms² at or below this (after scaling the largest entry to [0.5, 1)) are taken as
+# zero by the Householder step: reflecting them would divide by an underflowed norm.
+_NEGLIGIBLE = 1e-290
 
 
 
@@ -29,12 +34,16 @@ def _householder(mt, p, k, vs, betas, nb, acc):
             for b in range(nb):
                 acc[b] += mt[t, j, b] * mt[t, j, b]
         for b in range(nb):
-            norm = np.sqrt(acc[b])
             x0 = mt[j, j, b]
+            if acc[b] <= _NEGLIGIBLE:  # nothing left to reflect (entries ≤ 1e-145 of the max)
+                betas[j, b] = 0.0
+                vs[j, j, b] = 0.0
+                continue
+            norm = np.sqrt(acc[b])
             alpha = -norm if x0 >= 0.0 else norm
             vj = x0 - alpha
             vv = acc[b] - x0 * x0 + vj * vj
-            betas[j, b] = 2.0 / vv if vv > 0.0 else 0.0
+            betas[j, b] = 2.0 / vv
             vs[j, j, b] = vj
             mt[j, j, b] = alpha
         for t in range(j + 1, p):
@@ -98,6 +107,8 @@ def block_svd(a, want_u, want_v):  # pragma: no cover - compiled; tested via sma
     x = np.empty((k, k, _BLOCK))
     v = np.empty((k, k, _BLOCK))
     big = np.empty(_BLOCK)
+    expo = np.zeros(_BLOCK, np.int64)
+    scale = np.ones(_BLOCK)
     alpha = np.empty(_BLOCK)
     beta = np.empty(_BLOCK)
     gamma = np.empty(_BLOCK)
@@ -108,12 +119,19 @@ def block_svd(a, want_u, want_v):  # pragma: no cover - compiled; tested via sma
     rot_tol = k * eps
     for s0 in range(0, nmat, _BLOCK):
         nb = min(_BLOCK, nmat - s0)
+        for b in range(nb):  # a power of two brings the largest entry into [0.5, 1): exact
+            top = 0.0
+            for t in range(m):
+                for c in range(n):
+                    top = max(top, abs(a[s0 + b, t, c]))
+            expo[b] = math.frexp(top)[1] if top > 0.0 and np.isfinite(top) else 0
+            scale[b] = math.ldexp(1.0, -expo[b])
         # -- reduce to a k x k matrix x with the same singular values ---------------------
         if wide:  # a^T = Q R (n x m); a = R^T Q^T: x = R^T, right vectors Q [V, complement]
             for t in range(n):
                 for c in range(m):
                     for b in range(nb):
-                        mt[t, c, b] = a[s0 + b, c, t]
+                        mt[t, c, b] = a[s0 + b, c, t] * scale[b]
             _householder(mt, n, m, vs, betas, nb, gamma)
             for t in range(k):
                 for c in range(k):
@@ -125,7 +143,7 @@ def block_svd(a, want_u, want_v):  # pragma: no cover - compiled; tested via sma
             for t in range(m):
                 for c in range(n):
                     for b in range(nb):
-                        mt[t, c, b] = a[s0 + b, t, c]
+                        mt[t, c, b] = a[s0 + b, t, c] * scale[b]
             _householder(mt, m, n, vs, betas, nb, gamma)
             for t in range(k):
                 for c in range(k):
@@ -137,7 +155,7 @@ def block_svd(a, want_u, want_v):  # pragma: no cover - compiled; tested via sma
             for t in range(k):
                 for c in range(k):
                     for b in range(nb):
-                        x[t, c, b] = a[s0 + b, t, c]
+                        x[t, c, b] = a[s0 + b, t, c] * scale[b]
         # -- one-sided Jacobi on the columns of x, all nb matrices in step ---------------
         for p_ in range(k):
             for q_ in range(k):
@@ -221,7 +239,7 @@ def block_svd(a, want_u, want_v):  # pragma: no cover - compiled; tested via sma
                     t -= 1
                 order[t + 1] = key
             for j in range(r):
-                s_out[i, j] = norms[order[j], b]
+                s_out[i, j] = math.ldexp(norms[order[j], b], expo[b])
             if want_v:
                 if wide:
                     for j in range(k):
