@@ -213,3 +213,20 @@ def test_compiled_svd_of_degenerate_matrices_in_one_block():
                                np.broadcast_to(np.eye(6), (40, 6, 6)), atol=1e-14)
     np.testing.assert_allclose(s[3:], np.linalg.svd(a[3:], compute_uv=False), atol=1e-14)
     np.testing.assert_allclose(np.einsum("nij,nj,njk->nik", u, s, vt[:, :3]), a, atol=1e-14)
+
+
+@needs_numba
+@pytest.mark.parametrize("scale", [1e-150, 1e-3, 1e150])
+def test_compiled_svd_is_homogeneous_in_the_scale_of_the_matrix(scale):
+    # σ(cA) = c σ(A), V unchanged: for matrices of tiny or huge entries too (no NaN, no
+    # underflowed reflection). Scales are compared with the unscaled batch decomposed alike.
+    rng = np.random.default_rng(11)
+    a = rng.normal(size=(20, 5, 6))
+    a[:, 4] = a[:, 0] + a[:, 1]  # rank 4: one σ is round-off
+    _, s1, vt1 = small_svd.svd(a, True, False)
+    _, s2, vt2 = small_svd.svd(a * scale, True, False)
+    assert np.all(np.isfinite(s2)) and np.all(np.isfinite(vt2))
+    np.testing.assert_allclose(s2[:, :4] / scale, s1[:, :4], rtol=1e-12)
+    assert np.all(s2[:, 4] / scale < 1e-14 * s1[:, 0])
+    np.testing.assert_allclose(np.abs(np.einsum("nij,nij->ni", vt1[:, :4], vt2[:, :4])), 1.0,
+                               atol=1e-10)
