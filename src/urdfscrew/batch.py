@@ -28,6 +28,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from . import kinematics_kernels as kk
 from . import rank_decisions as rd
 from .batched_kinematics import BatchedKinematics, times_fixed
 from .decision_frame import decision_centres
@@ -176,6 +177,14 @@ class BatchPlan:
         self.n_rows = start
         self.frames = [mech.loop_frame_ids(k) for k in range(len(mech.loop_joints))]
         self.kinematics = BatchedKinematics(model)
+        loop_edges = self.edge_rows[self.n_tree:]
+        self.tables = kk.gather_tables(mech, self.kinematics.tables, self.frames,
+                                       [sl.start for sl in loop_edges], self.n_rows) \
+            if self.kinematics.supported else None
+        spherical = [sl for sl, lj in zip(loop_edges, mech.loop_joints, strict=True)
+                     if lj.type == "spherical"]
+        self.spherical_blocks = (np.array([sl.start for sl in spherical], np.int64),
+                                 np.array([sl.stop - sl.start for sl in spherical], np.int64))
         self.limbs: list[LimbPlan] = []
         for lb in g.limbs:
             serial = lb.internal_loops == 0 and not any(
@@ -196,12 +205,15 @@ class BatchPlan:
     def gather(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """World screw rows (N, rows, 6) and normalisation centres (N, 3) at ``qs`` (N, nq).
 
-        Batched forward kinematics in NumPy (:mod:`urdfscrew.batched_kinematics`) when every
-        joint allows it, else one Pinocchio pass per configuration.
+        Batched forward kinematics when every joint allows it, compiled
+        (:mod:`urdfscrew.kinematics_kernels`) or in NumPy (:mod:`urdfscrew.batched_kinematics`),
+        else one Pinocchio pass per configuration.
         """
         mech = self.mech
         n = qs.shape[0]
         nf = len(self.frames)
+        if self.kinematics.supported and kk.wanted(n):
+            return kk.gather(self.tables, qs)
         if self.kinematics.supported:
             kin = self.kinematics
             rot, pos = kin.placements(qs)
@@ -251,7 +263,9 @@ class BatchPlan:
         return twists_from_jacobian(jac), r1, p1, r2, anchors
 
     def normalise(self, rows: np.ndarray, centres: np.ndarray) -> np.ndarray:
-        """(s ; (s0 − c × s)/L) for every row."""
+        """(s ; (s0 − c × s)/L) for every row (N, rows, 6), centres (N, 3)."""
+        if kk.wanted(rows.shape[0]):
+            return kk.normalise(rows, centres, self.mech.length)
         return normalise_rows(rows, centres, self.mech.length)
 
     def joint_bases(self, nrows: np.ndarray) -> np.ndarray:
@@ -263,12 +277,25 @@ class BatchPlan:
         leaves every span unchanged and makes the singular values behind the limb decisions
         depend on the joint, not on how its frame is written: ``Σ Bᵀ B`` of an orthonormal
         block is the projector onto its span, whatever basis is chosen.
+
+        A spherical joint's rows ``(e_i ; m × e_i)`` (``m`` its centre from ``c``, over ``L``)
+        always have full rank and the Gram matrix ``I + |m|² I − m mᵀ`` (eigenvalues 1 and
+        ``1 + |m|²``): modified Gram–Schmidt orthonormalises them to round-off, with the same
+        span as the singular vectors (:func:`urdfscrew.kinematics_kernels.orthonormal_rows`,
+        compiled or in NumPy). The other types (a universal joint can lose rank) take the
+        leading right singular vectors.
         """
-        out = nrows.copy()
-        for k in range(len(self.mech.loop_joints)):
+        starts, sizes = self.spherical_blocks
+        if kk.wanted(nrows.shape[0]):
+            out = kk.orthonormalise(nrows, starts, sizes)
+        else:
+            out = nrows.copy()
+            for start, size in zip(starts, sizes, strict=True):
+                out[:, start: start + size] = kk.orthonormal_rows(out[:, start: start + size])
+        for k, lj in enumerate(self.mech.loop_joints):
             sl = self.edge_rows[self.n_tree + k]
             d = sl.stop - sl.start
-            if d > 1:  # the leading right singular vectors: an orthonormal basis of the rows
+            if d > 1 and lj.type != "spherical":  # the leading right singular vectors
                 out[:, sl] = rd.svd(out[:, sl])[1][:, :d]
         return out
 

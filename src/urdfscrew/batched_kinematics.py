@@ -64,6 +64,12 @@ class BatchedKinematics:
 
     Attributes:
         supported: every joint is a one-freedom revolute or prismatic joint (module docstring).
+        tables: the joint structure as flat arrays indexed by joint id (joint 0, the universe,
+            unused), for the compiled gather (:mod:`urdfscrew.kinematics_kernels`):
+            ``parent`` (nj,), ``prismatic`` (nj,) bool, ``idx_q`` (nj,), ``axis`` (nj, 3) (local
+            unit axis), ``r0`` (nj, 3, 3) and ``p0`` (nj, 3) (``jointPlacement``), ``r0k`` and
+            ``r0k2`` (nj, 3, 3) (``r0 K``, ``r0 K²``, K the axis's cross-product matrix),
+            ``r0a`` (nj, 3) (``r0 a``). None when not :attr:`supported`.
     """
 
     def __init__(self, model: pin.Model) -> None:
@@ -71,6 +77,7 @@ class BatchedKinematics:
         kinds = [_joint_kind(model.joints[j]) for j in range(1, model.njoints)]
         self.supported = all(k is not None for k in kinds)
         self._joints = []
+        self.tables: dict[str, np.ndarray] | None = None
         if not self.supported:
             return
         for j in range(1, model.njoints):
@@ -83,6 +90,16 @@ class BatchedKinematics:
             self._joints.append((j, int(model.parents[j]), kind, axis, r0,
                                  np.array(m0.translation), int(model.joints[j].idx_q),
                                  int(model.joints[j].idx_v), r0 @ k, r0 @ k @ k, r0 @ axis))
+        nj = model.njoints
+        t = {"parent": np.zeros(nj, np.int64), "prismatic": np.zeros(nj, np.bool_),
+             "idx_q": np.zeros(nj, np.int64), "axis": np.zeros((nj, 3)),
+             "r0": np.zeros((nj, 3, 3)), "p0": np.zeros((nj, 3)), "r0k": np.zeros((nj, 3, 3)),
+             "r0k2": np.zeros((nj, 3, 3)), "r0a": np.zeros((nj, 3))}
+        for j, parent, kind, axis, r0, p0, iq, _, r0k, r0k2, r0a in self._joints:
+            t["parent"][j], t["prismatic"][j], t["idx_q"][j] = parent, kind == "P", iq
+            t["axis"][j], t["r0"][j], t["p0"][j] = axis, r0, p0
+            t["r0k"][j], t["r0k2"][j], t["r0a"][j] = r0k, r0k2, r0a
+        self.tables = t
 
     def placements(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """World placements of every joint frame.

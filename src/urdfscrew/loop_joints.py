@@ -140,6 +140,48 @@ def dof_labels(spec: LoopJointSpec) -> list[str]:
     return [f"{spec.name}[{s}]" for s in suffixes]
 
 
+#: Where a loop-joint screw's direction is given (:func:`row_table`): the world frame, F1, F2.
+WORLD, FRAME1, FRAME2 = 0, 1, 2
+
+
+@functools.lru_cache(maxsize=256)
+def _row_table(jtype: str, axis: tuple[float, float, float] | None,
+               axis2: tuple[float, float, float] | None
+               ) -> tuple[tuple[bool, int, tuple[float, float, float]], ...]:
+    if jtype == "fixed":
+        return ()
+    if jtype == "spherical":
+        return tuple((True, WORLD, tuple(e)) for e in np.eye(3).tolist())
+    a, b, c = (tuple(v.tolist()) for v in triad(np.asarray(axis)))
+    table = {
+        "revolute": [(True, FRAME1, a)],
+        "continuous": [(True, FRAME1, a)],
+        "prismatic": [(False, FRAME1, a)],
+        "cylindrical": [(True, FRAME1, a), (False, FRAME1, a)],
+        "universal": [(True, FRAME1, a), (True, FRAME2, None)],
+        "planar": [(False, FRAME1, b), (False, FRAME1, c), (True, FRAME1, a)],
+    }.get(jtype)
+    if table is None:  # pragma: no cover - validated in description
+        raise ValueError(jtype)
+    return tuple((line, src, tuple(float(x) for x in axis2) if d is None else d)
+                 for line, src, d in table)
+
+
+def row_table(spec: LoopJointSpec) -> tuple[tuple[bool, int, tuple[float, float, float]], ...]:
+    """How each of the loop joint's screws is made, in :func:`dof_labels` order.
+
+    Returns:
+        per freedom ``(is_line, frame, d)``: a line through F1's origin (``is_line``) or a
+        couple, with direction ``R d`` where ``R`` is the rotation of ``frame`` (:data:`WORLD`:
+        the identity, :data:`FRAME1`, :data:`FRAME2`) and ``d`` (3,) given in that frame. The
+        one description of the loop-joint screws, for :func:`screw_rows` and the compiled
+        gather (:mod:`urdfscrew.kinematics_kernels`).
+    """
+    axis = None if spec.axis is None else tuple(float(x) for x in spec.axis)
+    axis2 = None if spec.axis2 is None else tuple(float(x) for x in spec.axis2)
+    return _row_table(spec.type, axis, axis2)
+
+
 def screw_rows(spec: LoopJointSpec, r1: np.ndarray, p1: np.ndarray, r2: np.ndarray
                ) -> np.ndarray:
     """World-frame twists of link2 relative to link1 allowed by the (closed) loop joint.
@@ -150,35 +192,22 @@ def screw_rows(spec: LoopJointSpec, r1: np.ndarray, p1: np.ndarray, r2: np.ndarr
         r2: shape (N, 3, 3), rotation of frame F2 (universal only).
 
     Returns:
-        shape (N, dofs, 6), ray coordinates, unit directions; in :func:`dof_labels` order.
+        shape (N, dofs, 6), ray coordinates, unit directions; in :func:`dof_labels` order
+        (made as :func:`row_table` says).
     """
     n = p1.shape[0]
-    t = spec.type
-
-    def lines(d):  # d: (N, 3) unit directions through p1
-        return np.concatenate([d, cross(p1, d)], axis=-1)
-
-    def couples(d):
-        return np.concatenate([np.zeros_like(d), d], axis=-1)
-
-    if t == "fixed":
-        return np.zeros((n, 0, 6))
-    if t == "spherical":
-        return np.stack([lines(np.broadcast_to(e, (n, 3))) for e in np.eye(3)], axis=1)
-    a, b, c = (times_fixed(r1, v) for v in triad(np.asarray(spec.axis)))
-    if t in ("revolute", "continuous"):
-        rows = [lines(a)]
-    elif t == "prismatic":
-        rows = [couples(a)]
-    elif t == "cylindrical":
-        rows = [lines(a), couples(a)]
-    elif t == "universal":
-        rows = [lines(a), lines(times_fixed(r2, np.asarray(spec.axis2, dtype=float)))]
-    elif t == "planar":
-        rows = [couples(b), couples(c), lines(a)]
-    else:  # pragma: no cover - validated in description
-        raise ValueError(t)
-    return np.stack(rows, axis=1)
+    table = row_table(spec)
+    out = np.zeros((n, len(table), 6))
+    for k, (is_line, frame, d) in enumerate(table):
+        d = np.asarray(d, dtype=float)
+        w = np.broadcast_to(d, (n, 3)) if frame == WORLD else times_fixed(
+            r1 if frame == FRAME1 else r2, d)
+        if is_line:
+            out[:, k, :3] = w
+            out[:, k, 3:] = cross(p1, w)
+        else:
+            out[:, k, 3:] = w
+    return out
 
 
 def joint_screws(spec: LoopJointSpec, m1: pin.SE3, m2: pin.SE3) -> list[tuple[str, Screw]]:
