@@ -177,14 +177,10 @@ class BatchPlan:
         self.n_rows = start
         self.frames = [mech.loop_frame_ids(k) for k in range(len(mech.loop_joints))]
         self.kinematics = BatchedKinematics(model)
-        loop_edges = self.edge_rows[self.n_tree:]
-        self.tables = kk.gather_tables(mech, self.kinematics.tables, self.frames,
-                                       [sl.start for sl in loop_edges], self.n_rows) \
-            if self.kinematics.supported else None
-        spherical = [sl for sl, lj in zip(loop_edges, mech.loop_joints, strict=True)
-                     if lj.type == "spherical"]
-        self.spherical_blocks = (np.array([sl.start for sl in spherical], np.int64),
-                                 np.array([sl.stop - sl.start for sl in spherical], np.int64))
+        loops = [sl.start for sl in self.edge_rows[self.n_tree:]]
+        self.tables = kk.gather_tables(mech, self.kinematics.tables, self.frames, loops,
+                                       self.n_rows) if self.kinematics.supported else None
+        self.spherical_blocks = kk.spherical_blocks(mech, loops)
         self.limbs: list[LimbPlan] = []
         for lb in g.limbs:
             serial = lb.internal_loops == 0 and not any(

@@ -124,6 +124,14 @@ def gather_tables(mech, joint_tables: dict[str, np.ndarray], frames, loop_starts
         np.array([p for _, p in points], float).reshape(-1, 3), int(n_rows))
 
 
+def spherical_blocks(mech, loop_starts) -> tuple[np.ndarray, np.ndarray]:
+    """(first rows, row counts), int arrays: the spherical loop joints' blocks of rows."""
+    blocks = [(start, len(row_table(lj))) for lj, start in
+              zip(mech.loop_joints, loop_starts, strict=True) if lj.type == "spherical"]
+    return (np.array([b for b, _ in blocks], np.int64),
+            np.array([d for _, d in blocks], np.int64))
+
+
 def orthonormal_rows(rows: np.ndarray) -> np.ndarray:
     """Modified Gram–Schmidt on rows (N, d, 6): orthonormal rows (N, d, 6) of the same span.
 
