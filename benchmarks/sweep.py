@@ -11,7 +11,11 @@ For each model (bundled 3-RPS and 6-UPS) and each N, on the same configurations:
 
 It prints each throughput, the ratios (1)/(3) and (2)/(3), the peak resident memory, and checks
 that (1) and (3) agree on every configuration (DOF, translations, platform constraint order).
-Ratios are measured in the same run, so a noisy shared machine affects both sides alike.
+Ratios are measured in the same run, in interleaved rounds (``--rounds``, default 5: each
+round times the sweep, the batched analysis and the baseline on a different slice of 2 000
+configurations, back to back), so a noisy shared machine affects both sides alike; the rates
+printed are medians over rounds and each ratio the median of the per-round ratios, with its
+range in brackets.
 
 Usage::
 
@@ -20,6 +24,7 @@ Usage::
     python benchmarks/sweep.py --quick    # N = 200 (used by the tests so the script cannot rot)
     python benchmarks/sweep.py --million  # also a streamed 1e6-sample 3-RPS sweep (peak memory)
     python benchmarks/sweep.py --workers  # also a 2-worker sweep (identical results checked)
+    python benchmarks/sweep.py --rounds 9 # more interleaved rounds (medians)
 
 Each model's line is followed by a per-stage breakdown (µs per configuration, exclusive wall
 time of the batched analysis and of the sweep, from timers wrapped around the stages' methods
@@ -166,28 +171,45 @@ def stage_text(times: dict[str, float], n: int) -> str:
     return ", ".join(parts)
 
 
-def bench_model(name: str, sizes: list[int], workers: bool, naive_cap: int = 20000
-                ) -> list[dict]:
+def bench_model(name: str, sizes: list[int], workers: bool, rounds: int = 5,
+                naive_per_round: int = 2000) -> list[dict]:
+    """Throughputs and ratios of one model, in ``rounds`` interleaved rounds per N.
+
+    Each round times the sweep, the batched analysis of its configurations and the naive
+    baseline on ``naive_per_round`` of them (a different slice each round), one after the
+    other, so that the three see the same state of a shared machine. The printed rates are
+    the medians over rounds, the ratios the medians of the per-round ratios, with their range.
+    """
     mech = us.load(name)
     us.sweep(mech, actuator_path(mech, 64))  # warm up: first-use costs are not throughput
     out = []
     for n in sizes:
         path = actuator_path(mech, n)
-        t0 = time.perf_counter()
-        sw = us.sweep(mech, path)
-        t_sweep = time.perf_counter() - t0
-        qs = sw.q[~np.isnan(sw.q[:, 0])]
         plan = BatchPlan(mech)
-        plan.analyse(qs[:64])  # warm up (the compiled kernels load on first use)
-        t0 = time.perf_counter()
-        b = plan.analyse(qs)
-        t_batch = time.perf_counter() - t0
-        m_naive = min(len(qs), naive_cap)
-        t0 = time.perf_counter()
-        naive = [naive_analysis(mech, q) for q in qs[:m_naive]]
-        t_naive = (time.perf_counter() - t0) * len(qs) / m_naive
-        agree = all((b.dof[i], b.translations[i], b.constraint_order[i]) == naive[i]
-                    for i in range(m_naive))
+        t_sweeps, t_batches, t_naives = [], [], []
+        naive_at: dict[int, tuple] = {}
+        for r in range(rounds):
+            t0 = time.perf_counter()
+            sw = us.sweep(mech, path)
+            t_sweeps.append((time.perf_counter() - t0) / n)
+            qs = sw.q[~np.isnan(sw.q[:, 0])]
+            if r == 0:
+                plan.analyse(qs[:64])  # warm up (the compiled kernels load on first use)
+            t0 = time.perf_counter()
+            b = plan.analyse(qs)
+            t_batches.append((time.perf_counter() - t0) / len(qs))
+            m = min(len(qs), naive_per_round)
+            first = (r * m) % max(1, len(qs) - m + 1)
+            t0 = time.perf_counter()
+            for i in range(first, first + m):
+                naive_at[i] = naive_analysis(mech, qs[i])
+            t_naives.append((time.perf_counter() - t0) / m)
+        m_naive = len(naive_at)
+        agree = all((b.dof[i], b.translations[i], b.constraint_order[i]) == v
+                    for i, v in naive_at.items())
+        t_batch, t_sweep, t_naive = (float(np.median(x)) for x in (t_batches, t_sweeps, t_naives))
+        r_batch = np.array(t_naives) / np.array(t_batches)
+        r_sweep = np.array(t_naives) / np.array(t_sweeps)
         # the same two runs again, instrumented, for the per-stage breakdown
         timer = StageTimer()
         undo = instrument(timer)
@@ -200,23 +222,24 @@ def bench_model(name: str, sizes: list[int], workers: bool, naive_cap: int = 200
         finally:
             for u in reversed(undo):
                 u()
-        rate_b, rate_s, rate_n = len(qs) / t_batch, n / t_sweep, len(qs) / t_naive
+        rate_b, rate_s, rate_n = 1.0 / t_batch, 1.0 / t_sweep, 1.0 / t_naive
         line = (f"{name:5s} N={n:>7d}  batched {rate_b:9.0f}/s  sweep {rate_s:8.0f}/s  "
-                f"naive {rate_n:7.0f}/s  batched/naive {rate_b / rate_n:6.1f}x  "
-                f"sweep/naive {rate_s / rate_n:5.2f}x  agree({m_naive})={agree}  "
-                f"failed {len(sw.failed)}  peak {peak_mb():.0f} MB")
+                f"naive {rate_n:7.0f}/s  batched/naive {np.median(r_batch):6.1f}x"
+                f" ({r_batch.min():.1f}-{r_batch.max():.1f})  "
+                f"sweep/naive {np.median(r_sweep):5.2f}x ({r_sweep.min():.2f}-{r_sweep.max():.2f})"
+                f"  agree({m_naive})={agree}  failed {len(sw.failed)}  peak {peak_mb():.0f} MB")
         if workers and n >= 1000:
             t0 = time.perf_counter()
             sw2 = us.sweep(mech, path, workers=2)
-            t2 = time.perf_counter() - t0
+            t2 = (time.perf_counter() - t0) / n
             same = all(np.array_equal(sw.series[k], sw2.series[k], equal_nan=True)
                        for k in sw.series)
-            line += f"  workers=2 {n / t2:8.0f}/s ({t_sweep / t2:.2f}x, identical={same})"
+            line += f"  workers=2 {1.0 / t2:8.0f}/s ({t_sweep / t2:.2f}x, identical={same})"
         print(line, flush=True)
         print(f"      analysis stages: {stage_text(analysis_stages, len(qs))}", flush=True)
         print(f"      sweep stages:    {stage_text(sweep_stages, n)}", flush=True)
         out.append(dict(name=name, n=n, batched=rate_b, sweep=rate_s, naive=rate_n,
-                        us_per_config=1e6 / rate_b, agree=agree))
+                        us_per_config=1e6 * t_batch, agree=agree))
     return out
 
 
@@ -241,6 +264,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--million", action="store_true",
                         help="also a streamed 1e6-sample 3-RPS sweep and its peak memory (slow)")
     parser.add_argument("--workers", action="store_true", help="also time a 2-worker sweep")
+    parser.add_argument("--rounds", type=int, default=5,
+                        help="interleaved timing rounds per N (medians are printed; default 5)")
     args = parser.parse_args(argv)
     if args.n is not None and args.n < 16:
         parser.error(f"--n must be at least 16, got {args.n}")
@@ -256,7 +281,8 @@ def main(argv: list[str] | None = None) -> int:
     print(STAGE_NOTE, flush=True)
     rows = []
     for name in ("3rps", "6ups"):
-        rows += bench_model(name, sizes, workers=args.workers)
+        rows += bench_model(name, sizes, workers=args.workers,
+                            rounds=1 if args.quick else max(1, args.rounds))
     for n in sizes:
         per = {r["name"]: r for r in rows if r["n"] == n}
         if {"3rps", "6ups"} <= set(per):
