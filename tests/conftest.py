@@ -2,7 +2,15 @@
 
 from __future__ import annotations
 
-import pytest
+import os
+
+# One BLAS thread: LAPACK then takes the same code path whatever the machine's load, so a
+# property test's derandomised draws decide the same way in every run (and two cores are not
+# oversubscribed). Set before anything imports NumPy; a caller's own setting is kept.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import pytest  # noqa: E402
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
