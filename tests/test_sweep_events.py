@@ -415,3 +415,28 @@ def test_candidate_prefilter_keeps_every_dip_and_flag_onset():
             starts = on and (i == 0 or not (ok[i - 1] and flag[i - 1] == 1.0))
             if starts or _dips(idx, list(ok), i, 1e-6):
                 assert i in cand, (idx, flag, ok, i)
+
+
+def test_every_flag_region_is_reported_once_at_its_onset():
+    # Agile Eye, R2 = -R3 from 0 to 1.6 rad (20 000 steps): past the combined DKS/IKS at
+    # R2 = π/2 (t = π/3.2) the samples follow a branch where limb 3 is folded (its axes
+    # coplanar: an IKS) for a stretch, and the direct index dips many times inside it. Rules
+    # (module docstring): a flag region is reported at its onset, even where re-assembling
+    # between the samples does not show it (then a note says so), and not again at each dip of
+    # another index within it.
+    mech = us.load("agileeye")
+    t = np.linspace(0.0, 1.0, 20001)
+    path = us.Path("actuators", t, np.outer(t, [0.0, 1.6, -1.6]), tuple(mech.actuators))
+    res = us.sweep(mech, path)
+    spacing = t[1] - t[0]
+    kinds = {"inverse": "IKS", "direct": "DKS", "constraint": "CS"}
+    assert any(abs(e.t - np.pi / 3.2) < 1e-5 and e.kind == "DKS" for e in res.events)
+    for key, kind in kinds.items():
+        flag = res.series[key] == 1.0
+        evs = [e.t for e in res.events if e.kind == kind]
+        for i in np.flatnonzero(flag & ~np.concatenate([[False], flag[:-1]])):
+            assert any(t[max(i - 1, 0)] - 1e-9 <= x <= t[i] + 1e-9 for x in evs), (kind, t[i])
+        for x in evs:  # none strictly inside a region (flagged samples on both sides)
+            j = int(np.searchsorted(t, x))
+            inside = all(flag[k] for k in (j - 2, j - 1, j, j + 1) if 0 <= k < t.size)
+            assert not inside, (kind, x)

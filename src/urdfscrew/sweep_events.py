@@ -21,6 +21,12 @@ index there is below ``zero_tol``. Refinement can stop a hair off the singular p
 its flags, motions and text are read with the rank tolerance raised to
 ``max(tol, min(1e-4, 100 × index))`` (``describe_tol`` in the event). Each event's text is the
 finding of its own kind.
+
+A flag region is reported once, at its onset. Where re-assembling between the samples does not
+show the singularity the samples show (the samples may have switched assembly branch, as onto a
+folded limb), the event is reported at the first flagged sample, one spacing accurate, with a
+note. A dip of another index inside the region (flagged samples on both sides) adds no second
+event of the region's kind.
 """
 
 from __future__ import annotations
@@ -238,16 +244,18 @@ def _describe(probe: _Probe, key: str, kind: str, t: float, st: Configuration, a
 
 
 def _describe_all(probe: _Probe, key: str, t: float, st: Configuration, a: Analysis,
-                  accuracy: float, zero_tol: float) -> list[SweepEvent]:
+                  accuracy: float, zero_tol: float, inside: frozenset[str] = frozenset()
+                  ) -> list[SweepEvent]:
     """The event of kind ``key`` at ``t``, and of every other kind whose flag is on there.
 
     A singularity of another kind can coincide with this one (a DKS at a CS point, an IKS and a
     DKS at a combined singularity) while the samples around it, on either side, show only one:
-    the analysis at the located point is the authority.
+    the analysis at the located point is the authority. Kinds in ``inside`` are flagged on the
+    samples on both sides: the point lies inside their flag region, reported at its onset.
     """
     out = []
     for other, kind in KINDS.items():
-        if other == key or getattr(a.singularity, other):
+        if other == key or (getattr(a.singularity, other) and other not in inside):
             ev = _describe(probe, other, kind, t, st, a, accuracy, None, zero_tol)
             if ev is not None:
                 out.append(ev)
@@ -451,10 +459,32 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
                              f" branch (the configuration jumps away from the samples'); a"
                              f" {KINDS[key]} found there is not reported")
                 got = None
+            # Kinds flagged on this sample and both neighbours: the point is inside their flag
+            # region, reported at its onset (not again at each dip of another index in it).
+            inside = frozenset(
+                other for other in KINDS if other != key
+                and all(ok[j] and series[other][j] == 1.0 for j in (i - 1, i, i + 1)
+                        if 0 <= j < n))
+            found = []
             if where is not None and got is not None:
-                for ev in _describe_all(probe, key, where[0], got[0], got[1], where[2],
-                                        zero_tol):
-                    add(ev)
+                found = _describe_all(probe, key, where[0], got[0], got[1], where[2], zero_tol,
+                                      inside)
+            if starts and not any(ev.kind == KINDS[key] for ev in found):
+                # The sample says singular but the refinement did not confirm it (re-assembled
+                # between the samples, the mechanism is not singular there): never drop a flag
+                # region; report it at the sample, one spacing accurate, and say why.
+                a_i = evaluate(mech, st_i, acts, tol, generic)
+                spacing = float(ts[i] - ts[i - 1]) if prev_ok else 0.0
+                ev = _describe(probe, key, KINDS[key], float(ts[i]), st_i, a_i, spacing, None,
+                               zero_tol)
+                if ev is not None:
+                    found.append(ev)
+                    notes.append(f"the {KINDS[key]} flagged from t = {float(ts[i]):.10g} on is"
+                                 " not singular when re-assembled between the samples (the"
+                                 " samples may have switched assembly branch there); it is"
+                                 " reported at that sample")
+            for ev in found:
+                add(ev)
     # Leaving (an assembled sample, then a failed one) and entering the reachable set.
     for i in range(n):
         for j, side in ((i + 1, "leaves"), (i - 1, "enters")):
