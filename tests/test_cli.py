@@ -62,3 +62,16 @@ def test_pose_options_document_the_convention_and_the_deviation(capsys):
     assert main(["analyse", "3rps", "--pose", "0.00172039", "0.00445752", "0.37", "0.3", "-0.2",
                  "-0.03032588", "--no-finite"]) == 0
     assert "pose deviation" in capsys.readouterr().out.splitlines()[0]
+
+
+@pytest.mark.parametrize("argv", [["analyse", "3rps"], ["pairs"],
+                                  ["sweep", "3rps", "--from-actuators", "0", "0", "0",
+                                   "--to-actuators", "0.01", "0", "0", "--steps", "3"]])
+def test_an_unknown_kernel_backend_fails_every_command(argv, monkeypatch, capsys):
+    # Checked before any work: a sweep of 4 samples (below the compiled batch size) and a
+    # single analysis never reach the SVD backend, and must not pass silently.
+    monkeypatch.setenv("URDFSCREW_KERNELS", "fast")
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["urdfscrew: error: URDFSCREW_KERNELS='fast' is not a backend; use one of:"
+                   " numpy, compiled"]

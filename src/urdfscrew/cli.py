@@ -17,7 +17,7 @@ import textwrap
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-from . import cli_view
+from . import cli_view, rank_decisions
 from .errors import UrdfScrewError, UsageError
 
 if TYPE_CHECKING:
@@ -538,6 +538,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         _WARNINGS.clear()
         args = get_argument_parser().parse_args(argv)
+        rank_decisions.environment_backend()  # a bad URDFSCREW_KERNELS fails every command
         code = int(args.func(args))
         for line in dict.fromkeys(_WARNINGS):
             print(f"urdfscrew: warning: {line}", file=sys.stderr)

@@ -88,16 +88,25 @@ def set_backend(name: str | None, min_batch: int = COMPILED_MIN_BATCH) -> str:
     if name is not None and name not in BACKENDS:
         raise UsageError(f"unknown kernel backend {name!r}; use one of: {', '.join(BACKENDS)}")
     if name is None:
-        env = os.environ.get("URDFSCREW_KERNELS", "").strip().lower()
-        if env and env not in BACKENDS:
-            raise UsageError(f"URDFSCREW_KERNELS={env!r} is not a backend; use one of: "
-                             + ", ".join(BACKENDS))
-        name = env or "compiled"
+        name = environment_backend() or "compiled"
     if name == "compiled" and not _compiled_available():
         name = "numpy"
     _state["backend"] = name
     _state["min_batch"] = max(1, int(min_batch))
     return name
+
+
+def environment_backend() -> str | None:
+    """The backend ``URDFSCREW_KERNELS`` asks for (None when unset); imports nothing.
+
+    Raises:
+        UsageError: a value that is not a backend.
+    """
+    env = os.environ.get("URDFSCREW_KERNELS", "").strip().lower()
+    if env and env not in BACKENDS:
+        raise UsageError(f"URDFSCREW_KERNELS={env!r} is not a backend; use one of: "
+                         + ", ".join(BACKENDS))
+    return env or None
 
 
 def backend() -> str:
