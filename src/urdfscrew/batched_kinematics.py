@@ -65,8 +65,9 @@ class BatchedKinematics:
     Attributes:
         supported: every joint is a one-freedom revolute or prismatic joint (module docstring).
         tables: the joint structure as flat arrays indexed by joint id (joint 0, the universe,
-            unused), for the compiled gather (:mod:`urdfscrew.kinematics_kernels`):
-            ``parent`` (nj,), ``prismatic`` (nj,) bool, ``idx_q`` (nj,), ``axis`` (nj, 3) (local
+            unused), read by :meth:`placements`, :meth:`twists` and the compiled gather
+            (:mod:`urdfscrew.kinematics_kernels`): ``parent`` (nj,), ``prismatic`` (nj,) bool,
+            ``idx_q``, ``idx_v`` (nj,), ``axis`` (nj, 3) (local
             unit axis), ``r0`` (nj, 3, 3) and ``p0`` (nj, 3) (``jointPlacement``), ``r0k`` and
             ``r0k2`` (nj, 3, 3) (``r0 K``, ``r0 K²``, K the axis's cross-product matrix),
             ``r0a`` (nj, 3) (``r0 a``). None when not :attr:`supported`.
@@ -76,29 +77,25 @@ class BatchedKinematics:
         self.model = model
         kinds = [_joint_kind(model.joints[j]) for j in range(1, model.njoints)]
         self.supported = all(k is not None for k in kinds)
-        self._joints = []
         self.tables: dict[str, np.ndarray] | None = None
         if not self.supported:
             return
-        for j in range(1, model.njoints):
+        nj = model.njoints
+        t = {"parent": np.zeros(nj, np.int64), "prismatic": np.zeros(nj, np.bool_),
+             "idx_q": np.zeros(nj, np.int64), "idx_v": np.zeros(nj, np.int64),
+             "axis": np.zeros((nj, 3)), "r0": np.zeros((nj, 3, 3)), "p0": np.zeros((nj, 3)),
+             "r0k": np.zeros((nj, 3, 3)), "r0k2": np.zeros((nj, 3, 3)), "r0a": np.zeros((nj, 3))}
+        for j in range(1, nj):
             kind, axis = kinds[j - 1]
             m0 = model.jointPlacements[j]
             r0 = np.array(m0.rotation)
             k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]],
                           [-axis[1], axis[0], 0.0]])
             # r0 · Rot(a, q) = r0 + sin q (r0 K) + (1 − cos q)(r0 K²) (Rodrigues)
-            self._joints.append((j, int(model.parents[j]), kind, axis, r0,
-                                 np.array(m0.translation), int(model.joints[j].idx_q),
-                                 int(model.joints[j].idx_v), r0 @ k, r0 @ k @ k, r0 @ axis))
-        nj = model.njoints
-        t = {"parent": np.zeros(nj, np.int64), "prismatic": np.zeros(nj, np.bool_),
-             "idx_q": np.zeros(nj, np.int64), "axis": np.zeros((nj, 3)),
-             "r0": np.zeros((nj, 3, 3)), "p0": np.zeros((nj, 3)), "r0k": np.zeros((nj, 3, 3)),
-             "r0k2": np.zeros((nj, 3, 3)), "r0a": np.zeros((nj, 3))}
-        for j, parent, kind, axis, r0, p0, iq, _, r0k, r0k2, r0a in self._joints:
-            t["parent"][j], t["prismatic"][j], t["idx_q"][j] = parent, kind == "P", iq
-            t["axis"][j], t["r0"][j], t["p0"][j] = axis, r0, p0
-            t["r0k"][j], t["r0k2"][j], t["r0a"][j] = r0k, r0k2, r0a
+            t["parent"][j], t["prismatic"][j] = int(model.parents[j]), kind == "P"
+            t["idx_q"][j], t["idx_v"][j] = model.joints[j].idx_q, model.joints[j].idx_v
+            t["axis"][j], t["r0"][j], t["p0"][j] = axis, r0, np.array(m0.translation)
+            t["r0k"][j], t["r0k2"][j], t["r0a"][j] = r0 @ k, r0 @ k @ k, r0 @ axis
         self.tables = t
 
     def placements(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -117,26 +114,30 @@ class BatchedKinematics:
         pos = np.empty((n, nj, 3))
         rot[:, 0] = np.eye(3)
         pos[:, 0] = 0.0
-        for j, parent, kind, _, r0, p0, iq, _, r0k, r0k2, r0a in self._joints:
-            rp, pp = rot[:, parent], pos[:, parent]
-            p_fixed = pp + times_fixed(rp, p0)
-            q = qs[:, iq]
-            if kind == "R":
+        t = self.tables
+        for j in range(1, nj):
+            rp, pp = rot[:, t["parent"][j]], pos[:, t["parent"][j]]
+            p_fixed = pp + times_fixed(rp, t["p0"][j])
+            q = qs[:, t["idx_q"][j]]
+            if not t["prismatic"][j]:
                 s, c = np.sin(q)[:, None, None], np.cos(q)[:, None, None]
-                rot[:, j] = times_stack(rp, r0 + s * r0k + (1.0 - c) * r0k2)
+                rot[:, j] = times_stack(rp, t["r0"][j] + s * t["r0k"][j]
+                                        + (1.0 - c) * t["r0k2"][j])
                 pos[:, j] = p_fixed
             else:
-                rot[:, j] = times_fixed(rp, r0)
-                pos[:, j] = p_fixed + times_fixed(rp, r0a) * q[:, None]
+                rot[:, j] = times_fixed(rp, t["r0"][j])
+                pos[:, j] = p_fixed + times_fixed(rp, t["r0a"][j]) * q[:, None]
         return rot, pos
 
     def twists(self, rot: np.ndarray, pos: np.ndarray) -> np.ndarray:
         """Joint screws (N, nv, 6) in ray coordinates, in Pinocchio's velocity order."""
         n = rot.shape[0]
         out = np.zeros((n, self.model.nv, 6))
-        for j, _, kind, axis, _, _, _, iv, _, _, _ in self._joints:
-            w = times_fixed(rot[:, j], axis)  # the axis is fixed under the joint's own motion
-            if kind == "R":
+        t = self.tables
+        for j in range(1, self.model.njoints):
+            iv = t["idx_v"][j]
+            w = times_fixed(rot[:, j], t["axis"][j])  # fixed under the joint's own motion
+            if not t["prismatic"][j]:
                 out[:, iv, :3] = w
                 out[:, iv, 3:] = cross(pos[:, j], w)
             else:

@@ -151,10 +151,10 @@ def orthonormal_rows(rows: np.ndarray) -> np.ndarray:
 def wanted(n: int) -> bool:
     """True when a batch of ``n`` configurations should use the compiled kernels.
 
-    The batch size is checked first: below ``rank_decisions``' minimum batch, numba is never
-    imported.
+    The rule of the SVDs (:func:`urdfscrew.rank_decisions.compiled_for`: below the minimum
+    batch numba is never imported), and the kernels must compile.
     """
-    return n >= rd._state["min_batch"] and rd.backend() == "compiled" and available()
+    return rd.compiled_for(n) and available()
 
 
 def available() -> bool:

@@ -116,6 +116,14 @@ def backend() -> str:
     return _state["backend"]
 
 
+def compiled_for(count: int) -> bool:
+    """Whether a batch of ``count`` items runs on the compiled backend (:func:`set_backend`).
+
+    The size is checked first: below the minimum batch, numba is never imported.
+    """
+    return count >= _state["min_batch"] and backend() == "compiled"
+
+
 def svd(a: np.ndarray, compute_uv: bool = True, compute_u: bool = False):
     """Singular values (and vectors) of ``a`` (..., k, n), largest first.
 
@@ -139,7 +147,7 @@ def svd(a: np.ndarray, compute_uv: bool = True, compute_u: bool = False):
         vt = np.broadcast_to(np.eye(n), (*lead, n, n)).copy()
         return (np.zeros((*lead, k, 0)), s, vt) if compute_u else (s, vt)
     count = a.size // (k * n)
-    if n <= COMPILED_MAX_COLUMNS and count >= _state["min_batch"] and backend() == "compiled":
+    if n <= COMPILED_MAX_COLUMNS and compiled_for(count):
         from . import small_svd
 
         flat = a.reshape(-1, k, n)
