@@ -36,6 +36,7 @@ import pinocchio as pin
 
 from .assembly import ASSEMBLY_TOL, assemble, closure_equations, closure_residual
 from .errors import AssemblyError
+from .finite_motion import coordinate_scales
 from .mechanism import Configuration, Mechanism
 
 #: Largest joint step (rad, or length units over L) of one Gauss–Newton correction.
@@ -78,17 +79,6 @@ class Mounting:
         return {"drawn_residual": self.drawn_residual, "residual": self.residual,
                 "distance": self.distance, "steps": self.steps,
                 "iterations": self.iterations, "restarts": self.restarts}
-
-
-def _scales(mech: Mechanism) -> np.ndarray:
-    """Shape (n_free,): per free rate, 1 for angles and 1/L for prismatic joints."""
-    model = mech.model
-    out = []
-    for name in mech.free_joints:
-        jm = model.joints[model.getJointId(name)]
-        prismatic = "P" in jm.shortname() and "R" not in jm.shortname().replace("JointModel", "")
-        out.append(1.0 / mech.length if prismatic else 1.0)
-    return np.array(out)
 
 
 class _Path:
@@ -177,7 +167,7 @@ def mount(mech: Mechanism, q: np.ndarray | None = None, tol: float = ASSEMBLY_TO
     q0 = mech.reference_q() if q is None else mech.check_q(q).copy()
     q0 = mech.apply_mimic(q0)
     red = mech.rate_reduction()
-    scales = _scales(mech)
+    scales = 1.0 / coordinate_scales(mech)  # per free rate: 1 for angles, 1/L for lengths
     c0 = closure_residual(mech, q0)
     drawn = float(np.abs(c0).max(initial=0.0))
     path = _Path(mech, red, scales, tol * mech.length)
