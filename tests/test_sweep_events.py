@@ -424,14 +424,14 @@ def test_every_flag_region_is_reported_once_at_its_onset():
     # (module docstring): a flag region is reported at its onset, even where re-assembling
     # between the samples does not show it (then a note says so), and not again at each dip of
     # another index within it.
+    from urdfscrew.sweep_events import KINDS
+
     mech = us.load("agileeye")
     t = np.linspace(0.0, 1.0, 20001)
     path = us.Path("actuators", t, np.outer(t, [0.0, 1.6, -1.6]), tuple(mech.actuators))
     res = us.sweep(mech, path)
-    spacing = t[1] - t[0]
-    kinds = {"inverse": "IKS", "direct": "DKS", "constraint": "CS"}
     assert any(abs(e.t - np.pi / 3.2) < 1e-5 and e.kind == "DKS" for e in res.events)
-    for key, kind in kinds.items():
+    for key, kind in KINDS.items():
         flag = res.series[key] == 1.0
         evs = [e.t for e in res.events if e.kind == kind]
         for i in np.flatnonzero(flag & ~np.concatenate([[False], flag[:-1]])):

@@ -136,6 +136,16 @@ class MechanismDescription:
         raise ModelError(f"no tree joint named '{name}'", self.source)
 
 
+def number_text(x: float) -> str:
+    """A number as URDF text that reads back exactly (``repr`` of the float; 0 as "0")."""
+    return repr(float(x)) if x != 0 else "0"
+
+
+def vector_text(values) -> str:
+    """Numbers as a space-separated URDF attribute (``xyz``, ``rpy``, ``axis``), exact."""
+    return " ".join(number_text(x) for x in values)
+
+
 def _numbers(text: str | None, n: int, what: str, src: str, default=None) -> tuple[float, ...]:
     if text is None:
         if default is None:

@@ -48,7 +48,7 @@ import pinocchio as pin
 
 from .errors import ModelError
 from .formats import read_translated
-from .mechanism_format import MAX_COORDINATE, MechanismDescription
+from .mechanism_format import MAX_COORDINATE, MechanismDescription, number_text, vector_text
 
 #: Largest relative difference of a connect pair's anchor spacings on its two bodies for the
 #: pair to be read as one revolute closure (rounding in exported files).
@@ -89,8 +89,7 @@ def _se3(pos, quat=None) -> pin.SE3:
 
 
 def _xyz_rpy(m: pin.SE3) -> tuple[str, str]:
-    return (" ".join(repr(float(v)) for v in m.translation),
-            " ".join(repr(float(v)) for v in pin.rpy.matrixToRpy(m.rotation)))
+    return vector_text(m.translation), vector_text(pin.rpy.matrixToRpy(m.rotation))
 
 
 class _Writer:
@@ -126,7 +125,7 @@ class _Writer:
         m = self.m
         if body is not None and body > 0 and m.body_mass[body] > 0:
             xyz, rpy = _xyz_rpy(_se3(m.body_ipos[body], m.body_iquat[body]))
-            ixx, iyy, izz = (repr(float(v)) for v in m.body_inertia[body])
+            ixx, iyy, izz = (number_text(v) for v in m.body_inertia[body])
             inertial = (f'<inertial><origin xyz="{xyz}" rpy="{rpy}"/><mass value='
                         f'"{float(m.body_mass[body])!r}"/><inertia ixx="{ixx}" iyy="{iyy}"'
                         f' izz="{izz}" ixy="0" ixz="0" iyz="0"/></inertial>')
@@ -141,7 +140,7 @@ class _Writer:
         body = (f"<parent link={quoteattr(parent)}/><child link={quoteattr(child)}/>"
                 f'<origin xyz="{xyz}" rpy="{rpy}"/>')
         if axis is not None:
-            body += '<axis xyz="' + " ".join(repr(float(v)) for v in axis) + '"/>'
+            body += '<axis xyz="' + vector_text(axis) + '"/>'
         if limits is not None:
             body += (f'<limit lower="{limits[0]!r}" upper="{limits[1]!r}" effort="1"'
                      ' velocity="1"/>')

@@ -35,22 +35,15 @@ import pinocchio as pin
 
 from .errors import UsageError
 from .mechanism import Mechanism
+from .mechanism_format import number_text, vector_text
 
 #: Bound written for an infinite joint limit (position, effort or velocity).
 UNBOUNDED = 1e9
 
 
-def _num(x: float) -> str:
-    return repr(float(x)) if x != 0 else "0"
-
-
-def _vec(v) -> str:
-    return " ".join(_num(x) for x in v)
-
-
 def _origin(parent: ET.Element, m: pin.SE3) -> None:
-    ET.SubElement(parent, "origin", xyz=_vec(m.translation), rpy=_vec(pin.rpy.matrixToRpy(
-        m.rotation)))
+    ET.SubElement(parent, "origin", xyz=vector_text(m.translation),
+                  rpy=vector_text(pin.rpy.matrixToRpy(m.rotation)))
 
 
 def _bounded(x: float) -> float:
@@ -82,11 +75,12 @@ def _inertial(link: ET.Element, inertia: pin.Inertia) -> None:
     if inertia.mass <= 0:
         return
     el = ET.SubElement(link, "inertial")
-    ET.SubElement(el, "origin", xyz=_vec(inertia.lever), rpy="0 0 0")
-    ET.SubElement(el, "mass", value=_num(inertia.mass))
+    ET.SubElement(el, "origin", xyz=vector_text(inertia.lever), rpy="0 0 0")
+    ET.SubElement(el, "mass", value=number_text(inertia.mass))
     i = np.asarray(inertia.inertia)
-    ET.SubElement(el, "inertia", ixx=_num(i[0, 0]), ixy=_num(i[0, 1]), ixz=_num(i[0, 2]),
-                  iyy=_num(i[1, 1]), iyz=_num(i[1, 2]), izz=_num(i[2, 2]))
+    names = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+    cells = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+    ET.SubElement(el, "inertia", {k: number_text(i[c]) for k, c in zip(names, cells, strict=True)})
 
 
 def urdf_from_mechanism(mech: Mechanism, q: np.ndarray | None = None,
@@ -135,12 +129,14 @@ def urdf_from_mechanism(mech: Mechanism, q: np.ndarray | None = None,
     robot.extend(joints)
     for lj in mech.loop_joints:
         el = ET.SubElement(robot, "loop_joint", name=lj.name, type=lj.type)
-        ET.SubElement(el, "link1", link=lj.link1, xyz=_vec(lj.xyz1), rpy=_vec(lj.rpy1))
-        ET.SubElement(el, "link2", link=lj.link2, xyz=_vec(lj.xyz2), rpy=_vec(lj.rpy2))
+        ET.SubElement(el, "link1", link=lj.link1, xyz=vector_text(lj.xyz1),
+                      rpy=vector_text(lj.rpy1))
+        ET.SubElement(el, "link2", link=lj.link2, xyz=vector_text(lj.xyz2),
+                      rpy=vector_text(lj.rpy2))
         if lj.axis is not None:
-            ET.SubElement(el, "axis", xyz=_vec(lj.axis))
+            ET.SubElement(el, "axis", xyz=vector_text(lj.axis))
         if lj.axis2 is not None:
-            ET.SubElement(el, "axis2", xyz=_vec(lj.axis2))
+            ET.SubElement(el, "axis2", xyz=vector_text(lj.axis2))
     mel = ET.SubElement(robot, "mechanism", base=mech.base)
     if mech.platform is not None:
         mel.set("platform", mech.platform)
@@ -172,20 +168,20 @@ def _tree_joint(mech: Mechanism, data: pin.Data, q: np.ndarray, j: int,
     ET.SubElement(el, "parent", link=primary[int(model.parents[j])])
     ET.SubElement(el, "child", link=primary[j])
     _origin(el, data.liMi[j])
-    ET.SubElement(el, "axis", xyz=_vec(axis))
+    ET.SubElement(el, "axis", xyz=vector_text(axis))
     value = mech.joint_value(q, name)
     iq, iv = jm.idx_q, jm.idx_v
-    lim = {"effort": _num(_bounded(model.effortLimit[iv])),
-           "velocity": _num(_bounded(model.velocityLimit[iv]))}
+    lim = {"effort": number_text(_bounded(model.effortLimit[iv])),
+           "velocity": number_text(_bounded(model.velocityLimit[iv]))}
     if kind != "continuous":
-        lim = {"lower": _num(_bounded(model.lowerPositionLimit[iq] - value)),
-               "upper": _num(_bounded(model.upperPositionLimit[iq] - value)), **lim}
+        lim = {"lower": number_text(_bounded(model.lowerPositionLimit[iq] - value)),
+               "upper": number_text(_bounded(model.upperPositionLimit[iq] - value)), **lim}
     ET.SubElement(el, "limit", **lim)
     if name in mech.mimic:
         leader, mult, off = mech.mimic[name]
         offset = off + mult * mech.joint_value(q, leader) - value
-        ET.SubElement(el, "mimic", joint=leader, multiplier=_num(mult),
-                      offset=_num(offset if abs(offset) > 1e-12 else 0.0))
+        ET.SubElement(el, "mimic", joint=leader, multiplier=number_text(mult),
+                      offset=number_text(offset if abs(offset) > 1e-12 else 0.0))
     return el
 
 

@@ -42,6 +42,7 @@ from .mechanism_format import (
     _unit_axis,
     parse_xml,
     read_description,
+    vector_text,
 )
 
 #: The loop types URDF+ defines.
@@ -114,7 +115,7 @@ def _loop(el: ET.Element, links: list[str], names: set[str], src: str) -> ET.Ele
                              " elements; expected at most one", src)
         xyz, rpy = _origin(origins[0] if origins else None,
                            f"<loop name='{name}'> {tag} origin", src)
-        ET.SubElement(out, role, {"link": link, "xyz": _fmt(xyz), "rpy": _fmt(rpy)})
+        ET.SubElement(out, role, {"link": link, "xyz": vector_text(xyz), "rpy": vector_text(rpy)})
         sides.append(link)
     if sides[0] == sides[1]:
         raise ModelError(f"<loop name='{name}'> joins link '{sides[0]}' to itself", src)
@@ -125,12 +126,8 @@ def _loop(el: ET.Element, links: list[str], names: set[str], src: str) -> ET.Ele
                              " <axis xyz=\"x y z\"/> (or omit <axis> for the default 1 0 0)", src)
         axis = _unit_axis(None if ax is None else ax.get("xyz"), f"<loop name='{name}'> axis",
                           src, (1.0, 0.0, 0.0))
-        ET.SubElement(out, "axis", {"xyz": _fmt(axis)})
+        ET.SubElement(out, "axis", {"xyz": vector_text(axis)})
     return out
-
-
-def _fmt(values) -> str:
-    return " ".join(repr(float(v)) for v in values)
 
 
 def _path_joints(link: str, ancestor: str, parent_of: dict[str, ET.Element]) -> list[str]:
