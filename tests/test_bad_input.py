@@ -298,8 +298,13 @@ def test_env_substitution_message_is_not_doubled(tmp_path):
                  '<link name="$(env URDFSCREW_SURELY_UNSET_VARIABLE)"/></robot>')
     with pytest.raises(us.ModelError) as info:
         us.load(str(p))
-    assert str(info.value) == (f"{p}: xacro error: environment variable"
-                               " 'URDFSCREW_SURELY_UNSET_VARIABLE' is not set")
+    # Our contract, in our words (xacro's own wording changes between its releases): the file,
+    # the variable named once, and how to fix it.
+    msg = str(info.value)
+    assert msg.startswith(f"{p}: environment variable 'URDFSCREW_SURELY_UNSET_VARIABLE'"
+                          " is not set;")
+    assert msg.count("URDFSCREW_SURELY_UNSET_VARIABLE") == 3  # named, $(env ...), $(optenv ...)
+    assert "\n" not in msg
 
 
 def test_actuator_message_lists_what_is_accepted():

@@ -114,6 +114,13 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
             msg = msg.replace(doubled, " ".join(str(e).split()))
         if inner is not None:  # xacro wraps ArgException in XacroException(exc=...)
             msg = f"undefined xacro argument '{inner}': pass it as {inner}:=VALUE"
+            raise ModelError(f"xacro error: {msg}", str(p)) from exc
+        unset = _unset_environment_variable(p, str(exc))
+        if unset is not None:  # our words, not xacro's (its wording changes between releases)
+            raise ModelError(
+                f"environment variable '{unset}' is not set; the file reads it with"
+                f" $(env {unset}): set it, or write $(optenv {unset} DEFAULT) in the file",
+                str(p)) from exc
         raise ModelError(f"xacro error: {msg}", str(p)) from exc
     finally:
         _reset_xacro_state()
@@ -123,6 +130,18 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
         raise UsageError(f"{p}: unknown xacro argument '{unknown[0]}'; the model declares: "
                          + (", ".join(declared) or "none"))
     return text
+
+
+def _unset_environment_variable(path: Path, message: str) -> str | None:
+    """The variable of a ``$(env NAME)`` in ``path`` that is unset and named in ``message``."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return None
+    for name in dict.fromkeys(re.findall(r"\$\(env\s+([^\s)]+)\s*\)", text)):
+        if name not in os.environ and name in message:
+            return name
+    return None
 
 
 def _wrapped_cause(exc: BaseException) -> BaseException | None:
