@@ -63,7 +63,7 @@ MEMORY_SCRIPT = r"""
 import json, resource, sys, tempfile, os
 import numpy as np
 import urdfscrew as us
-from urdfscrew.map_storage import ARRAYS, open_store
+from urdfscrew.maps.storage import ARRAYS, open_store
 from dataclasses import replace
 small = us.load_map(sys.argv[1])
 reps = [-(-100 // n) for n in small.shape]
@@ -93,7 +93,7 @@ def million_cell_memory(small) -> str:
 
     with tempfile.TemporaryDirectory() as d:
         path = os.path.join(d, "small.npz")
-        from urdfscrew.map_storage import open_store
+        from urdfscrew.maps.storage import open_store
 
         store = open_store(path, {"benchmark": 0})
         store.finish(small.keys({"benchmark": 0}))

@@ -5,7 +5,7 @@ example-parallel-robots format, open at their neutral configuration: a 5-bar, a 
 spherical 3-RRR, and ``many_legs`` (two Delta-like and six 5-bars on one base: 72 velocity
 coordinates, 16 closures). For each it times
 
-1. :func:`urdfscrew.mounting.mount` (homotopy from the drawing, restarts),
+1. :func:`urdfscrew.closure.mounting.mount` (homotopy from the drawing, restarts),
 2. a naive baseline written plainly here: ``scipy.optimize.least_squares`` on the stacked
    closure residual from the drawing (finite-difference Jacobian),
 
@@ -34,8 +34,8 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
 
 import reader_fixtures as fx  # noqa: E402
 import urdfscrew as us  # noqa: E402
-from urdfscrew.assembly import closure_residual  # noqa: E402
-from urdfscrew.mounting import mount  # noqa: E402
+from urdfscrew.closure.equations import closure_residual  # noqa: E402
+from urdfscrew.closure.mounting import mount  # noqa: E402
 
 
 def load(spec: fx.Mech, folder: pathlib.Path) -> us.Mechanism:

@@ -45,7 +45,7 @@ import pinocchio as pin
 import scipy.linalg
 
 import urdfscrew as us
-from urdfscrew.batch import BatchPlan
+from urdfscrew.batch.plan import BatchPlan
 
 
 def peak_mb() -> float:
@@ -157,8 +157,7 @@ STAGE_NOTE = ("stages (us/config): gather = Pinocchio + screw rows + normalised 
 
 
 def instrument(timer: StageTimer) -> list:
-    from urdfscrew import continuation
-
+    from urdfscrew.closure import continuation
     undo = [timer.wrap(BatchPlan, attr, stage) for attr, stage in STAGES
             if hasattr(BatchPlan, attr)]
     undo.append(timer.wrap(continuation.Continuation, "solve", "assembly"))
@@ -273,8 +272,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"urdfscrew {us.__version__}, numpy {np.__version__}, pinocchio {pin.__version__},"
           f" {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}", flush=True)
     t0 = time.perf_counter()
-    from urdfscrew import rank_decisions
-
+    from urdfscrew.screws import rank_decisions
     kernels = rank_decisions.backend()  # imports numba and loads (or compiles) its kernel
     print(f"kernels: {kernels} (numba import + kernel load {time.perf_counter() - t0:.2f} s)",
           flush=True)

@@ -25,7 +25,7 @@ import tempfile
 import time
 
 import urdfscrew as us
-from urdfscrew.view import to_html, view, write_html
+from urdfscrew.figures.interactive import to_html, view, write_html
 
 CHROMIUM = os.environ.get("URDFSCREW_CHROMIUM", "/usr/bin/chromium")
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",

@@ -10,7 +10,7 @@ input (``lib``; None for argparse-only errors).
 
 ``python tests/bad_inputs.py`` is the driver used by test_bad_input.py: it reads
 ``{"root": DIR, "cases": [[id, argv], ...]}`` on stdin and, for each case, sets a fresh
-``sys.argv`` and calls ``urdfscrew.cli.main()`` (the code path of ``python -m urdfscrew``) with
+``sys.argv`` and calls ``urdfscrew.cli.main.main()`` (the code path of ``python -m urdfscrew``) with
 file descriptors 1 and 2 redirected, so that output written by native code (urdfdom) is caught
 too; it prints one JSON line per case: ``{"id", "code", "stdout", "stderr"}``.
 """
@@ -76,7 +76,7 @@ class Case:
 @functools.cache
 def rendered(model: str) -> str:
     """The URDF text of a bundled model with its default arguments (valid)."""
-    from urdfscrew.models import read_model_text, resolve_model
+    from urdfscrew.formats.models import read_model_text, resolve_model
 
     return read_model_text(resolve_model(model))
 
@@ -991,7 +991,7 @@ def gen_convert() -> Iterator[Case]:
     def call(out, **kw):
         def run(d):
             import urdfscrew as us
-            from urdfscrew.urdf_writer import urdf_from_mechanism, write_urdf
+            from urdfscrew.mechanism.urdf_writer import urdf_from_mechanism, write_urdf
 
             mech = us.load("3rps", **kw)
             return write_urdf(urdf_from_mechanism(mech), out.replace("{dir}", str(d)))
@@ -1065,14 +1065,14 @@ def write_cases(root: Path, cases: tuple[Case, ...]) -> dict[str, Path]:
 
 
 # ------------------------------------------------------------------------------------------
-# The driver: many cases through urdfscrew.cli.main in one process
+# The driver: many cases through urdfscrew.cli.main.main in one process
 # ------------------------------------------------------------------------------------------
 def _run_captured(argv: list[str]) -> tuple[object, str, str]:
     import sys
     import tempfile
     import traceback
 
-    from urdfscrew.cli import main
+    from urdfscrew.cli.main import main
 
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         sys.stdout.flush()

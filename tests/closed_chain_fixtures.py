@@ -36,7 +36,7 @@ TURNED = {
 @functools.cache
 def rendered(model: str) -> str:
     """The bundled model's URDF text (urdfscrew format, assembled at q = 0)."""
-    from urdfscrew.models import read_model_text, resolve_model
+    from urdfscrew.formats.models import read_model_text, resolve_model
 
     return read_model_text(resolve_model(model))
 

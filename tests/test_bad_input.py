@@ -7,7 +7,7 @@ whose message (for the load path) is the CLI line without its prefix.
 
 How the command line is exercised (2 cores, ~0.3 s of imports per process):
 
-- every case runs through ``urdfscrew.cli.main()`` with a fresh ``sys.argv``, in two driver
+- every case runs through ``urdfscrew.cli.main.main()`` with a fresh ``sys.argv``, in two driver
   subprocesses (``python tests/bad_inputs.py``) that capture file descriptors 1 and 2, so that
   output written by native code (urdfdom) is seen too;
 - a deterministic sample (the first and the last case of every category, 60 runs)
@@ -30,14 +30,14 @@ import pytest
 
 import bad_inputs as bi
 import urdfscrew as us
-from urdfscrew.cli import main
-from urdfscrew.models import (
+from urdfscrew.cli.main import main
+from urdfscrew.formats.models import (
     example_robot_data_robots,
     package_map,
     read_model_text,
     resolve_model,
 )
-from urdfscrew.xacro_rendering import render_xacro
+from urdfscrew.formats.xacro_rendering import render_xacro
 
 CASES = {c.id: c for c in bi.corpus()}
 IDS = list(CASES)
@@ -458,8 +458,7 @@ def test_docs_say_that_xacro_can_include_files_and_read_the_environment():
                     .read_text(encoding="utf-8").split())
     assert "xacro can include other files and read environment variables" in text
     assert "`$(find pkg)` resolves only to the model's own folder" in text
-    from urdfscrew import xacro_rendering
-
+    from urdfscrew.formats import xacro_rendering
     doc = " ".join(xacro_rendering.__doc__.split())
     assert "Includes and environment variables are processed as xacro does" in doc
 

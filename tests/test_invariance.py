@@ -40,14 +40,14 @@ from parallel_geometry import (
     rps_example10_pose,
     wrap_in_world,
 )
-from urdfscrew.batch import BatchPlan
-from urdfscrew.models import (
+from urdfscrew.analysis.singularities import nearby_configurations
+from urdfscrew.batch.plan import BatchPlan
+from urdfscrew.formats.models import (
     bundled_model_names,
     bundled_models_dir,
     read_model_text,
     resolve_model,
 )
-from urdfscrew.singularities import nearby_configurations
 
 #: Length arguments of each model (the "Arguments (m...)" paragraph of its README); angles,
 #: modes and actuation flags are not lengths.

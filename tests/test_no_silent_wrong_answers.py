@@ -23,7 +23,7 @@ import pytest
 
 import urdfscrew as us
 from parallel_geometry import RPS, assemble_rps, rpr_concurrent_phi, rps_q, rps_symmetric_pose
-from urdfscrew.cli import main
+from urdfscrew.cli.main import main
 
 PLATFORM_MODELS = ["3rps", "3upu", "rdelta", "3rrr", "3rpr", "6ups"]
 TOL = us.DEFAULT_TOL

@@ -3,12 +3,12 @@
 Conventions (used everywhere): ray coordinates, direction first. A line is ``(s ; r × s)``, a
 couple ``(0 ; s)``, a twist ``(ω ; v_O)``, a wrench ``(f ; m_O)``; the reciprocal product is
 ``a ∘ b = a_s · b_0 + b_s · a_0``. Pinocchio's linear-first ``Motion`` is converted in
-:mod:`urdfscrew.pinocchio_adapter` only.
+:mod:`urdfscrew.mechanism.pinocchio_adapter` only.
 """
 
-from . import pairs
-from .analysis import Analysis, analyse
-from .assembly import ASSEMBLY_TOL, assemble
+from .analysis.mechanism_analysis import Analysis, analyse
+from .analysis.mobility import LimbMobility, MobilityResult, lie_bracket, platform_mobility
+from .closure.assembly import ASSEMBLY_TOL, assemble
 from .errors import (
     AnalysisError,
     AssemblyError,
@@ -17,33 +17,34 @@ from .errors import (
     UrdfScrewError,
     UsageError,
 )
-from .grids import Axis
-from .loading import load
-from .map_boundaries import BoundaryPoint
-from .map_plot import plot_map
-from .map_storage import load_map
-from .mechanism import Configuration, JointScrew, Mechanism
-from .mechanism_format import LoopJointSpec, MechanismDescription, read_description
-from .mobility import LimbMobility, MobilityResult, lie_bracket, platform_mobility
-from .paths import Path, linear_path, read_trajectory
-from .pictures import draw, plot_sweep
-from .screw_systems import DEFAULT_TOL, Scale, ScrewSystem
-from .screws import Screw, couple, line, reciprocal_product, screw
-from .sweep_events import SweepEvent
-from .sweeps import SweepResult, sweep
-from .urdf_writer import urdf_from_mechanism, write_urdf
-from .workspace_map import MapResult, workspace_map
+from .figures.map_plot import plot_map
+from .figures.pictures import draw, plot_sweep
+from .formats.mechanism_format import LoopJointSpec, MechanismDescription, read_description
+from .maps.boundaries import BoundaryPoint
+from .maps.grids import Axis
+from .maps.map_result import MapResult
+from .maps.storage import load_map
+from .maps.workspace import workspace_map
+from .mechanism.loading import load
+from .mechanism.mechanism import Configuration, JointScrew, Mechanism
+from .mechanism.urdf_writer import urdf_from_mechanism, write_urdf
+from .screws import pairs
+from .screws.screw import Screw, couple, line, reciprocal_product, screw
+from .screws.systems import DEFAULT_TOL, Scale, ScrewSystem
+from .sweeps.events import SweepEvent
+from .sweeps.paths import Path, linear_path, read_trajectory
+from .sweeps.sweeping import SweepResult, sweep
 
 
 def view(mech, state_or_sweep=None, *args, **kwargs):
-    """The interactive view (:func:`urdfscrew.view.view`); plotly is imported on first use.
+    """The interactive view (:func:`urdfscrew.figures.view`); plotly is imported on first use.
 
-    The module :mod:`urdfscrew.view` is loaded on the first call, not with the package; its
-    function then replaces this one as ``urdfscrew.view``.
+    The module :mod:`urdfscrew.figures.interactive` is loaded on the first call, not with the
+    package; its function then replaces this one as ``urdfscrew.view``.
     """
     import sys
 
-    from .view import view as _view
+    from .figures.interactive import view as _view
 
     sys.modules[__name__].view = _view
     return _view(mech, state_or_sweep, *args, **kwargs)

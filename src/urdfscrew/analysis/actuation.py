@@ -1,0 +1,198 @@
+"""Actuation: elimination screws and the Jacobians of ``J_x ẋ = J_θ θ̇`` (seed §4.3).
+
+For an actuated joint ``a`` of a limb, an **elimination screw** ``Se`` is a wrench reciprocal to
+every other joint of the limb (internal loops closed) but not to ``a``: it lies in
+``W = (limb motion with a locked)⊥`` and not in the limb constraint system ``C = (limb motion)⊥``.
+Applying it to the limb's twist equation eliminates every other joint rate:
+``Se ∘ ẋ = θ̇_a (Sa ∘ Se)``. ``Se`` is defined up to adding members of ``C``; a geometrically
+simple one is chosen, in this order:
+
+1. the line through two of the other joints' centres (e.g. the seed's 3-RRR: the line through
+   the two passive joint centres; the 3-RPS with P actuated: the line along the leg). Centres
+   come from the axes (:meth:`~urdfscrew.Mechanism.joint_centres`: an S or U centre, the point
+   where a revolute axis meets its neighbours' axes, else the point of it nearest those
+   centres), never from where the URDF draws a joint frame; prismatic joints have none;
+2. a line through one of those centres along one of the other joints' axes;
+3. otherwise the member of an interpretable basis of ``W`` farthest from ``C``
+   (a line where one exists; e.g. the 3-RPS with R actuated: the force through the S centre
+   perpendicular to leg and R axis).
+
+The Jacobians stack one row per actuator, ``J_x`` row ``= swap(Se)`` (so that
+``J_x ẋ = Se ∘ ẋ`` for a twist ``ẋ = (ω ; v_O)``) and ``J_θ[i, i] = Sa_i ∘ Se_i``, then one row per
+basis wrench ``c`` of the platform constraint system (``c ∘ ẋ = 0``, zero in ``J_θ``), so that
+``J_x`` is square for a fully actuated lower-mobility mechanism.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import UsageError
+from ..mechanism.kinematic_graph import Limb
+from ..mechanism.mechanism import Configuration, Mechanism
+from ..screws.screw import Screw, line, swap_halves
+from ..screws.systems import ScrewSystem
+from ..screws.wording import screw_to_dict
+
+
+@dataclass(frozen=True)
+class Actuation:
+    """Elimination screws and Jacobians at one configuration.
+
+    Attributes:
+        actuators: actuated joint names.
+        limbs: the limb of each actuator.
+        actuation_screws: each actuator's joint twist ``Sa`` (world frame).
+        elimination_screws: each actuator's ``Se`` (world-frame wrench), or None when none
+            exists (the other joints already span the actuator's effect: the limb has lost it).
+        transmission: per actuator, ``|Sa ∘ Se⊥|`` in the normalised frame with unit ``Sa``
+            and ``Se⊥`` (unit-free; 0 at an inverse kinematic singularity). ``Se⊥`` is the
+            canonical elimination screw: the unit member of ``W`` orthogonal to ``C`` in the
+            normalised frame, so the index does not depend on the representative chosen.
+        canonical: shape (n_act, 6): the ``Se⊥`` rows (normalised frame; zero rows where none).
+        constraint_wrenches: basis of the platform constraint system.
+        jx: shape (n_act + n_c, 6); jtheta: shape (n_act + n_c, n_act).
+        length: characteristic length used in the normalisation.
+    """
+
+    actuators: tuple[str, ...]
+    limbs: tuple[str, ...]
+    actuation_screws: tuple[Screw, ...]
+    elimination_screws: tuple[Screw | None, ...]
+    transmission: tuple[float, ...]
+    canonical: np.ndarray
+    constraint_wrenches: tuple[Screw, ...]
+    jx: np.ndarray
+    jtheta: np.ndarray
+    length: float
+
+    def to_dict(self) -> dict:
+        """JSON-ready form (the "jacobian" key of ``analyse --json``)."""
+        L = self.length
+        return {
+            "actuators": list(self.actuators),
+            "limbs": list(self.limbs),
+            "Jx": self.jx.tolist(),
+            "Jtheta": self.jtheta.tolist(),
+            "elimination_screws": [None if s is None else screw_to_dict(s, "wrench", L)
+                                   for s in self.elimination_screws],
+            "actuation_screws": [screw_to_dict(s, "twist", L) for s in self.actuation_screws],
+            "transmission": list(self.transmission),
+        }
+
+
+def _unit_normalised(system_scale, x: np.ndarray) -> np.ndarray:
+    v = system_scale.normalise(x[None, :])[0]
+    n = float(np.linalg.norm(v))
+    return v / n if n > 0 else v
+
+
+def _candidates(points: list[np.ndarray], dirs: list[np.ndarray], length: float):
+    for p1, p2 in itertools.combinations(points, 2):
+        d = p2 - p1
+        if float(np.linalg.norm(d)) > 1e-6 * length:
+            yield line(d, p1)
+    for p in points:
+        for d in dirs:
+            yield line(d, p)
+
+
+def canonical_elimination(w: np.ndarray, c: np.ndarray, tol: float) -> np.ndarray | None:
+    """The unit member of span(w) orthogonal to span(c) (orthonormal rows, normalised frame).
+
+    Returns None when span(w) ⊆ span(c) (no elimination screw exists).
+    """
+    resid = w - (w @ c.T) @ c if c.size else w
+    if resid.shape[0] == 0:
+        return None
+    _, sv, vt = np.linalg.svd(resid, full_matrices=False)
+    if sv[0] <= max(tol, 1e-12) * 10.0:
+        return None
+    v = vt[0]
+    j = int(np.argmax(np.abs(v)))
+    return v if v[j] >= 0 else -v
+
+
+def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | str,
+                      actuator: str,
+                      tol: float) -> tuple[Screw | None, Screw, float, np.ndarray | None]:
+    """The elimination screw of ``actuator`` in ``limb`` (module docstring).
+
+    Returns:
+        (Se or None, Sa, transmission index, canonical Se⊥ row or None).
+    """
+    lb = mech.limb(limb)
+    scale = mech.scale(state)
+    full = mech.limb_motion(state, lb, tol)
+    locked = mech.limb_motion(state, lb, tol, locked=[actuator])
+    c, w = full.reciprocal(), locked.reciprocal()
+    edges = [mech.graph.edges[i] for i in lb.edges]
+    screws = mech.edge_screws(state)
+    pts_all = mech.joint_centres(state)
+    ia = next(i for i in lb.edges if mech.graph.edges[i].name == actuator)
+    sa = Screw.from_vector(screws[ia][0])
+    sa_n = _unit_normalised(scale, sa.vector)
+    perp = canonical_elimination(w.normalised_basis, c.rescaled(w.scale).normalised_basis, tol)
+    if w.order <= c.order or perp is None:
+        return None, sa, 0.0, None
+    transmission = abs(float(sa_n @ swap_halves(perp)))
+    points, dirs = [], []
+    for i, e in zip(lb.edges, edges, strict=True):
+        if e.name == actuator:
+            continue
+        p = pts_all[i]
+        if p is not None and not any(float(np.linalg.norm(p - q)) <= 1e-9 * mech.length
+                                     for q in points):
+            points.append(p)
+        for row in screws[i]:
+            d = row[:3] if float(np.linalg.norm(row[:3])) > 1e-12 else row[3:]
+            if not any(abs(abs(float(d @ q) / np.linalg.norm(d))) > 1 - 1e-12 for q in dirs):
+                dirs.append(d / np.linalg.norm(d))
+
+    def score(cand: Screw) -> float:
+        return abs(float(sa_n @ swap_halves(_unit_normalised(scale, cand.vector))))
+
+    for cand in _candidates(points, dirs, mech.length):
+        if w.contains(cand) and c.residual(cand) > 1e-6 and score(cand) > 1e3 * tol:
+            return cand, sa, transmission, perp
+    basis = w.interpretable_basis()
+    best = max(basis, key=lambda b: (c.residual(b), b.classify(length=mech.length) == "line"))
+    return best, sa, transmission, perp
+
+
+def actuation(mech: Mechanism, state: Configuration, actuators: Sequence[str],
+              platform_constraint: ScrewSystem, tol: float) -> Actuation:
+    """Elimination screws and Jacobians for the given actuators.
+
+    Raises:
+        UsageError: an actuator outside every limb.
+    """
+    limb_of = {}
+    for lb in mech.limbs:
+        for j in lb.joints:
+            limb_of.setdefault(j, lb)
+    rows_se, sas, ses, trans, limbs, perps = [], [], [], [], [], []
+    for a in actuators:
+        if a not in limb_of:
+            raise UsageError(f"actuator '{a}' is not in a limb between base and platform")
+        se, sa, t, perp = elimination_screw(mech, state, limb_of[a], a, tol)
+        perps.append(np.zeros(6) if perp is None else perp)
+        sas.append(sa)
+        ses.append(se)
+        trans.append(t)
+        limbs.append(limb_of[a].name)
+        rows_se.append(np.zeros(6) if se is None else se.vector)
+    cw = platform_constraint.interpretable_basis()
+    n_a = len(actuators)
+    jx = np.vstack([swap_halves(np.array(rows_se).reshape(-1, 6)),
+                    swap_halves(np.array([c.vector for c in cw]).reshape(-1, 6))])
+    jt = np.zeros((n_a + len(cw), n_a))
+    for i, (sa, se) in enumerate(zip(sas, ses, strict=True)):
+        if se is not None:
+            jt[i, i] = float(sa.vector @ swap_halves(se.vector))
+    return Actuation(tuple(actuators), tuple(limbs), tuple(sas), tuple(ses), tuple(trans),
+                     np.array(perps).reshape(-1, 6), tuple(cw), jx, jt, mech.length)

@@ -1,0 +1,199 @@
+"""``analyse``: the mobility of a mechanism at one assembled configuration.
+
+Ties the mechanism layer to :mod:`urdfscrew.analysis.mobility`: limb motion systems come from
+velocity closure over each limb's joints (internal loops closed), the mechanism's own mobility from
+the null space of all loop-closure equations (:mod:`urdfscrew.analysis.finite_motion`), and the
+Grübler–Kutzbach count from the kinematic graph: ``6 (n − 1 − j) + Σ f`` with ``n`` rigid
+bodies (base included), ``j`` joints and ``f`` their freedoms.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..closure.freedoms import mechanism_freedoms
+from ..errors import AnalysisError
+from ..mechanism.mechanism import Configuration, Mechanism
+from ..screws import rank_decisions as rd
+from ..screws.systems import DEFAULT_TOL, ScrewSystem, check_tol
+from .actuation import Actuation, actuation
+from .finite_motion import finite_motion
+from .linkage import LinkageMobility, linkage_mobility
+from .mobility import LimbMobility, MobilityResult, combine_limbs, grubler_kutzbach
+from .singularities import Singularity, classify
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """The result of :func:`analyse`.
+
+    Attributes:
+        model: the mechanism's name.
+        configuration: where it was analysed.
+        actuators: the actuated joints used (empty: none).
+        mobility: the platform's mobility (with mechanism mobility, idle DOF, GK); None for a
+            mechanism without a platform.
+        linkage: for a mechanism without a platform, its mobility per loop group
+            (:mod:`urdfscrew.analysis.linkage`); else None.
+        actuation, singularity: the Jacobians and the singularity flags (with actuators).
+        reader: the reader that read the model file (:data:`urdfscrew.formats.registry.READERS`).
+        warnings: what the reader noticed (one line each).
+        mounting: how the mechanism was mounted (:class:`urdfscrew.closure.mounting.Mounting`) when
+            its file drew it unassembled, else None.
+    """
+
+    model: str
+    configuration: Configuration
+    actuators: tuple[str, ...]
+    mobility: MobilityResult | None
+    actuation: Actuation | None = None
+    singularity: Singularity | None = None
+    linkage: LinkageMobility | None = None
+    reader: str = "urdfscrew"
+    warnings: tuple[str, ...] = ()
+    mounting: object | None = None
+
+    @property
+    def singular(self) -> bool:
+        """True at a singular configuration.
+
+        A flag (IKS, DKS, CS) is on, or the platform DOF differs from its generic value
+        (``6 −`` the generic constraint order).
+        """
+        s = self.singularity
+        if s is None:
+            return False
+        return (s.inverse or s.direct or s.constraint
+                or self.mobility.dof != 6 - s.generic_constraint_order)
+
+    @property
+    def lie_reason(self) -> str | None:
+        """Why the platform motion is not Lie closed (the ``lie_reason`` of the JSON).
+
+        None when it is closed; ``"singular"`` at a singular configuration (:attr:`singular`),
+        where the bracket test sees the motion lost or gained there, not the motion type;
+        ``"parasitic"`` otherwise (the axes move with the pose).
+        """
+        if self.mobility is None or self.mobility.lie_closed:
+            return None
+        return "singular" if self.singular else "parasitic"
+
+    def to_dict(self) -> dict:
+        """The JSON of ``urdfscrew analyse --json`` (keys documented in the README)."""
+        d = {"model": self.model,
+             "reader": self.reader,
+             "warnings": list(self.warnings),
+             "configuration": {"q": self.configuration.q.tolist(),
+                               "residual": self.configuration.residual,
+                               "iterations": self.configuration.iterations,
+                               "mounting": (None if self.mounting is None
+                                            else self.mounting.to_dict())},
+             "actuators": list(self.actuators)}
+        if self.mobility is None:
+            if self.linkage is not None:
+                d.update(self.linkage.to_dict())
+            return d
+        d.update(self.mobility.to_dict())
+        d["mobility"]["lie_reason"] = self.lie_reason
+        if self.actuation is not None:
+            d["jacobian"] = self.actuation.to_dict()
+        if self.singularity is not None:
+            d["singularity"] = self.singularity.to_dict()
+        return d
+
+
+def analyse(mech: Mechanism, state: Configuration | None = None,
+            actuators: Sequence[str] | None = None, tol: float | None = None,
+            finite: bool = True, singularities: bool = True,
+            generic_constraint_order: int | None = None,
+            generic_limb_orders: Sequence[int] | None = None) -> Analysis:
+    """Mobility analysis of ``mech`` at ``state`` (default: assembled from the drawn pose).
+
+    Args:
+        mech: the mechanism (it must have a platform).
+        state: an assembled configuration.
+        actuators: actuated joint names (default: the model's ``<actuator>`` elements; an
+            empty sequence for none).
+        tol: rank tolerance (default :data:`~urdfscrew.screws.systems.DEFAULT_TOL`).
+        finite: run the finite-motion check.
+        singularities: classify singularities (always done when actuators are given).
+        generic_constraint_order: the platform constraint order away from constraint
+            singularities (default: found from nearby configurations).
+        generic_limb_orders: per limb, its motion order away from singularities (with a given
+            ``generic_constraint_order``; default: found from nearby configurations, or not
+            checked when ``generic_constraint_order`` is given).
+
+    Without a platform the result holds the linkage analysis (:mod:`urdfscrew.analysis.linkage`) in
+    ``linkage`` and ``mobility`` is None.
+
+    Raises:
+        AnalysisError: no limb joins base and platform, or a model with no movable joint and
+            no platform (nothing to analyse).
+    """
+    tol = check_tol(tol if tol is not None else DEFAULT_TOL)
+    if mech.platform is None and not mech.free_joints:
+        raise AnalysisError(f"{mech.name}: nothing to analyse: no movable joint and no"
+                            " platform; add joints, or <mechanism base=... platform=...>")
+    if state is None:
+        state = mech.assemble()
+    acts = mech.resolve_actuators(actuators)
+    if mech.platform is None:
+        fm = finite_motion(mech, state, tol) if finite else None
+        return Analysis(mech.name, state, acts, None,
+                        linkage=linkage_mobility(mech, state, acts, tol, fm),
+                        reader=mech.reader, warnings=mech.warnings, mounting=mech.mounting)
+    limbs = []
+    for lb in mech.limbs:
+        motion = mech.limb_motion(state, lb, tol)
+        limbs.append(LimbMobility(lb.name, lb.joints, motion, motion.reciprocal()))
+    if not limbs:
+        raise AnalysisError(f"{mech.name}: no limb joins the base to the platform")
+    theta, sv = mechanism_freedoms(mech, state.q, tol)
+    extra: dict = {
+        "mechanism": int(theta.shape[0]),
+        "grubler_kutzbach": grubler_kutzbach(mech),
+        "mechanism_singular_values": tuple(float(x) for x in np.atleast_1d(sv)),
+    }
+    if finite:
+        extra["finite"] = finite_motion(mech, state, tol)
+    result = combine_limbs(limbs, tol, mech.length, **extra)
+    result = _with_idle(result)
+    act = sing = None
+    if acts:
+        act = actuation(mech, state, acts, result.platform_constraint, tol)
+        locked = locked_motion(mech, state, acts, result, act, tol)
+        result = replace(result, actuated=acts, locked_dof=locked.order, locked_motion=locked)
+        sing = classify(mech, state, result, act, tol, generic_constraint_order,
+                        generic_limb_orders=generic_limb_orders)
+    elif singularities:
+        sing = classify(mech, state, result, None, tol, generic_constraint_order,
+                        generic_limb_orders=generic_limb_orders)
+    return Analysis(mech.name, state, acts, result, act, sing, reader=mech.reader,
+                    warnings=mech.warnings, mounting=mech.mounting)
+
+
+def locked_motion(mech: Mechanism, state: Configuration, acts: Sequence[str],
+                  result: MobilityResult, act: Actuation, tol: float) -> ScrewSystem:
+    """The platform twists left with the actuators locked.
+
+    When every actuator transmits clearly (transmission above ``100 × tol``: its elimination
+    screw is well defined), the reciprocal of the platform constraints together with the
+    canonical elimination screws: the very matrix behind the direct singularity index, so the
+    locked DOF and the index decide alike. Otherwise (an actuator at or near an inverse
+    singularity) from velocity closure with the actuated joints locked.
+    """
+    perps = act.canonical
+    trans = np.asarray(act.transmission, dtype=float)
+    if perps.shape[0] and np.all(rd.clearly_above(trans, tol)):
+        scale = result.platform_constraint.scale
+        rows = np.vstack([result.platform_constraint.normalised_basis, perps])
+        wrenches = ScrewSystem(scale.denormalise(rows), tol=tol, scale=scale)
+        return wrenches.reciprocal()
+    return mech.body_motion(state, mech.graph.platform, tol=tol, locked=acts)
+
+
+def _with_idle(r: MobilityResult) -> MobilityResult:
+    return replace(r, idle=None if r.mechanism is None else r.mechanism - r.dof)

@@ -1,0 +1,148 @@
+"""``urdfscrew analyse MODEL``: the analysis at one configuration, in words or as JSON."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import TYPE_CHECKING
+
+from .common import add_configuration_options, bullets, configure, wrap
+
+if TYPE_CHECKING:
+    from ..analysis.mechanism_analysis import Analysis
+
+
+def mounting_lines(a: Analysis) -> list[str]:
+    """How a mechanism drawn open was mounted (none for files drawn assembled)."""
+    mt = a.mounting
+    if mt is None:
+        return []
+    if mt.steps == 0:
+        return wrap(f"mounted: the drawn configuration closes the loops (closure error"
+                     f" {mt.drawn_residual:.2g})", "  ")
+    return wrap(f"mounted: the drawn configuration does not close the loops (closure error"
+                 f" {mt.drawn_residual:.2g}); the assembly found nearest it is"
+                 f" {mt.distance:.3g} away in joint space ({mt.steps} continuation steps,"
+                 f" {mt.restarts} restarts)", "  ")
+
+
+def format_analysis(a: Analysis) -> str:
+    """Human-readable report of an :class:`~urdfscrew.analysis.Analysis` (≤ 100 columns)."""
+    if a.mobility is None:
+        return format_linkage(a)
+    r = a.mobility
+    c = a.configuration
+    dev = "" if c.pose_deviation is None else f"; pose deviation {c.pose_deviation:.2g}"
+    out = wrap(f"{a.model}: {len(r.limbs)} limbs; assembled with residual {c.residual:.2g}"
+                f" ({c.iterations} iterations){dev}; characteristic length {r.length:.4g}")
+    out += wrap(f"reader: {a.reader}", "  ") + mounting_lines(a)
+    for lb in r.limbs:
+        out += wrap(f"{lb.name} ({', '.join(lb.joints)}):")
+        name = lb.constraint.name("wrench")
+        out += wrap(f"motion {lb.motion.order}-system, constraint {lb.constraint.order}-system:"
+                     f" {name}", "  ")
+        described = lb.constraint.describe("wrench")
+        if described != [name]:
+            out += bullets(described)
+    pc, pm = r.platform_constraint, r.platform_motion
+    out.append("platform:")
+    out += wrap(f"constraint {pc.order}-system: {pc.name('wrench')}", "  ")
+    out += bullets(pc.describe("wrench"))
+    out += wrap(f"{r.dof} DOF: {r.motion_type} ({pm.name('twist')})", "  ")
+    out += bullets(pm.describe("twist"))
+    out.append(f"  redundant constraints: {r.redundant_constraints}")
+    out.append(f"  mechanism mobility: {r.mechanism} (idle {r.idle});"
+               f" Grübler–Kutzbach: {r.grubler_kutzbach}")
+    lie = {None: "yes (the motion type persists)",
+           "parasitic": "no (axes move with the pose: parasitic motion)",
+           "singular": "no, at a singular configuration: the bracket test sees the motion lost"
+                       " or gained here, not parasitic motion"}[a.lie_reason]
+    out += wrap(f"Lie closed: {lie}", "  ")
+    if r.finite is not None:
+        f = r.finite
+        out.append(f"  finite motion: {f.finite} of {f.first_order} first-order freedoms are"
+                   " finite" + ("" if f.all_finite else " (the rest are first order only)"))
+    if r.locked_dof is not None:
+        s = a.singularity
+        if r.locked_dof == 0:
+            what = "fully controlled"
+        elif s is not None and s.underactuated and not s.direct and not s.constraint:
+            what = "the motion left free by under-actuation"
+        elif s is not None and s.constraint and not s.direct:
+            what = ("motion gained at the constraint singularity; the actuators still control"
+                    " the generic motion")
+        else:
+            what = "uncontrolled motion remains"
+        out += wrap(f"actuators ({', '.join(a.actuators)}): locked DOF {r.locked_dof} ({what})",
+                     "  ")
+        if r.locked_dof and r.locked_motion is not None:
+            out += bullets(r.locked_motion.describe("twist"))
+    s = a.singularity
+    if s is not None:
+        idx = ", ".join(f"{k} {v:.3g}" for k, v in sorted(s.indices.items()))
+        out += wrap(f"singularity: {s.text}", "  ")
+        out += wrap(f"indices (0 = singular, unit-free): {idx}", "    ")
+    if r.marginal:
+        out.append("warning: a rank decision lies within a factor 100 of the tolerance"
+                   " (marginal); see --json 'tolerance'")
+    return "\n".join(out)
+
+
+def format_linkage(a: Analysis) -> str:
+    """The report of a mechanism without a platform: the whole, then one block per loop group."""
+    k = a.linkage
+    c = a.configuration
+    out = wrap(f"{a.model}: a linkage (no platform), {len(k.groups)} loop group(s); assembled"
+                f" with residual {c.residual:.2g} ({c.iterations} iterations); characteristic"
+                f" length {k.length:.4g}")
+    out += wrap(f"reader: {a.reader}", "  ") + mounting_lines(a)
+    out.append(f"  mechanism mobility: {k.mechanism} (idle {k.idle}); Grübler–Kutzbach:"
+               f" {k.grubler_kutzbach}; redundant closure constraints:"
+               f" {k.redundant_constraints} of {k.equations}")
+    if k.nearby is not None:
+        out += wrap(f"mobility changes here: {k.mechanism} here, {k.nearby} at nearby"
+                     " configurations (a singular configuration of the linkage)"
+                     if k.mobility_changes else f"mobility nearby: {k.nearby} (no change here)",
+                     "  ")
+    if k.finite is not None:
+        f = k.finite
+        out.append(f"  finite motion: {f.finite} of {f.first_order} first-order freedoms are"
+                   " finite" + ("" if f.all_finite else " (the rest are first order only)"))
+    if k.locked_dof is not None:
+        what = "the actuators drive it" if k.locked_dof == 0 else "motion remains"
+        out += wrap(f"actuators ({', '.join(k.actuators)}): locked mobility {k.locked_dof}"
+                     f" ({what})", "  ")
+    for g in k.groups:
+        out += wrap(f"{g.name} ({', '.join(g.loop_joints)}): mobility {g.mobility};"
+                     f" Grübler–Kutzbach {g.grubler_kutzbach}; redundant {g.redundant} of"
+                     f" {g.equations}", "")
+        out += wrap(f"joints: {', '.join(g.joints)}", "  ")
+        acts = (f"actuators: {', '.join(g.actuators)}; locked mobility {g.locked}"
+                if g.actuators else "actuators: none")
+        out += wrap(acts, "  ")
+    if k.open_joints:
+        out += wrap(f"joints on no loop (one freedom each): {', '.join(k.open_joints)}", "")
+    return "\n".join(out)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``urdfscrew analyse``; returns the exit code."""
+    from ..analysis.mechanism_analysis import analyse
+
+    mech, state, acts = configure(args)
+    result = analyse(mech, state, acts, tol=args.tol, finite=not args.no_finite)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+    else:
+        print(format_analysis(result))
+    return 0
+
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    """Register ``analyse`` (alias ``analyze``)."""
+    p = sub.add_parser("analyse", aliases=["analyze"], help="mobility analysis at a configuration")
+    add_configuration_options(p)
+    p.add_argument("--no-finite", action="store_true", help="skip the finite-motion check")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=run)

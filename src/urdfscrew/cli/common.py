@@ -1,0 +1,213 @@
+"""What the subcommands share: the one-line-error parser, option definitions and helpers.
+
+The reader and configuration options (:func:`add_configuration_options`) are defined once here,
+so every subcommand that reads a model spells them alike; :func:`configure` loads the model and
+assembles the configuration they ask for. Reader warnings are collected in :data:`WARNINGS` and
+printed by :func:`urdfscrew.cli.main.main` once the command has succeeded.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+import sys
+import textwrap
+from collections.abc import Sequence
+
+from ..errors import UsageError
+
+
+class Parser(argparse.ArgumentParser):
+    """An argparse parser whose errors are one line and raise :class:`UsageError`.
+
+    Negative numbers written with an exponent (``-1e-3``) are values, not options.
+    """
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(
+            r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?$")
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        """Raise the message as a UsageError (exit 2) instead of printing usage and exiting."""
+        raise UsageError(f"{message} (see '{self.prog} --help')")
+
+
+def parse_args_kv(items: Sequence[str] | None) -> dict[str, str]:
+    """``--arg name:=value`` items as a mapping (a UsageError otherwise)."""
+    out = {}
+    for item in items or []:
+        name, sep, value = item.partition(":=")
+        if not sep or not name:
+            raise UsageError(f"--arg '{item}' must look like name:=value")
+        out[name] = value
+    return out
+
+
+def split_joints(text: str | None) -> list[str] | None:
+    """A comma-separated joint list (None when the option is absent)."""
+    if text is None:
+        return None
+    names = [s.strip() for s in text.split(",") if s.strip()]
+    if text.strip() and not names:
+        raise UsageError("--actuators must be a comma-separated list of joint names")
+    return names
+
+
+def load_model(args: argparse.Namespace):
+    """Load the model the options name (``--arg``, ``--platform``, ``--base``, ...).
+
+    The reader's warnings are printed on stderr once the command has succeeded (an error stays
+    one line).
+    """
+    from ..mechanism.loading import load
+
+    platform = "" if args.no_platform else args.platform
+    mech = load(args.model, parse_args_kv(args.arg), platform=platform, base=args.base,
+                loops=args.loops, closing=args.closing,
+                trust_xacro=getattr(args, "trust_xacro", False))
+    WARNINGS.extend(mech.warnings)
+    return mech
+
+
+#: Warnings of the running command, printed by :func:`main` when it succeeds.
+WARNINGS: list[str] = []
+
+
+def configure(args: argparse.Namespace):
+    """Load the model and assemble the configuration the options ask for."""
+    mech = load_model(args)
+    acts = split_joints(args.actuators)
+    if args.actuator_values is not None:
+        names = list(mech.actuators) if acts is None else acts
+        if len(args.actuator_values) != len(names):
+            raise UsageError(f"--actuator-values has {len(args.actuator_values)} values for"
+                             f" {len(names)} actuators ({', '.join(names) or 'none'})")
+        state = mech.assemble(actuators=dict(zip(names, args.actuator_values, strict=True)))
+    elif args.pose is not None:
+        state = mech.assemble(pose=args.pose)
+    elif args.q is not None:
+        state = mech.assemble(q=mech.check_q(args.q))
+    else:
+        state = mech.assemble()
+    return mech, state, acts
+
+
+WIDTH = 100
+
+
+def wrap(text: str, indent: str = "", more: str = "    ") -> list[str]:
+    """A line wrapped to :data:`WIDTH` columns, continuation lines indented by ``more``."""
+    return textwrap.wrap(text, WIDTH, initial_indent=indent, subsequent_indent=indent + more,
+                         break_on_hyphens=False) or [indent]
+
+
+def bullets(lines: Sequence[str], indent: str = "    ") -> list[str]:
+    """Each line as a wrapped ``- `` bullet."""
+    out: list[str] = []
+    for ln in lines:
+        out += wrap(f"- {ln}", indent, "  ")
+    return out
+
+
+def yes_no(flag: bool | None) -> str:
+    """"yes", "no", or "n/a" for None."""
+    return "n/a" if flag is None else ("yes" if flag else "no")
+
+
+def progress_bar(enabled: bool):
+    """A progress callback ``(i, n)`` drawing a bar on stderr, or None when disabled."""
+    if not enabled:
+        return None
+
+    def show(i: int, n: int) -> None:
+        width = 40
+        done = int(width * i / max(n, 1))
+        sys.stderr.write(f"\r[{'#' * done}{'.' * (width - done)}] {i}/{n}")
+        if i >= n:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    return show
+
+
+#: Largest accepted magnitude of a length-like option value (as for file coordinates).
+MAX_VALUE = 1e9
+
+
+def finite_number(text: str) -> float:
+    """The type of numeric options: a finite number of magnitude at most MAX_VALUE."""
+    try:
+        val = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid number: '{text}'") from None
+    if not math.isfinite(val) or abs(val) > MAX_VALUE:
+        raise argparse.ArgumentTypeError(
+            f"must be a finite number within ±{MAX_VALUE:g}, got '{text}'")
+    return val
+
+
+def tolerance(text: str) -> float:
+    """The type of --tol: a number in (0, 1)."""
+    try:
+        val = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid number: '{text}'") from None
+    if not 0.0 < val < 1.0:
+        raise argparse.ArgumentTypeError(f"must be a number in (0, 1), got '{text}'")
+    return val
+
+
+MODEL_HELP = "bundled model name, robot name, or .urdf/.urdf.xacro/.xml path"
+
+POSE_HELP = ("the platform's link frame in the base frame: X Y Z in the model's length units,"
+             " ROLL PITCH YAW in radians, URDF roll-pitch-yaw about the fixed axes x, y, z"
+             " (R = Rz(yaw) Ry(pitch) Rx(roll)); the coordinates the platform moves in are met"
+             " exactly, the others may be off its motion by up to 1e-6 L (L the"
+             " characteristic length; the deviation is reported)")
+
+
+def add_reader_options(p: argparse.ArgumentParser) -> None:
+    """The options of the readers of other formats (``--loops``, ``--closing``)."""
+    from ..formats.registry import CLOSING_CHOICES
+
+    p.add_argument("--loops", metavar="FILE.yaml", default=None,
+                   help="closure file of an example-parallel-robots URDF (default: the model's"
+                   " stem .yaml, or robot.yaml, beside it)")
+    p.add_argument("--closing", choices=CLOSING_CHOICES, default="point",
+                   help="how onshape-to-robot closing_<name>_1/_2 frames close: point (their"
+                   " origins coincide; default) or frame (the frames coincide)")
+    p.add_argument("--trust-xacro", action="store_true",
+                   help="render a .xacro file you trust as xacro does: its ${...} expressions"
+                   " may then run any code (default: only arithmetic, comparisons,"
+                   " conditionals, property names and xacro's math functions are evaluated)")
+
+
+def add_configuration_options(p: argparse.ArgumentParser) -> None:
+    """The model, reader, configuration, actuation and tolerance options."""
+    p.add_argument("model", help=MODEL_HELP)
+    p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
+    add_reader_options(p)
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--q", nargs="+", type=float, metavar="V", help="Pinocchio q (initial guess)")
+    g.add_argument("--actuator-values", nargs="+", type=float, metavar="V",
+                   help="hold the actuated joints at these values (forward kinematics)")
+    g.add_argument("--pose", nargs=6, type=float, metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"),
+                   help="drive the platform to this pose (inverse kinematics); " + POSE_HELP)
+    p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
+    p.add_argument("--tol", type=tolerance, default=None, help="rank tolerance (default 1e-9)")
+    add_link_options(p)
+
+
+def add_link_options(p: argparse.ArgumentParser) -> None:
+    """The ``--platform`` / ``--no-platform`` and ``--base`` options."""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--platform", metavar="LINK", help="the platform link (default: the file's"
+                   " <mechanism>, else the leaf with the most movable joints above it)")
+    g.add_argument("--no-platform", action="store_true", help="no platform: analyse the"
+                   " mechanism as a linkage (e.g. the legs of a legged robot)")
+    p.add_argument("--base", metavar="LINK", help="the base link (default: the file's"
+                   " <mechanism>, else the URDF root; the root or a link fixed to it)")
+
+

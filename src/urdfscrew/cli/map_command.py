@@ -1,0 +1,203 @@
+"""The ``urdfscrew map`` subcommand: a workspace map over a grid (thin: formats the result).
+
+Exit codes: 0 when at least one cell was assembled, 1 when none was (the report and outputs are
+still written), 2 for usage errors.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from ..errors import UsageError
+from .common import (
+    MODEL_HELP,
+    add_link_options,
+    add_reader_options,
+    load_model,
+    progress_bar,
+    split_joints,
+    tolerance,
+    wrap,
+)
+
+#: Boundary points listed in the text report (all are in --json and --out).
+SHOW_POINTS = 20
+#: Largest map whose arrays --json prints (larger: --out).
+JSON_ARRAYS_MAX = 100_000
+
+
+def _cmd_map(args: argparse.Namespace) -> int:
+    from ..maps.grids import parse_axis, parse_fix
+    from ..maps.workspace import workspace_map
+
+    axes = [parse_axis(a) for a in args.axis or []]
+    if not axes:
+        raise UsageError("give at least one --axis NAME=LO:HI:N (e.g. --axis x=-0.1:0.1:41)")
+    fixed = dict(parse_fix(f) for f in args.fix or [])
+    section = dict(parse_fix(s) for s in args.slice or [])
+    if args.plot and not args.plot.lower().endswith(".png"):
+        raise UsageError(f"--plot {args.plot}: the output must be a .png file")
+    if args.html and not args.html.lower().endswith((".html", ".htm")):
+        raise UsageError(f"--html {args.html}: the output must be an .html file")
+    if section and not (args.plot or args.html):
+        raise UsageError("--slice goes with --plot MAP.png or --html OUT.html (it picks the"
+                         " section drawn)")
+    if args.workers < 1:
+        raise UsageError(f"--workers must be at least 1, got {args.workers}")
+    if args.plot or args.html:
+        from ..figures.map_plot import section_index  # checked before the map runs: fail fast
+
+        section_index(axes, section)
+    mech = load_model(args)
+    acts = split_joints(args.actuators)
+    client = None
+    if args.dask is not None:
+        from ..maps.execution import dask_client
+
+        client = dask_client(args.dask or None, args.workers if args.workers > 1 else 2)
+    show = progress_bar(not args.quiet and sys.stderr.isatty())
+    try:
+        result = workspace_map(mech, axes, over=args.over, fixed=fixed, actuators=acts,
+                               executor=client, workers=args.workers, tol=args.tol,
+                               out=args.out, progress=show)
+    finally:
+        if client is not None:
+            cluster = getattr(client, "cluster", None)
+            client.close()
+            if cluster is not None and args.dask == "":
+                cluster.close()
+    if args.plot:
+        from ..figures.map_plot import plot_map
+        from ..figures.pictures import save
+
+        save(plot_map(result, args.index, section), args.plot)
+    html_line = None
+    if args.html and np.asarray(result.reachable).any():
+        from .view_command import write_map_view
+
+        html_line = write_map_view(mech, result, args.html, args.index, section)
+    status = 0 if np.asarray(result.reachable).any() else 1
+    if args.json:
+        size = int(np.asarray(result.reachable).size)
+        d = result.to_dict(arrays=size <= JSON_ARRAYS_MAX)
+        if size > JSON_ARRAYS_MAX:
+            d["arrays"] = None
+            d["notes"].append(f"the arrays of a map of more than {JSON_ARRAYS_MAX:,} cells are"
+                              " not printed: keep them with --out MAP.npz or MAP.zarr")
+        print(json.dumps(d, indent=2))
+        return status
+    lines = format_map(result)
+    if args.out:
+        lines.append(f"wrote {args.out}")
+    if args.plot:
+        lines.append(f"wrote {args.plot}")
+    if html_line:
+        lines.append(html_line)
+    print("\n".join(lines))
+    return status
+
+
+def format_map(result) -> list[str]:
+    """The human report of a map: the grid, reachability, fields, then the boundary points."""
+    reach = np.asarray(result.reachable)
+    n, n_ok = reach.size, int(reach.sum())
+    grid = " × ".join(f"{a.name} {a.lo:.6g}..{a.hi:.6g} ({a.n})" for a in result.axes)
+    head = f"{result.model}: map over {result.over}, {grid}: {n} cells, {n_ok} reachable"
+    if result.fixed:
+        held = [f"{k} = {v:.6g}" for k, v in result.fixed.items()]
+        head += "; held " + ", ".join(held[:8]) + (f" and {len(held) - 8} more"
+                                                   if len(held) > 8 else "")
+    head += f"; actuators {', '.join(result.actuators) or 'none'}"
+    if result.generic_constraint_order is not None:
+        head += f"; generic platform constraint order {result.generic_constraint_order}"
+    out = wrap(head, "")
+    if result.resumed_chunks:
+        out += wrap(f"resumed: {result.resumed_chunks} finished chunk(s) read back from the"
+                     " output", "  ")
+    from ..maps.cells import REASONS
+
+    for code, (count, msg) in sorted(result.unreachable.items()):
+        out += wrap(f"not reachable: {count} cell(s): {REASONS[code]}; first error: {msg}",
+                     "  ")
+    if n_ok:
+        dof = np.asarray(result.dof)[reach]
+        vals, counts = np.unique(dof, return_counts=True)
+        out += wrap("DOF: " + ", ".join(f"{v} at {c} cell(s)" for v, c in
+                                        zip(vals, counts, strict=True)), "  ")
+        for key, abbr in (("inverse", "IKS"), ("direct", "DKS"), ("constraint", "CS")):
+            idx = np.asarray(getattr(result, f"index_{key}"), dtype=float)
+            good = reach & ~np.isnan(idx)
+            if not good.any():
+                continue
+            flat = int(np.nanargmin(np.where(good, idx, np.inf)))
+            where = np.unravel_index(flat, idx.shape)
+            at = ", ".join(f"{a.name} = {a.values[i]:.6g}" for a, i in
+                           zip(result.axes, where, strict=True))
+            flagged = int(np.asarray(getattr(result, key))[reach].sum())
+            out += wrap(f"{key} index ({abbr}): {np.nanmin(idx[good]):.3g} to"
+                         f" {np.nanmax(idx[good]):.3g} (smallest at {at}); flagged at"
+                         f" {flagged} cell(s)", "  ")
+    pts = result.boundaries
+    if pts:
+        kinds = sorted({p.kind for p in pts})
+        count = ", ".join(f"{sum(p.kind == k for p in pts)} {k}" for k in kinds)
+        edge = sum(p.reachable_edge for p in pts)
+        out += wrap(f"boundary points: {count} ({edge} on the reachable set's edge)", "  ")
+        for p in pts[:SHOW_POINTS]:
+            at = ", ".join(f"{a.name} = {c:.8g}" for a, c in
+                           zip(result.axes, p.coordinates, strict=True))
+            out += wrap(f"{p.kind} at {at} (along {p.axis}), index {p.index:.2g}: {p.text}",
+                         "    ")
+        if len(pts) > SHOW_POINTS:
+            out.append(f"    ... and {len(pts) - SHOW_POINTS} more (all in --json and --out)")
+    elif n_ok:
+        out.append("  no singular point located on the grid's edges")
+    for note in result.notes:
+        out += wrap(f"note: {note}", "  ")
+    if not n_ok:
+        out.append("no cell could be assembled: nothing was analysed")
+    return out
+
+
+def add_parser(sub) -> None:
+    """The ``map`` subcommand's parser."""
+    p = sub.add_parser("map", help="singularity fields over a grid of poses, actuators or q",
+                       description="A workspace map: every cell of a grid assembled (one"
+                       " assembly mode, by continuation) and analysed, and the singular points"
+                       " on the grid's edges located. Exits 0 when a cell was assembled, 1"
+                       " when none was.")
+    p.add_argument("model", help=MODEL_HELP)
+    p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
+    add_reader_options(p)
+    add_link_options(p)
+    p.add_argument("--over", choices=("actuators", "pose", "q"), required=True,
+                   help="what the axes are: actuator values, platform pose coordinates (x y z"
+                   " roll pitch yaw, as sweep), or q coordinates")
+    p.add_argument("--axis", action="append", metavar="NAME=LO:HI:N",
+                   help="a grid axis (repeat for more axes)")
+    p.add_argument("--fix", action="append", metavar="NAME=VALUE",
+                   help="hold a coordinate not on an axis (default: the drawn configuration's)")
+    p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
+    p.add_argument("--tol", type=tolerance, default=None, help="rank tolerance (default 1e-9)")
+    p.add_argument("--out", metavar="MAP.npz|MAP.zarr",
+                   help="keep the map (a re-run with the same map resumes)")
+    p.add_argument("--plot", metavar="MAP.png", help="heatmap of an index")
+    p.add_argument("--html", metavar="OUT.html", help="interactive view: the heatmap beside the"
+                   " mechanism, drawn at the cell clicked (sub-grid); needs plotly")
+    p.add_argument("--index", choices=("direct", "inverse", "constraint"), default="direct",
+                   help="the index drawn by --plot and --html (default direct)")
+    p.add_argument("--slice", action="append", metavar="NAME=VALUE",
+                   help="for --plot or --html of 3 or more axes: hold these axes (all but"
+                   " two)")
+    p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    p.add_argument("--dask", nargs="?", const="", default=None, metavar="ADDRESS",
+                   help="run the chunks on Dask: a new LocalCluster (of --workers processes,"
+                   " at least 2) or the scheduler at ADDRESS (needs urdfscrew[dask])")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_map)
+

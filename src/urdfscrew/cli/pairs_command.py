@@ -1,0 +1,42 @@
+"""``urdfscrew pairs``: the motion and constraint systems of the kinematic pairs (seed §3.1)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from .common import finite_number
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``urdfscrew pairs``; returns the exit code."""
+    from ..screws.pairs import standard_pairs
+
+    pairs = standard_pairs(pitch=args.pitch)
+    if args.json:
+        print(json.dumps({"pairs": [p.to_dict() for p in pairs]}, indent=2))
+        return 0
+    print(
+        "Kinematic pairs (axes along z through the origin; U: x then y; H pitch "
+        f"{args.pitch:g}), seed §3.1"
+    )
+    for p in pairs:
+        c = p.constraint
+        print(
+            f"\n{p.symbol}  {p.name}: {p.dof} DOF; constraint {c.order}-system "
+            f"({c.translations} moments, {c.rotations} force directions)"
+        )
+        print(f"   motion:     {p.motion.name('twist')}")
+        print(f"   constraint: {c.name('wrench')}")
+        for line in c.describe("wrench"):
+            print(f"     - {line}")
+    return 0
+
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    """Register ``pairs``."""
+    p = sub.add_parser("pairs", help="motion and constraint systems of R P C U S E H")
+    p.add_argument("--pitch", type=finite_number, default=0.1, help="helical pitch (default 0.1)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=run)

@@ -1,0 +1,145 @@
+"""``urdfscrew sweep MODEL ...``: singularities along a path, located between samples."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import TYPE_CHECKING
+
+from ..errors import UsageError
+from .common import (
+    MODEL_HELP,
+    POSE_HELP,
+    add_link_options,
+    add_reader_options,
+    finite_number,
+    load_model,
+    progress_bar,
+    split_joints,
+    tolerance,
+    wrap,
+)
+
+if TYPE_CHECKING:
+    from ..sweeps.sweeping import SweepResult
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``urdfscrew sweep``; returns the exit code."""
+    from ..sweeps.paths import linear_path, read_trajectory
+    from ..sweeps.sweeping import sweep
+
+    mech = load_model(args)
+    acts = split_joints(args.actuators)
+    ends = {"pose": (args.from_pose, args.to_pose),
+            "actuators": (args.from_actuators, args.to_actuators)}
+    given = [k for k, (a, b) in ends.items() if a is not None or b is not None]
+    if len(given) > 1:
+        raise UsageError("give one kind of path: --from-pose/--to-pose or"
+                         " --from-actuators/--to-actuators, not both")
+    if args.from_pose is not None or args.to_pose is not None:
+        if args.from_pose is None or args.to_pose is None:
+            raise UsageError("--from-pose and --to-pose go together")
+        path = linear_path("pose", args.from_pose, args.to_pose, args.steps)
+    elif args.from_actuators is not None or args.to_actuators is not None:
+        if args.from_actuators is None or args.to_actuators is None:
+            raise UsageError("--from-actuators and --to-actuators go together")
+        names = list(mech.actuators) if acts is None else acts
+        if len(args.from_actuators) != len(names) or len(args.to_actuators) != len(names):
+            raise UsageError(f"--from-actuators/--to-actuators need {len(names)} values each"
+                             f" ({', '.join(names) or 'no actuators'})")
+        path = linear_path("actuators", args.from_actuators, args.to_actuators, args.steps,
+                           names)
+    elif args.trajectory is not None:
+        path = read_trajectory(args.trajectory, mech, acts or mech.actuators)
+    else:
+        raise UsageError("give a path: --from-pose/--to-pose, --from-actuators/--to-actuators"
+                         " or --trajectory FILE.csv")
+    show = progress_bar(not args.quiet and sys.stderr.isatty())
+    if args.plot and not args.plot.lower().endswith(".png"):
+        raise UsageError(f"--plot {args.plot}: the output must be a .png file")
+    if args.html and not args.html.lower().endswith((".html", ".htm")):
+        raise UsageError(f"--html {args.html}: the output must be an .html file")
+    result = sweep(mech, path, acts, tol=args.tol, progress=show, workers=args.workers,
+                   csv_path=args.csv, start=args.start_q)
+    if args.plot:
+        from ..figures.pictures import plot_sweep, save
+
+        save(plot_sweep(result), args.plot)
+    html_line = None
+    if args.html:
+        from .view_command import write_sweep_view
+
+        html_line = write_sweep_view(mech, result, args.html)
+    status = 0 if result.complete else 1
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+        return status
+    print("\n".join(format_sweep(result)))
+    if html_line:
+        print(html_line)
+    return status
+
+
+def format_sweep(result: SweepResult) -> list[str]:
+    """The human report of a sweep: a summary line, the failed runs, then the events."""
+    n, n_bad = result.t.size, len(result.failed)
+    head = (f"{result.model}: {n} samples, {n - n_bad} assembled, {n_bad} failed;"
+            f" actuators {', '.join(result.actuators) or 'none'}")
+    if result.generic_constraint_order is not None and n_bad < n:
+        head += f"; generic platform constraint order {result.generic_constraint_order}"
+    out = wrap(head, "")
+    for r in result.failed_runs:
+        where = (f"t = {r.first:.10g}" if r.count == 1 else
+                 f"t = {r.first:.10g} .. {r.last:.10g}")
+        out += wrap(f"failed: {r.count} sample(s) at {where}: {r.cause}; first error:"
+                     f" {r.message}", "  ")
+    for note in result.notes:
+        out += wrap(f"note: {note}", "  ")
+    for e in result.events:
+        where = f"t = {e.t:.10g}"
+        if e.t_accuracy:
+            where += f" (±{e.t_accuracy:.1g})"
+        out += wrap(f"{e.kind} at {where}, index {e.index:.2g}: {e.text}", "  ")
+    if n_bad == n:
+        out.append("no sample could be assembled: nothing was analysed")
+    elif not result.events:
+        out.append("no singularity found at the assembled samples or between them"
+                   if n_bad else "no singularity found along the path")
+    return out
+
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    """Register ``sweep``."""
+    p = sub.add_parser("sweep", help="singularities along a path",
+                       description="Singularities along a path. Exits 0 when every sample was"
+                       " assembled, 1 otherwise (the report, --json, --csv and --plot are"
+                       " still written, with a summary of what failed and why).")
+    p.add_argument("model", help=MODEL_HELP)
+    p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
+    add_reader_options(p)
+    six = ("X", "Y", "Z", "ROLL", "PITCH", "YAW")
+    p.add_argument("--from-pose", nargs=6, type=float, metavar=six,
+                   help="start pose; " + POSE_HELP)
+    p.add_argument("--to-pose", nargs=6, type=float, metavar=six,
+                   help="end pose (the path is linear in the six numbers)")
+    p.add_argument("--from-actuators", nargs="+", type=float, metavar="V", help="start values")
+    p.add_argument("--to-actuators", nargs="+", type=float, metavar="V", help="end values")
+    p.add_argument("--trajectory", metavar="FILE.csv", help="CSV with t and pose/joint columns")
+    p.add_argument("--steps", type=int, default=50, help="intervals of a linear path (50)")
+    p.add_argument("--start-q", nargs="+", type=finite_number, metavar="Q",
+                   help="initial guess of the first sample (Pinocchio q; default: the drawn"
+                   " configuration): picks the assembly mode followed")
+    p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
+    p.add_argument("--tol", type=tolerance, default=None, help="rank tolerance (default 1e-9)")
+    p.add_argument("--csv", metavar="OUT.csv", help="write the series to CSV (streamed)")
+    p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--plot", metavar="OUT.png", help="plot the indices against t")
+    p.add_argument("--html", metavar="OUT.html", help="interactive view of the sweep (slider,"
+                   " play, indices, events); needs plotly: pip install 'urdfscrew[view]'")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_link_options(p)
+    p.set_defaults(func=run)

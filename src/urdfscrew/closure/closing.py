@@ -1,0 +1,70 @@
+"""Closing every loop from a guess: damped Newton (Levenberg–Marquardt) on the closure equations.
+
+Each step is the damped minimum-norm step ``Δ = −Jᵀ (J Jᵀ + μ I)⁻¹ r`` in the free rates (the
+columns of a rate reduction: held joints fixed, mimic joints following), so from the guess the
+iteration converges to the nearest assembly mode; ``μ`` shrinks after a successful step and
+grows after a failed one. :func:`urdfscrew.closure.assembly.assemble` (actuators, poses,
+mounting, folds) and :func:`urdfscrew.closure.mounting.mount` both close their loops here.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from ..errors import AssemblyError
+from ..mechanism.mechanism import Configuration, Mechanism
+from .equations import closure_equations
+
+
+def close_loops(mech: Mechanism, q0: np.ndarray, red: np.ndarray, thresh: float,
+                max_iter: int = 100) -> Configuration:
+    """Close every loop of ``mech`` from ``q0``, moving only along the columns of ``red``.
+
+    Args:
+        mech: the mechanism.
+        q0: shape (nq,), the guess (mimic joints applied).
+        red: shape (nv, n), the rate reduction (:meth:`Mechanism.rate_reduction`).
+        thresh: the largest accepted residual (length units: ``tol × L``).
+        max_iter: Newton iteration limit.
+
+    Returns:
+        The assembled configuration (residual per loop joint, iterations used).
+
+    Raises:
+        AssemblyError: the residual stays above ``thresh`` (or is NaN); names the worst loop.
+    """
+    eq = closure_equations(mech, q0)
+    err = float(np.abs(eq.residual).max(initial=0.0))
+    mu, it = 1e-12, 0
+    while err > thresh and it < max_iter:
+        it += 1
+        jac = eq.jacobian @ red
+        jjt = jac @ jac.T
+        damp = mu * max(1.0, float(np.trace(jjt)) / max(1, jjt.shape[0]))
+        try:
+            y = np.linalg.solve(jjt + damp * np.eye(jjt.shape[0]), eq.residual)
+        except np.linalg.LinAlgError:
+            mu *= 100.0
+            continue
+        step = -(jac.T @ y)
+        q1 = mech.apply_mimic(pin.integrate(mech.model, q0, red @ step))
+        eq1 = closure_equations(mech, q1, jacobian=False)
+        err1 = float(np.abs(eq1.residual).max(initial=0.0))
+        if np.linalg.norm(eq1.residual) < np.linalg.norm(eq.residual):
+            q0, err = q1, err1
+            # The Jacobian is needed only if another step follows.
+            eq = eq1 if err1 <= thresh else closure_equations(mech, q1)
+            mu = max(mu / 10.0, 1e-15)
+        else:
+            mu *= 10.0
+            if mu > 1e8:
+                break
+    residuals = {name: float(np.linalg.norm(eq.residual[s])) for name, s in eq.slices.items()}
+    if not err <= thresh:  # also a NaN residual: never return it as assembled
+        worst = max(residuals, key=residuals.get) if residuals else "?"
+        raise AssemblyError(
+            f"{mech.name}: cannot close loop '{worst}': residual {err:.3g} after {it} iterations"
+            f" (tolerance {thresh:.3g}); the loop may be unreachable for these values",
+            residuals, it)
+    return Configuration(q0.copy(), err, residuals, it)

@@ -1,0 +1,175 @@
+"""Continuation: fast re-assembly along a path of nearby samples (chord Newton).
+
+Along a sweep, consecutive samples differ little, so the closure Jacobian barely changes. A
+:class:`Continuation` keeps the damped minimum-norm step operator ``−Jᵀ (J Jᵀ + μ I)⁻¹`` of the
+last Jacobian it computed and reuses it: each iteration costs one forward-kinematics residual
+evaluation. After every step that converges fast, a rank-one (Broyden) update makes the operator
+map the residual change just seen back to the step, so it follows the Jacobian along the path
+and neighbouring samples keep reusing one factorisation (not for pose paths, whose prioritised
+operator has more structure). When an iteration does not at least halve the residual, the
+Jacobian is recomputed at the current point; when that does not help either, the sample falls
+back to the robust :func:`urdfscrew.closure.assembly.assemble`. It stops at the same tolerance
+(``tol × L``), so every returned configuration closes its loops as well as one from
+:func:`~urdfscrew.closure.assembly.assemble`.
+
+For pose paths the operator is the prioritised step of
+:func:`~urdfscrew.closure.assembly.prioritised_step` (loops first, then the platform's free pose
+coordinates within them), with the free coordinates kept from sample to sample while they apply;
+a sample whose pose deviation exceeds ``pose_tol × L`` goes to the robust assembly, which
+accepts it or raises the error naming the coordinates that cannot be reached.
+
+The result depends only on the sequence of calls, never on timing, so a sweep split into chunks
+gives the same numbers however the chunks are distributed over processes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pinocchio as pin
+
+from ..mechanism.mechanism import Configuration, Mechanism
+from ..mechanism.poses import PoseGoal
+from .assembly import POSE_TOL, assemble, hold_actuators, prioritised_step
+from .equations import (
+    ASSEMBLY_TOL,
+    closure_equations,
+    closure_residual,
+    pose_equations,
+    pose_residual,
+)
+
+
+class Continuation:
+    """Re-assembles a mechanism sample after sample, reusing the closure Jacobian.
+
+    Args:
+        mech: the mechanism.
+        kind: "actuators" (hold ``columns`` at the given values), "pose" (platform pose) or
+            "q" (close the loops nearest the given q).
+        columns: the held joints for kind "actuators".
+        tol: closure tolerance relative to ``mech.length``.
+        max_chord: chord iterations before the Jacobian is recomputed.
+        pose_tol: for kind "pose", the accepted deviation of a pose from the platform's motion,
+            relative to ``mech.length`` (:func:`~urdfscrew.closure.assembly.assemble`).
+    """
+
+    def __init__(self, mech: Mechanism, kind: str, columns: Sequence[str] = (),
+                 tol: float = ASSEMBLY_TOL, max_chord: int = 6,
+                 pose_tol: float = POSE_TOL) -> None:
+        self.mech, self.kind, self.columns = mech, kind, tuple(columns)
+        self.tol, self.max_chord, self.pose_tol = tol, max_chord, pose_tol
+        self.red = mech.rate_reduction(self.columns if kind == "actuators" else ())
+        # the held coordinates' places in q when each is one number (else set one by one)
+        joints = [mech.model.joints[mech.model.getJointId(c)] for c in self.columns
+                  if mech.model.existJointName(c)]
+        self._held_q = np.array([j.idx_q for j in joints], dtype=int) if (
+            kind == "actuators" and len(joints) == len(self.columns)
+            and all(j.nq == 1 for j in joints)) else None
+        self._step_op: np.ndarray | None = None
+        self._free: tuple[int, ...] | None = None  # pose kind: the free pose coordinates
+        self._first = True
+
+    def reset(self) -> None:
+        """Forget the cached Jacobian (the next sample computes a fresh one)."""
+        self._step_op = None
+
+    def _operator(self, q: np.ndarray, goal: PoseGoal | None
+                  ) -> tuple[np.ndarray, np.ndarray | None]:
+        """A fresh step operator at ``q``; returns the residual it applies to (and ``d``)."""
+        if goal is not None:  # the prioritised step of assemble; free coordinates kept
+            eq, d, g = pose_equations(self.mech, q, goal)
+            step = prioritised_step(eq.jacobian @ self.red, g @ self.red, 1e-12, self._free)
+            self._step_op, self._free = step.operator, step.free
+            return np.concatenate([eq.residual, d[list(step.free)]]), d
+        eq = closure_equations(self.mech, q)
+        jac = eq.jacobian @ self.red
+        jjt = jac @ jac.T
+        damp = 1e-12 * max(1.0, float(np.trace(jjt)) / max(1, jjt.shape[0]))
+        self._step_op = -jac.T @ np.linalg.inv(jjt + damp * np.eye(jjt.shape[0]))
+        return eq.residual, None
+
+    def _broyden(self, dx: np.ndarray, dr: np.ndarray) -> None:
+        """Rank-one update of the step operator ``G`` from a step: ``G dr = −dx`` afterwards.
+
+        The least-change update of the inverse ("bad" Broyden, ``G += (−dx − G dr) drᵀ /
+        drᵀdr``): the operator follows the Jacobian along the path from sample to sample, so a
+        sample usually closes in one step instead of two. Deterministic: it depends only on
+        the sequence of samples.
+        """
+        dd = float(dr @ dr)
+        if dd > 0.0 and np.isfinite(dd):
+            self._step_op = self._step_op + np.outer(-dx - self._step_op @ dr, dr / dd)
+
+    def _residual(self, q: np.ndarray, goal: PoseGoal | None
+                  ) -> tuple[np.ndarray, np.ndarray | None]:
+        if goal is None:
+            return closure_residual(self.mech, q), None
+        c, d = pose_residual(self.mech, q, goal)
+        return np.concatenate([c, d[list(self._free)]]), d
+
+    def solve(self, values: np.ndarray, guess: np.ndarray) -> Configuration:
+        """Assemble the sample with path ``values`` from ``guess``.
+
+        Raises:
+            AssemblyError: when even the robust assembly cannot close the loops.
+        """
+        mech = self.mech
+        q = guess.copy()
+        goal = None
+        if self.kind == "actuators":
+            if self._first:  # validates names and values once, with the library's messages
+                hold_actuators(mech, dict(zip(self.columns, values, strict=True)), q)
+                self._first = False
+            elif not np.isfinite(values).all():
+                hold_actuators(mech, dict(zip(self.columns, values, strict=True)), q)  # raises
+            if self._held_q is not None and len(values) == self._held_q.size:
+                q[self._held_q] = values
+            else:
+                for joint, v in zip(self.columns, values, strict=True):
+                    mech.set_joint_value(q, joint, float(v))
+            q = mech.apply_mimic(q)
+        elif self.kind == "pose":
+            goal = PoseGoal.of(values)
+        else:
+            q = mech.check_q(values).copy()
+        thresh = self.tol * mech.length
+        chord, refreshes, total = 0, 0, 0
+        if goal is not None and self._free is None:  # the free coordinates come with a Jacobian
+            r, d = self._operator(q, goal)
+            refreshes = 1
+        else:
+            r, d = self._residual(q, goal)
+        err = float(np.abs(r).max(initial=0.0))
+        while err > thresh:
+            if self._step_op is None or chord >= self.max_chord:
+                if refreshes >= 2:
+                    break
+                r, d = self._operator(q, goal)  # the free coordinates may change: r with them
+                err = float(np.abs(r).max(initial=0.0))
+                refreshes, chord = refreshes + 1, 0
+            dx = self._step_op @ r
+            q1 = mech.apply_mimic(pin.integrate(mech.model, q, self.red @ dx))
+            r1, d1 = self._residual(q1, goal)
+            err1 = float(np.abs(r1).max(initial=0.0))
+            chord, total = chord + 1, total + 1
+            fast = bool(np.isfinite(err1) and err1 <= 0.5 * err)
+            if fast and goal is None:
+                self._broyden(dx, r1 - r)
+            if np.isfinite(err1) and err1 < err:
+                q, r, d, err = q1, r1, d1, err1
+            if not fast:
+                self._step_op = None  # too slow or diverging: a fresh Jacobian here
+        if err <= thresh:
+            if d is None:
+                return Configuration(q, err, {}, total)
+            deviation = float(np.linalg.norm(d))
+            if deviation <= self.pose_tol * mech.length:
+                return Configuration(q, err, {}, total, pose_deviation=deviation)
+        self.reset()
+        if self.kind == "actuators":
+            return assemble(mech, q=guess, actuators=dict(zip(self.columns, values, strict=True)))
+        if self.kind == "pose":
+            return assemble(mech, q=guess, pose=values, pose_tol=self.pose_tol)
+        return assemble(mech, q=values)

@@ -1,0 +1,123 @@
+"""The picture of a workspace map: a 2-D heatmap of an index with its boundary points.
+
+The index is drawn on a logarithmic colour scale (values below :data:`FLOOR` at the floor),
+unreachable cells in grey, and the boundary points over it by kind (DKS, IKS, CS; filled where
+the point is on the reachable set's edge). A grid of 3 or more axes is cut to a 2-D section by
+``section`` (each other axis at the grid value nearest the one asked for); a 1-axis grid is
+drawn as one row.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..errors import UsageError
+from .pictures import Drawing, new_figure
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from ..maps.grids import Axis
+    from ..maps.map_result import MapResult
+
+#: The smallest index drawn (the colour scale's floor).
+FLOOR = 1e-6
+#: Marker and colour of each kind of boundary point.
+MARKERS = {"DKS": ("o", "#d62728"), "IKS": ("s", "#1f77b4"), "CS": ("^", "#2ca02c")}
+INDICES = ("direct", "inverse", "constraint")
+
+
+def section_index(axes: Sequence[Axis], section: Mapping[str, float]) -> tuple[
+        tuple[int | slice, ...], tuple[int, ...]]:
+    """The grid index of a 2-D section of a grid of ``axes``, and the two axes left.
+
+    Raises:
+        UsageError: an unknown axis, a section of a plotted axis, or not exactly 2 axes left
+            on a grid of 3 or more axes.
+    """
+    names = [a.name for a in axes]
+    for name in section:
+        if name not in names:
+            raise UsageError(f"--slice {name}: not an axis of the map; axes: {', '.join(names)}")
+    idx: list[int | slice] = []
+    free = []
+    for i, a in enumerate(axes):
+        if a.name in section:
+            idx.append(int(np.argmin(np.abs(a.values - float(section[a.name])))))
+        else:
+            idx.append(slice(None))
+            free.append(i)
+    if len(axes) >= 2 and len(free) != 2:
+        raise UsageError(f"the map has {len(names)} axes ({', '.join(names)}): give --slice"
+                         f" NAME=VALUE for all but two of them ({len(free)} left)")
+    return tuple(idx), tuple(free)
+
+
+def plot_map(result: MapResult, index: str = "direct",
+             section: Mapping[str, float] | None = None) -> Figure:
+    """The heatmap of ``index_<index>`` (module docstring); returns a matplotlib Figure.
+
+    Raises:
+        UsageError: an unknown index, or a section that does not leave 2 axes.
+    """
+    if index not in INDICES:
+        raise UsageError(f"index must be one of {', '.join(INDICES)}, got {index!r}")
+    from matplotlib import colormaps
+    from matplotlib.colors import LogNorm
+
+    section = dict(section or {})
+    idx, free = section_index(result.axes, section)
+    vals = np.asarray(getattr(result, f"index_{index}")[idx], dtype=float)
+    if vals.ndim == 1:  # one axis: one row
+        vals, free = vals[:, None], (free[0] if free else 0, None)
+    fig = new_figure()
+    ax = fig.add_subplot()
+    xa = result.axes[free[0]]
+    xs = xa.values
+    ys = result.axes[free[1]].values if free[1] is not None else np.array([0.0])
+    vals = vals.T  # rows: the second axis (vertical), columns: the first (horizontal)
+    data = np.ma.masked_invalid(np.maximum(vals, FLOOR))
+    cmap = colormaps["viridis"].with_extremes(bad="0.7")
+    top = float(data.max()) if data.count() else 1.0
+    low = float(data.min()) if data.count() else FLOOR
+    mesh = ax.pcolormesh(xs, ys, data, shading="nearest", cmap=cmap,
+                         norm=LogNorm(vmin=low, vmax=top if top > low else 10 * low))
+    fig.colorbar(mesh, ax=ax, label=f"{index} index (log scale; 0 = singular; grey:"
+                 " not reachable)")
+    fixed_axes = [i for i, s in enumerate(idx) if not isinstance(s, slice)]
+    plotted = {result.axes[i].name for i in free if i is not None}
+    shown = 0
+    for kind, (marker, colour) in MARKERS.items():
+        pts = [p for p in result.boundaries if p.kind == kind and p.axis in plotted and all(
+            p.cell[i] == idx[i] for i in fixed_axes)]
+        if not pts:
+            continue
+        shown += len(pts)
+        px = [p.coordinates[free[0]] for p in pts]
+        py = [p.coordinates[free[1]] if free[1] is not None else 0.0 for p in pts]
+        edge = [p.reachable_edge for p in pts]
+        ax.scatter([x for x, e in zip(px, edge, strict=True) if e],
+                   [y for y, e in zip(py, edge, strict=True) if e], marker=marker, s=36,
+                   color=colour, edgecolors="k", linewidths=0.5,
+                   label=f"{kind} (on the reachable set's edge)")
+        ax.scatter([x for x, e in zip(px, edge, strict=True) if not e],
+                   [y for y, e in zip(py, edge, strict=True) if not e], marker=marker, s=36,
+                   facecolors="none", edgecolors=colour, linewidths=1.2, label=kind)
+    ax.set_xlabel(xa.name)
+    ax.set_ylabel(result.axes[free[1]].name if free[1] is not None else "")
+    cut = ", ".join(f"{result.axes[i].name} = {result.axes[i].values[idx[i]]:.6g}"
+                    for i in fixed_axes)
+    held = ", ".join(f"{k} = {v:.6g}" for k, v in result.fixed.items())
+    extra = "; ".join(s for s in (cut, held) if s)
+    ax.set_title(f"{result.model}: {index} index over {result.over}" + (
+        f" ({extra})" if extra else ""))
+    if shown:
+        handles, labels = ax.get_legend_handles_labels()
+        keep = [(h, lab) for h, lab in zip(handles, labels, strict=True)
+                if len(h.get_offsets())]
+        ax.legend([h for h, _ in keep], [lab for _, lab in keep], loc="best", fontsize=9)
+    fig.urdfscrew = Drawing((), f"{index} index heatmap; {shown} boundary points drawn")
+    return fig

@@ -1,0 +1,26 @@
+"""File formats: every reader turns a model file into one mechanism description.
+
+Modules: ``mechanism_format`` (the urdfscrew dialect: URDF plus ``<loop_joint>``,
+``<mechanism>``, ``<actuator>``; the description), ``registry`` (which reader reads a file),
+``translation`` (what readers share: the user's options, validating a translation),
+``native_reader`` (the dialect itself), ``epr``, ``onshape``, ``mjcf``, ``urdfplus`` (the
+readers of other formats), ``models`` (where model files come from), ``xacro_rendering`` and
+``xacro_expressions`` (rendering xacro, confined). Nothing here knows of screws or Pinocchio
+models of the mechanism: a reader only translates.
+"""
+
+from .mechanism_format import LoopJointSpec, MechanismDescription, read_description
+from .models import ModelSource, resolve_model
+from .registry import READERS, ReadOptions, detect, read
+
+__all__ = [
+    "LoopJointSpec",
+    "MechanismDescription",
+    "ModelSource",
+    "READERS",
+    "ReadOptions",
+    "detect",
+    "read",
+    "read_description",
+    "resolve_model",
+]

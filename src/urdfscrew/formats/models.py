@@ -1,0 +1,187 @@
+"""Where models come from: bundled mechanisms, example-robot-data robots, and user files.
+
+A *model name* is either a bundled model (a folder of ``models/`` holding ``<name>.urdf.xacro``)
+or a serial robot of example-robot-data (located through ``importlib.metadata``; that package
+has no Python loader). Anything else is taken as a path to a ``.urdf`` or ``.xacro`` file, or
+an MJCF ``.xml`` file (the format is detected from the content, :mod:`urdfscrew.formats.registry`).
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import ModelError, UsageError
+
+
+@dataclass(frozen=True)
+class SerialRobot:
+    """An example-robot-data robot used as a one-limb mechanism.
+
+    Attributes:
+        name: the name urdfscrew knows it by.
+        path: the URDF path relative to example-robot-data's ``robots`` folder.
+        platform: the link taken as the end effector (platform).
+    """
+
+    name: str
+    path: str
+    platform: str
+
+
+#: Serial robots of example-robot-data that load as one-limb mechanisms.
+SERIAL_ROBOTS: dict[str, SerialRobot] = {
+    r.name: r
+    for r in (
+        SerialRobot("ur3", "ur_description/urdf/ur3_robot.urdf", "tool0"),
+        SerialRobot("ur5", "ur_description/urdf/ur5_robot.urdf", "tool0"),
+        SerialRobot("ur10", "ur_description/urdf/ur10_robot.urdf", "tool0"),
+        SerialRobot("panda", "panda_description/urdf/panda.urdf", "panda_hand"),
+    )
+}
+
+
+def bundled_models_dir() -> Path:
+    """The folder of the bundled models (installed copy first, then the source tree)."""
+    package = Path(__file__).resolve().parents[1]  # the urdfscrew package folder
+    for cand in (package / "bundled_models", package.parents[1] / "models"):
+        if (cand / "macros.urdf.xacro").is_file():
+            return cand
+    raise ModelError("the bundled models folder is missing from this installation")
+
+
+def example_robot_data_robots() -> Path | None:
+    """example-robot-data's ``robots`` folder, or None if the package is not installed."""
+    try:
+        dist = importlib.metadata.distribution("example-robot-data")
+    except importlib.metadata.PackageNotFoundError:
+        return None
+    for f in dist.files or []:
+        parts = Path(str(f)).parts
+        if "robots" in parts and "example-robot-data" in parts:
+            i = parts.index("robots")
+            return Path(str(dist.locate_file(Path(*parts[: i + 1]))))
+    return None
+
+
+def package_map() -> dict[str, Path]:
+    """The packages ``$(find pkg)`` may name in a model: package name -> folder.
+
+    The bundled models folder (``urdfscrew``, ``urdfscrew_models``), each bundled model by its
+    name, and, when installed, example-robot-data's ``robots`` folder
+    (``example-robot-data``, ``example_robot_data``) and its ``*_description`` packages.
+    """
+    pkgs: dict[str, Path] = {}
+    erd = example_robot_data_robots()
+    if erd is not None:
+        pkgs["example-robot-data"] = erd
+        pkgs["example_robot_data"] = erd
+        for child in sorted(erd.iterdir()):
+            if child.is_dir():
+                pkgs[child.name] = child
+    models = bundled_models_dir()
+    pkgs["urdfscrew"] = models
+    pkgs["urdfscrew_models"] = models
+    for child in sorted(models.iterdir()):
+        if child.is_dir() and not child.name.startswith(("_", ".")):
+            pkgs[child.name] = child
+    return pkgs
+
+
+def bundled_model_names() -> list[str]:
+    """Names of the bundled models, sorted."""
+    root = bundled_models_dir()
+    return sorted(
+        d.name for d in root.iterdir() if d.is_dir() and (d / f"{d.name}.urdf.xacro").is_file()
+    )
+
+
+def model_names() -> dict[str, str]:
+    """Every nameable model: name -> one-line origin."""
+    out = {n: "bundled" for n in bundled_model_names()}
+    if example_robot_data_robots() is not None:
+        for r in SERIAL_ROBOTS.values():
+            out[r.name] = f"example-robot-data ({r.path}), platform {r.platform}"
+    return out
+
+
+@dataclass(frozen=True)
+class ModelSource:
+    """A resolved model: the file, its kind and (for serial robots) the platform link.
+
+    Attributes:
+        name: what the user asked for.
+        path: the file.
+        is_xacro: True if it must be rendered with xacro.
+        platform: platform link for files without ``<mechanism>``, or None.
+    """
+
+    name: str
+    path: Path
+    is_xacro: bool
+    platform: str | None = None
+
+
+def resolve_model(name_or_path: str) -> ModelSource:
+    """Find the file behind a model name or path.
+
+    Raises:
+        ModelError: if it is neither a known name nor a readable file.
+    """
+    text = str(name_or_path)
+    if not text:
+        raise ModelError("empty model name; give a bundled model, a robot name or a file path")
+    p = Path(text)
+    if p.suffix or "/" in text or p.exists():
+        if p.is_dir():
+            raise ModelError("is a directory; expected a .urdf, .urdf.xacro or MJCF .xml file",
+                             text)
+        if not p.exists():
+            for parent in p.parents:
+                if parent.exists() and not parent.is_dir():
+                    raise ModelError(f"cannot read the file: '{parent}' is not a directory",
+                                     text)
+            raise ModelError("no such file; expected a .urdf, .urdf.xacro or MJCF .xml file, or"
+                             " a model name (see 'urdfscrew models')", text)
+        return ModelSource(text, p, p.suffix == ".xacro")
+    if text in bundled_model_names():
+        path = bundled_models_dir() / text / f"{text}.urdf.xacro"
+        return ModelSource(text, path, True)
+    if text in SERIAL_ROBOTS:
+        robots = example_robot_data_robots()
+        if robots is None:
+            raise ModelError("example-robot-data is not installed (pip install"
+                             " example-robot-data)", text)
+        r = SERIAL_ROBOTS[text]
+        return ModelSource(text, robots / r.path, False, r.platform)
+    known = ", ".join(sorted(model_names()))
+    raise ModelError(f"unknown model; expected a file path or one of: {known}", text)
+
+
+def read_model_text(source: ModelSource, args: dict[str, str] | None = None,
+                    trust_xacro: bool = False) -> str:
+    """The URDF text of a resolved model (xacro rendered with ``args``).
+
+    ``trust_xacro`` lets a xacro file's expressions run unchecked
+    (:func:`urdfscrew.formats.xacro_rendering.render_xacro`).
+
+    Raises:
+        ModelError: unreadable file, or xacro failure; or ``args`` given for a plain URDF.
+    """
+    if source.is_xacro:
+        from .xacro_rendering import render_xacro
+
+        return render_xacro(source.path, args, package_map(), trust_xacro=trust_xacro)
+    if args:
+        raise UsageError(f"{source.name}: --arg/args were given but the model is not a .xacro"
+                         " file; xacro arguments apply to .urdf.xacro models only")
+    try:
+        data = source.path.read_bytes()
+    except OSError as exc:
+        raise ModelError(f"cannot read the file: {exc.strerror}", source.name) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ModelError("not a text file (it is not UTF-8); expected URDF XML",
+                         source.name) from None

@@ -1,0 +1,203 @@
+"""Boundaries of a workspace map: singular points located on the edges of the grid.
+
+Every grid line, along every axis, is a sampled path of the map's kind, and is searched as a
+sweep's samples are (:func:`urdfscrew.sweeps.events.find_events`): where a flag switches on or
+off between neighbouring cells, where an index dips towards 0 between them (a singular curve
+crossing the edge between two cells where neither is flagged), and where the reachable set
+ends (bisected, re-assembling from the reachable cell, and polished onto the fold by
+:func:`urdfscrew.closure.folds.polish_fold`). Each located point is re-assembled and re-analysed; it
+is reported with its kind, the motion gained (DKS: uncontrolled motions; CS: gained motions)
+or lost (IKS: the actuators losing their effect), and whether it is on the reachable set's edge.
+
+A flag that switches off is searched from the other end of the line (the line reversed), so
+both ends of a flagged region are located; a flag already on at a line's end cell, and an edge
+whose two cells are both flagged of that kind, hold no boundary.
+Lines where nothing can happen (no flag, no change of reachability, no minimum of an index that
+the sweep's rule would refine) are skipped before any assembly.
+
+Like a sweep's, the search sees what the cells show: a singular curve crossing an edge where the
+index stays above :data:`THRESHOLD` at both cells and does not fall steeply towards it is not
+seen (a finer grid finds it). Every point reported is located to the refinement's accuracy.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..mechanism.mechanism import Configuration
+from ..screws.wording import screw_to_dict
+from ..sweeps.events import KINDS, find_events
+from ..sweeps.paths import Path
+
+#: Index minima below this are refined (the sweep's event threshold).
+THRESHOLD = 0.05
+#: A refined index below this is a singular point.
+ZERO_TOL = 1e-6
+#: The sweep's words for a path leaving / entering the reachable set (replaced by the map's).
+SWEEP_LEAVES = ("; the path leaves the reachable set here: the samples beyond cannot be"
+                " assembled")
+SWEEP_ENTERS = ("; the path enters the reachable set here: the samples before cannot be"
+                " assembled")
+#: Refinement stops at this fraction of the axis span (1e-8: far inside the 1e-6 L accuracy a
+#: map's points are tested to, at a third of the cost of the sweep's 1e-10).
+T_TOL = 1e-8
+
+
+@dataclass(frozen=True)
+class BoundaryPoint:
+    """A singular point located on an edge of the grid.
+
+    Attributes:
+        kind: "IKS", "DKS" or "CS".
+        axis: the name of the axis along which the edge runs.
+        coordinates: shape (n_axes,): the axis values of the point (the grid's axis order).
+        cell: the grid index of the edge's first cell (the next is one step along ``axis``).
+        index: the index of this kind at the point (0 at the singular point).
+        change: "gained" (DKS, CS: the platform gains the ``motions``) or "lost" (IKS: the
+            ``lost`` actuators lose their effect on the platform).
+        motions: twists (ray coordinates ``(ω ; v_O)``, base frame) gained at the point.
+        lost: the actuators losing their effect (IKS).
+        reachable_edge: True where the point is on the edge of the reachable set.
+        text: the finding in words.
+        q: shape (nq,): the configuration at the point.
+        accuracy: half-width of the final bracket along ``axis`` (0 when not refined).
+        length: the mechanism's characteristic length (for the JSON of the motions).
+    """
+
+    kind: str
+    axis: str
+    coordinates: np.ndarray
+    cell: tuple[int, ...]
+    index: float
+    change: str
+    motions: tuple
+    lost: tuple[str, ...]
+    reachable_edge: bool
+    text: str
+    q: np.ndarray
+    accuracy: float
+    length: float = 1.0
+
+    def to_dict(self) -> dict:
+        """JSON-ready form."""
+        return {"kind": self.kind, "axis": self.axis,
+                "coordinates": [float(c) for c in self.coordinates],
+                "cell": list(self.cell), "index": self.index, "change": self.change,
+                "motions": [screw_to_dict(m, "twist", self.length) for m in self.motions],
+                "lost": list(self.lost), "reachable_edge": self.reachable_edge,
+                "text": self.text, "configuration": {"q": self.q.tolist()},
+                "accuracy": self.accuracy}
+
+
+def line_candidate(reachable: np.ndarray, series: dict[str, np.ndarray]) -> bool:
+    """Whether a line (arrays shape (n,)) can hold a boundary point (module docstring)."""
+    if reachable.any() and not reachable.all():
+        return True
+    for key in KINDS:
+        if np.any(series[key][reachable] == 1.0):
+            return True
+        idx = series[f"index_{key}"]
+        if idx.size >= 3:
+            mid = idx[1:-1]
+            dip = (mid < idx[:-2]) & (mid <= idx[2:]) | (mid <= idx[:-2]) & (mid < idx[2:])
+            if np.any(dip & np.isfinite(mid)):
+                return True
+        # A line's end cell below its neighbour, near 0 or falling to 0 within one spacing
+        # (the sweep's rule for a minimum at a path's end).
+        for here, nxt in ((idx[0], idx[1]), (idx[-1], idx[-2])):
+            if np.isfinite(here) and np.isfinite(nxt) and here < nxt and (
+                    here < THRESHOLD or nxt - here >= here):
+                return True
+    return False
+
+
+def line_points(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
+                series: dict[str, np.ndarray]) -> tuple[list[BoundaryPoint], list[str]]:
+    """The boundary points on the line through ``outer`` along ``axis``.
+
+    Args:
+        job: the map's :class:`~urdfscrew.maps.cells.MapJob`.
+        axis: the axis index.
+        outer: the indices of the other axes.
+        qs: shape (n, nq): the line's configurations (NaN rows where not reachable).
+        series: ``index_<kind>`` and the flags along the line (floats, NaN where not reachable).
+
+    Returns:
+        (the points, sorted along the line; notes of the refinement).
+    """
+    grid = job.grid
+    ax = grid.axes[axis]
+    vals = job.line_values(outer, axis)
+    ok = ~np.isnan(qs[:, 0])
+    out: list[BoundaryPoint] = []
+    notes: list[str] = []
+    t_tol = T_TOL * (ax.hi - ax.lo)
+    flags = {key: np.asarray(series[key], dtype=float) == 1.0 for key in KINDS}
+    for flip in (False, True):
+        if flip and not any(f[ok].any() for f in flags.values()):
+            break
+        sl = slice(None, None, -1) if flip else slice(None)
+        t = -ax.values[sl] if flip else ax.values
+        path = Path(job.over, t, vals[sl], job.columns)
+        states = [Configuration(q, 0.0) if o else None for q, o in zip(qs[sl], ok[sl],
+                                                                        strict=True)]
+        ser = {k: np.asarray(v, dtype=float)[sl] for k, v in series.items()}
+        events, nts = find_events(job.mech, path, job.actuators, job.tol, job.generic, ser,
+                                  states, True, THRESHOLD, ZERO_TOL, t_tol)
+        notes += nts
+        for e in events:
+            if e.t_accuracy == 0.0:
+                continue  # a flag already on at a line's end cell: no edge located
+            tv = -e.t if flip else e.t
+            lower = int(np.clip(np.searchsorted(ax.values, tv, side="right") - 1, 0, ax.n - 2))
+            key = next(k for k, v in KINDS.items() if v == e.kind)
+            both = bool(ok[lower] and ok[lower + 1])
+            if e.boundary is None and both and flags[key][lower] and flags[key][lower + 1]:
+                continue  # inside a region flagged at both cells: no boundary on this edge
+            if flip and (e.boundary is not None or not both
+                         or flags[key][lower] == flags[key][lower + 1]):
+                continue  # the reversed line adds only where a flag switches off
+            out.append(_point(job, axis, outer, tv, e))
+    out.sort(key=lambda p: (float(p.coordinates[axis]), p.kind))
+    return _unique(out, 1e-6 * (ax.hi - ax.lo)), notes
+
+
+def _point(job, axis: int, outer: tuple[int, ...], t: float, e) -> BoundaryPoint:
+    grid = job.grid
+    ax = grid.axes[axis]
+    lower = int(np.clip(np.searchsorted(ax.values, t, side="right") - 1, 0, ax.n - 2))
+    cell = (*outer[:axis], lower, *outer[axis:])
+    coords = grid.cell_values(cell)
+    coords[axis] = t
+    change = "lost" if e.kind == "IKS" else "gained"
+    lost: tuple[str, ...] = ()
+    if e.kind == "IKS":
+        lost = _lost_actuators(e.text, job.actuators)
+    text = e.text
+    for phrase in (SWEEP_LEAVES, SWEEP_ENTERS):
+        text = text.replace(phrase, "")
+    if e.boundary is not None:
+        text += f"; the reachable set ends here along {ax.name}"
+    return BoundaryPoint(e.kind, ax.name, coords, tuple(int(i) for i in cell), float(e.index),
+                         change, tuple(e.motions), lost, e.boundary is not None, text,
+                         e.q.copy(), float(e.t_accuracy), job.mech.length)
+
+
+def _lost_actuators(text: str, actuators: Sequence[str]) -> tuple[str, ...]:
+    """The actuators an IKS finding names (its text names the joints losing their effect)."""
+    return tuple(a for a in actuators if f"'{a}'" in text or f" {a}" in text)
+
+
+def _unique(points: list[BoundaryPoint], atol: float) -> list[BoundaryPoint]:
+    """Points without repeats (the same kind within ``atol``, from both passes)."""
+    out: list[BoundaryPoint] = []
+    for p in points:
+        if any(o.kind == p.kind and np.allclose(o.coordinates, p.coordinates, rtol=0,
+                                                atol=atol)
+               for o in out):
+            continue
+        out.append(p)
+    return out

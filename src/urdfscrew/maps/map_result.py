@@ -1,0 +1,150 @@
+"""A workspace map's result: the grid-shaped arrays and the boundary points, as frozen data.
+
+:func:`urdfscrew.maps.workspace.workspace_map` computes it, :func:`urdfscrew.maps.storage.load_map`
+reads it back from a ``.npz`` or ``.zarr`` store (whose keys are :meth:`MapResult.keys`).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .boundaries import BoundaryPoint
+from .cells import REASONS
+from .grids import CHUNK_CELLS, Axis
+
+#: Array names of a map, besides ``q``.
+ARRAYS = ("reachable", "reason", "dof", "translations", "rotations", "constraint_order",
+          "locked_dof", "lie_closed", "index_inverse", "index_direct", "index_constraint",
+          "inverse", "direct", "constraint", "underactuated")
+
+
+@dataclass(frozen=True)
+class MapResult:
+    """A workspace map: arrays shaped like the grid, and the boundary points.
+
+    Every array has the grid's shape (``q`` one more axis of ``nq``). They are numpy arrays, or
+    Zarr arrays (read lazily, same indexing) for a map kept in a ``.zarr`` store.
+
+    Attributes:
+        model: model name.
+        over: "actuators", "pose" or "q".
+        axes: the grid's axes.
+        fixed: the held value of every coordinate not on an axis, by name (the value given,
+            else the drawn configuration's).
+        actuators: the actuated joints of the analysis.
+        reachable: bools: the cell was assembled.
+        reason: int8: 0 where reachable, else the :data:`~urdfscrew.maps.cells.REASONS` code.
+        dof, translations, rotations, constraint_order, locked_dof: int16 (-1 where not
+            reachable; ``locked_dof`` also -1 without actuators).
+        lie_closed, inverse, direct, constraint, underactuated: bools (False where not
+            reachable).
+        index_inverse, index_direct, index_constraint: float64 (NaN where not reachable).
+        q: float64, the assembled configurations (NaN where not reachable).
+        boundaries: the singular points located on the grid's edges.
+        generic_constraint_order: the platform constraint order away from CS used.
+        tol: the rank tolerance used.
+        length: the characteristic length.
+        unreachable: per reason code, ``(count, first error message)``.
+        notes: warnings in words.
+        chunk_cells: cells per chunk.
+        resumed_chunks: chunks read back from the output of an earlier run.
+    """
+
+    model: str
+    over: str
+    axes: tuple[Axis, ...]
+    fixed: dict[str, float]
+    actuators: tuple[str, ...]
+    reachable: np.ndarray
+    reason: np.ndarray
+    dof: np.ndarray
+    translations: np.ndarray
+    rotations: np.ndarray
+    constraint_order: np.ndarray
+    locked_dof: np.ndarray
+    lie_closed: np.ndarray
+    index_inverse: np.ndarray
+    index_direct: np.ndarray
+    index_constraint: np.ndarray
+    inverse: np.ndarray
+    direct: np.ndarray
+    constraint: np.ndarray
+    underactuated: np.ndarray
+    q: np.ndarray
+    boundaries: tuple[BoundaryPoint, ...]
+    generic_constraint_order: int | None
+    tol: float
+    length: float
+    unreachable: dict[int, tuple[int, str]] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
+    chunk_cells: int = CHUNK_CELLS
+    resumed_chunks: int = 0
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """The grid's shape."""
+        return tuple(a.n for a in self.axes)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """Every grid-shaped array by name (:data:`~urdfscrew.maps.storage.ARRAYS` and ``q``)."""
+        return {name: getattr(self, name) for name in (*ARRAYS, "q")}
+
+    def meta(self) -> dict:
+        """The map's description besides its arrays (JSON-ready)."""
+        return {"model": self.model, "over": self.over, "axes": [a.to_dict() for a in self.axes],
+                "shape": list(self.shape), "fixed": dict(self.fixed),
+                "actuators": list(self.actuators),
+                "generic_constraint_order": self.generic_constraint_order,
+                "tolerance": {"rank": self.tol}, "length": self.length,
+                "reasons": list(REASONS),
+                "unreachable": {str(k): {"cells": c, "first_error": m}
+                                for k, (c, m) in self.unreachable.items()},
+                "notes": list(self.notes), "chunk_cells": self.chunk_cells,
+                "resumed_chunks": self.resumed_chunks}
+
+    def to_dict(self, arrays: bool = True) -> dict:
+        """JSON of ``urdfscrew map --json``.
+
+        :meth:`meta`, the counts, the boundary points and (with ``arrays``) every array as
+        nested lists (NaN as null; ``q`` left out).
+        """
+        out = self.meta()
+        reach = np.asarray(self.reachable)
+        out["cells"] = int(reach.size)
+        out["reachable_cells"] = int(reach.sum())
+        out["boundaries"] = [p.to_dict() for p in self.boundaries]
+        if arrays:
+            out["arrays"] = {}
+            for name in ARRAYS:
+                a = np.asarray(getattr(self, name))
+                if a.dtype.kind == "f":
+                    a = np.where(np.isnan(a), None, a).astype(object)
+                out["arrays"][name] = a.tolist()
+        return out
+
+    def keys(self, definition: dict | None = None) -> dict[str, np.ndarray]:
+        """The stored keys of the map (:mod:`urdfscrew.maps.storage`), arrays read in full."""
+        b = self.boundaries
+        n_axes, nq = len(self.axes), int(np.asarray(self.q).shape[-1])
+        meta = self.meta()
+        meta["definition"] = definition
+        out = {name: np.asarray(a) for name, a in self.arrays().items()}
+        out.update({
+            "axis_names": np.array([a.name for a in self.axes]),
+            "axis_lo": np.array([a.lo for a in self.axes]),
+            "axis_hi": np.array([a.hi for a in self.axes]),
+            "axis_n": np.array([a.n for a in self.axes]),
+            "boundary_kind": np.array([p.kind for p in b], dtype="U3"),
+            "boundary_axis": np.array([p.axis for p in b], dtype=str),
+            "boundary_coordinates": np.array([p.coordinates for p in b]).reshape(-1, n_axes),
+            "boundary_cell": np.array([p.cell for p in b], dtype=np.int64).reshape(-1, n_axes),
+            "boundary_index": np.array([p.index for p in b], dtype=float),
+            "boundary_reachable_edge": np.array([p.reachable_edge for p in b], dtype=bool),
+            "boundary_q": np.array([p.q for p in b]).reshape(-1, nq),
+            "boundaries_json": np.array(json.dumps([p.to_dict() for p in b])),
+            "meta_json": np.array(json.dumps(meta)),
+        })
+        return out

@@ -1,0 +1,283 @@
+"""Storing workspace maps: ``.npz`` (numpy) and ``.zarr`` stores, and resuming interrupted maps.
+
+Both hold the same keys (documented in docs/analysis.md): the arrays of
+:class:`~urdfscrew.maps.map_result.MapResult` shaped like the grid (``q`` with one more axis of
+``nq``), the axes (``axis_names``, ``axis_lo``, ``axis_hi``, ``axis_n``), the boundary points
+(``boundary_kind``, ``boundary_axis``, ``boundary_coordinates`` (M, n_axes), ``boundary_cell``,
+``boundary_index``, ``boundary_reachable_edge``, ``boundary_q``, and ``boundaries_json``: each
+point's full JSON), and ``meta_json`` (the map's definition and notes).
+
+While a map runs, every finished chunk is kept: in ``MAP.npz.partial/`` (one file per chunk,
+written atomically) or, for Zarr, in the store itself (each chunk of every array is one Zarr
+chunk, written by the worker that computed it, then marked in ``chunk_done``). Re-running the
+same map with the same output resumes: finished chunks are read back, not recomputed. A store
+that holds a different map is refused.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+
+import numpy as np
+
+from ..errors import UsageError
+from .grids import Grid
+from .map_result import ARRAYS, MapResult
+
+
+def open_store(path: str, definition: dict):
+    """The store for ``path`` (``.npz`` or ``.zarr``), created or opened to resume.
+
+    Raises:
+        UsageError: another extension, a store holding a different map, or an unwritable path.
+    """
+    low = path.lower().rstrip("/")
+    if low.endswith(".npz"):
+        return NpzStore(path, definition)
+    if low.endswith(".zarr"):
+        return ZarrStore(path, definition)
+    raise UsageError(f"--out {path}: the output must end in .npz or .zarr")
+
+
+def _different(path: str, old: dict, new: dict) -> UsageError:
+    keys = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+    return UsageError(f"{path} holds another map (its {', '.join(keys)} differ); remove it or"
+                      " choose another output to start a new map")
+
+
+def _block(grid: Grid, chunk_cells: int, k: int) -> tuple[slice, ...]:
+    return grid.chunks(chunk_cells)[k]
+
+
+class NpzStore:
+    """A map kept as ``.npz``, with its finished chunks in ``PATH.partial/`` until complete."""
+
+    #: The chunk arrays also go back to the caller, which writes the whole map at the end.
+    streams = False
+
+    def __init__(self, path: str, definition: dict) -> None:
+        self.path, self.definition = path, definition
+        self.partial = path + ".partial"
+        spec = os.path.join(self.partial, "definition.json")
+        self.complete = False
+        if os.path.isfile(path) and not os.path.isdir(self.partial):
+            try:
+                with np.load(path) as data:
+                    old = json.loads(str(data["meta_json"]))["definition"]
+            except (OSError, KeyError, ValueError):
+                raise UsageError(f"{path} exists and is not a map; remove it or choose another"
+                                 " output") from None
+            if old != definition:
+                raise _different(path, old, definition)
+            self.complete = True
+            return
+        try:
+            os.makedirs(self.partial, exist_ok=True)
+            if os.path.isfile(spec):
+                with open(spec, encoding="utf-8") as fh:
+                    old = json.load(fh)
+                if old != definition:
+                    raise _different(self.partial, old, definition)
+            else:
+                _atomic_text(spec, json.dumps(definition))
+        except OSError as exc:
+            raise UsageError(f"--out {path}: cannot write there: {exc.strerror}") from None
+
+    def done_chunks(self, n_chunks: int) -> set[int]:
+        """The chunks already finished."""
+        if self.complete:
+            return set(range(n_chunks))
+        return {k for k in range(n_chunks)
+                if os.path.isfile(os.path.join(self.partial, f"chunk_{k}.npz"))}
+
+    def write_chunk(self, grid: Grid, chunk_cells: int, res) -> None:
+        """Keep chunk ``res.k`` (a :class:`~urdfscrew.maps.cells.ChunkResult`)."""
+        target = os.path.join(self.partial, f"chunk_{res.k}.npz")
+        fd, tmp = tempfile.mkstemp(dir=self.partial, suffix=".tmp.npz")
+        os.close(fd)
+        np.savez(tmp, messages_json=json.dumps(res.messages), **res.arrays)
+        os.replace(tmp, target)
+
+    def read_chunk(self, k: int) -> tuple[dict[str, np.ndarray], dict[int, str]]:
+        """A finished chunk's arrays and messages."""
+        with np.load(os.path.join(self.partial, f"chunk_{k}.npz")) as data:
+            arrays = {key: data[key] for key in (*ARRAYS, "q")}
+            msgs = {int(r): m for r, m in json.loads(str(data["messages_json"])).items()}
+        return arrays, msgs
+
+    def read_complete(self) -> dict[str, np.ndarray]:
+        """The arrays of a complete map file."""
+        with np.load(self.path) as data:
+            return {key: data[key] for key in (*ARRAYS, "q")}
+
+    def finish(self, keys: dict[str, np.ndarray]) -> None:
+        """Write the complete map (atomically) and drop the partial chunks."""
+        folder = os.path.dirname(os.path.abspath(self.path))
+        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp.npz")
+        os.close(fd)
+        np.savez_compressed(tmp, **keys)
+        os.replace(tmp, self.path)
+        shutil.rmtree(self.partial, ignore_errors=True)
+
+
+class ZarrStore:
+    """A map kept as a Zarr store: arrays chunked like the map's chunks (module docstring)."""
+
+    #: Workers write the chunk arrays here; they are read back from the store, lazily.
+    streams = True
+
+    def __init__(self, path: str, definition: dict) -> None:
+        try:
+            import zarr
+        except ImportError:
+            raise UsageError("a .zarr output needs zarr: pip install 'urdfscrew[dask]'") from None
+        self.path, self.definition = path, definition
+        self.complete = False
+        try:
+            root = zarr.open_group(path, mode="a")
+        except Exception as exc:  # zarr raises several kinds for a path that is not a store
+            raise UsageError(f"--out {path}: cannot open or create a Zarr store there:"
+                             f" {exc}") from None
+        old = root.attrs.get("definition")
+        if old is None:
+            self._create(root, definition)
+        elif old != definition:
+            raise _different(path, old, definition)
+
+    def _create(self, root, definition: dict) -> None:
+        grid = Grid(tuple(_axes(definition)))
+        chunk_cells = int(definition["chunk_cells"])
+        cs = grid.chunk_shape(chunk_cells)
+        nq = int(definition["nq"])
+        from .cells import empty_arrays
+
+        proto = empty_arrays((1,), nq)
+        for name in ARRAYS:
+            a = proto[name]
+            root.create_array(name, shape=grid.shape, chunks=cs, dtype=a.dtype,
+                              fill_value=a.flat[0], overwrite=True)
+        root.create_array("q", shape=(*grid.shape, nq), chunks=(*cs, nq), dtype="f8",
+                          fill_value=np.nan, overwrite=True)
+        n_chunks = len(grid.chunks(chunk_cells))
+        root.create_array("chunk_done", shape=(n_chunks,), chunks=(1,), dtype="i1",
+                          fill_value=0, overwrite=True)
+        root.create_group("messages", overwrite=True)
+        root.attrs["definition"] = definition
+
+    def _root(self, mode: str = "a"):
+        import zarr
+
+        return zarr.open_group(self.path, mode=mode)
+
+    def done_chunks(self, n_chunks: int) -> set[int]:
+        """The chunks already finished."""
+        done = np.asarray(self._root()["chunk_done"][:])
+        return {int(k) for k in np.nonzero(done)[0]}
+
+    def write_chunk(self, grid: Grid, chunk_cells: int, res) -> None:
+        """Write chunk ``res.k`` into its own Zarr chunks, then mark it done.
+
+        Its messages go to its own group (``messages/chunk_<k>``): no file is shared with
+        another chunk, so workers never race.
+        """
+        root = self._root()
+        block = _block(grid, chunk_cells, res.k)
+        for name in (*ARRAYS, "q"):
+            root[name][block] = res.arrays[name]
+        grp = root.create_group(f"messages/chunk_{res.k}", overwrite=True)
+        grp.attrs["messages"] = {str(r): m for r, m in res.messages.items()}
+        root["chunk_done"][res.k] = 1
+
+    def read_chunk(self, k: int) -> tuple[dict[str, np.ndarray], dict[int, str]]:
+        """A finished chunk's arrays and messages."""
+        root = self._root()
+        d = self.definition
+        block = _block(Grid(tuple(_axes(d))), int(d["chunk_cells"]), k)
+        arrays = {name: np.asarray(root[name][block]) for name in (*ARRAYS, "q")}
+        key = f"messages/chunk_{k}"
+        msgs = root[key].attrs.get("messages", {}) if key in root else {}
+        return arrays, {int(r): m for r, m in msgs.items()}
+
+    def arrays(self) -> dict:
+        """The map's arrays as Zarr arrays (read lazily)."""
+        root = self._root()
+        return {name: root[name] for name in (*ARRAYS, "q")}
+
+    def finish(self, keys: dict[str, np.ndarray]) -> None:
+        """Write the boundary points and the metadata (the grid arrays are already there)."""
+        root = self._root()
+        for name, val in keys.items():
+            if name in ARRAYS or name == "q":
+                continue
+            arr = np.asarray(val)
+            if arr.dtype.kind == "U":
+                root.attrs[name] = arr.tolist()
+                continue
+            root.create_array(name, shape=arr.shape, dtype=arr.dtype, overwrite=True,
+                              chunks=tuple(max(1, d) for d in arr.shape))
+            if arr.size:
+                root[name][...] = arr
+        root.attrs["complete"] = True
+
+
+def _axes(definition: dict):
+    from .grids import Axis
+
+    return [Axis(a["name"], a["lo"], a["hi"], a["n"]) for a in definition["axes"]]
+
+
+def _atomic_text(path: str, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), suffix=".tmp")
+    with os.fdopen(fd, "w", encoding="utf-8") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+
+
+def load_map(path: str):
+    """A stored map (``.npz`` or ``.zarr``) as a :class:`~urdfscrew.maps.map_result.MapResult`.
+
+    Arrays of a Zarr store stay Zarr arrays (read lazily).
+
+    Raises:
+        UsageError: the file is not a complete map written by urdfscrew.
+    """
+    from ..screws.screw import Screw
+    from .boundaries import BoundaryPoint
+    from .grids import Axis
+
+    low = path.lower().rstrip("/")
+    try:
+        if low.endswith(".zarr"):
+            import zarr
+
+            root = zarr.open_group(path, mode="r")
+            if not root.attrs.get("complete"):
+                raise KeyError("complete")
+            arrays = {name: root[name] for name in (*ARRAYS, "q")}
+            meta = json.loads(root.attrs["meta_json"][0] if isinstance(
+                root.attrs["meta_json"], list) else root.attrs["meta_json"])
+            points = json.loads(root.attrs["boundaries_json"][0] if isinstance(
+                root.attrs["boundaries_json"], list) else root.attrs["boundaries_json"])
+        else:
+            with np.load(path) as data:
+                arrays = {name: data[name] for name in (*ARRAYS, "q")}
+                meta = json.loads(str(data["meta_json"]))
+                points = json.loads(str(data["boundaries_json"]))
+    except (OSError, KeyError, ValueError, FileNotFoundError) as exc:
+        raise UsageError(f"{path}: not a complete urdfscrew map ({exc})") from None
+    axes = tuple(Axis(a["name"], a["lo"], a["hi"], a["n"]) for a in meta["axes"])
+    length = float(meta["length"])
+    bps = tuple(BoundaryPoint(
+        p["kind"], p["axis"], np.array(p["coordinates"]), tuple(p["cell"]), p["index"],
+        p["change"], tuple(Screw.from_vector(m["plucker"]) for m in p["motions"]),
+        tuple(p["lost"]), p["reachable_edge"], p["text"], np.array(p["configuration"]["q"]),
+        p["accuracy"], length) for p in points)
+    unreachable = {int(k): (v["cells"], v["first_error"]) for k, v in meta["unreachable"].items()}
+    return MapResult(meta["model"], meta["over"], axes, dict(meta["fixed"]),
+                     tuple(meta["actuators"]), *(arrays[name] for name in ARRAYS), arrays["q"],
+                     bps, meta["generic_constraint_order"], meta["tolerance"]["rank"], length,
+                     unreachable, tuple(meta["notes"]), meta["chunk_cells"],
+                     meta["resumed_chunks"])

@@ -1,0 +1,296 @@
+"""Workspace maps: singularity fields over a grid of actuator values, platform poses or q.
+
+:func:`workspace_map` assembles every cell of a :class:`~urdfscrew.maps.grids.Grid` (by continuation
+along the grid's lines, one assembly mode: :mod:`urdfscrew.maps.cells`), analyses the cells in
+batches (:mod:`urdfscrew.batch.plan`), and locates the singular points on the grid's edges
+(:mod:`urdfscrew.maps.boundaries`). Chunks run here, in local processes or as Dask tasks
+(:mod:`urdfscrew.maps.execution`) and can be kept in a ``.npz`` or ``.zarr`` output that a re-run
+resumes (:mod:`urdfscrew.maps.storage`). The numbers never depend on the scheduling.
+
+Grids of the three kinds (``over``):
+
+- ``"pose"``: axes among ``x y z roll pitch yaw`` (the pose convention of
+  :mod:`urdfscrew.sweeps.paths`: length units; URDF roll-pitch-yaw in radians about the fixed axes);
+- ``"actuators"``: axes named by actuated joints (radians or length units);
+- ``"q"``: axes named by 1-coordinate joints or ``q<i>`` (the loops are closed nearest).
+
+Coordinates not on an axis are held at ``fixed`` values, else at the drawn configuration's.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+
+import numpy as np
+
+from ..analysis.singularities import GenericOrders, generic_platform
+from ..errors import UsageError
+from ..mechanism.mechanism import Configuration, Mechanism
+from ..screws.systems import DEFAULT_TOL
+from ..sweeps.paths import POSE_COLUMNS
+from .boundaries import BoundaryPoint, line_candidate
+from .cells import BOOL_SERIES, FLOAT_SERIES, INT_SERIES, REASONS, MapJob, empty_arrays
+from .execution import run_tasks
+from .grids import CHUNK_CELLS, Axis, Grid, parse_axis
+from .map_result import ARRAYS, MapResult
+from .storage import open_store
+
+OVER = ("actuators", "pose", "q")
+
+
+def _columns(mech: Mechanism, over: str, acts: tuple[str, ...]) -> tuple[str, ...]:
+    if over == "pose":
+        if mech.platform is None:
+            raise UsageError(f"{mech.name} has no platform: a pose map needs one (use --over"
+                             " actuators or q)")
+        return POSE_COLUMNS
+    if over == "actuators":
+        if not acts:
+            raise UsageError(f"{mech.name} has no actuators: name them with --actuators (or"
+                             " map over pose or q)")
+        return acts
+    return tuple(f"q{i}" for i in range(mech.model.nq))
+
+
+def _column_of(mech: Mechanism, over: str, columns: tuple[str, ...], name: str,
+               what: str) -> int:
+    if name in columns:
+        return columns.index(name)
+    if over == "q" and name in mech.free_joints:
+        jm = mech.model.joints[mech.model.getJointId(name)]
+        if jm.nq == 1:
+            return int(jm.idx_q)
+    accepted = {"pose": "the pose coordinates " + " ".join(POSE_COLUMNS),
+                "actuators": "the actuators " + ", ".join(columns) + " (name others with"
+                             " --actuators)",
+                "q": "q0..q" + str(mech.model.nq - 1) + " or a 1-coordinate joint ("
+                     + ", ".join(mech.free_joints) + ")"}[over]
+    raise UsageError(f"{what} '{name}' is not a coordinate of a {over} map; accepted:"
+                     f" {accepted}")
+
+
+def _drawn_values(mech: Mechanism, over: str, columns: tuple[str, ...], q: np.ndarray
+                  ) -> np.ndarray:
+    if over == "pose":
+        return mech.platform_xyzrpy(q)
+    if over == "actuators":
+        return np.array([mech.joint_value(q, c) for c in columns])
+    return q.copy()
+
+
+def make_job(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose",
+             fixed: Mapping[str, float] | None = None, actuators: Sequence[str] | None = None,
+             tol: float | None = None, generic_constraint_order: int | None = None,
+             start: Configuration | np.ndarray | None = None,
+             chunk_cells: int = CHUNK_CELLS) -> MapJob:
+    """The resolved definition of a map (the arguments of :func:`workspace_map`).
+
+    Raises:
+        UsageError: an unknown kind, axis or fixed name, a name both on an axis and fixed.
+    """
+    if over not in OVER:
+        raise UsageError(f"over must be one of {', '.join(OVER)}, got {over!r}")
+    grid = Grid(tuple(a if isinstance(a, Axis) else parse_axis(a) for a in axes))
+    if int(chunk_cells) < 1:
+        raise UsageError(f"chunk_cells must be at least 1, got {chunk_cells}")
+    acts = mech.resolve_actuators(actuators)
+    columns = _columns(mech, over, acts)
+    axis_cols = tuple(_column_of(mech, over, columns, a.name, "axis") for a in grid.axes)
+    if len(set(axis_cols)) < len(axis_cols):
+        raise UsageError("two axes name the same coordinate")
+    if start is None:  # the drawn configuration (mounted first when the file draws it open)
+        state = mech.assemble()
+    else:
+        q0 = start.q if isinstance(start, Configuration) else mech.check_q(start)
+        state = mech.assemble(q=q0)
+    drawn = _drawn_values(mech, over, columns, state.q)
+    base = drawn.copy()
+    for name, val in (fixed or {}).items():
+        c = _column_of(mech, over, columns, name, "fixed value")
+        if c in axis_cols:
+            raise UsageError(f"'{name}' is both on an axis and fixed; give it one or the other")
+        if not math.isfinite(float(val)):
+            raise UsageError(f"fixed value {name} must be finite, got {val}")
+        base[c] = float(val)
+    tol = DEFAULT_TOL if tol is None else float(tol)
+    generic = (GenericOrders(generic_constraint_order) if generic_constraint_order is not None
+               else generic_platform(mech, state, tol))
+    return MapJob(mech, over, grid, columns, axis_cols, base, drawn, state.q.copy(), acts, tol,
+                  generic, int(chunk_cells))
+
+
+def _definition(job: MapJob, fixed: Mapping[str, float]) -> dict:
+    g = job.generic.generic_constraint_order
+    return {"model": job.mech.name, "over": job.over,
+            "axes": [a.to_dict() for a in job.grid.axes],
+            "fixed": {k: float(v) for k, v in sorted(fixed.items())},
+            "actuators": list(job.actuators), "tol": job.tol, "chunk_cells": job.chunk_cells,
+            "nq": int(job.mech.model.nq), "drawn_q": [float(x) for x in job.drawn_q],
+            "generic_constraint_order": None if g is None else int(g)}
+
+
+def _line_series(arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The sweep-style float series of a line (flags 1.0 / 0.0, NaN where not reachable)."""
+    ok = np.asarray(arrays["reachable"])
+    out = {}
+    for name in (*FLOAT_SERIES, *BOOL_SERIES):
+        v = np.asarray(arrays[name], dtype=float).copy()
+        v[~ok] = np.nan
+        out[name] = v
+    return out
+
+
+def _boundary_tasks(job: MapJob, arrays: Mapping[str, np.ndarray]) -> list[tuple]:
+    """Tasks locating the boundary points on the candidate lines along every axis."""
+    grid = job.grid
+    tasks: list[tuple] = []
+    names = ("reachable", *FLOAT_SERIES, *BOOL_SERIES, "q")
+    for axis in range(len(grid.axes)):
+        other = [i for i in range(len(grid.axes)) if i != axis]
+        slab_axis = other[0] if other else None
+        items: list = []
+        cells = 0
+        for s in range(grid.shape[slab_axis] if slab_axis is not None else 1):
+            if slab_axis is None:
+                slab = {n: np.asarray(arrays[n][...]) for n in names}
+            else:
+                idx = (slice(None),) * slab_axis + (s,)
+                slab = {n: np.asarray(arrays[n][idx]) for n in names}
+            # In the slab the slab axis is gone: the line axis moves down by one if after it.
+            ax_in = axis - (1 if slab_axis is not None and slab_axis < axis else 0)
+            rest = [grid.shape[i] for i in other[1:]]
+            for sub in np.ndindex(*rest):
+                sel = list(sub)
+                sel.insert(ax_in, slice(None))
+                sel_t = tuple(sel)
+                line = {n: slab[n][sel_t] for n in names}
+                series = _line_series(line)
+                if not line_candidate(line["reachable"], series):
+                    continue
+                outer = (s, *sub) if slab_axis is not None else ()
+                items.append((tuple(int(i) for i in outer), line["q"], series))
+                cells += grid.shape[axis]
+                if cells >= job.chunk_cells:
+                    tasks.append(("lines", axis, items))
+                    items, cells = [], 0
+        if items:
+            tasks.append(("lines", axis, items))
+    return tasks
+
+
+def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose",
+                  fixed: Mapping[str, float] | None = None,
+                  actuators: Sequence[str] | None = None, executor=None, *, workers: int = 1,
+                  tol: float | None = None, out: str | None = None, boundaries: bool = True,
+                  progress: Callable[[int, int], None] | None = None,
+                  chunk_cells: int = CHUNK_CELLS, generic_constraint_order: int | None = None,
+                  start: Configuration | np.ndarray | None = None) -> MapResult:
+    """The map of ``mech`` over a grid (module docstring).
+
+    Args:
+        mech: the mechanism.
+        axes: the grid's axes, as :class:`~urdfscrew.maps.grids.Axis` or ``"NAME=LO:HI:N"``.
+        over: "pose", "actuators" or "q".
+        fixed: held values of coordinates not on an axis, by name.
+        actuators: actuated joints (default: the model's).
+        executor: run the chunks on this (a ``dask.distributed.Client`` or a
+            ``concurrent.futures`` executor; default: here, or ``workers`` processes).
+        workers: local processes when no executor is given.
+        tol: rank tolerance (default 1e-9).
+        out: keep the map in this ``.npz`` or ``.zarr``; a re-run with the same map resumes.
+        boundaries: locate the singular points on the grid's edges.
+        progress: called with (cells done, total) as chunks finish.
+        chunk_cells: cells per chunk (the work and storage unit; the numbers do not depend on
+            it).
+        generic_constraint_order: the platform constraint order away from CS (default: found
+            near the drawn configuration).
+        start: the drawn configuration to follow (default: the model's).
+
+    Raises:
+        UsageError: bad axes, names or outputs (:func:`make_job`, :func:`open_store`).
+        AssemblyError: the drawn configuration cannot be assembled.
+    """
+    fixed = dict(fixed or {})
+    job = make_job(mech, axes, over, fixed, actuators, tol, generic_constraint_order, start,
+                   chunk_cells)
+    definition = _definition(job, fixed)
+    store = open_store(out, definition) if out else None
+    grid = job.grid
+    blocks = grid.chunks(job.chunk_cells)
+    zarr_store = store is not None and store.streams
+    nq = mech.model.nq
+    arrays = None if zarr_store else empty_arrays(grid.shape, nq)
+    done = store.done_chunks(len(blocks)) if store is not None else set()
+    messages: dict[int, str] = {}
+    complete = getattr(store, "complete", False) and not zarr_store
+    if complete:
+        arrays = store.read_complete()
+    n_done = 0
+
+    def place(k: int, arr, msgs) -> None:
+        nonlocal n_done
+        if arrays is not None and arr is not None:
+            for name, a in arr.items():
+                arrays[name][blocks[k]] = a
+        for r, m in sorted(msgs.items()):
+            messages.setdefault(int(r), m)
+        n_done += int(np.prod([s.stop - s.start for s in blocks[k]]))
+        if progress:
+            progress(n_done, grid.size)
+
+    for k in sorted(done):
+        if complete:
+            place(k, None, {})
+            continue
+        arr, msgs = store.read_chunk(k)
+        place(k, None if zarr_store else arr, msgs)
+    tasks = [("chunk", k, store) for k in range(len(blocks)) if k not in done]
+    for i, res in run_tasks(job, tasks, workers, executor):
+        place(tasks[i][1], res.arrays, res.messages)
+    if zarr_store:
+        arrays = store.arrays()
+    assert arrays is not None
+    points: list[BoundaryPoint] = []
+    notes: list[str] = []
+    if boundaries:
+        btasks = _boundary_tasks(job, arrays)
+        found: dict[int, tuple[list[BoundaryPoint], list[str]]] = {}
+        for i, res in run_tasks(job, btasks, workers, executor):
+            found[i] = res
+        for i in range(len(btasks)):
+            points += found[i][0]
+            notes += found[i][1]
+    points.sort(key=lambda p: (grid.names.index(p.axis), p.cell, p.kind))
+    reason = np.asarray(arrays["reason"][...])
+    unreachable = {r: (int(np.sum(reason == r)), messages.get(r, ""))
+                   for r in range(1, len(REASONS)) if np.any(reason == r)}
+    note_out = _summarise_notes(notes)
+    if not np.asarray(arrays["reachable"][...]).any():
+        note_out.insert(0, "no cell could be assembled (is the grid reachable from the drawn"
+                        " configuration?)")
+    gco = job.generic.generic_constraint_order
+    held = {job.columns[c]: float(job.base[c]) for c in range(len(job.columns))
+            if c not in job.axis_columns}
+    result = MapResult(mech.name, over, grid.axes, held, job.actuators,
+                       *(arrays[name] for name in ARRAYS), arrays["q"], tuple(points),
+                       None if gco is None else int(gco), job.tol, float(mech.length),
+                       unreachable, tuple(note_out), job.chunk_cells, len(done))
+    if store is not None:
+        store.finish(result.keys(definition))
+    return result
+
+
+def _summarise_notes(notes: Sequence[str]) -> list[str]:
+    """The notes of the boundary search, each kind once, with a count."""
+    counts: dict[str, int] = {}
+    for n in notes:
+        key = n
+        if n.startswith("near "):
+            key = ("a refinement reached another assembly branch (the configuration jumps away"
+                   " from the cells'); what it found there is not reported")
+        counts[key] = counts.get(key, 0) + 1
+    return [n if c == 1 else f"{n} ({c} times)" for n, c in counts.items()]
+
+
+__all__ = ["INT_SERIES", "OVER", "MapResult", "make_job", "workspace_map"]

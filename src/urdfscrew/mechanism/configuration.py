@@ -1,0 +1,55 @@
+"""An assembled configuration of a mechanism, and a labelled joint screw."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..screws.screw import Screw
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """An assembled configuration.
+
+    Attributes:
+        q: shape (nq,), Pinocchio configuration vector.
+        residual: largest loop-closure residual (length units, angles times ``L``).
+        residuals: per loop joint, the norm of its residual.
+        iterations: Newton iterations used to assemble it (0 if given as is).
+        pose_deviation: after assembling to a pose, how far the target is off the platform's
+            motion (length units: the norm of the x, y, z, roll, pitch, yaw differences, angles
+            times ``L``; see :mod:`urdfscrew.closure.assembly`); None otherwise.
+    """
+
+    q: np.ndarray
+    residual: float
+    residuals: dict[str, float] = field(default_factory=dict)
+    iterations: int = 0
+    pose_deviation: float | None = None
+
+    def to_dict(self) -> dict:
+        """JSON-ready form."""
+        return {"q": self.q.tolist(), "residual": self.residual,
+                "residuals": dict(self.residuals), "iterations": self.iterations,
+                "pose_deviation": self.pose_deviation}
+
+
+@dataclass(frozen=True)
+class JointScrew:
+    """A labelled world-frame joint screw.
+
+    Attributes:
+        label: the joint name, with the freedom in brackets for multi-DOF loop joints.
+        joint: the joint name.
+        screw: the twist of the joint's child relative to its parent per unit rate.
+        loop: True for a loop joint.
+        mimics: for a mimic joint, the joint it follows and the multiplier.
+    """
+
+    label: str
+    joint: str
+    screw: Screw
+    loop: bool = False
+    mimics: tuple[str, float] | None = None

@@ -1,0 +1,260 @@
+"""The kinematic graph: rigid bodies, joints between them, limbs, and velocity-level closure.
+
+Links joined by fixed joints form one rigid **body**. Every movable tree joint and every
+non-fixed loop joint is an **edge** from one body to another, carrying one screw per freedom:
+the twist of the second body relative to the first is ``Σ θ_k S_k``.
+
+Removing the base and the platform bodies splits the rest into connected components; a
+component touching both is a **limb**, one touching only one of them (or neither) an
+**appendage** (e.g. gripper fingers on an end effector). An edge joining base and platform
+directly is a limb of its own.
+
+Velocity closure (:func:`solve_motion`): unknowns are every body's twist ``V_b`` (the fixed
+body's is zero) and every joint rate; each edge ``u → v`` gives ``V_v − V_u − Σ θ_k S_k = 0``.
+The solution space holds exactly the motions compatible with every loop, internal loops
+included; its projection on a body's twist is that body's motion system.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from ..errors import ModelError
+from ..formats.mechanism_format import LoopJointSpec
+from ..screws import rank_decisions as rd
+from .loop_joints import dof_labels
+
+
+@dataclass(frozen=True)
+class Edge:
+    """A joint between two bodies.
+
+    Attributes:
+        name: joint name.
+        parent, child: body indices (the screws give child's twist relative to parent).
+        dofs: labels of the joint's freedoms (one per screw), e.g. ``("S2[x]", ...)``.
+        rates: for each freedom, ``(rate index, multiplier)``: mimic joints share the rate of
+            the joint they follow, scaled.
+        loop: True for a loop joint.
+    """
+
+    name: str
+    parent: int
+    child: int
+    dofs: tuple[str, ...]
+    rates: tuple[tuple[int, float], ...]
+    loop: bool = False
+
+
+@dataclass(frozen=True)
+class Limb:
+    """A limb: a connected set of bodies between base and platform.
+
+    Attributes:
+        name: "limb 1", "limb 2", ... in file order of their first joint.
+        bodies: body indices inside the limb.
+        edges: indices of the edges touching the limb (into the graph's edge list).
+        joints: joint names, in edge order.
+        internal_loops: independent loops inside the limb: its edges minus those of a
+            spanning tree of its bodies and the base and platform it touches.
+    """
+
+    name: str
+    bodies: tuple[int, ...]
+    edges: tuple[int, ...]
+    joints: tuple[str, ...]
+    internal_loops: int
+
+    def to_dict(self) -> dict:
+        """JSON-ready summary."""
+        return {"name": self.name, "joints": list(self.joints),
+                "internal_loops": self.internal_loops}
+
+
+@dataclass(frozen=True)
+class KinematicGraph:
+    """Bodies and edges of a mechanism.
+
+    Attributes:
+        bodies: per body, the names of its links.
+        edges: the joints between bodies.
+        base, platform: body indices (platform None for a linkage).
+        limbs, appendages: as in the module docstring.
+        n_rates: number of independent joint rates (mimic joints excluded).
+    """
+
+    bodies: tuple[tuple[str, ...], ...]
+    edges: tuple[Edge, ...]
+    base: int
+    platform: int | None
+    n_rates: int
+    limbs: tuple[Limb, ...] = field(default=())
+    appendages: tuple[Limb, ...] = field(default=())
+
+    def body_of(self, link: str) -> int:
+        """The body holding ``link``."""
+        for i, names in enumerate(self.bodies):
+            if link in names:
+                return i
+        raise KeyError(link)
+
+
+def split_limbs(bodies: int, edges: list[Edge], base: int,
+                platform: int | None) -> tuple[list[Limb], list[Limb]]:
+    """Limbs and appendages (module docstring)."""
+    removed = {base} if platform is None else {base, platform}
+    parent = list(range(bodies))
+
+    def find(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for e in edges:
+        if e.parent not in removed and e.child not in removed:
+            parent[find(e.parent)] = find(e.child)
+    groups: dict[int, list[int]] = {}
+    for b in range(bodies):
+        if b not in removed:
+            groups.setdefault(find(b), []).append(b)
+    comps: list[tuple[int, list[int], list[int]]] = []
+    for members in groups.values():
+        ms = set(members)
+        eidx = [i for i, e in enumerate(edges) if e.parent in ms or e.child in ms]
+        comps.append((min(eidx) if eidx else 10**9, members, eidx))
+    for i, e in enumerate(edges):
+        if e.parent in removed and e.child in removed:
+            comps.append((i, [], [i]))
+    comps.sort(key=lambda c: c[0])
+    limbs, apps = [], []
+    for _, members, eidx in comps:
+        touched = {b for i in eidx for b in (edges[i].parent, edges[i].child)} & removed
+        is_limb = platform is not None and touched == {base, platform}
+        # A spanning tree of the component plus the removed bodies it touches has
+        # (members + touched - 1) edges; every further edge closes an internal loop.
+        loops = len(eidx) - (len(members) + len(touched) - 1)
+        target = limbs if is_limb else apps
+        name = f"limb {len(limbs) + 1}" if is_limb else f"appendage {len(apps) + 1}"
+        target.append(Limb(name, tuple(sorted(members)), tuple(eidx),
+                           tuple(dict.fromkeys(edges[i].name for i in eidx)), max(0, loops)))
+    return limbs, apps
+
+
+@dataclass(frozen=True)
+class MotionSolution:
+    """Velocity-closure solution space.
+
+    Attributes:
+        rates: shape (n_free, n_rates): a basis of the feasible joint-rate vectors (rows).
+        twists: shape (n_free, bodies, 6): the body twists of each basis vector.
+        singular_values: of the closure matrix, behind the null-space dimension.
+    """
+
+    rates: np.ndarray
+    twists: np.ndarray
+    singular_values: np.ndarray
+
+
+def solve_motion(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarray], fixed: int,
+                 n_rates: int, tol: float) -> MotionSolution:
+    """Null space of the velocity-closure equations of the given edges.
+
+    Args:
+        n_bodies: number of bodies (twist unknowns; ``fixed`` has zero twist).
+        edges: the edges taking part.
+        edge_screws: per edge, shape (dofs, 6): its screws (normalised frame, unit rows).
+        fixed: the body held still.
+        n_rates: number of rate unknowns (indices used by edges' ``rates``).
+        tol: relative tolerance on singular values.
+    """
+    nb = 6 * n_bodies
+    a = np.zeros((6 * len(edges), nb + n_rates))
+    for k, (e, s) in enumerate(zip(edges, edge_screws, strict=True)):
+        rows = slice(6 * k, 6 * k + 6)
+        a[rows, 6 * e.child: 6 * e.child + 6] += np.eye(6)
+        a[rows, 6 * e.parent: 6 * e.parent + 6] -= np.eye(6)
+        for (ri, mult), screw in zip(e.rates, s, strict=True):
+            a[rows, nb + ri] -= mult * screw
+    keep = np.ones(nb + n_rates, dtype=bool)
+    keep[6 * fixed: 6 * fixed + 6] = False
+    used = np.zeros(n_rates, dtype=bool)
+    for e in edges:
+        for ri, _ in e.rates:
+            used[ri] = True
+    keep[nb:] &= used
+    touched = np.zeros(n_bodies, dtype=bool)
+    for e in edges:
+        touched[e.parent] = touched[e.child] = True
+    for b in range(n_bodies):
+        if not touched[b]:
+            keep[6 * b: 6 * b + 6] = False
+    sub = a[:, keep]
+    if sub.shape[0] == 0 or sub.shape[1] == 0:
+        null = np.eye(sub.shape[1])
+        sv = np.zeros(0)
+    else:
+        sv, vt = rd.svd(sub)
+        rank = int(rd.rank(sv, tol, absolute=True))
+        null = vt[rank:]
+    full = np.zeros((null.shape[0], nb + n_rates))
+    full[:, keep] = null
+    twists = full[:, :nb].reshape(-1, n_bodies, 6)
+    return MotionSolution(full[:, nb:], twists, sv)
+
+
+def graph_of_model(m: pin.Model, loop_joints: Sequence[LoopJointSpec],
+                   loop_frames: Sequence[tuple[int, int]],
+                   mimic: Mapping[str, tuple[str, float, float]], base_frame: int,
+                   platform_frame: int | None, name: str) -> KinematicGraph:
+    """The kinematic graph of a Pinocchio tree (1-DOF joints) closed by loop joints.
+
+    Args:
+        m: the tree.
+        loop_joints: the closures; ``loop_frames`` their two frames' ids in ``m``.
+        mimic: joint -> (the joint it follows, multiplier, offset).
+        base_frame, platform_frame: the BODY frames of the base and the platform (or None).
+        name: the model's name, for errors.
+
+    Raises:
+        ModelError: a tree joint of several freedoms, an unknown mimicked joint, or a platform
+            rigidly fixed to the base.
+    """
+    bodies = []
+    for j in range(m.njoints):
+        bodies.append(tuple(f.name for f in m.frames
+                            if f.type == pin.FrameType.BODY and f.parentJoint == j))
+    index = {m.names[j]: j for j in range(1, m.njoints)}
+    edges: list[Edge] = []
+    for j in range(1, m.njoints):
+        joint = m.names[j]
+        if m.joints[j].nv != 1:
+            raise ModelError(f"joint '{joint}' has {m.joints[j].nv} velocity coordinates;"
+                             " only 1-DOF tree joints are supported", name)
+        if joint in mimic:
+            target, mult, _ = mimic[joint]
+            if target not in index:
+                raise ModelError(f"joint '{joint}' mimics unknown joint '{target}'", name)
+            rate = (m.joints[index[target]].idx_v, float(mult))
+        else:
+            rate = (m.joints[j].idx_v, 1.0)
+        edges.append(Edge(joint, int(m.parents[j]), j, (joint,), (rate,)))
+    n_rates = m.nv
+    for lj, (f1, f2) in zip(loop_joints, loop_frames, strict=True):
+        labels = dof_labels(lj)
+        rates = tuple((n_rates + k, 1.0) for k in range(len(labels)))
+        n_rates += len(labels)
+        edges.append(Edge(lj.name, m.frames[f1].parentJoint, m.frames[f2].parentJoint,
+                          tuple(labels), rates, loop=True))
+    base = m.frames[base_frame].parentJoint
+    plat = None if platform_frame is None else m.frames[platform_frame].parentJoint
+    if plat is not None and plat == base:
+        raise ModelError(f"the platform '{m.frames[platform_frame].name}' is rigidly fixed to"
+                         " the base", name)
+    limbs, apps = split_limbs(len(bodies), edges, base, plat)
+    return KinematicGraph(tuple(bodies), tuple(edges), base, plat, n_rates, tuple(limbs),
+                          tuple(apps))

@@ -1,0 +1,48 @@
+"""``load``: from a model name or file to a :class:`~urdfscrew.mechanism.mechanism.Mechanism`.
+
+Model name → file (:mod:`urdfscrew.formats.models`) → text (xacro rendered with ``args``) → the
+format's reader (:mod:`urdfscrew.formats.registry`) → validated description
+(:mod:`urdfscrew.formats.mechanism_format`) → Pinocchio model and kinematic graph.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+from ..errors import UsageError
+from ..formats.models import read_model_text, resolve_model
+from ..formats.registry import ReadOptions, read
+from .mechanism import Mechanism
+
+
+def load(model: str, args: Mapping[str, object] | None = None, *,
+         loops: str | Path | None = None, closing: str = "point",
+         platform: str | None = None, base: str | None = None,
+         trust_xacro: bool = False) -> Mechanism:
+    """Load a bundled model, an example-robot-data robot, or a model file.
+
+    Args:
+        model: a name listed by ``urdfscrew models`` or a path.
+        args: xacro arguments ``name -> value`` (``.xacro`` files only).
+        loops: a closure file (example-parallel-robots YAML) when it is not beside the model.
+        closing: onshape-to-robot closing frames: ``"point"`` or ``"frame"``.
+        platform, base: links overriding the file's (or the default) platform and base;
+            ``platform=""`` for none (the mechanism is analysed as a linkage).
+        trust_xacro: let a ``.xacro`` file's expressions run as xacro runs them (Python's
+            ``eval``: a file can then run any code). By default only arithmetic, comparisons,
+            conditionals, property names and xacro's math functions are evaluated, and a file
+            with any other expression is refused (:mod:`urdfscrew.formats.xacro_expressions`).
+
+    Raises:
+        ModelError: unreadable, malformed or invalid model.
+        UsageError: bad arguments.
+    """
+    if args is not None and not isinstance(args, Mapping):
+        raise UsageError("args must be a mapping name -> value")
+    str_args = {str(k): str(v) for k, v in (args or {}).items()}
+    options = ReadOptions(str_args, Path(loops) if loops is not None else None, closing,
+                          platform, base)
+    source = resolve_model(model)
+    text = read_model_text(source, dict(str_args), trust_xacro=bool(trust_xacro))
+    return Mechanism.from_description(read(source, text, options))

@@ -1,0 +1,167 @@
+"""Interpretable bases: couples and line vectors inside a screw system (the Klein quadric).
+
+Works on an orthonormal basis in the normalised frame of :mod:`urdfscrew.screws.systems`; a member
+``x = (s ; m)`` is a line iff ``s · m = 0`` and ``s ≠ 0``, and a couple iff ``s = 0``. Both
+conditions are invariant under the normalisation (a shift of the moment centre adds ``c × s`` to
+``m``, which is orthogonal to ``s``; dividing ``m`` by a length keeps zeros), so lines and couples
+found there are lines and couples in the world frame.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _orthonormal_rows(rows: np.ndarray) -> np.ndarray:
+    if rows.shape[0] == 0:
+        return rows
+    q, _ = np.linalg.qr(rows.T)
+    return q.T[: rows.shape[0]]
+
+
+def _isotropic_vectors(q: np.ndarray, tol: float) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Split R^r into vectors with ``aᵀ Q a = 0`` (as many independent ones as exist) and rest.
+
+    Returns (isotropic, anisotropic): together a basis of R^r.
+    """
+    r = q.shape[0]
+    lam, vec = np.linalg.eigh(q)
+    thr = tol * max(1.0, float(np.abs(lam).max(initial=0.0)))
+    zero = [vec[:, i] for i in range(r) if abs(lam[i]) <= thr]
+    pos = [(lam[i], vec[:, i]) for i in range(r) if lam[i] > thr]
+    neg = [(lam[i], vec[:, i]) for i in range(r) if lam[i] < -thr]
+    if not pos or not neg:
+        # Semidefinite: only the null space is isotropic.
+        return zero, [v for _, v in pos + neg]
+    # Pair every eigen-direction of the larger sign set with one of the other sign.
+    major, minor = (pos, neg) if len(pos) >= len(neg) else (neg, pos)
+    iso = list(zero)
+    lam_j, e_j = minor[0]
+    for lam_i, e_i in major:
+        iso.append(np.sqrt(abs(lam_j)) * e_i + np.sqrt(abs(lam_i)) * e_j)
+    lam_i0, e_i0 = major[0]
+    iso.append(np.sqrt(abs(lam_j)) * e_i0 - np.sqrt(abs(lam_i0)) * e_j)
+    for lam_k, e_k in minor[1:]:
+        iso.append(np.sqrt(abs(lam_i0)) * e_k + np.sqrt(abs(lam_k)) * e_i0)
+    return iso, []
+
+
+def nice_directions(dirs: np.ndarray) -> np.ndarray:
+    """An axis-aligned-as-possible orthonormal basis of the span of the rows of ``dirs``.
+
+    Args:
+        dirs: shape (d, 3), orthonormal rows spanning a subspace of R^3.
+
+    Returns:
+        shape (d, 3): the coordinate axes projected on the subspace, largest first,
+        Gram-Schmidt orthonormalised, each with its largest component positive.
+    """
+    d = dirs.shape[0]
+    if d == 0:
+        return dirs
+    proj = dirs.T @ dirs
+    cands = sorted((proj @ e for e in np.eye(3)), key=lambda v: -float(np.linalg.norm(v)))
+    out: list[np.ndarray] = []
+    for v in cands:
+        for u in out:
+            v = v - u * float(u @ v)
+        n = float(np.linalg.norm(v))
+        if n > 1e-6:
+            out.append(v / n)
+        if len(out) == d:
+            break
+    res = np.array(out)
+    for i in range(d):
+        j = int(np.argmax(np.abs(res[i])))
+        if res[i, j] < 0:
+            res[i] = -res[i]
+    return res
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def common_point(members: np.ndarray, couple_dirs: np.ndarray, tol: float) -> np.ndarray | None:
+    """A point P with every member = a line through P + a couple of ``couple_dirs``, or None.
+
+    Args:
+        members: shape (r, 6), non-couple members (normalised frame).
+        couple_dirs: shape (t, 3), orthonormal directions of the couples in the system.
+        tol: relative tolerance on the least-squares residual.
+    """
+    if members.shape[0] == 0:
+        return None
+    proj = np.eye(3)
+    if couple_dirs.shape[0]:
+        proj = proj - couple_dirs.T @ couple_dirs
+    scale = np.linalg.norm(members[:, :3], axis=1)
+    a = np.vstack([proj @ _skew(row[:3]) / n for row, n in zip(members, scale, strict=True)])
+    b = np.concatenate([-proj @ row[3:] / n for row, n in zip(members, scale, strict=True)])
+    p, *_ = np.linalg.lstsq(a, b, rcond=None)
+    res = float(np.linalg.norm(a @ p - b))
+    if res > 1e3 * tol * max(1.0, float(np.linalg.norm(b)), float(np.linalg.norm(p))):
+        return None
+    return p
+
+
+def interpretable_rows(nbasis: np.ndarray, tol: float) -> list[tuple[str, np.ndarray]]:
+    """Couples, then lines, then screws spanning the rows of ``nbasis``.
+
+    Args:
+        nbasis: shape (k, 6), orthonormal basis in the normalised frame.
+        tol: tolerance on singular values (relative to unit rows).
+
+    Returns:
+        k pairs ``(kind, row)`` with kind in {"couple", "line", "screw"}; rows in the
+        normalised frame, not unit.
+    """
+    k = nbasis.shape[0]
+    if k == 0:
+        return []
+    a = nbasis[:, :3]
+    u, sv, _ = np.linalg.svd(a, full_matrices=True)
+    r = int(np.sum(sv > tol))
+    couples = u[:, r:].T @ nbasis
+    couples[:, :3] = 0.0
+    couples = _orthonormal_rows(couples)
+    if couples.shape[0]:
+        couples[:, 3:] = nice_directions(couples[:, 3:])
+    w = u[:, :r].T @ nbasis  # r members whose directions are independent
+    out: list[tuple[str, np.ndarray]] = [("couple", c) for c in couples]
+    if r == 0:
+        return out
+    sw, mw = w[:, :3], w[:, 3:]
+    cdirs = couples[:, 3:]  # (t, 3) orthonormal couple directions
+    g = cdirs @ sw.T  # (t, r): the couple components of each member's direction
+    if g.size and np.linalg.norm(g) > tol:
+        # Some directions lean on a couple of S: every member can be made a line.
+        _, gsv, gvt = np.linalg.svd(g, full_matrices=True)
+        gr = int(np.sum(gsv > tol))
+        a0 = gvt[0]
+        coeffs = [gvt[i] for i in range(gr)] + [gvt[i] + a0 for i in range(gr, r)]
+        lines = []
+        for c in coeffs:
+            x = c @ w
+            s, m = x[:3], x[3:]
+            uu = cdirs @ s
+            beta = -float(s @ m) / float(uu @ uu) * uu
+            lines.append(np.concatenate([s, m + beta @ cdirs]))
+        return out + _tidy_lines(np.array(lines), cdirs, tol)
+    q = 0.5 * (sw @ mw.T + mw @ sw.T)
+    iso, aniso = _isotropic_vectors(q, tol)
+    if not aniso:
+        return out + _tidy_lines(np.array([c @ w for c in iso]), cdirs, tol)
+    out += [("line", c @ w) for c in iso]
+    out += [("screw", c @ w) for c in aniso]
+    return out
+
+
+def _tidy_lines(lines: np.ndarray, cdirs: np.ndarray, tol: float) -> list[tuple[str, np.ndarray]]:
+    """Lines through a common point (if there is one) along axis-aligned directions."""
+    p = common_point(lines, cdirs, tol)
+    if p is None:
+        return [("line", x) for x in lines]
+    s = lines[:, :3] / np.linalg.norm(lines[:, :3], axis=1)[:, None]
+    dirs = nice_directions(_orthonormal_rows(s))
+    return [("line", np.concatenate([d, np.cross(p, d)])) for d in dirs]

@@ -1,0 +1,226 @@
+"""Paths to sweep: samples of platform poses, actuator values or configurations.
+
+A :class:`Path` holds increasing samples ``t`` with, per sample, the values of one of three
+kinds (between samples values are interpolated linearly):
+
+- ``"pose"``: the platform pose ``x y z roll pitch yaw`` (position in length units; URDF
+  roll-pitch-yaw in radians, about the fixed x, y, z axes: ``R = Rz(yaw) Ry(pitch) Rx(roll)``,
+  the convention of :func:`urdfscrew.closure.assembly.pose_se3`);
+- ``"actuators"``: the values of the actuated joints, in order: the joints named by the path's
+  columns, or, when it names none (``columns=None``), the mechanism's actuators (those given
+  to :func:`~urdfscrew.sweeps.sweeping.sweep`, else the model's ``<actuator>`` elements), resolved
+  at sweep time by :meth:`Path.for_actuators`;
+- ``"q"``: full Pinocchio configurations (``nq`` values each, columns ``q0, q1, ...``).
+
+:func:`linear_path` makes a straight path, :func:`read_trajectory` reads one from CSV.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..errors import UsageError
+from ..mechanism.mechanism import Configuration, Mechanism
+
+#: Largest number of intervals of a linear path.
+MAX_STEPS = 10_000_000
+POSE_COLUMNS = ("x", "y", "z", "roll", "pitch", "yaw")
+
+
+@dataclass(frozen=True)
+class Path:
+    """Samples of a path (the three kinds: module docstring).
+
+    Attributes:
+        kind: "pose" (``x y z roll pitch yaw``: URDF roll-pitch-yaw about the fixed axes),
+            "actuators" (the values of the actuated joints, in order) or "q" (full Pinocchio
+            configurations).
+        t: shape (N,), increasing parameter values.
+        values: shape (N, m): poses (m = 6), actuator values, or q (m = nq).
+        columns: names of the value columns: the pose names, the actuated joints, or
+            ``q0, q1, ...``. Default None: the pose names or ``q0..`` for those kinds; for an
+            actuator path it stays None, meaning "the mechanism's actuators, in order",
+            resolved by :meth:`for_actuators` (which :func:`~urdfscrew.sweeps.sweeping.sweep`
+            calls).
+
+    Raises:
+        UsageError: unknown kind, fewer than 2 samples, non-finite values, ``t`` not strictly
+            increasing, a pose path without 6 values, or columns not matching the values.
+    """
+
+    kind: str
+    t: np.ndarray
+    values: np.ndarray
+    columns: tuple[str, ...] | None = None
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("pose", "actuators", "q"):
+            raise UsageError(f"path kind must be pose, actuators or q, got {self.kind!r}")
+        t = np.asarray(self.t, dtype=float)
+        v = np.asarray(self.values, dtype=float).reshape(t.size, -1)
+        if t.size < 2:
+            raise UsageError("a path needs at least 2 samples")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(v))):
+            raise UsageError("path values must be finite (no NaN or inf)")
+        if np.any(np.diff(t) <= 0):
+            raise UsageError("path parameter t must be strictly increasing")
+        m = v.shape[1]
+        if self.kind == "pose" and m != 6:
+            raise UsageError(f"a pose path needs 6 values per sample ({' '.join(POSE_COLUMNS)}),"
+                             f" got {m}")
+        cols = self.columns
+        if cols is None and self.kind == "pose":
+            cols = POSE_COLUMNS
+        elif cols is None and self.kind == "q":
+            cols = tuple(f"q{i}" for i in range(m))
+        elif cols is not None:
+            cols = tuple(str(c) for c in cols)
+            if len(cols) != m:
+                raise UsageError(f"the path has {m} values per sample but {len(cols)} column"
+                                 f" names ({', '.join(cols) or 'none'})")
+        object.__setattr__(self, "t", t)
+        object.__setattr__(self, "values", v)
+        object.__setattr__(self, "columns", cols)
+
+    def for_actuators(self, actuators: Sequence[str]) -> Path:
+        """This path with its actuator columns resolved: the ``actuators``, in order.
+
+        A pose or q path, or an actuator path whose columns are given, is returned unchanged.
+
+        Raises:
+            UsageError: the number of values per sample is not the number of actuators.
+        """
+        if self.kind != "actuators" or self.columns is not None:
+            return self
+        acts = tuple(actuators)
+        m = self.values.shape[1]
+        if m != len(acts):
+            named = (f"{len(acts)} actuators ({', '.join(acts)})" if acts
+                     else "no actuators")
+            raise UsageError(f"the actuator path has {m} value{'s' if m != 1 else ''} per"
+                             f" sample but the mechanism has {named}; give one value per"
+                             " actuator, in that order, or name the joints with columns=")
+        return replace(self, columns=acts)
+
+    def at(self, t: float) -> np.ndarray:
+        """Values at parameter ``t`` (linear interpolation; clamped to the ends)."""
+        ts = self.t
+        i = int(np.searchsorted(ts, t, side="right")) - 1
+        if i < 0:
+            return self.values[0].copy()
+        if i >= ts.size - 1:
+            return self.values[-1].copy()
+        if t == ts[i]:
+            return self.values[i].copy()
+        w = (t - ts[i]) / (ts[i + 1] - ts[i])
+        return (1.0 - w) * self.values[i] + w * self.values[i + 1]
+
+
+def linear_path(kind: str, start: Sequence[float], end: Sequence[float], steps: int = 50,
+                columns: Sequence[str] | None = None) -> Path:
+    """``steps + 1`` samples from ``start`` to ``end``, ``t`` from 0 to 1.
+
+    Args:
+        kind: what ``start`` and ``end`` hold:
+            ``"pose"``: the platform pose ``x y z roll pitch yaw`` (URDF roll-pitch-yaw in
+            radians about the fixed x, y, z axes);
+            ``"actuators"``: the values of the actuated joints, in order;
+            ``"q"``: full Pinocchio configurations (``nq`` values).
+        start, end: the two ends (the same number of values).
+        steps: the number of intervals (1 to :data:`MAX_STEPS`).
+        columns: names of the values. For an actuator path, the joints they drive; default:
+            the mechanism's actuators in order (those given to
+            :func:`~urdfscrew.sweeps.sweeping.sweep`, else the model's), resolved at sweep time,
+            where a count that does not match is a :class:`~urdfscrew.errors.UsageError`. Pose and q
+            paths need none.
+
+    Raises:
+        UsageError: mismatched ends, steps out of range, or columns not matching the values.
+    """
+    a, b = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    if a.shape != b.shape:
+        raise UsageError(f"start has {a.size} values and end {b.size}; they must match")
+    if int(steps) < 1:
+        raise UsageError(f"steps must be at least 1, got {steps}")
+    if int(steps) > MAX_STEPS:
+        raise UsageError(f"steps must be at most {MAX_STEPS:,}, got {steps}; sweep longer paths"
+                         " as several paths or a --trajectory file")
+    t = np.linspace(0.0, 1.0, int(steps) + 1)
+    cols = None if columns is None else tuple(columns)
+    return Path(kind, t, a[None, :] + t[:, None] * (b - a)[None, :], cols)
+
+
+def read_trajectory(path: str, mech: Mechanism, actuators: Sequence[str]) -> Path:
+    """A CSV with a header: ``t`` plus pose columns, actuator columns, or q columns.
+
+    Pose columns are ``x,y,z,roll,pitch,yaw``; actuator columns are named by joint; q columns
+    are ``q0, q1, ...`` (all of them).
+
+    Raises:
+        UsageError: unreadable file, missing ``t``, unknown or mixed columns, bad numbers.
+    """
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = list(csv.reader(fh))
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot read the trajectory: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise UsageError(f"{path}: not a text CSV file") from None
+    if len(rows) < 3:
+        raise UsageError(f"{path}: a trajectory needs a header and at least 2 rows")
+    header = [h.strip() for h in rows[0]]
+    if "t" not in header:
+        raise UsageError(f"{path}: the header needs a 't' column, got {', '.join(header)}")
+    dup = sorted({h for h in header if header.count(h) > 1})
+    if dup:
+        raise UsageError(f"{path}: column '{dup[0]}' appears more than once in the header")
+    cols = [h for h in header if h != "t"]
+    if set(cols) == set(POSE_COLUMNS):
+        kind, order = "pose", list(POSE_COLUMNS)
+    elif cols and set(cols) <= set(mech.free_joints):
+        kind, order = "actuators", cols
+    elif cols == [f"q{i}" for i in range(mech.model.nq)]:
+        kind, order = "q", cols
+    else:
+        nq = mech.model.nq
+        raise UsageError(f"{path}: columns {', '.join(cols)} are neither"
+                         f" {','.join(POSE_COLUMNS)}, joint names, nor q0..q{nq - 1}"
+                         f" (all {nq} of them)")
+    idx = [header.index(c) for c in ["t", *order]]
+    data = []
+    for k, row in enumerate(rows[1:], start=2):
+        if not any(cell.strip() for cell in row):
+            continue
+        try:
+            data.append([float(row[i]) for i in idx])
+        except (ValueError, IndexError):
+            raise UsageError(f"{path}: line {k}: expected {len(idx)} numbers") from None
+    arr = np.array(data).reshape(-1, len(idx))
+    try:
+        return Path(kind, arr[:, 0], arr[:, 1:], tuple(order))
+    except UsageError as exc:
+        raise UsageError(f"{path}: {exc}") from None
+
+
+def assemble_at(mech: Mechanism, path: Path, t: float, guess: np.ndarray) -> Configuration:
+    """The configuration at parameter ``t``, assembled from ``guess`` (shape (nq,)).
+
+    A pose path drives the platform to the pose, an actuator path holds the actuators (an
+    actuator path without columns: the model's actuators, see :meth:`Path.for_actuators`), a q
+    path closes the loops from its q.
+
+    Raises:
+        AssemblyError: when it cannot be assembled.
+        UsageError: an actuator path without columns whose count is not the model's actuators'.
+    """
+    v = path.at(t)
+    if path.kind == "pose":
+        return mech.assemble(q=guess, pose=v)
+    if path.kind == "actuators":
+        path = path.for_actuators(mech.actuators)
+        return mech.assemble(q=guess, actuators=dict(zip(path.columns, v, strict=True)))
+    return mech.assemble(q=v)

@@ -1,0 +1,348 @@
+"""Sweeps: singularities along a path of poses, actuator values or configurations.
+
+Each sample of a :class:`~urdfscrew.sweeps.paths.Path` is assembled warm-started from the previous
+one, so the sweep follows one assembly mode. A sample that fails to assemble is recorded in
+``failed`` with its message, its series entries are NaN, and the sweep goes on from the last
+good sample.
+
+Per sample: platform DOF, platform constraint order, the singularity indices and flags of
+:mod:`urdfscrew.analysis.singularities` (the generic constraint order is found once, near the first
+sample, unless given). Events are located and refined by :mod:`urdfscrew.sweeps.events`.
+
+Samples are processed in chunks (:data:`CHUNK`), each seeded by a continuation pass over every
+:data:`STRIDE`-th sample, assembled sample by sample and analysed in one batch
+(:mod:`urdfscrew.batch.plan`); chunks may run in worker processes, which get the job through the
+pool's initializer. The arithmetic does not depend on the number of workers.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..analysis.singularities import GenericOrders, generic_platform
+from ..batch.plan import BatchPlan
+from ..closure.continuation import Continuation
+from ..errors import AssemblyError, UsageError
+from ..mechanism.mechanism import Configuration, Mechanism
+from ..screws.systems import DEFAULT_TOL
+from .events import FailedRun, SweepEvent, failed_runs, find_events
+from .paths import Path, assemble_at
+
+SERIES = ("dof", "translations", "rotations", "constraint_order", "locked_dof", "lie_closed",
+          "index_inverse", "index_direct", "index_constraint", "inverse", "direct", "constraint",
+          "underactuated")
+
+#: Samples per chunk, and the stride of the continuation pass that seeds the chunks.
+CHUNK = 256
+STRIDE = 16
+
+
+class SeriesCsv:
+    """A CSV file of sweep series, written as chunks arrive: ``t`` then every :data:`SERIES`.
+
+    Use as a context manager; :meth:`write` appends rows.
+
+    Raises:
+        UsageError: the file cannot be written.
+    """
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        try:
+            self.fh = open(path, "w", newline="", encoding="utf-8")  # noqa: SIM115
+        except OSError as exc:
+            raise UsageError(f"{path}: cannot write the CSV: {exc.strerror}") from None
+        self.w = csv.writer(self.fh)
+        self.w.writerow(["t", *SERIES])
+
+    def write(self, t: np.ndarray, series: dict[str, np.ndarray]) -> None:
+        """Append one row per ``t`` (shape (n,)), from ``series`` (each shape (n,))."""
+        for i, tv in enumerate(t):
+            self.w.writerow([repr(float(tv))] + [repr(float(series[s][i])) for s in SERIES])
+
+    def close(self) -> None:
+        """Close the file."""
+        self.fh.close()
+
+    def __enter__(self) -> SeriesCsv:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """A sweep's series and events.
+
+    Attributes:
+        model: model name.
+        actuators: actuated joints.
+        t: shape (N,).
+        series: "dof", "constraint_order", the index names, and flag names, each shape (N,).
+        events: the located singularities.
+        failed: ``(t, message)`` of samples that did not assemble.
+        q: shape (N, nq), the assembled configurations (NaN rows where failed).
+        generic_constraint_order: used for constraint singularities (None when no sample
+            assembled and none was given).
+        tol: the rank tolerance used.
+        failed_runs: the failed samples as runs of consecutive samples, each with its likely
+            cause.
+        notes: warnings in words (a degenerate starting branch, a refinement that left the
+            samples' branch).
+    """
+
+    model: str
+    actuators: tuple[str, ...]
+    t: np.ndarray
+    series: dict[str, np.ndarray]
+    events: tuple[SweepEvent, ...]
+    failed: tuple[tuple[float, str], ...]
+    q: np.ndarray
+    generic_constraint_order: int | None
+    tol: float = 0.0
+    failed_runs: tuple[FailedRun, ...] = ()
+    notes: tuple[str, ...] = ()
+
+    @property
+    def complete(self) -> bool:
+        """True when every sample was assembled (``urdfscrew sweep`` exits 0 only then)."""
+        return not self.failed
+
+    def to_dict(self) -> dict:
+        """JSON of ``urdfscrew sweep --json``."""
+        def clean(a):
+            return [None if (isinstance(x, float) and math.isnan(x)) else x for x in a.tolist()]
+
+        return {"model": self.model, "actuators": list(self.actuators),
+                "samples": int(self.t.size), "t": self.t.tolist(),
+                "series": {k: clean(v) for k, v in self.series.items()},
+                "events": [e.to_dict() for e in self.events],
+                "failed": [{"t": t, "message": m} for t, m in self.failed],
+                "failed_runs": [r.to_dict() for r in self.failed_runs],
+                "complete": self.complete, "notes": list(self.notes),
+                "generic_constraint_order": self.generic_constraint_order,
+                "tolerance": {"rank": self.tol}}
+
+    def write_csv(self, path: str) -> None:
+        """Write the series to CSV (``t`` then every series, as ``sweep --csv``)."""
+        with SeriesCsv(path) as out:
+            out.write(self.t, self.series)
+
+
+def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int,
+             guess: np.ndarray) -> tuple[list[np.ndarray], Configuration | None]:
+    """Sequential continuation over every ``stride``-th sample.
+
+    The first sample that assembles is closed by the robust assembly from ``guess`` (it picks
+    the assembly mode); the others by the chord continuation from the previous one (which falls
+    back to the robust assembly when its steps do not converge).
+
+    Returns:
+        (the guess at each chunk start, the first of those samples that assembled or None).
+    """
+    anchors = []
+    last = guess
+    first = None
+    cont = Continuation(mech, path.kind, path.columns if path.kind == "actuators" else ())
+    for i in range(0, path.t.size, stride):
+        if i % chunk == 0:
+            anchors.append(last.copy())
+        try:
+            st = assemble_at(mech, path, float(path.t[i]), last) if first is None \
+                else cont.solve(path.values[i], last)
+        except AssemblyError:
+            continue
+        last = st.q
+        if first is None:
+            first = st
+        if i % chunk == 0:
+            anchors[-1] = last.copy()
+    while len(anchors) < n_chunks:  # pragma: no cover - stride divides chunk
+        anchors.append(last.copy())
+    return anchors, first
+
+
+@dataclass(frozen=True)
+class _ChunkJob:
+    """What every chunk of one sweep needs: run chunk ``k`` with :meth:`run`."""
+
+    mech: Mechanism
+    path: Path
+    plan: BatchPlan
+    anchors: list[np.ndarray]
+    chunk: int
+    tol: float
+    generic: GenericOrders
+
+    def run(self, k: int) -> tuple[int, np.ndarray, dict[str, np.ndarray],
+                                   list[tuple[float, str]]]:
+        """Assemble and analyse chunk ``k``: (k, q (n, nq), series, failed)."""
+        mech, path, plan = self.mech, self.path, self.plan
+        lo = k * self.chunk
+        hi = min(path.t.size, lo + self.chunk)
+        guess = self.anchors[k]
+        qs = np.full((hi - lo, mech.model.nq), np.nan)
+        failed = []
+        prev = None
+        cont = Continuation(mech, path.kind, path.columns if path.kind == "actuators" else ())
+        for i in range(lo, hi):
+            try:
+                st = cont.solve(path.values[i], guess)
+            except AssemblyError as exc:
+                failed.append((float(path.t[i]), str(exc)))
+                prev = None
+                continue
+            qs[i - lo] = st.q
+            # Secant predictor from the last two samples (uniform steps): the next guess is
+            # second-order accurate, so one Newton step usually closes the loops.
+            guess = st.q if prev is None else pin.integrate(
+                mech.model, st.q, pin.difference(mech.model, prev, st.q))
+            prev = st.q
+        ok = ~np.isnan(qs[:, 0]) if qs.shape[1] else np.ones(hi - lo, bool)
+        series = {name: np.full(hi - lo, np.nan) for name in SERIES}
+        if ok.any():
+            g = self.generic
+            b = plan.analyse(qs[ok], self.tol, g.generic_constraint_order,
+                             g.generic_limb_orders)
+            for name in SERIES:
+                series[name][ok] = np.asarray(getattr(b, name), dtype=float)
+        return k, qs, series, failed
+
+
+_WORKER_JOB: _ChunkJob | None = None  # set in each worker process by the pool's initializer
+
+
+def _init_worker(job: _ChunkJob) -> None:
+    global _WORKER_JOB
+    _WORKER_JOB = job
+
+
+def _run_in_worker(k: int):
+    assert _WORKER_JOB is not None, "the pool initializer sets the job"
+    return _WORKER_JOB.run(k)
+
+
+def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
+          tol: float | None = None, generic_constraint_order: int | None = None,
+          refine: bool = True, event_threshold: float = 0.05, zero_tol: float = 1e-6,
+          t_tol: float = 1e-10, progress: Callable[[int, int], None] | None = None,
+          workers: int = 1, chunk: int = CHUNK, csv_path: str | None = None,
+          start: Configuration | np.ndarray | None = None) -> SweepResult:
+    """Sweep ``mech`` along ``path`` (module docstring).
+
+    Samples are processed in chunks of ``chunk``: a continuation pass over every 16th sample
+    seeds each chunk, then every chunk is assembled sample by sample (warm-started) and analysed
+    in one batch (:mod:`urdfscrew.batch.plan`). The arithmetic does not depend on ``workers``
+    (processes sharing the chunks), so results are identical for any number of workers.
+
+    Args:
+        mech: the mechanism.
+        path: the samples; an actuator path without columns drives ``actuators`` in order
+            (:meth:`~urdfscrew.sweeps.paths.Path.for_actuators`).
+        actuators: actuated joints (default: the model's).
+        tol: rank tolerance.
+        generic_constraint_order: platform constraint order away from constraint singularities
+            (default: found near the first sample).
+        refine: refine events by golden-section search.
+        event_threshold, zero_tol, t_tol: event detection (module docstring).
+        progress: called with (samples done, total).
+        workers: processes (1: in this process).
+        chunk: samples per chunk (a multiple of 16).
+        csv_path: stream the series to this CSV file as chunks finish.
+        start: the initial guess of the first sample, shape (nq,) (default: the drawn
+            configuration, mounted first when the file draws it open); it picks the assembly
+            mode the sweep follows.
+    """
+    acts = mech.resolve_actuators(actuators)
+    path = path.for_actuators(acts)  # an actuator path without columns: these actuators
+    if path.kind == "actuators":
+        for c in path.columns:
+            if c not in mech.free_joints:
+                raise UsageError(f"path column '{c}' is not a joint; joints: "
+                                 + ", ".join(mech.free_joints))
+        if set(path.columns) != set(acts):
+            # Holding other joints than the actuators (or only some of them) would analyse
+            # joints left free as actuated, or actuators whose values the path does not give.
+            raise UsageError(
+                f"the actuator path drives {', '.join(path.columns)} but the actuators are"
+                f" {', '.join(acts) or '(none)'}; give one column per actuator, or name the"
+                " driven joints as the actuators (--actuators / actuators=)")
+    if int(workers) < 1:
+        raise UsageError(f"workers must be at least 1, got {workers}")
+    chunk = int(chunk)
+    if chunk < STRIDE or chunk % STRIDE:
+        raise UsageError(f"chunk must be a positive multiple of {STRIDE}, got {chunk}")
+    tol = DEFAULT_TOL if tol is None else float(tol)
+    plan = BatchPlan(mech, acts)
+    n = path.t.size
+    n_chunks = (n + chunk - 1) // chunk
+    if start is None and mech.needs_mounting:  # a file drawn open: start from its mounting
+        from ..closure.mounting import mount
+
+        mount(mech)
+    guess = mech.reference_q() if start is None else mech.check_q(start).copy()
+    anchors, first = _anchors(mech, path, n_chunks, chunk, STRIDE, guess)
+    generic = GenericOrders(generic_constraint_order)
+    if generic_constraint_order is None and first is not None:
+        # Near the first sample that assembles (the generic limb orders too: a limb losing
+        # motion is an inverse singularity with or without actuators).
+        generic = generic_platform(mech, first, tol)
+    job = _ChunkJob(mech, path, plan, anchors, chunk, tol, generic)
+    qs = np.full((n, mech.model.nq), np.nan)
+    series = {name: np.full(n, np.nan) for name in SERIES}
+    failed: list[tuple[float, str]] = []
+    writer = SeriesCsv(csv_path) if csv_path else None
+    try:
+        results = _map_chunks(job, n_chunks, int(workers))
+        done = 0
+        for k, cq, cs, cf in results:
+            lo = k * chunk
+            qs[lo: lo + cq.shape[0]] = cq
+            for name in SERIES:
+                series[name][lo: lo + cq.shape[0]] = cs[name]
+            failed += cf
+            done += cq.shape[0]
+            if writer:
+                writer.write(path.t[lo: lo + cq.shape[0]], cs)
+            if progress:
+                progress(done, n)
+    finally:
+        if writer:
+            writer.close()
+    states = [None if np.isnan(qs[i, 0]) else Configuration(qs[i], 0.0) for i in range(n)]
+    events, notes = find_events(mech, path, acts, tol, generic, series, states, refine,
+                                event_threshold, zero_tol, t_tol)
+    if first is not None and generic.generic_constraint_order is not None and int(
+            generic.generic_constraint_order) >= 6:
+        notes.insert(0, "the platform cannot move at the first assembled sample, nor at"
+                     " configurations near it: the path may follow a degenerate assembly branch"
+                     " (start it from another configuration with start=/--start-q)")
+    gco = generic.generic_constraint_order
+    return SweepResult(mech.name, acts, path.t.copy(), series, tuple(events), tuple(failed), qs,
+                       None if gco is None else int(gco), tol,
+                       failed_runs(path, failed, events), tuple(notes))
+
+
+def _map_chunks(job: _ChunkJob, n_chunks: int, workers: int) -> Iterator[tuple]:
+    if workers == 1 or n_chunks == 1:
+        return (job.run(k) for k in range(n_chunks))
+    import multiprocessing as mp
+
+    ctx = mp.get_context("fork")
+    pool = ctx.Pool(min(workers, n_chunks), initializer=_init_worker, initargs=(job,))
+
+    def gen():
+        try:
+            yield from pool.imap(_run_in_worker, range(n_chunks))
+        finally:
+            pool.close()
+            pool.join()
+
+    return gen()

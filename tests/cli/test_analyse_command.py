@@ -1,0 +1,429 @@
+"""The ``analyse`` command: JSON keys and values, the human report, and error handling.
+
+Expected numbers are hand-derived (see test_mobility.py / test_analysis.py for the
+derivations): 3-RPS 3 DOF 1T2R, one constraint force per limb along t_i through the S centre
+A_i = rp u_i + h z (defaults rp 0.15, h 0.35); 3-UPU 4 DOF 3T1R, locked DOF 1; rotational
+Delta 3T with GK -9.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import urdfscrew as us
+from urdfscrew.cli.main import main
+from urdfscrew.formats.models import example_robot_data_robots
+
+THETAS = np.radians([0.0, 120.0, 240.0])
+SCREW_KEYS = {"kind", "direction", "point", "pitch", "plucker", "text"}
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "urdfscrew", *args], capture_output=True,
+                          text=True, timeout=300)
+
+
+def cli(capsys, *args):
+    rc = main(list(args))
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def check_screw(sc):
+    assert set(sc) >= SCREW_KEYS
+    assert sc["kind"] in ("line", "couple", "screw")
+    assert isinstance(sc["text"], str) and sc["text"]
+    pl = np.array(sc["plucker"], dtype=float)
+    d = np.array(sc["direction"], dtype=float)
+    assert pl.shape == (6,) and d.shape == (3,)
+    assert abs(np.linalg.norm(d) - 1.0) < 1e-9
+    if sc["kind"] == "couple":
+        assert sc["point"] is None and sc["pitch"] is None
+        assert np.linalg.norm(pl[:3]) < 1e-9 * np.linalg.norm(pl[3:])
+        assert np.linalg.norm(np.cross(pl[3:], d)) < 1e-9 * np.linalg.norm(pl[3:])
+    else:
+        p = np.array(sc["point"], dtype=float)
+        assert np.linalg.norm(np.cross(pl[:3], d)) < 1e-9 * np.linalg.norm(pl[:3])
+        h = float(sc["pitch"])
+        if sc["kind"] == "line":
+            assert h == 0.0
+        # (s ; p x s + h s)
+        np.testing.assert_allclose(pl[3:], np.cross(p, pl[:3]) + h * pl[:3], atol=1e-9)
+
+
+def check_analysis_json(data):
+    assert {"model", "configuration", "mobility", "limbs", "platform", "tolerance"} <= set(data)
+    assert {"q", "residual"} <= set(data["configuration"])
+    assert {"platform", "translations", "rotations", "mechanism", "idle",
+            "redundant_constraints", "grubler_kutzbach", "lie_closed",
+            "finite"} <= set(data["mobility"])
+    for lb in data["limbs"]:
+        assert {"name", "joints", "motion_order", "constraint_order", "constraints"} <= set(lb)
+        assert len(lb["constraints"]) == lb["constraint_order"]
+        for sc in lb["constraints"]:
+            check_screw(sc)
+    pl = data["platform"]
+    assert {"constraint_order", "constraints", "motion_order", "motions"} <= set(pl)
+    assert len(pl["constraints"]) == pl["constraint_order"]
+    assert len(pl["motions"]) == pl["motion_order"] == data["mobility"]["platform"]
+    for sc in pl["constraints"] + pl["motions"]:
+        check_screw(sc)
+
+
+# ---------------------------------------------------------------------------
+# Through a real subprocess: python -m urdfscrew
+# ---------------------------------------------------------------------------
+
+
+def test_subprocess_json_3rps():
+    res = run("analyse", "3rps", "--json", "--no-finite")
+    assert res.returncode == 0, res.stderr
+    data = json.loads(res.stdout)
+    check_analysis_json(data)
+    m = data["mobility"]
+    assert (m["platform"], m["translations"], m["rotations"]) == (3, 1, 2)
+    assert (m["mechanism"], m["idle"], m["redundant_constraints"]) == (3, 0, 0)
+    assert m["grubler_kutzbach"] == 3
+    assert m["lie_closed"] is False
+    assert m["finite"] is None  # --no-finite
+    assert len(data["configuration"]["q"]) == 9
+    assert data["configuration"]["residual"] < 1e-9
+    assert data["tolerance"]["rank"] == us.DEFAULT_TOL
+    # Each limb: one force along t_i through A_i = 0.15 u_i + 0.35 z; A_i . t_i = 0, so the
+    # foot of the perpendicular from the origin ("point") is A_i itself.
+    for lb in data["limbs"]:
+        i = int(lb["joints"][0][1]) - 1
+        t = np.array([-np.sin(THETAS[i]), np.cos(THETAS[i]), 0.0])
+        a = np.array([0.15 * np.cos(THETAS[i]), 0.15 * np.sin(THETAS[i]), 0.35])
+        assert (lb["motion_order"], lb["constraint_order"]) == (5, 1)
+        (sc,) = lb["constraints"]
+        assert sc["kind"] == "line" and sc["pitch"] == 0.0
+        assert np.linalg.norm(np.cross(sc["direction"], t)) < 1e-9
+        np.testing.assert_allclose(sc["point"], a, atol=1e-9)
+    # the platform motion holds exactly one couple: the translation along z
+    couples = [sc for sc in data["platform"]["motions"] if sc["kind"] == "couple"]
+    assert len(couples) == 1
+    assert abs(abs(couples[0]["direction"][2]) - 1.0) < 1e-9
+
+
+def test_subprocess_human_3rps():
+    res = run("analyse", "3rps")
+    assert res.returncode == 0, res.stderr
+    assert res.stderr == ""
+    out = res.stdout
+    assert "3 DOF: 1T2R" in out
+    assert "redundant constraints: 0" in out
+    assert "Grübler–Kutzbach: 3" in out
+    assert "Lie closed: no" in out
+    assert "finite motion: 3 of 3" in out
+    assert "locked DOF 0" in out
+    assert max(len(line) for line in out.splitlines()) <= 100
+
+
+def test_subprocess_errors_exit_codes():
+    res = run("analyse", "3rps", "--bogus")
+    assert res.returncode == 2
+    assert res.stdout == ""
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("urdfscrew: error:")
+    res = run("analyse", "no_such_model_xyz")
+    assert res.returncode == 1
+    assert res.stdout == "" and "Traceback" not in res.stderr
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("urdfscrew: error:")
+
+
+# ---------------------------------------------------------------------------
+# In process: urdfscrew.cli.main.main
+# ---------------------------------------------------------------------------
+
+HUMAN_FACTS = {
+    "3rps": ["3 DOF: 1T2R", "redundant constraints: 0", "Grübler–Kutzbach: 3",
+             "Lie closed: no"],
+    "3upu": ["4 DOF: 3T1R", "redundant constraints: 1", "Grübler–Kutzbach: 3",
+             "Lie closed: yes", "locked DOF 1", "the motion left free by under-actuation"],
+    "rdelta": ["3 DOF: 3T0R", "redundant constraints: 3", "Grübler–Kutzbach: -9",
+               "Lie closed: yes", "locked DOF 0"],
+    "3rrr": ["3 DOF: 2T1R", "redundant constraints: 6", "Grübler–Kutzbach: -3"],
+    "3rpr": ["3 DOF: 2T1R", "redundant constraints: 6", "Grübler–Kutzbach: -3"],
+    "6ups": ["6 DOF: 3T3R", "redundant constraints: 0", "Grübler–Kutzbach: 6"],
+}
+
+
+@pytest.mark.parametrize("name", sorted(HUMAN_FACTS))
+def test_human_report_key_facts_and_width(capsys, name):
+    rc, out, err = cli(capsys, "analyse", name, "--no-finite")
+    assert rc == 0, err
+    for fact in HUMAN_FACTS[name]:
+        assert fact in out, fact
+    assert "mechanism mobility:" in out and "(idle 0)" in out
+    too_long = [line for line in out.splitlines() if len(line) > 100]
+    assert not too_long
+
+
+@pytest.mark.parametrize("name", sorted(HUMAN_FACTS))
+def test_json_structure_of_every_bundled_platform_model(capsys, name):
+    rc, out, err = cli(capsys, "analyse", name, "--json", "--no-finite")
+    assert rc == 0, err
+    data = json.loads(out)
+    check_analysis_json(data)
+    fact = HUMAN_FACTS[name][0]  # "<dof> DOF: <type>"
+    dof, typ = fact.split(" DOF: ")
+    assert data["mobility"]["platform"] == int(dof)
+    assert f"{data['mobility']['translations']}T{data['mobility']['rotations']}R" == typ
+
+
+def test_finite_flag_in_json(capsys):
+    rc, out, _ = cli(capsys, "analyse", "3upu", "--json")
+    assert rc == 0
+    data = json.loads(out)
+    assert data["mobility"]["finite"] is True
+    assert data["mobility"]["locked_dof"] == 1
+    assert data["finite_motion"]["first_order"] == data["finite_motion"]["finite"] == 4
+
+
+def test_analyze_alias_and_tol(capsys):
+    rc, out, _ = cli(capsys, "analyze", "3rps", "--json", "--no-finite", "--tol", "1e-8")
+    assert rc == 0
+    assert json.loads(out)["tolerance"]["rank"] == 1e-8
+
+
+def test_pose_option_reaches_the_constraint_singularity(capsys):
+    # Flipped platform, phi = 0: centre (rp, 0, h) = (0.15, 0, 0.35), rpy (pi, 0, 0); the three
+    # constraint forces meet at Q = (0.3, 0, 0.35): order 2, DOF 4 = 1T3R (test_mobility.py).
+    rc, out, err = cli(capsys, "analyse", "3rps", "--pose", "0.15", "0", "0.35",
+                       repr(math.pi), "0", "0", "--no-finite", "--json")
+    assert rc == 0, err
+    data = json.loads(out)
+    assert data["platform"]["constraint_order"] == 2
+    m = data["mobility"]
+    assert (m["platform"], m["translations"], m["rotations"]) == (4, 1, 3)
+    assert m["redundant_constraints"] == 1
+
+
+def test_actuator_values_hold_the_legs(capsys):
+    # Pinocchio q order R1 P1 S1_x S1_y S1_z R2 P2 R3 P3: the P joints are q[1], q[6], q[8].
+    rc, out, err = cli(capsys, "analyse", "3rps", "--actuator-values", "0.05", "0.05", "0.05",
+                       "--json", "--no-finite")
+    assert rc == 0, err
+    data = json.loads(out)
+    q = data["configuration"]["q"]
+    np.testing.assert_allclose([q[1], q[6], q[8]], 0.05, atol=1e-12)
+    assert data["mobility"]["platform"] == 3
+
+
+def test_arg_changes_the_geometry(capsys):
+    # h := 0.5 puts the S centres at height 0.5: every limb's constraint force is at z = 0.5.
+    rc, out, err = cli(capsys, "analyse", "3rps", "--arg", "h:=0.5", "--json", "--no-finite")
+    assert rc == 0, err
+    data = json.loads(out)
+    for lb in data["limbs"]:
+        assert abs(lb["constraints"][0]["point"][2] - 0.5) < 1e-9
+    assert data["mobility"]["type"] == "1T2R"
+
+
+def test_actuators_option(capsys):
+    rc, out, err = cli(capsys, "analyse", "3rps", "--actuators", "R1,R2,R3", "--json",
+                       "--no-finite")
+    assert rc == 0, err
+    data = json.loads(out)
+    assert data["actuators"] == ["R1", "R2", "R3"]
+    assert data["mobility"]["locked_dof"] == 0
+
+
+@pytest.mark.skipif(example_robot_data_robots() is None, reason="needs example-robot-data")
+def test_q_option_on_ur5_wrist_singularity(capsys):
+    # q5 (wrist_2) = 0: wrist_1 and wrist_3 parallel -> 5 DOF (test_analysis.py).
+    q = ["0.3", "-1.0", "1.2", "-0.7", "0", "0.4"]
+    rc, out, err = cli(capsys, "analyse", "ur5", "--q", *q, "--json", "--no-finite")
+    assert rc == 0, err
+    data = json.loads(out)
+    assert data["mobility"]["platform"] == 5
+    assert data["platform"]["constraint_order"] == 1
+    np.testing.assert_allclose(data["configuration"]["q"], [float(v) for v in q])
+    q[4] = "0.6"
+    rc, out, _ = cli(capsys, "analyse", "ur5", "--q", *q, "--json", "--no-finite")
+    assert rc == 0 and json.loads(out)["mobility"]["platform"] == 6
+
+
+TRIANGLE = """<robot name="triangle">
+  <link name="base"/><link name="l1"/><link name="l2"/>
+  <joint name="RA" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3.14" upper="3.14" effort="1" velocity="1"/></joint>
+  <joint name="RB" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="1 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3.14" upper="3.14" effort="1" velocity="1"/></joint>
+  <loop_joint name="RC" type="revolute">
+    <link1 link="l2" xyz="1 0 0" rpy="0 0 0"/><link2 link="base" xyz="2 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+  </loop_joint>
+  <mechanism base="base" platform="l2"/>
+</robot>
+"""
+
+
+def test_file_model_with_first_order_only_freedom(capsys, tmp_path):
+    # Collinear triangle (test_finite_motion.py): first order 1, finite 0.
+    path = tmp_path / "triangle.urdf"
+    path.write_text(TRIANGLE)
+    rc, out, err = cli(capsys, "analyse", str(path))
+    assert rc == 0, err
+    assert "finite motion: 0 of 1 first-order freedoms are finite" in out
+    assert "first order only" in out
+    rc, out, _ = cli(capsys, "analyse", str(path), "--json")
+    data = json.loads(out)
+    assert data["mobility"]["finite"] is False
+    assert data["finite_motion"]["first_order"] == 1 and data["finite_motion"]["finite"] == 0
+
+
+# ---------------------------------------------------------------------------
+# Errors: one line on stderr, nothing on stdout, exit 2 (usage) or 1 (input/analysis)
+# ---------------------------------------------------------------------------
+
+USAGE_ERRORS = {
+    "unknown flag": ["analyse", "3rps", "--bogus"],
+    "q not a number": ["analyse", "3rps", "--q", "abc"],
+    "q and pose together": ["analyse", "3rps", "--q", "0", "--pose", "0", "0", "0.3", "0", "0",
+                            "0"],
+    "q and actuator values together": ["analyse", "3rps", "--q", "0", "--actuator-values",
+                                       "0"],
+    "arg without :=": ["analyse", "3rps", "--arg", "h=0.4"],
+    "arg without name": ["analyse", "3rps", "--arg", ":=0.4"],
+    "wrong q length": ["analyse", "3rps", "--q", "0", "0"],
+    "NaN in q": ["analyse", "3rps", "--q", "0", "0", "0", "0", "0", "0", "0", "0", "nan"],
+    "NaN in pose": ["analyse", "3rps", "--pose", "0", "0", "nan", "0", "0", "0"],
+    "inf in pose": ["analyse", "3rps", "--pose", "0", "0", "inf", "0", "0", "0"],
+    "pose with 3 numbers": ["analyse", "3rps", "--pose", "0", "0", "0.3"],
+    "wrong number of actuator values": ["analyse", "3rps", "--actuator-values", "0.1", "0.1"],
+    "NaN actuator value": ["analyse", "3rps", "--actuator-values", "nan", "0", "0"],
+    "unknown actuator": ["analyse", "3rps", "--actuators", "Q1,Q2"],
+    "empty actuator list": ["analyse", "3rps", "--actuators", ","],
+    "no model": ["analyse"],
+    "no command": [],
+}
+
+FAILURES = {
+    "missing file": ["analyse", "/nonexistent/dir/robot.urdf"],
+    "unknown model name": ["analyse", "no_such_model_xyz"],
+    # 3-RPS legs 10 m, 0 and 0 longer than drawn: a 0.26 m platform cannot span them.
+    "unreachable actuator values": ["analyse", "3rps", "--actuator-values", "10", "0", "0",
+                                    "--no-finite"],
+    # 6-UPS with one leg 5 m longer: unreachable.
+    "unreachable 6ups": ["analyse", "6ups", "--actuator-values", "5", "0", "0", "0", "0", "0",
+                         "--no-finite"],
+    # Far outside the workspace (legs ~0.4 m).
+    "unreachable pose": ["analyse", "3rps", "--pose", "5", "5", "5", "0", "0", "0",
+                         "--no-finite"],
+    "linkage swept without platform": ["sweep", "fourbar", "--from-actuators", "0",
+                                       "--to-actuators", "0.1", "--steps", "2", "--quiet"],
+    "bad xacro value": ["analyse", "3rps", "--arg", "h:=abc"],
+}
+
+
+def assert_one_line_error(out, err):
+    assert out == ""
+    assert "Traceback" not in err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("urdfscrew: error:")
+
+
+@pytest.mark.parametrize("case", sorted(USAGE_ERRORS))
+def test_usage_errors_exit_2(capsys, case):
+    rc, out, err = cli(capsys, *USAGE_ERRORS[case])
+    assert rc == 2
+    assert_one_line_error(out, err)
+
+
+@pytest.mark.parametrize("case", sorted(FAILURES))
+def test_input_and_analysis_failures_exit_1(capsys, case):
+    rc, out, err = cli(capsys, *FAILURES[case])
+    assert rc == 1
+    assert_one_line_error(out, err)
+
+
+def test_missing_file_message_names_the_file(capsys):
+    rc, _, err = cli(capsys, "analyse", "/nonexistent/dir/robot.urdf")
+    assert rc == 1 and "/nonexistent/dir/robot.urdf" in err
+
+
+def test_bad_urdf_file_is_an_input_failure(capsys, tmp_path):
+    path = tmp_path / "broken.urdf"
+    path.write_text("<robot name='x'><link name='a'></robot>")
+    rc, out, err = cli(capsys, "analyse", str(path))
+    assert rc == 1
+    assert_one_line_error(out, err)
+
+
+def test_debug_shows_the_exception():
+    with pytest.raises(us.UsageError):
+        main(["--debug", "analyse", "3rps", "--q", "0", "0"])
+    with pytest.raises(us.UrdfScrewError):
+        main(["--debug", "analyse", "no_such_model_xyz"])
+
+
+@pytest.mark.parametrize("tol", ["0", "5", "nan"])
+def test_tol_out_of_range_is_a_usage_error(capsys, tol):
+    # A bad option value is a usage error (exit 2), like --q nan. (Exited 1 at 4be9dca.)
+    rc, out, err = cli(capsys, "analyse", "3rps", "--tol", tol, "--no-finite")
+    assert_one_line_error(out, err)
+    assert rc == 2
+
+
+# ---------------------------------------------------------------------------
+# Report width (format_analysis promises <= 100 columns)
+# ---------------------------------------------------------------------------
+
+
+def test_report_header_fits_100_columns_for_a_long_path(capsys, tmp_path):
+    # The first line holds the model name, the full path for a file (unwrapped at 4be9dca).
+    d = tmp_path / ("a_directory_with_a_rather_long_name_" * 2)
+    d.mkdir()
+    path = d / "triangle.urdf"
+    path.write_text(TRIANGLE)
+    rc, out, err = cli(capsys, "analyse", str(path), "--no-finite")
+    assert rc == 0, err
+    assert max(len(line) for line in out.splitlines()) <= 100
+
+
+@pytest.mark.skipif(example_robot_data_robots() is None, reason="needs example-robot-data")
+def test_report_actuator_line_fits_100_columns(capsys):
+    # The "actuators (...): locked DOF" line (144 columns, unwrapped, at 4be9dca).
+    joints = ("shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,"
+              "wrist_2_joint,wrist_3_joint")
+    rc, out, err = cli(capsys, "analyse", "ur5", "--actuators", joints, "--q", "0.3", "-1.0",
+                       "1.2", "-0.7", "0.6", "0.4", "--no-finite")
+    assert rc == 0, err
+    assert "locked DOF 0" in out
+    assert max(len(line) for line in out.splitlines()) <= 100
+
+
+# -- --platform / --base on a plain serial URDF ----------------------------------------------
+def test_platform_option_on_an_so101_like_arm(capsys, tmp_path):
+    # The arm of test_mechanism_format.so101_like: pan about z, then lift, elbow and flex about
+    # parallel y axes, then roll about the forearm's x axis; the jaw about z on the gripper.
+    # Platform = gripper (5 joints): 5 DOF. The three parallel y axes give the rotation about y
+    # and the 2 translations perpendicular to y; pan (z) and roll (x at the neutral pose) add
+    # two more rotation directions: 3 independent directions, so 2T3R.
+    # Default platform = the jaw (6 joints above it): a 6-DOF "platform", with a warning.
+    from test_mechanism_format import so101_like
+
+    f = tmp_path / "so101.urdf"
+    f.write_text(so101_like())
+    rc, out, err = cli(capsys, "analyse", str(f), "--json", "--no-finite")
+    assert rc == 0
+    assert "urdfscrew: warning: no <mechanism> element: the platform is 'jaw'" in err
+    assert json.loads(out)["mobility"]["platform"] == 6
+    rc, out, err = cli(capsys, "analyse", str(f), "--json", "--no-finite", "--platform",
+                       "gripper", "--q", "0", "0.3", "-0.5", "0.4", "0.2", "0")
+    assert rc == 0 and err == ""
+    m = json.loads(out)["mobility"]
+    assert (m["platform"], m["type"], m["mechanism"], m["idle"]) == (5, "2T3R", 6, 1)
+    assert m["grubler_kutzbach"] == 6

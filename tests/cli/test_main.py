@@ -1,0 +1,77 @@
+"""Tests of the command line: urdfscrew.cli.main and python -m urdfscrew."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from urdfscrew.cli.main import main
+
+
+def run(*args):
+    return subprocess.run(
+        [sys.executable, "-m", "urdfscrew", *args], capture_output=True, text=True, timeout=120
+    )
+
+
+def test_pairs_human_output_lists_the_seven_pairs(capsys):
+    assert main(["pairs"]) == 0
+    out = capsys.readouterr().out
+    for word in [
+        "revolute",
+        "prismatic",
+        "cylindrical",
+        "universal",
+        "spherical",
+        "planar",
+        "helical",
+    ]:
+        assert word in out
+    # Spherical pair: all forces through its centre (seed §3.1.5).
+    assert "all forces through (0, 0, 0)" in out
+
+
+def test_pairs_json_orders():
+    res = run("pairs", "--json")
+    assert res.returncode == 0, res.stderr
+    data = json.loads(res.stdout)
+    orders = {p["symbol"]: p["constraint"]["order"] for p in data["pairs"]}
+    assert orders == {"R": 5, "P": 5, "C": 4, "U": 4, "S": 3, "E": 3, "H": 5}
+
+
+def test_usage_errors_are_one_line_exit_2():
+    for args in (["nonsense"], ["pairs", "--pitch", "abc"], []):
+        res = run(*args)
+        assert res.returncode == 2
+        assert res.stdout == ""
+        lines = res.stderr.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("urdfscrew: error:")
+        assert "Traceback" not in res.stderr
+
+
+def test_pose_options_document_the_convention_and_the_deviation(capsys):
+    for cmd, opt in (("analyse", "--pose"), ("sweep", "--from-pose")):
+        with pytest.raises(SystemExit):
+            main([cmd, "--help"])
+        out = " ".join(capsys.readouterr().out.split())
+        assert opt in out
+        assert "URDF roll-pitch-yaw about the fixed axes x, y, z" in out
+        assert "R = Rz(yaw) Ry(pitch) Rx(roll)" in out and "1e-6 L" in out
+    # An 8-digit pose of the tilted 3-RPS: accepted, the deviation printed with the residual.
+    assert main(["analyse", "3rps", "--pose", "0.00172039", "0.00445752", "0.37", "0.3", "-0.2",
+                 "-0.03032588", "--no-finite"]) == 0
+    assert "pose deviation" in capsys.readouterr().out.splitlines()[0]
+
+
+@pytest.mark.parametrize("argv", [["analyse", "3rps"], ["pairs"],
+                                  ["sweep", "3rps", "--from-actuators", "0", "0", "0",
+                                   "--to-actuators", "0.01", "0", "0", "--steps", "3"]])
+def test_an_unknown_kernel_backend_fails_every_command(argv, monkeypatch, capsys):
+    # Checked before any work: a sweep of 4 samples (below the compiled batch size) and a
+    # single analysis never reach the SVD backend, and must not pass silently.
+    monkeypatch.setenv("URDFSCREW_KERNELS", "fast")
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["urdfscrew: error: URDFSCREW_KERNELS='fast' is not a backend; use one of:"
+                   " numpy, compiled"]

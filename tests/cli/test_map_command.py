@@ -1,0 +1,121 @@
+"""The ``map`` command: its report, outputs and bad input (one-line errors, exit codes)."""
+
+import json
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from urdfscrew.cli.main import main
+
+RPS = ["map", "3rps", "--over", "actuators", "--axis", "P1=-0.12:0.0:5", "--axis",
+       "P2=0.0:0.15:4"]
+
+
+def run(*args, cwd=None, timeout=300):
+    return subprocess.run([sys.executable, "-m", "urdfscrew", *args], capture_output=True,
+                          text=True, timeout=timeout, cwd=cwd)
+
+
+@pytest.fixture(scope="module")
+def rps_run(tmp_path_factory):
+    d = tmp_path_factory.mktemp("map")
+    res = run(*RPS, "--out", str(d / "m.npz"), "--plot", str(d / "m.png"), "--quiet")
+    return res, d
+
+
+def test_report_outputs_and_stored_keys(rps_run):
+    res, d = rps_run
+    assert res.returncode == 0, res.stderr
+    out = res.stdout
+    assert "20 cells, 11 reachable" in out
+    # P3 is on no axis and not --fix'ed: held at the drawn value, which the report says (the
+    # bundled 3-RPS is drawn assembled at q = 0, so P3 = 0).
+    assert "held P3 = 0;" in out
+    assert "not reachable: 9 cell(s): the loops cannot be closed" in out
+    assert "boundary points: 6 DKS (6 on the reachable set's edge)" in out
+    assert "the reachable set ends here along P" in out
+    assert f"wrote {d / 'm.npz'}" in out and f"wrote {d / 'm.png'}" in out
+    assert (d / "m.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with np.load(d / "m.npz") as data:
+        assert data["reachable"].shape == (5, 4) and data["q"].shape[:2] == (5, 4)
+        assert data["reachable"].sum() == 11
+        assert list(data["axis_names"]) == ["P1", "P2"]
+        assert list(data["boundary_kind"]) == ["DKS"] * 6
+        assert data["boundary_coordinates"].shape == (6, 2)
+        meta = json.loads(str(data["meta_json"]))
+        assert meta["over"] == "actuators" and meta["shape"] == [5, 4]
+    assert not (d / "m.npz.partial").exists()
+
+
+def test_json(tmp_path):
+    res = run(*RPS[:6], "--json", "--quiet", "--axis", "P2=0.0:0.05:2")
+    assert res.returncode == 0, res.stderr
+    d = json.loads(res.stdout)
+    for key in ("model", "over", "axes", "shape", "cells", "reachable_cells", "boundaries",
+                "arrays", "generic_constraint_order", "tolerance", "unreachable", "reasons"):
+        assert key in d
+    assert d["shape"] == [5, 2] and len(d["arrays"]["index_direct"]) == 5
+    assert all(p["kind"] == "DKS" for p in d["boundaries"])
+
+
+@pytest.mark.parametrize("extra, match", [
+    (["--axis", "P1=0:1"], "NAME=LO:HI:N"),
+    (["--axis", "bogus=0:1:3"], "'bogus' is not a coordinate of a actuators map"),
+    (["--axis", "P1=0:0.1:3", "--fix", "P1=0"], "both on an axis and fixed"),
+    (["--axis", "P1=0:0.1:3", "--fix", "P2"], "NAME=VALUE"),
+    (["--axis", "P1=0:0.1:3", "--out", "m.csv"], "must end in .npz or .zarr"),
+    (["--axis", "P1=0:0.1:3", "--plot", "m.jpg"], "must be a .png"),
+    (["--axis", "P1=0:0.1:3", "--slice", "P1=0"], "--slice goes with --plot"),
+    (["--axis", "P1=0:0.1:3", "--axis", "P2=0:0.1:3", "--axis", "P3=0:0.1:3", "--plot",
+      "m.png"], "give --slice NAME=VALUE for all but two"),
+    (["--axis", "P1=0:0.1:3", "--workers", "0"], "--workers must be at least 1"),
+    ([], "give at least one --axis"),
+])
+def test_usage_errors(tmp_path, capsys, extra, match):
+    code = main(["map", "3rps", "--over", "actuators", *extra])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert match in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_unreachable_scheduler_fails_fast():
+    pytest.importorskip("distributed")
+    start = time.monotonic()
+    res = run(*RPS[:4], "--axis", "P1=0:0.01:2", "--dask", "tcp://127.0.0.1:9", "--quiet",
+              timeout=120)
+    assert time.monotonic() - start < 60
+    assert res.returncode == 2
+    assert "cannot reach a Dask scheduler" in res.stderr
+    assert res.stderr.count("\n") == 1 and "Traceback" not in res.stderr
+
+
+def test_no_reachable_cell_exits_1(capsys):
+    code = main([*RPS[:4], "--axis", "P1=-0.3:-0.25:2", "--fix", "P2=0.3", "--quiet"])
+    out = capsys.readouterr().out
+    assert code == 1
+    assert "no cell could be assembled" in out
+
+
+def test_rerun_with_the_same_out_resumes(rps_run):
+    res, d = rps_run
+    with np.load(d / "m.npz") as data:
+        before = {k: data[k] for k in ("reachable", "index_direct", "q")}
+    again = run(*RPS, "--out", str(d / "m.npz"), "--quiet")
+    assert again.returncode == 0, again.stderr
+    assert "resumed: 1 finished chunk(s) read back from the output" in again.stdout
+    with np.load(d / "m.npz") as data:
+        for k, v in before.items():
+            assert np.array_equal(data[k], v, equal_nan=True)
+
+
+def test_json_of_a_large_map_leaves_the_arrays_to_out(monkeypatch, capsys):
+    import urdfscrew.cli.map_command as cli_map
+
+    monkeypatch.setattr(cli_map, "JSON_ARRAYS_MAX", 3)
+    code = main([*RPS[:6], "--axis", "P2=0.0:0.05:2", "--json", "--quiet"])
+    d = json.loads(capsys.readouterr().out)
+    assert code == 0 and d["arrays"] is None and d["cells"] == 10
+    assert any("--out" in n for n in d["notes"])

@@ -1,0 +1,204 @@
+"""The ``sweep`` command (and ``analyse --json`` with actuators): output and error handling."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from parallel_geometry import Z, line, rpr_concurrent_phi, same_screw
+from urdfscrew.cli.main import main
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "urdfscrew", *args], capture_output=True,
+                          text=True, timeout=300, cwd=cwd)
+
+
+def crossing_args():
+    # x = y = 0, φ from φ* − 0.15 to φ* + 0.25 in 20 steps: the DKS is at t* = 0.375.
+    phs = rpr_concurrent_phi()
+    return (["--from-pose", "0", "0", "0", "0", "0", repr(phs - 0.15),
+             "--to-pose", "0", "0", "0", "0", "0", repr(phs + 0.25)], 0.375)
+
+
+@pytest.fixture(scope="module")
+def sweep_json(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli") / "series.csv"
+    args, t_star = crossing_args()
+    res = run("sweep", "3rpr", *args, "--steps", "20", "--json", "--csv", str(out))
+    return res, out, t_star
+
+
+def test_sweep_json_keys_and_event(sweep_json):
+    res, _, t_star = sweep_json
+    assert res.returncode == 0, res.stderr
+    d = json.loads(res.stdout)
+    for key in ("model", "actuators", "samples", "t", "series", "events", "failed",
+                "generic_constraint_order", "tolerance"):
+        assert key in d, key
+    assert d["samples"] == 21 and len(d["t"]) == 21
+    assert d["actuators"] == ["R1_base", "R2_base", "R3_base"]
+    for key in ("dof", "constraint_order", "locked_dof", "index_inverse", "index_direct",
+                "index_constraint", "inverse", "direct", "constraint", "underactuated"):
+        assert len(d["series"][key]) == 21, key
+    assert d["failed"] == []
+    events = d["events"]
+    assert [e["kind"] for e in events] == ["DKS"]
+    e = events[0]
+    for key in ("kind", "t", "configuration", "index", "motions", "text"):
+        assert key in e, key
+    assert abs(e["t"] - t_star) < 1e-6
+    assert len(e["configuration"]["q"]) == 7
+    assert e["motions"][0]["kind"] == "line"
+    assert same_screw(e["motions"][0]["plucker"], line(Z, [0, 0, 0]), tol=1e-6)
+    assert isinstance(e["text"], str) and "direct kinematic singularity" in e["text"]
+
+
+def test_sweep_csv_file_has_a_header_and_a_row_per_sample(sweep_json):
+    res, out, _ = sweep_json
+    assert res.returncode == 0, res.stderr
+    with open(out, newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][0] == "t"
+    assert {"dof", "index_direct", "direct"} <= set(rows[0])
+    assert len(rows) == 22
+    assert np.allclose([float(r[0]) for r in rows[1:]], np.linspace(0, 1, 21))
+
+
+def test_sweep_human_output_names_the_event(capsys):
+    args, t_star = crossing_args()
+    assert main(["sweep", "3rpr", *args, "--steps", "6", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("3rpr: 7 samples, 7 assembled, 0 failed")
+    assert "DKS at t = 0.375" in out
+
+
+def test_sweep_without_singularity_says_so(capsys):
+    assert main(["sweep", "3rpr", "--from-pose", "0.02", "0.01", "0", "0", "0", "0.3",
+                 "--to-pose", "0.01", "0.02", "0", "0", "0", "0.35", "--steps", "3",
+                 "--quiet"]) == 0
+    assert "no singularity found along the path" in capsys.readouterr().out
+
+
+def test_sweep_trajectory_file(tmp_path, capsys):
+    f = tmp_path / "traj.csv"
+    f.write_text("t,x,y,z,roll,pitch,yaw\n0,0.02,0.01,0,0,0,0.3\n0.5,0.02,0.01,0,0,0,0.31\n"
+                 "1,0.02,0.01,0,0,0,0.32\n", encoding="utf-8")
+    assert main(["sweep", "3rpr", "--trajectory", str(f), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["t"] == [0.0, 0.5, 1.0]
+
+
+# --------------------------------------------------------------------------------------------
+# Errors: one line on stderr, nothing on stdout, exit 2 (usage) or 1 (model/analysis)
+# --------------------------------------------------------------------------------------------
+def check_error(capsys, argv, code):
+    assert main(argv) == code
+    cap = capsys.readouterr()
+    assert cap.out == ""
+    lines = cap.err.strip().splitlines()
+    assert len(lines) == 1, cap.err
+    assert lines[0].startswith("urdfscrew: error:")
+    assert "Traceback" not in cap.err
+    return lines[0]
+
+
+POSE6 = ["0.02", "0.01", "0", "0", "0", "0.3"]
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [["sweep", "3rpr", "--from-pose", *POSE6],                       # only --from-pose
+     ["sweep", "3rpr", "--to-pose", *POSE6],                         # only --to-pose
+     ["sweep", "3rpr", "--from-pose", "0", "0", "0", "--to-pose", *POSE6],  # 3 numbers
+     ["sweep", "3rpr", "--from-actuators", "0", "0", "--to-actuators", "0", "0"],  # 2 of 3
+     ["sweep", "3rpr", "--from-actuators", "0", "0", "0"],           # only from
+     ["sweep", "3rpr"],                                               # no path
+     ["sweep", "3rpr", "--from-pose", "nan", *POSE6[1:], "--to-pose", *POSE6],  # NaN
+     ["sweep", "3rpr", "--from-pose", *POSE6, "--to-pose", *POSE6, "--steps", "0"],
+     ["sweep", "3rpr", "--from-pose", "a", *POSE6[1:], "--to-pose", *POSE6],  # not a number
+     ["sweep", "3rpr", "--from-pose", *POSE6, "--to-pose", *POSE6, "--actuators", "nope"]],
+)
+def test_sweep_usage_errors_exit_2(capsys, argv):
+    check_error(capsys, argv, 2)
+
+
+def test_missing_trajectory_file_exits_2(capsys, tmp_path):
+    msg = check_error(capsys, ["sweep", "3rpr", "--trajectory", str(tmp_path / "no.csv")], 2)
+    assert "no.csv" in msg
+
+
+@pytest.mark.parametrize(
+    ("text", "word"),
+    [("t,x,y,bogus\n0,0,0,0\n1,0,0,0\n", "bogus"),                          # unknown columns
+     ("t,x,y,z,roll,pitch,yaw\n0,0.02,0.01,0,0,0,0.3\n0,0.02,0.01,0,0,0,0.3\n", "increasing"),
+     ("t,x,y,z,roll,pitch,yaw\n1,0.02,0.01,0,0,0,0.3\n0,0.02,0.01,0,0,0,0.3\n", "increasing"),
+     ("t,x,y,z,roll,pitch,yaw\n0,0.02,0.01,0,0,0,0.3\n1,nan,0.01,0,0,0,0.3\n", "finite")],
+)
+def test_bad_trajectory_files_exit_2(capsys, tmp_path, text, word):
+    f = tmp_path / "bad.csv"
+    f.write_text(text, encoding="utf-8")
+    msg = check_error(capsys, ["sweep", "3rpr", "--trajectory", str(f)], 2)
+    assert word in msg
+
+
+def test_unknown_model_exits_1(capsys, tmp_path):
+    check_error(capsys, ["sweep", str(tmp_path / "missing.urdf"), "--from-pose", *POSE6,
+                         "--to-pose", *POSE6], 1)
+
+
+def test_usage_error_through_python_m_has_empty_stdout():
+    res = run("sweep", "3rpr", "--from-pose", *POSE6)
+    assert res.returncode == 2
+    assert res.stdout == ""
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("urdfscrew: error:")
+    assert "--to-pose" in lines[0]
+
+
+# --------------------------------------------------------------------------------------------
+# analyse --json with actuators
+# --------------------------------------------------------------------------------------------
+def test_analyse_json_with_actuators_has_jacobian_and_singularity():
+    res = run("analyse", "3rps", "--actuators", "R1,R2,R3", "--json", "--no-finite")
+    assert res.returncode == 0, res.stderr
+    d = json.loads(res.stdout)
+    assert d["actuators"] == ["R1", "R2", "R3"]
+    jac = d["jacobian"]
+    for key in ("Jx", "Jtheta", "elimination_screws"):
+        assert key in jac, key
+    assert np.array(jac["Jx"]).shape == (6, 6)
+    assert np.array(jac["Jtheta"]).shape == (6, 3)
+    assert len(jac["elimination_screws"]) == 3
+    assert all(s["kind"] == "line" for s in jac["elimination_screws"])
+    sing = d["singularity"]
+    for key in ("inverse", "direct", "constraint", "underactuated", "indices", "motions", "text"):
+        assert key in sing, key
+    assert sing["direct"] is False and sing["text"] == "no singularity"
+    assert set(sing["indices"]) == {"inverse", "direct", "constraint"}
+
+
+def test_analyse_json_at_a_dks_lists_the_motion(capsys):
+    phs = rpr_concurrent_phi()
+    assert main(["analyse", "3rpr", "--pose", "0", "0", "0", "0", "0", repr(phs), "--json",
+                 "--no-finite"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    sing = d["singularity"]
+    assert sing["direct"] is True
+    assert sing["indices"]["direct"] < 1e-6
+    assert len(sing["motions"]) == 1
+    assert same_screw(sing["motions"][0]["plucker"], line(Z, [0, 0, 0]), tol=1e-6)
+
+
+def test_mixed_path_kinds_and_loop_joint_actuators_are_usage_errors(capsys):
+    assert main(["sweep", "3rps", "--from-actuators", "0", "0", "0",
+                 "--to-pose", "0", "0", "0.4", "0", "0", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "give one kind of path" in err and err.count("\n") == 1
+    # S2 is a loop joint of the 3-RPS (models/3rps/README.md): not a joint one can actuate.
+    assert main(["analyse", "3rps", "--actuators", "P1,P2,S2", "--no-finite"]) == 2
+    err = capsys.readouterr().err
+    assert "actuator 'S2' is a loop joint" in err and err.count("\n") == 1

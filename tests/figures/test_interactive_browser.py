@@ -1,0 +1,177 @@
+"""The view's HTML in a real browser: headless Chromium (Debian's ``chromium``) via Playwright.
+
+Checks: the page loads with no console error and no network request; the traces the page
+holds (read from its own ``gd.data``) are the expected ones, counted per system and kind; the
+slider moves the mechanism; clicking an event jumps to its sample; a screenshot is not blank.
+Skipped when Chromium or Playwright is missing (``.ci/run`` installs Chromium, so CI runs it).
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import shutil
+
+import numpy as np
+import pytest
+
+import urdfscrew as us
+from parallel_geometry import rpr_concurrent_phi
+from urdfscrew.figures.interactive import view, write_html
+
+CHROMIUM = os.environ.get("URDFSCREW_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
+#: Flags that work on a closed network as root: no sandbox, no GPU, no background connections.
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync",
+        "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
+HOW = ("headless Chromium is needed for the browser tests: apt-get install -y chromium"
+       " (Debian) and pip install playwright (in the test extra)")
+
+
+def _available() -> str | None:
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        return "playwright is not installed; " + HOW
+    if not os.path.exists(CHROMIUM):
+        return f"{CHROMIUM} not found; " + HOW
+    return None
+
+
+_missing = _available()
+if _missing and os.environ.get("CI"):
+    raise RuntimeError(f"CI must run the browser tests: {_missing}")
+pytestmark = pytest.mark.skipif(_missing is not None, reason=_missing or "")
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        yield b
+        b.close()
+
+
+def open_page(browser, path):
+    """Open ``path``; returns the page, its console errors and its non-file requests."""
+    page = browser.new_page(viewport={"width": 1400, "height": 950})
+    errors, requests = [], []
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.on("request", lambda r: requests.append(r.url)
+            if not r.url.startswith(("file://", "data:", "blob:")) else None)
+    page.goto(f"file://{path}")
+    page.wait_for_function("window.urdfscrewReady === true", timeout=60000)
+    return page, errors, requests
+
+
+COUNTS_JS = """() => {
+  const gd = document.getElementById("urdfscrew-view");
+  const out = {};
+  for (const t of gd.data) {
+    if (!t.meta || t.meta.part !== "screws") continue;
+    const kinds = {};
+    for (const k of (t.customdata || [])) kinds[k] = (kinds[k] || 0) + 1;
+    out[t.meta.system] = kinds;
+  }
+  return out;
+}"""
+
+
+def not_blank(png: bytes) -> bool:
+    from PIL import Image
+
+    img = np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).reshape(-1, 3)
+    colours = np.unique(img // 16, axis=0).shape[0]
+    dark = float(np.mean(img.sum(axis=1) < 200))
+    return colours > 20 and dark > 0.002
+
+
+def test_single_configuration_page(browser, tmp_path):
+    mech = us.load("3rps")
+    fig = view(mech, show="all")
+    path = tmp_path / "3rps.html"
+    write_html(fig, str(path))
+    page, errors, requests = open_page(browser, path)
+    try:
+        assert errors == [] and requests == []
+        counts = page.evaluate(COUNTS_JS)
+        # The seed's Example 10: one constraint force per limb, 3 DOF; RPS limbs have 5 joint
+        # freedoms, one a translation (couple); one actuation twist (the P joint, a
+        # translation) and one elimination wrench per limb.
+        for k in (1, 2, 3):
+            assert counts[f"limb {k} constraint wrenches"] == {"line": 1}
+            assert counts[f"limb {k} joint twists"] == {"line": 4, "couple": 1}
+        assert sum(counts["platform motion twists"].values()) == 3
+        assert counts["actuation screws"] == {"couple": 3}
+        assert sum(counts["elimination screws"].values()) == 3
+        # The same as the Python-side drawing.
+        sc = fig.urdfscrew.scenes[0]
+        for name, kinds in counts.items():
+            for kind, n in kinds.items():
+                assert sc.count(name, kind) == n
+        png = page.screenshot()
+        (tmp_path / "3rps.png").write_bytes(png)
+        assert not_blank(png)
+    finally:
+        page.close()
+
+
+@pytest.fixture(scope="module")
+def rpr_page(browser, tmp_path_factory):
+    mech = us.load("3rpr")
+    phs = rpr_concurrent_phi()
+    path = us.linear_path("pose", [0, 0, 0, 0, 0, phs - 0.15], [0, 0, 0, 0, 0, phs + 0.25], 8)
+    fig = view(mech, us.sweep(mech, path))
+    out = tmp_path_factory.mktemp("view") / "3rpr-sweep.html"
+    write_html(fig, str(out))
+    page, errors, requests = open_page(browser, out)
+    yield fig, page, errors, requests
+    page.close()
+
+
+PLATFORM_JS = """() => {
+  const gd = document.getElementById("urdfscrew-view");
+  const t = gd.data.find(t => t.meta && t.meta.system === "platform");
+  const m = gd.data.find(t => t.meta && t.meta.system === "current t");
+  return {x: Array.from(t.x), y: Array.from(t.y), t: Array.from(m.x),
+          active: gd.layout.sliders[0].active};
+}"""
+
+
+def test_sweep_page_loads_clean(rpr_page):
+    fig, page, errors, requests = rpr_page
+    assert errors == [] and requests == []
+    n_frames = page.evaluate(
+        "() => document.getElementById('urdfscrew-view')._transitionData._frames.length")
+    assert n_frames == 9
+    assert not_blank(page.screenshot())
+
+
+def test_slider_moves_the_mechanism(rpr_page):
+    fig, page, _, _ = rpr_page
+    before = page.evaluate(PLATFORM_JS)
+    rail = page.locator(".slider-rail-rect").first.bounding_box()
+    page.mouse.click(rail["x"] + rail["width"] - 2, rail["y"] + rail["height"] / 2)
+    page.wait_for_function("() => document.getElementById('urdfscrew-view')"
+                           ".layout.sliders[0].active === 8", timeout=10000)
+    page.wait_for_timeout(300)
+    after = page.evaluate(PLATFORM_JS)
+    assert after["t"] == [1.0, 1.0] and before["t"] == [0.0, 0.0]
+    # The platform outline moved, to where the Python drawing has it at the last sample.
+    assert not np.allclose(before["x"], after["x"])
+    expected = np.array(fig.urdfscrew.scenes[-1].platform)
+    np.testing.assert_allclose(after["x"], expected[:, 0], atol=1e-3 * us.load("3rpr").length)
+
+
+def test_clicking_an_event_jumps_to_its_sample(rpr_page):
+    fig, page, _, _ = rpr_page
+    (kind, t, sample, _) = fig.urdfscrew.events[0]
+    page.locator("#events button").first.click()
+    page.wait_for_function("() => document.getElementById('urdfscrew-view')"
+                           f".layout.sliders[0].active === {sample}", timeout=10000)
+    page.wait_for_timeout(300)
+    state = page.evaluate(PLATFORM_JS)
+    assert state["t"][0] == pytest.approx(float(fig.urdfscrew.t[sample]))

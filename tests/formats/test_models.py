@@ -1,0 +1,177 @@
+"""Tests of urdfscrew.formats.models: bundled models, example-robot-data robots, user files."""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import urdfscrew as us
+from urdf_builders import rpy_matrix
+from urdfscrew.formats.models import (
+    SERIAL_ROBOTS,
+    bundled_model_names,
+    bundled_models_dir,
+    example_robot_data_robots,
+    model_names,
+    read_model_text,
+    resolve_model,
+)
+
+#: The table of models/README.md.
+README_MODELS = ["3prrr", "3prs", "3rpr", "3rps", "3rrr", "3upu", "6ups", "agileeye", "fivebar",
+                 "fourbar", "parallelogram", "rdelta"]
+HAVE_ERD = example_robot_data_robots() is not None
+needs_erd = pytest.mark.skipif(not HAVE_ERD, reason="example-robot-data is not installed")
+
+
+def test_bundled_model_names_are_the_readme_table():
+    assert bundled_model_names() == README_MODELS
+
+
+def test_bundled_models_dir_holds_the_macros_and_the_models():
+    root = bundled_models_dir()
+    assert (root / "macros.urdf.xacro").is_file()
+    for name in README_MODELS:
+        assert (root / name / f"{name}.urdf.xacro").is_file()
+        assert (root / name / "README.md").is_file()
+
+
+@needs_erd
+def test_model_names_lists_bundled_and_serial_robots():
+    names = model_names()
+    for name in README_MODELS:
+        assert names[name] == "bundled"
+    for name in ("ur3", "ur5", "ur10", "panda"):
+        assert names[name].startswith("example-robot-data (")
+        assert SERIAL_ROBOTS[name].platform in names[name]
+
+
+@needs_erd
+def test_serial_robot_files_exist():
+    robots = example_robot_data_robots()
+    for r in SERIAL_ROBOTS.values():
+        assert (robots / r.path).is_file(), r.path
+
+
+def test_resolve_bundled_name():
+    src = resolve_model("3rps")
+    assert src.is_xacro and src.platform is None
+    assert src.path == bundled_models_dir() / "3rps" / "3rps.urdf.xacro"
+
+
+@needs_erd
+def test_resolve_serial_robot():
+    src = resolve_model("ur5")
+    assert not src.is_xacro
+    assert src.platform == "tool0"
+    assert src.path.name == "ur5_robot.urdf" and src.path.is_file()
+
+
+def test_resolve_paths(tmp_path):
+    urdf = tmp_path / "a.urdf"
+    urdf.write_text('<robot name="r"><link name="a"/></robot>')
+    xac = tmp_path / "b.urdf.xacro"
+    xac.write_text('<robot name="r"><link name="a"/></robot>')
+    assert resolve_model(str(urdf)).is_xacro is False
+    assert resolve_model(str(xac)).is_xacro is True
+    assert resolve_model(str(xac)).path == Path(xac)
+
+
+def test_resolve_empty_name():
+    with pytest.raises(us.ModelError, match="empty model name"):
+        resolve_model("")
+
+
+def test_resolve_unknown_name_lists_the_known_ones():
+    with pytest.raises(us.ModelError, match=r"nosuchmodel: unknown model; expected a file path"
+                                            r" or one of: 3prrr, (3prs, )?3rpr, 3rps, 3rrr"):
+        resolve_model("nosuchmodel")
+
+
+def test_resolve_missing_file(tmp_path):
+    p = tmp_path / "missing.urdf"
+    with pytest.raises(us.ModelError, match="missing.urdf: no such file"):
+        resolve_model(str(p))
+
+
+def test_resolve_directory(tmp_path):
+    with pytest.raises(us.ModelError, match="is a directory; expected a .urdf"):
+        resolve_model(str(tmp_path))
+
+
+def test_read_plain_urdf_with_args_refused(tmp_path):
+    p = tmp_path / "a.urdf"
+    p.write_text('<robot name="r"><link name="a"/></robot>')
+    with pytest.raises(us.UsageError, match="args were given but the model is not a .xacro"):
+        read_model_text(resolve_model(str(p)), {"h": "1"})
+
+
+def test_read_non_utf8_file(tmp_path):
+    p = tmp_path / "garbage.urdf"
+    p.write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe\xfd\x00")
+    with pytest.raises(us.ModelError, match="garbage.urdf: not a text file"):
+        read_model_text(resolve_model(str(p)))
+
+
+def test_read_xacro_with_args():
+    text = read_model_text(resolve_model("3rps"), {"h": "0.5"})
+    root = ET.fromstring(text)
+    mount = [j for j in root.findall("joint") if j.get("name") == "platform_mount"]
+    assert mount  # the model is rendered...
+    # ... with h = 0.5: at q = 0 the platform is at (0, 0, h) (models/3rps/README.md).
+    model = pin.buildModelFromXML(text)
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, pin.neutral(model))
+    p = data.oMf[model.getFrameId("platform")].translation
+    np.testing.assert_allclose(p, [0, 0, 0.5], atol=1e-12)
+
+
+def _origin(el):
+    xyz = [float(v) for v in (el.get("xyz") or "0 0 0").split()]
+    rpy = [float(v) for v in (el.get("rpy") or "0 0 0").split()]
+    return pin.SE3(rpy_matrix(*rpy), np.array(xyz))
+
+
+VARIANTS = {
+    "3rps": {"rb": "0.25", "rp": "0.1", "h": "0.5", "actuation": "R"},
+    "3upu": {"rb": "0.2", "rp": "0.35", "h": "0.25"},
+    "rdelta": {"rb": "0.15", "rp": "0.05", "la": "0.25", "lf": "0.5", "e": "0.1",
+               "alpha": "0.2"},
+    "3rrr": {"x": "-0.03", "y": "0.04", "phi": "-0.2", "elbow": "-1"},
+    "3rpr": {"x": "0.05", "y": "-0.02", "phi": "0.6", "actuation": "P"},
+    "6ups": {"rb": "0.4", "rp": "0.25", "h": "0.5", "db": "0.3", "dp": "0.15", "yaw": "0.1"},
+    "fourbar": {"ground": "0.5", "crank": "0.1", "coupler": "0.45", "rocker": "0.3",
+                "theta": "2.0"},
+    "parallelogram": {"ground": "0.3", "crank": "0.2", "theta": "0.7"},
+    "3prrr": {"l1": "0.2", "l2": "0.25", "r": "0.05"},
+    "agileeye": {"r": "0.25"},
+    "3prs": {"rb": "0.25", "rp": "0.1", "h": "0.3"},
+    "fivebar": {"base": "0.3", "l1": "0.25", "l2": "0.3", "x": "-0.04", "y": "0.35",
+                "elbow1": "-1", "elbow2": "1"},
+}
+
+
+@pytest.mark.parametrize("name", README_MODELS)
+@pytest.mark.parametrize("variant", ["defaults", "variant"])
+def test_bundled_loop_frames_coincide_exactly_at_q0(name, variant):
+    """models/README.md: at pinocchio.neutral both frames of every loop joint coincide."""
+    args = {} if variant == "defaults" else VARIANTS[name]
+    text = read_model_text(resolve_model(name), args)
+    root = ET.fromstring(text)
+    model = pin.buildModelFromXML(text)
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, pin.neutral(model))
+    loops = root.findall("loop_joint")
+    assert loops
+    for lj in loops:
+        frames = []
+        for tag in ("link1", "link2"):
+            el = lj.find(tag)
+            frames.append(data.oMf[model.getFrameId(el.get("link"))] * _origin(el))
+        rel = frames[0].inverse() * frames[1]
+        np.testing.assert_allclose(rel.translation, 0, atol=1e-9, err_msg=lj.get("name"))
+        np.testing.assert_allclose(rel.rotation, np.eye(3), atol=1e-9, err_msg=lj.get("name"))

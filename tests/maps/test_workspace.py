@@ -1,0 +1,231 @@
+"""Workspace maps against independent references, and their reproducibility.
+
+- Planar 3-RPR with prismatic actuators at fixed orientation: the direct singularity locus in
+  (x, y) is where the three legs' lines are concurrent or parallel (derived below); every
+  boundary point lies on it, and the cells on either side are on opposite sides of it.
+- 3-RPS actuator map: the reachable set ends at folds of the closure with the actuators held
+  (checked by a finite-difference Jacobian), and the points there are DKS.
+- Serial, local processes, other chunkings and a Dask LocalCluster give identical arrays.
+"""
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import urdfscrew as us
+from urdfscrew.closure.equations import closure_residual
+from urdfscrew.errors import UsageError
+from urdfscrew.maps.workspace import workspace_map
+
+# The bundled 3rpr's geometry (models/3rpr/README.md): base joints B_i = rb (cos θ_i, sin θ_i),
+# platform joints A_i = (x, y) + rp (cos(θ_i + φ), sin(θ_i + φ)), θ_i = 2π(i−1)/3.
+RB, RP = 0.4, 0.15
+PHI = 0.3
+
+
+def leg_lines_det(x: float, y: float, phi: float = PHI) -> float:
+    """det of the legs' line coordinates (a_i, b_i, c_i), a_i x + b_i y + c_i = 0.
+
+    With the prismatic joints actuated, locking them leaves each leg an R-R dyad, whose only
+    force on the platform is along the leg's line. The platform is uncontrolled exactly when
+    the three leg forces do not span the planar wrenches: three lines of the plane are
+    concurrent or parallel iff the 3×3 matrix of their coefficients is singular.
+    """
+    rows = []
+    for i in range(3):
+        th = 2 * math.pi * i / 3
+        b = np.array([RB * math.cos(th), RB * math.sin(th)])
+        a = np.array([x + RP * math.cos(th + phi), y + RP * math.sin(th + phi)])
+        d = a - b
+        n = np.array([-d[1], d[0]])  # the line's normal
+        rows.append([n[0], n[1], -n @ b])
+    return float(np.linalg.det(np.array(rows)))
+
+
+def distance_to_locus(x: float, y: float) -> float:
+    """First-order distance to det = 0: |det| / |∇det| (central differences)."""
+    h = 1e-7
+    gx = (leg_lines_det(x + h, y) - leg_lines_det(x - h, y)) / (2 * h)
+    gy = (leg_lines_det(x, y + h) - leg_lines_det(x, y - h)) / (2 * h)
+    return abs(leg_lines_det(x, y)) / math.hypot(gx, gy)
+
+
+@pytest.fixture(scope="module")
+def rpr():
+    return us.load("3rpr", {"actuation": "P"})
+
+
+@pytest.fixture(scope="module")
+def rpr_map(rpr):
+    # x from 0.15 to 0.3 crosses the locus (a closed curve of radius about 0.26 at φ = 0.3).
+    return workspace_map(rpr, ["x=0.15:0.3:6", "y=-0.05:0.05:3"], over="pose",
+                         fixed={"yaw": PHI})
+
+
+def test_rpr_boundary_points_lie_on_the_analytic_locus(rpr, rpr_map):
+    m = rpr_map
+    assert m.reachable.all()
+    dks = [p for p in m.boundaries if p.kind == "DKS"]
+    assert len(dks) >= 2
+    for p in dks:
+        x, y = p.coordinates
+        assert distance_to_locus(x, y) < 1e-6 * rpr.length
+        # The platform is where the point says (the pose convention of sweep).
+        assert np.allclose(rpr.platform_xyzrpy(p.q)[[0, 1, 5]], [x, y, PHI], atol=1e-9)
+        assert p.change == "gained" and len(p.motions) >= 1 and not p.reachable_edge
+        # The cells on either side are on opposite sides of the locus, and not singular.
+        lo = p.cell
+        hi = tuple(i + (1 if k == 0 else 0) for k, i in enumerate(lo)) if p.axis == "x" else \
+            tuple(i + (1 if k == 1 else 0) for k, i in enumerate(lo))
+        d_lo = leg_lines_det(*m.axes[0].values[[lo[0]]], m.axes[1].values[lo[1]])
+        d_hi = leg_lines_det(*m.axes[0].values[[hi[0]]], m.axes[1].values[hi[1]])
+        assert d_lo * d_hi < 0
+        assert not m.direct[lo] and not m.direct[hi]
+
+
+def test_rpr_flags_and_fields_match_the_analytic_condition(rpr_map):
+    m = rpr_map
+    xs, ys = m.axes[0].values, m.axes[1].values
+    det = np.array([[leg_lines_det(x, y) for y in ys] for x in xs])
+    assert m.index_direct.shape == (6, 3) and m.q.shape[:2] == (6, 3)
+    # Far from the locus at every cell (|det| ≥ 1e-4): no cell is flagged, all are 3-DOF.
+    assert np.abs(det).min() > 1e-4
+    assert not m.direct.any() and np.all(m.dof == 3) and np.all(m.locked_dof == 0)
+    # The smallest direct index on each x line is at a cell next to the sign change.
+    for j in range(3):
+        change = int(np.nonzero(np.diff(np.sign(det[:, j])))[0][0])
+        assert int(np.argmin(m.index_direct[:, j])) in (change, change + 1)
+
+
+def fd_held_jacobian(mech, q, held):
+    """The closure Jacobian with the ``held`` joints fixed, by central differences."""
+    red = mech.rate_reduction(held)
+    eps = 1e-6
+    cols = []
+    for k in range(red.shape[1]):
+        dq = red[:, k] * eps
+        cols.append((closure_residual(mech, pin.integrate(mech.model, q, dq))
+                     - closure_residual(mech, pin.integrate(mech.model, q, -dq))) / (2 * eps))
+    return np.array(cols).T
+
+
+@pytest.fixture(scope="module")
+def rps():
+    return us.load("3rps")
+
+
+@pytest.fixture(scope="module")
+def rps_map(rps):
+    return workspace_map(rps, ["P1=-0.12:0.0:5", "P2=0.0:0.15:4"], over="actuators",
+                         chunk_cells=8)
+
+
+def test_rps_reachable_edge_is_a_dks_fold(rps, rps_map):
+    m = rps_map
+    assert 0 < m.reachable.sum() < m.reachable.size
+    edge = [p for p in m.boundaries if p.reachable_edge]
+    assert edge and all(p.kind == "DKS" for p in edge)
+    for p in edge:
+        s = np.linalg.svd(fd_held_jacobian(rps, p.q, rps.actuators), compute_uv=False)
+        assert s[-1] / s[0] < 1e-6  # the held closure loses rank: a fold
+        k = [a.name for a in m.axes].index(p.axis)
+        nxt = tuple(i + (1 if j == k else 0) for j, i in enumerate(p.cell))
+        assert m.reachable[p.cell] != m.reachable[nxt]
+        vals = [rps.joint_value(p.q, a) for a in ("P1", "P2")]
+        assert np.allclose(vals, p.coordinates, atol=1e-9)
+    # A regular reachable cell is far from a fold (the check above can fail).
+    i = np.argwhere(m.reachable)[0]
+    s = np.linalg.svd(fd_held_jacobian(rps, m.q[tuple(i)], rps.actuators), compute_uv=False)
+    assert s[-1] / s[0] > 1e-3
+    # Every edge from a reachable to an unreachable cell has its point.
+    for k in range(2):
+        a = np.moveaxis(m.reachable, k, 0)
+        for i0, j in np.argwhere(a[:-1] != a[1:]):
+            cell = (i0, j) if k == 0 else (j, i0)
+            assert any(p.axis == m.axes[k].name and p.cell == cell for p in edge), cell
+    assert m.unreachable[1][0] == int((~m.reachable).sum())
+
+
+def same_maps(a, b):
+    for name, x in a.arrays().items():
+        y = b.arrays()[name]
+        assert np.array_equal(np.asarray(x), np.asarray(y), equal_nan=True), name
+    assert [p.to_dict() for p in a.boundaries] == [p.to_dict() for p in b.boundaries]
+
+
+def test_identical_for_chunking_and_processes(rps, rps_map):
+    axes = ["P1=-0.12:0.0:5", "P2=0.0:0.15:4"]
+    same_maps(rps_map, workspace_map(rps, axes, over="actuators", chunk_cells=4096))
+    same_maps(rps_map, workspace_map(rps, axes, over="actuators", chunk_cells=4, workers=2))
+
+
+def test_identical_on_dask_with_a_worker_killed(rps, rps_map, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    import os
+    import signal
+
+    axes = ["P1=-0.12:0.0:5", "P2=0.0:0.15:4"]
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        same_maps(rps_map, workspace_map(rps, axes, over="actuators", chunk_cells=4,
+                                         executor=client))
+        killed = []
+
+        def kill_one(done, total):
+            if not killed:  # mid-map: one worker dies; its chunks are retried elsewhere
+                pids = client.run(os.getpid)
+                pid = sorted(pids.values())[0]
+                os.kill(pid, signal.SIGKILL)
+                killed.append(pid)
+
+        out = tmp_path / "m.zarr"
+        got = workspace_map(rps, axes, over="actuators", chunk_cells=4, executor=client,
+                            out=str(out), progress=kill_one)
+        assert killed
+        same_maps(rps_map, got)
+
+
+class Interrupt(Exception):
+    pass
+
+
+@pytest.mark.parametrize("ext", ["npz", "zarr"])
+def test_resume_after_an_interruption(rps, rps_map, tmp_path, ext):
+    if ext == "zarr":
+        pytest.importorskip("zarr")
+    axes = ["P1=-0.12:0.0:5", "P2=0.0:0.15:4"]
+    out = str(tmp_path / f"m.{ext}")
+    calls = []
+
+    def stop(done, total):
+        calls.append(done)
+        if len(calls) == 2:
+            raise Interrupt
+
+    with pytest.raises(Interrupt):
+        workspace_map(rps, axes, over="actuators", chunk_cells=8, out=out, progress=stop)
+    again = workspace_map(rps, axes, over="actuators", chunk_cells=8, out=out)
+    assert again.resumed_chunks == 2
+    same_maps(rps_map, again)
+    from urdfscrew.maps.storage import load_map
+
+    same_maps(rps_map, load_map(out))
+    with pytest.raises(UsageError, match="holds another map"):
+        workspace_map(rps, ["P1=-0.12:0.0:5", "P2=0.0:0.15:5"], over="actuators",
+                      chunk_cells=8, out=out)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"axes": ["yaw=0:1:3"], "over": "actuators"}, "not a coordinate of a actuators map"),
+    ({"axes": ["P1=0:1:3"], "over": "pose"}, "not a coordinate of a pose map"),
+    ({"axes": ["x=0:1:3"], "over": "wrench"}, "over must be one of"),
+    ({"axes": ["x=0:1:3"], "over": "pose", "fixed": {"x": 0.1}}, "both on an axis and fixed"),
+    ({"axes": ["x=0:1:3"], "over": "pose", "fixed": {"bogus": 0.1}}, "fixed value 'bogus'"),
+    ({"axes": ["x=0:1:3"], "over": "pose", "out": "m.txt"}, "must end in .npz or .zarr"),
+])
+def test_bad_arguments(rps, kwargs, match):
+    with pytest.raises(UsageError, match=match):
+        workspace_map(rps, **kwargs)
