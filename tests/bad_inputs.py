@@ -518,6 +518,10 @@ def gen_urdfdom() -> Iterator[Case]:
 # ------------------------------------------------------------------------------------------
 # xacro faults (a copy of the bundled models folder in the case folder)
 # ------------------------------------------------------------------------------------------
+#: In a xacro case's names: our prefix for xacro's failures, ``FILE: xacro error: ``.
+XACRO_ERROR = "<xacro error>"
+
+
 def _xacro_source(model: str) -> str:
     return (MODELS / model / f"{model}.urdf.xacro").read_text(encoding="utf-8")
 
@@ -528,6 +532,7 @@ def _xacro_case(cid: str, model: str, text: str, names: tuple[str, ...], code: i
     argv = ["analyse", f"{{dir}}/{rel}"]
     for k, v in (args or {}).items():
         argv += ["--arg", f"{k}:={v}"]
+    names = tuple(f"{{dir}}/{rel}: xacro error: " if n == XACRO_ERROR else n for n in names)
     return Case(cid, cid.split("/")[0], tuple(argv), code, (f"{{dir}}/{rel}", *names),
                 (("models", b"<copy models>"), (rel, text.encode())), _lib_load(rel, args))
 
@@ -546,7 +551,7 @@ def gen_xacro() -> Iterator[Case]:
     end = src.rindex("</robot>")
     rng = random.Random(3)
     for off in sorted({1, 30, end - 1, *(rng.randrange(40, end) for _ in range(12))}):
-        yield _xacro_case(f"xacro-syntax/at-{off}", "3rps", src[:off], ("xacro error",))
+        yield _xacro_case(f"xacro-syntax/at-{off}", "3rps", src[:off], (XACRO_ERROR,))
     for model in _model_names():
         text = _xacro_source(model)
         for arg in re.findall(r'<xacro:arg\s+name="([^"]+)"', text):
@@ -555,17 +560,18 @@ def gen_xacro() -> Iterator[Case]:
             cut = re.sub(rf'<xacro:arg\s+name="{re.escape(arg)}"[^>]*/>', "", text)
             yield _xacro_case(f"xacro-missing-arg/{model}-{arg}", model, cut,
                               (f"undefined xacro argument '{arg}': pass it as {arg}:=VALUE",))
+        # After our "FILE: xacro error: " the text is xacro's (expat's, Python's): only the
+        # name the file wrote is looked for in it.
         yield _xacro_case(f"xacro-undefined/{model}-property", model,
                           _inject(text, '<link name="${no_such_property}"/>'),
-                          ("xacro error: name 'no_such_property' is not defined",))
+                          (XACRO_ERROR, "no_such_property"))
         yield _xacro_case(f"xacro-undefined/{model}-macro", model,
                           _inject(text, "<xacro:no_such_macro/>"),
-                          ("xacro error: unknown macro name: xacro:no_such_macro",))
+                          (XACRO_ERROR, "no_such_macro"))
         yield _xacro_case(f"xacro-syntax/{model}-unclosed", model,
-                          _inject(text, '<link name="open">'), ("xacro error", "mismatched tag"))
+                          _inject(text, '<link name="open">'), (XACRO_ERROR,))
         yield _xacro_case(f"xacro-syntax/{model}-expression", model,
-                          _inject(text, '<link name="${1 +}"/>'), ("xacro error",
-                                                                   "invalid syntax"))
+                          _inject(text, '<link name="${1 +}"/>'), (XACRO_ERROR,))
         yield _xacro_case(f"xacro-find/{model}-unknown-package", model,
                           _inject(text, '<link name="$(find no_such_pkg)"/>'),
                           ("$(find no_such_pkg): unknown package 'no_such_pkg'",
@@ -579,9 +585,9 @@ def gen_xacro() -> Iterator[Case]:
                       ("environment variable 'URDFSCREW_SURELY_UNSET_VARIABLE' is not set",))
     yield _xacro_case("xacro-find/include-missing", "3rps",
                       _inject(src, '<xacro:include filename="no_such_file.xacro"/>'),
-                      ("xacro error", "no_such_file.xacro"))
-    for arg, value, phrase in [("h", "abc", "xacro error"), ("rb", "nan", "must be finite"),
-                               ("rp", "", "xacro error"), ("h", "1e400", "must be finite")]:
+                      (XACRO_ERROR, "no_such_file.xacro"))
+    for arg, value, phrase in [("h", "abc", XACRO_ERROR), ("rb", "nan", "must be finite"),
+                               ("rp", "", XACRO_ERROR), ("h", "1e400", "must be finite")]:
         yield _xacro_case(f"xacro-arg/3rps-{arg}-{value or 'empty'}", "3rps", src, (phrase,),
                           args={arg: value})
 

@@ -7,8 +7,8 @@ import xml.etree.ElementTree as ET
 import pytest
 
 import urdfscrew as us
-from urdfscrew.formats.models import bundled_models_dir, example_robot_data_robots, package_map
 from urdfscrew.cli import main
+from urdfscrew.formats.models import bundled_models_dir, example_robot_data_robots, package_map
 from urdfscrew.formats.xacro_rendering import render_xacro
 
 NS = 'xmlns:xacro="http://www.ros.org/wiki/xacro"'
@@ -97,27 +97,43 @@ def test_find_unknown_package_refused(tmp_path):
 
 
 def test_find_is_restored_after_rendering(tmp_path):
-    from xacro import substitution_args as sa
+    # Our $(find) is in force only while we render: xacro called directly afterwards does not
+    # consult our package map (whatever xacro itself then does with an unknown package).
+    import xacro
 
-    before = sa._eval_find
     p = write(tmp_path, '<link name="$(find unknownpkg)"/>')
     with pytest.raises(us.ModelError):
         render_xacro(p)
-    assert sa._eval_find is before
+    try:
+        xacro.process_file(str(p))
+    except Exception as exc:  # xacro's own failure, in its own words: not ours
+        assert not isinstance(exc, us.ModelError)
+        assert "urdfscrew resolves only" not in str(exc)
     ok = write(tmp_path, '<link name="$(find mypkg)"/>', name="ok.xacro")
     assert link_names(render_xacro(ok)) == [str((tmp_path / "mypkg").resolve())]
 
 
+def xacro_error(path, render) -> str:
+    """The one-line ModelError of ``render()``, checked to carry our prefix for ``path``.
+
+    What follows the prefix is xacro's (or expat's, or Python's) text: tests look in it only
+    for the name the file itself wrote (a property, a macro, an included file).
+    """
+    with pytest.raises(us.ModelError) as info:
+        render()
+    msg = str(info.value)
+    assert msg.startswith(f"{path}: xacro error: ") and "\n" not in msg, msg
+    return msg[len(f"{path}: xacro error: "):]
+
+
 def test_syntax_error(tmp_path):
     p = write(tmp_path, '<link name="a">')
-    with pytest.raises(us.ModelError, match=r"m\.urdf\.xacro: xacro error: mismatched tag"):
-        render_xacro(p)
+    assert xacro_error(p, lambda: render_xacro(p))
 
 
 def test_undefined_property(tmp_path):
     p = write(tmp_path, '<link name="${nope}"/>')
-    with pytest.raises(us.ModelError, match="xacro error: name 'nope' is not defined"):
-        render_xacro(p)
+    assert "nope" in xacro_error(p, lambda: render_xacro(p))
 
 
 def test_missing_arg(tmp_path):
@@ -129,21 +145,17 @@ def test_missing_arg(tmp_path):
 
 def test_unknown_macro(tmp_path):
     p = write(tmp_path, '<xacro:nomacro name="x"/>')
-    with pytest.raises(us.ModelError, match="xacro error: unknown macro name: xacro:nomacro"):
-        render_xacro(p)
+    assert "nomacro" in xacro_error(p, lambda: render_xacro(p))
 
 
 def test_missing_include(tmp_path):
     p = write(tmp_path, '<xacro:include filename="missing.xacro"/>')
-    with pytest.raises(us.ModelError, match="xacro error: .*missing.xacro"):
-        render_xacro(p)
+    assert "missing.xacro" in xacro_error(p, lambda: render_xacro(p))
 
 
 def test_messages_are_one_line(tmp_path):
     p = write(tmp_path, '<link name="${1 +}"/>')
-    with pytest.raises(us.ModelError) as info:
-        render_xacro(p)
-    assert "\n" not in str(info.value)
+    assert xacro_error(p, lambda: render_xacro(p))  # xacro_error checks: one line
 
 
 # --------------------------------------------------------------------------------------------

@@ -151,15 +151,20 @@ def xacro_file(tmp_path, body: str):
 
 
 def test_xacro_syntax_error(tmp_path):
+    # our contract: the file, "xacro error: ", one line (the rest is xacro's or expat's text)
     p = xacro_file(tmp_path, '<link name="a"><joint></link>')
-    with pytest.raises(us.ModelError, match=r"m\.urdf\.xacro: xacro error: mismatched tag"):
+    with pytest.raises(us.ModelError) as info:
         us.load(str(p), args={})
+    assert str(info.value).startswith(f"{p}: xacro error: ") and "\n" not in str(info.value)
 
 
 def test_xacro_undefined_property(tmp_path):
     p = xacro_file(tmp_path, '<link name="${undefined_thing}"/>')
-    with pytest.raises(us.ModelError, match="name 'undefined_thing' is not defined"):
+    with pytest.raises(us.ModelError) as info:
         us.load(str(p), args={})
+    msg = str(info.value)
+    assert msg.startswith(f"{p}: xacro error: ") and "\n" not in msg
+    assert "undefined_thing" in msg  # the property the file names
 
 
 def test_xacro_missing_arg(tmp_path):
