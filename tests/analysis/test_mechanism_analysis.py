@@ -542,3 +542,22 @@ def test_gk_of_panda_counts_its_mimic_finger_once():
     if example_robot_data_robots() is None:
         pytest.skip("example-robot-data is not installed")
     assert grubler_kutzbach(us.load("panda")) == 8
+
+
+def test_an_open_loop_configuration_is_refused():
+    # 3-RPS drawn assembled at q = 0 (models/3rps/README.md): limb 2 (R2, P2) closes on the
+    # platform through the loop joint S2 and nothing else depends on P2. Lengthening P2 by
+    # 0.1 moves the S2 centre on the leg 0.1 along the leg's own line while the platform (on
+    # limb 1's tree) stays: S2 is then open by exactly 0.1 and S3 stays closed. A result at
+    # that q would describe a mechanism that is not there.
+    mech = us.load("3rps")
+    q_open = mech.reference_q()
+    mech.set_joint_value(q_open, "P2", mech.joint_value(q_open, "P2") + 0.1)
+    with pytest.raises(us.AssemblyError, match=r"loop 'S2' is open by 0\.1 ") as err:
+        us.analyse(mech, us.Configuration(q_open, 0.0), finite=False)
+    assert "\n" not in str(err.value)
+    assert err.value.residuals["S2"] == pytest.approx(0.1, rel=1e-9)
+    assert err.value.residuals["S3"] < 1e-12
+    # assembled from there, it is analysed (the documented way: mech.assemble(q=...))
+    st = mech.assemble(q=q_open)
+    assert us.analyse(mech, st, finite=False).mobility.dof == 3

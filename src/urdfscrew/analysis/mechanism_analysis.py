@@ -14,6 +14,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..closure.equations import check_closed
 from ..closure.freedoms import mechanism_freedoms
 from ..errors import AnalysisError
 from ..mechanism.mechanism import Configuration, Mechanism
@@ -114,7 +115,9 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
 
     Args:
         mech: the mechanism (it must have a platform).
-        state: an assembled configuration.
+        state: an assembled configuration: its loops must close to the assembly tolerance
+            (``1e-10 L``, :data:`~urdfscrew.closure.equations.ASSEMBLY_TOL`), checked here;
+            assemble a q with ``mech.assemble(q=...)`` first.
         actuators: actuated joint names (default: the model's ``<actuator>`` elements; an
             empty sequence for none).
         tol: rank tolerance (default :data:`~urdfscrew.screws.systems.DEFAULT_TOL`).
@@ -132,6 +135,8 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
     Raises:
         AnalysisError: no limb joins base and platform, or a model with no movable joint and
             no platform (nothing to analyse).
+        AssemblyError: ``state`` does not close the loops (the message names the worst loop
+            and its residual): a result there would describe a mechanism that is not there.
     """
     tol = check_tol(tol if tol is not None else DEFAULT_TOL)
     if mech.platform is None and not mech.free_joints:
@@ -139,6 +144,8 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
                             " platform; add joints, or <mechanism base=... platform=...>")
     if state is None:
         state = mech.assemble()
+    else:
+        check_closed(mech, mech.check_q(state.q))
     acts = mech.resolve_actuators(actuators)
     if mech.platform is None:
         fm = finite_motion(mech, state, tol) if finite else None

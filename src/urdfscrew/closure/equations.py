@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..errors import UsageError
+from ..errors import AssemblyError, UsageError
 from ..formats.mechanism_format import LoopJointSpec
 from ..mechanism.loop_joints import EQUATIONS, residual_and_jacobian
 from ..mechanism.mechanism import Mechanism
@@ -107,6 +107,33 @@ def closure_residual(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = No
         mp = pin.updateFramePlacement(model, data, fp)
         rows.append(residual_and_jacobian(_POSE_SPEC, target, mp, None, None, mech.length)[0])
     return np.concatenate(rows) if rows else np.zeros(0)
+
+
+def check_closed(mech: Mechanism, q: np.ndarray, tol: float = ASSEMBLY_TOL) -> float:
+    """The largest closure residual at ``q`` (length units), checked against ``tol × L``.
+
+    Args:
+        mech: the mechanism.
+        q: shape (nq,), a configuration that should close every loop.
+        tol: the accepted residual relative to ``mech.length`` (that of assembly).
+
+    Raises:
+        AssemblyError: a loop is open by more than ``tol × L``; the message names the worst
+            loop and its residual (the largest entry of its residual, as assembly measures it).
+    """
+    eq = closure_equations(mech, q, jacobian=False)
+    per_loop = {name: float(np.abs(eq.residual[s]).max(initial=0.0))
+                for name, s in eq.slices.items()}
+    worst = max(per_loop, key=per_loop.get) if per_loop else None
+    err = per_loop[worst] if worst is not None else 0.0
+    thresh = tol * mech.length
+    if not err <= thresh:  # also NaN
+        raise AssemblyError(
+            f"{mech.name}: the configuration is not assembled: loop '{worst}' is open by"
+            f" {err:.3g} (tolerance {thresh:.3g}); close the loops first (mech.assemble(q=...)"
+            " assembles nearest a q)",
+            {name: float(np.linalg.norm(eq.residual[s])) for name, s in eq.slices.items()})
+    return err
 
 
 def platform_frame(mech: Mechanism) -> int:
