@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from dataclasses import replace
 
+from .gazebo import with_gazebo_closures
 from .mechanism_format import MechanismDescription, read_description
 from .models import ModelSource
 from .translation import ReadOptions, platform_choice
@@ -20,10 +21,14 @@ def read_urdfscrew(source: ModelSource, text: str, options: ReadOptions) -> Mech
 
     A tree without loop joints whose frames look like the closure frames of another format
     (example-parallel-robots' ``closedloop...``, onshape-to-robot's ``closing_..._1/_2``) is
-    read as a tree with a warning saying so.
+    read as a tree with a warning saying so. Joints inside ``<gazebo>`` elements close loops
+    (:mod:`urdfscrew.formats.gazebo`).
     """
+    text, gazebo_warnings = with_gazebo_closures(text, source.name)
     desc = read_description(text, source.name, dict(options.args),
                             platform=platform_choice(options, source), base=options.base)
+    if gazebo_warnings:
+        desc = replace(desc, warnings=(*gazebo_warnings, *desc.warnings))
     if desc.loop_joints:
         from .epr import loops_file
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..errors import UsageError
+from .gazebo import with_gazebo_closures
 from .mechanism_format import MechanismDescription, read_description
 from .models import ModelSource
 
@@ -60,10 +61,14 @@ def read_translated(urdf: str, source: ModelSource, options: ReadOptions, reader
         reader: the reader's name, recorded in the description.
         warnings: the reader's own warnings, put before the validation's.
         drawn_assembled: False for formats whose files are drawn open (they are mounted).
+
+    Joints inside ``<gazebo>`` elements close loops here too, whichever reader translated the
+    file (:mod:`urdfscrew.formats.gazebo`).
     """
+    urdf, gazebo_warnings = with_gazebo_closures(urdf, source.name)
     desc = read_description(urdf, source.name, dict(options.args),
                             platform=platform_choice(options, source), base=options.base)
-    return replace(desc, reader=reader, warnings=(*warnings, *desc.warnings),
+    return replace(desc, reader=reader, warnings=(*warnings, *gazebo_warnings, *desc.warnings),
                    drawn_assembled=drawn_assembled)
 
 
