@@ -14,6 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..mechanism.mechanism import Mechanism
+from ..mechanism.pinocchio_adapter import joint_kind
 from ..screws import rank_decisions as rd
 from .equations import closure_equations
 
@@ -25,8 +26,7 @@ def coordinate_scales(mech: Mechanism, held: Sequence[str] = ()) -> np.ndarray:
     for name in mech.free_joints:
         if name in held:
             continue
-        kind = model.joints[model.getJointId(name)].shortname()
-        prismatic = kind.startswith("JointModelP")  # PX, PY, PZ, PrismaticUnaligned
+        prismatic = joint_kind(model.joints[model.getJointId(name)]).type == "prismatic"
         out.append(mech.length if prismatic else 1.0)
     return np.array(out)
 

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import UsageError
+from ..mechanism.pinocchio_adapter import joint_kind
 from ..screws.wording import fmt_num, screw_to_dict
 
 #: The systems a view can show, by key (``--show``); ``all`` is every one.
@@ -42,15 +43,6 @@ COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e
 PLATFORM_COLOUR = "#000000"
 ACTUATION_COLOUR = "#17becf"
 ELIMINATION_COLOUR = "#7b4173"
-
-_TREE_TYPES = {"RX": "revolute", "RY": "revolute", "RZ": "revolute",
-               "RevoluteUnaligned": "revolute", "RUBX": "revolute", "RUBY": "revolute",
-               "RUBZ": "revolute", "RevoluteUnboundedUnaligned": "revolute",
-               "PX": "prismatic", "PY": "prismatic", "PZ": "prismatic",
-               "PrismaticUnaligned": "prismatic", "HX": "helical", "HY": "helical",
-               "HZ": "helical", "HelicalUnaligned": "helical", "Spherical": "spherical",
-               "SphericalZYX": "spherical", "Planar": "planar", "FreeFlyer": "floating",
-               "Universal": "universal"}
 
 
 @dataclass(frozen=True)
@@ -183,8 +175,7 @@ def joint_types(mech) -> list[str]:
     out = []
     for i in range(len(mech.graph.edges)):
         if i < n_tree:
-            short = mech.model.joints[i + 1].shortname().removeprefix("JointModel")
-            out.append(_TREE_TYPES.get(short, short.lower()))
+            out.append(joint_kind(mech.model.joints[i + 1]).type)
         else:
             t = mech.loop_joints[i - n_tree].type
             out.append("revolute" if t == "continuous" else t)

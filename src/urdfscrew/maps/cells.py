@@ -31,6 +31,7 @@ from ..batch.plan import BatchPlan
 from ..closure.continuation import Continuation
 from ..errors import AssemblyError
 from ..mechanism.mechanism import Configuration, Mechanism
+from ..mechanism.pinocchio_adapter import joint_kind
 from .grids import Grid
 
 #: Why a cell is not reachable: its ``reason`` code is the index here (0: it is reachable).
@@ -148,9 +149,8 @@ class MapJob:
         out = np.ones(len(self.columns))
         if self.over == "actuators":
             for i, c in enumerate(self.columns):
-                kind = model.joints[model.getJointId(c)].shortname()
-                out[i] = length if "Prismatic" in kind or kind.startswith("JointModelP") \
-                    else 1.0
+                kind = joint_kind(model.joints[model.getJointId(c)]).type
+                out[i] = length if kind == "prismatic" else 1.0
         return out
 
     def _predict(self, q: np.ndarray, prev: np.ndarray | None) -> np.ndarray:

@@ -23,8 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..screws.screw import cross
-
-_AXES = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
+from .pinocchio_adapter import joint_kind
 
 
 # NumPy's broadcasting matmul loops over the stack in C one tiny product at a time; these
@@ -46,14 +45,10 @@ def times_stack(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def _joint_kind(joint: pin.JointModel) -> tuple[str, np.ndarray] | None:
     """("R" or "P", local unit axis (3,)) of a one-freedom joint with a fixed axis, else None."""
-    name = joint.shortname()
-    for kind, prefix in (("R", "JointModelR"), ("P", "JointModelP")):
-        if name in (prefix + "X", prefix + "Y", prefix + "Z"):
-            return kind, np.array(_AXES[name[-1]])
-    if name in ("JointModelRevoluteUnaligned", "JointModelPrismaticUnaligned"):
-        axis = np.asarray(joint.extract().axis, dtype=float).reshape(3)
-        return name[10], axis / np.linalg.norm(axis)
-    return None
+    kind = joint_kind(joint)  # continuous joints (nq = 2) have no axis here: not supported
+    if kind.type not in ("revolute", "prismatic") or kind.axis is None:
+        return None
+    return ("R" if kind.type == "revolute" else "P"), np.array(kind.axis)
 
 
 class BatchedKinematics:

@@ -15,6 +15,7 @@ import pinocchio as pin
 
 from ..errors import ModelError
 from ..formats.mechanism_format import MechanismDescription
+from .pinocchio_adapter import joint_kind
 
 
 def lock_free_flyer(model: pin.Model, desc: MechanismDescription
@@ -33,7 +34,7 @@ def lock_free_flyer(model: pin.Model, desc: MechanismDescription
             bodies cannot all be held by one base).
     """
     free = [j for j in range(1, model.njoints)
-            if model.joints[j].shortname() == "JointModelFreeFlyer"]
+            if joint_kind(model.joints[j]).type == "floating"]
     if not free:
         return model, desc
     names = [model.names[j] for j in free]

@@ -11,13 +11,16 @@ No other module reorders components.
 
 The adapter also owns the other side of the Pinocchio boundary: building a model from URDF text
 (:func:`model_from_urdf_xml`), with urdfdom's console messages (written by native code on file
-descriptor 2, outside Python) captured so that callers can turn them into one-line errors.
+descriptor 2, outside Python) captured so that callers can turn them into one-line errors
+(:func:`console_errors`); and what a Pinocchio joint is (:func:`joint_kind`: revolute,
+prismatic, ... by its class, the one table every module asks).
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import re
 import sys
 import tempfile
 import threading
@@ -80,6 +83,71 @@ def jacobian_from_twists(twists: object) -> np.ndarray:
     return np.concatenate([rows[:, 3:], rows[:, :3]], axis=1).T
 
 
+#: Pinocchio's joint classes with a fixed local axis: type and axis.
+_FIXED_AXIS: dict[type, tuple[str, tuple[float, float, float]]] = {
+    pin.JointModelRX: ("revolute", (1.0, 0.0, 0.0)),
+    pin.JointModelRY: ("revolute", (0.0, 1.0, 0.0)),
+    pin.JointModelRZ: ("revolute", (0.0, 0.0, 1.0)),
+    pin.JointModelPX: ("prismatic", (1.0, 0.0, 0.0)),
+    pin.JointModelPY: ("prismatic", (0.0, 1.0, 0.0)),
+    pin.JointModelPZ: ("prismatic", (0.0, 0.0, 1.0)),
+}
+#: Pinocchio's joint classes that hold their own axis (``.axis``).
+_OWN_AXIS: dict[type, str] = {
+    pin.JointModelRevoluteUnaligned: "revolute",
+    pin.JointModelPrismaticUnaligned: "prismatic",
+}
+#: The other joint classes urdfscrew can name (continuous joints, nq = 2: cos, sin).
+_NO_AXIS: dict[type, str] = {
+    pin.JointModelRUBX: "revolute", pin.JointModelRUBY: "revolute",
+    pin.JointModelRUBZ: "revolute", pin.JointModelRevoluteUnboundedUnaligned: "revolute",
+    pin.JointModelSpherical: "spherical", pin.JointModelSphericalZYX: "spherical",
+    pin.JointModelPlanar: "planar", pin.JointModelTranslation: "translation",
+    pin.JointModelFreeFlyer: "floating",
+}
+_NO_AXIS.update({getattr(pin, name): kind for name, kind in (  # not in every Pinocchio 3
+    ("JointModelHX", "helical"), ("JointModelHY", "helical"), ("JointModelHZ", "helical"),
+    ("JointModelHelicalUnaligned", "helical"), ("JointModelUniversal", "universal"))
+    if hasattr(pin, name)})
+#: Every type :func:`joint_kind` gives.
+JOINT_TYPES = ("revolute", "prismatic", "helical", "spherical", "universal", "planar",
+               "translation", "floating", "other")
+
+
+@dataclass(frozen=True)
+class JointKind:
+    """What a Pinocchio joint is, in urdfscrew's words.
+
+    Attributes:
+        type: one of :data:`JOINT_TYPES` (``"other"``: a joint class not listed here, e.g.
+            a composite joint).
+        axis: shape (3,), unit, in the joint's frame: the axis of a revolute or prismatic
+            joint with one coordinate (nq = 1); None for every other joint (a continuous
+            joint's q is ``(cos, sin)``).
+    """
+
+    type: str
+    axis: tuple[float, float, float] | None = None
+
+
+def joint_kind(joint: object) -> JointKind:
+    """The kind of a Pinocchio joint (``model.joints[j]`` or a concrete ``pin.JointModelXX``).
+
+    Decided by the joint's class (isinstance of Pinocchio's classes, one table), never by
+    the spelling of its name: ``JointModelPlanar`` is no prismatic joint.
+    """
+    concrete = joint.extract() if isinstance(joint, pin.JointModel) else joint
+    cls = type(concrete)
+    if cls in _FIXED_AXIS:
+        kind, axis = _FIXED_AXIS[cls]
+        return JointKind(kind, axis)
+    if cls in _OWN_AXIS:
+        a = np.asarray(concrete.axis, dtype=float).reshape(3)
+        a = a / np.linalg.norm(a)
+        return JointKind(_OWN_AXIS[cls], (float(a[0]), float(a[1]), float(a[2])))
+    return JointKind(_NO_AXIS.get(cls, "other"))
+
+
 class _Console:
     text = ""
 
@@ -109,15 +177,49 @@ def _captured_stderr() -> Iterator[_Console]:
                 console.text = tmp.read().decode("utf-8", "replace")
 
 
-def _console_errors(text: str) -> tuple[str, ...]:
-    """The distinct messages of urdfdom's ``Error:`` lines (without their ``at line`` lines)."""
+#: A console line's level marker: ``Error:`` (console_bridge, urdfdom's logger), ``ERROR``,
+#: ``[error]``, ``[ERROR] [1700000000.1]:`` ...: the level, then what follows the marker.
+_LEVEL = re.compile(r"\s*[\[(]?\s*(?P<level>error|fatal|critical|warning|warn|info|debug)\b"
+                    r"\s*[\])]?\s*(?:[\[(][^\])]*[\])]\s*)?[:\-]?\s*(?P<msg>.*)", re.IGNORECASE)
+_ERROR_LEVELS = ("error", "fatal", "critical")
+#: console_bridge's second line of a message: where in urdfdom's source it was logged.
+_LOCATION = re.compile(r"\s*at line \d+ in \S+\s*$", re.IGNORECASE)
+#: A line without a level marker that still reports a failure.
+_ERROR_WORDS = re.compile(r"\b(error\w*|invalid|fail\w*|could not|cannot|unable|not a valid)\b",
+                          re.IGNORECASE)
+
+
+def console_errors(text: str) -> tuple[str, ...]:
+    """The distinct error messages in what urdfdom (and Pinocchio) wrote on the console.
+
+    Decided without relying on one logger's exact format: a line whose level marker says
+    error (``Error:``, ``ERROR``, ``[error]``, ``fatal``, ``critical``, in any case, with or
+    without a bracketed time stamp) is an error; so is a line without any level marker that
+    reports a failure in words (``error``, ``invalid``, ``failed``, ``could not``, ...).
+    Warning, info and debug lines are not, nor the ``at line N in FILE`` location lines.
+
+    Args:
+        text: the captured console output.
+
+    Returns:
+        The messages (marker removed, whitespace collapsed), in order, each once.
+    """
     out: list[str] = []
     for line in text.splitlines():
-        msg = line.strip()
-        if msg.startswith("Error:"):
-            msg = " ".join(msg[len("Error:"):].split())
-            if msg and msg not in out:
-                out.append(msg)
+        if not line.strip() or _LOCATION.fullmatch(line):
+            continue
+        m = _LEVEL.match(line)
+        if m is not None:
+            if m["level"].lower() not in _ERROR_LEVELS:
+                continue
+            msg = m["msg"]
+        elif _ERROR_WORDS.search(line):
+            msg = line
+        else:
+            continue
+        msg = " ".join(msg.split())
+        if msg and msg not in out:
+            out.append(msg)
     return tuple(out)
 
 
@@ -128,7 +230,8 @@ class UrdfBuild:
     Attributes:
         model: the model, or None when Pinocchio raised.
         failure: Pinocchio's exception message in one line, or None.
-        errors: urdfdom's distinct ``Error:`` messages (it may build a model anyway).
+        errors: the distinct error messages urdfdom printed (:func:`console_errors`); it
+            may build a model anyway.
         console: everything native code wrote on stderr meanwhile.
     """
 
@@ -146,4 +249,4 @@ def model_from_urdf_xml(urdf: str) -> UrdfBuild:
             model = pin.buildModelFromXML(urdf)
         except Exception as exc:  # Pinocchio raises RuntimeError/ValueError on bad URDF
             failure = " ".join(str(exc).split())
-    return UrdfBuild(model, failure, _console_errors(console.text), console.text)
+    return UrdfBuild(model, failure, console_errors(console.text), console.text)
