@@ -488,31 +488,38 @@ def gen_structure() -> Iterator[Case]:
                      ("link 'island' is not connected to the tree rooted at 'base'",))
 
 
+#: Our prefix for what urdfdom (inside Pinocchio) refuses; its own words follow.
+URDFDOM = "Pinocchio cannot read the URDF: "
+
+
 def gen_urdfdom() -> Iterator[Case]:
-    """Faults only urdfdom (inside Pinocchio) sees; it reports them on fd 2, several lines."""
+    """Faults only urdfdom (inside Pinocchio) sees; it reports them on fd 2, several lines.
+
+    After our prefix the words are urdfdom's: only the joint or link name is looked for.
+    """
     for jn, jt in joints("3rps"):
         if jt == "fixed":
             continue
         content = mutate("3rps", lambda r, jn=jn: find(r, "joint", jn).remove(
             find(r, "joint", jn).find("limit")))
         yield _file_case(f"urdfdom/{jn}-no-limit", "urdfdom", content,
-                         ("Pinocchio cannot read the URDF", f"Joint [{jn}]", "limits"))
+                         (URDFDOM, jn))
     for jn, attr, value in [("R1", "lower", "nan"), ("P2", "upper", "abc"),
                             ("R3", "effort", "1e999")]:
         content = mutate("3rps", lambda r, jn=jn, a=attr, v=value: find(r, "joint", jn).find(
             "limit").set(a, v))
         yield _file_case(f"urdfdom/{jn}-limit-{attr}-{value}", "urdfdom", content,
-                         ("Pinocchio cannot read the URDF", f"joint [{jn}]"))
+                         (URDFDOM, jn))
     for ln, path, attr, value in [("leg2_lower", "inertial/mass", "value", "abc"),
                                   ("leg3_upper", "inertial/inertia", "ixx", "nan"),
                                   ("platform", "inertial/origin", "xyz", "0 x 0")]:
         content = mutate("3rps", lambda r, ln=ln, p=path, a=attr, v=value: find(
             r, "link", ln).find(p).set(a, v))
         yield _file_case(f"urdfdom/{ln}-{attr}-{value}", "urdfdom", content,
-                         ("Pinocchio cannot read the URDF", f"Link [{ln}]"))
+                         (URDFDOM, ln))
     yield _file_case("urdfdom/robot-without-name", "urdfdom",
                      mutate("3rps", lambda r: r.attrib.pop("name")),
-                     ("Pinocchio cannot read the URDF", "No name given for the robot"))
+                     (URDFDOM,))
 
 
 # ------------------------------------------------------------------------------------------
@@ -900,14 +907,14 @@ def gen_closed_chain_formats() -> Iterator[Case]:
         return _file_case(f"mjcf/{cid}", "mjcf", mjcf.replace(old, new, 1).encode(), names,
                           name="model.xml")
 
-    yield mutated_mjcf("site-missing", 'site1="R2_platform_s1"', 'site1="nope"',
-                       ("MuJoCo cannot compile the MJCF", "unknown element 'nope'"))
+    # After our "FILE: MuJoCo cannot compile the MJCF: " the words are MuJoCo's.
+    mujoco = "{dir}/model.xml: MuJoCo cannot compile the MJCF: "
+    yield mutated_mjcf("site-missing", 'site1="R2_platform_s1"', 'site1="nope"', (mujoco,))
     yield mutated_mjcf("body-missing", '<connect name="R2_platform" site1="R2_platform_s1"'
                        ' site2="R2_platform_s2"/>',
                        '<connect name="R2_platform" body1="distal2" body2="nope" anchor="0 0 0"/>',
-                       ("MuJoCo cannot compile the MJCF", "unknown element 'nope'"))
-    yield mutated_mjcf("misspelt-element", "<connect ", "<conect ",
-                       ("MuJoCo cannot compile the MJCF", "conect"))
+                       (mujoco,))
+    yield mutated_mjcf("misspelt-element", "<connect ", "<conect ", (mujoco,))
     yield mutated_mjcf("ball-joint", '<joint name="R2_elbow" type="hinge"',
                        '<joint name="R2_elbow" type="ball"',
                        ("ball joint 'R2_elbow' (body 'distal2')", "one freedom"))
@@ -958,7 +965,7 @@ def gen_closed_chain_files() -> Iterator[Case]:
         "joint-type": (yaml + "joint_name: [free1]\njoint_type: [BALL]\n",
                        "unknown joint_type 'BALL'"),
         "motor": (yaml.replace("'mot2'", "'mot3'"), "name_mot 'mot3'"),
-        "malformed": ("closed_loop: [[a, b]\n", "malformed YAML at line"),
+        "malformed": ("closed_loop: [[a, b]\n", "robot.yaml: malformed YAML"),  # PyYAML's after
     }
     for key, (text, phrase) in edits.items():
         yield Case(f"epr/{key}", "epr", ("analyse", "{dir}/robot.urdf"), 1,

@@ -238,7 +238,7 @@ def _bad(tmp_path, capsys, yaml_edit, argv_extra=(), urdf_edit=None):
      "name_mot 'mot1' is substituted by joint_type SPHERICAL"),
     (lambda y: y.replace("[['closedloop1_A', 'closedloop1_B']]", "[['closedloop1_A']]"),
      "closed_loop entry 1 is ['closedloop1_A']; expected a pair"),
-    (lambda y: "closed_loop: [[a, b]\n", "malformed YAML at line"),
+    (lambda y: "closed_loop: [[a, b]\n", "robot.yaml: malformed YAML"),  # then PyYAML's words
     (lambda y: "- closed_loop\n", "expected a YAML mapping"),
 ])
 def test_bad_yaml_is_one_line_exit_1(tmp_path, capsys, edit, phrase):

@@ -270,8 +270,10 @@ def test_actuators_from_joint_transmissions(tmp_path):
 
 
 # -- bad input -------------------------------------------------------------------------------
+#: After "MuJoCo cannot compile the MJCF: " the words are MuJoCo's: only our prefix is matched.
+MUJOCO = r"^\S*bad\.xml: MuJoCo cannot compile the MJCF: "
 BAD = [
-    ('<equality><connect body1="b" body2="nope" anchor="0 0 0"/></equality>', r"nope"),
+    ('<equality><connect body1="b" body2="nope" anchor="0 0 0"/></equality>', MUJOCO),
     ('<equality><joint joint1="j2" joint2="j1" polycoef="0 1 0.5 0 0"/></equality>',
      r"equality 'equality0' couples joint 'j2' by a polynomial of degree 2; only linear"),
     ('<equality><connect body1="b" anchor="0 0 0"/><joint joint1="j2" joint2="j1"/>'
@@ -279,7 +281,7 @@ BAD = [
     ('<tendon><fixed name="t"><joint joint="j1" coef="1"/><joint joint="j2" coef="1"/></fixed>'
      '</tendon><equality><tendon tendon1="t"/></equality>',
      r"equality 'equality0' is a tendon equality"),
-    ('<equality><conect body1="b"/></equality>', r"MuJoCo cannot compile the MJCF: .*conect"),
+    ('<equality><conect body1="b"/></equality>', MUJOCO),
     ('<equality><joint joint1="j2" polycoef="0.4 0 0 0 0"/></equality>'
      '<actuator><motor name="m" joint="j2"/></actuator>',
      r"actuator 'm' drives joint 'j2', which a joint equality locks or couples"),
@@ -302,16 +304,29 @@ def test_bad_input_is_one_line_exit_1(tmp_path, capsys, extra, message):
      r"ball joint 'j2' \(body 'b'\): tree joints must have one freedom"),
     ('<joint name="j1" axis="0 0 1"/>', '<freejoint name="f"/>',
      r"free joint 'f' \(body 'a'\): a free joint is accepted only as the one joint"),
-    ("<mujoco>", "<mujoco><worldbody><body><joint/></body></worldbody>", r"MuJoCo cannot"),
 ])
 def test_unsupported_joints_refused(tmp_path, old, new, message):
     # A second top-level body on a hinge: with it the free body cannot be the base.
-    text = TWO_HINGES.format(extra="").replace(old, new, 1).replace(
+    text = TWO_HINGES.format(extra="").replace(
         "</worldbody>", '<body name="c" pos="1 0 0"><joint name="j3"/><geom size="0.1"/>'
-        "</body></worldbody>")
+        "</body></worldbody>").replace(old, new, 1)
     path = write(tmp_path, "bad.xml", text)
     with pytest.raises(ModelError, match=message):
         us.load(path)
+
+
+def test_moving_body_without_mass_is_refused_by_mujoco(tmp_path):
+    # A moving body with neither geom nor inertial has no mass: MuJoCo refuses to compile the
+    # file. The same file with the body given a geom compiles, so the refusal is for the mass.
+    body = '<worldbody><body name="m" pos="0 0 1"><joint name="jm"/>{geom}</body></worldbody>'
+    massless = TWO_HINGES.format(extra="").replace("<mujoco>", "<mujoco>" + body.format(geom=""))
+    with pytest.raises(ModelError, match=MUJOCO):
+        us.load(write(tmp_path, "bad.xml", massless))
+    massive = massless.replace('<joint name="jm"/>', '<joint name="jm"/><geom size="0.1"/>')
+    try:
+        us.load(write(tmp_path, "good.xml", massive))
+    except ModelError as exc:
+        assert "MuJoCo cannot compile" not in str(exc)
 
 
 def test_closure_that_cannot_be_mounted(tmp_path, capsys):
