@@ -39,3 +39,98 @@ def test_bad_outputs(tmp_path):
         open_store(str(junk), {})
     with pytest.raises(UsageError, match="not a complete urdfscrew map"):
         load_map(str(tmp_path / "missing.npz"))
+
+
+class Stop(Exception):
+    pass
+
+
+def reference_map():
+    return us.workspace_map(us.load("3rps"), AXES, over="actuators", chunk_cells=4)
+
+
+def same_arrays(a, b):
+    for name in (*ARRAYS, "q"):
+        assert np.array_equal(np.asarray(getattr(a, name)), np.asarray(getattr(b, name)),
+                              equal_nan=True), name
+
+
+def zarr_chunk_files(store, array: str) -> list:
+    """The chunk files of one array of a Zarr v3 store (``ARRAY/c/i/j...``), sorted."""
+    return sorted(p for p in (store / array / "c").rglob("*") if p.is_file())
+
+
+@pytest.mark.parametrize("damage", ["delete", "truncate"])
+def test_a_damaged_zarr_chunk_is_computed_again(tmp_path, damage):
+    # Issue 22: one chunk file of `reachable` deleted made its cells read as unreachable (the
+    # fill value), exit 0. 10 cells in chunks of 4: chunk 0 is P1 = -0.12 and -0.09, all P2.
+    pytest.importorskip("zarr")
+    mech = us.load("3rps")
+    ref = reference_map()
+    assert ref.reachable[:2].any()  # the damaged block holds reachable cells
+    out = tmp_path / "m.zarr"
+    us.workspace_map(mech, AXES, over="actuators", out=str(out), chunk_cells=4)
+    name = "reachable" if damage == "delete" else "q"
+    first = zarr_chunk_files(out, name)[0]
+    if damage == "delete":
+        first.unlink()
+    else:
+        first.write_bytes(first.read_bytes()[: first.stat().st_size // 2])
+    again = us.workspace_map(mech, AXES, over="actuators", out=str(out), chunk_cells=4)
+    same_arrays(ref, again)
+    assert again.resumed_chunks == 2  # of 3: the damaged one was computed again
+    assert any("1 chunk(s) kept in" in n and "computed again" in n for n in again.notes)
+    same_arrays(ref, load_map(str(out)))
+
+
+@pytest.mark.parametrize("damage", ["truncate", "drop-array", "change"])
+def test_a_damaged_npz_partial_chunk_is_computed_again(tmp_path, damage):
+    mech = us.load("3rps")
+    ref = reference_map()
+    out = tmp_path / "m.npz"
+    calls = []
+
+    def stop(done, total):
+        calls.append(done)
+        if len(calls) == 2:
+            raise Stop
+
+    with pytest.raises(Stop):
+        us.workspace_map(mech, AXES, over="actuators", out=str(out), chunk_cells=4,
+                         progress=stop)
+    kept = sorted((tmp_path / "m.npz.partial").glob("chunk_*.npz"))
+    assert len(kept) == 2
+    victim = kept[0]
+    if damage == "truncate":
+        victim.write_bytes(victim.read_bytes()[:200])
+    else:
+        with np.load(victim) as data:
+            items = {k: data[k] for k in data.files}
+        if damage == "drop-array":
+            del items["reachable"]
+        else:  # every cell made unreachable, the digest left as it was
+            items["reachable"] = np.zeros_like(items["reachable"])
+        np.savez(victim, **items)
+    again = us.workspace_map(mech, AXES, over="actuators", out=str(out), chunk_cells=4)
+    same_arrays(ref, again)
+    assert again.resumed_chunks == 1
+    assert any("computed again" in n for n in again.notes)
+
+
+def test_differences_in_words():
+    from urdfscrew.maps.storage import differences
+
+    base = {"model": "3rps", "mechanism": "a", "xacro_args": {}, "axes": [
+        {"name": "P1", "lo": -0.12, "hi": 0.0, "n": 5}], "tol": 1e-9, "nq": 9,
+        "software": {"urdfscrew": "0.1.0", "pinocchio": "4.1.0"}}
+    assert differences(base, dict(base)) == []
+    # The name alone (the same file by another path) is not another map.
+    assert differences(base, {**base, "model": "./3rps.urdf"}) == []
+    got = differences(base, {**base, "mechanism": "b", "xacro_args": {"h": "0.45"}, "nq": 10})
+    assert got == ["the model differs from the one the map was started with (its xacro"
+                   " arguments h differ)"]
+    got = differences(base, {**base, "axes": [{"name": "P1", "lo": -0.12, "hi": 0.0, "n": 6}]})
+    assert got == ["the axes differ (the map was started with P1=-0.12:0:5)"]
+    old = {k: v for k, v in base.items() if k not in ("mechanism", "software")}
+    assert differences(old, base) == ["the map was started by an earlier urdfscrew, which did"
+                                      " not record what its numbers depend on"]

@@ -229,3 +229,120 @@ def test_resume_after_an_interruption(rps, rps_map, tmp_path, ext):
 def test_bad_arguments(rps, kwargs, match):
     with pytest.raises(UsageError, match=match):
         workspace_map(rps, **kwargs)
+
+
+def interrupted(mech, out, axes=("P1=-0.12:0.0:5", "P2=0.0:0.15:4"), after=1, **kw):
+    """Start a map of ``mech`` kept in ``out`` and stop it after ``after`` chunks (8 cells)."""
+    calls = []
+
+    def stop(done, total):
+        calls.append(done)
+        if len(calls) == after:
+            raise Interrupt
+
+    with pytest.raises(Interrupt):
+        workspace_map(mech, list(axes), over="actuators", chunk_cells=8, out=out,
+                      progress=stop, **kw)
+
+
+@pytest.mark.parametrize("ext", ["npz", "zarr"])
+def test_a_resume_with_another_xacro_argument_is_refused(rps, rps_map, tmp_path, ext):
+    # Issue 22: the same --out with --arg h:=0.45 resumed the chunks of h = 0.35 and mixed the
+    # two models (|Δq| 0.28 against a fresh map). h moves the platform: another mechanism.
+    if ext == "zarr":
+        pytest.importorskip("zarr")
+    out = str(tmp_path / f"m.{ext}")
+    interrupted(rps, out)
+    taller = us.load("3rps", {"h": "0.45"})
+    with pytest.raises(UsageError) as info:
+        workspace_map(taller, ["P1=-0.12:0.0:5", "P2=0.0:0.15:4"], over="actuators",
+                      chunk_cells=8, out=out)
+    msg = str(info.value)
+    assert "\n" not in msg and out in msg
+    assert "the model differs from the one the map was started with" in msg
+    assert "xacro arguments h differ" in msg
+    # The store is untouched: the original model resumes it, identical to a fresh map.
+    again = workspace_map(rps, ["P1=-0.12:0.0:5", "P2=0.0:0.15:4"], over="actuators",
+                          chunk_cells=8, out=out)
+    assert again.resumed_chunks == 1
+    same_maps(rps_map, again)
+
+
+def test_a_resume_from_an_edited_file_is_refused(tmp_path):
+    from urdfscrew.formats.models import read_model_text, resolve_model
+
+    text = read_model_text(resolve_model("3rps"))
+    model = tmp_path / "robot.urdf"
+    model.write_text(text)
+    out = str(tmp_path / "m.npz")
+    interrupted(us.load(str(model)), out)
+    # The first revolute joint's origin moved by 1 mm along z, nothing else.
+    import xml.etree.ElementTree as ET
+
+    root = ET.fromstring(text)
+    joint = next(j for j in root.iter("joint") if j.get("type") == "revolute")
+    origin = joint.find("origin")
+    xyz = [float(v) for v in origin.get("xyz").split()]
+    origin.set("xyz", " ".join(repr(v + (0.001 if i == 2 else 0.0)) for i, v in enumerate(xyz)))
+    model.write_text(ET.tostring(root, encoding="unicode"))
+    with pytest.raises(UsageError, match="the model differs from the one the map was started"
+                       r" with \(its file or the reader options changed\)"):
+        workspace_map(us.load(str(model)), ["P1=-0.12:0.0:5", "P2=0.0:0.15:4"],
+                      over="actuators", chunk_cells=8, out=out)
+
+
+@pytest.mark.parametrize("change, words", [
+    ({"tol": 1e-7}, "the rank tolerance differs (the map was started with 1e-09)"),
+    ({"actuators": ["P1", "P2", "R3"]}, "the actuators differ (the map was started with P1, P2,"
+                                        " P3)"),
+])
+def test_a_resume_with_other_options_says_which(rps, tmp_path, change, words):
+    out = str(tmp_path / "m.npz")
+    interrupted(rps, out, axes=("P1=-0.12:0.0:5", "P2=0.0:0.15:4"))
+    with pytest.raises(UsageError) as info:
+        workspace_map(rps, ["P1=-0.12:0.0:5", "P2=0.0:0.15:4"], over="actuators",
+                      chunk_cells=8, out=out, **change)
+    assert words in str(info.value)
+    assert "model differs" not in str(info.value)
+
+
+def test_a_resume_by_another_version_is_refused(rps, tmp_path, monkeypatch):
+    import urdfscrew.maps.workspace as ws
+
+    out = str(tmp_path / "m.npz")
+    interrupted(rps, out)
+    real = ws.software_versions()
+    monkeypatch.setattr(ws, "software_versions", lambda: {**real, "urdfscrew": "99.0"})
+    with pytest.raises(UsageError, match="started by another version"):
+        workspace_map(rps, ["P1=-0.12:0.0:5", "P2=0.0:0.15:4"], over="actuators",
+                      chunk_cells=8, out=out)
+
+
+def test_the_fingerprint_follows_the_mechanism_only(rps):
+    from urdfscrew.formats.models import read_model_text, resolve_model
+    from urdfscrew.maps.workspace import mechanism_fingerprint
+
+    fp = mechanism_fingerprint(rps)
+    assert fp == mechanism_fingerprint(us.load("3rps"))  # another load of the same file
+    assert fp == mechanism_fingerprint(us.load("3rps", {"h": "0.35"}))  # the default, given
+    assert fp != mechanism_fingerprint(us.load("3rps", {"h": "0.45"}))
+    # A comment and a visual change no number of a map (Pinocchio's model holds neither):
+    # the same fingerprint; a moved joint does change it.
+    import xml.etree.ElementTree as ET
+
+    text = read_model_text(resolve_model("3rps"))
+    plain = mechanism_fingerprint(us.Mechanism.from_urdf_string(text, "3rps"))
+    root = ET.fromstring(text)
+    base = next(ln for ln in root.iter("link") if ln.get("name") == "base")
+    ET.SubElement(ET.SubElement(ET.SubElement(base, "visual"), "geometry"), "box",
+                  size="1 1 1")
+    root.append(ET.Comment("a note"))
+    decorated = us.Mechanism.from_urdf_string(ET.tostring(root, encoding="unicode"), "3rps")
+    assert mechanism_fingerprint(decorated) == plain
+    origin = next(j for j in root.iter("joint") if j.get("type") == "prismatic").find("origin")
+    origin.set("rpy", "0 0 0.001")
+    moved = us.Mechanism.from_urdf_string(ET.tostring(root, encoding="unicode"), "3rps")
+    assert mechanism_fingerprint(moved) != plain
+    # Assembling (which may mount a mechanism drawn open) does not change it.
+    rps.assemble()
+    assert mechanism_fingerprint(rps) == fp

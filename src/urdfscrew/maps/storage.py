@@ -9,17 +9,26 @@ point's full JSON), and ``meta_json`` (the map's definition and notes).
 
 While a map runs, every finished chunk is kept: in ``MAP.npz.partial/`` (one file per chunk,
 written atomically) or, for Zarr, in the store itself (each chunk of every array is one Zarr
-chunk, written by the worker that computed it, then marked in ``chunk_done``). Re-running the
-same map with the same output resumes: finished chunks are read back, not recomputed. A store
-that holds a different map is refused.
+chunk, written by the worker that computed it, then marked in ``chunk_done``). Each chunk is kept
+with the SHA-256 of its arrays (:func:`chunk_digest`). Re-running the same map with the same
+output resumes: finished chunks are read back, not recomputed; a chunk whose arrays are not all
+there, or not what was written (a file deleted, truncated or changed), is computed again.
+
+A store remembers the map's *definition* (a JSON object: what its numbers depend on, built by
+:func:`urdfscrew.maps.workspace.workspace_map`) and refuses to resume another map: one line
+saying what differs (:func:`differences`), e.g. the model, when the map was started with other
+xacro arguments or from an edited file.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import shutil
 import tempfile
+import zipfile
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -42,10 +51,94 @@ def open_store(path: str, definition: dict):
     raise UsageError(f"--out {path}: the output must end in .npz or .zarr")
 
 
-def _different(path: str, old: dict, new: dict) -> UsageError:
-    keys = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
-    return UsageError(f"{path} holds another map (its {', '.join(keys)} differ); remove it or"
-                      " choose another output to start a new map")
+#: Keys of a definition that explain a difference but are not compared: the model's name (the
+#: same file reached by another path is the same map) and its xacro arguments (two sets
+#: rendering the same mechanism give the same map). The mechanism itself is compared.
+HINT_KEYS = ("model", "xacro_args")
+#: Keys that follow from the mechanism: when it differs, they are not listed again.
+_DERIVED = ("nq", "drawn_q", "generic_constraint_order")
+_MISSING = object()
+
+
+def _axes_text(axes) -> str:
+    try:
+        return ", ".join(f"{a['name']}={a['lo']:.10g}:{a['hi']:.10g}:{a['n']}" for a in axes)
+    except (TypeError, KeyError, ValueError):
+        return "other axes"
+
+
+def _mechanism_phrase(old: Mapping, new: Mapping) -> str:
+    text = "the model differs from the one the map was started with"
+    if old.get("model") is not None and old.get("model") != new.get("model"):
+        return f"the model differs: the map was started with {old['model']}"
+    a, b = old.get("xacro_args"), new.get("xacro_args")
+    if isinstance(a, dict) and isinstance(b, dict):
+        names = sorted(k for k in {*a, *b} if a.get(k) != b.get(k))
+        if names:
+            return f"{text} (its xacro arguments {', '.join(names)} differ)"
+    return f"{text} (its file or the reader options changed)"
+
+
+#: The words for a differing key; ``{}`` is the store's value.
+_WORDS = {"over": "the kind of map (over) differs: it was started over {}",
+          "fixed": "the held values (fixed) differ from the ones the map was started with",
+          "actuators": "the actuators differ (the map was started with {})",
+          "tol": "the rank tolerance differs (the map was started with {})",
+          "chunk_cells": "the chunk size differs (the map was started with {} cells per chunk)",
+          "generic_constraint_order": "the generic platform constraint order differs (the map"
+                                      " was started with {})",
+          "nq": "the drawn configuration differs from the one the map was started with",
+          "drawn_q": "the drawn configuration differs from the one the map was started with"}
+
+
+def _phrase(key: str, old: Mapping, new: Mapping) -> str:
+    """The words for one differing key (``old``: the store's definition)."""
+    if key == "mechanism":
+        return _mechanism_phrase(old, new)
+    was = old.get(key)
+    if key == "axes":
+        return f"the axes differ (the map was started with {_axes_text(was)})"
+    if key == "software":
+        versions = ", ".join(f"{k} {v}" for k, v in was.items()) if isinstance(was, dict) else ""
+        return f"the map was started by another version ({versions or 'unknown'})"
+    if key in _WORDS:
+        shown = ", ".join(map(str, was)) if isinstance(was, list) else was
+        return _WORDS[key].format("none" if shown in ("", None) else shown)
+    return f"its {key} differs"
+
+
+def differences(old: Mapping, new: Mapping) -> list[str]:
+    """What differs between the definition a store holds (``old``) and a new one, in words.
+
+    Keys in :data:`HINT_KEYS` are not compared; when the mechanism differs, the keys that
+    follow from it are not listed again. Empty when the two define the same map.
+    """
+    keys = [k for k in dict.fromkeys([*old, *new])
+            if k not in HINT_KEYS and old.get(k, _MISSING) != new.get(k, _MISSING)]
+    if "software" in keys and "software" not in old:  # a store of an earlier urdfscrew
+        return ["the map was started by an earlier urdfscrew, which did not record what its"
+                " numbers depend on"]
+    if "mechanism" in keys:
+        keys = [k for k in keys if k not in _DERIVED]
+    return list(dict.fromkeys(_phrase(k, old, new) for k in keys))
+
+
+def _refuse(path: str, old: Mapping, new: Mapping) -> None:
+    """Raise the one-line refusal of a store holding another map, if it does."""
+    why = differences(old, new)
+    if why:
+        raise UsageError(f"{path} holds another map: {'; '.join(why)}; remove it or choose"
+                         " another output to start a new map")
+
+
+def chunk_digest(arrays: Mapping[str, np.ndarray]) -> str:
+    """The SHA-256 (hex) of a chunk's arrays: names, dtypes, shapes and bytes, by name."""
+    h = hashlib.sha256()
+    for name in sorted(arrays):
+        a = np.ascontiguousarray(arrays[name])
+        h.update(f"{name}:{a.dtype.str}:{a.shape};".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
 
 
 def _block(grid: Grid, chunk_cells: int, k: int) -> tuple[slice, ...]:
@@ -70,8 +163,7 @@ class NpzStore:
             except (OSError, KeyError, ValueError):
                 raise UsageError(f"{path} exists and is not a map; remove it or choose another"
                                  " output") from None
-            if old != definition:
-                raise _different(path, old, definition)
+            _refuse(path, old, definition)
             self.complete = True
             return
         try:
@@ -79,34 +171,42 @@ class NpzStore:
             if os.path.isfile(spec):
                 with open(spec, encoding="utf-8") as fh:
                     old = json.load(fh)
-                if old != definition:
-                    raise _different(self.partial, old, definition)
+                _refuse(self.partial, old, definition)
             else:
                 _atomic_text(spec, json.dumps(definition))
         except OSError as exc:
             raise UsageError(f"--out {path}: cannot write there: {exc.strerror}") from None
 
     def done_chunks(self, n_chunks: int) -> set[int]:
-        """The chunks already finished."""
+        """The chunks kept as finished (:meth:`read_chunk` checks that each is whole)."""
         if self.complete:
             return set(range(n_chunks))
         return {k for k in range(n_chunks)
                 if os.path.isfile(os.path.join(self.partial, f"chunk_{k}.npz"))}
 
     def write_chunk(self, grid: Grid, chunk_cells: int, res) -> None:
-        """Keep chunk ``res.k`` (a :class:`~urdfscrew.maps.cells.ChunkResult`)."""
+        """Keep chunk ``res.k`` (a :class:`~urdfscrew.maps.cells.ChunkResult`) with its digest."""
         target = os.path.join(self.partial, f"chunk_{res.k}.npz")
         fd, tmp = tempfile.mkstemp(dir=self.partial, suffix=".tmp.npz")
         os.close(fd)
-        np.savez(tmp, messages_json=json.dumps(res.messages), **res.arrays)
+        np.savez(tmp, messages_json=json.dumps(res.messages), digest=chunk_digest(res.arrays),
+                 **res.arrays)
         os.replace(tmp, target)
 
-    def read_chunk(self, k: int) -> tuple[dict[str, np.ndarray], dict[int, str]]:
-        """A finished chunk's arrays and messages."""
-        with np.load(os.path.join(self.partial, f"chunk_{k}.npz")) as data:
-            arrays = {key: data[key] for key in (*ARRAYS, "q")}
-            msgs = {int(r): m for r, m in json.loads(str(data["messages_json"])).items()}
-        return arrays, msgs
+    def read_chunk(self, k: int) -> tuple[dict[str, np.ndarray], dict[int, str]] | None:
+        """A finished chunk's arrays and messages; None when the chunk is not whole.
+
+        Not whole: its file cannot be read (truncated, not a zip), an array or the messages
+        are missing, or the arrays are not the ones written (their digest differs).
+        """
+        try:
+            with np.load(os.path.join(self.partial, f"chunk_{k}.npz")) as data:
+                arrays = {key: data[key] for key in (*ARRAYS, "q")}
+                msgs = {int(r): m for r, m in json.loads(str(data["messages_json"])).items()}
+                digest = str(data["digest"])
+        except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
+            return None
+        return (arrays, msgs) if chunk_digest(arrays) == digest else None
 
     def read_complete(self) -> dict[str, np.ndarray]:
         """The arrays of a complete map file."""
@@ -144,8 +244,8 @@ class ZarrStore:
         old = root.attrs.get("definition")
         if old is None:
             self._create(root, definition)
-        elif old != definition:
-            raise _different(path, old, definition)
+        else:
+            _refuse(path, old, definition)
 
     def _create(self, root, definition: dict) -> None:
         grid = Grid(tuple(_axes(definition)))
@@ -173,33 +273,54 @@ class ZarrStore:
         return zarr.open_group(self.path, mode=mode)
 
     def done_chunks(self, n_chunks: int) -> set[int]:
-        """The chunks already finished."""
-        done = np.asarray(self._root()["chunk_done"][:])
-        return {int(k) for k in np.nonzero(done)[0]}
+        """The chunks marked finished (:meth:`read_chunk` checks that each is whole)."""
+        done = self._root()["chunk_done"]
+        try:
+            flags = np.asarray(done[:])
+        except Exception:  # a damaged flag chunk (the codec's error): read them one by one
+            flags = np.zeros(n_chunks, np.int8)
+            for k in range(n_chunks):
+                try:
+                    flags[k] = done[k]
+                except Exception:
+                    continue
+        return {int(k) for k in np.nonzero(flags)[0]}
 
     def write_chunk(self, grid: Grid, chunk_cells: int, res) -> None:
-        """Write chunk ``res.k`` into its own Zarr chunks, then mark it done.
+        """Write chunk ``res.k`` into its own Zarr chunks and its digest, then mark it done.
 
-        Its messages go to its own group (``messages/chunk_<k>``): no file is shared with
-        another chunk, so workers never race.
+        Its messages and digest go to its own group (``messages/chunk_<k>``): no file is shared
+        with another chunk, so workers never race.
         """
         root = self._root()
         block = _block(grid, chunk_cells, res.k)
+        stored = {}
         for name in (*ARRAYS, "q"):
-            root[name][block] = res.arrays[name]
+            stored[name] = np.asarray(res.arrays[name], dtype=root[name].dtype)
+            root[name][block] = stored[name]
         grp = root.create_group(f"messages/chunk_{res.k}", overwrite=True)
-        grp.attrs["messages"] = {str(r): m for r, m in res.messages.items()}
+        grp.attrs.update({"messages": {str(r): m for r, m in res.messages.items()},
+                          "digest": chunk_digest(stored)})
         root["chunk_done"][res.k] = 1
 
-    def read_chunk(self, k: int) -> tuple[dict[str, np.ndarray], dict[int, str]]:
-        """A finished chunk's arrays and messages."""
-        root = self._root()
+    def read_chunk(self, k: int) -> tuple[dict[str, np.ndarray], dict[int, str]] | None:
+        """A finished chunk's arrays and messages; None when the chunk is not whole.
+
+        Not whole: a Zarr chunk of one of its arrays is missing (it would read as the fill
+        value: unreachable cells) or cannot be decoded (truncated), its messages are missing,
+        or the arrays are not the ones written (their digest differs).
+        """
         d = self.definition
         block = _block(Grid(tuple(_axes(d))), int(d["chunk_cells"]), k)
-        arrays = {name: np.asarray(root[name][block]) for name in (*ARRAYS, "q")}
-        key = f"messages/chunk_{k}"
-        msgs = root[key].attrs.get("messages", {}) if key in root else {}
-        return arrays, {int(r): m for r, m in msgs.items()}
+        try:
+            root = self._root()
+            arrays = {name: np.asarray(root[name][block]) for name in (*ARRAYS, "q")}
+            attrs = root[f"messages/chunk_{k}"].attrs
+            msgs, digest = attrs["messages"], attrs["digest"]
+            msgs = {int(r): m for r, m in msgs.items()}
+        except Exception:  # zarr and its codecs raise many kinds for a damaged chunk
+            return None
+        return (arrays, msgs) if chunk_digest(arrays) == digest else None
 
     def arrays(self) -> dict:
         """The map's arrays as Zarr arrays (read lazily)."""

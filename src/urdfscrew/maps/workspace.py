@@ -15,10 +15,17 @@ Grids of the three kinds (``over``):
 - ``"q"``: axes named by 1-coordinate joints or ``q<i>`` (the loops are closed nearest).
 
 Coordinates not on an axis are held at ``fixed`` values, else at the drawn configuration's.
+
+A map kept in an output remembers its definition (:func:`map_definition`: everything its
+numbers depend on, the mechanism by its :func:`mechanism_fingerprint`); a re-run resumes it
+only when the definition is the same (:mod:`urdfscrew.maps.storage`).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
+import json
 import math
 from collections.abc import Callable, Mapping, Sequence
 
@@ -120,14 +127,56 @@ def make_job(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose",
                   generic, int(chunk_cells))
 
 
-def _definition(job: MapJob, fixed: Mapping[str, float]) -> dict:
+def mechanism_fingerprint(mech: Mechanism) -> str:
+    """The SHA-256 (hex) of what a map's numbers depend on in ``mech``.
+
+    Hashed: the Pinocchio model in Pinocchio's own serialisation (every joint, placement, axis,
+    limit, inertia and frame: what the file, its xacro arguments and the reader options made
+    of it), the loop joints, base, platform, mimic joints and default actuators, and the
+    configuration the file draws. What the model does not hold (visuals, collisions,
+    comments) does not change it; neither does assembling or mounting ``mech``.
+    """
+    desc = mech.description
+    rest = {"loop_joints": [dataclasses.asdict(lj) for lj in mech.loop_joints],
+            "base": mech.base, "platform": mech.platform, "actuators": list(mech.actuators),
+            "mimic": {k: list(v) for k, v in sorted(mech.mimic.items())},
+            "drawn": None if desc is None else [desc.drawn_q, desc.drawn_assembled]}
+    h = hashlib.sha256(mech.model.saveToString().encode())
+    h.update(json.dumps(rest, sort_keys=True,
+                        default=lambda v: np.asarray(v, dtype=float).tolist()).encode())
+    return h.hexdigest()
+
+
+def software_versions() -> dict[str, str]:
+    """The versions of urdfscrew and Pinocchio (a map's numbers depend on both)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    import pinocchio as pin
+
+    try:
+        ours = version("urdfscrew")
+    except PackageNotFoundError:  # run from a source tree that is not installed
+        ours = "unknown"
+    return {"urdfscrew": ours, "pinocchio": str(pin.__version__)}
+
+
+def map_definition(job: MapJob, fixed: Mapping[str, float]) -> dict:
+    """What the numbers of the map ``job`` depend on, as JSON-ready data (kept in its store).
+
+    The mechanism (:func:`mechanism_fingerprint`; its name and xacro arguments are kept to
+    explain a difference), the kind, axes, held values, actuators, tolerance, chunk size,
+    drawn configuration, generic order and the software versions (:func:`software_versions`).
+    """
     g = job.generic.generic_constraint_order
-    return {"model": job.mech.name, "over": job.over,
+    desc = job.mech.description
+    return {"model": job.mech.name, "mechanism": mechanism_fingerprint(job.mech),
+            "xacro_args": dict(desc.args) if desc is not None else {}, "over": job.over,
             "axes": [a.to_dict() for a in job.grid.axes],
             "fixed": {k: float(v) for k, v in sorted(fixed.items())},
             "actuators": list(job.actuators), "tol": job.tol, "chunk_cells": job.chunk_cells,
             "nq": int(job.mech.model.nq), "drawn_q": [float(x) for x in job.drawn_q],
-            "generic_constraint_order": None if g is None else int(g)}
+            "generic_constraint_order": None if g is None else int(g),
+            "software": software_versions()}
 
 
 def _line_series(arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -214,7 +263,7 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
     fixed = dict(fixed or {})
     job = make_job(mech, axes, over, fixed, actuators, tol, generic_constraint_order, start,
                    chunk_cells)
-    definition = _definition(job, fixed)
+    definition = map_definition(job, fixed)
     store = open_store(out, definition) if out else None
     grid = job.grid
     blocks = grid.chunks(job.chunk_cells)
@@ -239,12 +288,17 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
         if progress:
             progress(n_done, grid.size)
 
+    damaged = 0
     for k in sorted(done):
         if complete:
             place(k, None, {})
             continue
-        arr, msgs = store.read_chunk(k)
-        place(k, None if zarr_store else arr, msgs)
+        got = store.read_chunk(k)
+        if got is None:  # not whole (an array missing, truncated or changed): computed again
+            done.discard(k)
+            damaged += 1
+            continue
+        place(k, None if zarr_store else got[0], got[1])
     tasks = [("chunk", k, store) for k in range(len(blocks)) if k not in done]
     for i, res in run_tasks(job, tasks, workers, executor):
         place(tasks[i][1], res.arrays, res.messages)
@@ -266,6 +320,9 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
     unreachable = {r: (int(np.sum(reason == r)), messages.get(r, ""))
                    for r in range(1, len(REASONS)) if np.any(reason == r)}
     note_out = _summarise_notes(notes)
+    if damaged:
+        note_out.insert(0, f"{damaged} chunk(s) kept in {out} were not whole (an array"
+                        " missing, truncated or changed) and were computed again")
     if not np.asarray(arrays["reachable"][...]).any():
         note_out.insert(0, "no cell could be assembled (is the grid reachable from the drawn"
                         " configuration?)")
@@ -293,4 +350,5 @@ def _summarise_notes(notes: Sequence[str]) -> list[str]:
     return [n if c == 1 else f"{n} ({c} times)" for n, c in counts.items()]
 
 
-__all__ = ["INT_SERIES", "OVER", "MapResult", "make_job", "workspace_map"]
+__all__ = ["INT_SERIES", "OVER", "MapResult", "make_job", "map_definition",
+           "mechanism_fingerprint", "software_versions", "workspace_map"]
