@@ -10,6 +10,7 @@ translation: a couple). The 3-UPU limbs each exert one constraint couple (Exampl
 import json
 import subprocess
 import sys
+from html.parser import HTMLParser
 
 import numpy as np
 import pytest
@@ -135,16 +136,46 @@ def test_finite_pitch_screws_are_labelled_with_their_pitch():
     assert traces[i]["text"] == ["h=0.25"]
 
 
+class PageParts(HTMLParser):
+    """The tags of a page (script bodies are not parsed: plotly.js may spell anything)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.tags: list[tuple[str, dict[str, str | None]]] = []
+        self.scripts: list[tuple[dict[str, str | None], str]] = []
+
+        self.in_script = False
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append((tag, dict(attrs)))
+        if tag == "script":
+            self.scripts.append((dict(attrs), ""))
+            self.in_script = True
+
+    def handle_endtag(self, tag):
+        if tag == "script":
+            self.in_script = False
+
+    def handle_data(self, data):
+        if self.in_script:
+            attrs, body = self.scripts[-1]
+            self.scripts[-1] = (attrs, body + data)
+
+
 def test_html_is_self_contained(tmp_path, rps_view):
     _, fig = rps_view
     out = tmp_path / "v.html"
     write_html(fig, str(out))
-    text = out.read_text(encoding="utf-8")
-    assert "<script src" not in text and "<link" not in text
-    assert "Plotly.newPlot" in text
-    data = text.split('<script type="application/json" id="urdfscrew-figure">')[1]
-    data = json.loads(data.split("</script>")[0])
-    assert len(data["data"]) == len(fig.data)
+    page = PageParts()
+    page.feed(out.read_text(encoding="utf-8"))
+    # No element of the page loads anything: no script src, no link, no src/href anywhere.
+    for tag, attrs in page.tags:
+        assert tag != "link" and "src" not in attrs and "href" not in attrs, (tag, attrs)
+    # Our figure data, then plotly.js, then our own script that draws the figure.
+    data = [body for attrs, body in page.scripts if attrs.get("id") == "urdfscrew-figure"]
+    assert len(data) == 1 and len(json.loads(data[0])["data"]) == len(fig.data)
+    ours = [body for attrs, body in page.scripts if "window.urdfscrewReady" in body]
+    assert len(ours) == 1 and "Plotly.newPlot" in ours[0]
     with pytest.raises(us.UsageError, match=r"\.html"):
         write_html(fig, str(tmp_path / "v.png"))
     assert to_html(fig).startswith("<!DOCTYPE html>")
@@ -174,8 +205,8 @@ def test_sweep_view_has_one_frame_per_sample_and_the_events(rpr_sweep):
     index_axes = [t.yaxis for t in fig.data if t.meta and t.meta.get("part") == "index"]
     assert len(index_axes) == len(set(index_axes)) == 3
     # The current-t marker moves with the frame.
-    marker = [f.data[-1].x for f in fig.frames]
-    assert marker[0] == (0.0, 0.0) and marker[-1] == (1.0, 1.0)
+    marker = [list(f.data[-1].x) for f in fig.frames]  # (plotly may hold a tuple or a list)
+    assert marker[0] == [0.0, 0.0] and marker[-1] == [1.0, 1.0]
 
 
 def test_view_of_a_sweep_of_another_model_is_refused(rpr_sweep):

@@ -1,8 +1,11 @@
 """The view's HTML in a real browser: headless Chromium (Debian's ``chromium``) via Playwright.
 
-Checks: the page loads with no console error and no network request; the traces the page
-holds (read from its own ``gd.data``) are the expected ones, counted per system and kind; the
-slider moves the mechanism; clicking an event jumps to its sample; a screenshot is not blank.
+Checks: the page loads with no uncaught error, no console error from our own script and no
+network request; the traces the page holds (read from its own ``gd.data``) are the expected
+ones, counted per system and kind; the slider's steps move the mechanism; clicking an event
+jumps to its sample; a screenshot is not blank. Only plotly's public API is used (``gd.data``,
+``gd.layout``, ``Plotly.animate``), never plotly.js internals, and what plotly.js itself logs
+to the console is its business (a release may warn about anything).
 Skipped when Chromium or Playwright is missing (``.ci/run`` installs Chromium, so CI runs it).
 """
 
@@ -11,6 +14,7 @@ from __future__ import annotations
 import io
 import os
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -54,11 +58,33 @@ def browser():
         b.close()
 
 
+def plotly_lines(path) -> range:
+    """The lines of the page at ``path`` that hold the embedded plotly.js (0-based)."""
+    from plotly.offline import get_plotlyjs
+
+    text = Path(path).read_text(encoding="utf-8")
+    start = text.index(get_plotlyjs())
+    first = text.count("\n", 0, start)
+    return range(first, first + get_plotlyjs().count("\n") + 1)
+
+
 def open_page(browser, path):
-    """Open ``path``; returns the page, its console errors and its non-file requests."""
+    """Open ``path``; returns the page, its errors and its non-file requests.
+
+    Errors: every uncaught exception, and every console error that plotly.js did not log
+    (ours, the browser's): plotly.js's own console messages are not our contract.
+    """
     page = browser.new_page(viewport={"width": 1400, "height": 950})
     errors, requests = [], []
-    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    theirs = plotly_lines(path)
+
+    def console(m):
+        loc = m.location or {}
+        line = loc.get("lineNumber", loc.get("line"))
+        if m.type == "error" and not (line is not None and line in theirs):
+            errors.append(m.text)
+
+    page.on("console", console)
     page.on("pageerror", lambda e: errors.append(str(e)))
     page.on("request", lambda r: requests.append(r.url)
             if not r.url.startswith(("file://", "data:", "blob:")) else None)
@@ -144,19 +170,26 @@ PLATFORM_JS = """() => {
 def test_sweep_page_loads_clean(rpr_page):
     fig, page, errors, requests = rpr_page
     assert errors == [] and requests == []
-    n_frames = page.evaluate(
-        "() => document.getElementById('urdfscrew-view')._transitionData._frames.length")
-    assert n_frames == 9
+    steps = page.evaluate(
+        "() => document.getElementById('urdfscrew-view').layout.sliders[0].steps.length")
+    assert steps == page.evaluate("() => window.urdfscrewFrames") == len(fig.frames) == 9
     assert not_blank(page.screenshot())
 
 
+LAST_STEP_JS = """() => {
+  const gd = document.getElementById("urdfscrew-view");
+  const steps = gd.layout.sliders[0].steps;
+  const last = steps[steps.length - 1];
+  return Plotly[last.method](gd, ...last.args);
+}"""
+
+
 def test_slider_moves_the_mechanism(rpr_page):
+    # What the slider runs at its last step (a step is a Plotly method with its arguments),
+    # through plotly's public API; where the slider is drawn is plotly.js's business.
     fig, page, _, _ = rpr_page
     before = page.evaluate(PLATFORM_JS)
-    rail = page.locator(".slider-rail-rect").first.bounding_box()
-    page.mouse.click(rail["x"] + rail["width"] - 2, rail["y"] + rail["height"] / 2)
-    page.wait_for_function("() => document.getElementById('urdfscrew-view')"
-                           ".layout.sliders[0].active === 8", timeout=10000)
+    page.evaluate(LAST_STEP_JS)
     page.wait_for_timeout(300)
     after = page.evaluate(PLATFORM_JS)
     assert after["t"] == [1.0, 1.0] and before["t"] == [0.0, 0.0]

@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from matplotlib.collections import QuadMesh
+from matplotlib.colors import LogNorm
 
 import urdfscrew as us
 from urdfscrew.errors import UsageError
@@ -21,10 +23,12 @@ def test_heatmap_draws_the_boundary_points(rps_map, tmp_path):
     assert "6 boundary points drawn" in fig.urdfscrew.legend
     ax = fig.axes[0]
     assert ax.get_xlabel() == "P1" and ax.get_ylabel() == "P2"
-    mesh = ax.collections[0]
+    meshes = [c for c in ax.collections if isinstance(c, QuadMesh)]  # the heatmap
+    assert len(meshes) == 1
+    mesh = meshes[0]
     data = mesh.get_array()
     assert np.ma.count_masked(data) == int((~rps_map.reachable).sum())  # grey cells
-    assert mesh.norm.__class__.__name__ == "LogNorm"
+    assert isinstance(mesh.norm, LogNorm)
     save_figure(fig, str(tmp_path / "m.png"))
     assert (tmp_path / "m.png").stat().st_size > 1000
 

@@ -250,8 +250,9 @@ screw's middle for its words and Plücker coordinates (ray coordinates, directio
   var fig = JSON.parse(document.getElementById("urdfscrew-figure").textContent);
   window.urdfscrewTimes.parsed = performance.now();
   var gd = document.getElementById("{div}");
+  var added = {{}};  // the names of the frames Plotly.addFrames has taken (none before)
   function jump(k) {{
-    if (!gd._transitionData || !gd._transitionData._frameHash[String(k)]) return;
+    if (!added[String(k)]) return;
     Plotly.animate(gd, [String(k)], {{mode: "immediate", frame: {{duration: 0, redraw: true}},
                                      transition: {{duration: 0}}}});
     if (gd.layout.sliders && gd.layout.sliders.length)
@@ -262,6 +263,8 @@ screw's middle for its words and Plücker coordinates (ray coordinates, directio
     .then(function() {{ window.urdfscrewTimes.plotted = performance.now();
                         return fig.frames ? Plotly.addFrames(gd, fig.frames) : null; }})
     .then(function() {{
+      (fig.frames || []).forEach(function(f) {{ added[String(f.name)] = true; }});
+      window.urdfscrewFrames = Object.keys(added).length;
       gd.on("plotly_click", function(ev) {{
         var p = ev.points && ev.points[0];
         if (!p || !p.data.meta) return;
