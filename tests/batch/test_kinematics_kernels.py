@@ -163,7 +163,11 @@ def test_orthonormal_rows_of_a_spherical_joint():
                                np.einsum("nki,nkj->nij", vt, vt), atol=1e-13)
     if kk.available():
         got = kk.orthonormalise(rows, np.array([0]), np.array([3]))
-        np.testing.assert_allclose(got, q, rtol=0, atol=1e-15)
+        # The same Gram-Schmidt, summed in another order (NumPy's einsum, numba's loops; a
+        # numba/LLVM release may vectorise differently): a few ulps of the unit rows, grown by
+        # the Gram matrix's condition number 1 + |m|², not bit equality.
+        tol = 1e-14 * (1.0 + n2)[:, None, None]
+        assert np.all(np.abs(got - q) <= tol), np.max(np.abs(got - q) / tol)
 
 
 def test_small_batches_and_a_missing_compiler_use_numpy(backend, monkeypatch):

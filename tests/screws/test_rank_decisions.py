@@ -205,15 +205,21 @@ def test_compiled_svd_of_degenerate_matrices_in_one_block():
     a[2] = np.diag([1.0, 2.0, 3.0]) @ np.eye(6)[:3]
     a[3:] = np.random.default_rng(3).normal(size=(37, 3, 6))
     u, s, vt = small_svd.svd(a, True, True)
-    np.testing.assert_allclose(s[0], [np.sqrt(2.0), 0.0, 0.0], atol=1e-15)
-    np.testing.assert_allclose(s[1], [0.0, 0.0, 0.0], atol=0)
-    np.testing.assert_allclose(s[2], [3.0, 2.0, 1.0], rtol=1e-15)
-    np.testing.assert_allclose(np.abs(vt[2, :3]), np.eye(6)[[2, 1, 0]], atol=1e-15)
-    np.testing.assert_allclose(np.abs(vt[2, 3:]) @ np.eye(6)[:3].T, 0.0, atol=1e-15)
+    # The kernel is compiled with fastmath reassoc/contract: LLVM may reorder and fuse its sums
+    # differently in another release, so the hand values hold to a few ulps of each matrix's
+    # scale (1e-14 × its largest singular value; vectors are unit), not to the last bit.
+    np.testing.assert_allclose(s[0], [np.sqrt(2.0), 0.0, 0.0], atol=1e-14 * np.sqrt(2.0))
+    np.testing.assert_allclose(s[1], [0.0, 0.0, 0.0], atol=0)  # zeros stay exact zeros
+    np.testing.assert_allclose(s[2], [3.0, 2.0, 1.0], rtol=0, atol=1e-14 * 3.0)
+    np.testing.assert_allclose(np.abs(vt[2, :3]), np.eye(6)[[2, 1, 0]], atol=1e-14)
+    np.testing.assert_allclose(np.abs(vt[2, 3:]) @ np.eye(6)[:3].T, 0.0, atol=1e-14)
     np.testing.assert_allclose(np.einsum("nij,nkj->nik", vt, vt),
                                np.broadcast_to(np.eye(6), (40, 6, 6)), atol=1e-14)
-    np.testing.assert_allclose(s[3:], np.linalg.svd(a[3:], compute_uv=False), atol=1e-14)
-    np.testing.assert_allclose(np.einsum("nij,nj,njk->nik", u, s, vt[:, :3]), a, atol=1e-14)
+    scale = float(s.max())
+    np.testing.assert_allclose(s[3:], np.linalg.svd(a[3:], compute_uv=False),
+                               atol=1e-14 * scale)
+    np.testing.assert_allclose(np.einsum("nij,nj,njk->nik", u, s, vt[:, :3]), a,
+                               atol=1e-14 * scale)
 
 
 @needs_numba
