@@ -5,8 +5,13 @@ import pytest
 
 import urdfscrew as us
 from urdfscrew.batch.plan import BatchPlan, analyse_batch
+from urdfscrew.formats.models import SERIAL_ROBOTS, example_robot_data_robots
 
 MODELS = ["3rps", "3upu", "rdelta", "3rrr", "3rpr", "6ups", "ur5"]
+needs_erd = pytest.mark.skipif(example_robot_data_robots() is None,
+                               reason="example-robot-data is not installed")
+#: MODELS, the example-robot-data robots skipped when it is not installed.
+PARAMS = [pytest.param(n, marks=needs_erd) if n in SERIAL_ROBOTS else n for n in MODELS]
 
 
 def random_configurations(mech, n, seed):
@@ -23,7 +28,7 @@ def random_configurations(mech, n, seed):
     return np.array(out)
 
 
-@pytest.mark.parametrize("name", MODELS)
+@pytest.mark.parametrize("name", PARAMS)
 def test_batched_equals_per_configuration(name):
     mech = us.load(name)
     qs = random_configurations(mech, 5, seed=MODELS.index(name))

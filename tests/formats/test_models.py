@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import importlib.metadata
+import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -38,6 +40,20 @@ def test_bundled_models_dir_holds_the_macros_and_the_models():
     for name in README_MODELS:
         assert (root / name / f"{name}.urdf.xacro").is_file()
         assert (root / name / "README.md").is_file()
+
+
+def test_installed_example_robot_data_is_found():
+    # The canary of every needs_erd test: they skip when example_robot_data_robots() is None.
+    # If the distribution is installed but a release moved its files (or renamed it) so that
+    # its robots folder is no longer found, this fails instead of ~20 tests skipping quietly.
+    installed = {re.sub(r"[-_.]+", "-", d.metadata["Name"] or "").lower()
+                 for d in importlib.metadata.distributions()}
+    if "example-robot-data" not in installed:
+        pytest.skip("example-robot-data is not installed")
+    robots = example_robot_data_robots()
+    assert robots is not None and robots.is_dir()
+    for r in SERIAL_ROBOTS.values():
+        assert (robots / r.path).is_file(), r.path
 
 
 @needs_erd

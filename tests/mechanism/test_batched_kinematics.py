@@ -6,14 +6,18 @@ import pytest
 
 import urdfscrew as us
 from urdfscrew.batch.plan import BatchPlan
-from urdfscrew.formats.models import bundled_model_names
+from urdfscrew.formats.models import SERIAL_ROBOTS, bundled_model_names, example_robot_data_robots
 from urdfscrew.mechanism.batched_kinematics import BatchedKinematics
 from urdfscrew.mechanism.pinocchio_adapter import twists_from_jacobian
 
 MODELS = [*bundled_model_names(), "ur5"]
+needs_erd = pytest.mark.skipif(example_robot_data_robots() is None,
+                               reason="example-robot-data is not installed")
+#: MODELS, the example-robot-data robots skipped when it is not installed.
+PARAMS = [pytest.param(n, marks=needs_erd) if n in SERIAL_ROBOTS else n for n in MODELS]
 
 
-@pytest.mark.parametrize("name", MODELS)
+@pytest.mark.parametrize("name", PARAMS)
 def test_placements_and_joint_screws_match_pinocchio(name):
     mech = us.load(name)
     model, data = mech.model, mech.data
