@@ -7,7 +7,7 @@ For each model (bundled 3-RPS and 6-UPS) and each N, on the same configurations:
 3. a naive baseline written plainly here: per configuration, Pinocchio
    ``computeJointJacobians``, then per limb ``scipy.linalg.null_space`` of the limb's screw
    matrix (with the reciprocal swap), stack, ``null_space`` again, ``numpy.linalg.matrix_rank``
-   for the counts.
+   for the counts (every rank cut explicit: ``RCOND``).
 
 It prints each throughput, the ratios (1)/(3) and (2)/(3), the peak resident memory, and checks
 that (1) and (3) agree on every configuration (DOF, translations, platform constraint order).
@@ -63,6 +63,12 @@ def actuator_path(mech, n: int, amplitude: float = 0.03) -> us.Path:
 
 
 # -- the naive baseline, written as a careful user would, without thinking of speed ----------
+#: The baseline's rank cut: singular values below RCOND × the largest are zero, in both null
+#: spaces, as in its matrix_rank calls (1e-9); given explicitly, since scipy's default
+#: (max(M, N) × machine epsilon) is scipy's to change.
+RCOND = 1e-9
+
+
 def naive_limb_screws(mech, data, limb):
     """The limb's joint screws (ray coordinates) from Pinocchio, one row per joint freedom."""
     model = mech.model
@@ -96,12 +102,13 @@ def naive_analysis(mech, q):
     for limb in mech.limbs:
         screws = naive_limb_screws(mech, data, limb)
         swapped = np.hstack([screws[:, 3:], screws[:, :3]])
-        constraints.append(scipy.linalg.null_space(swapped).T)  # wrenches reciprocal to the limb
+        # wrenches reciprocal to the limb
+        constraints.append(scipy.linalg.null_space(swapped, rcond=RCOND).T)
     stacked = np.vstack(constraints)
     if stacked.shape[0] == 0:  # no constraint at all (e.g. 6-UPS): every twist is allowed
         return 6, 3, 0
     order = np.linalg.matrix_rank(stacked, tol=1e-9 * max(1.0, np.abs(stacked).max()))
-    motion = scipy.linalg.null_space(np.hstack([stacked[:, 3:], stacked[:, :3]])).T
+    motion = scipy.linalg.null_space(np.hstack([stacked[:, 3:], stacked[:, :3]]), rcond=RCOND).T
     rot = np.linalg.matrix_rank(motion[:, :3], tol=1e-9) if motion.size else 0
     return motion.shape[0], motion.shape[0] - rot, order
 
