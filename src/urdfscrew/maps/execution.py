@@ -16,6 +16,7 @@ so the order of completion never matters.
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Iterator, Sequence
 
 from ..errors import UsageError
@@ -123,7 +124,14 @@ def _on_executor(job, tasks: Sequence[tuple], executor) -> Iterator[tuple[int, o
 
 
 def _is_dask(executor) -> bool:
-    return type(executor).__module__.startswith("distributed")
+    """True for a ``distributed.Client`` (or a subclass of it), by isinstance.
+
+    A client exists only once ``distributed`` is imported, so an executor is not one when it
+    is not: no import of Dask for a ``concurrent.futures`` executor.
+    """
+    distributed = sys.modules.get("distributed")
+    client = getattr(distributed, "Client", None)
+    return isinstance(client, type) and isinstance(executor, client)
 
 
 def dask_client(address: str | None, workers: int):
@@ -142,8 +150,9 @@ def dask_client(address: str | None, workers: int):
     if address:
         try:
             return Client(address, timeout=CONNECT_TIMEOUT)
-        except (OSError, TimeoutError, ValueError) as exc:
-            reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        except Exception as exc:  # which type distributed raises is distributed's choice
+            reason = next((ln.strip() for ln in str(exc).splitlines() if ln.strip()),
+                          type(exc).__name__)
             raise UsageError(f"--dask {address}: cannot reach a Dask scheduler there within"
                              f" {CONNECT_TIMEOUT} ({reason}); give tcp://HOST:PORT of a"
                              " running scheduler, or no address for a local cluster") from None
