@@ -622,7 +622,7 @@ def gen_paths() -> Iterator[Case]:
                (("afile.urdf", ok),), _lib_load("afile.urdf/model.urdf"))
     if os.geteuid() != 0:
         yield Case("path/unreadable", "path", ("analyse", "{dir}/secret.urdf"), 1,
-                   ("{dir}/secret.urdf", "cannot read the file: Permission denied"),
+                   ("{dir}/secret.urdf", "cannot read the file"),  # then the OS's words
                    (("secret.urdf", ok),), _lib_load("secret.urdf"), chmod="secret.urdf")
     yield Case("path/empty-name", "path", ("analyse", ""), 1,
                ("empty model name", "bundled model"), (), _lib_load(""))
@@ -665,13 +665,14 @@ def gen_flags() -> Iterator[Case]:
     def flag(cid, argv, code, names, lib=None, same=True):
         return Case(f"flags/{cid}", "flags", tuple(argv), code, tuple(names), (), lib, same)
 
-    # wrong types (argparse)
+    # wrong types (argparse). What argparse and the OS say is theirs (a Python release may
+    # reword it): these cases look for our prefix, exit 2, one line and the option at fault.
     for opt, vals in [("--q", ["abc"]), ("--pose", ["0", "0", "x", "0", "0", "0"]),
                       ("--actuator-values", ["0.1", "one", "0.1"]), ("--tol", ["abc"])]:
-        yield flag(f"type{opt}", [A, "3rps", opt, *vals], 2, [f"argument {opt}", "invalid"])
+        yield flag(f"type{opt}", [A, "3rps", opt, *vals], 2, [opt])
     for tol in ["0", "1", "-0.5", "nan", "inf"]:
         yield flag(f"tol-{tol}", [A, "3rps", "--tol", tol], 2,
-                   ["argument --tol", "must be a number in (0, 1)"],
+                   ["--tol", "must be a number in (0, 1)"],
                    _mech_call(lambda us, m, t=tol: us.analyse(m, tol=float(t))), same=False)
     # configuration of the wrong length
     for n in [1, nq - 1, nq + 1, 3 * nq]:
@@ -689,9 +690,9 @@ def gen_flags() -> Iterator[Case]:
     # "-1e-9" is read as a (negative) number, outside (0, 1); "-inf" is no number, so
     # argparse takes it for an option: still one usage line.
     yield flag("tol-negative-exponent", [A, "3rps", "--tol", "-1e-9"], 2,
-               ["argument --tol: must be a number in (0, 1)"])
+               ["--tol", "must be a number in (0, 1)"])
     yield flag("q-minus-inf", [A, "3rps", "--q", *["0"] * (nq - 1), "-inf"], 2,
-               ["unrecognized arguments: -inf"])
+               ["-inf"])
     yield flag("q-huge", [A, "3rps", "--q", *["1e300"] * nq, *NO_FIN], 2,
                ["q values must lie within"],
                _mech_call(lambda us, m: m.assemble(q=[1e300] * 9)))
@@ -704,9 +705,9 @@ def gen_flags() -> Iterator[Case]:
                        _mech_call(lambda us, m, p=p: m.assemble(pose=[float(v) for v in p])))
     for n in [1, 3, 5]:
         yield flag(f"pose-{n}-numbers", [A, "3rps", "--pose", *pose[:n]], 2,
-                   ["argument --pose", "expected 6 arguments"])
+                   ["--pose"])
     yield flag("pose-7-numbers", [A, "3rps", "--pose", *pose, "0"], 2,
-               ["unrecognized arguments: 0"])
+               [])  # one usage line, exit 2
     for n in [1, 2, 4]:
         yield flag(f"actuator-values-{n}", [A, "3rps", "--actuator-values", *["0.1"] * n], 2,
                    [f"--actuator-values has {n} values for 3 actuators (P1, P2, P3)"],
@@ -719,13 +720,14 @@ def gen_flags() -> Iterator[Case]:
     q0, acts = ["--q", *["0"] * nq], ["--actuator-values", "0", "0", "0"]
     for cid, argv in [("q-pose", [*q0, "--pose", *pose]), ("q-actuator-values", [*q0, *acts]),
                       ("pose-actuator-values", ["--pose", *pose, *acts])]:
-        yield flag(f"conflict-{cid}", [A, "3rps", *argv], 2, ["not allowed with argument"])
+        yield flag(f"conflict-{cid}", [A, "3rps", *argv], 2,
+                   [a for a in argv if a.startswith("--")])  # both options named
     # unknown or malformed options
     for cid, argv, names in [
-            ("unknown-flag", [A, "3rps", "--bogus"], ["unrecognized arguments: --bogus"]),
-            ("unknown-command", ["analyze-this", "3rps"], ["invalid choice: 'analyze-this'"]),
-            ("no-command", [], ["the following arguments are required: COMMAND"]),
-            ("no-model", [A], ["the following arguments are required: model"]),
+            ("unknown-flag", [A, "3rps", "--bogus"], ["--bogus"]),
+            ("unknown-command", ["analyze-this", "3rps"], ["analyze-this"]),
+            ("no-command", [], ["COMMAND"]),
+            ("no-model", [A], ["model"]),
             ("arg-without-assign", [A, "3rps", "--arg", "h=0.4"],
              ["--arg 'h=0.4' must look like name:=value"]),
             ("arg-without-name", [A, "3rps", "--arg", ":=0.4"],
@@ -800,7 +802,7 @@ def gen_sweep_draw(file_cases: list[Case]) -> Iterator[Case]:
                                  int(steps)))
     for cid, argv, code, names in [
             ("steps-text", ["--from-pose", *p0, "--to-pose", *p1, "--steps", "x"], 2,
-             ["argument --steps: invalid int value: 'x'"]),
+             ["--steps"]),
             ("no-path", [], 2, ["give a path: --from-pose/--to-pose"]),
             ("from-pose-alone", ["--from-pose", *p0], 2,
              ["--from-pose and --to-pose go together"]),
@@ -811,13 +813,13 @@ def gen_sweep_draw(file_cases: list[Case]) -> Iterator[Case]:
             ("to-pose-nan", ["--from-pose", *p0, "--to-pose", "0", "0", "nan", "0", "0", "0"],
              2, ["finite"]),
             ("trajectory-missing", ["--trajectory", "{dir}/none.csv"], 2,
-             ["{dir}/none.csv: cannot read the trajectory: No such file or directory"]),
+             ["{dir}/none.csv: cannot read the trajectory"]),
             ("trajectory-directory", ["--trajectory", "{dir}"], 2,
              ["{dir}: cannot read the trajectory"]),
             ("workers-0", ["--from-pose", *p0, "--to-pose", *p1, "--workers", "0"], 2,
              ["workers must be at least 1, got 0"]),
             ("workers-text", ["--from-pose", *p0, "--to-pose", *p1, "--workers", "two"], 2,
-             ["argument --workers: invalid int value: 'two'"]),
+             ["--workers", "two"]),
             ("plot-not-png", ["--from-pose", *p0, "--to-pose", *p1, "--plot", "x.pdf"], 2,
              ["--plot x.pdf: the output must be a .png file"]),
             ("csv-in-missing-dir", [*SWEEP_OK[:14], "--steps", "1", "--csv",
@@ -849,7 +851,7 @@ def gen_sweep_draw(file_cases: list[Case]) -> Iterator[Case]:
             ("out-through-a-file", [D, "3rps", "--out", "{dir}/afile/fig.png"], 2,
              ["{dir}/afile/fig.png: cannot write the figure"]),
             ("show-bogus", [D, "3rps", "--out", "{dir}/fig.png", "--show", "bogus"], 2,
-             ["argument --show: invalid choice: 'bogus'"]),
+             ["--show", "bogus"]),
             ("q-length", [D, "3rps", "--out", "{dir}/fig.png", "--q", "0"], 2,
              ["q has 1 values; this model needs 9"]),
             ("pose-nan", [D, "3rps", "--out", "{dir}/fig.png", "--pose", "0", "0", "nan", "0",
@@ -1025,7 +1027,7 @@ def gen_convert() -> Iterator[Case]:
             ("platform-unknown", [C, "3rps", "{dir}/out.urdf", "--platform", "ghost"],
              ["the platform link 'ghost' you gave is not a link of 3rps"],
              call("{dir}/out.urdf", platform="ghost"), True),
-            ("no-out", [C, "3rps"], ["the following arguments are required: OUT.urdf"], None,
+            ("no-out", [C, "3rps"], ["OUT.urdf"], None,
              True)]:
         files = (("afile", b"not a folder"),) if "afile" in cid else ()
         yield Case(f"convert/{cid}", "convert", tuple(argv), 2, tuple(names), files, lib, same)
