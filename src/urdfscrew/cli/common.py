@@ -10,12 +10,13 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import re
 import sys
 import textwrap
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
-from ..errors import UsageError
+from ..errors import ModelError, UsageError
 
 
 class Parser(argparse.ArgumentParser):
@@ -73,6 +74,66 @@ def load_model(args: argparse.Namespace):
 
 #: Warnings of the running command, printed by :func:`main` when it succeeds.
 WARNINGS: list[str] = []
+
+
+def _input_files(args: argparse.Namespace) -> list[tuple[str, str]]:
+    """``(what, path)`` of the files the command reads: the model, its closures, a trajectory."""
+    from ..formats.epr import beside
+    from ..formats.models import resolve_model
+
+    found: list[tuple[str, str]] = []
+    if getattr(args, "model", None) is not None:
+        try:
+            model = resolve_model(args.model).path
+        except ModelError:  # reported when the model is loaded
+            model = None
+        if model is not None:
+            found.append(("the model file", str(model)))
+            yaml = beside(model) if getattr(args, "loops", None) is None else None
+            if yaml is not None:
+                found.append(("the closure file beside the model", str(yaml)))
+    if getattr(args, "loops", None):
+        found.append(("the --loops file", args.loops))
+    if getattr(args, "trajectory", None):
+        found.append(("the trajectory", args.trajectory))
+    return found
+
+
+def _same_file(a: str, b: str) -> bool:
+    try:
+        return os.path.samefile(a, b)  # also through symbolic and hard links
+    except OSError:  # one of them does not exist (yet): compare where they resolve
+        return os.path.realpath(a) == os.path.realpath(b)
+
+
+def refuse_overwriting_inputs(args: argparse.Namespace,
+                              outputs: Mapping[str, str | None]) -> None:
+    """Refuse, before any work, an output that is one of the command's inputs (or another output).
+
+    Args:
+        args: the parsed options; the inputs are the model file (a bundled model's or robot's
+            file too), the closure file (``--loops``, or the YAML found beside the model) and
+            ``--trajectory``.
+        outputs: ``option -> path`` of the files the command writes (None: not asked for).
+
+    Two paths are the same file when ``os.path.samefile`` says so (through symbolic and hard
+    links), or, when one does not exist, when they resolve to the same path.
+
+    Raises:
+        UsageError: an output is an input, or two outputs are the same file.
+    """
+    given = [(opt, path) for opt, path in outputs.items() if path]
+    inputs = _input_files(args)
+    for i, (opt, path) in enumerate(given):
+        for what, source in inputs:
+            if _same_file(path, source):
+                shown = "" if source == path else f" ({source})"
+                raise UsageError(f"{opt} {path} is {what}{shown}: writing there would"
+                                 " overwrite it; choose another output")
+        for other, second in given[:i]:
+            if _same_file(path, second):
+                raise UsageError(f"{other} and {opt} name the same file ({path}); choose two"
+                                 " outputs")
 
 
 def configure(args: argparse.Namespace):

@@ -19,6 +19,7 @@ from .common import (
     add_reader_options,
     load_model,
     progress_bar,
+    refuse_overwriting_inputs,
     split_joints,
     tolerance,
     wrap,
@@ -52,6 +53,8 @@ def _cmd_map(args: argparse.Namespace) -> int:
         from ..figures.map_plot import section_index  # checked before the map runs: fail fast
 
         section_index(axes, section)
+    refuse_overwriting_inputs(args, {"--out": args.out, "--plot": args.plot,
+                                     "--html": args.html})
     mech = load_model(args)
     acts = split_joints(args.actuators)
     client = None

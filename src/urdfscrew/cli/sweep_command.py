@@ -16,6 +16,7 @@ from .common import (
     finite_number,
     load_model,
     progress_bar,
+    refuse_overwriting_inputs,
     split_joints,
     tolerance,
     wrap,
@@ -30,6 +31,8 @@ def run(args: argparse.Namespace) -> int:
     from ..sweeps.paths import linear_path, read_trajectory
     from ..sweeps.sweeping import sweep
 
+    refuse_overwriting_inputs(args, {"--csv": args.csv, "--plot": args.plot,
+                                     "--html": args.html})
     mech = load_model(args)
     acts = split_joints(args.actuators)
     ends = {"pose": (args.from_pose, args.to_pose),

@@ -1,0 +1,115 @@
+"""What the subcommands share (urdfscrew.cli.common): no output may overwrite an input.
+
+Issue 22: ``convert m.urdf m.urdf`` overwrote its input (visuals and comments lost) and
+``sweep --trajectory T.csv --csv T.csv`` its trajectory. Every case is refused as a usage error
+(exit 2, one line) before any work, also when the output reaches the input through a symbolic
+or a hard link; the input is left byte for byte as it was.
+"""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+import reader_fixtures as fx
+from urdfscrew.cli.main import main
+from urdfscrew.formats.models import read_model_text, resolve_model
+
+PREFIX = "urdfscrew: error: "
+POSE_PATH = ("--from-pose", "0", "0", "0.35", "0", "0", "0", "--to-pose", "0", "0", "0.36", "0",
+             "0", "0", "--steps", "1", "--quiet")
+TRAJECTORY = "t,x,y,z,roll,pitch,yaw\n0,0,0,0.35,0,0,0\n1,0,0,0.36,0,0,0\n"
+
+
+def refused(capsys, argv: list[str], *words: str) -> str:
+    rc = main(argv)
+    out, err = capsys.readouterr()
+    assert rc == 2, err
+    assert out == ""
+    assert len(err.splitlines()) == 1 and err.startswith(PREFIX), err
+    for w in words:
+        assert w in err, (w, err)
+    return err
+
+
+@pytest.fixture
+def model(tmp_path):
+    """A plain URDF of the 3-RPS with a comment (what convert would drop)."""
+    text = read_model_text(resolve_model("3rps")).replace(
+        "</robot>", "<!-- keep me --></robot>")
+    path = tmp_path / "m.urdf"
+    path.write_text(text)
+    return path
+
+
+def link(kind: str, target, at):
+    if kind == "symlink":
+        os.symlink(target, at)
+    elif kind == "hardlink":
+        os.link(target, at)
+    return at
+
+
+@pytest.mark.parametrize("kind", ["same", "symlink", "hardlink"])
+def test_convert_onto_its_model_is_refused(capsys, model, tmp_path, kind):
+    before = model.read_bytes()
+    out = model if kind == "same" else link(kind, model, tmp_path / "out.urdf")
+    refused(capsys, ["convert", str(model), str(out)], str(out), "is the model file",
+            "choose another output")
+    assert model.read_bytes() == before
+
+
+@pytest.mark.parametrize("kind", ["same", "symlink", "hardlink"])
+def test_sweep_onto_its_trajectory_is_refused(capsys, tmp_path, kind):
+    traj = tmp_path / "T.csv"
+    traj.write_text(TRAJECTORY)
+    out = traj if kind == "same" else link(kind, traj, tmp_path / "series.csv")
+    refused(capsys, ["sweep", "3rps", "--trajectory", str(traj), "--csv", str(out), "--quiet"],
+            f"--csv {out} is the trajectory")
+    assert traj.read_text() == TRAJECTORY
+
+
+def test_the_closure_yaml_is_an_input_too(capsys, tmp_path):
+    files = fx.epr_files(fx.five_bar())
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    urdf, yaml = tmp_path / "robot.urdf", tmp_path / "robot.yaml"
+    # Found beside the model ...
+    refused(capsys, ["sweep", str(urdf), *POSE_PATH, "--csv", str(yaml)],
+            "is the closure file beside the model")
+    # ... or given with --loops.
+    other = tmp_path / "loops.yaml"
+    other.write_text(files["robot.yaml"])
+    store = link("symlink", other, tmp_path / "m.npz")
+    refused(capsys, ["map", str(urdf), "--loops", str(other), "--over", "q", "--axis",
+                     "q0=0:0.1:2", "--out", str(store)], "is the --loops file")
+    assert yaml.read_text() == files["robot.yaml"] and other.read_text() == files["robot.yaml"]
+
+
+def test_every_writing_command_checks(capsys, model, tmp_path):
+    # draw, view and map write files too: an output that is the model is refused alike.
+    png = link("symlink", model, tmp_path / "fig.png")
+    refused(capsys, ["draw", str(model), "--out", str(png)], "is the model file")
+    html = link("symlink", model, tmp_path / "view.html")
+    refused(capsys, ["view", str(model), "--html", str(html)], "is the model file")
+    npz = link("hardlink", model, tmp_path / "m.npz")
+    refused(capsys, ["map", str(model), "--over", "actuators", "--axis", "P1=0:0.01:2",
+                     "--out", str(npz)], f"--out {npz} is the model file")
+    # A bundled model's own file is an input as well.
+    bundled = str(resolve_model("3rps").path)
+    before = resolve_model("3rps").path.read_bytes()
+    refused(capsys, ["sweep", "3rps", *POSE_PATH, "--csv", bundled], "is the model file")
+    assert resolve_model("3rps").path.read_bytes() == before
+
+
+def test_two_outputs_on_one_file_are_refused(capsys, tmp_path):
+    refused(capsys, ["sweep", "3rps", *POSE_PATH, "--csv", str(tmp_path / "a.png"), "--plot",
+                     str(tmp_path / "a.png")], "--csv and --plot name the same file")
+
+
+def test_distinct_outputs_run(capsys, model, tmp_path):
+    out = tmp_path / "copy.urdf"
+    assert main(["convert", str(model), str(out)]) == 0
+    capsys.readouterr()
+    assert out.is_file() and "keep me" in model.read_text()
