@@ -142,7 +142,8 @@ def test_a_mechanism_built_from_pinocchio_objects_converts():
 def test_write_urdf_refuses_a_wrong_extension_and_reports_unwritable_paths(tmp_path):
     with pytest.raises(us.UsageError, match=r"out\.xml: the output must be a \.urdf file"):
         write_urdf("<robot/>", tmp_path / "out.xml")
-    with pytest.raises(us.UsageError, match=r"out\.urdf: cannot write the file \(No such file"):
+    # then the OS's reason in its own words
+    with pytest.raises(us.UsageError, match=r"out\.urdf: cannot write the file \("):
         write_urdf("<robot/>", tmp_path / "missing" / "out.urdf")
     out = write_urdf("<robot/>", tmp_path / "ok.urdf")
     assert out.read_text() == "<robot/>"
