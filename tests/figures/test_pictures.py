@@ -179,13 +179,14 @@ def test_drawing_leaves_matplotlib_global_state_as_it_was(rps):
     before = matplotlib.get_backend()
     try:
         matplotlib.use("pdf", force=True)
+        used = matplotlib.get_backend()  # (as matplotlib spells it)
         figures = plt.get_fignums()
         sweep = us.sweep(mech, us.linear_path("actuators", [0.1, 0.1, 0.1], [0.12, 0.1, 0.1],
                                               steps=4))
         grid = us.workspace_map(mech, ["P1=0.1:0.12:3", "P2=0.1:0.12:3"], over="actuators")
         for fig in (us.draw(mech, state), us.plot_sweep(sweep), us.plot_map(grid)):
             assert fig.canvas.figure is fig
-            assert matplotlib.get_backend() == "pdf"
+            assert matplotlib.get_backend() == used
             assert plt.get_fignums() == figures
     finally:
         matplotlib.use(before, force=True)

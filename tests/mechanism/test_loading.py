@@ -233,7 +233,8 @@ def _strip(text: str) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-def _yourdfpy(text: str) -> yourdfpy.URDF:
+def _yourdfpy(text: str) -> tuple[yourdfpy.URDF, list[str]]:
+    """yourdfpy's model of ``text`` and the warnings it logged meanwhile."""
     records: list[logging.LogRecord] = []
 
     class Rec(logging.Handler):
@@ -247,9 +248,8 @@ def _yourdfpy(text: str) -> yourdfpy.URDF:
                                   build_scene_graph=True)
     finally:
         logging.getLogger("yourdfpy").removeHandler(h)
-    assert records == [], [r.getMessage() for r in records]
     assert urdf.validate()
-    return urdf
+    return urdf, [r.getMessage() for r in records]
 
 
 @pytest.mark.parametrize("name", ["3rps", "rdelta"])
@@ -270,7 +270,9 @@ def test_extension_elements_are_ignored_by_pinocchio_and_yourdfpy(name):
     for a, b in zip(d_ext.oMf, d_plain.oMf, strict=True):
         np.testing.assert_allclose(a.homogeneous, b.homogeneous, atol=1e-14)
 
-    u_ext, u_plain = _yourdfpy(text), _yourdfpy(plain)
+    (u_ext, w_ext), (u_plain, w_plain) = _yourdfpy(text), _yourdfpy(plain)
+    # Our elements add no warning (whatever a yourdfpy release warns about in plain URDF).
+    assert w_ext == w_plain
     assert sorted(u_ext.link_map) == sorted(u_plain.link_map)
     assert sorted(u_ext.joint_map) == sorted(u_plain.joint_map)
     loop_names = {el.get("name") for el in root.findall("loop_joint")}
