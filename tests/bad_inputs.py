@@ -522,6 +522,32 @@ def gen_urdfdom() -> Iterator[Case]:
                      (URDFDOM,))
 
 
+def gen_limits() -> Iterator[Case]:
+    """Every movable joint in turn with ``<limit>`` bounds the wrong way round (issue 22: they
+    were analysed without a word), and an upper bound below URDF's default lower bound, 0."""
+    for jn, jt in joints("3rps"):
+        if jt == "fixed":
+            continue
+        lo, hi = ("0.1", "-0.1") if jt == "prismatic" else ("3", "-3")
+
+        def swap(r, jn=jn, lo=lo, hi=hi):
+            lim = find(r, "joint", jn).find("limit")
+            lim.set("lower", lo)
+            lim.set("upper", hi)
+
+        yield _file_case(f"limit/{jn}-lower-above-upper", "limit", mutate("3rps", swap),
+                         (f"joint '{jn}': <limit> lower {lo} > upper {hi}",
+                          "expected lower <= upper"))
+
+    def below_default(r):
+        lim = find(r, "joint", "R2").find("limit")
+        lim.attrib.pop("lower")
+        lim.set("upper", "-0.5")
+
+    yield _file_case("limit/R2-upper-below-default-lower", "limit", mutate("3rps", below_default),
+                     ("joint 'R2': <limit> lower 0 > upper -0.5",))
+
+
 # ------------------------------------------------------------------------------------------
 # xacro faults (a copy of the bundled models folder in the case folder)
 # ------------------------------------------------------------------------------------------
@@ -836,9 +862,18 @@ def gen_sweep_draw(file_cases: list[Case]) -> Iterator[Case]:
             ("csv-bad-number", b"t,x,y,z,roll,pitch,yaw\n0,0,0,.35,0,0,0\n1,0,0,abc,0,0,0\n",
              ["line 3: expected 7 numbers"]),
             ("csv-t-decreasing", b"t,x,y,z,roll,pitch,yaw\n1,0,0,.35,0,0,0\n0,0,0,.36,0,0,0\n",
-             ["t must be strictly increasing"])]:
+             ["t must be strictly increasing"]),
+            # issue 22: a value too many was silently dropped
+            ("csv-row-too-long", b"t,x,y,z,roll,pitch,yaw\n0,0,0,.35,0,0,0\n1,0,0,.36,0,0,0,9\n",
+             ["line 3: 8 values for the 7 columns of the header"]),
+            ("csv-row-too-short", b"t,x,y,z,roll,pitch,yaw\n0,0,0,.35,0,0,0\n1,0,0,.36,0,0\n",
+             ["line 3: 6 values for the 7 columns of the header"]),
+            # issue 22: --csv onto the trajectory overwrote it with the results
+            ("csv-is-the-trajectory", b"t,x,y,z,roll,pitch,yaw\n0,0,0,.35,0,0,0\n1,0,0,.36,0,0,0\n",
+             ["--csv {dir}/path.csv is the trajectory", "choose another output"])]:
+        out = ("--csv", "{dir}/path.csv") if cid == "csv-is-the-trajectory" else ()
         yield Case(f"sweep-flags/{cid}", "sweep-flags",
-                   (S, "3rps", "--trajectory", "{dir}/path.csv"), 2,
+                   (S, "3rps", "--trajectory", "{dir}/path.csv", *out), 2,
                    ("{dir}/path.csv" if cid != "csv-t-decreasing" else "t", *names),
                    (("path.csv", content),))
     D = "draw"
@@ -997,7 +1032,7 @@ def gen_closed_chain_files() -> Iterator[Case]:
 FILE_GENERATORS = (gen_empty, gen_binary, gen_truncated, gen_wrong_root, gen_duplicates,
                    gen_missing_links, gen_two_parents, gen_cycles, gen_numbers, gen_axes,
                    gen_types, gen_loop_joints, gen_cannot_close, gen_mechanism, gen_actuators,
-                   gen_mimic, gen_structure, gen_urdfdom,
+                   gen_mimic, gen_structure, gen_urdfdom, gen_limits,
                    gen_closed_chain_formats)
 
 
@@ -1028,8 +1063,17 @@ def gen_convert() -> Iterator[Case]:
              ["the platform link 'ghost' you gave is not a link of 3rps"],
              call("{dir}/out.urdf", platform="ghost"), True),
             ("no-out", [C, "3rps"], ["OUT.urdf"], None,
+             True),
+            # issue 22: convert m.urdf m.urdf overwrote its input (visuals, comments lost)
+            ("out-is-the-model", [C, "{dir}/model.urdf", "{dir}/model.urdf"],
+             ["the output {dir}/model.urdf is the model file", "choose another output"], None,
+             True),
+            ("out-is-the-model-spelt-otherwise", [C, "{dir}/model.urdf", "{dir}/./model.urdf"],
+             ["the output {dir}/./model.urdf is the model file ({dir}/model.urdf)"], None,
              True)]:
         files = (("afile", b"not a folder"),) if "afile" in cid else ()
+        if "is-the-model" in cid:
+            files = (("model.urdf", rendered("3rps").encode()),)
         yield Case(f"convert/{cid}", "convert", tuple(argv), 2, tuple(names), files, lib, same)
 
 

@@ -492,3 +492,33 @@ def test_empty_platform_choice_means_a_linkage():
     assert read(so101_like(), platform="").platform is None
     assert read(so101_like(), platform="").warnings == ()
     assert read(chain('<mechanism base="base" platform="b"/>'), platform="").platform is None
+
+
+def limited(lower: str | None, upper: str | None, jtype: str = "revolute") -> str:
+    """The chain with J1's <limit> bounds given (None: the attribute left out)."""
+    bounds = "".join(f' {k}="{v}"' for k, v in (("lower", lower), ("upper", upper)) if v)
+    j1 = (f'<joint name="J1" type="{jtype}"><parent link="base"/><child link="a"/>'
+          f'<axis xyz="0 0 1"/><limit{bounds} effort="1" velocity="1"/></joint>')
+    return chain(j1=j1)
+
+
+@pytest.mark.parametrize("lower, upper, jtype, shown", [
+    ("3", "-3", "revolute", "lower 3 > upper -3"),
+    ("0.1", "-0.1", "prismatic", "lower 0.1 > upper -0.1"),
+    (None, "-0.5", "revolute", "lower 0 > upper -0.5"),  # URDF's default lower is 0
+])
+def test_limit_lower_above_upper_is_refused(lower, upper, jtype, shown):
+    # Issue 22: <limit lower="3" upper="-3"> was analysed without a word. No URDF of
+    # example-robot-data has one (its 83 plain files were checked when this was written).
+    with pytest.raises(us.ModelError, match=f"joint 'J1': <limit> {shown}; expected lower"
+                       " <= upper") as info:
+        read(limited(lower, upper, jtype))
+    assert info.value.source == "test.urdf"
+
+
+@pytest.mark.parametrize("lower, upper", [("0", "0"), ("-1", "1"), ("-1e10", "1e10"),
+                                          ("abc", "1")])
+def test_ordered_equal_huge_or_unreadable_limits_are_left_as_they_are(lower, upper):
+    # Equal bounds are common in real files; a bound that is not a plain number is urdfdom's
+    # to refuse (the reader leaves it).
+    assert read(limited(lower, upper)).joint("J1").type == "revolute"

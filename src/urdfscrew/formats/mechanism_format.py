@@ -274,11 +274,14 @@ def _tree_joints(root: ET.Element, links: list[str], src: str) -> list[JointSpec
         mimic = None
         mel = el.find("mimic")
         if mel is not None:
-            mult = parse_numbers(mel.get("multiplier"), 1, f"joint '{name}' mimic multiplier", src,
-                            (1.0,))[0]
-            off = parse_numbers(mel.get("offset"), 1, f"joint '{name}' mimic offset", src,
-                                (0.0,))[0]
+            mult, off = (parse_numbers(mel.get(a), 1, f"joint '{name}' mimic {a}", src, (d,))[0]
+                         for a, d in (("multiplier", 1.0), ("offset", 0.0)))
             mimic = (mel.get("joint") or "", mult, off)
+        lim = el.find("limit")  # bounds that urdfdom reads as plain numbers (its default: 0)
+        lo, hi = ("0" if lim is None else lim.get(k, "0").strip() for k in ("lower", "upper"))
+        if _NUMBER.fullmatch(lo) and _NUMBER.fullmatch(hi) and float(lo) > float(hi):
+            raise ModelError(f"joint '{name}': <limit> lower {lo} > upper {hi}; expected lower"
+                             " <= upper", src)
         joints.append(JointSpec(name, jtype, p, c, xyz, rpy, axis, mimic))
     return joints
 
@@ -435,8 +438,7 @@ def read_description(text: str | bytes, source: str, args: dict[str, str] | None
             names = [j.name for j in joints if j.name in movable]
             raise ModelError(f"<actuator joint='{jn}'>: expected a movable, non-mimic tree joint"
                              " (revolute, continuous or prismatic): "
-                             + (", ".join(names[:12]) + (" ..." if len(names) > 12 else "")
-                                or "the model has none"), source)
+                             + (_listed(names) or "the model has none"), source)
         if jn in acts:
             raise ModelError(f"<actuator joint='{jn}'> is listed twice", source)
         acts.append(jn)

@@ -158,18 +158,22 @@ def read_trajectory(path: str, mech: Mechanism, actuators: Sequence[str]) -> Pat
     """A CSV with a header: ``t`` plus pose columns, actuator columns, or q columns.
 
     Pose columns are ``x,y,z,roll,pitch,yaw``; actuator columns are named by joint; q columns
-    are ``q0, q1, ...`` (all of them).
+    are ``q0, q1, ...`` (all of them). Every row holds one number per header column (blank
+    rows are skipped).
 
     Raises:
-        UsageError: unreadable file, missing ``t``, unknown or mixed columns, bad numbers.
+        UsageError: unreadable file, missing ``t``, unknown or mixed columns, a row with more
+            or fewer values than the header has columns (named by its line), bad numbers.
     """
     try:
         with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.reader(fh))
+            reader = csv.reader(fh)
+            numbered = [(reader.line_num, row) for row in reader]  # the line each row ends on
     except OSError as exc:
         raise UsageError(f"{path}: cannot read the trajectory: {exc.strerror}") from None
     except UnicodeDecodeError:
         raise UsageError(f"{path}: not a text CSV file") from None
+    rows = [row for _, row in numbered]
     if len(rows) < 3:
         raise UsageError(f"{path}: a trajectory needs a header and at least 2 rows")
     header = [h.strip() for h in rows[0]]
@@ -192,9 +196,13 @@ def read_trajectory(path: str, mech: Mechanism, actuators: Sequence[str]) -> Pat
                          f" (all {nq} of them)")
     idx = [header.index(c) for c in ["t", *order]]
     data = []
-    for k, row in enumerate(rows[1:], start=2):
+    for k, row in numbered[1:]:
         if not any(cell.strip() for cell in row):
             continue
+        if len(row) != len(header):  # a value too many was dropped, one too few misread
+            raise UsageError(f"{path}: line {k}: {len(row)} value{'s' if len(row) != 1 else ''}"
+                             f" for the {len(header)} columns of the header; expected one"
+                             " number per column")
         try:
             data.append([float(row[i]) for i in idx])
         except (ValueError, IndexError):
