@@ -167,8 +167,9 @@ def gen_wrong_root() -> Iterator[Case]:
     body = rendered("3rps")
     for tag in ["sdf", "urdf", "Robot", "html", "model"]:
         text = re.sub(r"<robot\b", f"<{tag}", body, count=1).replace("</robot>", f"</{tag}>")
-        yield _file_case(f"root/{tag}", "root", text.encode(),
-                         (f"the root element is <{tag}>", "expected <robot>"))
+        names = ((f"the root element is <{tag}>", "expected <robot>") if tag != "sdf" else
+                 ("expected one <model> under <sdf>, found 0",))  # SDF's reader takes <sdf>
+        yield _file_case(f"root/{tag}", "root", text.encode(), names)
     text = body.replace('<robot name="3rps"', '<robot xmlns="http://example.com/ns" name="3rps"')
     yield _file_case("root/namespaced", "root", text.encode(), ("expected <robot>",))
 
@@ -1029,11 +1030,52 @@ def gen_closed_chain_files() -> Iterator[Case]:
                _lib_load_loops("robot.urdf", "none.yaml"))
 
 
+def gen_sdf() -> Iterator[Case]:
+    """SDFormat files (the 5-bar written as SDF) and Gazebo joints in an URDF, each broken."""
+    import reader_fixtures as fx
+    import sdf_fixtures as sf
+
+    sdf = sf.mech_sdf(fx.five_bar())
+    coupler = '<joint name="coupler" type="ball"><parent>dist1</parent>'
+    assert coupler in sdf
+
+    def mutated(cid, old, new, names):
+        assert old in sdf, old
+        return _file_case(f"sdf/{cid}", "sdf", sdf.replace(old, new, 1).encode(), names,
+                          name="model.sdf")
+
+    yield mutated("gearbox", coupler, coupler.replace('"ball"', '"gearbox"'),
+                  ("joint 'coupler' has type 'gearbox'",))
+    yield mutated("unknown-type", coupler, coupler.replace('"ball"', '"spherical"'),
+                  ("joint 'coupler' has type 'spherical'", "the SDF joint types read are"))
+    yield mutated("missing-link", "<parent>dist1</parent>", "<parent>nope</parent>",
+                  ("no link or frame named 'nope'", "links are: base"))
+    twin = ('<sdf version="1.10"><model name="twin"><link name="base"/><link name="a"/>'
+            + "".join(f'<joint name="{n}" type="screw"><parent>base</parent><child>a</child>'
+                      "</joint>" for n in ("H1", "H2")) + "</model></sdf>")
+    yield _file_case("sdf/screw-loop", "sdf", twin.encode(),
+                     ("joint 'H2' (screw) closes a loop", "no other joint of the loop"),
+                     name="model.sdf")
+    yield mutated("include-unresolved", "</model></sdf>",
+                  "<include><uri>model://nowhere</uri></include></model></sdf>",
+                  ("<include> of 'model://nowhere': no such model", "GZ_SIM_RESOURCE_PATH"))
+    yield mutated("include-remote", "</model></sdf>",
+                  "<include><uri>https://example.com/m</uri></include></model></sdf>",
+                  ("only local files are read",))
+    yield mutated("free-body", "</model></sdf>", '<link name="loose"/></model></sdf>',
+                  ("link 'loose' is joined to the base 'base' by no chain of joints",))
+    urdf = fx.onshape_text(fx.five_bar()).replace("</robot>", (
+        '<gazebo><joint name="gz" type="ball"><parent>dist1</parent><child>nope</child>'
+        "</joint></gazebo></robot>"))
+    yield _file_case("gazebo/missing-link", "gazebo", urdf.encode(),
+                     ("<gazebo> joint 'gz': link 'nope' does not exist",))
+
+
 FILE_GENERATORS = (gen_empty, gen_binary, gen_truncated, gen_wrong_root, gen_duplicates,
                    gen_missing_links, gen_two_parents, gen_cycles, gen_numbers, gen_axes,
                    gen_types, gen_loop_joints, gen_cannot_close, gen_mechanism, gen_actuators,
                    gen_mimic, gen_structure, gen_urdfdom, gen_limits,
-                   gen_closed_chain_formats)
+                   gen_closed_chain_formats, gen_sdf)
 
 
 def gen_convert() -> Iterator[Case]:

@@ -3,9 +3,11 @@
 Modules: ``mechanism_format`` (the urdfscrew dialect: URDF plus ``<loop_joint>``,
 ``<mechanism>``, ``<actuator>``; the description), ``registry`` (which reader reads a file),
 ``translation`` (what readers share: the user's options, validating a translation),
-``native_reader`` (the dialect itself), ``epr``, ``onshape``, ``mjcf``, ``urdfplus`` (the
-readers of other formats), ``models`` (where model files come from), ``xacro_rendering`` and
-``xacro_expressions`` (rendering xacro, confined). Nothing here knows of screws or Pinocchio
+``native_reader`` (the dialect itself), ``epr``, ``onshape``, ``mjcf``, ``urdfplus``, ``sdf``
+(the readers of other formats; ``sdf_model`` and ``sdf_elements`` read SDFormat, also for
+``gazebo``, the Gazebo joints of an URDF; ``rigid_transforms`` their frames), ``models``
+(where model files come from), ``xacro_rendering`` and ``xacro_expressions`` (rendering
+xacro, confined). Nothing here knows of screws or Pinocchio
 models of the mechanism: a reader only translates.
 """
 

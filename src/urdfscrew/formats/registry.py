@@ -53,6 +53,8 @@ READERS: tuple[Reader, ...] = (
            "URDF+ (Chignoli et al. 2024): URDF with <loop> and <coupling>"),
     Reader("mjcf", ".mjcf:accepts", ".mjcf:read",
            "MJCF (MuJoCo): <equality> connect/weld as loop joints, linear joint couplings"),
+    Reader("sdf", ".sdf:accepts", ".sdf:read",
+           "SDFormat (Gazebo, Drake): <sdf><model>, joints off the spanning tree as loop joints"),
     Reader("example-parallel-robots", ".epr:accepts_epr", ".epr:read_epr",
            "URDF tree + YAML closed_loop/type/name_mot (Gepetto example-parallel-robots)"),
     Reader("onshape-to-robot", ".onshape:accepts_onshape", ".onshape:read_onshape",
