@@ -639,7 +639,7 @@ def gen_paths() -> Iterator[Case]:
                _lib_load("nothere.urdf.xacro"))
     yield Case("path/directory", "path", ("analyse", "{dir}/adir.urdf"), 1,
                ("{dir}/adir.urdf",
-                "is a directory; expected a .urdf, .urdf.xacro or MJCF .xml file"),
+                "is a directory; expected a .urdf, .urdf.xacro, SDF .sdf or MJCF .xml file"),
                (("adir.urdf", None),), _lib_load("adir.urdf"))
     yield Case("path/directory-no-suffix", "path", ("analyse", "{dir}/adir/"), 1,
                ("{dir}/adir", "is a directory"), (("adir", None),), _lib_load("adir/"))

@@ -2,8 +2,9 @@
 
 A *model name* is either a bundled model (a folder of ``models/`` holding ``<name>.urdf.xacro``)
 or a serial robot of example-robot-data (located through ``importlib.metadata``; that package
-has no Python loader). Anything else is taken as a path to a ``.urdf`` or ``.xacro`` file, or
-an MJCF ``.xml`` file (the format is detected from the content, :mod:`urdfscrew.formats.registry`).
+has no Python loader). Anything else is taken as a path to a ``.urdf`` or ``.xacro`` file, an
+SDF ``.sdf`` or an MJCF ``.xml`` file (the format is detected from the content,
+:mod:`urdfscrew.formats.registry`).
 """
 
 from __future__ import annotations
@@ -135,15 +136,15 @@ def resolve_model(name_or_path: str) -> ModelSource:
     p = Path(text)
     if p.suffix or "/" in text or p.exists():
         if p.is_dir():
-            raise ModelError("is a directory; expected a .urdf, .urdf.xacro or MJCF .xml file",
-                             text)
+            raise ModelError("is a directory; expected a .urdf, .urdf.xacro, SDF .sdf or MJCF .xml"
+                             " file", text)
         if not p.exists():
             for parent in p.parents:
                 if parent.exists() and not parent.is_dir():
                     raise ModelError(f"cannot read the file: '{parent}' is not a directory",
                                      text)
-            raise ModelError("no such file; expected a .urdf, .urdf.xacro or MJCF .xml file, or"
-                             " a model name (see 'urdfscrew models')", text)
+            raise ModelError("no such file; expected a .urdf, .urdf.xacro, SDF .sdf or MJCF .xml"
+                             " file, or a model name (see 'urdfscrew models')", text)
         return ModelSource(text, p, p.suffix == ".xacro")
     if text in bundled_model_names():
         path = bundled_models_dir() / text / f"{text}.urdf.xacro"
