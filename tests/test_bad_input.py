@@ -459,10 +459,12 @@ def test_docs_say_that_xacro_can_include_files_and_read_the_environment():
     text = " ".join((Path(__file__).resolve().parents[1] / "docs" / "mechanism-format.md")
                     .read_text(encoding="utf-8").split())
     assert "xacro can include other files and read environment variables" in text
+    assert "it includes only files inside those folders" in text
     assert "`$(find pkg)` resolves only to the model's own folder" in text
     from urdfscrew.formats import xacro_rendering
     doc = " ".join(xacro_rendering.__doc__.split())
-    assert "Includes and environment variables are processed as xacro does" in doc
+    assert "xacro reads only files inside those folders" in doc
+    assert "Environment variables are read as xacro reads them" in doc
 
 
 # --------------------------------------------------------------------------------------------

@@ -207,3 +207,252 @@ def test_trust_xacro_renders_a_file_as_xacro_does(tmp_path):
     mech = us.load(str(path), trust_xacro=True)
     assert marker.exists()
     assert mech.joint_names[0].startswith("J")
+
+
+# --------------------------------------------------------------------------------------------
+# A model reads no file outside its packages (issue 22)
+# --------------------------------------------------------------------------------------------
+SECRET = "SECRET-TEXT-7c1f"
+
+
+def _escape_layout(tmp_path):
+    """tmp/outside/secret*.xml beside tmp/top/pkg/m.urdf.xacro (pkg and top are packages)."""
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    (outside / "secret.xml").write_text(f"{SECRET} is not XML\n")
+    (outside / "secret-part.xml").write_text(
+        f'<robot {NS}><link name="{SECRET}"/></robot>')
+    (tmp_path / "top" / "pkg").mkdir(parents=True)
+    return outside
+
+
+@pytest.mark.parametrize("spec", ["$(find pkg)/../../outside/secret-part.xml",
+                                  "$(find top)/../outside/secret.xml",
+                                  "../../outside/secret-part.xml",
+                                  "{outside}/secret-part.xml"])
+def test_an_include_outside_the_packages_is_refused_without_its_text(tmp_path, spec):
+    outside = _escape_layout(tmp_path)
+    p = write(tmp_path / "top", '<xacro:include filename="'
+              + spec.format(outside=outside) + '"/><link name="base"/>', folder="pkg")
+    with pytest.raises(us.ModelError) as info:
+        render_xacro(p, packages=package_map())
+    msg = str(info.value)
+    assert msg.startswith(f"{p}: ") and "outside the model's folder" in msg
+    assert str((outside / "secret").resolve()) in msg  # the path, never the text
+    assert SECRET not in msg and "\n" not in msg
+
+
+def test_a_symlink_inside_the_package_to_a_file_outside_is_refused(tmp_path):
+    outside = _escape_layout(tmp_path)
+    (tmp_path / "top" / "pkg" / "part.xacro").symlink_to(outside / "secret-part.xml")
+    p = write(tmp_path / "top", '<xacro:include filename="part.xacro"/>', folder="pkg")
+    with pytest.raises(us.ModelError, match="outside the model's folder") as info:
+        render_xacro(p)
+    assert SECRET not in str(info.value)
+
+
+def test_a_symlinked_folder_of_the_package_leading_outside_is_refused(tmp_path):
+    outside = _escape_layout(tmp_path)
+    (tmp_path / "top" / "pkg" / "parts").symlink_to(outside, target_is_directory=True)
+    p = write(tmp_path / "top", '<xacro:include filename="$(find pkg)/parts/secret-part.xml"/>',
+              folder="pkg")
+    with pytest.raises(us.ModelError, match="outside the model's folder"):
+        render_xacro(p)
+
+
+def test_a_trusted_file_is_confined_too(tmp_path):
+    _escape_layout(tmp_path)
+    p = write(tmp_path / "top", '<xacro:include filename="../../outside/secret-part.xml"/>',
+              folder="pkg")
+    with pytest.raises(us.ModelError, match="outside the model's folder") as info:
+        render_xacro(p, trust_xacro=True)
+    assert SECRET not in str(info.value)
+
+
+def test_includes_inside_the_packages_still_work(tmp_path):
+    # the model's folder, its parent package, a package given by the caller, and a glob
+    (tmp_path / "top" / "pkg").mkdir(parents=True)
+    (tmp_path / "top" / "up.xacro").write_text(f'<robot {NS}><link name="up"/></robot>')
+    (tmp_path / "top" / "pkg" / "a1.xacro").write_text(f'<robot {NS}><link name="a1"/></robot>')
+    (tmp_path / "lib").mkdir()
+    (tmp_path / "lib" / "l.xacro").write_text(f'<robot {NS}><link name="given"/></robot>')
+    p = write(tmp_path / "top", '<xacro:include filename="$(find top)/up.xacro"/>'
+              '<xacro:include filename="a*.xacro"/>'
+              '<xacro:include filename="$(find mylib)/l.xacro"/>', folder="pkg")
+    assert link_names(render_xacro(p, packages={"mylib": tmp_path / "lib"})) == [
+        "up", "a1", "given"]
+
+
+# --------------------------------------------------------------------------------------------
+# Bombs end within bounded time and memory (issue 22; limits in xacro_limits, docs/formats.md)
+# --------------------------------------------------------------------------------------------
+#: Bounds stated for every bomb: wall time, peak resident memory of the process, and a hard
+#: address-space limit so that a regression fails the test instead of exhausting the machine.
+BOMB_SECONDS, BOMB_RSS_MB, BOMB_ADDRESS_SPACE_GB = 30.0, 600, 3
+
+
+def bombs() -> dict[str, str]:
+    """Small files (under 3 KB) whose rendering would need more than any machine has."""
+    nested = ['<xacro:macro name="m0"><link name="l"/></xacro:macro>'] + [
+        f'<xacro:macro name="m{k}"><xacro:m{k - 1}/><xacro:m{k - 1}/></xacro:macro>'
+        for k in range(1, 41)]  # 2^40 links
+    blocks = ['<xacro:macro name="b0" params="*x"><g><xacro:insert_block name="x"/>'
+              '</g></xacro:macro>'] + [  # each level inserts its block twice: 2^40 elements
+        f'<xacro:macro name="b{k}" params="*x"><xacro:b{k - 1}><g><xacro:insert_block'
+        f' name="x"/><xacro:insert_block name="x"/></g></xacro:b{k - 1}></xacro:macro>'
+        for k in range(1, 41)]
+    doubling = ['<xacro:property name="p0" value="aaaaaaaaaaaaaaaa"/>'] + [
+        f'<xacro:property name="p{k}" value="${{p{k - 1} + p{k - 1}}}"/>' for k in range(1, 41)]
+    powers = ['<xacro:property name="q0" value="${10**60}"/>'] + [
+        f'<xacro:property name="q{k}" value="${{q{k - 1}**60}}"/>' for k in range(1, 8)]
+    return {
+        "macro-2^40": "".join(nested) + "<xacro:m40/>",
+        "block-2^40": "".join(blocks) + '<xacro:b40><link name="l"/></xacro:b40>',
+        "string-repetition": """<link name="${'a' * 10**9}"/>""",
+        "list-repetition": '<link name="${len([0] * 10**8)}"/>',
+        "string-doubling": "".join(doubling) + '<link name="${p40}"/>',
+        "power-chain": "".join(powers) + '<link name="${q7}"/>',
+        "format-width": """<link name="${'%0999999999d' % 1}"/>""",
+        "display-then-str": ('<xacro:property name="s" value="${\'a\' * 10**6}"/>'
+                             '<xacro:property name="t" value="${[s, s, s, s, s, s, s, s]}"/>'
+                             '<link name="${str([t, t, t, t, t, t, t, t])}"/>'),
+        "eval-repetition": """<link name="$(eval 'a' * 10**9)"/>""",
+        "recursive-macro": ('<xacro:macro name="r" params="n"><xacro:r n="${n+1}"/>'
+                            '</xacro:macro><xacro:r n="0"/>'),
+        "self-include": '<xacro:include filename="m.urdf.xacro"/>',
+        "wide-macros": ('<xacro:macro name="m1">' + '<link name="a"/>' * 100
+                        + '</xacro:macro><xacro:macro name="m2">' + "<xacro:m1/>" * 100
+                        + "</xacro:macro>" + "<xacro:m2/>" * 10),  # 10^5 links
+    }
+
+
+def run_bounded(argv: list[str]) -> tuple[int, str, float, float]:
+    """``python -m urdfscrew ARGV`` under the bomb bounds: (exit code, stderr, s, peak MB).
+
+    Killed past twice the time bound; the address space is capped at BOMB_ADDRESS_SPACE_GB.
+    """
+    import os
+    import resource
+    import subprocess
+    import sys
+    import tempfile
+    import threading
+    import time
+
+    def limit() -> None:
+        size = BOMB_ADDRESS_SPACE_GB * 2**30
+        resource.setrlimit(resource.RLIMIT_AS, (size, size))
+
+    with tempfile.TemporaryFile() as err:
+        start = time.monotonic()
+        proc = subprocess.Popen([sys.executable, "-m", "urdfscrew", *argv], stdout=err,
+                                stderr=err, preexec_fn=limit)
+        timer = threading.Timer(2 * BOMB_SECONDS, proc.kill)
+        timer.start()
+        _, status, usage = os.wait4(proc.pid, 0)  # the child's own peak memory
+        timer.cancel()
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        elapsed = time.monotonic() - start
+        err.seek(0)
+        text = err.read().decode("utf-8", "replace")
+    return proc.returncode, text, elapsed, usage.ru_maxrss / 1024
+
+
+#: The limit each bomb meets first (urdfscrew's own words, xacro_limits).
+BOMB_LIMITS = {"macro-2^40": "calls macros more than", "block-2^40": "expands more than",
+               "string-repetition": "would make a value of more than",
+               "list-repetition": "would make a value of more than",
+               "string-doubling": "would make a value of more than",
+               "power-chain": "would make a value of more than",
+               "format-width": "would make a value of more than",
+               "display-then-str": "would make a value of more than",
+               "eval-repetition": "would make a value of more than",
+               "recursive-macro": "macro calls nest more than",
+               "self-include": "includes nest more than",
+               "wide-macros": "expands more than"}
+
+
+@pytest.mark.parametrize("name", list(bombs()))
+def test_a_bomb_ends_in_one_line_within_bounded_time_and_memory(tmp_path, name):
+    body = bombs()[name]
+    p = write(tmp_path, body)
+    assert p.stat().st_size < 8000  # a small file
+    code, err, seconds, peak_mb = run_bounded(["analyse", str(p)])
+    assert code == 1, (code, err[-500:])
+    assert err.startswith(f"urdfscrew: error: {p}: ") and err.count("\n") == 1, err[-500:]
+    assert "Traceback" not in err and len(err) < 1000
+    assert BOMB_LIMITS[name] in err and "docs/formats.md" in err, err
+    assert seconds < BOMB_SECONDS and peak_mb < BOMB_RSS_MB, (seconds, peak_mb)
+
+
+def test_the_time_limit_stops_a_render(tmp_path, monkeypatch):
+    from urdfscrew.formats import xacro_limits
+
+    monkeypatch.setattr(xacro_limits, "MAX_SECONDS", 0.0)
+    p = write(tmp_path, '<link name="a"/>')
+    with pytest.raises(us.ModelError, match=r"the rendering takes more than 0 s"):
+        render_xacro(p)
+
+
+def test_a_trusted_file_keeps_the_structural_limits(tmp_path):
+    p = write(tmp_path, bombs()["macro-2^40"])
+    with pytest.raises(us.ModelError, match="calls macros more than 5000 times"):
+        render_xacro(p, trust_xacro=True)
+
+
+def test_values_within_the_limits_render(tmp_path):
+    # the largest value allowed, string formatting, integer powers, a list: as Python computes
+    p = write(tmp_path, """<link name="${len('ab' * (2**19))}"/>"""
+                        """<link name="${'%05.1f|%s' % (2.25, 'x')}"/>"""
+                        '<link name="${(10**6)**3 + len([1, 2] * 3)}"/>')
+    assert link_names(render_xacro(p)) == ["1048576", "002.2|x", str(10**18 + 6)]
+
+
+# --------------------------------------------------------------------------------------------
+# Robust to xacro releases: our own messages, our own refusals, fail closed (issue 22)
+# --------------------------------------------------------------------------------------------
+def test_a_missing_arg_in_an_included_file_is_named_in_our_words(tmp_path):
+    write(tmp_path, '<link name="$(arg width)"/>', name="part.xacro")
+    p = write(tmp_path, '<xacro:include filename="part.xacro"/>')
+    with pytest.raises(us.ModelError) as info:
+        render_xacro(p)
+    assert str(info.value) == f"{p}: undefined xacro argument 'width': pass it as width:=VALUE"
+
+
+def test_a_refusal_that_xacro_swallows_is_still_raised(tmp_path, monkeypatch):
+    # a xacro release that caught every error of an expression and went on: the $(find)
+    # refusal, recorded where it is raised, still ends the render
+    import xacro
+
+    original = xacro.eval_text
+
+    def swallowing(text, symbols):
+        try:
+            return original(text, symbols)
+        except Exception:
+            return ""
+
+    monkeypatch.setattr(xacro, "eval_text", swallowing)
+    p = write(tmp_path, '<link name="a"/><link name="$(find unknownpkg)"/>')
+    with pytest.raises(us.ModelError, match=r"\$\(find unknownpkg\): unknown package"):
+        render_xacro(p)
+
+
+@pytest.mark.parametrize(("module", "name"), [
+    ("xacro", "parse"), ("xacro", "eval_all"), ("xacro", "handle_macro_call"),
+    ("xacro", "process_include"), ("xacro", "eval_text"), ("xacro", "filestack"),
+    ("xacro", "root_dir"), ("xacro.substitution_args", "_eval_find"),
+    ("xacro.substitution_args", "_eval_arg"), ("xacro.substitution_args", "_eval_env"),
+    ("xacro.substitution_args", "_eval_dict")])
+@pytest.mark.parametrize("trust", [False, True])
+def test_a_xacro_release_without_a_function_we_hook_renders_nothing(tmp_path, monkeypatch,
+                                                                     module, name, trust):
+    import importlib
+
+    monkeypatch.delattr(importlib.import_module(module), name)
+    p = write(tmp_path, '<link name="a"/>')
+    with pytest.raises(us.ModelError) as info:
+        render_xacro(p, trust_xacro=trust)
+    msg = str(info.value)
+    assert msg.startswith(f"{p}: xacro ") and f"has no {module}.{name}" in msg, msg
+    assert "xacro 2.2" in msg and "\n" not in msg

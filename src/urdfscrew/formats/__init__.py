@@ -6,8 +6,9 @@ Modules: ``mechanism_format`` (the urdfscrew dialect: URDF plus ``<loop_joint>``
 ``native_reader`` (the dialect itself), ``epr``, ``onshape``, ``mjcf``, ``urdfplus``, ``sdf``
 (the readers of other formats; ``sdf_model`` and ``sdf_elements`` read SDFormat, also for
 ``gazebo``, the Gazebo joints of an URDF; ``rigid_transforms`` their frames), ``models``
-(where model files come from), ``xacro_rendering`` and ``xacro_expressions`` (rendering
-xacro, confined). Nothing here knows of screws or Pinocchio
+(where model files come from), ``xacro_rendering``, ``xacro_expressions``, ``xacro_limits``
+and ``xacro_patching`` (rendering xacro, confined and bounded). Nothing here knows of screws
+or Pinocchio
 models of the mechanism: a reader only translates.
 """
 

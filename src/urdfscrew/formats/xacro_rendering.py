@@ -7,9 +7,14 @@ is that folder's name or its parent folder's name) and to the packages the calle
 (:func:`urdfscrew.formats.models.package_map`: the bundled models folder as ``urdfscrew`` or
 ``urdfscrew_models``, each bundled model by its name, and installed example-robot-data as
 ``example-robot-data`` / ``example_robot_data`` or one of its ``*_description`` packages).
+Any other package is an error naming the accepted ones.
 
-Any other package is an error naming the accepted ones. Includes and environment variables are
-processed as xacro does; render only files you trust.
+xacro reads only files inside those folders: every include (and, in a trusted file, every YAML
+file ``xacro.load_yaml`` opens) is resolved to its real path, symbolic links followed, and one
+outside every package folder is refused with its path (never its text), trusted file or not.
+Environment variables are read as xacro reads them. Rendering is bounded in time and memory
+(:mod:`urdfscrew.formats.xacro_limits`) and, unless the file is trusted, evaluates only the
+expressions :mod:`urdfscrew.formats.xacro_expressions` accepts.
 """
 
 from __future__ import annotations
@@ -19,9 +24,12 @@ import os
 import re
 from collections.abc import Iterator, Mapping
 from pathlib import Path
+from typing import Any
 
 from ..errors import ModelError, UsageError
 from .xacro_expressions import guarded_evaluation
+from .xacro_limits import bounded_rendering
+from .xacro_patching import Refusals, missing_attribute, patched, patched_items, xacro_version
 
 
 def _packages(model_path: Path, packages: Mapping[str, Path]) -> dict[str, Path]:
@@ -34,30 +42,94 @@ def _packages(model_path: Path, packages: Mapping[str, Path]) -> dict[str, Path]
     return pkgs
 
 
-@contextlib.contextmanager
-def _confined_find(model_path: Path, packages: Mapping[str, Path]) -> Iterator[None]:
-    from xacro import substitution_args as sa
+class _Confinement:
+    """What xacro may find, read and substitute while it renders one file (module docstring)."""
 
-    pkgs = _packages(model_path, packages)
+    def __init__(self, model_path: Path, packages: Mapping[str, Path], refusals: Refusals
+                 ) -> None:
+        self.source, self.refusals = str(model_path), refusals
+        self.packages = _packages(model_path, packages)
+        self.roots = sorted({Path(os.path.realpath(v)) for v in self.packages.values()})
 
-    def find(pkg: str) -> str:
-        if pkg not in pkgs:
-            accepted = ", ".join(sorted(k for k in pkgs if not k.endswith("_description")))
-            raise ModelError(
-                f"$(find {pkg}): unknown package '{pkg}'; urdfscrew resolves only {accepted}"
-                " and example-robot-data's *_description packages",
-                str(model_path),
-            )
-        return str(pkgs[pkg])
+    def find(self, pkg: str) -> str:
+        """``$(find pkg)``: the package's folder, or a refusal naming the accepted ones."""
+        if pkg not in self.packages:
+            accepted = ", ".join(sorted(k for k in self.packages
+                                        if not k.endswith("_description")))
+            self.refusals.refuse(ModelError(
+                f"$(find {_clip(pkg)}): unknown package '{_clip(pkg)}'; urdfscrew resolves only"
+                f" {accepted} and example-robot-data's *_description packages", self.source))
+        return str(self.packages[pkg])
 
-    old_find, old_dict = sa._eval_find, sa._eval_dict.get("find")
-    sa._eval_find = find
-    sa._eval_dict["find"] = find
-    try:
-        yield
-    finally:
-        sa._eval_find = old_find
-        sa._eval_dict["find"] = old_dict
+    def check_read(self, filename: object, root_dir: object) -> None:
+        """Refuse ``filename`` (as xacro opens it, under ``root_dir``) outside every root."""
+        if not isinstance(filename, str | bytes | os.PathLike):
+            self.refusals.refuse(ModelError(
+                "xacro opens a file by a handle urdfscrew cannot check, so it renders no file"
+                f" (xacro {xacro_version()}; urdfscrew is written for xacro 2.2)", self.source))
+        name = os.fsdecode(filename)
+        real = Path(os.path.realpath(os.path.join(os.fsdecode(root_dir), name)))
+        if not any(real.is_relative_to(root) for root in self.roots):
+            shown = f"{name} (real path {real})" if str(real) != name else name
+            self.refusals.refuse(ModelError(
+                f"the file includes {shown}, which is outside the model's folder and the"
+                " packages $(find) resolves; urdfscrew reads no other file: copy it into the"
+                " model's package", self.source))
+
+    @contextlib.contextmanager
+    def installed(self) -> Iterator[None]:
+        """Patch xacro's resolvers and file opening for the ``with`` block."""
+        import builtins
+
+        import xacro
+        from xacro import substitution_args as sa
+
+        original_parse, original_arg = getattr(xacro, "parse", None), getattr(
+            sa, "_eval_arg", None)
+
+        def parse(inp: Any, filename: Any = None) -> Any:
+            if inp is None:
+                self.check_read(filename, xacro.root_dir)
+            return original_parse(inp, filename)
+
+        def confined_open(file: Any, mode: str = "r", *args: Any, **kwargs: Any) -> Any:
+            if not isinstance(mode, str) or set(mode) & set("wax+"):
+                self.refusals.refuse(ModelError(
+                    f"xacro would write the file {file}; urdfscrew lets it only read",
+                    self.source))
+            self.check_read(file, "")
+            return builtins.open(file, mode, *args, **kwargs)
+
+        def eval_arg(name: Any, args: Any) -> Any:
+            if isinstance(args, Mapping) and name not in args:
+                self.refusals.refuse(ModelError(
+                    f"undefined xacro argument '{_clip(name)}': pass it as"
+                    f" {_clip(name)}:=VALUE", self.source))
+            return original_arg(name, args)
+
+        def eval_env(name: Any) -> str:
+            if name not in os.environ:
+                unset = _clip(name)
+                self.refusals.refuse(ModelError(
+                    f"environment variable '{unset}' is not set; the file reads it with"
+                    f" $(env {unset}): set it, or write $(optenv {unset} DEFAULT) in the file",
+                    self.source))
+            return os.environ[name]
+
+        table = getattr(sa, "_eval_dict", None)
+        if not isinstance(table, dict):
+            raise missing_attribute(sa, "_eval_dict", "patches to confine $(find)", self.source)
+        for name, what in _NEEDED.items():
+            if not hasattr(xacro, name):
+                raise missing_attribute(xacro, name, what, self.source)
+        confine = "wraps to confine what a file reads"
+        with patched({(sa, "_eval_find"): (self.find, confine),
+                      (sa, "_eval_arg"): (eval_arg, "wraps to name a missing $(arg)"),
+                      (sa, "_eval_env"): (eval_env, "wraps to name an unset $(env)"),
+                      (xacro, "parse"): (parse, confine),
+                      (xacro, "open"): (confined_open, confine)}, self.source), \
+                patched_items(table, {"find": self.find}):
+            yield
 
 
 def declared_args(path: Path) -> list[str]:
@@ -101,35 +173,20 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
     p = Path(path)
     mappings = {str(k): str(v) for k, v in (args or {}).items()}
     given = dict(mappings)
+    refusals = Refusals()
     try:
+        confinement = _Confinement(p, packages or {}, refusals)
         guard = contextlib.nullcontext() if trust_xacro else guarded_evaluation(str(p))
-        with _confined_find(p, packages or {}), guard:
+        with confinement.installed(), bounded_rendering(str(p), refusals, trust_xacro), guard:
             doc = xacro.process_file(str(p), mappings=mappings)
-        text = doc.toprettyxml(indent="  ")
-    except ModelError:
-        raise
+            text = doc.toprettyxml(indent="  ")
+        refusals.raise_recorded()  # a refusal xacro swallowed
     except Exception as exc:  # xacro raises many exception types, all input errors here
-        inner = _wrapped_cause(exc)
-        if isinstance(inner, ModelError):  # our $(find) refusal, wrapped by xacro
-            raise inner from None
-        msg = " ".join(str(exc).split()) or type(exc).__name__
-        e: BaseException | None = exc
-        for _ in range(20):  # xacro writes "<class '...'>: message message" for $(env) etc.
-            e = getattr(e, "exc", None)
-            if e is None:
-                break
-            doubled = " ".join(f"{type(e)}: {e} {e}".split())
-            msg = msg.replace(doubled, " ".join(str(e).split()))
-        if inner is not None:  # xacro wraps ArgException in XacroException(exc=...)
-            msg = f"undefined xacro argument '{inner}': pass it as {inner}:=VALUE"
-            raise ModelError(f"xacro error: {msg}", str(p)) from exc
-        unset = _unset_environment_variable(p, str(exc))
-        if unset is not None:  # our words, not xacro's (its wording changes between releases)
-            raise ModelError(
-                f"environment variable '{unset}' is not set; the file reads it with"
-                f" $(env {unset}): set it, or write $(optenv {unset} DEFAULT) in the file",
-                str(p)) from exc
-        raise ModelError(f"xacro error: {msg}", str(p)) from exc
+        if refusals.first is not None:  # ours, raised inside xacro and re-wrapped by it
+            raise refusals.first from None
+        if isinstance(exc, ModelError):
+            raise
+        raise ModelError(f"xacro error: {_xacro_message(exc)}", str(p)) from exc
     finally:
         _reset_xacro_state()
     declared = declared_args(p)
@@ -140,34 +197,35 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
     return text
 
 
-def _unset_environment_variable(path: Path, message: str) -> str | None:
-    """The variable of a ``$(env NAME)`` in ``path`` that is unset and named in ``message``."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
-        return None
-    for name in dict.fromkeys(re.findall(r"\$\(env\s+([^\s)]+)\s*\)", text)):
-        if name not in os.environ and name in message:
-            return name
-    return None
-
-
-def _wrapped_cause(exc: BaseException) -> BaseException | None:
-    """The ModelError or xacro ArgException behind ``exc`` (xacro re-wraps errors), if any."""
-    seen: set[int] = set()
+def _xacro_message(exc: BaseException) -> str:
+    """The message of xacro's ``exc`` on one line, its doubled parts undone."""
+    msg = " ".join(str(exc).split()) or type(exc).__name__
     e: BaseException | None = exc
-    while e is not None and id(e) not in seen:
-        seen.add(id(e))
-        if isinstance(e, ModelError) or type(e).__name__ == "ArgException":
-            return e
-        e = getattr(e, "exc", None) or e.__cause__ or e.__context__
-    return None
+    for _ in range(20):  # xacro writes "<class '...'>: message message" for wrapped errors
+        e = getattr(e, "exc", None)
+        if e is None:
+            break
+        doubled = " ".join(f"{type(e)}: {e} {e}".split())
+        msg = msg.replace(doubled, " ".join(str(e).split()))
+    return _clip(msg, 300)
+
+
+def _clip(text: object, width: int = 80) -> str:
+    """``text`` on one line, cut to ``width`` characters."""
+    text = " ".join(str(text).split())
+    return text if len(text) <= width else text[:width - 3] + "..."
+
+
+#: The other xacro names urdfscrew relies on (checked to exist before rendering).
+_NEEDED = {"process_file": "calls to render", "root_dir": "reads to resolve includes",
+           **dict.fromkeys(("substitution_args_context", "filestack", "macrostack"),
+                           "resets after rendering")}
 
 
 def _reset_xacro_state() -> None:
     import xacro
 
-    with contextlib.suppress(Exception):
+    with contextlib.suppress(Exception):  # checked to exist before rendering
         xacro.substitution_args_context["arg"] = {}
         xacro.filestack = []
         xacro.macrostack = []
