@@ -299,6 +299,8 @@ class _Reader:
             rest, bases = uri, [folder]
         for base in dict.fromkeys(bases):
             cand = (base / rest).resolve()
+            if not any(cand.is_relative_to(a) for a in self.allowed):
+                continue  # never look outside the folders read, not even at a model.config
             if cand.is_dir():
                 cand = _model_file(cand)
             if cand.is_file() and any(cand.is_relative_to(a) for a in self.allowed):
