@@ -12,6 +12,7 @@ import re
 import numpy as np
 import pytest
 
+import bounded_run
 import reader_fixtures as fx
 import urdfscrew as us
 from urdfscrew.cli.main import main
@@ -237,7 +238,7 @@ def _bad(tmp_path, capsys, yaml_edit, argv_extra=(), urdf_edit=None):
     (lambda y: y + "joint_name: [mot1]\njoint_type: [SPHERICAL]\n",
      "name_mot 'mot1' is substituted by joint_type SPHERICAL"),
     (lambda y: y.replace("[['closedloop1_A', 'closedloop1_B']]", "[['closedloop1_A']]"),
-     "closed_loop entry 1 is ['closedloop1_A']; expected a pair"),
+     "closed_loop entry 1 is a list of 1 item; expected a pair"),
     (lambda y: "closed_loop: [[a, b]\n", "robot.yaml: malformed YAML"),  # then PyYAML's words
     (lambda y: "- closed_loop\n", "expected a YAML mapping"),
 ])
@@ -260,3 +261,75 @@ def test_closure_that_cannot_be_mounted(tmp_path, capsys):
 def test_loops_file_missing_is_a_usage_error(tmp_path, capsys):
     code, err = _bad(tmp_path, capsys, lambda y: y, ("--loops", str(tmp_path / "none.yaml")))
     assert code == 2 and "none.yaml: no such file" in err
+
+
+# ------------------------------------------------------------------------------------------
+# Hostile YAML: bounded, one line, nothing of the expanded structure echoed (issue 22)
+# ------------------------------------------------------------------------------------------
+#: Bounds stated for every hostile YAML: seconds, peak resident memory, address-space cap.
+YAML_SECONDS, YAML_RSS_MB, YAML_ADDRESS_SPACE_GB = 20.0, 400, 3
+
+
+def laughs(levels: int = 9, width: int = 9) -> str:
+    """A billion-laughs YAML: ``width ** levels`` names from under 1 KB of aliases."""
+    lines = ["a0: &a0 [" + ", ".join(["lol"] * width) + "]"]
+    lines += [f"a{k}: &a{k} [" + ", ".join([f"*a{k - 1}"] * width) + "]"
+              for k in range(1, levels)]
+    return "\n".join(lines) + f"\nclosed_loop: *a{levels - 1}\ntype: *a{levels - 1}\n"
+
+
+def _hostile(tmp_path, yaml_text: str, given: bool = False):
+    files = fx.epr_files(fx.five_bar())
+    files["robot.yaml"] = yaml_text
+    paths = fx.write(tmp_path, files)
+    argv = ["analyse", str(paths["robot.urdf"])]
+    if given:
+        argv += ["--loops", str(paths["robot.yaml"])]
+    return paths, bounded_run.run_bounded(argv, YAML_SECONDS, YAML_ADDRESS_SPACE_GB)
+
+
+@pytest.mark.parametrize("given", [False, True])
+def test_a_billion_laughs_yaml_is_refused_in_bounded_time_and_memory(tmp_path, given):
+    assert len(laughs()) < 1024
+    paths, run = _hostile(tmp_path, laughs(), given)
+    assert run.code == 1 and run.out == "", run.err[-300:]
+    assert run.err.startswith(f"urdfscrew: error: {paths['robot.yaml']}: ")
+    assert run.err.count("\n") == 1 and len(run.err) < 400, run.err[:400]
+    assert "lol" not in run.err and "aliases expand" in run.err
+    assert run.seconds < YAML_SECONDS and run.peak_mb < YAML_RSS_MB, run
+
+
+@pytest.mark.parametrize(("text", "phrase"), [
+    ("closed_loop: &a [*a]\n", "refers to itself"),
+    ("closed_loop: " + "[" * 3000 + "]" * 3000 + "\n", "nested more than"),
+    ("closed_loop: [[a, b]]\n#" + "x" * (2 * 2**20) + "\n", "larger than"),
+])
+def test_other_hostile_yaml_is_one_line(tmp_path, text, phrase):
+    paths, run = _hostile(tmp_path, text)
+    assert run.code == 1 and "Traceback" not in run.err, run.err[-300:]
+    assert run.err.startswith(f"urdfscrew: error: {paths['robot.yaml']}: ")
+    assert run.err.count("\n") == 1 and phrase in run.err and len(run.err) < 400, run.err[:400]
+    assert run.seconds < YAML_SECONDS and run.peak_mb < YAML_RSS_MB, run
+
+
+def test_loops_that_is_not_a_regular_file_is_refused_without_reading_it(tmp_path):
+    files = fx.write(tmp_path, {"robot.urdf": fx.epr_files(fx.five_bar())["robot.urdf"]})
+    run = bounded_run.run_bounded(["analyse", str(files["robot.urdf"]), "--loops", "/dev/zero"],
+                                  YAML_SECONDS, YAML_ADDRESS_SPACE_GB)
+    assert run.code == 1 and run.err.count("\n") == 1, run.err[-300:]
+    assert run.err.startswith("urdfscrew: error: /dev/zero: ") and "regular file" in run.err
+    assert run.seconds < YAML_SECONDS and run.peak_mb < YAML_RSS_MB, run
+
+
+@pytest.mark.parametrize(("edit", "phrase", "absent"), [
+    (lambda y: y.replace("['mot1', 'mot2']", "{secret_key: secret_value}"),
+     "'name_mot' must be a list of names, got a mapping", "secret"),
+    (lambda y: y.replace("['mot1', 'mot2']", "[mot1, [secret_a, secret_b]]"),
+     "'name_mot' item 2 is a list of 2 items; expected a name", "secret"),
+    (lambda y: y.replace("[['closedloop1_A', 'closedloop1_B']]", "{secret: 1}"),
+     "'closed_loop' must be a list of frame-name pairs, got a mapping", "secret"),
+    (lambda y: y.replace("'closedloop1_B'", "'" + "z" * 5000 + "'"), "no frame 'zzz", "z" * 200),
+])
+def test_messages_describe_values_without_echoing_them(tmp_path, capsys, edit, phrase, absent):
+    code, err = _bad(tmp_path, capsys, edit)
+    assert code == 1 and phrase in err and absent not in err, err[:300]

@@ -7,6 +7,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 import urdfscrew as us
+from bounded_run import run_bounded
 from urdfscrew.cli import main
 from urdfscrew.formats.models import bundled_models_dir, example_robot_data_robots, package_map
 from urdfscrew.formats.xacro_rendering import render_xacro
@@ -326,38 +327,6 @@ def bombs() -> dict[str, str]:
     }
 
 
-def run_bounded(argv: list[str]) -> tuple[int, str, float, float]:
-    """``python -m urdfscrew ARGV`` under the bomb bounds: (exit code, stderr, s, peak MB).
-
-    Killed past twice the time bound; the address space is capped at BOMB_ADDRESS_SPACE_GB.
-    """
-    import os
-    import resource
-    import subprocess
-    import sys
-    import tempfile
-    import threading
-    import time
-
-    def limit() -> None:
-        size = BOMB_ADDRESS_SPACE_GB * 2**30
-        resource.setrlimit(resource.RLIMIT_AS, (size, size))
-
-    with tempfile.TemporaryFile() as err:
-        start = time.monotonic()
-        proc = subprocess.Popen([sys.executable, "-m", "urdfscrew", *argv], stdout=err,
-                                stderr=err, preexec_fn=limit)
-        timer = threading.Timer(2 * BOMB_SECONDS, proc.kill)
-        timer.start()
-        _, status, usage = os.wait4(proc.pid, 0)  # the child's own peak memory
-        timer.cancel()
-        proc.returncode = os.waitstatus_to_exitcode(status)
-        elapsed = time.monotonic() - start
-        err.seek(0)
-        text = err.read().decode("utf-8", "replace")
-    return proc.returncode, text, elapsed, usage.ru_maxrss / 1024
-
-
 #: The limit each bomb meets first (urdfscrew's own words, xacro_limits).
 BOMB_LIMITS = {"macro-2^40": "calls macros more than", "block-2^40": "expands more than",
                "string-repetition": "would make a value of more than",
@@ -377,8 +346,9 @@ def test_a_bomb_ends_in_one_line_within_bounded_time_and_memory(tmp_path, name):
     body = bombs()[name]
     p = write(tmp_path, body)
     assert p.stat().st_size < 8000  # a small file
-    code, err, seconds, peak_mb = run_bounded(["analyse", str(p)])
-    assert code == 1, (code, err[-500:])
+    code, out, err, seconds, peak_mb = run_bounded(["analyse", str(p)], BOMB_SECONDS,
+                                                   BOMB_ADDRESS_SPACE_GB)
+    assert code == 1 and out == "", (code, err[-500:])
     assert err.startswith(f"urdfscrew: error: {p}: ") and err.count("\n") == 1, err[-500:]
     assert "Traceback" not in err and len(err) < 1000
     assert BOMB_LIMITS[name] in err and "docs/formats.md" in err, err

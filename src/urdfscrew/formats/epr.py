@@ -39,6 +39,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from ..errors import ModelError, UsageError
+from .bounded_yaml import MAX_BYTES, load_bounded, read_text_bounded
 from .mechanism_format import MechanismDescription, parse_xml
 from .models import ModelSource
 from .translation import read_translated
@@ -72,8 +73,10 @@ def beside(path: Path) -> Path | None:
     for cand in (path.with_name(stem + ".yaml"), path.with_name(stem + ".yml"),
                  path.with_name("robot.yaml")):
         try:
-            if cand.is_file() and "closed_loop" in cand.read_text(errors="replace"):
-                return cand
+            if cand.is_file():
+                with cand.open("rb") as f:  # a closure file is small: read no more
+                    if b"closed_loop" in f.read(MAX_BYTES + 1):
+                        return cand
         except OSError:
             continue
     return None
@@ -112,24 +115,14 @@ _LOOP_JOINT = re.compile(r"<\s*loop_joint[\s>/]")
 
 
 def _read_yaml(path: Path) -> dict:
-    import yaml
-
+    """The closure file as a mapping, read within :mod:`urdfscrew.formats.bounded_yaml`'s limits."""
     where = str(path)
     try:
-        data = path.read_text(encoding="utf-8")
+        data = read_text_bounded(path, where)
     except FileNotFoundError:
         raise UsageError(f"--loops {where}: no such file; expected an example-parallel-robots"
                          " YAML file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = getattr(exc, "strerror", None) or "not a UTF-8 text file"
-        raise ModelError(f"cannot read the closure file: {reason}", where) from None
-    try:
-        content = yaml.safe_load(data)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        at = f" at line {mark.line + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or "malformed YAML"
-        raise ModelError(f"malformed YAML{at}: {problem}", where) from None
+    content = load_bounded(data, where)
     if not isinstance(content, dict):
         raise ModelError("expected a YAML mapping with closed_loop, type and name_mot",
                          where)
@@ -142,9 +135,31 @@ def _strings(content: dict, key: str, where: str, required: bool = True) -> list
         if required:
             raise ModelError(f"'{key}' is missing; expected a list of names", where)
         return None
-    if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
-        raise ModelError(f"'{key}' must be a list of names, got {value!r}", where)
+    if not isinstance(value, list):
+        raise ModelError(f"'{key}' must be a list of names, got {_kind(value)}", where)
+    for k, item in enumerate(value, start=1):
+        if not (isinstance(item, str) and item):
+            raise ModelError(f"'{key}' item {k} is {_kind(item)}; expected a name", where)
     return list(value)
+
+
+def _kind(value: object) -> str:
+    """What ``value`` is, in words, without its content (it may be huge or private)."""
+    if isinstance(value, bool) or value is None:
+        return {True: "true", False: "false", None: "empty"}[value]
+    if isinstance(value, int | float):
+        return "a number"
+    if isinstance(value, str):
+        return "an empty name" if not value else "a name"
+    if isinstance(value, list):
+        return f"a list of {len(value)} item" + ("" if len(value) == 1 else "s")
+    return "a mapping" if isinstance(value, dict) else f"a {type(value).__name__}"
+
+
+def _shown(name: object) -> str:
+    """A name from the YAML as it appears in a message: one line, at most 60 characters."""
+    text = " ".join(str(name).split())
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _pairs(content: dict, where: str) -> list[tuple[str, str]]:
@@ -153,14 +168,14 @@ def _pairs(content: dict, where: str) -> list[tuple[str, str]]:
         raise ModelError("'closed_loop' is missing; expected a list of frame-name pairs"
                          " [[frameA, frameB], ...]", where)
     if not isinstance(value, list):
-        raise ModelError(f"'closed_loop' must be a list of frame-name pairs, got {value!r}",
-                         where)
+        raise ModelError("'closed_loop' must be a list of frame-name pairs, got"
+                         f" {_kind(value)}", where)
     out = []
     for k, pair in enumerate(value, start=1):
         if (not isinstance(pair, list) or len(pair) != 2
                 or not all(isinstance(n, str) and n for n in pair)):
-            raise ModelError(f"closed_loop entry {k} is {pair!r}; expected a pair of frame"
-                             " names [frameA, frameB]", where)
+            raise ModelError(f"closed_loop entry {k} is {_kind(pair)}; expected a pair of"
+                             " frame names [frameA, frameB]", where)
         out.append((pair[0], pair[1]))
     return out
 
@@ -182,12 +197,13 @@ class _Tree:
         as_link = name if name in self.links else None
         as_joint = self.child(self.joints[name]) if name in self.joints else None
         if as_link and as_joint and as_link != as_joint:
-            raise ModelError(f"{what}: frame '{name}' names both a link and a joint (whose"
-                             f" child is '{as_joint}'); rename one of them", where)
+            raise ModelError(f"{what}: frame '{_shown(name)}' names both a link and a joint"
+                             f" (whose child is '{_shown(as_joint)}'); rename one of them", where)
         link = as_link or as_joint
         if link is None or link not in self.links:
-            raise ModelError(f"{what}: no frame '{name}' in {self.src}; expected a link or a"
-                             " joint name" + _near(name, [*self.links, *self.joints]), where)
+            raise ModelError(f"{what}: no frame '{_shown(name)}' in {self.src}; expected a"
+                             " link or a joint name" + _near(name, [*self.links, *self.joints]),
+                             where)
         return link
 
     def fresh(self, name: str) -> str:
@@ -203,7 +219,7 @@ def _near(name: str, names: list[str]) -> str:
     import difflib
 
     close = difflib.get_close_matches(name, names, n=3, cutoff=0.6)
-    return f" (did you mean {', '.join(close)}?)" if close else ""
+    return f" (did you mean {', '.join(map(_shown, close))}?)" if close else ""
 
 
 def _substitute(tree: _Tree, joint_names: list[str], joint_types: list[str], where: str
@@ -212,19 +228,21 @@ def _substitute(tree: _Tree, joint_names: list[str], joint_types: list[str], whe
     removed = []
     mimicked = {m.get("joint") for el in tree.joints.values() for m in el.findall("mimic")}
     for name, kind in zip(joint_names, joint_types, strict=True):
-        what = f"joint_name '{name}' ({kind})"
+        what = f"joint_name '{_shown(name)}' ({_shown(kind)})"
         if kind not in SUBSTITUTIONS:
-            raise ModelError(f"{what}: unknown joint_type '{kind}'; expected one of "
+            raise ModelError(f"{what}: unknown joint_type '{_shown(kind)}'; expected one of "
                              + ", ".join(SUBSTITUTIONS), where)
         el = tree.joints.get(name)
         if el is None:
-            raise ModelError(f"{what}: no joint '{name}' in {tree.src}"
+            raise ModelError(f"{what}: no joint '{_shown(name)}' in {tree.src}"
                              + _near(name, list(tree.joints)), where)
         if el.get("type") not in _MOVABLE:
-            raise ModelError(f"{what}: joint '{name}' is {el.get('type')}; substitutions apply"
+            raise ModelError(f"{what}: joint '{_shown(name)}' is {_shown(el.get('type'))};"
+                             " substitutions apply"
                              " to revolute, continuous and prismatic joints", where)
         if name in mimicked or el.find("mimic") is not None:
-            raise ModelError(f"{what}: joint '{name}' is a mimic joint or mimicked; substitute"
+            raise ModelError(f"{what}: joint '{_shown(name)}' is a mimic joint or mimicked;"
+                             " substitute"
                              " a joint without <mimic>", where)
         if kind == "FIXED":
             el.set("type", "fixed")
@@ -292,7 +310,8 @@ def read_epr(source: ModelSource, text: str, options) -> MechanismDescription:
                          " pairs; give one type per pair", where)
     for k, (pair, t) in enumerate(zip(pairs, types, strict=True), start=1):
         if t not in CLOSURE_TYPES:
-            raise ModelError(f"closed_loop entry {k} {list(pair)}: unknown type '{t}';"
+            raise ModelError(f"closed_loop entry {k} [{', '.join(map(_shown, pair))}]: unknown"
+                             f" type '{_shown(t)}';"
                              " expected one of " + ", ".join(CLOSURE_TYPES), where)
     motors = _strings(content, "name_mot", where, required=False) or []
     joint_names = _strings(content, "joint_name", where, required=False) or []
@@ -302,10 +321,11 @@ def read_epr(source: ModelSource, text: str, options) -> MechanismDescription:
                          f" {len(joint_types)}; give one type per substituted joint", where)
     twice = sorted({n for n in joint_names if joint_names.count(n) > 1})
     if twice:
-        raise ModelError(f"joint_name '{twice[0]}' is listed twice", where)
+        raise ModelError(f"joint_name '{_shown(twice[0])}' is listed twice", where)
     unknown = [k for k in content if k not in _KNOWN_KEYS]
     if unknown:
-        warnings.append(f"{where}: ignored unknown keys " + ", ".join(map(str, unknown)))
+        warnings.append(f"{where}: ignored unknown keys " + ", ".join(map(_shown, unknown[:5]))
+                        + (f" and {len(unknown) - 5} more" if len(unknown) > 5 else ""))
     if not _is_urdf(text):
         raise ModelError("the closure file applies to URDF models; this file has no <robot>"
                          " root", source.name)
@@ -316,10 +336,10 @@ def read_epr(source: ModelSource, text: str, options) -> MechanismDescription:
     tree = _Tree(root, source.name)
     frames = []
     for k, (a, b) in enumerate(pairs, start=1):
-        what = f"closed_loop entry {k} [{a}, {b}]"
+        what = f"closed_loop entry {k} [{_shown(a)}, {_shown(b)}]"
         la, lb = tree.frame_link(a, what, where), tree.frame_link(b, what, where)
         if la == lb:
-            raise ModelError(f"{what}: both frames are on link '{la}'", where)
+            raise ModelError(f"{what}: both frames are on link '{_shown(la)}'", where)
         frames.append((la, lb))
     removed = _substitute(tree, joint_names, joint_types, where)
     names = set(tree.joints)
@@ -327,9 +347,10 @@ def read_epr(source: ModelSource, text: str, options) -> MechanismDescription:
     for (a, b), (la, lb), t in zip(pairs, frames, types, strict=True):
         name = f"{a}~{b}"
         if name in seen or f"{b}~{a}" in seen:
-            raise ModelError(f"closed_loop pair [{a}, {b}] is listed twice", where)
+            raise ModelError(f"closed_loop pair [{_shown(a)}, {_shown(b)}] is listed twice",
+                             where)
         if name in names:
-            raise ModelError(f"closure name '{name}' is already a joint name", where)
+            raise ModelError(f"closure name '{_shown(name)}' is already a joint name", where)
         seen.add(name)
         lj = ET.SubElement(root, "loop_joint", name=name, type=CLOSURE_TYPES[t])
         ET.SubElement(lj, "link1", link=la, xyz="0 0 0", rpy="0 0 0")
@@ -338,14 +359,14 @@ def read_epr(source: ModelSource, text: str, options) -> MechanismDescription:
                if el.get("type") in _MOVABLE and el.find("mimic") is None]
     for m in motors:
         if m in removed:
-            raise ModelError(f"name_mot '{m}' is substituted by joint_type"
+            raise ModelError(f"name_mot '{_shown(m)}' is substituted by joint_type"
                              f" {joint_types[joint_names.index(m)]}; actuate one of the joints"
                              " it becomes", where)
         if m not in movable:
-            raise ModelError(f"name_mot '{m}' is not a movable, non-mimic joint of"
+            raise ModelError(f"name_mot '{_shown(m)}' is not a movable, non-mimic joint of"
                              f" {source.name}" + _near(m, movable), where)
         if motors.count(m) > 1:
-            raise ModelError(f"name_mot '{m}' is listed twice", where)
+            raise ModelError(f"name_mot '{_shown(m)}' is listed twice", where)
         ET.SubElement(root, "actuator", joint=m)
     urdf = ET.tostring(root, encoding="unicode")
     return read_translated(urdf, source, options, READER_NAME, tuple(warnings))
