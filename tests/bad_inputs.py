@@ -953,9 +953,10 @@ def gen_closed_chain_formats() -> Iterator[Case]:
                        '<connect name="R2_platform" body1="distal2" body2="nope" anchor="0 0 0"/>',
                        (mujoco,))
     yield mutated_mjcf("misspelt-element", "<connect ", "<conect ", (mujoco,))
-    yield mutated_mjcf("ball-joint", '<joint name="R2_elbow" type="hinge"',
-                       '<joint name="R2_elbow" type="ball"',
-                       ("ball joint 'R2_elbow' (body 'distal2')", "one freedom"))
+    yield mutated_mjcf("coupling-cycle", "</equality>",
+                       '<joint joint1="R2_elbow" joint2="R1_elbow"/>'
+                       '<joint joint1="R1_elbow" joint2="R2_elbow"/></equality>',
+                       ("joint equalities couple joints 'R2_elbow', 'R1_elbow' in a cycle",))
     yield mutated_mjcf("polynomial-coupling", "</equality>",
                        '<joint name="cpl" joint1="R2_elbow" joint2="R1_elbow"'
                        ' polycoef="0 1 0 0.5 0"/></equality>',

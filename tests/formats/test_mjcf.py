@@ -21,6 +21,7 @@ import pinocchio as pin
 import pytest
 
 import closed_chain_fixtures as ccf
+import reader_fixtures as fx
 import urdfscrew as us
 from urdfscrew.analysis.mechanism_analysis import analyse
 from urdfscrew.cli.main import main
@@ -263,6 +264,119 @@ def test_free_joint_on_the_only_body_becomes_the_base(tmp_path):
     assert any("free joint 'float'" in w for w in mech.warnings)
 
 
+def test_chained_joint_equalities_resolve_to_their_root(tmp_path):
+    # j3 = 2 j2 + 0.1 and j2 = -0.5 j1 + 0.2 (a telescope: each stage follows the one below):
+    # j3 = 2 (-0.5 j1 + 0.2) + 0.1 = -j1 + 0.5.
+    text = TWO_HINGES.format(extra='<equality><joint joint1="j3" joint2="j2"'
+                             ' polycoef="0.1 2 0 0 0"/><joint joint1="j2" joint2="j1"'
+                             ' polycoef="0.2 -0.5 0 0 0"/></equality>').replace(
+        "</geom>", "").replace('<geom size="0.1"/></body></body>',
+                               '<geom size="0.1"/><body name="c" pos="0.3 0 0"><joint name="j3"'
+                               ' axis="0 0 1"/><geom size="0.1"/></body></body></body>')
+    mech = us.load(write(tmp_path, "m.xml", text), platform="c")
+    assert mech.mimic == {"j2": ("j1", -0.5, 0.2), "j3": ("j1", pytest.approx(-1.0),
+                                                         pytest.approx(0.5))}
+    # ending at a locked joint locks the chain: j2 at 0.3, so j3 at 2·0.3 + 0.1 = 0.7
+    locked = text.replace('joint2="j1" polycoef="0.2 -0.5 0 0 0"', 'polycoef="0.3 0 0 0 0"')
+    mech = us.load(write(tmp_path, "l.xml", locked), platform="c")
+    assert list(mech.joint_names) == ["j1"]
+    mech.update(mech.reference_q())
+    rel = mech.data.oMf[mech.model.getBodyId("b")].inverse() * \
+        mech.data.oMf[mech.model.getBodyId("c")]
+    assert np.arctan2(rel.rotation[1, 0], rel.rotation[0, 0]) == pytest.approx(0.7, abs=1e-13)
+
+
+def test_an_actuator_on_a_follower_drives_its_leader(tmp_path, capsys):
+    text = TWO_HINGES.format(extra='<equality><joint joint1="j2" joint2="j1" polycoef="0 3 0 0'
+                             ' 0"/></equality><actuator><motor name="m" joint="j2"/></actuator>')
+    path = write(tmp_path, "m.xml", text)
+    mech = us.load(path, platform="b")
+    assert mech.actuators == ("j1",)
+    assert any("actuator 'm' drives joint 'j2', which follows 'j1'" in w for w in mech.warnings)
+    locked = text.replace('joint2="j1" polycoef="0 3 0 0 0"', 'polycoef="0.4 0 0 0 0"')
+    mech = us.load(write(tmp_path, "l.xml", locked), platform="b")
+    assert mech.actuators == ()
+    assert any("which a joint equality locks: not counted" in w for w in mech.warnings)
+    # --actuators overrides the file's actuators
+    assert main(["analyse", path, "--platform", "b", "--actuators", "j1", "--no-finite"]) == 0
+    capsys.readouterr()
+
+
+#: A spatial RSSR: crank (hinge z at O, tip (0.1, 0, 0)); coupler on a ball at the crank tip
+#: (its body frame 0.05 above the tip: the ball's pos is (0, 0, -0.05)); rocker on a hinge x
+#: through (0.35, 0.2, 0), its tip (0.35, 0.2, 0.15) closed to the coupler's far end by a
+#: connect. The coupler's mass lies on the line through its two ball centres.
+RSSR = """<mujoco><worldbody>
+  <body name="crank"><joint name="R1" axis="0 0 1"/>
+    <geom type="capsule" fromto="0 0 0 0.1 0 0" size="0.01"/>
+    <body name="coupler" pos="0.1 0 0.05"><joint name="S1" type="ball" pos="0 0 -0.05"/>
+      <geom type="capsule" fromto="0 0 -0.05 0.25 0.2 0.1" size="0.01"/></body></body>
+  <body name="rocker" pos="0.35 0.2 0"><joint name="R2" axis="1 0 0"/>
+    <geom type="capsule" fromto="0 0 0 0 0 0.15" size="0.01"/></body>
+</worldbody><equality><connect name="S2" body1="coupler" body2="rocker"
+  anchor="0.25 0.2 0.1"/></equality></mujoco>"""
+
+
+def test_ball_joint_is_a_spherical_pair(tmp_path):
+    # Spatial Grübler–Kutzbach: 6 (4 − 1) − (5 + 3 + 3 + 5) = 2; one of the two is the idle
+    # spin of the S–S coupler about its axis; no closure equation is redundant.
+    mech = us.load(write(tmp_path, "rssr.xml", RSSR), platform="")
+    assert {"S1_X", "S1_Y", "S1_Z"} <= set(mech.joint_names)
+    assert [lj.type for lj in mech.loop_joints] == ["spherical"]
+    # the three revolutes turn the coupler about the crank tip (0.1, 0, 0)
+    q = mech.reference_q()
+    for k, name in enumerate(("S1_X", "S1_Y", "S1_Z")):
+        mech.set_joint_value(q, name, 0.2 + 0.1 * k)
+    mech.update(q)
+    om = mech.data.oMf[mech.model.getBodyId("coupler")]
+    assert np.allclose(om.act(np.array([0.0, 0.0, -0.05])), [0.1, 0, 0], atol=1e-14)
+    mob = us.analyse(mech, finite=False).to_dict()["mobility"]
+    assert (mob["mechanism"], mob["idle"], mob["grubler_kutzbach"],
+            mob["redundant_constraints"]) == (2, 1, 2, 0)
+
+
+def test_ball_joints_in_a_delta(tmp_path):
+    # reader_fixtures' Delta-like (hand-derived in test_onshape: 3T, constraint order 3,
+    # mechanism 9 of which six idle rod spins, GK 9), its spherical joints as MJCF balls.
+    mech = fx.delta()
+    m = us.load(write(tmp_path, "delta.xml", _mjcf_of(mech)), platform=mech.platform)
+    a = us.analyse(m, finite=False, actuators=[]).mobility
+    assert (a.dof, a.motion_type, a.platform_constraint.order, a.mechanism,
+            a.grubler_kutzbach) == (3, "3T0R", 3, 9, 9)
+
+
+def _mjcf_of(mech: fx.Mech) -> str:
+    """A reader_fixtures mechanism as MJCF at its assembled geometry: bodies at the joint
+    frames, R as hinges about z, S as balls, point closures as site connects."""
+    children: dict[str, list[fx.Joint]] = {}
+    for j in mech.joints:
+        children.setdefault(j.parent, []).append(j)
+    sites: dict[str, list[str]] = {}
+    eqs = []
+    for c in mech.closures:
+        for k, link in ((1, c.link1), (2, c.link2)):
+            xyz, _ = mech.local(link, c.frame)
+            sites.setdefault(link, []).append(
+                f'<site name="{c.name}_{k}" pos="{" ".join(map(repr, map(float, xyz)))}"/>')
+        eqs.append(f'<connect name="{c.name}" site1="{c.name}_1" site2="{c.name}_2"/>')
+
+    def body(j: fx.Joint) -> str:
+        rel = np.linalg.inv(mech.link_frame(j.parent)) @ j.frame
+        quat = ccf._quat(rel[:3, :3])
+        kind = {"R": '<joint name="{}" axis="0 0 1"/>', "S": '<joint name="{}" type="ball"/>',
+                "fixed": ""}[j.kind].format(j.name)
+        inner = "".join(sites.get(j.child, [])) + "".join(body(c) for c in
+                                                          children.get(j.child, []))
+        return (f'<body name="{j.child}" pos="{" ".join(map(repr, map(float, rel[:3, 3])))}"'
+                f' quat="{" ".join(map(repr, map(float, quat)))}">{kind}'
+                '<inertial pos="0 0 0" mass="0.001" diaginertia="1e-6 1e-6 1e-6"/>'
+                f"{inner}</body>")
+
+    return ('<mujoco><compiler angle="radian"/><worldbody>'
+            + "".join(body(j) for j in children[mech.base]) + "</worldbody><equality>"
+            + "".join(eqs) + "</equality></mujoco>")
+
+
 def test_actuators_from_joint_transmissions(tmp_path):
     text = TWO_HINGES.format(extra='<actuator><motor joint="j1"/><position joint="j1"/>'
                              '<velocity joint="j2"/></actuator>')
@@ -282,9 +396,8 @@ BAD = [
      '</tendon><equality><tendon tendon1="t"/></equality>',
      r"equality 'equality0' is a tendon equality"),
     ('<equality><conect body1="b"/></equality>', MUJOCO),
-    ('<equality><joint joint1="j2" polycoef="0.4 0 0 0 0"/></equality>'
-     '<actuator><motor name="m" joint="j2"/></actuator>',
-     r"actuator 'm' drives joint 'j2', which a joint equality locks or couples"),
+    ('<equality><joint joint1="j2" joint2="j1"/><joint joint1="j1" joint2="j2"/></equality>',
+     r"joint equalities couple joints 'j2', 'j1' in a cycle; one of them must lead"),
 ]
 
 
@@ -300,8 +413,6 @@ def test_bad_input_is_one_line_exit_1(tmp_path, capsys, extra, message):
 
 
 @pytest.mark.parametrize(("old", "new", "message"), [
-    ('<joint name="j2" axis="0 0 1" pos="0.1 0 0"/>', '<joint name="j2" type="ball"/>',
-     r"ball joint 'j2' \(body 'b'\): tree joints must have one freedom"),
     ('<joint name="j1" axis="0 0 1"/>', '<freejoint name="f"/>',
      r"free joint 'f' \(body 'a'\): a free joint is accepted only as the one joint"),
 ])

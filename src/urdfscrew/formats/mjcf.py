@@ -28,14 +28,19 @@ Mapping (MuJoCo semantics, from the compiled model):
 - ``<joint joint1 joint2 polycoef>`` with ``a2 = a3 = a4 = 0``: joint1 mimics joint2,
   multiplier ``a1``, offset ``a0``; without joint2 (or ``a1 = 0``) joint1 is locked at ``a0``
   (a fixed joint); a polynomial coupling is refused;
-- actuators with a joint transmission → ``<actuator>``;
+- ``ball`` joints → three revolutes ``<joint>_X``, ``_Y``, ``_Z`` about the body frame's
+  axes through the joint's ``pos`` (a spherical pair away from ``_Y`` = ±π/2);
+- a coupling whose leader follows another joint is composed down to the chain's root (a cycle
+  of couplings is refused);
+- actuators with a joint transmission → ``<actuator>``; one on a coupled joint actuates the
+  joint the coupling's chain starts from, one on a locked or a ball joint is not counted
+  (warned);
 - one ``free`` joint on the only top-level body: that body is the base (a floating base does
   not change the closures; warned).
 
-Refused with a one-line :class:`~urdfscrew.errors.ModelError`: ball joints, free joints
-elsewhere, tendon and flex equalities, flex bodies, polynomial joint couplings, an actuator on a
-coupled or locked joint. Tendons without equality are ignored with a warning (they close no
-loop).
+Refused with a one-line :class:`~urdfscrew.errors.ModelError`: free joints elsewhere, tendon
+and flex equalities, flex bodies, polynomial joint couplings, cycles of couplings. Tendons
+without equality are ignored with a warning (they close no loop).
 """
 
 from __future__ import annotations
@@ -164,10 +169,6 @@ class _Writer:
             for j in range(first, first + count):
                 kind = int(m.jnt_type[j])
                 name = self.joint[j]
-                if kind == jt.mjJNT_BALL:
-                    self._fail(f"ball joint '{name}' (body '{link}'): tree joints must have one"
-                               " freedom (hinge or slide); use three hinges, or make the ball"
-                               " the closure (a connect)")
                 if kind == jt.mjJNT_FREE:
                     self._fail(f"free joint '{name}' (body '{link}'): a free joint is accepted"
                                " only on the one body under <worldbody> (a floating base)")
@@ -175,6 +176,10 @@ class _Writer:
                 axis = np.asarray(m.jnt_axis[j], dtype=float)
                 origin = pending * _se3(anchor)
                 last = j == first + count - 1
+                if kind == jt.mjJNT_BALL:
+                    prev = self._ball(name, link, b, prev, origin, last and not anchor.any())
+                    pending = _se3(-anchor)
+                    continue
                 child = link if last and not anchor.any() else f"{link}__{name}"
                 self._link(child, b if child == link else None)
                 hinge = kind == jt.mjJNT_HINGE
@@ -200,6 +205,22 @@ class _Writer:
             if prev != link:
                 self._link(link, b)
                 self._joint(f"{link}__fixed", "fixed", prev, link, pending)
+
+    def _ball(self, name: str, link: str, body: int, prev: str, origin: pin.SE3,
+              ends_at_body: bool) -> str:
+        """A ball joint as revolutes ``<name>_X``, ``_Y``, ``_Z``; returns the last link written.
+
+        The axes are the body frame's, through the anchor (``origin``, in the previous link's
+        frame): a spherical pair away from ``_Y`` = ±π/2.
+        """
+        for k, a in enumerate("XYZ"):
+            child = link if k == 2 and ends_at_body else f"{link}__{name}_{a}"
+            self._link(child, body if child == link else None)
+            self._joint(f"{name}_{a}", "revolute", prev, child,
+                        origin if k == 0 else pin.SE3.Identity(), np.eye(3)[k],
+                        (-MAX_COORDINATE, MAX_COORDINATE))
+            prev = child
+        return prev
 
     # -- equalities ----------------------------------------------------------------------
     def _frame(self, objtype: int, obj: int) -> tuple[int, pin.SE3]:
@@ -327,7 +348,34 @@ def _couplings(w: _Writer) -> tuple[dict[int, float], dict[int, tuple[int, float
             locked[j1] = float(data[0])
         else:
             mimic[j1] = (j2, float(data[1]), float(data[0]))
-    return locked, mimic
+    return _chains_resolved(w, locked, mimic)
+
+
+def _chains_resolved(w: _Writer, locked: dict[int, float],
+                     mimic: dict[int, tuple[int, float, float]]
+                     ) -> tuple[dict[int, float], dict[int, tuple[int, float, float]]]:
+    """Couplings whose leader follows another joint, composed down to the chain's root.
+
+    ``q_1 = a q_2 + b`` and ``q_2 = c q_3 + d`` give ``q_1 = a c q_3 + (a d + b)``; a chain
+    ending at a locked joint locks the whole chain. A cycle of couplings is refused.
+    """
+    out_locked, out_mimic = dict(locked), {}
+    for j in mimic:
+        leader, mult, off, seen = j, 1.0, 0.0, [j]
+        while leader in mimic:
+            nxt, a, b = mimic[leader]
+            mult, off = mult * a, mult * b + off
+            leader = nxt
+            if leader in seen:
+                cycle = seen[seen.index(leader):]
+                w._fail("joint equalities couple joints " + ", ".join(
+                    f"'{w.joint[k]}'" for k in cycle) + " in a cycle; one of them must lead")
+            seen.append(leader)
+        if leader in locked:
+            out_locked[j] = mult * locked[leader] + off
+        else:
+            out_mimic[j] = (leader, mult, off)
+    return out_locked, out_mimic
 
 
 def _root(w: _Writer) -> int:
@@ -390,9 +438,18 @@ def read(source, text: str, options) -> MechanismDescription:
                               " actuated joint")
             continue
         j = int(m.actuator_trnid[a][0])
-        if j in locked or j in mimic:
-            w._fail(f"actuator '{aname}' drives joint '{w.joint[j]}', which a joint equality"
-                    " locks or couples; actuate the joint it follows instead")
+        what = f"actuator '{aname}' drives joint '{w.joint[j]}'"
+        if j in locked:
+            w.warnings.append(f"{what}, which a joint equality locks: not counted")
+            continue
+        if int(m.jnt_type[j]) == int(mj.mjtJoint.mjJNT_BALL):
+            w.warnings.append(f"{what}, a ball joint (three freedoms): not counted; name its"
+                              f" revolutes ({w.joint[j]}_X, _Y, _Z) in --actuators")
+            continue
+        if j in mimic:
+            w.warnings.append(f"{what}, which follows '{w.joint[mimic[j][0]]}' (a joint"
+                              f" equality): it actuates '{w.joint[mimic[j][0]]}'")
+            j = mimic[j][0]
         if w.joint[j] not in acts:
             acts.append(w.joint[j])
     parts = w.parts + loops + [f"<actuator joint={quoteattr(a)}/>" for a in acts]
