@@ -5,13 +5,60 @@ library as a whole. Each subclass keeps the data behind its message as attribute
 
 The command line maps :class:`UsageError` to exit code 2 and every other
 :class:`UrdfScrewError` to exit code 1.
+
+Every message is one line: :func:`one_line` escapes the line breaks and terminal controls a
+name read from a file may hold, in ``str()`` of every error and in each line the command line
+prints.
 """
 
 from __future__ import annotations
 
+import unicodedata
+
+#: Escapes Python writes itself (``repr``) for the commonest controls.
+_SHORT = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
+
+
+def one_line(text: object) -> str:
+    r"""``text`` with every line break and terminal control written as an escape.
+
+    Escaped: control characters (C0, DEL, C1: newline as ``\n``, ESC as ``\x1b``), line
+    and paragraph separators (``\u2028``) and the bidirectional formatting characters that
+    reorder what a terminal shows (``\u202e``...). Printable text, backslashes included, is
+    kept, so escaping twice changes nothing. The result holds no character on which
+    ``str.splitlines`` splits.
+    """
+    text = str(text)
+    if text.isprintable():
+        return text
+    return "".join(_escaped(c) for c in text)
+
+
+def _escaped(char: str) -> str:
+    if char in _SHORT:
+        return _SHORT[char]
+    if char.isprintable() or char == " ":
+        return char
+    category = unicodedata.category(char)
+    if category in ("Cc", "Zl", "Zp") or (category == "Cf" and unicodedata.bidirectional(char)
+                                          in _BIDI_CONTROLS):
+        code = ord(char)
+        return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}"
+    return char  # other format characters (e.g. zero-width joiners in names) are harmless
+
+
+#: Bidirectional classes of the embeddings, overrides and isolates (U+202A-E, U+2066-9).
+_BIDI_CONTROLS = frozenset({"LRE", "RLE", "LRO", "RLO", "PDF", "LRI", "RLI", "FSI", "PDI"})
+
 
 class UrdfScrewError(Exception):
-    """Base class of every error raised by urdfscrew."""
+    """Base class of every error raised by urdfscrew.
+
+    ``str()`` of every error is one line (:func:`one_line`); ``args`` keep the message as given.
+    """
+
+    def __str__(self) -> str:
+        return one_line(super().__str__())
 
 
 class ScrewError(UrdfScrewError, ValueError):

@@ -75,3 +75,29 @@ def test_an_unknown_kernel_backend_fails_every_command(argv, monkeypatch, capsys
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["urdfscrew: error: URDFSCREW_KERNELS='fast' is not a backend; use one of:"
                    " numpy, compiled"]
+
+
+def test_control_characters_in_a_name_do_not_break_the_error_line(tmp_path, capsys):
+    # a link name holding &#10; (newline), a right-to-left override and a line separator that
+    # the error names: one line, a fake "Traceback" line impossible, nothing reordered
+    p = tmp_path / "nl.urdf"
+    p.write_text('<robot name="r"><link name="base"/><link name="x&#10;Traceback (most recent'
+                 ' call last):&#10;y&#x202e;gnp&#x2028;z"/></robot>')
+    assert main(["analyse", str(p)]) == 1
+    out, err = capsys.readouterr()
+    assert out == "" and err.startswith(f"urdfscrew: error: {p}: ")
+    assert err.count("\n") == 1 and len(err.splitlines()) == 1
+    assert "x\\nTraceback (most recent call last):\\ny\\u202egnp\\u2028z" in err
+    assert "\u202e" not in err and "\u2028" not in err
+
+
+def test_control_characters_in_a_warning_do_not_break_its_line(tmp_path, capsys):
+    import reader_fixtures as fx
+
+    files = fx.epr_files(fx.five_bar())
+    files["robot.yaml"] += '"odd\\nkey\\e[31m": 1\n'  # an unknown key: a warning naming it
+    paths = fx.write(tmp_path, files)
+    assert main(["analyse", str(paths["robot.urdf"]), "--no-finite"]) == 0
+    warnings = [ln for ln in capsys.readouterr().err.splitlines() if "unknown keys" in ln]
+    assert len(warnings) == 1 and warnings[0].startswith("urdfscrew: warning: ")
+    assert warnings[0].endswith("ignored unknown keys odd key\\x1b[31m")  # names: one line

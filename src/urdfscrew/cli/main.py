@@ -12,7 +12,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from ..errors import UrdfScrewError, UsageError
+from ..errors import UrdfScrewError, UsageError, one_line
 from ..screws import rank_decisions
 from . import (
     analyse_command,
@@ -52,17 +52,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         rank_decisions.environment_backend()  # a bad URDFSCREW_KERNELS fails every command
         code = int(args.func(args))
         for line in dict.fromkeys(WARNINGS):
-            print(f"urdfscrew: warning: {line}", file=sys.stderr)
+            print(f"urdfscrew: warning: {one_line(line)}", file=sys.stderr)
         return code
     except UsageError as exc:
         if debug:
             raise
-        print(f"urdfscrew: error: {exc}", file=sys.stderr)
+        print(f"urdfscrew: error: {one_line(exc)}", file=sys.stderr)
         return 2
     except UrdfScrewError as exc:
         if debug:
             raise
-        print(f"urdfscrew: error: {exc}", file=sys.stderr)
+        print(f"urdfscrew: error: {one_line(exc)}", file=sys.stderr)
         return 1
     except BrokenPipeError:
         # The reader went away (e.g. `| head`): stop quietly.
