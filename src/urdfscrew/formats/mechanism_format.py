@@ -28,7 +28,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ModelError, UsageError
+from ..errors import ModelError
+from .urdf_tree import check_link_count, check_tree, choose_ends, listed
 
 TREE_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")
 LOOP_JOINT_TYPES = (
@@ -247,7 +248,7 @@ def _name_and_type(el: ET.Element, names: set[str], duplicate: str, types: Seque
     return name, kind
 
 
-def _tree_joints(root: ET.Element, links: list[str], src: str) -> list[JointSpec]:
+def _tree_joints(root: ET.Element, links: set[str], src: str) -> list[JointSpec]:
     joints: list[JointSpec] = []
     names: set[str] = set()
     for el in root.findall("joint"):
@@ -286,64 +287,7 @@ def _tree_joints(root: ET.Element, links: list[str], src: str) -> list[JointSpec
     return joints
 
 
-def _check_tree(links: list[str], joints: list[JointSpec], src: str) -> str:
-    parent_of: dict[str, str] = {}
-    for j in joints:
-        if j.child in parent_of:
-            raise ModelError(
-                f"link '{j.child}' has two parents (joints '{parent_of[j.child]}' and "
-                f"'{j.name}'); close loops with a <loop_joint> instead", src)
-        parent_of[j.child] = j.name
-    roots = [ln for ln in links if ln not in parent_of]
-    if not roots:
-        raise ModelError("the joints form a cycle (no root link); close loops with <loop_joint>",
-                         src)
-    children: dict[str, list[str]] = {}
-    for j in joints:
-        children.setdefault(j.parent, []).append(j.child)
-    seen, stack = {roots[0]}, [roots[0]]
-    while stack:
-        for c in children.get(stack.pop(), []):
-            if c not in seen:
-                seen.add(c)
-                stack.append(c)
-    missing = [ln for ln in links if ln not in seen]
-    if missing:
-        cyc = _cycle([ln for ln in missing if ln in parent_of], parent_of, joints)
-        if len(roots) == 1 and cyc:
-            raise ModelError(f"the joints form a cycle through link '{cyc[0][0]}' (joints "
-                             + ", ".join(j for _, j in cyc) + "); close loops with <loop_joint>",
-                             src)
-        raise ModelError(
-            f"link '{missing[0]}' is not connected to the tree rooted at '{roots[0]}'; every link"
-            " must be reached by tree joints from the root", src)
-    by_name = {j.name: j for j in joints}
-    for j in joints:
-        if j.mimic is not None:
-            target = by_name.get(j.mimic[0])
-            if target is None or target.type == "fixed" or target.mimic is not None:
-                raise ModelError(
-                    f"joint '{j.name}' mimics '{j.mimic[0]}', which is not a movable,"
-                    " non-mimic tree joint", src)
-    return roots[0]
-
-
-def _cycle(starts: list[str], parent_of: dict[str, str], joints: list[JointSpec]
-           ) -> list[tuple[str, str]]:
-    """A cycle of parent links reached from ``starts``: ``(link, joint to its parent)`` pairs."""
-    parent_link = {j.name: j.parent for j in joints}
-    for start in starts:
-        path: list[str] = []
-        link: str | None = start
-        while link is not None and link in parent_of and link not in path:
-            path.append(link)
-            link = parent_link[parent_of[link]]
-        if link is not None and link in path:
-            return [(ln, parent_of[ln]) for ln in path[path.index(link):]]
-    return []
-
-
-def _loop_joints(root: ET.Element, links: list[str], tree_names: set[str], src: str):
+def _loop_joints(root: ET.Element, links: set[str], tree_names: set[str], src: str):
     out: list[LoopJointSpec] = []
     names = set(tree_names)
     for el in root.findall("loop_joint"):
@@ -401,18 +345,21 @@ def read_description(text: str | bytes, source: str, args: dict[str, str] | None
     root = parse_xml(text, source)
     dropped, drop_warning = _drop_floating_root(root)
     links: list[str] = []
+    known: set[str] = set()
     for el in root.findall("link"):
         name = el.get("name")
         if not name:
             raise ModelError("a <link> has no name attribute", source)
-        if name in links:
+        if name in known:
             raise ModelError(f"duplicate link name '{name}'", source)
         links.append(name)
+        known.add(name)
     if not links:
         raise ModelError("the robot has no <link>", source)
-    joints = _tree_joints(root, links, source)
-    tree_root = _check_tree(links, joints, source)
-    loops = _loop_joints(root, links, {j.name for j in joints}, source)
+    check_link_count(len(links), source)
+    joints = _tree_joints(root, known, source)
+    tree_root = check_tree(links, joints, source)
+    loops = _loop_joints(root, known, {j.name for j in joints}, source)
     mechs = root.findall("mechanism")
     if len(mechs) > 1:
         raise ModelError("more than one <mechanism> element", source)
@@ -438,7 +385,7 @@ def read_description(text: str | bytes, source: str, args: dict[str, str] | None
             names = [j.name for j in joints if j.name in movable]
             raise ModelError(f"<actuator joint='{jn}'>: expected a movable, non-mimic tree joint"
                              " (revolute, continuous or prismatic): "
-                             + (_listed(names) or "the model has none"), source)
+                             + (listed(names) or "the model has none"), source)
         if jn in acts:
             raise ModelError(f"<actuator joint='{jn}'> is listed twice", source)
         acts.append(jn)
@@ -484,116 +431,3 @@ def _drop_floating_root(root: ET.Element) -> tuple[str | None, str | None]:
     return p, (f"the floating joint '{el.get('name')}' ({p} -> {c}) is a free-flyer base: it"
                f" and '{p}' are dropped, and the mechanism is analysed relative to '{c}' (the"
                " base; a free flyer moves the whole robot, no motion of the mechanism)")
-
-
-def _listed(names: Sequence[str]) -> str:
-    return ", ".join(names[:12]) + (" ..." if len(names) > 12 else "")
-
-
-def choose_ends(links: Sequence[str], joints: Sequence[JointSpec], tree_root: str,
-                file_ends: tuple[str | None, str | None] | None, base: str | None,
-                platform: str | None, source: str
-                ) -> tuple[str, str | None, tuple[str, ...]]:
-    """The base and platform links: the user's choice, else the file's, else the defaults.
-
-    Args:
-        links, joints, tree_root: the validated tree.
-        file_ends: ``(base, platform)`` of the file's ``<mechanism>`` element (either None when
-            the attribute is absent), or None when the file has no such element.
-        base, platform: the user's choice (``--base``, ``--platform``), or None;
-            ``platform=""`` is the choice of no platform (``--no-platform``: a linkage).
-        source: for messages.
-
-    Returns:
-        ``(base, platform, warnings)``. Without a choice the base is the tree root; the
-        platform is the file's (None, a pure linkage, when a ``<mechanism>`` names none) or,
-        without ``<mechanism>``, the leaf with the most movable joints above it, with a
-        warning naming it.
-
-    A base other than the root is accepted only when it is fixed to the root (the same rigid
-    body): everything downstream (poses, pictures) is expressed in the root's frame, which
-    would move if the base did. Re-rooting a tree reverses joints and moves link frames, so a
-    moving base is refused with the links that would be accepted.
-
-    Raises:
-        UsageError: a chosen link that does not exist, platform = base, or a chosen base that
-            moves relative to the root.
-        ModelError: the same faults in the file's ``<mechanism>``.
-    """
-    warnings: list[str] = []
-    fb, fp = file_ends if file_ends is not None else (None, None)
-    for role, link, given in (("base", base, True), ("platform", platform or None, True),
-                              ("base", fb, False), ("platform", fp, False)):
-        if link is not None and link not in links:
-            if given:
-                raise UsageError(f"the {role} link '{link}' you gave is not a link of {source};"
-                                 " links are: " + _listed(links))
-            raise ModelError(f"<mechanism> {role} link '{link}' does not exist; links are: "
-                             + _listed(links), source)
-    chosen_base = base if base is not None else (fb or tree_root)
-    if platform is not None:
-        plat = platform or None  # "": no platform, a linkage
-    elif file_ends is not None:
-        plat = fp
-    else:
-        plat = _default_platform(tree_root, list(joints))
-        if plat is not None:
-            warnings.append(f"no <mechanism> element: the platform is '{plat}', the leaf link"
-                            " with the most movable joints above it; choose another with"
-                            " --platform LINK (platform= in load)")
-    fixed_to_root = _fixed_to(tree_root, joints)
-    if chosen_base not in fixed_to_root:
-        path = _joints_between(tree_root, chosen_base, joints)
-        msg = (f"base '{chosen_base}' moves relative to the URDF root '{tree_root}' (through"
-               f" joint(s) {', '.join(path)}); the base must be the root or a link fixed to it ("
-               + _listed(sorted(fixed_to_root, key=list(links).index))
-               + "): re-root the URDF tree at the base")
-        if base is not None:
-            raise UsageError(msg)
-        raise ModelError(f"<mechanism> {msg}", source)
-    if plat == chosen_base:
-        msg = f"the platform '{plat}' cannot be the base"
-        if base is not None or platform is not None:
-            raise UsageError(msg + "; choose two different links")
-        raise ModelError(msg, source)
-    return chosen_base, plat, tuple(warnings)
-
-
-def _fixed_to(root: str, joints: Sequence[JointSpec]) -> set[str]:
-    """The links joined to ``root`` by fixed joints only (``root`` included)."""
-    out, grew = {root}, True
-    while grew:
-        grew = False
-        for j in joints:
-            if j.type == "fixed" and j.parent in out and j.child not in out:
-                out.add(j.child)
-                grew = True
-    return out
-
-
-def _joints_between(root: str, link: str, joints: Sequence[JointSpec]) -> list[str]:
-    """The movable joints from ``root`` down to ``link`` (root first)."""
-    up = {j.child: j for j in joints}
-    path: list[str] = []
-    while link != root and link in up:
-        j = up[link]
-        if j.type != "fixed":
-            path.append(j.name)
-        link = j.parent
-    return path[::-1]
-
-
-def _default_platform(root: str, joints: list[JointSpec]) -> str | None:
-    children = {j.parent: [] for j in joints}
-    for j in joints:
-        children[j.parent].append(j)
-    best, best_depth = None, 0
-    stack = [(root, 0)]
-    while stack:
-        link, depth = stack.pop()
-        kids = children.get(link, [])
-        if not kids and depth > best_depth:  # a leaf (e.g. tool0 after a fixed joint)
-            best, best_depth = link, depth
-        for j in reversed(kids):
-            stack.append((j.child, depth + (j.type != "fixed" and j.mimic is None)))
-    return best

@@ -224,10 +224,11 @@ def graph_of_model(m: pin.Model, loop_joints: Sequence[LoopJointSpec],
         ModelError: a tree joint of several freedoms, an unknown mimicked joint, or a platform
             rigidly fixed to the base.
     """
-    bodies = []
-    for j in range(m.njoints):
-        bodies.append(tuple(f.name for f in m.frames
-                            if f.type == pin.FrameType.BODY and f.parentJoint == j))
+    links_of: list[list[str]] = [[] for _ in range(m.njoints)]
+    for f in m.frames:  # one pass (linear in the frames), in frame order
+        if f.type == pin.FrameType.BODY:
+            links_of[f.parentJoint].append(f.name)
+    bodies = [tuple(names) for names in links_of]
     index = {m.names[j]: j for j in range(1, m.njoints)}
     edges: list[Edge] = []
     for j in range(1, m.njoints):
