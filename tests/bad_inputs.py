@@ -12,7 +12,7 @@ input (``lib``; None for argparse-only errors).
 ``{"root": DIR, "cases": [[id, argv], ...]}`` on stdin and, for each case, sets a fresh
 ``sys.argv`` and calls ``urdfscrew.cli.main.main()`` (the code path of ``python -m urdfscrew``) with
 file descriptors 1 and 2 redirected, so that output written by native code (urdfdom) is caught
-too; it prints one JSON line per case: ``{"id", "code", "stdout", "stderr"}``.
+too; it prints one JSON line per case: ``{"id", "code", "stdout", "stderr", "seconds"}``.
 """
 
 from __future__ import annotations
@@ -51,6 +51,12 @@ class Case:
             the fault exists only on the command line (argparse types, conflicts).
         same_message: the library message must equal the CLI's (the load path).
         chmod: a relative path to ``chmod 000``.
+        absent: text that must appear nowhere in the output (the content of a file a hostile
+            model reaches for, the data a bomb would expand).
+        not_written: relative paths a hostile payload would create: they must not exist after.
+        max_seconds: the time the case may take in the driver (hostile inputs; their memory
+            bounds are checked in subprocesses by tests/formats/test_xacro_rendering.py and
+            test_epr.py).
     """
 
     id: str
@@ -62,6 +68,9 @@ class Case:
     lib: Callable[[Path], object] | None = field(default=None, compare=False)
     same_message: bool = True
     chmod: str | None = None
+    absent: tuple[str, ...] = ()
+    not_written: tuple[str, ...] = ()
+    max_seconds: float | None = None
 
     def argv_in(self, d: Path) -> list[str]:
         return [a.replace("{dir}", str(d)) for a in self.argv]
@@ -627,6 +636,146 @@ def gen_xacro() -> Iterator[Case]:
 
 
 # ------------------------------------------------------------------------------------------
+# Hostile inputs (issue 22): escapes, bombs, code, control characters
+# ------------------------------------------------------------------------------------------
+XACRO_NS = 'xmlns:xacro="http://www.ros.org/wiki/xacro"'
+#: The text of the files a hostile model reaches for outside its package (never echoed).
+SECRET = "SECRET-TEXT-7c1f"
+#: Seconds any hostile case may take (the slowest bomb ends in about 8 s on two cores).
+HOSTILE_SECONDS = 30.0
+
+
+def xacro_document(body: str) -> str:
+    """A xacro file of one robot holding ``body``."""
+    return f'<?xml version="1.0"?>\n<robot name="r" {XACRO_NS}>\n{body}\n</robot>\n'
+
+
+def xacro_bombs() -> dict[str, tuple[str, str]]:
+    """Small xacro bodies (under 8 KB) whose rendering would need more than any machine has,
+    each with the limit it meets first (urdfscrew.formats.xacro_limits' words)."""
+    nested = ['<xacro:macro name="m0"><link name="l"/></xacro:macro>'] + [
+        f'<xacro:macro name="m{k}"><xacro:m{k - 1}/><xacro:m{k - 1}/></xacro:macro>'
+        for k in range(1, 41)]  # 2^40 links
+    blocks = ['<xacro:macro name="b0" params="*x"><g><xacro:insert_block name="x"/>'
+              '</g></xacro:macro>'] + [  # each level inserts its block twice: 2^40 elements
+        f'<xacro:macro name="b{k}" params="*x"><xacro:b{k - 1}><g><xacro:insert_block'
+        f' name="x"/><xacro:insert_block name="x"/></g></xacro:b{k - 1}></xacro:macro>'
+        for k in range(1, 41)]
+    doubling = ['<xacro:property name="p0" value="aaaaaaaaaaaaaaaa"/>'] + [
+        f'<xacro:property name="p{k}" value="${{p{k - 1} + p{k - 1}}}"/>' for k in range(1, 41)]
+    powers = ['<xacro:property name="q0" value="${10**60}"/>'] + [
+        f'<xacro:property name="q{k}" value="${{q{k - 1}**60}}"/>' for k in range(1, 8)]
+    value = "would make a value of more than"
+    return {
+        "macro-2^40": ("".join(nested) + "<xacro:m40/>", "calls macros more than"),
+        "block-2^40": ("".join(blocks) + '<xacro:b40><link name="l"/></xacro:b40>',
+                       "expands more than"),
+        "wide-macros": ('<xacro:macro name="m1">' + '<link name="a"/>' * 100
+                        + '</xacro:macro><xacro:macro name="m2">' + "<xacro:m1/>" * 100
+                        + "</xacro:macro>" + "<xacro:m2/>" * 10, "expands more than"),
+        "string-repetition": ("""<link name="${'a' * 10**9}"/>""", value),
+        "list-repetition": ('<link name="${len([0] * 10**8)}"/>', value),
+        "string-doubling": ("".join(doubling) + '<link name="${p40}"/>', value),
+        "power-chain": ("".join(powers) + '<link name="${q7}"/>', value),
+        "format-width": ("""<link name="${'%0999999999d' % 1}"/>""", value),
+        "display-then-str": ('<xacro:property name="s" value="${\'a\' * 10**6}"/>'
+                             '<xacro:property name="t" value="${[s, s, s, s, s, s, s, s]}"/>'
+                             '<link name="${str([t, t, t, t, t, t, t, t])}"/>', value),
+        "eval-repetition": ("""<link name="$(eval 'a' * 10**9)"/>""", value),
+        "recursive-macro": ('<xacro:macro name="r" params="n"><xacro:r n="${n+1}"/>'
+                            '</xacro:macro><xacro:r n="0"/>', "macro calls nest more than"),
+        "self-include": ('<xacro:include filename="m.urdf.xacro"/>', "includes nest more than"),
+    }
+
+
+def yaml_laughs(levels: int = 9, width: int = 9) -> str:
+    """A billion-laughs closure YAML: ``width ** levels`` names from under 1 KB of aliases."""
+    lines = ["a0: &a0 [" + ", ".join(["lol"] * width) + "]"]
+    lines += [f"a{k}: &a{k} [" + ", ".join([f"*a{k - 1}"] * width) + "]"
+              for k in range(1, levels)]
+    return "\n".join(lines) + f"\nclosed_loop: *a{levels - 1}\ntype: *a{levels - 1}\n"
+
+
+def _hostile(cid: str, argv: tuple[str, ...], names: tuple[str, ...],
+             files: tuple[tuple[str, bytes | None], ...], lib: Callable | None = None,
+             code: int = 1, **kw: object) -> Case:
+    return Case(cid, cid.split("/")[0], argv, code, names, files, lib,
+                max_seconds=HOSTILE_SECONDS, **kw)
+
+
+def gen_hostile() -> Iterator[Case]:
+    """What a hostile or careless file tries: read outside its package, expand past any
+    machine, run code, break the one-line error."""
+    model = "top/pkg/m.urdf.xacro"
+    outside = (("outside/secret-part.xml",
+                f'<robot {XACRO_NS}><link name="{SECRET}"/></robot>'.encode()),
+               ("outside/secret.xml", f"{SECRET} is not XML\n".encode()))
+    for key, spec in [("find-dotdot", "$(find pkg)/../../outside/secret-part.xml"),
+                      ("find-parent-package", "$(find top)/../outside/secret.xml"),
+                      ("relative-dotdot", "../../outside/secret-part.xml")]:
+        text = xacro_document(f'<xacro:include filename="{spec}"/><link name="base"/>')
+        target = spec.rsplit("/", 2)[-2:]
+        yield _hostile(f"xacro-escape/{key}", ("analyse", f"{{dir}}/{model}"),
+                       (f"{{dir}}/{model}", "outside the model's folder", "/".join(target)),
+                       ((model, text.encode()), *outside), _lib_load(model), absent=(SECRET,))
+    for key, (body, phrase) in xacro_bombs().items():
+        rel = "pkg/m.urdf.xacro"
+        yield _hostile(f"xacro-bomb/{key}", ("analyse", f"{{dir}}/{rel}"),
+                       (f"{{dir}}/{rel}", phrase, "docs/formats.md"),
+                       ((rel, xacro_document(body).encode()),), _lib_load(rel),
+                       absent=("aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa",))
+    payload = ("${list((g := (g.gi_frame.f_back.f_back.f_builtins['open'](xacro.abs_filename("
+               "'marker'), 'w').write('x') for _ in [1])))}")
+    code_model = xacro_document(
+        f'<link name="base"/><link name="tip"/><joint name="J{payload}" type="revolute">'
+        '<parent link="base"/><child link="tip"/><axis xyz="0 0 1"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>')
+    for command in ("analyse", "convert"):
+        argv = ("analyse", "{dir}/pkg/m.urdf.xacro") if command == "analyse" else (
+            "convert", "{dir}/pkg/m.urdf.xacro", "{dir}/out.urdf")
+        yield _hostile(f"xacro-code/generator-frame-{command}", argv,
+                       ("{dir}/pkg/m.urdf.xacro", "is refused", "--trust-xacro"),
+                       (("pkg/m.urdf.xacro", code_model.encode()),),
+                       _lib_load("pkg/m.urdf.xacro") if command == "analyse" else None,
+                       not_written=("pkg/marker", "out.urdf"))
+    yield from _hostile_yaml()
+    newline_name = ('<robot name="r"><link name="base"/><link name="x&#10;urdfscrew: error:'
+                    ' fake&#10;y&#x202e;gnp&#x2028;&#x85;z"/></robot>')  # a fake second line
+    yield _hostile("control-chars/link-name", ("analyse", "{dir}/model.urdf"),
+                   ("{dir}/model.urdf", "x\\nurdfscrew: error: fake\\n"
+                    "y\\u202egnp\\u2028\\x85z"), (("model.urdf", newline_name.encode()),),
+                   _lib_load("model.urdf"), absent=("\u202e", "\u2028", "\x85"))
+
+
+def _hostile_yaml() -> Iterator[Case]:
+    import reader_fixtures as fx
+
+    urdf = fx.epr_files(fx.five_bar())["robot.urdf"].encode()
+    for key, text, given, phrase, absent in [
+            ("laughs-beside", yaml_laughs(), False, "aliases expand to more than", "lol"),
+            ("laughs-given", yaml_laughs(), True, "aliases expand to more than", "lol"),
+            ("recursive-alias", "closed_loop: &a [[x, y], *a]\n", False, "refers to itself",
+             "x, y"),
+            ("deep-nesting", "closed_loop: " + "[" * 3000 + "]" * 3000 + "\n", False,
+             "nested more than 32 deep", "[[["),
+            ("too-large", "closed_loop: [[a, b]]\n#" + "x" * (2 * 2**20) + "\n", False,
+             "larger than 1048576 bytes", "xxxx"),
+            ("mapping-for-a-list", "closed_loop: [[closedloop1_A, closedloop1_B]]\n"
+             "type: ['3d']\nname_mot: {secret_key: secret_value}\n", False,
+             "'name_mot' must be a list of names, got a mapping", "secret")]:
+        argv = ("analyse", "{dir}/robot.urdf") + (("--loops", "{dir}/robot.yaml") if given
+                                                  else ())
+        yield _hostile(f"yaml-bomb/{key}", argv, ("{dir}/robot.yaml", phrase),
+                       (("robot.urdf", urdf), ("robot.yaml", text.encode())),
+                       _lib_load_loops("robot.urdf", "robot.yaml" if given else None),
+                       absent=(absent,))
+    yield _hostile("yaml-bomb/loops-dev-zero",
+                   ("analyse", "{dir}/robot.urdf", "--loops", "/dev/zero"),
+                   ("/dev/zero: not a regular file",), (("robot.urdf", urdf),),
+                   lambda d: __import__("urdfscrew").load(f"{d}/robot.urdf", loops="/dev/zero"))
+
+
+# ------------------------------------------------------------------------------------------
 # Paths
 # ------------------------------------------------------------------------------------------
 def gen_paths() -> Iterator[Case]:
@@ -1129,6 +1278,7 @@ def corpus() -> tuple[Case, ...]:
     file_cases = list(cases)
     cases += gen_closed_chain_files()
     cases += gen_xacro()
+    cases += gen_hostile()
     cases += gen_paths()
     cases += gen_flags()
     cases += gen_sweep_draw(file_cases)
@@ -1206,13 +1356,15 @@ def _run_captured(argv: list[str]) -> tuple[object, str, str]:
 def _driver() -> None:
     import json
     import sys
+    import time
 
     job = json.loads(sys.stdin.read())
     real_out = os.fdopen(os.dup(1), "w")
     for cid, argv in job["cases"]:
+        start = time.monotonic()
         code, out, err = _run_captured(argv)
-        real_out.write(json.dumps({"id": cid, "code": code, "stdout": out, "stderr": err})
-                       + "\n")
+        real_out.write(json.dumps({"id": cid, "code": code, "stdout": out, "stderr": err,
+                                   "seconds": time.monotonic() - start}) + "\n")
         real_out.flush()
 
 

@@ -112,6 +112,10 @@ def check_one_line_error(case: bi.Case, d: Path, code, out: str, err: str) -> st
     assert line.startswith(PREFIX), line
     for name in case.names_in(d):
         assert name in line, (name, line)
+    for text in case.absent:  # nothing leaked: a secret file's text, a bomb's expansion
+        assert text not in line and text not in out, (text, line[:300])
+    for rel in case.not_written:  # nothing written by a payload
+        assert not (d / rel).exists(), rel
     return line
 
 
@@ -124,7 +128,8 @@ def test_corpus_is_generated_large_and_covers_every_fault_of_the_issue():
     wanted = {"empty", "binary", "truncated", "root", "duplicate", "missing-link",
               "two-parents", "cycle", "numbers", "zero-axis", "joint-type", "loop-joint",
               "mechanism", "actuator", "xacro-syntax", "xacro-undefined", "xacro-missing-arg",
-              "cannot-close", "path", "flags", "sweep-file", "draw-file"}
+              "cannot-close", "path", "flags", "sweep-file", "draw-file", "xacro-escape",
+              "xacro-bomb", "xacro-code", "yaml-bomb", "control-chars"}
     assert wanted <= cats, wanted - cats
     # every joint in turn gets each of the bad numbers in each of its xyz/rpy/axis
     numbers = [c for c in CASES.values() if c.category == "numbers"]
@@ -160,6 +165,8 @@ def test_the_bases_are_valid():
 def test_cli_gives_one_line_and_the_right_exit_code(cid, case_dirs, driver_results):
     r = driver_results[cid]
     check_one_line_error(CASES[cid], case_dirs[cid], r["code"], r["stdout"], r["stderr"])
+    if CASES[cid].max_seconds is not None:  # hostile inputs end in bounded time
+        assert r["seconds"] < CASES[cid].max_seconds, r["seconds"]
 
 
 @pytest.mark.parametrize("cid", LIB_IDS)

@@ -12,6 +12,7 @@ import re
 import numpy as np
 import pytest
 
+import bad_inputs as bi
 import bounded_run
 import reader_fixtures as fx
 import urdfscrew as us
@@ -270,12 +271,7 @@ def test_loops_file_missing_is_a_usage_error(tmp_path, capsys):
 YAML_SECONDS, YAML_RSS_MB, YAML_ADDRESS_SPACE_GB = 20.0, 400, 3
 
 
-def laughs(levels: int = 9, width: int = 9) -> str:
-    """A billion-laughs YAML: ``width ** levels`` names from under 1 KB of aliases."""
-    lines = ["a0: &a0 [" + ", ".join(["lol"] * width) + "]"]
-    lines += [f"a{k}: &a{k} [" + ", ".join([f"*a{k - 1}"] * width) + "]"
-              for k in range(1, levels)]
-    return "\n".join(lines) + f"\nclosed_loop: *a{levels - 1}\ntype: *a{levels - 1}\n"
+laughs = bi.yaml_laughs  # the corpus's billion laughs: 9^9 names from under 1 KB
 
 
 def _hostile(tmp_path, yaml_text: str, given: bool = False):

@@ -6,6 +6,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
+import bad_inputs as bi
 import urdfscrew as us
 from bounded_run import run_bounded
 from urdfscrew.cli import main
@@ -292,58 +293,13 @@ def test_includes_inside_the_packages_still_work(tmp_path):
 BOMB_SECONDS, BOMB_RSS_MB, BOMB_ADDRESS_SPACE_GB = 30.0, 600, 3
 
 
-def bombs() -> dict[str, str]:
-    """Small files (under 3 KB) whose rendering would need more than any machine has."""
-    nested = ['<xacro:macro name="m0"><link name="l"/></xacro:macro>'] + [
-        f'<xacro:macro name="m{k}"><xacro:m{k - 1}/><xacro:m{k - 1}/></xacro:macro>'
-        for k in range(1, 41)]  # 2^40 links
-    blocks = ['<xacro:macro name="b0" params="*x"><g><xacro:insert_block name="x"/>'
-              '</g></xacro:macro>'] + [  # each level inserts its block twice: 2^40 elements
-        f'<xacro:macro name="b{k}" params="*x"><xacro:b{k - 1}><g><xacro:insert_block'
-        f' name="x"/><xacro:insert_block name="x"/></g></xacro:b{k - 1}></xacro:macro>'
-        for k in range(1, 41)]
-    doubling = ['<xacro:property name="p0" value="aaaaaaaaaaaaaaaa"/>'] + [
-        f'<xacro:property name="p{k}" value="${{p{k - 1} + p{k - 1}}}"/>' for k in range(1, 41)]
-    powers = ['<xacro:property name="q0" value="${10**60}"/>'] + [
-        f'<xacro:property name="q{k}" value="${{q{k - 1}**60}}"/>' for k in range(1, 8)]
-    return {
-        "macro-2^40": "".join(nested) + "<xacro:m40/>",
-        "block-2^40": "".join(blocks) + '<xacro:b40><link name="l"/></xacro:b40>',
-        "string-repetition": """<link name="${'a' * 10**9}"/>""",
-        "list-repetition": '<link name="${len([0] * 10**8)}"/>',
-        "string-doubling": "".join(doubling) + '<link name="${p40}"/>',
-        "power-chain": "".join(powers) + '<link name="${q7}"/>',
-        "format-width": """<link name="${'%0999999999d' % 1}"/>""",
-        "display-then-str": ('<xacro:property name="s" value="${\'a\' * 10**6}"/>'
-                             '<xacro:property name="t" value="${[s, s, s, s, s, s, s, s]}"/>'
-                             '<link name="${str([t, t, t, t, t, t, t, t])}"/>'),
-        "eval-repetition": """<link name="$(eval 'a' * 10**9)"/>""",
-        "recursive-macro": ('<xacro:macro name="r" params="n"><xacro:r n="${n+1}"/>'
-                            '</xacro:macro><xacro:r n="0"/>'),
-        "self-include": '<xacro:include filename="m.urdf.xacro"/>',
-        "wide-macros": ('<xacro:macro name="m1">' + '<link name="a"/>' * 100
-                        + '</xacro:macro><xacro:macro name="m2">' + "<xacro:m1/>" * 100
-                        + "</xacro:macro>" + "<xacro:m2/>" * 10),  # 10^5 links
-    }
+#: The corpus's xacro bombs: name -> (body, the limit it meets first, in our words).
+BOMBS = bi.xacro_bombs()
 
 
-#: The limit each bomb meets first (urdfscrew's own words, xacro_limits).
-BOMB_LIMITS = {"macro-2^40": "calls macros more than", "block-2^40": "expands more than",
-               "string-repetition": "would make a value of more than",
-               "list-repetition": "would make a value of more than",
-               "string-doubling": "would make a value of more than",
-               "power-chain": "would make a value of more than",
-               "format-width": "would make a value of more than",
-               "display-then-str": "would make a value of more than",
-               "eval-repetition": "would make a value of more than",
-               "recursive-macro": "macro calls nest more than",
-               "self-include": "includes nest more than",
-               "wide-macros": "expands more than"}
-
-
-@pytest.mark.parametrize("name", list(bombs()))
+@pytest.mark.parametrize("name", list(BOMBS))
 def test_a_bomb_ends_in_one_line_within_bounded_time_and_memory(tmp_path, name):
-    body = bombs()[name]
+    body, limit = BOMBS[name]
     p = write(tmp_path, body)
     assert p.stat().st_size < 8000  # a small file
     code, out, err, seconds, peak_mb = run_bounded(["analyse", str(p)], BOMB_SECONDS,
@@ -351,7 +307,7 @@ def test_a_bomb_ends_in_one_line_within_bounded_time_and_memory(tmp_path, name):
     assert code == 1 and out == "", (code, err[-500:])
     assert err.startswith(f"urdfscrew: error: {p}: ") and err.count("\n") == 1, err[-500:]
     assert "Traceback" not in err and len(err) < 1000
-    assert BOMB_LIMITS[name] in err and "docs/formats.md" in err, err
+    assert limit in err and "docs/formats.md" in err, err
     assert seconds < BOMB_SECONDS and peak_mb < BOMB_RSS_MB, (seconds, peak_mb)
 
 
@@ -365,7 +321,7 @@ def test_the_time_limit_stops_a_render(tmp_path, monkeypatch):
 
 
 def test_a_trusted_file_keeps_the_structural_limits(tmp_path):
-    p = write(tmp_path, bombs()["macro-2^40"])
+    p = write(tmp_path, BOMBS["macro-2^40"][0])
     with pytest.raises(us.ModelError, match="calls macros more than 5000 times"):
         render_xacro(p, trust_xacro=True)
 
