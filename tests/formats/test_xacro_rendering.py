@@ -367,7 +367,7 @@ def test_a_refusal_that_xacro_swallows_is_still_raised(tmp_path, monkeypatch):
 @pytest.mark.parametrize(("module", "name"), [
     ("xacro", "parse"), ("xacro", "eval_all"), ("xacro", "handle_macro_call"),
     ("xacro", "process_include"), ("xacro", "eval_text"), ("xacro", "filestack"),
-    ("xacro", "root_dir"), ("xacro.substitution_args", "_eval_find"),
+    ("xacro", "root_dir"), ("xacro", "color"), ("xacro.substitution_args", "_eval_find"),
     ("xacro.substitution_args", "_eval_arg"), ("xacro.substitution_args", "_eval_env"),
     ("xacro.substitution_args", "_eval_dict")])
 @pytest.mark.parametrize("trust", [False, True])
@@ -382,3 +382,27 @@ def test_a_xacro_release_without_a_function_we_hook_renders_nothing(tmp_path, mo
     msg = str(info.value)
     assert msg.startswith(f"{p}: xacro ") and f"has no {module}.{name}" in msg, msg
     assert "xacro 2.2" in msg and "\n" not in msg
+
+
+# --------------------------------------------------------------------------------------------
+# xacro prints nothing: its console lines are handed to the caller (issue 22: one-line errors)
+# --------------------------------------------------------------------------------------------
+def test_xacro_console_output_is_captured_not_printed(tmp_path, capfd):
+    # xacro.message/warning are helpers a file may call; xacro's own warnings print too
+    p = write(tmp_path, """<link name="a${xacro.message('urdfscrew: error: fake')}"/>"""
+                        """<link name="b${xacro.warning('careful')}"/>"""
+                        '<xacro:property name="pi" value="3"/>')
+    messages: list[str] = []
+    assert link_names(render_xacro(p, messages=messages)) == ["a", "b"]
+    assert capfd.readouterr() == ("", "")
+    assert any("urdfscrew: error: fake" in m for m in messages)
+    assert any("careful" in m for m in messages) and any("pi" in m for m in messages)
+    render_xacro(p)  # without a list: dropped
+    assert capfd.readouterr() == ("", "")
+
+
+def test_a_failing_file_that_prints_still_ends_in_one_line(tmp_path, capfd):
+    p = write(tmp_path, """<link name="${xacro.warning('line one')}"/><link name="${nope}"/>""")
+    assert main(["analyse", str(p)]) == 1
+    out, err = capfd.readouterr()
+    assert out == "" and err.count("\n") == 1 and err.startswith(f"urdfscrew: error: {p}: ")

@@ -68,14 +68,14 @@ def patched(patches: Mapping[tuple[ModuleType, str], tuple[Any, str]],
     Args:
         patches: (module, name) -> (new value, what urdfscrew does with it, for the error: e.g.
             ``"wraps to confine includes"``). The name must exist in the module already, except
-            for ``open``, which shadows the builtin in that module.
+            for ``open`` and ``print``, which shadow the builtins in that module.
         source: the file named in errors.
 
     Raises:
         ModelError: a patched name is missing (this xacro release differs): nothing is patched.
     """
     for (module, name), (_, what) in patches.items():
-        if name != "open" and not hasattr(module, name):
+        if name not in ("open", "print") and not hasattr(module, name):
             raise missing_attribute(module, name, what, source)
     saved = {key: vars(key[0]).get(key[1], _MISSING) for key in patches}
     try:

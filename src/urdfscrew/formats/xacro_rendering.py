@@ -26,7 +26,7 @@ from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
-from ..errors import ModelError, UsageError
+from ..errors import ModelError, UsageError, one_line
 from .xacro_expressions import guarded_evaluation
 from .xacro_limits import bounded_rendering
 from .xacro_patching import Refusals, missing_attribute, patched, patched_items, xacro_version
@@ -144,7 +144,8 @@ def declared_args(path: Path) -> list[str]:
 
 
 def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
-                 packages: Mapping[str, Path] | None = None, trust_xacro: bool = False) -> str:
+                 packages: Mapping[str, Path] | None = None, trust_xacro: bool = False,
+                 messages: list[str] | None = None) -> str:
     """Render the xacro file at ``path`` with ``name:=value`` arguments ``args``.
 
     Args:
@@ -158,6 +159,9 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
             evaluated (arithmetic, comparisons, conditionals, property names, xacro's math
             functions), in the file and in everything it includes; any other is refused
             before it runs.
+        messages: receives what xacro would print (its warnings, a file's ``xacro.message``
+            calls), a line each with control characters escaped; without it they are dropped
+            (the library prints nothing).
 
     Returns:
         The URDF text.
@@ -177,7 +181,9 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
     try:
         confinement = _Confinement(p, packages or {}, refusals)
         guard = contextlib.nullcontext() if trust_xacro else guarded_evaluation(str(p))
-        with confinement.installed(), bounded_rendering(str(p), refusals, trust_xacro), guard:
+        console = _captured_console([] if messages is None else messages, str(p))
+        with console, confinement.installed(), bounded_rendering(str(p), refusals,
+                                                                 trust_xacro), guard:
             doc = xacro.process_file(str(p), mappings=mappings)
             text = doc.toprettyxml(indent="  ")
         refusals.raise_recorded()  # a refusal xacro swallowed
@@ -195,6 +201,30 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
         raise UsageError(f"{p}: unknown xacro argument '{unknown[0]}'; the model declares: "
                          + (", ".join(declared) or "none"))
     return text
+
+
+_ANSI_COLOUR = re.compile(r"\x1b\[[0-9;]*m")
+
+
+@contextlib.contextmanager
+def _captured_console(lines: list[str], source: str) -> Iterator[None]:
+    """Hand every ``print`` of xacro (its module and its ``color`` module) to ``lines``."""
+    import xacro
+
+    colour = getattr(xacro, "color", None)
+    if colour is None:
+        raise missing_attribute(xacro, "color", "silences (its messages go to the caller)",
+                                source)
+
+    def captured(*args: Any, sep: str | None = " ", **_: Any) -> None:
+        text = _ANSI_COLOUR.sub("", (" " if sep is None else sep).join(map(str, args)))
+        if text.strip():
+            lines.append(_clip(one_line(text), 300))
+
+    silenced = "shadows print in, so that the library prints nothing"
+    with patched({(xacro, "print"): (captured, silenced),
+                  (colour, "print"): (captured, silenced)}, source):
+        yield
 
 
 def _xacro_message(exc: BaseException) -> str:
