@@ -158,7 +158,8 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
             only the expressions :mod:`urdfscrew.formats.xacro_expressions` accepts are
             evaluated (arithmetic, comparisons, conditionals, property names, xacro's math
             functions), in the file and in everything it includes; any other is refused
-            before it runs.
+            before it runs. Trusted or not, the folders read and the structural limits of
+            :mod:`urdfscrew.formats.xacro_limits` hold.
         messages: receives what xacro would print (its warnings, a file's ``xacro.message``
             calls), a line each with control characters escaped; without it they are dropped
             (the library prints nothing).
@@ -167,9 +168,12 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
         The URDF text.
 
     Raises:
-        ModelError: naming the file and xacro's message (syntax error, undefined property or
-            macro, missing ``$(arg)``, unknown package), on one line; or an expression refused
-            (not ``trust_xacro``), naming it and the option that renders it anyway.
+        ModelError: naming the file, on one line: xacro's message (syntax error, undefined
+            property or macro); in our words a missing ``$(arg)``, an unset ``$(env)``, an
+            unknown package, an include outside the package folders (its path, never its
+            text), a limit exceeded; an expression refused (not ``trust_xacro``), naming it
+            and the option that renders it anyway; or a xacro release without a function
+            urdfscrew hooks (naming its version).
         UsageError: an argument the file does not declare with ``<xacro:arg>``.
     """
     import xacro
