@@ -56,7 +56,12 @@ from ..closure.freedoms import coordinate_scales, mechanism_freedoms
 from ..errors import AssemblyError
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws import rank_decisions as rd
-from ..screws.motion_quotients import limit_subsystem, quotient_representatives, reference_point
+from ..screws.motion_quotients import (
+    limit_subsystem,
+    quotient_representatives,
+    reference_point,
+    snap_couples,
+)
 from ..screws.screw import Screw
 from ..screws.systems import ScrewSystem
 from ..screws.wording import describe_screw, screw_to_dict
@@ -262,7 +267,33 @@ def generic_limit(mech: Mechanism, state: Configuration, here: ScrewSystem,
                 if m is None:
                     break
                 systems.append(m)
-    return limit_subsystem(here, 6 - order, systems)
+    # The limit is known to about √tol (the nearby systems are ill-conditioned this close to
+    # the CS): a translation is a translation to that accuracy, not a far rotation.
+    return snap_couples(limit_subsystem(here, 6 - order, systems), here, float(np.sqrt(tol)))
+
+
+def is_near(mech: Mechanism, state: Configuration, other: Configuration | None) -> bool:
+    """Whether ``other`` is a nearby configuration of ``state`` (a generic limit can use it).
+
+    Within :data:`NEAR_DISTANCE` of it in scaled joint coordinates (prismatic coordinates
+    divided by ``L``, as the freedoms), the distance of :func:`nearby_configurations`' steps:
+    a configuration farther away (a sweep's generic orders come from near its first sample)
+    would extrapolate the limit over a long way.
+    """
+    return other is not None and scaled_distance(mech, state, other) <= NEAR_DISTANCE
+
+
+def scaled_distance(mech: Mechanism, a: Configuration, b: Configuration) -> float:
+    """The joint-space distance from ``a`` to ``b``, prismatic coordinates divided by ``L``."""
+    red, w = mech.rate_reduction(), coordinate_scales(mech)
+    dq = pin.difference(mech.model, a.q, b.q)
+    rates = np.linalg.lstsq(red * w[None, :], dq, rcond=None)[0] if red.size else dq
+    return float(np.linalg.norm(rates))
+
+
+#: Largest scaled joint-space distance of a configuration used as "nearby" (four steps of
+#: :func:`nearby_configurations`).
+NEAR_DISTANCE = 4e-2
 
 
 def _tight_motion(mech: Mechanism, q: np.ndarray, order: int, tol: float
@@ -312,7 +343,7 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
     cs = mobility.constraint_order < generic_order
     limit = None
     if cs:
-        if generic.generic_motion is None or generic.nearby is None:
+        if generic.generic_motion is None or not is_near(mech, state, generic.nearby):
             found = generic_platform(mech, state, tol)
             if found.generic_constraint_order == generic_order:
                 generic = found._replace(generic_limb_orders=limb_generic)
@@ -409,7 +440,7 @@ def _uncontrolled(mech: Mechanism, state: Configuration, mobility: MobilityResul
         return ()
     allowed_sys = None
     if allowed > 0:
-        if generic.nearby is None:
+        if not is_near(mech, state, generic.nearby):
             generic = generic_platform(mech, state, tol)
         if generic.nearby is not None:
             far = mech.body_motion(generic.nearby, mech.graph.platform, tol=tol,

@@ -98,7 +98,10 @@ def common_point(members: np.ndarray, couple_dirs: np.ndarray, tol: float) -> np
     scale = np.linalg.norm(members[:, :3], axis=1)
     a = np.vstack([proj @ _skew(row[:3]) / n for row, n in zip(members, scale, strict=True)])
     b = np.concatenate([-proj @ row[3:] / n for row, n in zip(members, scale, strict=True)])
-    p, *_ = np.linalg.lstsq(a, b, rcond=None)
+    # A direction the members leave free (parallel lines: along them; a couple's direction)
+    # has a singular value of round-off size, not exactly 0: cut at ``tol``, so the point stays
+    # the minimum-norm one instead of jumping along it by round-off / round-off.
+    p, *_ = np.linalg.lstsq(a, b, rcond=max(float(tol), 1e-12))
     res = float(np.linalg.norm(a @ p - b))
     if res > 1e3 * tol * max(1.0, float(np.linalg.norm(b)), float(np.linalg.norm(p))):
         return None

@@ -77,6 +77,46 @@ def limit_subsystem(here: ScrewSystem, order: int, nearby: Sequence[ScrewSystem]
     return ScrewSystem.from_normalised_rows(top.T @ h, here.scale, here.tol)
 
 
+def snap_couples(limit: ScrewSystem, here: ScrewSystem, tol: float) -> ScrewSystem:
+    """``limit`` with each member that is a couple to within ``tol`` made a couple of ``here``.
+
+    A limit extrapolated from nearby systems is known only to about ``√tol`` of the rank
+    tolerance (the nearby systems are ill-conditioned so close to a singularity): a translation
+    of the limit (a parallelogram's coupler translating) comes out with a direction part of
+    that size, and read literally it is a rotation about a line ``1 / direction`` lengths away.
+    The members of ``limit`` whose direction part is at most ``tol`` (unit rows, normalised
+    frame) are replaced by their projections on the couples of ``here`` (``here`` contains the
+    limit; its couples are decided at its own tolerance); the other members are kept.
+
+    Args:
+        limit: the limit system, a subsystem of ``here`` up to its error.
+        here: the system at the singular configuration.
+        tol: the accuracy of the limit (relative, unit rows in the normalised frame).
+
+    Returns:
+        The snapped system (``limit`` itself when nothing is snapped).
+    """
+    lim = limit.rescaled(here.scale).normalised_basis
+    h = here.normalised_basis
+    if lim.shape[0] == 0 or h.shape[0] == 0:
+        return limit
+    hu, hs, _ = np.linalg.svd(h[:, :3], full_matrices=True)
+    hs = np.concatenate([hs, np.zeros(h.shape[0] - hs.size)])
+    couples = hu[:, hs <= here.direction_threshold].T @ h
+    if couples.shape[0] == 0:
+        return limit
+    couples[:, :3] = 0.0
+    _, _, cv = np.linalg.svd(couples, full_matrices=False)
+    lu, ls, _ = np.linalg.svd(lim[:, :3], full_matrices=True)
+    ls = np.concatenate([ls, np.zeros(lim.shape[0] - ls.size)])
+    near = ls <= tol
+    if not near.any():
+        return limit
+    snapped = (lu[:, near].T @ lim @ cv.T) @ cv
+    rows = np.vstack([lu[:, ~near].T @ lim, snapped])
+    return ScrewSystem.from_normalised_rows(rows, here.scale, limit.tol)
+
+
 def _couple_directions(system: ScrewSystem) -> np.ndarray:
     """Shape (t, 3): orthonormal directions of ``system ∩ couples`` (world frame)."""
     dirs = [b.vector[3:] for b, k in zip(system.interpretable_basis(), system.kinds(),

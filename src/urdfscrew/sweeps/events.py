@@ -39,7 +39,12 @@ import numpy as np
 import pinocchio as pin
 
 from ..analysis.mechanism_analysis import Analysis, analyse
-from ..analysis.singularities import GenericOrders, Singularity
+from ..analysis.singularities import (
+    GenericOrders,
+    Singularity,
+    platform_constraint,
+    scaled_distance,
+)
 from ..batch.batch_result import BatchResult
 from ..batch.plan import BatchPlan
 from ..closure.equations import ASSEMBLY_TOL
@@ -56,6 +61,8 @@ KINDS = {"inverse": "IKS", "direct": "DKS", "constraint": "CS"}
 #: ``max(tol, min(DESCRIBE_MAX, DESCRIBE_FACTOR × index))``.
 DESCRIBE_FACTOR = 100.0
 DESCRIBE_MAX = 1e-4
+#: Scaled joint-space distance of the path point a CS's generic limit is extrapolated from.
+NEAR_STEP = 1e-2
 
 
 @dataclass(frozen=True)
@@ -94,29 +101,6 @@ class SweepEvent:
                 "motions": [screw_to_dict(m, "twist", self.length) for m in self.motions],
                 "text": self.text, "t_accuracy": self.t_accuracy, "boundary": self.boundary,
                 "describe_tol": self.describe_tol}
-
-
-@dataclass(frozen=True)
-class FailedRun:
-    """Consecutive samples that could not be assembled.
-
-    Attributes:
-        count: how many samples.
-        first, last: their first and last ``t``.
-        message: the first sample's assembly error.
-        cause: the likely cause in words (e.g. the path left the reachable set at a DKS).
-    """
-
-    count: int
-    first: float
-    last: float
-    message: str
-    cause: str
-
-    def to_dict(self) -> dict:
-        """JSON-ready form."""
-        return {"count": self.count, "first": self.first, "last": self.last,
-                "message": self.message, "cause": self.cause}
 
 
 def evaluate(mech: Mechanism, state: Configuration, acts: Sequence[str], tol: float,
@@ -178,8 +162,37 @@ class _Probe:
             st = quick[0] if quick is not None else self.state(t, guess)
             if st is None:
                 return None
-            self.seen[t] = (st, evaluate(self.mech, st, self.acts, self.tol, self.generic))
+            self.seen[t] = (st, evaluate(self.mech, st, self.acts, self.tol,
+                                         self.local_generic(t, st)))
         return self.seen[t]
+
+    def local_generic(self, t: float, st: Configuration) -> GenericOrders:
+        """The sweep's generic orders with their nearby configuration on the path next to ``t``.
+
+        A generic limit at a CS is extrapolated from a configuration about ``0.01`` away
+        (:func:`urdfscrew.analysis.singularities.generic_limit`). Where assembly modes meet (a
+        parallelogram's change point) random steps can land on another mode than the path's;
+        the path's own point that far before ``t`` (after it, at the start) is on its mode.
+        Without one of the generic order, the sweep's (the analysis then steps at random).
+        """
+        g, ts = self.generic, self.path.t
+        if g.generic_constraint_order is None or ts.size < 2:
+            return g
+        dt = float(ts[1] - ts[0])
+        h = -dt if t - dt >= float(ts[0]) else dt
+        near = None
+        for _ in range(3):  # the step that moves the configuration about NEAR_STEP
+            near = self.state(t + h, st.q)
+            d = 0.0 if near is None else scaled_distance(self.mech, st, near)
+            if near is None or d == 0.0:
+                return g
+            if 0.5 * NEAR_STEP <= d <= 2.0 * NEAR_STEP:
+                break
+            h *= NEAR_STEP / d
+        pc, _ = platform_constraint(self.mech, near, self.tol)
+        if pc.order != g.generic_constraint_order:
+            return g
+        return g._replace(generic_motion=pc.reciprocal(), nearby=near)
 
     def index(self, key: str, guess: np.ndarray) -> Callable[[float], float]:
         """The index ``key`` along the path (batched: the same values as the sweep's series)."""
@@ -228,7 +241,8 @@ def _describe(probe: _Probe, key: str, kind: str, t: float, st: Configuration, a
     dtol = probe.tol
     if not getattr(sing, key):
         dtol = max(probe.tol, min(DESCRIBE_MAX, DESCRIBE_FACTOR * val))
-        sing = evaluate(probe.mech, st, probe.acts, dtol, probe.generic).singularity
+        sing = evaluate(probe.mech, st, probe.acts, dtol,
+                        probe.local_generic(t, st)).singularity
         if not getattr(sing, key):
             # The index dips without the singularity in the limit (e.g. the direct index of a
             # serial robot at its inverse singularity, where elimination screws degenerate).
@@ -520,44 +534,3 @@ def _on_branch(mech: Mechanism, q: np.ndarray, states: Sequence[Configuration | 
     spacing = max((float(np.linalg.norm(pin.difference(mech.model, base.q, qj)))
                    for qj in near), default=0.0)
     return float(np.linalg.norm(pin.difference(mech.model, base.q, q))) <= 2.0 * spacing + 1e-9
-
-
-def failed_runs(path: Path, failed: Sequence[tuple[float, str]],
-                events: Sequence[SweepEvent]) -> tuple[FailedRun, ...]:
-    """Runs of consecutive failed samples, each with its likely cause."""
-    bad = {t: m for t, m in failed}
-    ts = path.t
-    runs: list[FailedRun] = []
-    i, n = 0, ts.size
-    while i < n:
-        if float(ts[i]) not in bad:
-            i += 1
-            continue
-        j = i
-        while j + 1 < n and float(ts[j + 1]) in bad:
-            j += 1
-        first, last = float(ts[i]), float(ts[j])
-        if i == 0 and j == n - 1:
-            cause = "no sample could be assembled (is the path reachable from the drawn pose?)"
-        else:
-            before = [e for e in events if e.boundary == "leaves" and e.t <= first]
-            if i > 0 and before:
-                kinds = "/".join(sorted({e.kind for e in before if e.t == before[-1].t}))
-                cause = (f"the path leaves the reachable set at t = {before[-1].t:.10g}"
-                         f" ({kinds} there)")
-            elif i > 0:
-                cause = ("assembly failed past t = "
-                         f"{float(ts[i - 1]):.10g} with no singularity at the boundary (a step"
-                         " too large for the assembly mode, or an unreachable target)")
-            else:
-                cause = "the path starts outside the reachable set"
-        after = [e for e in events if e.boundary == "enters" and e.t >= last]
-        if j + 1 < n and after:
-            kinds = "/".join(sorted({e.kind for e in after if e.t == after[0].t}))
-            cause += f"; it enters the reachable set at t = {after[0].t:.10g} ({kinds} there)"
-        if i > 0 and j + 1 < n:
-            cause += (f"; assembly resumes at t = {float(ts[j + 1]):.10g}, warm-started across"
-                      " the gap: the assembly mode there may differ")
-        runs.append(FailedRun(j - i + 1, first, last, bad[first], cause))
-        i = j + 1
-    return tuple(runs)

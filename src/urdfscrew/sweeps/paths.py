@@ -24,6 +24,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import UsageError
+from ..formats.models import input_file_problem
 from ..mechanism.mechanism import Configuration, Mechanism
 
 #: Largest number of intervals of a linear path.
@@ -165,6 +166,9 @@ def read_trajectory(path: str, mech: Mechanism, actuators: Sequence[str]) -> Pat
         UsageError: unreadable file, missing ``t``, unknown or mixed columns, a row with more
             or fewer values than the header has columns (named by its line), bad numbers.
     """
+    problem = input_file_problem(path, "a CSV file")
+    if problem is not None:  # a device or pipe could be read forever
+        raise UsageError(f"{path}: the trajectory {problem}")
     try:
         with open(path, newline="", encoding="utf-8") as fh:
             reader = csv.reader(fh)

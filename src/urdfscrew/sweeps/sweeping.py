@@ -31,7 +31,8 @@ from ..closure.continuation import Continuation
 from ..errors import AssemblyError, UsageError
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws.systems import DEFAULT_TOL
-from .events import FailedRun, SweepEvent, failed_runs, find_events
+from .events import SweepEvent, find_events
+from .failures import FailedRun, failed_runs
 from .paths import Path, assemble_at
 
 SERIES = ("dof", "translations", "rotations", "constraint_order", "locked_dof", "lie_closed",
