@@ -406,3 +406,14 @@ def test_a_failing_file_that_prints_still_ends_in_one_line(tmp_path, capfd):
     assert main(["analyse", str(p)]) == 1
     out, err = capfd.readouterr()
     assert out == "" and err.count("\n") == 1 and err.startswith(f"urdfscrew: error: {p}: ")
+
+
+def test_an_include_that_is_not_a_regular_file_is_refused_unread(tmp_path):
+    # a FIFO in the package would block the render forever (nobody writes to it)
+    import os
+
+    (tmp_path / "mypkg").mkdir()
+    os.mkfifo(tmp_path / "mypkg" / "part.xacro")
+    p = write(tmp_path, '<xacro:include filename="part.xacro"/>')
+    with pytest.raises(us.ModelError, match="is not a regular file"):
+        render_xacro(p)

@@ -69,16 +69,26 @@ class _Confinement:
                 f" (xacro {xacro_version()}; urdfscrew is written for xacro 2.2)", self.source))
         name = os.fsdecode(filename)
         real = Path(os.path.realpath(os.path.join(os.fsdecode(root_dir), name)))
+        shown = f"{name} (real path {real})" if str(real) != name else name
         if not any(real.is_relative_to(root) for root in self.roots):
-            shown = f"{name} (real path {real})" if str(real) != name else name
             self.refusals.refuse(ModelError(
                 f"the file includes {shown}, which is outside the model's folder and the"
                 " packages $(find) resolves; urdfscrew reads no other file: copy it into the"
                 " model's package", self.source))
+        if real.exists() and not real.is_file():  # a FIFO or a device would block or not end
+            self.refusals.refuse(ModelError(
+                f"the file includes {shown}, which is not a regular file", self.source))
 
     @contextlib.contextmanager
     def installed(self) -> Iterator[None]:
-        """Patch xacro's resolvers and file opening for the ``with`` block."""
+        """Patch xacro's resolvers and file opening for the ``with`` block.
+
+        Includes are checked twice over: ``xacro.parse`` (which xacro 2.2 calls with each
+        include's file name) is wrapped, and ``open`` is shadowed in the ``xacro`` module, so a
+        release that opened files another way within that module is still confined; one that
+        renamed ``parse`` fails closed (:func:`~urdfscrew.formats.xacro_patching.patched`).
+        ``$(find)``, ``$(arg)`` and ``$(env)`` are answered by our resolvers.
+        """
         import builtins
 
         import xacro
