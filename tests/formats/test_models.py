@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import importlib.metadata
+import os
 import re
+import resource
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -14,11 +18,14 @@ import pytest
 import urdfscrew as us
 from urdf_builders import rpy_matrix
 from urdfscrew.formats.models import (
+    MAX_FILE_BYTES,
     SERIAL_ROBOTS,
     bundled_model_names,
     bundled_models_dir,
     example_robot_data_robots,
+    input_file_problem,
     model_names,
+    read_input_bytes,
     read_model_text,
     resolve_model,
 )
@@ -191,3 +198,69 @@ def test_bundled_loop_frames_coincide_exactly_at_q0(name, variant):
         rel = frames[0].inverse() * frames[1]
         np.testing.assert_allclose(rel.translation, 0, atol=1e-9, err_msg=lj.get("name"))
         np.testing.assert_allclose(rel.rotation, np.eye(3), atol=1e-9, err_msg=lj.get("name"))
+
+
+# --------------------------------------------------------------------------------------------
+# Only regular files of at most MAX_FILE_BYTES are read (issue 22: /dev/zero was read forever)
+# --------------------------------------------------------------------------------------------
+def _limit_memory() -> None:
+    resource.setrlimit(resource.RLIMIT_AS, (4 * 2**30, 4 * 2**30))
+
+
+def _run(argv: list[str], timeout: float = 60) -> subprocess.CompletedProcess:
+    # In a subprocess with a timeout and 4 GB of address space: without the check, the read
+    # never ends (and /dev/zero filled the memory).
+    return subprocess.run([sys.executable, *argv], capture_output=True, text=True,
+                          timeout=timeout, preexec_fn=_limit_memory)
+
+
+@pytest.mark.parametrize("make", ["device", "fifo"])
+def test_a_device_or_a_pipe_is_refused_in_one_line(tmp_path, make):
+    # /dev/zero grew the process by 10 GB in 20 s; a FIFO without a writer blocks forever.
+    # Bounds: 60 s and 4 GB (the refusal reads nothing).
+    if make == "device":
+        path = "/dev/zero"
+    else:
+        path = str(tmp_path / "model.urdf")
+        os.mkfifo(path)
+    res = _run(["-m", "urdfscrew", "analyse", path])
+    assert res.returncode == 1, res.stderr
+    assert res.stderr.splitlines() == [
+        f"urdfscrew: error: {path}: is not a regular file (a device, a pipe or a socket);"
+        " expected a .urdf, .urdf.xacro, SDF .sdf or MJCF .xml file"]
+    lib = _run(["-c", "import urdfscrew as us\ntry:\n    us.load(" + repr(path) + ")\n"
+                "except us.ModelError as exc:\n    print(type(exc).__name__, exc.source)"])
+    assert lib.stdout.split() == ["ModelError", path], lib.stderr
+
+
+def test_a_file_over_the_size_limit_is_refused_before_it_is_read(tmp_path):
+    # A sparse file one byte over the limit: refused from its size, nothing read.
+    p = tmp_path / "huge.urdf"
+    with open(p, "wb") as fh:
+        fh.truncate(MAX_FILE_BYTES + 1)
+    with pytest.raises(us.ModelError) as info:
+        us.load(str(p))
+    assert str(info.value) == (f"{p}: is {MAX_FILE_BYTES + 1:,} bytes; files of at most"
+                               f" {MAX_FILE_BYTES:,} bytes (64 MB) are read")
+    x = tmp_path / "huge.urdf.xacro"  # a xacro file too, before xacro reads it
+    os.link(p, x)
+    with pytest.raises(us.ModelError, match="files of at most"):
+        us.load(str(x))
+
+
+def test_input_file_problem_accepts_a_regular_file_and_says_why_not_otherwise(tmp_path):
+    ok = tmp_path / "m.urdf"
+    ok.write_text("<robot/>")
+    assert input_file_problem(ok, "a URDF file") is None
+    assert input_file_problem(tmp_path / "missing.urdf", "a URDF file") is None  # reader's
+    assert input_file_problem("/dev/null", "a URDF file") == (
+        "is not a regular file (a device, a pipe or a socket); expected a URDF file")
+    assert read_input_bytes(ok) == b"<robot/>"
+
+
+def test_a_trajectory_device_is_refused_in_one_line():
+    res = _run(["-m", "urdfscrew", "sweep", "3rps", "--trajectory", "/dev/zero", "--quiet"])
+    assert res.returncode == 2, res.stderr
+    assert res.stderr.splitlines() == [
+        "urdfscrew: error: /dev/zero: the trajectory is not a regular file (a device, a pipe or"
+        " a socket); expected a CSV file"]

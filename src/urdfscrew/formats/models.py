@@ -10,10 +10,49 @@ SDF ``.sdf`` or an MJCF ``.xml`` file (the format is detected from the content,
 from __future__ import annotations
 
 import importlib.metadata
+import os
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ModelError, UsageError
+
+#: Largest input file read (a model, a trajectory), in bytes: 64 MB.
+MAX_FILE_BYTES = 64_000_000
+#: What a model file may be, for messages.
+_MODEL_FILES = "a .urdf, .urdf.xacro, SDF .sdf or MJCF .xml file"
+
+
+def input_file_problem(path: str | os.PathLike, expected: str) -> str | None:
+    """Why the file at ``path`` is not read as an input (``expected`` says what is), or None.
+
+    Only regular files of at most :data:`MAX_FILE_BYTES` are read: a device (``/dev/zero``),
+    a pipe or a socket could be read forever. None too for a path that cannot be looked at
+    (the reader reports that).
+    """
+    try:
+        st = os.stat(path)
+    except (OSError, ValueError):
+        return None
+    if not stat.S_ISREG(st.st_mode):
+        return f"is not a regular file (a device, a pipe or a socket); expected {expected}"
+    if st.st_size > MAX_FILE_BYTES:
+        return (f"is {st.st_size:,} bytes; files of at most {MAX_FILE_BYTES:,} bytes"
+                f" ({MAX_FILE_BYTES / 1e6:.0f} MB) are read")
+    return None
+
+
+def read_input_bytes(path: str | os.PathLike) -> bytes | None:
+    """The bytes of the file at ``path``, or None when it holds more than :data:`MAX_FILE_BYTES`.
+
+    At most ``MAX_FILE_BYTES + 1`` bytes are read, whatever the file says its size is.
+
+    Raises:
+        OSError: the file cannot be opened or read.
+    """
+    with open(path, "rb") as fh:
+        data = fh.read(MAX_FILE_BYTES + 1)
+    return None if len(data) > MAX_FILE_BYTES else data
 
 
 @dataclass(frozen=True)
@@ -145,6 +184,9 @@ def resolve_model(name_or_path: str) -> ModelSource:
                                      text)
             raise ModelError("no such file; expected a .urdf, .urdf.xacro, SDF .sdf or MJCF .xml"
                              " file, or a model name (see 'urdfscrew models')", text)
+        problem = input_file_problem(p, _MODEL_FILES)
+        if problem is not None:
+            raise ModelError(problem, text)
         return ModelSource(text, p, p.suffix == ".xacro")
     if text in bundled_model_names():
         path = bundled_models_dir() / text / f"{text}.urdf.xacro"
@@ -177,10 +219,17 @@ def read_model_text(source: ModelSource, args: dict[str, str] | None = None,
     if args:
         raise UsageError(f"{source.name}: --arg/args were given but the model is not a .xacro"
                          " file; xacro arguments apply to .urdf.xacro models only")
+    problem = input_file_problem(source.path, _MODEL_FILES)
+    if problem is not None:
+        raise ModelError(problem, source.name)
     try:
-        data = source.path.read_bytes()
+        data = read_input_bytes(source.path)
     except OSError as exc:
         raise ModelError(f"cannot read the file: {exc.strerror}", source.name) from None
+    if data is None:
+        raise ModelError(f"holds more than {MAX_FILE_BYTES:,} bytes; files of at most"
+                         f" {MAX_FILE_BYTES:,} bytes ({MAX_FILE_BYTES / 1e6:.0f} MB) are read",
+                         source.name)
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError:
