@@ -137,11 +137,18 @@ class LinkageMobility:
         }
 
 
+def rank_of(sv: np.ndarray, tol: float) -> int:
+    """How many singular values ``sv`` (descending) count: above ``tol × max(1, σ_1)``."""
+    sv = np.asarray(sv, dtype=float).reshape(-1)
+    if sv.size == 0:
+        return 0
+    return int(np.sum(sv > tol * max(1.0, float(sv[0]))))
+
+
 def _rank(a: np.ndarray, tol: float) -> int:
     if a.size == 0:
         return 0
-    sv = np.linalg.svd(a, compute_uv=False)
-    return int(np.sum(sv > tol * max(1.0, float(sv[0]))))
+    return rank_of(np.linalg.svd(a, compute_uv=False), tol)
 
 
 def _cycle(mech: Mechanism, u: int, v: int) -> tuple[set[int], list[int]]:
@@ -193,6 +200,34 @@ def loop_groups(mech: Mechanism) -> list[tuple[list[int], list[str]]]:
     return [(loops, [n for n in free if n in names]) for loops, names in groups.values()]
 
 
+def point_velocities(mech: Mechanism, state: Configuration, twists: np.ndarray, scale
+                     ) -> np.ndarray:
+    """Shape (m, 3 p): the velocities of the mechanism's points under ``m`` motions.
+
+    The points are the joint centres (on both bodies of each joint with one) and the centres
+    of mass of the bodies with mass (module docstring); ``twists`` shape (m, bodies, 6) are body
+    twists in ``scale``'s normalised frame (velocities come out divided by ``L``). Zero columns
+    when there is no point.
+    """
+    centres = mech.joint_centres(state)
+    points: list[tuple[int, np.ndarray]] = []
+    for e, c in zip(mech.graph.edges, centres, strict=True):
+        if c is not None:
+            points += [(e.parent, c), (e.child, c)]
+    mech.update(state.q)
+    for j, lever in mech.mass_levers:
+        points.append((j, mech.data.oMi[j].act(lever)))
+    m = twists.shape[0]
+    if not points or m == 0:
+        return np.zeros((m, 3 * len(points)))
+    c0, L = np.asarray(scale.centre), scale.length
+    vel = []
+    for body, p in points:
+        t = twists[:, body, :]  # (ω ; v_c / L) per motion
+        vel.append(t[:, 3:] + np.cross(t[:, :3], (np.asarray(p) - c0) / L))
+    return np.hstack(vel)
+
+
 def idle_freedoms(mech: Mechanism, state: Configuration, tol: float) -> int:
     """First-order freedoms moving no joint centre and no centre of mass (module docstring)."""
     edges = list(range(len(mech.graph.edges)))
@@ -200,21 +235,8 @@ def idle_freedoms(mech: Mechanism, state: Configuration, tol: float) -> int:
     n = sol.twists.shape[0]
     if n == 0:
         return 0
-    centres = mech.joint_centres(state)
-    points: list[tuple[int, np.ndarray]] = []
-    for e, c in zip(mech.graph.edges, centres, strict=True):
-        if c is not None:
-            points += [(e.parent, c), (e.child, c)]
-    for j, lever in mech.mass_levers:
-        points.append((j, mech.data.oMi[j].act(lever)))
-    if not points:
-        return n
-    c0, L = np.asarray(scale.centre), scale.length
-    vel = []
-    for body, p in points:
-        t = sol.twists[:, body, :]  # (ω ; v_c / L) per freedom
-        vel.append(t[:, 3:] + np.cross(t[:, :3], (np.asarray(p) - c0) / L))
-    return n - _rank(np.hstack(vel), tol)
+    vel = point_velocities(mech, state, sol.twists, scale)
+    return n if vel.shape[1] == 0 else n - _rank(vel, tol)
 
 
 def nearby_mobility(mech: Mechanism, state: Configuration, tol: float) -> int | None:

@@ -24,6 +24,7 @@ from .actuation import Actuation, actuation
 from .finite_motion import finite_motion
 from .linkage import LinkageMobility, linkage_mobility
 from .mobility import LimbMobility, MobilityResult, combine_limbs, grubler_kutzbach
+from .redundancy import idle_and_redundancy
 from .singularities import Singularity, classify
 
 
@@ -168,6 +169,8 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
         extra["finite"] = finite_motion(mech, state, tol)
     result = combine_limbs(limbs, tol, mech.length, **extra)
     result = _with_idle(result)
+    kinds, redundancy = idle_and_redundancy(mech, state, result.idle or 0, result.dof, acts, tol)
+    result = replace(result, idle_kinds=kinds, redundancy=redundancy)
     act = sing = None
     if acts:
         act = actuation(mech, state, acts, result.platform_constraint, tol)

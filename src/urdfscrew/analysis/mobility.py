@@ -34,6 +34,7 @@ from ..screws.systems import Scale, ScrewSystem
 if TYPE_CHECKING:
     from ..mechanism.mechanism import Mechanism
     from .finite_motion import FiniteMotionResult
+    from .redundancy import ActuationRedundancy, IdleKinds
 from ..screws.screw import check_rows, lie_bracket
 from ..screws.wording import screw_to_dict
 
@@ -90,6 +91,10 @@ class MobilityResult:
         grubler_kutzbach: the spatial Grübler–Kutzbach count (None for screw-level input).
         finite: the finite-motion check (None if not run).
         tol: rank tolerance; length: characteristic length (model units).
+        idle_kinds: the idle freedoms by kind (self-motion, appendage, spin in a loop;
+            :mod:`urdfscrew.analysis.redundancy`); None for screw-level input.
+        redundancy: the actuation redundancy, when there are more actuators than the platform
+            freedoms they control; else None.
     """
 
     limbs: tuple[LimbMobility, ...]
@@ -107,6 +112,8 @@ class MobilityResult:
     grubler_kutzbach: int | None = None
     finite: FiniteMotionResult | None = None
     mechanism_singular_values: tuple[float, ...] = ()
+    idle_kinds: IdleKinds | None = None
+    redundancy: ActuationRedundancy | None = None
 
     @property
     def dof(self) -> int:
@@ -153,12 +160,15 @@ class MobilityResult:
                 "type": self.motion_type,
                 "mechanism": self.mechanism,
                 "idle": self.idle,
+                "idle_kinds": None if self.idle_kinds is None else self.idle_kinds.to_dict(),
                 "redundant_constraints": self.redundant_constraints,
                 "grubler_kutzbach": self.grubler_kutzbach,
                 "lie_closed": self.lie_closed,
                 "finite": None if self.finite is None else self.finite.all_finite,
                 "locked_dof": self.locked_dof,
                 "marginal": self.marginal,
+                "actuation_redundancy": (None if self.redundancy is None
+                                         else self.redundancy.to_dict()),
             },
             "limbs": [lb.to_dict() for lb in self.limbs],
             "platform": {

@@ -9,11 +9,15 @@
   decision at its generic order ``g`` (:meth:`urdfscrew.batch.plan.BatchPlan.limb_motion_index`;
   below ``tol`` exactly when the limb's motion order is below ``g``). Both go continuously to
   0 as the singularity is approached, so the index is 0 at every IKS, with or without
-  actuators. The per-limb values are in ``limb_indices``.
+  actuators. The per-limb values are in ``limb_indices``. In a kinematically redundant limb
+  (serial, more joint freedoms than ``g``: a 7R arm) an actuator on its self-motion has no
+  elimination screw anywhere, which is redundancy, not an IKS: there (a) is left out and the
+  limb's motion index decides (:mod:`urdfscrew.batch.redundant_limbs`).
 - **DKS**: with the actuators locked the platform can still move beyond what under-actuation
   explains (:mod:`urdfscrew.batch.direct_decision`, shared with the batch). Index: ``σ_k / σ_1`` of
   the matrix of the platform constraint's orthonormal basis and the canonical elimination
-  screws ``Se⊥`` (normalised frame), ``k = min(6, rows)``. Away from a CS: ``locked DOF >
+  screws ``Se⊥`` (normalised frame; a redundant limb's actuation wrenches instead),
+  ``k = min(6, rows)``. Away from a CS: ``locked DOF >
   max(0, DOF − actuators)``. At a CS the DOF itself rises and the gained motion is free
   whatever the actuators do; so there the platform constraint in that matrix is the
   *generic* one (the reciprocal of the generic motion's limit, :func:`generic_limit`), and
@@ -50,6 +54,7 @@ import pinocchio as pin
 
 from ..batch.direct_decision import direct_decision
 from ..batch.plan import BatchPlan
+from ..batch.redundant_limbs import actuation_wrenches, counted_rows, redundant_limbs
 from ..closure.assembly import assemble
 from ..closure.equations import closure_equations
 from ..closure.freedoms import coordinate_scales, mechanism_freedoms
@@ -373,10 +378,16 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
     if limb_indices:
         indices["inverse"] = min(limb_indices)
     if act is not None:
-        trans = list(act.transmission)
+        # An actuator of a kinematically redundant limb has no elimination screw anywhere: its
+        # limb's motion index decides (urdfscrew.batch.redundant_limbs).
+        redundant = redundant_limbs(mech, limb_generic)
+        limb_no = {lb.name: k for k, lb in enumerate(mech.limbs)}
+        in_redundant = [redundant[limb_no[name]] for name in act.limbs]
+        trans = [t for t, r in zip(act.transmission, in_redundant, strict=True) if not r]
         indices["inverse"] = min([*trans, *limb_indices, 1.0])
-        for a, se, t in zip(act.actuators, act.elimination_screws, trans, strict=True):
-            if se is None or t < tol:
+        for a, se, t, r in zip(act.actuators, act.elimination_screws, act.transmission,
+                               in_redundant, strict=True):
+            if not r and (se is None or t < tol):
                 lost.append(a)
         if lost:
             iks = True
@@ -388,12 +399,15 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
         at_limit = cs and limit is not None
         c_rows = (limit.reciprocal() if at_limit else mobility.platform_constraint
                   ).rescaled(scale).normalised_basis
-        perps = act.canonical[np.linalg.norm(act.canonical, axis=1) > 0]
+        rows = _actuation_rows(mech, state, mobility, act, redundant, scale, tol)
+        perps = rows[np.linalg.norm(rows, axis=1) > 0]
         clear = bool(np.all(rd.clearly_above(np.asarray(trans), tol))) and perps.shape[0] > 0
-        index, flag = direct_decision(c_rows[None], act.canonical[None], np.array([clear]),
+        index, flag = direct_decision(c_rows[None], rows[None], np.array([clear]),
                                       np.array([mobility.locked_dof or 0]),
                                       np.array([mobility.dof]), generic_dof, n_act, tol,
-                                      np.array([at_limit]))
+                                      np.array([at_limit]), counted=counted_rows(
+                                          mech, [limb_no[name] for name in act.limbs],
+                                          limb_generic))
         indices["direct"] = float(index[0])
         if flag[0]:
             dks = True
@@ -412,6 +426,27 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
     return Singularity(iks, dks, cs, under, indices, generic_order, gained + unc,
                        tuple(lost), text, mech.length, limb_indices, gained, unc, limit,
                        tuple(texts))
+
+
+def _actuation_rows(mech: Mechanism, state: Configuration, mobility: MobilityResult,
+                    act: Actuation, redundant: Sequence[bool], scale, tol: float) -> np.ndarray:
+    """Shape (actuators, 6): the rows the actuators add to the direct matrix (normalised frame).
+
+    Each actuator's canonical elimination screw; in a kinematically redundant limb, its
+    actuation wrenches instead (:func:`urdfscrew.batch.redundant_limbs.actuation_wrenches`,
+    the rule of the batch), in the slots of its actuators.
+    """
+    rows = act.canonical.copy()
+    for k, lb in enumerate(mech.limbs):
+        slots = [i for i, name in enumerate(act.limbs) if name == lb.name]
+        if not (redundant[k] and slots):
+            continue
+        held = [act.actuators[i] for i in slots]
+        w = mech.limb_motion(state, lb, tol, locked=held).reciprocal().rescaled(scale)
+        c = mobility.limbs[k].constraint.rescaled(scale)
+        rows[slots] = actuation_wrenches(w.normalised_basis[None], c.normalised_basis[None],
+                                         len(slots))[0]
+    return rows
 
 
 def _describe(screws: Sequence[Screw], system: ScrewSystem, length: float) -> str:

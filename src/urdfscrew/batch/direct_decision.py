@@ -4,8 +4,13 @@ With the actuators locked the platform is held by its constraint wrenches and th
 elimination screws ``Se⊥`` (:mod:`urdfscrew.analysis.actuation`): ``W`` = [platform constraint;
 ``Se⊥``] (normalised frame), and its locked motion is the reciprocal of ``W``. Index:
 ``σ_k / σ_1`` of ``W``, ``k = min(6, constraint rows + actuators)``: an actuator without an
-elimination screw (zero row) still counts, so the index is 0 there. Under-actuation allows
-``max(0, DOF − actuators)`` locked freedoms; a DKS is a locked motion beyond that.
+elimination screw (zero row) still counts, so the index is 0 there. A kinematically redundant
+limb adds its actuation wrenches instead of elimination screws, of which ``min(a, g)`` count
+(:mod:`urdfscrew.batch.redundant_limbs`). Under-actuation allows ``max(0, DOF − actuators)``
+locked freedoms; a DKS is a locked motion beyond that. With more actuators than DOF (redundant
+actuation: a planar 4-RRR) that is 0, so a DKS is ``rank W < 6``: the actuation wrenches and the
+constraints no longer span every wrench on the platform (the four elimination lines of the
+4-RRR meeting in one point).
 
 At a constraint singularity (CS) the DOF itself rises and the gained motion is left free by the
 CS, not by the actuators; what matters is whether the actuators still control the motion the
@@ -41,7 +46,7 @@ from ..screws import rank_decisions as rd
 def direct_decision(constraint_rows: np.ndarray, perps: np.ndarray, clear: np.ndarray,
                     locked_dof: np.ndarray, dof: np.ndarray, generic_dof: int, n_act: int,
                     tol: float, limit: np.ndarray | None = None,
-                    singular_values: np.ndarray | None = None
+                    singular_values: np.ndarray | None = None, counted: int | None = None
                     ) -> tuple[np.ndarray, np.ndarray]:
     """The direct index and flag of ``N`` configurations (module docstring).
 
@@ -58,6 +63,9 @@ def direct_decision(constraint_rows: np.ndarray, perps: np.ndarray, clear: np.nd
         limit: shape (N,), ``constraint_rows`` is the generic limit at a CS (default: nowhere).
         singular_values: those of ``W`` = [constraint_rows; perps] when the caller has them
             already (the same matrix; default: computed here).
+        counted: how many of the ``a`` actuation rows count in ``k`` (default ``a``); fewer
+            where a kinematically redundant limb's actuators hold at most its generic motion
+            order (:func:`urdfscrew.batch.redundant_limbs.counted_rows`).
 
     Returns:
         (index (N,), flag (N,)).
@@ -74,7 +82,7 @@ def direct_decision(constraint_rows: np.ndarray, perps: np.ndarray, clear: np.nd
     # no constraint, the platform keeps a motion the actuators should control, and σ_k = 0
     # (the index is 0 where that DKS is flagged, not 1).
     k = np.minimum(6, (np.linalg.norm(constraint_rows, axis=-1) > 0).sum(axis=1)
-                   + perps.shape[1])
+                   + (perps.shape[1] if counted is None else int(counted)))
     index = np.where(k > 0, rd.index_ratio(sv, k), 0.0)
     rank = np.where(limit, rd.rank(sv, np.sqrt(tol)), rd.rank(sv, tol))
     within = (6 - rank) > max(0, generic_dof - n_act)

@@ -40,6 +40,7 @@ from ..screws.systems import DEFAULT_TOL, check_tol, normalise_rows
 from . import kinematics_kernels as kk
 from .batch_result import BatchResult
 from .direct_decision import direct_decision
+from .redundant_limbs import actuation_wrenches, counted_rows, redundant_limbs, serial_limbs
 
 
 def _reciprocal_of_rows(rows: np.ndarray, tol: float, absolute: bool = False):
@@ -135,9 +136,7 @@ class BatchPlan:
                                        self.n_rows) if self.kinematics.supported else None
         self.spherical_blocks = kk.spherical_blocks(mech, loops)
         self.limbs: list[LimbPlan] = []
-        for lb in g.limbs:
-            serial = lb.internal_loops == 0 and not any(
-                g.edges[i].name in mech.mimic for i in lb.edges)
+        for lb, serial in zip(g.limbs, serial_limbs(mech), strict=True):
             rows = np.concatenate([np.arange(self.n_rows)[slices[i]] for i in lb.edges])
             self.limbs.append(LimbPlan(lb, serial, rows))
         self.actuator_plans: list[ActuatorPlan] = []
@@ -455,7 +454,7 @@ class BatchPlan:
                    inverse=np.zeros(n, bool), direct=np.zeros(n, bool),
                    underactuated=np.zeros(n, bool))
         if self.actuators:
-            self._actuated(nrows, limb_c, ub, um, dof, generic, tol, res)
+            self._actuated(nrows, limb_c, ub, um, dof, generic, tol, res, generic_limb_orders)
         limb_idx = np.ones((n, len(self.limbs)))
         if generic_limb_orders is not None:
             g = np.asarray(generic_limb_orders, dtype=int)
@@ -475,15 +474,26 @@ class BatchPlan:
     def _lie_closed(self, motion, mask, tol):
         return rd.lie_closed(motion, mask, tol)
 
-    def _actuated(self, nrows, limb_c, ub, um, dof, generic, tol, res):
+    def _actuated(self, nrows, limb_c, ub, um, dof, generic, tol, res, generic_limb_orders):
         n = nrows.shape[0]
         locked_by_limb: dict[int, list[int]] = {}
+        for ap in self.actuator_plans:
+            locked_by_limb.setdefault(ap.limb, []).append(self.edge_rows[ap.edge].start)
+        # A kinematically redundant limb adds its actuation wrenches, not elimination screws,
+        # and its actuators no transmission (urdfscrew.batch.redundant_limbs).
+        redundant = redundant_limbs(self.mech, generic_limb_orders)
+        wrenches = {k: iter(np.swapaxes(actuation_wrenches(
+            _masked(*self.limb_constraint(k, nrows, tol, locked=rows)), _masked(*limb_c[k]),
+            len(rows)), 0, 1)) for k, rows in locked_by_limb.items() if redundant[k]}
         trans, perps = [], []
         extra: dict[int, list[np.ndarray]] = {}
         for ap in self.actuator_plans:
             k = ap.limb
             row = self.edge_rows[ap.edge].start
-            locked_by_limb.setdefault(k, []).append(row)
+            if redundant[k]:
+                perps.append(next(wrenches[k]))
+                extra.setdefault(k, []).append(perps[-1])
+                continue
             if self.limbs[k].serial:
                 perp = self._dual(k, row, nrows, tol)
                 extra.setdefault(k, []).append(perp)
@@ -504,7 +514,7 @@ class BatchPlan:
             trans.append(np.abs(np.einsum("nd,nd->n", sa, swap_halves(perp))))
             perps.append(perp)
         n_act = len(self.actuator_plans)
-        trans = np.stack(trans, axis=1)
+        trans = np.stack(trans, axis=1) if trans else np.ones((n, 1))
         res["index_inverse"] = trans.min(axis=1)
         res["inverse"] = trans.min(axis=1) < tol
         rows = np.concatenate([_masked(ub, um), np.stack(perps, axis=1)], axis=1)
@@ -519,7 +529,8 @@ class BatchPlan:
         # The shared DKS rule, with the constraint here: no generic limit at a CS in a batch.
         res["index_direct"], res["direct"] = direct_decision(
             _masked(ub, um), np.stack(perps, axis=1), clear, locked, dof, 6 - generic, n_act, tol,
-            singular_values=sv)
+            singular_values=sv, counted=counted_rows(
+                self.mech, [ap.limb for ap in self.actuator_plans], generic_limb_orders))
         res["locked_dof"] = locked
         res["underactuated"] = np.full(n, n_act < 6 - generic)
 

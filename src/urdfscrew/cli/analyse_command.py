@@ -51,8 +51,9 @@ def format_analysis(a: Analysis) -> str:
     out += wrap(f"{r.dof} DOF: {r.motion_type} ({pm.name('twist')})", "  ")
     out += bullets(pm.describe("twist"))
     out.append(f"  redundant constraints: {r.redundant_constraints}")
-    out.append(f"  mechanism mobility: {r.mechanism} (idle {r.idle});"
-               f" Grübler–Kutzbach: {r.grubler_kutzbach}")
+    kinds = "" if not r.idle or r.idle_kinds is None else f": {r.idle_kinds.words()}"
+    out += wrap(f"mechanism mobility: {r.mechanism} (idle {r.idle}{kinds});"
+                f" Grübler–Kutzbach: {r.grubler_kutzbach}", "  ")
     lie = {None: "yes (the motion type persists)",
            "parasitic": "no (axes move with the pose: parasitic motion)",
            "singular": "no, at a singular configuration: the bracket test sees the motion lost"
@@ -77,6 +78,9 @@ def format_analysis(a: Analysis) -> str:
                      "  ")
         if r.locked_dof and r.locked_motion is not None:
             out += bullets(r.locked_motion.describe("twist"))
+    if r.redundancy is not None:
+        out += wrap(r.redundancy.headline, "  ")
+        out += bullets(r.redundancy.details())
     s = a.singularity
     if s is not None:
         idx = ", ".join(f"{k} {v:.3g}" for k, v in sorted(s.indices.items()))

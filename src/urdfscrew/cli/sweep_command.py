@@ -130,7 +130,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="end pose (the path is linear in the six numbers)")
     p.add_argument("--from-actuators", nargs="+", type=float, metavar="V", help="start values")
     p.add_argument("--to-actuators", nargs="+", type=float, metavar="V", help="end values")
-    p.add_argument("--trajectory", metavar="FILE.csv", help="CSV with t and pose/joint columns")
+    p.add_argument("--trajectory", metavar="FILE.csv", help="CSV with t and pose/joint columns:"
+                   " header 't' (increasing) plus one kind of column: the pose coordinates"
+                   " x,y,z,roll,pitch,yaw (length units, radians), or the actuated joints by"
+                   " name (one column each, rad or length units; the actuators are the model's"
+                   " or --actuators), or q0,q1,...,q<nq-1> (Pinocchio's configuration vector,"
+                   " all of it: a continuous joint takes two entries; each row is closed"
+                   " nearest); one number per column per row (docs/analysis.md, 'Trajectory"
+                   " files')")
     p.add_argument("--steps", type=int, default=50, help="intervals of a linear path (50)")
     p.add_argument("--start-q", nargs="+", type=finite_number, metavar="Q",
                    help="initial guess of the first sample (Pinocchio q; default: the drawn"
