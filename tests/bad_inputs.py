@@ -940,6 +940,14 @@ def gen_flags() -> Iterator[Case]:
                                                *NO_FIN], 1,
                ["3rps: cannot close loop", "unreachable"],
                _mech_call(lambda us, m: m.assemble(actuators=[10, 0, 0])))
+    # three values for the five-bar's two freedoms (issue 24), inconsistent by far more than
+    # their rounding: refused with how far they are from consistent, never "unreachable"
+    yield flag("overdetermined-actuator-values",
+               [A, "fivebar", "--actuators", "R1_base,R2_base,R1_elbow", "--actuator-values",
+                "0", "0", "0.5", *NO_FIN], 1,
+               ["fivebar: the 3 actuator values over-determine the 2 freedoms", "from consistent"],
+               lambda d: __import__("urdfscrew").load("fivebar").assemble(
+                   actuators={"R1_base": 0.0, "R2_base": 0.0, "R1_elbow": 0.5}))
     yield flag("unreachable-pose", [A, "3rps", "--pose", "5", "5", "5", "0", "0", "0",
                                     *NO_FIN], 1,
                ["3rps: cannot reach the pose"],

@@ -308,7 +308,8 @@ def test_assembly_converges_to_the_nearest_mode():
 def test_configuration_to_dict():
     mech = us.load("fourbar")
     d = mech.assemble(actuators=[0.1]).to_dict()
-    assert set(d) == {"q", "residual", "residuals", "iterations", "pose_deviation"}
+    assert set(d) == {"q", "residual", "residuals", "iterations", "pose_deviation",
+                      "actuator_deviation"}
     assert len(d["q"]) == 3 and set(d["residuals"]) == {"RD"}
     assert d["pose_deviation"] is None  # not assembled to a pose
 

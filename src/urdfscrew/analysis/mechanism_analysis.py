@@ -92,7 +92,8 @@ class Analysis:
                                "residual": self.configuration.residual,
                                "iterations": self.configuration.iterations,
                                "mounting": (None if self.mounting is None
-                                            else self.mounting.to_dict())},
+                                            else self.mounting.to_dict()),
+                               "actuator_deviation": self.configuration.actuator_deviation},
              "actuators": list(self.actuators)}
         if self.mobility is None:
             if self.linkage is not None:

@@ -36,6 +36,11 @@ def format_analysis(a: Analysis) -> str:
     out = wrap(f"{a.model}: {len(r.limbs)} limbs; assembled with residual {c.residual:.2g}"
                 f" ({c.iterations} iterations){dev}; characteristic length {r.length:.4g}")
     out += wrap(f"reader: {a.reader}", "  ") + mounting_lines(a)
+    if c.actuator_deviation is not None:
+        each = ", ".join(f"{j} {v:+.2g}" for j, v in c.actuator_deviation.items())
+        out += wrap(f"actuator values: {len(c.actuator_deviation)} values over-determine the"
+                    f" {r.dof - (r.locked_dof or 0)} freedoms they control; met in least"
+                    f" squares, reached − given: {each}", "  ")
     for lb in r.limbs:
         out += wrap(f"{lb.name} ({', '.join(lb.joints)}):")
         name = lb.constraint.name("wrench")

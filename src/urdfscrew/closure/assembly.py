@@ -43,6 +43,7 @@ from .equations import (
 )
 from .folds import polish_fold
 from .mounting import mount
+from .overdetermined import hold_least_squares
 
 #: Default acceptance threshold of a pose's deviation from the platform's motion, relative to
 #: the characteristic length (module docstring).
@@ -303,7 +304,16 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
         if done.pose_deviation is not None and done.pose_deviation <= thresh:
             done = _at_fold(mech, done, held, goal.se3, tol)
         return done
-    done = close_loops(mech, q0, red, thresh, max_iter)
+    try:
+        done = close_loops(mech, q0, red, thresh, max_iter)
+    except AssemblyError:
+        # More actuator values than the freedoms they control: met in least squares
+        # (urdfscrew.closure.overdetermined); otherwise the closure error stands.
+        given = {a: mech.joint_value(q0, a) for a in held if a not in hold}
+        lsq = hold_least_squares(mech, q0, given, thresh, max_iter) if given else None
+        if lsq is None:
+            raise
+        return lsq
     return _at_fold(mech, done, held, None, tol) if held else done
 
 

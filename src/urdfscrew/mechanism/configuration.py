@@ -21,6 +21,10 @@ class Configuration:
         pose_deviation: after assembling to a pose, how far the target is off the platform's
             motion (length units: the norm of the x, y, z, roll, pitch, yaw differences, angles
             times ``L``; see :mod:`urdfscrew.closure.assembly`); None otherwise.
+        actuator_deviation: after holding actuator values that over-determine the mechanism
+            (more actuators than the freedoms they control), per actuator the value reached
+            minus the value given (rad or length units; :mod:`urdfscrew.closure.overdetermined`);
+            None otherwise.
     """
 
     q: np.ndarray
@@ -28,12 +32,15 @@ class Configuration:
     residuals: dict[str, float] = field(default_factory=dict)
     iterations: int = 0
     pose_deviation: float | None = None
+    actuator_deviation: dict[str, float] | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready form."""
         return {"q": self.q.tolist(), "residual": self.residual,
                 "residuals": dict(self.residuals), "iterations": self.iterations,
-                "pose_deviation": self.pose_deviation}
+                "pose_deviation": self.pose_deviation,
+                "actuator_deviation": (None if self.actuator_deviation is None
+                                       else dict(self.actuator_deviation))}
 
 
 @dataclass(frozen=True)

@@ -277,6 +277,23 @@ def _describe_all(probe: _Probe, key: str, t: float, st: Configuration, a: Analy
     return out
 
 
+def _unconfirmed(kind: str, ts: np.ndarray, i: int, prev_ok: bool) -> str:
+    """The note on a flag region the refinement did not find again, reported at sample ``i``."""
+    t = float(ts[i])
+    if not prev_ok:  # the path starts there (or resumes there after failed samples)
+        where = "starts" if i == 0 else f"resumes (after failed samples) at t = {t:.10g}"
+        return (f"the path {where} at a singular configuration: the {kind} is reported at"
+                f" t = {t:.10g}, where the sample is singular; just after it the path is"
+                " regular already (as where a pose path starts at the edge of the workspace,"
+                " a limb stretched straight); to sweep from a regular configuration, start"
+                " the path a little inside")
+    return (f"the {kind} flagged at the samples from t = {t:.10g} on was not found when the"
+            f" path was re-assembled between t = {float(ts[i - 1]):.10g} and {t:.10g}: the"
+            " samples there may lie on another assembly mode than the points between them"
+            " (compare their q in --json or --csv; more --steps, or --start-q, can keep one"
+            f" mode); it is reported at t = {t:.10g}, one sample spacing accurate")
+
+
 def kind_text(sing: Singularity, key: str) -> str:
     """The finding of kind ``key`` in a singularity's findings (its sentences of that kind)."""
     parts = [s for k, s in sing.findings if k == key]
@@ -494,10 +511,7 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
                                zero_tol)
                 if ev is not None:
                     found.append(ev)
-                    notes.append(f"the {KINDS[key]} flagged from t = {float(ts[i]):.10g} on is"
-                                 " not singular when re-assembled between the samples (the"
-                                 " samples may have switched assembly branch there); it is"
-                                 " reported at that sample")
+                    notes.append(_unconfirmed(KINDS[key], ts, i, prev_ok))
             for ev in found:
                 add(ev)
     # Leaving (an assembled sample, then a failed one) and entering the reachable set.

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from ..analysis.redundancy import over_determined
 from ..analysis.singularities import GenericOrders, generic_platform
 from ..batch.plan import BatchPlan
 from ..closure.continuation import Continuation
@@ -325,6 +326,13 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
         notes.insert(0, "the platform cannot move at the first assembled sample, nor at"
                      " configurations near it: the path may follow a degenerate assembly branch"
                      " (start it from another configuration with start=/--start-q)")
+    over = over_determined(mech, first, acts, tol) if first is not None and acts else 0
+    if path.kind == "actuators" and over:
+        notes.append(f"the {len(acts)} actuators over-determine the freedoms they control ({over}"
+                     " relation(s) among their values): a path linear in their values keeps to"
+                     " the relations only where they are linear, and samples off them by more"
+                     " than 1e-6 are refused; sweep a --trajectory of consistent values, a pose"
+                     " path, or fewer actuators")
     gco = generic.generic_constraint_order
     return SweepResult(mech.name, acts, path.t.copy(), series, tuple(events), tuple(failed), qs,
                        None if gco is None else int(gco), tol,
