@@ -228,6 +228,43 @@ def _boundary_tasks(job: MapJob, arrays: Mapping[str, np.ndarray]) -> list[tuple
     return tasks
 
 
+#: Most memory (bytes) a map may hold: 4 GB. A larger map is kept in a Zarr store.
+MAX_MAP_MEMORY = 4_000_000_000
+
+
+def map_memory(grid: Grid, nq: int, zarr_store: bool = False) -> int:
+    """About how many bytes :func:`workspace_map` holds for a map of ``grid``, ``nq`` coordinates.
+
+    Held in memory (no output, or a ``.npz`` one, written when the map is complete): every
+    array of the map (:func:`~urdfscrew.maps.cells.empty_arrays`: 41 bytes a cell, and 8 per
+    coordinate of ``q``), the platform poses and pose deviations (56 bytes) and the summary's
+    temporaries (24 bytes). Kept in a Zarr store (``zarr_store``), the arrays stay there: only
+    the reachability and the reasons are read whole (2 bytes a cell).
+    """
+    if zarr_store:
+        per_cell = 2
+    else:
+        per_cell = sum(a.nbytes for a in empty_arrays((1,), int(nq)).values()) + 7 * 8 + 3 * 8
+    return per_cell * grid.size
+
+
+def check_map_memory(grid: Grid, nq: int, out: str | None) -> None:
+    """Refuse a map that would hold more than :data:`MAX_MAP_MEMORY` (:func:`map_memory`).
+
+    Raises:
+        UsageError: too much memory, with the estimate and the way out (a ``.zarr`` output).
+    """
+    zarr_store = out is not None and str(out).lower().rstrip("/").endswith(".zarr")
+    need = map_memory(grid, nq, zarr_store)
+    if need <= MAX_MAP_MEMORY:
+        return
+    held = " until the .npz is written" if out is not None and not zarr_store else ""
+    raise UsageError(f"the map would hold about {need / 1e9:,.3g} GB in memory{held}"
+                     f" ({grid.size:,} cells of {need // grid.size} bytes); at most"
+                     f" {MAX_MAP_MEMORY / 1e9:g} GB are held: keep it in a Zarr store instead"
+                     " (--out MAP.zarr; out= in workspace_map), written and read chunk by chunk")
+
+
 def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose",
                   fixed: Mapping[str, float] | None = None,
                   actuators: Sequence[str] | None = None, executor=None, *, workers: int = 1,
@@ -257,10 +294,13 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
         start: the drawn configuration to follow (default: the model's).
 
     Raises:
-        UsageError: bad axes, names or outputs (:func:`make_job`, :func:`open_store`).
+        UsageError: bad axes, names or outputs (:func:`make_job`, :func:`open_store`), or a map
+            held in memory larger than :data:`MAX_MAP_MEMORY` (:func:`check_map_memory`).
         AssemblyError: the drawn configuration cannot be assembled.
     """
     fixed = dict(fixed or {})
+    check_map_memory(Grid(tuple(a if isinstance(a, Axis) else parse_axis(a) for a in axes)),
+                     mech.model.nq, out)  # before any work
     job = make_job(mech, axes, over, fixed, actuators, tol, generic_constraint_order, start,
                    chunk_cells)
     definition = map_definition(job, fixed)
@@ -350,5 +390,6 @@ def _summarise_notes(notes: Sequence[str]) -> list[str]:
     return [n if c == 1 else f"{n} ({c} times)" for n, c in counts.items()]
 
 
-__all__ = ["INT_SERIES", "OVER", "MapResult", "make_job", "map_definition",
-           "mechanism_fingerprint", "software_versions", "workspace_map"]
+__all__ = ["INT_SERIES", "MAX_MAP_MEMORY", "OVER", "MapResult", "check_map_memory", "make_job",
+           "map_definition", "map_memory", "mechanism_fingerprint", "software_versions",
+           "workspace_map"]
