@@ -74,6 +74,13 @@ def test_srs7_straight_elbow_is_an_inverse_singularity_with_every_joint_actuated
     assert s.inverse
     assert "limb 1 loses 1 motion(s) (its motion order drops from 6 to 5)" in s.text
     assert s.indices["inverse"] < 1e-12
+    # 7 joints, rank 5: two idle freedoms, both self-motions of the (serial) arm: the elbow
+    # swing and the straight arm turning about its own line, which moves no joint centre but
+    # closes no loop (it is no spin in a loop).
+    m = us.analyse(mech, mech.assemble(q=q), finite=False).mobility
+    assert (m.mechanism, m.dof, m.idle) == (7, 5, 2)
+    assert m.idle_kinds.to_dict() == {"self_motion": 2, "appendage": 0, "loop_spin": 0}
+    assert m.idle_kinds.words() == "2 self-motions"
 
 
 RB, RP, H = 1.0, 0.3, 0.4

@@ -8,11 +8,13 @@ platform still. They are of three kinds:
 
 - **appendage**: moving only joints off every limb (a joint hanging from the platform or the
   base, such as a gripper finger): ``dim{x ∈ ker P : x moves no limb joint}``;
-- **spin in a loop**: moving no joint centre and no centre of mass (the spin of an S–S coupler
-  about its own line; points as in :func:`urdfscrew.analysis.linkage.point_velocities`), not
-  counted among the appendages;
+- **spin in a loop**: moving no joint centre and no centre of mass (points as in
+  :func:`urdfscrew.analysis.linkage.point_velocities`) and only joints on the cycles the loop
+  joints close (the spin of an RSSR's or an S–S leg's coupler about its own line), not counted
+  among the appendages;
 - **self-motion of a limb**: the rest, joints of the base-to-platform chain moving without
-  moving the platform (a 7R arm's elbow swinging about its shoulder–wrist line).
+  moving the platform (a 7R arm's elbow swinging about its shoulder–wrist line; the arm held
+  straight turning about that line, which moves no centre but is no loop's).
 
 With actuators ``A`` (the map from a freedom to the actuated joints' rates):
 
@@ -38,7 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..mechanism.mechanism import Configuration, Mechanism
-from .linkage import point_velocities, rank_of
+from .linkage import loop_groups, point_velocities, rank_of
 
 
 @dataclass(frozen=True)
@@ -48,7 +50,7 @@ class IdleKinds:
     Attributes:
         self_motion: joints of the limbs moving without moving the platform.
         appendage: joints off the limbs (appendages) moving.
-        loop_spin: bodies spinning about their own joint line (no centre moves).
+        loop_spin: bodies of a loop spinning about their own joint line (no centre moves).
     """
 
     self_motion: int
@@ -67,9 +69,10 @@ class IdleKinds:
 
     def words(self) -> str:
         """E.g. ``"1 self-motion, 1 appendage"`` (kinds present only; "" when none)."""
-        parts = [(self.self_motion, "self-motion"), (self.appendage, "appendage"),
-                 (self.loop_spin, "spin in a loop")]
-        return ", ".join(f"{n} {what}" for n, what in parts if n)
+        parts = [(self.self_motion, "self-motion", "self-motions"),
+                 (self.appendage, "appendage", "appendages"),
+                 (self.loop_spin, "spin in a loop", "spins in a loop")]
+        return ", ".join(f"{n} {one if n == 1 else many}" for n, one, many in parts if n)
 
 
 @dataclass(frozen=True)
@@ -154,6 +157,14 @@ def _null(a: np.ndarray, tol: float) -> np.ndarray:
     return u[:, rank_of(sv, tol):].T
 
 
+def _off_loop_rates(mech: Mechanism) -> list[int]:
+    """Rate indices of the tree joints on no loop's cycle (serial chains, appendages)."""
+    on = {name for _, names in loop_groups(mech) for name in names}
+    return sorted({ri for e in mech.graph.edges if not e.loop and e.name not in on
+                   and not (e.name in mech.mimic and mech.mimic[e.name][0] in on)
+                   for ri, _ in e.rates})
+
+
 def _rate_columns(mech: Mechanism) -> dict[str, int]:
     """Per free tree joint with one freedom, its rate index."""
     out = {}
@@ -193,8 +204,9 @@ def idle_and_redundancy(mech: Mechanism, state: Configuration, idle: int, dof: i
     appendage = _null(rates[:, on_limbs], tol)
     twists = np.einsum("kn,nbd->kbd", coeffs, sol.twists) if n else np.zeros((0, 0, 6))
     vel = point_velocities(mech, state, twists, scale)
-    spins = _null(vel, tol)
-    both = _null(np.hstack([vel, rates[:, on_limbs]]), tol)
+    off_loops = _off_loop_rates(mech)
+    spins = _null(np.hstack([vel, rates[:, off_loops]]), tol)
+    both = _null(np.hstack([vel, rates[:, off_loops], rates[:, on_limbs]]), tol)
     spin_only = spins.shape[0] - both.shape[0]
     kinds = IdleKinds(k - appendage.shape[0] - spin_only, appendage.shape[0], spin_only)
     if not actuators:
