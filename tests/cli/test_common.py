@@ -113,3 +113,50 @@ def test_distinct_outputs_run(capsys, model, tmp_path):
     assert main(["convert", str(model), str(out)]) == 0
     capsys.readouterr()
     assert out.is_file() and "keep me" in model.read_text()
+
+
+# ------------------------------------------------------------------------------------------
+# Outputs that cannot be written are refused before any work (check_output_path)
+# ------------------------------------------------------------------------------------------
+@pytest.mark.parametrize(("argv", "shown"), [
+    (["sweep", "3rps", *POSE_PATH, "--csv", "{dir}"], "{dir}: cannot write the CSV: it is a"
+     " folder; give a file name"),
+    (["sweep", "3rps", *POSE_PATH, "--csv", "{dir}/no/s.csv"], "{dir}/no/s.csv: cannot write"
+     " the CSV: the folder '{dir}/no' does not exist"),
+    (["sweep", "3rps", *POSE_PATH, "--plot", "{dir}/afile/p.png"], "{dir}/afile/p.png: cannot"
+     " write the figure: '{dir}/afile' is not a folder"),
+    (["map", "3rps", "--over", "actuators", "--axis", "P1=-0.1:0:2", "--out", "{dir}/m.npz"],
+     "{dir}/m.npz: cannot write the map: it is a folder; give a file name"),
+    (["draw", "3rps", "--out", "{dir}/d.png"], "{dir}/d.png: cannot write the figure: it is a"
+     " folder; give a file name"),
+    (["convert", "3rps", "{dir}/c.urdf"], "{dir}/c.urdf: cannot write the file: it is a"
+     " folder; give a file name"),
+    (["view", "3rps", "--html", "{dir}/no/v.html"], "{dir}/no/v.html: cannot write the view:"
+     " the folder '{dir}/no' does not exist"),
+])
+def test_an_output_that_cannot_be_written_is_refused_before_the_model_is_read(
+        tmp_path, capsys, monkeypatch, argv, shown):
+    # Issue 22: `map --out DIR.npz` onto a folder failed with a traceback after the whole map.
+    # The model is never loaded (the loader would fail the test).
+    import urdfscrew.mechanism.loading as loading
+
+    for folder in ("m.npz", "d.png", "c.urdf"):
+        (tmp_path / folder).mkdir()
+    (tmp_path / "afile").write_text("a file, not a folder")
+
+    def no_load(*args, **kwargs):
+        raise AssertionError("the model was loaded before the outputs were checked")
+
+    monkeypatch.setattr(loading, "load", no_load)
+    d = str(tmp_path)
+    line = refused(capsys, [a.replace("{dir}", d) for a in argv]).rstrip("\n")
+    assert line == PREFIX + shown.replace("{dir}", d)
+
+
+def test_a_zarr_store_may_be_an_existing_folder_and_devices_are_accepted(tmp_path):
+    from urdfscrew.cli.common import check_output_path
+
+    (tmp_path / "m.zarr").mkdir()
+    check_output_path(str(tmp_path / "m.zarr"), "--out")
+    check_output_path(str(tmp_path / "new.csv"), "--csv")
+    check_output_path("/dev/null", "--csv")

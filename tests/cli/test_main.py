@@ -101,3 +101,23 @@ def test_control_characters_in_a_warning_do_not_break_its_line(tmp_path, capsys)
     warnings = [ln for ln in capsys.readouterr().err.splitlines() if "unknown keys" in ln]
     assert len(warnings) == 1 and warnings[0].startswith("urdfscrew: warning: ")
     assert warnings[0].endswith("ignored unknown keys odd key\\x1b[31m")  # names: one line
+
+
+@pytest.mark.parametrize("argv", [["analyse", "3rps", "--no-finite", "--json"],
+                                  ["analyse", "3rps", "--no-finite"], ["pairs"]])
+def test_a_standard_output_that_refuses_the_report_is_one_line(argv):
+    # Issue 22: `analyse --json > /dev/full` ended in a traceback (OSError ENOSPC from print).
+    with open("/dev/full", "w") as full:
+        res = subprocess.run([sys.executable, "-m", "urdfscrew", *argv], stdout=full,
+                             stderr=subprocess.PIPE, text=True, timeout=120)
+    assert res.returncode == 2
+    lines = res.stderr.splitlines()
+    assert len(lines) == 1, res.stderr
+    assert lines[0].startswith("urdfscrew: error: cannot write the standard output: ")
+
+
+def test_a_closed_reader_still_ends_quietly():
+    # `urdfscrew ... | head -1`: the reader goes away (EPIPE); that stays exit 0, silent.
+    res = subprocess.run(f"{sys.executable} -m urdfscrew pairs | head -c 1 > /dev/null",
+                         shell=True, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0 and res.stderr == ""

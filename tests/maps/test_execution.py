@@ -1,14 +1,16 @@
-"""Tests of urdfscrew.maps.execution: which executor runs the tasks, and a scheduler refused."""
+"""Tests of urdfscrew.maps.execution: which executor runs the tasks, a scheduler refused, Ctrl-C."""
 
 from __future__ import annotations
 
 import sys
+import time
 import types
 from concurrent.futures import Future, ThreadPoolExecutor
 
 import pytest
 
 import urdfscrew as us
+from interrupts import interrupt
 from urdfscrew.maps.execution import dask_client, run_tasks
 
 
@@ -78,3 +80,44 @@ def test_any_failure_to_reach_a_scheduler_is_one_usage_line(monkeypatch):
     msg = str(info.value)
     assert msg.startswith("--dask tcp://127.0.0.1:9: cannot reach a Dask scheduler there")
     assert "\n" not in msg and "no scheduler answered" in msg and "second line" not in msg
+
+
+def test_a_scheduler_without_workers_is_one_usage_line_in_bounded_time(monkeypatch):
+    # Issue 22: `--dask ADDR` to a scheduler with no worker failed after 13 s with a traceback
+    # (distributed's TimeoutError from scatter). A real scheduler with no worker, in this
+    # process; the wait shortened to 1 s. Bound: 30 s.
+    distributed = pytest.importorskip("distributed")
+    from urdfscrew.maps import execution
+
+    monkeypatch.setattr(execution, "WORKER_TIMEOUT", 1.0, raising=False)
+    with distributed.LocalCluster(n_workers=0, processes=False,
+                                  dashboard_address=None) as cluster:
+        address = cluster.scheduler_address
+        t0 = time.monotonic()
+        with pytest.raises(us.UsageError) as info:
+            dask_client(address, 1)
+        assert time.monotonic() - t0 < 30
+    msg = str(info.value)
+    assert msg.startswith(f"--dask {address}: the scheduler there has no worker")
+    assert f"'dask worker {address}'" in msg and "\n" not in msg
+
+
+MAP = ["map", "3rpr", "--arg", "actuation:=P", "--over", "pose", "--axis", "x=-0.2:0.2:80",
+       "--axis", "y=-0.2:0.2:80", "--fix", "yaw=0.3", "--quiet"]
+
+
+@pytest.mark.parametrize("settle", [0.5, 2.0])
+def test_ctrl_c_stops_a_map_with_workers_at_once_and_silently(tmp_path, settle):
+    # Issue 22: Ctrl-C during `map --workers 2` printed the workers' tracebacks and hung about
+    # one time in seven (a worker killed by its KeyboardInterrupt while holding the pool's
+    # queue lock). A 6 400-cell map (about 2 minutes of work on 2 workers) interrupted once
+    # its workers run. Bounds: exit within 3 s of the interrupt (10 s waited, then killed),
+    # no process of the group left 1 s later.
+    r = interrupt([*MAP, "--workers", "2", "--out", str(tmp_path / "m.npz")], workers=2,
+                  settle=settle)
+    assert r.workers_seen == 2
+    assert r.code == 130, (r.code, r.stderr[-3000:])
+    assert r.seconds < 3.0
+    assert r.stderr == "urdfscrew: interrupted\n"
+    assert not r.group_left
+    assert not list(tmp_path.glob("*.tmp.npz")) and not list(tmp_path.glob("*/*.tmp.npz"))

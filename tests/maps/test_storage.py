@@ -134,3 +134,69 @@ def test_differences_in_words():
     old = {k: v for k, v in base.items() if k not in ("mechanism", "software")}
     assert differences(old, base) == ["the map was started by an earlier urdfscrew, which did"
                                       " not record what its numbers depend on"]
+
+
+# ------------------------------------------------------------------------------------------
+# Outputs that cannot be written or read back: one line, before the work, no file left behind
+# ------------------------------------------------------------------------------------------
+def test_a_folder_named_like_an_npz_is_refused_before_any_chunk(tmp_path):
+    # Issue 22: `map --out DIR.npz` onto a folder ran the whole map, then failed with a
+    # traceback (IsADirectoryError) and left its temporary file beside the folder.
+    folder = tmp_path / "m.npz"
+    folder.mkdir()
+    with pytest.raises(UsageError) as info:
+        us.workspace_map(us.load("3rps"), AXES, over="actuators", out=str(folder))
+    assert str(info.value) == (f"--out {folder}: cannot write the map: it is a folder; give a"
+                               " file name ending in .npz")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.npz"]  # no .partial, no temp file
+
+
+@pytest.mark.parametrize("cut", [0, 22, 500, -1])
+def test_a_truncated_npz_map_is_refused_in_one_line(tmp_path, cut):
+    # A complete map cut short (a full disk, a copy interrupted): BadZipFile was a traceback.
+    out = tmp_path / "m.npz"
+    us.workspace_map(us.load("3rps"), AXES, over="actuators", out=str(out))
+    data = out.read_bytes()
+    out.write_bytes(data[:cut] if cut >= 0 else data[: len(data) // 2])
+    with pytest.raises(UsageError) as info:
+        us.workspace_map(us.load("3rps"), AXES, over="actuators", out=str(out))
+    assert str(info.value).startswith(f"{out} exists and is not a map;")
+    with pytest.raises(UsageError, match="not a complete urdfscrew map"):
+        load_map(str(out))
+
+
+def test_a_damaged_array_of_a_complete_npz_map_is_refused_in_one_line(tmp_path):
+    # The zip's directory is whole (the definition reads back) but the bytes of one array are
+    # not: the complete map cannot be resumed from. One byte of `reachable`'s compressed data
+    # is flipped (its offset from the zip's own local header: 30 bytes + name + extra field).
+    import struct
+    import zipfile
+
+    out = tmp_path / "m.npz"
+    us.workspace_map(us.load("3rps"), AXES, over="actuators", out=str(out))
+    with zipfile.ZipFile(out) as z:
+        info = z.getinfo("reachable.npy")
+    raw = bytearray(out.read_bytes())
+    name_len, extra_len = struct.unpack("<HH", raw[info.header_offset + 26:
+                                                  info.header_offset + 30])
+    at = info.header_offset + 30 + name_len + extra_len + info.compress_size // 2
+    raw[at] ^= 0xFF
+    out.write_bytes(bytes(raw))
+    with pytest.raises(UsageError) as info_:
+        us.workspace_map(us.load("3rps"), AXES, over="actuators", out=str(out))
+    assert str(info_.value) == (f"{out} is not a whole map (an array is missing or damaged);"
+                                " remove it or choose another output")
+
+
+def test_a_map_that_cannot_be_written_leaves_no_temporary_file(tmp_path):
+    # The target became a folder after the store was opened (a race, or a full disk: any
+    # OSError while writing): one line naming the output, the temporary file removed.
+    from urdfscrew.maps.storage import NpzStore
+
+    out = tmp_path / "m.npz"
+    store = NpzStore(str(out), {"definition": "d"})
+    out.mkdir()
+    with pytest.raises(UsageError, match=rf"--out {out}: cannot write the map: "):
+        store.finish({"reachable": np.zeros(3, bool)})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.npz", "m.npz.partial"]
+    assert list(out.iterdir()) == []

@@ -136,6 +136,56 @@ def refuse_overwriting_inputs(args: argparse.Namespace,
                                  " outputs")
 
 
+#: What an output is, by its option or else its extension, in messages ("cannot write the
+#: figure").
+_OUTPUT_NOUNS = {"--csv": "CSV", "--plot": "figure", "--html": "view", ".png": "figure",
+                 ".html": "view", ".htm": "view", ".csv": "CSV", ".npz": "map", ".zarr": "map"}
+
+
+def check_output_path(path: str, option: str = "") -> None:
+    """Refuse an output path that cannot be written, before any work.
+
+    Accepted: a path in an existing folder that is not itself a folder (a ``.zarr`` store is
+    a folder: it may exist). Devices are accepted (``/dev/null``, ``/dev/stdout``); what the
+    file system refuses while writing (a full disk) is reported by the writer.
+
+    Raises:
+        UsageError: ``PATH: cannot write the <what>: <why>`` (``what`` from the ``option`` that
+            names the output, else from the extension).
+    """
+    ext = os.path.splitext(path.rstrip("/"))[1].lower()
+    what = _OUTPUT_NOUNS.get(option) or _OUTPUT_NOUNS.get(ext, "file")
+    fail = f"{path}: cannot write the {what}: "
+    if os.path.isdir(path) and ext != ".zarr":
+        raise UsageError(fail + "it is a folder; give a file name")
+    folder = os.path.dirname(os.path.abspath(path.rstrip("/") or path))
+    if os.path.isdir(folder):
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise UsageError(fail + f"no permission to write in the folder '{folder}'")
+        return
+    above = folder
+    while not os.path.exists(above) and os.path.dirname(above) != above:
+        above = os.path.dirname(above)
+    if os.path.exists(above) and not os.path.isdir(above):
+        raise UsageError(fail + f"'{above}' is not a folder")
+    raise UsageError(fail + f"the folder '{folder}' does not exist")
+
+
+def check_outputs(args: argparse.Namespace, outputs: Mapping[str, str | None]) -> None:
+    """Check every output of a command before any work (``option -> path``, None: not asked).
+
+    An output may not be one of the inputs (:func:`refuse_overwriting_inputs`) and must be
+    writable as a path (:func:`check_output_path`).
+
+    Raises:
+        UsageError: the first output refused.
+    """
+    refuse_overwriting_inputs(args, outputs)
+    for option, path in outputs.items():
+        if path:
+            check_output_path(path, option)
+
+
 def configure(args: argparse.Namespace):
     """Load the model and assemble the configuration the options ask for."""
     mech = load_model(args)

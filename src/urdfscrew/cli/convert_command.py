@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 
 from ..errors import UsageError
-from .common import add_configuration_options, configure, refuse_overwriting_inputs, wrap
+from .common import add_configuration_options, check_outputs, configure, wrap
 
 
 def _cmd_convert(args: argparse.Namespace) -> int:
@@ -19,7 +19,7 @@ def _cmd_convert(args: argparse.Namespace) -> int:
 
     if not args.out.lower().endswith(".urdf"):
         raise UsageError(f"{args.out}: the output must be a .urdf file")
-    refuse_overwriting_inputs(args, {"the output": args.out})
+    check_outputs(args, {"the output": args.out})
     mech, state, acts = configure(args)
     path = write_urdf(urdf_from_mechanism(mech, state.q, acts), args.out)
     acts = mech.resolve_actuators(acts)

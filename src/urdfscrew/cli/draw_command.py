@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..errors import UsageError
-from .common import add_configuration_options, configure, refuse_overwriting_inputs
+from .common import add_configuration_options, check_outputs, configure
 
 
 def run(args: argparse.Namespace) -> int:
@@ -16,7 +16,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--out FIG.png is required")
     if not args.out.lower().endswith(".png"):
         raise UsageError(f"--out {args.out}: the output must be a .png file")
-    refuse_overwriting_inputs(args, {"--out": args.out})
+    check_outputs(args, {"--out": args.out})
     mech, state, acts = configure(args)
     fig = draw(mech, state, acts, show=args.show, tol=args.tol,
                projection="3d" if args.three_d else "auto")

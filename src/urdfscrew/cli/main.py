@@ -1,6 +1,7 @@
 """The ``urdfscrew`` command line: thin wrappers that format the library's results.
 
-Exit codes: 0 success, 1 analysis or input failure, 2 usage error. Errors are one line on
+Exit codes: 0 success, 1 analysis or input failure, 2 usage error (an output that cannot be
+written included, the standard output too), 130 interrupted (Ctrl-C). Errors are one line on
 stderr (``urdfscrew: error: ...``); ``--debug`` shows the traceback instead. ``sweep`` exits 0
 only when every sample was assembled; otherwise 1, after writing the whole report.
 """
@@ -51,6 +52,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = get_argument_parser().parse_args(argv)
         rank_decisions.environment_backend()  # a bad URDFSCREW_KERNELS fails every command
         code = int(args.func(args))
+        sys.stdout.flush()  # a report that cannot be written fails here, not at exit
         for line in dict.fromkeys(WARNINGS):
             print(f"urdfscrew: warning: {one_line(line)}", file=sys.stderr)
         return code
@@ -69,6 +71,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 0
+    except OSError as exc:
+        # Every file a command writes reports its own failures (a UsageError naming it): an
+        # OSError reaching here is the standard output refusing the report (a full disk).
+        if debug:
+            raise
+        print(f"urdfscrew: error: cannot write the standard output: {exc.strerror or exc}",
+              file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("urdfscrew: interrupted", file=sys.stderr)
         return 130

@@ -17,9 +17,9 @@ from .common import (
     MODEL_HELP,
     add_link_options,
     add_reader_options,
+    check_outputs,
     load_model,
     progress_bar,
-    refuse_overwriting_inputs,
     split_joints,
     tolerance,
     wrap,
@@ -53,7 +53,7 @@ def _cmd_map(args: argparse.Namespace) -> int:
         from ..figures.map_plot import section_index  # checked before the map runs: fail fast
 
         section_index(axes, section)
-    refuse_overwriting_inputs(args, {"--out": args.out, "--plot": args.plot,
+    check_outputs(args, {"--out": args.out, "--plot": args.plot,
                                      "--html": args.html})
     mech = load_model(args)
     acts = split_joints(args.actuators)

@@ -13,10 +13,10 @@ from .common import (
     POSE_HELP,
     add_link_options,
     add_reader_options,
+    check_outputs,
     finite_number,
     load_model,
     progress_bar,
-    refuse_overwriting_inputs,
     split_joints,
     tolerance,
     wrap,
@@ -31,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
     from ..sweeps.paths import linear_path, read_trajectory
     from ..sweeps.sweeping import sweep
 
-    refuse_overwriting_inputs(args, {"--csv": args.csv, "--plot": args.plot,
+    check_outputs(args, {"--csv": args.csv, "--plot": args.plot,
                                      "--html": args.html})
     mech = load_model(args)
     acts = split_joints(args.actuators)

@@ -49,11 +49,11 @@ def write_map_view(mech, result, path: str, index: str = "direct", section=None)
 def _cmd_view(args: argparse.Namespace) -> int:
     from ..figures.interactive import view
     from ..figures.scene import check_show
-    from .common import configure, refuse_overwriting_inputs
+    from .common import check_outputs, configure
 
     path = _check_html(args.html, "--html")
     show = check_show(args.show)
-    refuse_overwriting_inputs(args, {"--html": path})
+    check_outputs(args, {"--html": path})
     mech, state, acts = configure(args)
     fig = view(mech, state, acts, show=show, tol=args.tol, html_path=path)
     print(_report(fig, path))

@@ -16,6 +16,7 @@ so the order of completion never matters.
 
 from __future__ import annotations
 
+import signal
 import sys
 from collections.abc import Iterator, Sequence
 
@@ -23,6 +24,8 @@ from ..errors import UsageError
 
 #: How long to wait for a Dask scheduler at an address before giving up.
 CONNECT_TIMEOUT = "10s"
+#: How long to wait (seconds) for a scheduler at an address to have a worker.
+WORKER_TIMEOUT = 10.0
 #: Times Dask retries a task whose worker died.
 RETRIES = 3
 
@@ -52,6 +55,9 @@ _WORKER_JOB = None  # set in each worker process by the pool's initializer
 
 
 def _init_worker(job) -> None:
+    # Ctrl-C reaches every process of the terminal's group: a worker ignores it (no traceback
+    # of its own) and the parent, interrupted, terminates the pool (run_tasks).
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     global _WORKER_JOB
     _WORKER_JOB = job
 
@@ -138,10 +144,12 @@ def dask_client(address: str | None, workers: int):
     """A Dask client: a new ``LocalCluster``, or the scheduler at ``address``.
 
     The local cluster has ``workers`` single-threaded processes; connecting to ``address``
-    waits at most :data:`CONNECT_TIMEOUT`.
+    waits at most :data:`CONNECT_TIMEOUT`, then at most :data:`WORKER_TIMEOUT` for the
+    scheduler to have a worker (without one, no task would ever run).
 
     Raises:
-        UsageError: Dask is not installed, or the scheduler cannot be reached.
+        UsageError: Dask is not installed, the scheduler cannot be reached, or it has no
+            worker.
     """
     try:
         from distributed import Client, LocalCluster
@@ -149,13 +157,21 @@ def dask_client(address: str | None, workers: int):
         raise UsageError("--dask needs Dask: pip install 'urdfscrew[dask]'") from None
     if address:
         try:
-            return Client(address, timeout=CONNECT_TIMEOUT)
+            client = Client(address, timeout=CONNECT_TIMEOUT)
         except Exception as exc:  # which type distributed raises is distributed's choice
             reason = next((ln.strip() for ln in str(exc).splitlines() if ln.strip()),
                           type(exc).__name__)
             raise UsageError(f"--dask {address}: cannot reach a Dask scheduler there within"
                              f" {CONNECT_TIMEOUT} ({reason}); give tcp://HOST:PORT of a"
                              " running scheduler, or no address for a local cluster") from None
+        try:
+            client.wait_for_workers(1, timeout=WORKER_TIMEOUT)
+        except Exception:  # distributed's timeout (its type is distributed's choice)
+            client.close()
+            raise UsageError(f"--dask {address}: the scheduler there has no worker (none came"
+                             f" within {WORKER_TIMEOUT:g} s); start workers with 'dask worker"
+                             f" {address}', or give no address for a local cluster") from None
+        return client
     cluster = LocalCluster(n_workers=max(1, int(workers)), threads_per_worker=1,
                            processes=True, dashboard_address=None)
     return Client(cluster)

@@ -22,12 +22,14 @@ xacro arguments or from an edited file.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
 import shutil
 import tempfile
 import zipfile
+import zlib
 from collections.abc import Mapping
 
 import numpy as np
@@ -156,11 +158,14 @@ class NpzStore:
         self.partial = path + ".partial"
         spec = os.path.join(self.partial, "definition.json")
         self.complete = False
+        if os.path.isdir(path):
+            raise UsageError(f"--out {path}: cannot write the map: it is a folder; give a file"
+                             " name ending in .npz")
         if os.path.isfile(path) and not os.path.isdir(self.partial):
             try:
                 with np.load(path) as data:
                     old = json.loads(str(data["meta_json"]))["definition"]
-            except (OSError, KeyError, ValueError):
+            except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
                 raise UsageError(f"{path} exists and is not a map; remove it or choose another"
                                  " output") from None
             _refuse(path, old, definition)
@@ -187,11 +192,8 @@ class NpzStore:
     def write_chunk(self, grid: Grid, chunk_cells: int, res) -> None:
         """Keep chunk ``res.k`` (a :class:`~urdfscrew.maps.cells.ChunkResult`) with its digest."""
         target = os.path.join(self.partial, f"chunk_{res.k}.npz")
-        fd, tmp = tempfile.mkstemp(dir=self.partial, suffix=".tmp.npz")
-        os.close(fd)
-        np.savez(tmp, messages_json=json.dumps(res.messages), digest=chunk_digest(res.arrays),
-                 **res.arrays)
-        os.replace(tmp, target)
+        _atomic_npz(target, np.savez, messages_json=json.dumps(res.messages),
+                    digest=chunk_digest(res.arrays), **res.arrays)
 
     def read_chunk(self, k: int) -> tuple[dict[str, np.ndarray], dict[int, str]] | None:
         """A finished chunk's arrays and messages; None when the chunk is not whole.
@@ -209,17 +211,21 @@ class NpzStore:
         return (arrays, msgs) if chunk_digest(arrays) == digest else None
 
     def read_complete(self) -> dict[str, np.ndarray]:
-        """The arrays of a complete map file."""
-        with np.load(self.path) as data:
-            return {key: data[key] for key in (*ARRAYS, "q")}
+        """The arrays of a complete map file.
+
+        Raises:
+            UsageError: an array is missing or damaged.
+        """
+        try:
+            with np.load(self.path) as data:
+                return {key: data[key] for key in (*ARRAYS, "q")}
+        except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile, zlib.error):
+            raise UsageError(f"{self.path} is not a whole map (an array is missing or damaged);"
+                             " remove it or choose another output") from None
 
     def finish(self, keys: dict[str, np.ndarray]) -> None:
         """Write the complete map (atomically) and drop the partial chunks."""
-        folder = os.path.dirname(os.path.abspath(self.path))
-        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp.npz")
-        os.close(fd)
-        np.savez_compressed(tmp, **keys)
-        os.replace(tmp, self.path)
+        _atomic_npz(self.path, np.savez_compressed, **keys)
         shutil.rmtree(self.partial, ignore_errors=True)
 
 
@@ -350,6 +356,26 @@ def _axes(definition: dict):
     return [Axis(a["name"], a["lo"], a["hi"], a["n"]) for a in definition["axes"]]
 
 
+def _atomic_npz(path: str, save, **arrays) -> None:
+    """``save(tmp, **arrays)`` into a temporary file beside ``path``, then renamed onto it.
+
+    Raises:
+        UsageError: it cannot be written (the temporary file is removed).
+    """
+    folder = os.path.dirname(os.path.abspath(path))
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp.npz")
+        os.close(fd)
+        save(tmp, **arrays)
+        os.replace(tmp, path)
+    except OSError as exc:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+        raise UsageError(f"--out {path}: cannot write the map: {exc.strerror or exc}") from None
+
+
 def _atomic_text(path: str, text: str) -> None:
     fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), suffix=".tmp")
     with os.fdopen(fd, "w", encoding="utf-8") as fh:
@@ -387,7 +413,7 @@ def load_map(path: str):
                 arrays = {name: data[name] for name in (*ARRAYS, "q")}
                 meta = json.loads(str(data["meta_json"]))
                 points = json.loads(str(data["boundaries_json"]))
-    except (OSError, KeyError, ValueError, FileNotFoundError) as exc:
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as exc:
         raise UsageError(f"{path}: not a complete urdfscrew map ({exc})") from None
     axes = tuple(Axis(a["name"], a["lo"], a["hi"], a["n"]) for a in meta["axes"])
     length = float(meta["length"])

@@ -17,8 +17,10 @@ pool's initializer. The arithmetic does not depend on the number of workers.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import math
+import signal
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
@@ -48,10 +50,12 @@ STRIDE = 16
 class SeriesCsv:
     """A CSV file of sweep series, written as chunks arrive: ``t`` then every :data:`SERIES`.
 
-    Use as a context manager; :meth:`write` appends rows.
+    Use as a context manager; :meth:`write` appends rows. The header is written through at
+    once, so that a file that cannot be written (a full disk, ``/dev/full``) is refused before
+    any row is computed.
 
     Raises:
-        UsageError: the file cannot be written.
+        UsageError: the file cannot be written (opening, writing or closing it).
     """
 
     def __init__(self, path: str) -> None:
@@ -61,22 +65,41 @@ class SeriesCsv:
         except OSError as exc:
             raise UsageError(f"{path}: cannot write the CSV: {exc.strerror}") from None
         self.w = csv.writer(self.fh)
-        self.w.writerow(["t", *SERIES])
+        with self._writing():
+            self.w.writerow(["t", *SERIES])
+            self.fh.flush()
+
+    @contextlib.contextmanager
+    def _writing(self):
+        try:
+            yield
+        except OSError as exc:
+            with contextlib.suppress(OSError):
+                self.fh.close()
+            raise UsageError(f"{self.path}: cannot write the CSV: {exc.strerror or exc}"
+                             ) from None
 
     def write(self, t: np.ndarray, series: dict[str, np.ndarray]) -> None:
         """Append one row per ``t`` (shape (n,)), from ``series`` (each shape (n,))."""
-        for i, tv in enumerate(t):
-            self.w.writerow([repr(float(tv))] + [repr(float(series[s][i])) for s in SERIES])
+        rows = [[repr(float(tv))] + [repr(float(series[s][i])) for s in SERIES]
+                for i, tv in enumerate(t)]
+        with self._writing():
+            self.w.writerows(rows)
 
-    def close(self) -> None:
-        """Close the file."""
-        self.fh.close()
+    def close(self, quiet: bool = False) -> None:
+        """Close the file (the rows written are whole); ``quiet``: ignore a failure to."""
+        if quiet:
+            with contextlib.suppress(OSError, UsageError):
+                self.fh.close()
+            return
+        with self._writing():
+            self.fh.close()
 
     def __enter__(self) -> SeriesCsv:
         return self
 
-    def __exit__(self, *exc: object) -> None:
-        self.close()
+    def __exit__(self, exc_type, *exc: object) -> None:
+        self.close(quiet=exc_type is not None)
 
 
 @dataclass(frozen=True)
@@ -222,6 +245,9 @@ _WORKER_JOB: _ChunkJob | None = None  # set in each worker process by the pool's
 
 
 def _init_worker(job: _ChunkJob) -> None:
+    # Ctrl-C reaches every process of the terminal's group: a worker ignores it (no traceback
+    # of its own) and the parent, interrupted, terminates the pool (_map_chunks).
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     global _WORKER_JOB
     _WORKER_JOB = job
 
@@ -301,6 +327,7 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
     series = {name: np.full(n, np.nan) for name in SERIES}
     failed: list[tuple[float, str]] = []
     writer = SeriesCsv(csv_path) if csv_path else None
+    results = None
     try:
         results = _map_chunks(job, n_chunks, int(workers))
         done = 0
@@ -315,9 +342,14 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
                 writer.write(path.t[lo: lo + cq.shape[0]], cs)
             if progress:
                 progress(done, n)
-    finally:
+    except BaseException:  # an interruption or an error: the rows written stay whole
+        if results is not None:
+            results.close()  # worker processes stopped now, not when garbage-collected
         if writer:
-            writer.close()
+            writer.close(quiet=True)
+        raise
+    if writer:
+        writer.close()
     states = [None if np.isnan(qs[i, 0]) else Configuration(qs[i], 0.0) for i in range(n)]
     events, notes = find_events(mech, path, acts, tol, generic, series, states, refine,
                                 event_threshold, zero_tol, t_tol)
@@ -348,10 +380,15 @@ def _map_chunks(job: _ChunkJob, n_chunks: int, workers: int) -> Iterator[tuple]:
     pool = ctx.Pool(min(workers, n_chunks), initializer=_init_worker, initargs=(job,))
 
     def gen():
+        finished = False
         try:
             yield from pool.imap(_run_in_worker, range(n_chunks))
-        finally:
-            pool.close()
+            finished = True
+        finally:  # interrupted, failed or abandoned: the workers are stopped at once
+            if finished:
+                pool.close()
+            else:
+                pool.terminate()
             pool.join()
 
     return gen()
