@@ -892,10 +892,9 @@ def gen_flags() -> Iterator[Case]:
         yield flag(f"actuator-values-{v}", [A, "3rps", "--actuator-values", v, "0", "0"], 2,
                    ["actuator value for 'P1' must"],
                    _mech_call(lambda us, m, v=v: m.assemble(actuators=[float(v), 0, 0])))
-    # conflicting flags (one mutually exclusive group)
-    q0, acts = ["--q", *["0"] * nq], ["--actuator-values", "0", "0", "0"]
-    for cid, argv in [("q-pose", [*q0, "--pose", *pose]), ("q-actuator-values", [*q0, *acts]),
-                      ("pose-actuator-values", ["--pose", *pose, *acts])]:
+    # conflicting flags (one mutually exclusive group; --q is the guess of either)
+    acts = ["--actuator-values", "0", "0", "0"]
+    for cid, argv in [("pose-actuator-values", ["--pose", *pose, *acts])]:
         yield flag(f"conflict-{cid}", [A, "3rps", *argv], 2,
                    [a for a in argv if a.startswith("--")])  # both options named
     # unknown or malformed options
@@ -999,7 +998,7 @@ def gen_sweep_draw(file_cases: list[Case]) -> Iterator[Case]:
             ("trajectory-missing", ["--trajectory", "{dir}/none.csv"], 2,
              ["{dir}/none.csv: cannot read the trajectory"]),
             ("trajectory-directory", ["--trajectory", "{dir}"], 2,
-             ["{dir}: cannot read the trajectory"]),
+             ["{dir}: the trajectory is a directory, not a regular file"]),
             ("workers-0", ["--from-pose", *p0, "--to-pose", *p1, "--workers", "0"], 2,
              ["workers must be at least 1, got 0"]),
             ("workers-text", ["--from-pose", *p0, "--to-pose", *p1, "--workers", "two"], 2,

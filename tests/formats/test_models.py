@@ -226,8 +226,8 @@ def test_a_device_or_a_pipe_is_refused_in_one_line(tmp_path, make):
     res = _run(["-m", "urdfscrew", "analyse", path])
     assert res.returncode == 1, res.stderr
     assert res.stderr.splitlines() == [
-        f"urdfscrew: error: {path}: is not a regular file (a device, a pipe or a socket);"
-        " expected a .urdf, .urdf.xacro, SDF .sdf or MJCF .xml file"]
+        f"urdfscrew: error: {path}: is {'a device' if make == 'device' else 'a pipe'}, not a"
+        " regular file; expected a .urdf, .urdf.xacro, SDF .sdf or MJCF .xml file"]
     lib = _run(["-c", "import urdfscrew as us\ntry:\n    us.load(" + repr(path) + ")\n"
                 "except us.ModelError as exc:\n    print(type(exc).__name__, exc.source)"])
     assert lib.stdout.split() == ["ModelError", path], lib.stderr
@@ -254,7 +254,9 @@ def test_input_file_problem_accepts_a_regular_file_and_says_why_not_otherwise(tm
     assert input_file_problem(ok, "a URDF file") is None
     assert input_file_problem(tmp_path / "missing.urdf", "a URDF file") is None  # reader's
     assert input_file_problem("/dev/null", "a URDF file") == (
-        "is not a regular file (a device, a pipe or a socket); expected a URDF file")
+        "is a device, not a regular file; expected a URDF file")
+    assert input_file_problem(tmp_path, "a URDF file") == (
+        "is a directory, not a regular file; expected a URDF file")
     assert read_input_bytes(ok) == b"<robot/>"
 
 
@@ -262,5 +264,5 @@ def test_a_trajectory_device_is_refused_in_one_line():
     res = _run(["-m", "urdfscrew", "sweep", "3rps", "--trajectory", "/dev/zero", "--quiet"])
     assert res.returncode == 2, res.stderr
     assert res.stderr.splitlines() == [
-        "urdfscrew: error: /dev/zero: the trajectory is not a regular file (a device, a pipe or"
-        " a socket); expected a CSV file"]
+        "urdfscrew: error: /dev/zero: the trajectory is a device, not a regular file;"
+        " expected a CSV file"]

@@ -35,7 +35,10 @@ def input_file_problem(path: str | os.PathLike, expected: str) -> str | None:
     except (OSError, ValueError):
         return None
     if not stat.S_ISREG(st.st_mode):
-        return f"is not a regular file (a device, a pipe or a socket); expected {expected}"
+        kind = ("a directory" if stat.S_ISDIR(st.st_mode) else "a pipe"
+                if stat.S_ISFIFO(st.st_mode) else "a socket" if stat.S_ISSOCK(st.st_mode)
+                else "a device")
+        return f"is {kind}, not a regular file; expected {expected}"
     if st.st_size > MAX_FILE_BYTES:
         return (f"is {st.st_size:,} bytes; files of at most {MAX_FILE_BYTES:,} bytes"
                 f" ({MAX_FILE_BYTES / 1e6:.0f} MB) are read")
