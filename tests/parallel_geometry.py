@@ -153,6 +153,26 @@ def rps_q(mech, R: np.ndarray, c: np.ndarray, rb: float = RPS["rb"], rp: float =
     return q
 
 
+def rps_followed(z: float, roll: float, pitch: float, rp: float = RPS["rp"]) -> np.ndarray:
+    """The 3-RPS's x, y, yaw at z, roll, pitch (the coordinates that follow its motion).
+
+    Each S centre A_i = p + R rp u_i stays in the plane through the base centre spanned by u_i
+    and z (the R axis t_i is normal to it), so t_i · A_i = 0: three equations in x, y, yaw,
+    solved by Newton with a central-difference Jacobian; R = Rz(yaw) Ry(pitch) Rx(roll).
+    """
+    def g(v):
+        p = np.array([v[0], v[1], z])
+        r = (rotation(Z, v[2]) @ rotation([0, 1, 0], pitch) @ rotation([1, 0, 0], roll))
+        return np.array([tangent(th) @ (p + rp * r @ radial(th)) for th in TH])
+
+    v = np.zeros(3)
+    for _ in range(30):
+        jac = np.array([(g(v + 1e-7 * e) - g(v - 1e-7 * e)) / 2e-7 for e in np.eye(3)]).T
+        v = v - np.linalg.solve(jac, g(v))
+    assert np.abs(g(v)).max() < 1e-14
+    return v
+
+
 def rps_symmetric_pose(gamma: float, height: float, rp: float = RPS["rp"]):
     """A pose symmetric about the vertical plane of limb 2, (R, c).
 

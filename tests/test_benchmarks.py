@@ -42,3 +42,16 @@ def test_mounting_benchmark_quick_mode_runs():
     lines = [ln for ln in res.stdout.splitlines() if "baseline/mount" in ln]
     assert len(lines) == 2  # fivebar and many_legs
     assert "nv=72 closures=16" in lines[1]
+
+
+ANALYSE = SCRIPT.with_name("analyse.py")
+
+
+def test_analyse_benchmark_quick_mode_runs_and_changes_no_result():
+    res = subprocess.run([sys.executable, str(ANALYSE), "--quick"], capture_output=True,
+                         text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    out = res.stdout
+    assert "baseline (before issue 23):" in out and "baseline/now" in out
+    assert "analyse_many, N=1:" in out and "analyse_many, N=20:" in out
+    assert "identical JSON (now vs baseline, 5 configurations): True" in out

@@ -6,6 +6,7 @@ couple ``(0 ; s)``, a twist ``(ω ; v_O)``, a wrench ``(f ; m_O)``; the reciproc
 :mod:`urdfscrew.mechanism.pinocchio_adapter` only.
 """
 
+from .analysis.many import analyse_many
 from .analysis.mechanism_analysis import Analysis, analyse
 from .analysis.mobility import LimbMobility, MobilityResult, lie_bracket, platform_mobility
 from .closure.assembly import ASSEMBLY_TOL, assemble
@@ -79,6 +80,7 @@ __all__ = [
     "UrdfScrewError",
     "UsageError",
     "analyse",
+    "analyse_many",
     "assemble",
     "couple",
     "draw",

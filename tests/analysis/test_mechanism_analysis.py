@@ -561,3 +561,30 @@ def test_an_open_loop_configuration_is_refused():
     # assembled from there, it is analysed (the documented way: mech.assemble(q=...))
     st = mech.assemble(q=q_open)
     assert us.analyse(mech, st, finite=False).mobility.dof == 3
+
+
+@pytest.mark.parametrize("name", ["3rps", "3upu", "agileeye", "3rrr", "rdelta", "fivebar"])
+def test_analysis_speedups_change_no_result(name, monkeypatch):
+    # The per-configuration memo (Mechanism.memoised) and the batched generic orders
+    # (mechanism_analysis.generic_orders) against the path they replace: every system computed
+    # afresh, generic orders from singularities.generic_platform. The JSON must be identical.
+    import contextlib
+
+    import urdfscrew.analysis.mechanism_analysis as ma
+    from urdfscrew.analysis.singularities import generic_platform
+
+    mech = us.load(name)
+    rng = np.random.default_rng(5)
+    acts = {a: mech.joint_value(mech.reference_q(), a) + rng.uniform(-0.02, 0.02)
+            for a in mech.actuators}
+    states = [mech.assemble(), mech.assemble(actuators=acts)]
+    if name == "3rps":  # and at the upside-down constraint singularity (seed Example 10)
+        from parallel_geometry import assemble_rps, rps_example10_pose
+
+        states.append(assemble_rps(mech, *rps_example10_pose()[:2])[0])
+    fast = [us.analyse(mech, st, finite=False).to_dict() for st in states]
+    assert name != "3rps" or fast[-1]["singularity"]["constraint"]
+    monkeypatch.setattr(type(mech), "memoised", lambda self: contextlib.nullcontext())
+    monkeypatch.setattr(ma, "generic_orders", lambda m, s, t: generic_platform(m, s, t))
+    slow = [us.analyse(mech, st, finite=False).to_dict() for st in states]
+    assert fast == slow

@@ -290,10 +290,8 @@ def test_file_model_with_first_order_only_freedom(capsys, tmp_path):
 USAGE_ERRORS = {
     "unknown flag": ["analyse", "3rps", "--bogus"],
     "q not a number": ["analyse", "3rps", "--q", "abc"],
-    "q and pose together": ["analyse", "3rps", "--q", "0", "--pose", "0", "0", "0.3", "0", "0",
-                            "0"],
-    "q and actuator values together": ["analyse", "3rps", "--q", "0", "--actuator-values",
-                                       "0"],
+    "pose and actuator values together": ["analyse", "3rps", "--pose", "0", "0", "0.3", "0",
+                                          "0", "0", "--actuator-values", "0"],
     "arg without :=": ["analyse", "3rps", "--arg", "h=0.4"],
     "arg without name": ["analyse", "3rps", "--arg", ":=0.4"],
     "wrong q length": ["analyse", "3rps", "--q", "0", "0"],
@@ -427,3 +425,88 @@ def test_platform_option_on_an_so101_like_arm(capsys, tmp_path):
     m = json.loads(out)["mobility"]
     assert (m["platform"], m["type"], m["mechanism"], m["idle"]) == (5, "2T3R", 6, 1)
     assert m["grubler_kutzbach"] == 6
+
+
+# ---------------------------------------------------------------------------
+# The platform pose: printed, in the JSON, and named poses (issue 23)
+# ---------------------------------------------------------------------------
+
+def test_analyse_reports_the_drawn_platform_pose(capsys):
+    # models/3rps: drawn with the platform frame at (0, 0, h = 0.35), parallel to the base.
+    rc, out, _ = cli(capsys, "analyse", "3rps", "--no-finite", "--json")
+    c = json.loads(out)["configuration"]
+    assert rc == 0 and set(c["platform_pose"]) == {"x", "y", "z", "roll", "pitch", "yaw"}
+    np.testing.assert_allclose([c["platform_pose"][k] for k in ("x", "y", "z", "roll", "pitch",
+                                                                   "yaw")],
+                               [0, 0, 0.35, 0, 0, 0], atol=1e-12)
+    assert c["pose_deviation"] is None and c["pose_given"] is None and c["pose_followed"] is None
+    rc, out, _ = cli(capsys, "analyse", "3rps", "--no-finite")
+    assert "platform pose: x 0, y 0, z 0.35, roll 0, pitch 0, yaw 0" in out
+
+
+def test_analyse_named_pose_reports_given_and_followed(capsys):
+    # z, roll, pitch given; x, y, yaw follow from t_i . A_i = 0 (parallel_geometry.rps_followed).
+    from parallel_geometry import rps_followed
+
+    rc, out, _ = cli(capsys, "analyse", "3rps", "--no-finite", "--json",
+                     "--pose", "z=0.35", "roll=0.2", "pitch=-0.1")
+    c = json.loads(out)["configuration"]
+    assert rc == 0
+    assert c["pose_given"] == {"z": 0.35, "roll": 0.2, "pitch": -0.1}
+    x, y, yaw = rps_followed(0.35, 0.2, -0.1)
+    assert set(c["pose_followed"]) == {"x", "y", "yaw"}
+    np.testing.assert_allclose([c["pose_followed"][k] for k in ("x", "y", "yaw")], [x, y, yaw],
+                               atol=1e-10)
+    np.testing.assert_allclose([c["platform_pose"][k] for k in ("z", "roll", "pitch")],
+                               [0.35, 0.2, -0.1], atol=1e-12)
+    assert c["pose_deviation"] < 1e-10
+    rc, out, _ = cli(capsys, "analyse", "3rps", "--no-finite",
+                     "--pose", "z=0.35", "roll=0.2", "pitch=-0.1")
+    line = next(ln for ln in out.splitlines() if "platform pose:" in ln)
+    assert "z 0.35, roll 0.2, pitch -0.1 given" in line
+    assert f"x {x:.6g}" in out and f"yaw {yaw:.6g}" in out and "followed the motion" in out
+
+
+def test_analyse_six_number_pose_reports_its_deviation(capsys):
+    rc, out, _ = cli(capsys, "analyse", "3rpr", "--no-finite", "--json",
+                     "--pose", "0.02", "0.01", "0", "0", "0", "0.35")
+    c = json.loads(out)["configuration"]
+    assert rc == 0 and c["pose_followed"] == {} and len(c["pose_given"]) == 6
+    assert 0.0 <= c["pose_deviation"] < 1e-6 * 0.31
+
+
+@pytest.mark.parametrize(("argv", "words"), [
+    (["--pose", "x=0.01", "z=0.35", "roll=0.1"], ["x is not a free coordinate",
+                                                  "moves in freely: z, roll, pitch"]),
+    (["--pose", "z=0.35", "0.1"], ["argument --pose", "mixes numbers and NAME=VALUE"]),
+    (["--pose", "z=0.35", "z=0.3"], ["argument --pose", "z is given twice"]),
+    (["--pose", "height=0.3"], ["unknown pose coordinate 'height'"]),
+])
+def test_analyse_bad_named_pose_is_one_usage_line(capsys, argv, words):
+    rc, out, err = cli(capsys, "analyse", "3rps", "--no-finite", *argv)
+    assert rc == 2 and out == ""
+    assert err.startswith("urdfscrew: error: ") and err.count("\n") == 1
+    for w in words:
+        assert w in err
+
+
+def test_analyse_q_with_pose_picks_the_assembly_mode(tmp_path, capsys):
+    # SCARA (a1 = 0.4, a2 = 0.3; R1, R2 about z, P3 along z, R4 about z), tool at (0.5, 0):
+    # x² + y² = 0.25 = a1² + a2² + 2 a1 a2 cos q2, so cos q2 = 0: the elbow at +π/2 or -π/2.
+    # The guess --q picks which.
+    from urdf_builders import joint, link, robot
+
+    text = robot(link("base"), link("l1"), link("l2"), link("l3"), link("tool"),
+                 joint("R1", "revolute", "base", "l1", axis="0 0 1"),
+                 joint("R2", "revolute", "l1", "l2", xyz="0.4 0 0", axis="0 0 1"),
+                 joint("P3", "prismatic", "l2", "l3", xyz="0.3 0 0.3", axis="0 0 1"),
+                 joint("R4", "revolute", "l3", "tool", axis="0 0 1"),
+                 '<mechanism base="base" platform="tool"/>', name="scara")
+    path = tmp_path / "scara.urdf"
+    path.write_text(text)
+    for sign in (1, -1):
+        rc, out, _ = cli(capsys, "analyse", str(path), "--no-finite", "--json",
+                         "--q", "0", str(sign * 1.2), "0", "0", "--pose", "x=0.5", "y=0")
+        assert rc == 0
+        q = json.loads(out)["configuration"]["q"]
+        assert q[1] == pytest.approx(sign * math.pi / 2, abs=1e-9)

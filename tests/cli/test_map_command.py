@@ -119,3 +119,36 @@ def test_json_of_a_large_map_leaves_the_arrays_to_out(monkeypatch, capsys):
     d = json.loads(capsys.readouterr().out)
     assert code == 0 and d["arrays"] is None and d["cells"] == 10
     assert any("--out" in n for n in d["notes"])
+
+
+def test_3rps_roll_pitch_pose_map_has_every_cell_reachable(capsys):
+    # The 3-RPS moves freely in z, roll, pitch (x, y, yaw follow: parallel_geometry.rps_followed).
+    # A map over roll and pitch gives those two; z, the remaining free coordinate, is held at
+    # the drawn configuration's 0.35, and x, y, yaw follow. |roll|, |pitch| ≤ 0.2 at z = 0.35
+    # keeps every leg within its stroke, so every cell is reachable.
+    from parallel_geometry import rps_followed
+
+    argv = ["map", "3rps", "--over", "pose", "--axis", "roll=-0.2:0.2:5", "--axis",
+            "pitch=-0.2:0.2:5", "--quiet"]
+    assert main([*argv, "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["reachable_cells"] == d["cells"] == 25
+    assert d["fixed"] == {"z": pytest.approx(0.35, abs=1e-12)}
+    assert d["followed"] == ["x", "y", "yaw"]
+    poses = np.array(d["arrays"]["platform_pose"], dtype=float)
+    for i, roll in enumerate(np.linspace(-0.2, 0.2, 5)):
+        for j, pitch in enumerate(np.linspace(-0.2, 0.2, 5)):
+            x, y, yaw = rps_followed(0.35, roll, pitch)
+            np.testing.assert_allclose(poses[i, j], [x, y, 0.35, roll, pitch, yaw], atol=1e-9)
+    assert np.nanmax(np.array(d["arrays"]["pose_deviation"], dtype=float)) < 1e-10
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "25 cells, 25 reachable; held z = 0.35; x, y, yaw follow the motion" in out.replace(
+        "\n    ", " ")
+
+
+def test_pose_map_over_a_dependent_coordinate_is_refused(capsys):
+    assert main(["map", "3rps", "--over", "pose", "--axis", "x=-0.01:0.01:3", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "x is not a free coordinate" in err and "z, roll, pitch" in err
+    assert err.count("\n") == 1

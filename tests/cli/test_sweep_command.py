@@ -202,3 +202,53 @@ def test_mixed_path_kinds_and_loop_joint_actuators_are_usage_errors(capsys):
     assert main(["analyse", "3rps", "--actuators", "P1,P2,S2", "--no-finite"]) == 2
     err = capsys.readouterr().err
     assert "actuator 'S2' is a loop joint" in err and err.count("\n") == 1
+
+
+# --------------------------------------------------------------------------------------------
+# Named poses: only the free coordinates given, the others follow the motion (issue 23)
+# --------------------------------------------------------------------------------------------
+def test_3rps_roll_sweep_at_z_035_assembles_every_sample_and_reports_the_followed(tmp_path,
+                                                                                    capsys):
+    # The 3-RPS moves freely in z, roll, pitch; x, y, yaw follow from t_i . A_i = 0
+    # (parallel_geometry.rps_followed). Rolling 0 -> 0.2 at z = 0.35, pitch 0 stays inside the
+    # workspace (the legs change by a few cm), so every sample assembles.
+    from parallel_geometry import rps_followed
+
+    out_csv = tmp_path / "s.csv"
+    argv = ["sweep", "3rps", "--from-pose", "z=0.35", "roll=0", "pitch=0", "--to-pose",
+            "z=0.35", "roll=0.2", "pitch=0", "--steps", "10", "--quiet"]
+    assert main([*argv, "--json", "--csv", str(out_csv)]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["complete"] and d["failed"] == []
+    assert d["pose"] == {"given": ["z", "roll", "pitch"], "followed": ["x", "y", "yaw"]}
+    for t, pose, dev in zip(d["t"], d["platform_pose"], d["pose_deviation"], strict=True):
+        x, y, yaw = rps_followed(0.35, 0.2 * t, 0.0)
+        np.testing.assert_allclose(pose, [x, y, 0.35, 0.2 * t, 0.0, yaw], atol=1e-9)
+        assert dev < 1e-10
+    with open(out_csv, newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    assert {"x", "y", "z", "roll", "pitch", "yaw", "pose_deviation"} <= set(rows[0])
+    assert float(rows[-1]["roll"]) == pytest.approx(0.2, abs=1e-12)
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "11 samples, 11 assembled, 0 failed" in out
+    assert "pose: z, roll, pitch given; x, y, yaw followed the motion" in out
+
+
+def test_trajectory_of_the_free_coordinates_only(tmp_path, capsys):
+    from parallel_geometry import rps_followed
+
+    f = tmp_path / "traj.csv"
+    f.write_text("t,z,roll,pitch\n0,0.35,0,0\n0.5,0.35,0.05,0.02\n1,0.34,0.1,0.04\n",
+                 encoding="utf-8")
+    assert main(["sweep", "3rps", "--trajectory", str(f), "--json", "--quiet"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["complete"] and d["pose"]["followed"] == ["x", "y", "yaw"]
+    x, y, yaw = rps_followed(0.34, 0.1, 0.04)
+    np.testing.assert_allclose(d["platform_pose"][-1], [x, y, 0.34, 0.1, 0.04, yaw],
+                               atol=1e-9)
+
+
+def test_named_pose_ends_must_name_the_same_coordinates(capsys):
+    check_error(capsys, ["sweep", "3rps", "--from-pose", "z=0.35", "roll=0", "--to-pose",
+                         "z=0.35", "pitch=0.1"], 2)

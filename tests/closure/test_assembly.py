@@ -309,9 +309,9 @@ def test_configuration_to_dict():
     mech = us.load("fourbar")
     d = mech.assemble(actuators=[0.1]).to_dict()
     assert set(d) == {"q", "residual", "residuals", "iterations", "pose_deviation",
-                      "actuator_deviation"}
+                      "pose_target", "actuator_deviation"}
     assert len(d["q"]) == 3 and set(d["residuals"]) == {"RD"}
-    assert d["pose_deviation"] is None  # not assembled to a pose
+    assert d["pose_deviation"] is None and d["pose_target"] is None  # not assembled to a pose
 
 
 def test_pose_forms():
@@ -495,7 +495,8 @@ def test_3rps_blocked_coordinate_off_by_1e_2_is_named(coord, text):
     target = np.array([*xyz, *rpy])
     target[coord] += 1e-2
     with pytest.raises(us.AssemblyError, match=re.escape(text) + r".*limit 1e-06 L.*; the"
-                       r" platform moves in z, roll, pitch here$") as info:
+                       r" platform moves in z, roll, pitch here \(name only z, roll, pitch and"
+                       r" the others follow the motion\)$") as info:
         mech.assemble(pose=target)
     assert info.value.residuals["pose"] == pytest.approx(1e-2 * (mech.length if coord == 5
                                                                  else 1.0), rel=1e-6)

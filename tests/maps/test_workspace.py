@@ -222,9 +222,11 @@ def test_resume_after_an_interruption(rps, rps_map, tmp_path, ext):
     ({"axes": ["yaw=0:1:3"], "over": "actuators"}, "not a coordinate of a actuators map"),
     ({"axes": ["P1=0:1:3"], "over": "pose"}, "not a coordinate of a pose map"),
     ({"axes": ["x=0:1:3"], "over": "wrench"}, "over must be one of"),
-    ({"axes": ["x=0:1:3"], "over": "pose", "fixed": {"x": 0.1}}, "both on an axis and fixed"),
+    ({"axes": ["z=0:1:3"], "over": "pose", "fixed": {"z": 0.1}}, "both on an axis and fixed"),
     ({"axes": ["x=0:1:3"], "over": "pose", "fixed": {"bogus": 0.1}}, "fixed value 'bogus'"),
-    ({"axes": ["x=0:1:3"], "over": "pose", "out": "m.txt"}, "must end in .npz or .zarr"),
+    ({"axes": ["z=0:1:3"], "over": "pose", "out": "m.txt"}, "must end in .npz or .zarr"),
+    # the 3-RPS moves freely in z, roll, pitch; x follows the motion
+    ({"axes": ["x=0:1:3"], "over": "pose"}, "x is not a free coordinate of the platform"),
 ])
 def test_bad_arguments(rps, kwargs, match):
     with pytest.raises(UsageError, match=match):

@@ -423,9 +423,14 @@ def test_sweep_csv_output_has_a_header_and_one_row_per_sample(tmp_path, rpr):
     res.write_csv(str(out))
     with open(out, newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
-    assert rows[0] == ["t", *res.series]
+    assert rows[0] == ["t", *res.series, "x", "y", "z", "roll", "pitch", "yaw",
+                       "pose_deviation"]
     assert len(rows) == 1 + res.t.size
     assert [float(r[0]) for r in rows[1:]] == pytest.approx(list(res.t))
+    # the platform pose of each sample, in the convention of the path: (0.02, 0.01, yaw)
+    yaws = [float(r[rows[0].index("yaw")]) for r in rows[1:]]
+    assert yaws == pytest.approx([0.3, 0.31, 0.32], abs=1e-9)
+    assert all(float(r[rows[0].index("x")]) == pytest.approx(0.02, abs=1e-9) for r in rows[1:])
 
 
 def test_trajectory_with_a_duplicate_column_is_refused(tmp_path):

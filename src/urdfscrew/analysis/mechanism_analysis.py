@@ -14,6 +14,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..batch.plan import BatchPlan
 from ..closure.equations import check_closed
 from ..closure.freedoms import mechanism_freedoms
 from ..errors import AnalysisError
@@ -25,7 +26,13 @@ from .finite_motion import finite_motion
 from .linkage import LinkageMobility, linkage_mobility
 from .mobility import LimbMobility, MobilityResult, combine_limbs, grubler_kutzbach
 from .redundancy import idle_and_redundancy
-from .singularities import Singularity, classify
+from .singularities import (
+    GenericOrders,
+    Singularity,
+    classify,
+    generic_platform,
+    nearby_configurations,
+)
 
 
 @dataclass(frozen=True)
@@ -45,6 +52,9 @@ class Analysis:
         warnings: what the reader noticed (one line each).
         mounting: how the mechanism was mounted (:class:`urdfscrew.closure.mounting.Mounting`) when
             its file drew it unassembled, else None.
+        platform_pose: the platform's pose at the configuration, ``(x, y, z, roll, pitch,
+            yaw)`` (length units, URDF roll-pitch-yaw in radians: the convention of
+            :func:`urdfscrew.mechanism.poses.pose_se3`); None without a platform.
     """
 
     model: str
@@ -57,6 +67,7 @@ class Analysis:
     reader: str = "urdfscrew"
     warnings: tuple[str, ...] = ()
     mounting: object | None = None
+    platform_pose: tuple[float, ...] | None = None
 
     @property
     def singular(self) -> bool:
@@ -83,6 +94,23 @@ class Analysis:
             return None
         return "singular" if self.singular else "parasitic"
 
+    def pose_dict(self) -> dict:
+        """The pose keys of the JSON's ``configuration`` (docs/analysis.md).
+
+        ``platform_pose`` (by name, or None without a platform), ``pose_deviation``, and for a
+        configuration assembled to a pose ``pose_given`` (the coordinates given, with their
+        target values) and ``pose_followed`` (the others, with the values they took: empty
+        for a six-number pose); both None otherwise.
+        """
+        c = self.configuration
+        pose = None if self.platform_pose is None else dict(zip(
+            ("x", "y", "z", "roll", "pitch", "yaw"), self.platform_pose, strict=True))
+        given = None if c.pose_target is None else dict(c.pose_target)
+        followed = None if given is None or pose is None else {
+            k: v for k, v in pose.items() if k not in given}
+        return {"platform_pose": pose, "pose_deviation": c.pose_deviation,
+                "pose_given": given, "pose_followed": followed}
+
     def to_dict(self) -> dict:
         """The JSON of ``urdfscrew analyse --json`` (keys documented in the README)."""
         d = {"model": self.model,
@@ -93,7 +121,8 @@ class Analysis:
                                "iterations": self.configuration.iterations,
                                "mounting": (None if self.mounting is None
                                             else self.mounting.to_dict()),
-                               "actuator_deviation": self.configuration.actuator_deviation},
+                               "actuator_deviation": self.configuration.actuator_deviation,
+                               **self.pose_dict()},
              "actuators": list(self.actuators)}
         if self.mobility is None:
             if self.linkage is not None:
@@ -139,7 +168,22 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
             no platform (nothing to analyse).
         AssemblyError: ``state`` does not close the loops (the message names the worst loop
             and its residual): a result there would describe a mechanism that is not there.
+
+    The systems of one configuration are derived once per call
+    (:meth:`~urdfscrew.mechanism.mechanism.Mechanism.memoised`), and the generic orders are
+    decided in one batch (:func:`generic_orders`); for many configurations,
+    :func:`~urdfscrew.analysis.many.analyse_many` runs the batched engine on all of them.
     """
+    with mech.memoised():
+        return _analyse(mech, state, actuators, tol, finite, singularities,
+                        generic_constraint_order, generic_limb_orders)
+
+
+def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[str] | None,
+             tol: float | None, finite: bool, singularities: bool,
+             generic_constraint_order: int | None,
+             generic_limb_orders: Sequence[int] | None) -> Analysis:
+    """:func:`analyse` (its arguments, in order)."""
     tol = check_tol(tol if tol is not None else DEFAULT_TOL)
     if mech.platform is None and not mech.free_joints:
         raise AnalysisError(f"{mech.name}: nothing to analyse: no movable joint and no"
@@ -173,6 +217,10 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
     kinds, redundancy = idle_and_redundancy(mech, state, result.idle or 0, result.dof, acts, tol)
     result = replace(result, idle_kinds=kinds, redundancy=redundancy)
     act = sing = None
+    if generic_constraint_order is None and (acts or singularities):
+        generic = generic_orders(mech, state, tol)
+        generic_constraint_order = generic.generic_constraint_order
+        generic_limb_orders = generic.generic_limb_orders
     if acts:
         act = actuation(mech, state, acts, result.platform_constraint, tol)
         locked = locked_motion(mech, state, acts, result, act, tol)
@@ -183,7 +231,32 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
         sing = classify(mech, state, result, None, tol, generic_constraint_order,
                         generic_limb_orders=generic_limb_orders)
     return Analysis(mech.name, state, acts, result, act, sing, reader=mech.reader,
-                    warnings=mech.warnings, mounting=mech.mounting)
+                    warnings=mech.warnings, mounting=mech.mounting,
+                    platform_pose=tuple(float(v) for v in mech.platform_xyzrpy(state.q)))
+
+
+def generic_orders(mech: Mechanism, state: Configuration, tol: float) -> GenericOrders:
+    """The generic orders of :func:`~urdfscrew.analysis.singularities.generic_platform`, batched.
+
+    The same nearby configurations (:func:`~urdfscrew.analysis.singularities.nearby_configurations`)
+    and the same rule (each value the most common one among them, ties to the larger), with
+    their platform constraint and limb motion orders decided in one batch by the engine of
+    sweeps and maps (:class:`~urdfscrew.batch.plan.BatchPlan`: the rank rules of one
+    configuration) instead of one screw system at a time. The generic motion is not kept: the
+    classification finds it again where it needs it (at a constraint singularity).
+    """
+    nearby = nearby_configurations(mech, state, tol)
+    if not nearby:
+        return generic_platform(mech, state, tol)
+    b = BatchPlan(mech, ()).analyse(np.array([st.q for st in nearby]), tol)
+
+    def mode(values):
+        return max(set(values), key=lambda v: (values.count(v), v))
+
+    limb_orders = 6 - np.asarray(b.limb_constraint_orders, dtype=int)
+    return GenericOrders(mode([int(o) for o in b.constraint_order]), None,
+                         tuple(mode([int(o) for o in limb_orders[:, k]])
+                               for k in range(limb_orders.shape[1])))
 
 
 def locked_motion(mech: Mechanism, state: Configuration, acts: Sequence[str],

@@ -24,6 +24,8 @@ class BatchResult:
         tol: the rank tolerance used.
         stack_singular_values: shape (N, m): singular values of the stacked limb constraint
             bases (normalised frame), behind the platform constraint order and the CS index.
+        platform_pose: shape (N, 6): the platform pose ``x y z roll pitch yaw`` of each
+            configuration (:func:`urdfscrew.analysis.many.analyse_many`), or None.
     """
 
     dof: np.ndarray
@@ -45,6 +47,7 @@ class BatchResult:
     generic_constraint_order: int
     tol: float
     stack_singular_values: np.ndarray
+    platform_pose: np.ndarray | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready form (lists)."""

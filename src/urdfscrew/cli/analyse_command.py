@@ -26,6 +26,32 @@ def mounting_lines(a: Analysis) -> list[str]:
                  f" {mt.restarts} restarts)", "  ")
 
 
+def pose_lines(a: Analysis) -> list[str]:
+    """The platform pose (the convention of --pose), and which coordinates were given."""
+    if a.platform_pose is None:
+        return []
+    d = a.pose_dict()
+    length = a.mobility.length if a.mobility is not None else 1.0
+
+    def text(items) -> str:  # below the assembly tolerance (1e-10 L) is written 0
+        out = []
+        for k, v in items:
+            floor = 1e-10 * (length if k in ("x", "y", "z") else 1.0)
+            out.append(f"{k} {0.0 if abs(v) < floor else v:.6g}")
+        return ", ".join(out)
+
+    pose = d["platform_pose"]
+    if d["pose_given"] is None:
+        return wrap(f"platform pose: {text(pose.items())} (length units; roll, pitch, yaw in"
+                    " rad, as --pose)", "  ")
+    given = [(k, pose[k]) for k in pose if k in d["pose_given"]]
+    followed = list(d["pose_followed"].items())
+    line = f"platform pose: {text(given)} given"
+    line += f"; {text(followed)} followed the motion" if followed else ""
+    line += f" (length units, rad; pose deviation {a.configuration.pose_deviation:.2g})"
+    return wrap(line, "  ")
+
+
 def format_analysis(a: Analysis) -> str:
     """Human-readable report of an :class:`~urdfscrew.analysis.Analysis` (≤ 100 columns)."""
     if a.mobility is None:
@@ -35,7 +61,7 @@ def format_analysis(a: Analysis) -> str:
     dev = "" if c.pose_deviation is None else f"; pose deviation {c.pose_deviation:.2g}"
     out = wrap(f"{a.model}: {len(r.limbs)} limbs; assembled with residual {c.residual:.2g}"
                 f" ({c.iterations} iterations){dev}; characteristic length {r.length:.4g}")
-    out += wrap(f"reader: {a.reader}", "  ") + mounting_lines(a)
+    out += wrap(f"reader: {a.reader}", "  ") + mounting_lines(a) + pose_lines(a)
     if c.actuator_deviation is not None:
         each = ", ".join(f"{j} {v:+.2g}" for j, v in c.actuator_deviation.items())
         out += wrap(f"actuator values: {len(c.actuator_deviation)} values over-determine the"

@@ -190,16 +190,18 @@ def configure(args: argparse.Namespace):
     """Load the model and assemble the configuration the options ask for."""
     mech = load_model(args)
     acts = split_joints(args.actuators)
+    guess = None if args.q is None else mech.check_q(args.q)
     if args.actuator_values is not None:
         names = list(mech.actuators) if acts is None else acts
         if len(args.actuator_values) != len(names):
             raise UsageError(f"--actuator-values has {len(args.actuator_values)} values for"
                              f" {len(names)} actuators ({', '.join(names) or 'none'})")
-        state = mech.assemble(actuators=dict(zip(names, args.actuator_values, strict=True)))
+        state = mech.assemble(q=guess, actuators=dict(zip(names, args.actuator_values,
+                                                          strict=True)))
     elif args.pose is not None:
-        state = mech.assemble(pose=args.pose)
-    elif args.q is not None:
-        state = mech.assemble(q=mech.check_q(args.q))
+        state = mech.assemble(q=guess, pose=args.pose)
+    elif guess is not None:
+        state = mech.assemble(q=guess)
     else:
         state = mech.assemble()
     return mech, state, acts
@@ -272,11 +274,66 @@ def tolerance(text: str) -> float:
 
 MODEL_HELP = "bundled model name, robot name, or .urdf/.urdf.xacro/.xml path"
 
-POSE_HELP = ("the platform's link frame in the base frame: X Y Z in the model's length units,"
-             " ROLL PITCH YAW in radians, URDF roll-pitch-yaw about the fixed axes x, y, z"
-             " (R = Rz(yaw) Ry(pitch) Rx(roll)); the coordinates the platform moves in are met"
-             " exactly, the others may be off its motion by up to 1e-6 L (L the"
-             " characteristic length; the deviation is reported)")
+POSE_HELP = ("the platform's link frame in the base frame: six numbers X Y Z (the model's length"
+             " units) ROLL PITCH YAW (radians, URDF roll-pitch-yaw about the fixed axes x, y, z:"
+             " R = Rz(yaw) Ry(pitch) Rx(roll)), of which the coordinates the platform moves in"
+             " are met exactly and the others may be off its motion by up to 1e-6 L (L the"
+             " characteristic length; the deviation is reported); or only the coordinates the"
+             " platform moves in freely, named, e.g. z=0.35 roll=0.2 pitch=0: those are met and"
+             " the others follow the motion")
+
+
+class PoseAction(argparse.Action):
+    """Parse a pose option: six numbers, or ``NAME=VALUE`` pairs (a named pose).
+
+    Stores a list of six floats, or a dict of the named coordinates' values.
+    """
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:  # noqa: D102
+        setattr(namespace, self.dest, parse_pose_tokens(values, self))
+
+
+def parse_pose_tokens(tokens: Sequence[str], action: argparse.Action | None = None):
+    """Six numbers (a list) or ``NAME=VALUE`` tokens (a dict; names checked by the library).
+
+    Raises:
+        argparse.ArgumentError: a mix of both forms, a count other than 6 numbers, a name
+            given twice, or a value that is not a number.
+    """
+    def fail(msg: str):
+        raise argparse.ArgumentError(action, msg)
+
+    accepted = ("give 6 numbers X Y Z ROLL PITCH YAW, or NAME=VALUE pairs of the coordinates"
+                " the platform moves in freely (x y z roll pitch yaw)")
+    named = ["=" in t for t in tokens]
+    if any(named) and not all(named):
+        fail(f"mixes numbers and NAME=VALUE pairs; {accepted}")
+    if not any(named):
+        if len(tokens) != 6:
+            fail(f"expected 6 numbers, got {len(tokens)}; {accepted}")
+        try:
+            return [float(t) for t in tokens]
+        except ValueError:
+            bad = next(t for t in tokens if not _is_number(t))
+            fail(f"invalid number '{bad}'; {accepted}")
+    out: dict[str, float] = {}
+    for t in tokens:
+        name, _, value = t.partition("=")
+        name = name.strip()
+        if name in out:
+            fail(f"{name} is given twice")
+        if not _is_number(value):
+            fail(f"invalid value in '{t}': NAME=VALUE needs a number")
+        out[name] = float(value)
+    return out
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def add_reader_options(p: argparse.ArgumentParser) -> None:
@@ -300,11 +357,13 @@ def add_configuration_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("model", help=MODEL_HELP)
     p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
     add_reader_options(p)
+    p.add_argument("--q", nargs="+", type=float, metavar="V",
+                   help="Pinocchio q: the loops are closed nearest it; with --pose or"
+                   " --actuator-values it is the starting guess, which picks the assembly mode")
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--q", nargs="+", type=float, metavar="V", help="Pinocchio q (initial guess)")
     g.add_argument("--actuator-values", nargs="+", type=float, metavar="V",
                    help="hold the actuated joints at these values (forward kinematics)")
-    g.add_argument("--pose", nargs=6, type=float, metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"),
+    g.add_argument("--pose", nargs="+", action=PoseAction, metavar="X|NAME=VALUE",
                    help="drive the platform to this pose (inverse kinematics); " + POSE_HELP)
     p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
     p.add_argument("--tol", type=tolerance, default=None, help="rank tolerance (default 1e-9)")

@@ -114,6 +114,8 @@ def format_map(result) -> list[str]:
         held = [f"{k} = {v:.6g}" for k, v in result.fixed.items()]
         head += "; held " + ", ".join(held[:8]) + (f" and {len(held) - 8} more"
                                                    if len(held) > 8 else "")
+    if result.followed:
+        head += f"; {', '.join(result.followed)} follow the motion"
     head += f"; actuators {', '.join(result.actuators) or 'none'}"
     if result.generic_constraint_order is not None:
         head += f"; generic platform constraint order {result.generic_constraint_order}"
@@ -179,7 +181,10 @@ def add_parser(sub) -> None:
     add_link_options(p)
     p.add_argument("--over", choices=("actuators", "pose", "q"), required=True,
                    help="what the axes are: actuator values, platform pose coordinates (x y z"
-                   " roll pitch yaw, as sweep), or q coordinates")
+                   " roll pitch yaw, as sweep: unless all six are named by --axis and --fix,"
+                   " only coordinates the platform moves in freely, the free ones not named"
+                   " held at the drawn configuration's values and the others following the"
+                   " motion), or q coordinates")
     p.add_argument("--axis", action="append", metavar="NAME=LO:HI:N",
                    help="a grid axis (repeat for more axes)")
     p.add_argument("--fix", action="append", metavar="NAME=VALUE",

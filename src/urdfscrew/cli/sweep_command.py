@@ -11,6 +11,7 @@ from ..errors import UsageError
 from .common import (
     MODEL_HELP,
     POSE_HELP,
+    PoseAction,
     add_link_options,
     add_reader_options,
     check_outputs,
@@ -44,7 +45,11 @@ def run(args: argparse.Namespace) -> int:
     if args.from_pose is not None or args.to_pose is not None:
         if args.from_pose is None or args.to_pose is None:
             raise UsageError("--from-pose and --to-pose go together")
-        path = linear_path("pose", args.from_pose, args.to_pose, args.steps)
+        a, b = args.from_pose, args.to_pose
+        if isinstance(a, dict) != isinstance(b, dict) or (isinstance(a, dict) and set(a) != set(b)):
+            raise UsageError("--from-pose and --to-pose must both be six numbers, or both name"
+                             " the same coordinates (e.g. z=0.35 roll=0 pitch=0)")
+        path = linear_path("pose", a, b, args.steps)
     elif args.from_actuators is not None or args.to_actuators is not None:
         if args.from_actuators is None or args.to_actuators is None:
             raise UsageError("--from-actuators and --to-actuators go together")
@@ -93,6 +98,7 @@ def format_sweep(result: SweepResult) -> list[str]:
     if result.generic_constraint_order is not None and n_bad < n:
         head += f"; generic platform constraint order {result.generic_constraint_order}"
     out = wrap(head, "")
+    out += pose_lines(result)
     for r in result.failed_runs:
         where = (f"t = {r.first:.10g}" if r.count == 1 else
                  f"t = {r.first:.10g} .. {r.last:.10g}")
@@ -114,6 +120,29 @@ def format_sweep(result: SweepResult) -> list[str]:
 
 
 
+def pose_lines(result: SweepResult) -> list[str]:
+    """For a named pose path: the coordinates given and the range the followed ones took."""
+    import numpy as np
+
+    if not result.pose_followed or result.platform_pose is None:
+        return []
+    poses = result.platform_pose
+    ok = ~np.isnan(poses[:, 0])
+    names = ("x", "y", "z", "roll", "pitch", "yaw")
+    ranges = []
+    for c in result.pose_followed:
+        if not ok.any():
+            break
+        v = poses[ok, names.index(c)]
+        # below the assembly tolerance (1e-10 L, or rad) is written 0
+        floor = 1e-10 * ((result.length or 1.0) if c in ("x", "y", "z") else 1.0)
+        lo, hi = (0.0 if abs(x) < floor else float(x) for x in (v.min(), v.max()))
+        ranges.append(f"{c} {lo:.6g}" if lo == hi else f"{c} {lo:.6g} to {hi:.6g}")
+    took = f" ({', '.join(ranges)})" if ranges else ""
+    return wrap(f"pose: {', '.join(result.pose_given)} given; {', '.join(result.pose_followed)}"
+                f" followed the motion{took}", "  ")
+
+
 def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register ``sweep``."""
     p = sub.add_parser("sweep", help="singularities along a path",
@@ -123,18 +152,19 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("model", help=MODEL_HELP)
     p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
     add_reader_options(p)
-    six = ("X", "Y", "Z", "ROLL", "PITCH", "YAW")
-    p.add_argument("--from-pose", nargs=6, type=float, metavar=six,
+    p.add_argument("--from-pose", nargs="+", action=PoseAction, metavar="X|NAME=VALUE",
                    help="start pose; " + POSE_HELP)
-    p.add_argument("--to-pose", nargs=6, type=float, metavar=six,
-                   help="end pose (the path is linear in the six numbers)")
+    p.add_argument("--to-pose", nargs="+", action=PoseAction, metavar="X|NAME=VALUE",
+                   help="end pose, in the form of --from-pose (the path is linear in the values"
+                   " given; named coordinates not given follow the motion)")
     p.add_argument("--from-actuators", nargs="+", type=float, metavar="V", help="start values")
     p.add_argument("--to-actuators", nargs="+", type=float, metavar="V", help="end values")
-    p.add_argument("--trajectory", metavar="FILE.csv", help="CSV with t and pose/joint columns:"
-                   " header 't' (increasing) plus one kind of column: the pose coordinates"
-                   " x,y,z,roll,pitch,yaw (length units, radians), or the actuated joints by"
-                   " name (one column each, rad or length units; the actuators are the model's"
-                   " or --actuators), or q0,q1,...,q<nq-1> (Pinocchio's configuration vector,"
+    p.add_argument("--trajectory", metavar="FILE.csv", help="CSV with t and pose/joint columns"
+                   " (pose: x,y,z,roll,pitch,yaw, or the free coordinates only, e.g."
+                   " t,z,roll,pitch); header 't' (increasing) plus one kind of column: the"
+                   " pose coordinates (length units, radians), or the actuated joints by name"
+                   " (one column each, rad or length units; the actuators are the model's or"
+                   " --actuators), or q0,q1,...,q<nq-1> (Pinocchio's configuration vector,"
                    " all of it: a continuous joint takes two entries; each row is closed"
                    " nearest); one number per column per row (docs/analysis.md, 'Trajectory"
                    " files')")

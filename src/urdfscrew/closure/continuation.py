@@ -13,10 +13,14 @@ back to the robust :func:`urdfscrew.closure.assembly.assemble`. It stops at the 
 :func:`~urdfscrew.closure.assembly.assemble`.
 
 For pose paths the operator is the prioritised step of
-:func:`~urdfscrew.closure.assembly.prioritised_step` (loops first, then the platform's free pose
-coordinates within them), with the free coordinates kept from sample to sample while they apply;
-a sample whose pose deviation exceeds ``pose_tol × L`` goes to the robust assembly, which
-accepts it or raises the error naming the coordinates that cannot be reached.
+:func:`~urdfscrew.closure.pose_solve.prioritised_step` (loops first, then the platform's free pose
+coordinates within them, or the named coordinates of a path that names some: the others follow),
+with the free coordinates kept from sample to sample while they apply and at most as many
+closure directions as the closure manifold has
+(:func:`~urdfscrew.closure.pose_solve.generic_motion`, found once at the first guess); a sample
+whose pose deviation exceeds ``pose_tol × L`` goes to the robust assembly (Newton only: the
+samples are close), which accepts it or raises the error naming the coordinates that cannot be
+reached.
 
 The result depends only on the sequence of calls, never on timing, so a sweep split into chunks
 gives the same numbers however the chunks are distributed over processes.
@@ -30,8 +34,8 @@ import numpy as np
 import pinocchio as pin
 
 from ..mechanism.mechanism import Configuration, Mechanism
-from ..mechanism.poses import PoseGoal
-from .assembly import POSE_TOL, assemble, hold_actuators, prioritised_step
+from ..mechanism.poses import RPY_NAMES, PoseGoal
+from .assembly import assemble, hold_actuators
 from .equations import (
     ASSEMBLY_TOL,
     closure_equations,
@@ -39,6 +43,7 @@ from .equations import (
     pose_equations,
     pose_residual,
 )
+from .pose_solve import POSE_TOL, generic_motion, prioritised_step
 
 
 class Continuation:
@@ -48,16 +53,21 @@ class Continuation:
         mech: the mechanism.
         kind: "actuators" (hold ``columns`` at the given values), "pose" (platform pose) or
             "q" (close the loops nearest the given q).
-        columns: the held joints for kind "actuators".
+        columns: the held joints for kind "actuators"; for kind "pose", the names of the
+            values (pose coordinates, :data:`~urdfscrew.mechanism.poses.RPY_NAMES`; fewer than
+            six: a named pose, the others follow), default the six in order.
         tol: closure tolerance relative to ``mech.length``.
         max_chord: chord iterations before the Jacobian is recomputed.
         pose_tol: for kind "pose", the accepted deviation of a pose from the platform's motion,
             relative to ``mech.length`` (:func:`~urdfscrew.closure.assembly.assemble`).
+        closure_rank: for kind "pose", the closure rank of the manifold
+            (:attr:`~urdfscrew.closure.pose_solve.GenericMotion.closure_rank`); default: found
+            at the first guess.
     """
 
     def __init__(self, mech: Mechanism, kind: str, columns: Sequence[str] = (),
                  tol: float = ASSEMBLY_TOL, max_chord: int = 6,
-                 pose_tol: float = POSE_TOL) -> None:
+                 pose_tol: float = POSE_TOL, closure_rank: int | None = None) -> None:
         self.mech, self.kind, self.columns = mech, kind, tuple(columns)
         self.tol, self.max_chord, self.pose_tol = tol, max_chord, pose_tol
         self.red = mech.rate_reduction(self.columns if kind == "actuators" else ())
@@ -69,7 +79,17 @@ class Continuation:
             and all(j.nq == 1 for j in joints)) else None
         self._step_op: np.ndarray | None = None
         self._free: tuple[int, ...] | None = None  # pose kind: the free pose coordinates
+        self._rank = closure_rank
         self._first = True
+
+    def pose(self, values: np.ndarray) -> object:
+        """The pose of a sample's ``values``: the six numbers, or named by :attr:`columns`."""
+        if not self.columns:
+            return values
+        named = dict(zip(self.columns, (float(v) for v in values), strict=True))
+        if set(named) == set(RPY_NAMES):  # all six: the six-number form
+            return np.array([named[n] for n in RPY_NAMES])
+        return named
 
     def reset(self) -> None:
         """Forget the cached Jacobian (the next sample computes a fresh one)."""
@@ -80,7 +100,9 @@ class Continuation:
         """A fresh step operator at ``q``; returns the residual it applies to (and ``d``)."""
         if goal is not None:  # the prioritised step of assemble; free coordinates kept
             eq, d, g = pose_equations(self.mech, q, goal)
-            step = prioritised_step(eq.jacobian @ self.red, g @ self.red, 1e-12, self._free)
+            step = prioritised_step(eq.jacobian @ self.red, g @ self.red, 1e-12, self._free,
+                                    driven=goal.given if goal.partial else None,
+                                    rank=self._rank)
             self._step_op, self._free = step.operator, step.free
             return np.concatenate([eq.residual, d[list(step.free)]]), d
         eq = closure_equations(self.mech, q)
@@ -131,7 +153,9 @@ class Continuation:
                     mech.set_joint_value(q, joint, float(v))
             q = mech.apply_mimic(q)
         elif self.kind == "pose":
-            goal = PoseGoal.of(values)
+            goal = PoseGoal.of(self.pose(values))
+            if self._rank is None:
+                self._rank = generic_motion(mech, guess, self.red).closure_rank
         else:
             q = mech.check_q(values).copy()
         thresh = self.tol * mech.length
@@ -164,12 +188,14 @@ class Continuation:
         if err <= thresh:
             if d is None:
                 return Configuration(q, err, {}, total)
-            deviation = float(np.linalg.norm(d))
+            deviation = float(np.linalg.norm(d[list(goal.given)]))
             if deviation <= self.pose_tol * mech.length:
-                return Configuration(q, err, {}, total, pose_deviation=deviation)
+                return Configuration(q, err, {}, total, pose_deviation=deviation,
+                                     pose_target=goal.targets())
         self.reset()
         if self.kind == "actuators":
             return assemble(mech, q=guess, actuators=dict(zip(self.columns, values, strict=True)))
         if self.kind == "pose":
-            return assemble(mech, q=guess, pose=values, pose_tol=self.pose_tol)
+            return assemble(mech, q=guess, pose=self.pose(values), pose_tol=self.pose_tol,
+                            continuation=False)
         return assemble(mech, q=values)

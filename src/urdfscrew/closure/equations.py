@@ -49,11 +49,15 @@ def local_jacobian(mech: Mechanism, frame: int) -> np.ndarray:
     return np.asarray(jac).reshape(6, mech.model.nv)
 
 
-def closure_equations(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = None,
+def closure_equations(mech: Mechanism, q: np.ndarray,
+                      target: pin.SE3 | PoseGoal | None = None,
                       jacobian: bool = True) -> ClosureEquations:
     """The loop residuals (and pose residual if ``target``) and their Jacobian at ``q``.
 
-    With ``jacobian=False`` only forward kinematics runs and ``jacobian`` is None.
+    A ``target`` placement adds the six rows of a ``fixed`` joint between it and the platform's
+    frame; a named pose (a partial :class:`~urdfscrew.mechanism.poses.PoseGoal`) adds the rows
+    of its given coordinates (``d``, angles times ``L``). With ``jacobian=False`` only forward
+    kinematics runs and ``jacobian`` is None.
     """
     model, data = mech.model, mech.data
     if jacobian:
@@ -72,22 +76,30 @@ def closure_equations(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = N
         jacs.append(jac)
         slices[lj.name] = slice(start, start + EQUATIONS[lj.type])
         start += EQUATIONS[lj.type]
+    if isinstance(target, PoseGoal) and not target.partial:
+        target = target.se3
     if target is not None:
         if mech.platform is None:
             raise UsageError("a pose was given but the mechanism has no platform")
         fp = model.getBodyId(mech.platform)
         j2 = local_jacobian(mech, fp) if jacobian else None
-        r, jac = residual_and_jacobian(_POSE_SPEC, target, data.oMf[fp],
-                                       None if j2 is None else np.zeros_like(j2), j2, mech.length)
+        if isinstance(target, PoseGoal):  # the given coordinates of a named pose
+            given = list(target.given)
+            r = target.error(data.oMf[fp], mech.length)[given]
+            jac = None if j2 is None else target.jacobian(data.oMf[fp], j2, mech.length)[given]
+        else:
+            r, jac = residual_and_jacobian(_POSE_SPEC, target, data.oMf[fp],
+                                           None if j2 is None else np.zeros_like(j2), j2,
+                                           mech.length)
         rows.append(r)
         jacs.append(jac)
-        slices["pose"] = slice(start, start + 6)
+        slices["pose"] = slice(start, start + r.size)
     if not rows:
         return ClosureEquations(np.zeros(0), np.zeros((0, model.nv)), slices)
     return ClosureEquations(np.concatenate(rows), np.vstack(jacs) if jacobian else None, slices)
 
 
-def closure_residual(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = None
+def closure_residual(mech: Mechanism, q: np.ndarray, target: pin.SE3 | PoseGoal | None = None
                      ) -> np.ndarray:
     """Shape (m,): the stacked closure residual of :func:`closure_equations`, computed lean.
 
@@ -102,20 +114,28 @@ def closure_residual(mech: Mechanism, q: np.ndarray, target: pin.SE3 | None = No
         m1 = pin.updateFramePlacement(model, data, f1)
         m2 = pin.updateFramePlacement(model, data, f2)
         rows.append(residual_and_jacobian(lj, m1, m2, None, None, mech.length)[0])
+    if isinstance(target, PoseGoal) and not target.partial:
+        target = target.se3
     if target is not None:
         fp = model.getBodyId(mech.platform)
         mp = pin.updateFramePlacement(model, data, fp)
-        rows.append(residual_and_jacobian(_POSE_SPEC, target, mp, None, None, mech.length)[0])
+        if isinstance(target, PoseGoal):
+            rows.append(target.error(mp, mech.length)[list(target.given)])
+        else:
+            rows.append(residual_and_jacobian(_POSE_SPEC, target, mp, None, None,
+                                              mech.length)[0])
     return np.concatenate(rows) if rows else np.zeros(0)
 
 
-def check_closed(mech: Mechanism, q: np.ndarray, tol: float = ASSEMBLY_TOL) -> float:
+def check_closed(mech: Mechanism, q: np.ndarray, tol: float = ASSEMBLY_TOL,
+                 what: str = "the configuration") -> float:
     """The largest closure residual at ``q`` (length units), checked against ``tol × L``.
 
     Args:
         mech: the mechanism.
         q: shape (nq,), a configuration that should close every loop.
         tol: the accepted residual relative to ``mech.length`` (that of assembly).
+        what: how the message names the configuration.
 
     Raises:
         AssemblyError: a loop is open by more than ``tol × L``; the message names the worst
@@ -129,7 +149,7 @@ def check_closed(mech: Mechanism, q: np.ndarray, tol: float = ASSEMBLY_TOL) -> f
     thresh = tol * mech.length
     if not err <= thresh:  # also NaN
         raise AssemblyError(
-            f"{mech.name}: the configuration is not assembled: loop '{worst}' is open by"
+            f"{mech.name}: {what} is not assembled: loop '{worst}' is open by"
             f" {err:.3g} (tolerance {thresh:.3g}); close the loops first (mech.assemble(q=...)"
             " assembles nearest a q)",
             {name: float(np.linalg.norm(eq.residual[s])) for name, s in eq.slices.items()})

@@ -27,6 +27,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..mechanism.mechanism import Configuration, Mechanism
+from ..mechanism.poses import PoseGoal
 from .equations import ASSEMBLY_TOL, closure_equations
 
 #: Singular values of the held closure Jacobian below this fraction of the largest are exact
@@ -46,11 +47,11 @@ class FoldPoint(NamedTuple):
 
 
 #: The driven values of a path at ``t``: held joint values, and the target pose or None.
-Drive = Callable[[float], tuple[Mapping[str, float], "pin.SE3 | None"]]
+Drive = Callable[[float], tuple[Mapping[str, float], "pin.SE3 | PoseGoal | None"]]
 
 
 def polish_fold(mech: Mechanism, q: np.ndarray, held: Sequence[str] = (),
-                target: pin.SE3 | None = None, tol: float = ASSEMBLY_TOL,
+                target: pin.SE3 | PoseGoal | None = None, tol: float = ASSEMBLY_TOL,
                 max_iter: int = 30, drive: Drive | None = None, t: float = 0.0,
                 max_dt: float = 0.0) -> FoldPoint | None:
     """The fold next to an assembled ``q``, or None if ``q``'s target is not on a fold.
@@ -59,7 +60,8 @@ def polish_fold(mech: Mechanism, q: np.ndarray, held: Sequence[str] = (),
         mech: the mechanism.
         q: shape (nq,), an assembled configuration (held joints at their values).
         held: joints held at their value in ``q`` (e.g. the actuators of an actuator path).
-        target: the platform pose held (a pose path), or None.
+        target: the platform pose held (a pose path; a named pose holds its given
+            coordinates), or None.
         tol: closure tolerance relative to ``mech.length`` (that of :func:`assemble`).
         max_iter: Gauss–Newton iteration limit.
         drive: on a path, the held values and target as functions of the path parameter; the

@@ -108,9 +108,10 @@ class MapJob:
         return out
 
     def continuation(self) -> Continuation:
-        """A fresh continuation of the map's kind."""
+        """A fresh continuation of the map's kind (a pose map's: its given coordinates)."""
+        named = self.over == "pose" and len(self.columns) < 6
         return Continuation(self.mech, self.over,
-                            self.columns if self.over == "actuators" else ())
+                            self.columns if self.over == "actuators" or named else ())
 
     def home(self, target: np.ndarray) -> Configuration:
         """The cell with driven values ``target`` (m,), reached from the drawn configuration.
@@ -143,8 +144,8 @@ class MapJob:
     def units(self) -> np.ndarray:
         """Shape (m,): per driven value, ``L`` for a length and 1 for an angle (radians)."""
         length = max(self.mech.length, 1e-12)
-        if self.over == "pose":
-            return np.array([length] * 3 + [1.0] * 3)
+        if self.over == "pose":  # x y z lengths, roll pitch yaw angles
+            return np.array([length if c in ("x", "y", "z") else 1.0 for c in self.columns])
         model = self.mech.model
         out = np.ones(len(self.columns))
         if self.over == "actuators":

@@ -51,6 +51,14 @@ class MapResult:
         notes: warnings in words.
         chunk_cells: cells per chunk.
         resumed_chunks: chunks read back from the output of an earlier run.
+        followed: for a pose map of named coordinates, the pose coordinates not given, which
+            followed the motion (empty otherwise).
+        platform_pose: grid + (6,), float64: each cell's platform pose ``x y z roll pitch
+            yaw`` (the pose convention; NaN where not reachable), derived from ``q`` when the
+            arrays are in memory (kept in a ``.npz``; None for a map kept in a ``.zarr``).
+        pose_deviation: grid, float64: for a pose map, each cell's pose deviation (the
+            given coordinates' distance to the cell's values, angles times ``L``; NaN where
+            not reachable); None otherwise, or as ``platform_pose``.
     """
 
     model: str
@@ -82,6 +90,9 @@ class MapResult:
     notes: tuple[str, ...] = ()
     chunk_cells: int = CHUNK_CELLS
     resumed_chunks: int = 0
+    followed: tuple[str, ...] = ()
+    platform_pose: np.ndarray | None = None
+    pose_deviation: np.ndarray | None = None
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -103,7 +114,7 @@ class MapResult:
                 "unreachable": {str(k): {"cells": c, "first_error": m}
                                 for k, (c, m) in self.unreachable.items()},
                 "notes": list(self.notes), "chunk_cells": self.chunk_cells,
-                "resumed_chunks": self.resumed_chunks}
+                "resumed_chunks": self.resumed_chunks, "followed": list(self.followed)}
 
     def to_dict(self, arrays: bool = True) -> dict:
         """JSON of ``urdfscrew map --json``.
@@ -118,7 +129,9 @@ class MapResult:
         out["boundaries"] = [p.to_dict() for p in self.boundaries]
         if arrays:
             out["arrays"] = {}
-            for name in ARRAYS:
+            extra = [n for n in ("platform_pose", "pose_deviation")
+                     if getattr(self, n) is not None]
+            for name in (*ARRAYS, *extra):
                 a = np.asarray(getattr(self, name))
                 if a.dtype.kind == "f":
                     a = np.where(np.isnan(a), None, a).astype(object)
@@ -132,6 +145,9 @@ class MapResult:
         meta = self.meta()
         meta["definition"] = definition
         out = {name: np.asarray(a) for name, a in self.arrays().items()}
+        for name in ("platform_pose", "pose_deviation"):  # derived from q, kept when known
+            if getattr(self, name) is not None:
+                out[name] = np.asarray(getattr(self, name))
         out.update({
             "axis_names": np.array([a.name for a in self.axes]),
             "axis_lo": np.array([a.lo for a in self.axes]),

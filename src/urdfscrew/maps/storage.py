@@ -404,6 +404,7 @@ def load_map(path: str):
             if not root.attrs.get("complete"):
                 raise KeyError("complete")
             arrays = {name: root[name] for name in (*ARRAYS, "q")}
+            poses = {}
             meta = json.loads(root.attrs["meta_json"][0] if isinstance(
                 root.attrs["meta_json"], list) else root.attrs["meta_json"])
             points = json.loads(root.attrs["boundaries_json"][0] if isinstance(
@@ -411,6 +412,8 @@ def load_map(path: str):
         else:
             with np.load(path) as data:
                 arrays = {name: data[name] for name in (*ARRAYS, "q")}
+                poses = {name: data[name] for name in ("platform_pose", "pose_deviation")
+                         if name in data.files}  # derived from q, kept when known
                 meta = json.loads(str(data["meta_json"]))
                 points = json.loads(str(data["boundaries_json"]))
     except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as exc:
@@ -427,4 +430,5 @@ def load_map(path: str):
                      tuple(meta["actuators"]), *(arrays[name] for name in ARRAYS), arrays["q"],
                      bps, meta["generic_constraint_order"], meta["tolerance"]["rank"], length,
                      unreachable, tuple(meta["notes"]), meta["chunk_cells"],
-                     meta["resumed_chunks"])
+                     meta["resumed_chunks"], tuple(meta.get("followed", ())),
+                     poses.get("platform_pose"), poses.get("pose_deviation"))

@@ -10,7 +10,11 @@ resumes (:mod:`urdfscrew.maps.storage`). The numbers never depend on the schedul
 Grids of the three kinds (``over``):
 
 - ``"pose"``: axes among ``x y z roll pitch yaw`` (the pose convention of
-  :mod:`urdfscrew.sweeps.paths`: length units; URDF roll-pitch-yaw in radians about the fixed axes);
+  :mod:`urdfscrew.sweeps.paths`: length units; URDF roll-pitch-yaw in radians about the fixed
+  axes). Unless the axes and fixed values name all six, the cells are named poses
+  (:func:`urdfscrew.closure.assembly.assemble`): the axes and fixed coordinates must be free
+  coordinates of the platform, the free coordinates named by neither are held at the drawn
+  configuration's values, and the others follow the motion (``followed``);
 - ``"actuators"``: axes named by actuated joints (radians or length units);
 - ``"q"``: axes named by 1-coordinate joints or ``q<i>`` (the loops are closed nearest).
 
@@ -30,10 +34,13 @@ import math
 from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
+import pinocchio as pin
 
 from ..analysis.singularities import GenericOrders, generic_platform
+from ..closure.pose_solve import check_given, generic_motion
 from ..errors import UsageError
 from ..mechanism.mechanism import Configuration, Mechanism
+from ..mechanism.poses import PoseGoal, complete_chart
 from ..screws.systems import DEFAULT_TOL
 from ..sweeps.paths import POSE_COLUMNS
 from .boundaries import BoundaryPoint, line_candidate
@@ -77,10 +84,27 @@ def _column_of(mech: Mechanism, over: str, columns: tuple[str, ...], name: str,
                      f" {accepted}")
 
 
+def _pose_columns(mech: Mechanism, q: np.ndarray, named: Sequence[str]) -> tuple[str, ...]:
+    """The pose coordinates a pose map gives: all six, or ``named`` and the free ones held.
+
+    ``named`` (the axes and fixed coordinates) must be free coordinates of the platform's
+    generic motion near ``q`` (:func:`~urdfscrew.closure.pose_solve.check_given`); they are
+    completed by the other free coordinates (greedy pivoting), held at the drawn values.
+    """
+    idx = sorted({POSE_COLUMNS.index(n) for n in named})
+    if len(idx) == 6:
+        return POSE_COLUMNS
+    motion = generic_motion(mech, q, mech.rate_reduction())
+    check_given(mech, PoseGoal.of({POSE_COLUMNS[i]: 0.0 for i in idx}), motion)
+    chart = set(complete_chart(motion.tangent, idx)) | set(idx)
+    return tuple(POSE_COLUMNS[i] for i in sorted(chart))
+
+
 def _drawn_values(mech: Mechanism, over: str, columns: tuple[str, ...], q: np.ndarray
                   ) -> np.ndarray:
     if over == "pose":
-        return mech.platform_xyzrpy(q)
+        pose = mech.platform_xyzrpy(q)
+        return np.array([pose[POSE_COLUMNS.index(c)] for c in columns])
     if over == "actuators":
         return np.array([mech.joint_value(q, c) for c in columns])
     return q.copy()
@@ -94,7 +118,9 @@ def make_job(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose",
     """The resolved definition of a map (the arguments of :func:`workspace_map`).
 
     Raises:
-        UsageError: an unknown kind, axis or fixed name, a name both on an axis and fixed.
+        UsageError: an unknown kind, axis or fixed name, a name both on an axis and fixed, or
+            (a pose map naming fewer than six coordinates) a coordinate the platform does not
+            move in freely.
     """
     if over not in OVER:
         raise UsageError(f"over must be one of {', '.join(OVER)}, got {over!r}")
@@ -106,11 +132,17 @@ def make_job(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose",
     axis_cols = tuple(_column_of(mech, over, columns, a.name, "axis") for a in grid.axes)
     if len(set(axis_cols)) < len(axis_cols):
         raise UsageError("two axes name the same coordinate")
+    for name in fixed or {}:
+        if columns[_column_of(mech, over, columns, name, "fixed value")] in grid.names:
+            raise UsageError(f"'{name}' is both on an axis and fixed; give it one or the other")
     if start is None:  # the drawn configuration (mounted first when the file draws it open)
         state = mech.assemble()
     else:
         q0 = start.q if isinstance(start, Configuration) else mech.check_q(start)
         state = mech.assemble(q=q0)
+    if over == "pose":  # the coordinates given; the others follow the motion
+        columns = _pose_columns(mech, state.q, [a.name for a in grid.axes] + list(fixed or {}))
+        axis_cols = tuple(columns.index(a.name) for a in grid.axes)
     drawn = _drawn_values(mech, over, columns, state.q)
     base = drawn.copy()
     for name, val in (fixed or {}).items():
@@ -369,13 +401,44 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
     gco = job.generic.generic_constraint_order
     held = {job.columns[c]: float(job.base[c]) for c in range(len(job.columns))
             if c not in job.axis_columns}
+    followed = tuple(c for c in POSE_COLUMNS if c not in job.columns) if over == "pose" else ()
+    poses, deviations = (None, None) if zarr_store else pose_arrays(job, arrays)
     result = MapResult(mech.name, over, grid.axes, held, job.actuators,
                        *(arrays[name] for name in ARRAYS), arrays["q"], tuple(points),
                        None if gco is None else int(gco), job.tol, float(mech.length),
-                       unreachable, tuple(note_out), job.chunk_cells, len(done))
+                       unreachable, tuple(note_out), job.chunk_cells, len(done), followed,
+                       poses, deviations)
     if store is not None:
         store.finish(result.keys(definition))
     return result
+
+
+def pose_arrays(job: MapJob, arrays: Mapping[str, np.ndarray]
+                ) -> tuple[np.ndarray, np.ndarray | None]:
+    """Each reachable cell's platform pose (grid + (6,)) and, for a pose map, pose deviation.
+
+    From the cells' ``q`` (forward kinematics): the pose in the convention of
+    :func:`urdfscrew.mechanism.poses.pose_se3`, and the deviation as assembly measures it
+    (:class:`~urdfscrew.mechanism.poses.PoseGoal`: the given coordinates' differences from the
+    cell's values, angles times ``L``). NaN where a cell is not reachable.
+    """
+    mech = job.mech
+    reach = np.asarray(arrays["reachable"])
+    qs = np.asarray(arrays["q"])
+    poses = np.full((*reach.shape, 6), np.nan)
+    devs = np.full(reach.shape, np.nan) if job.over == "pose" else None
+    named = len(job.columns) < 6
+    for index in zip(*np.nonzero(reach), strict=True):
+        q = qs[index]
+        poses[index] = mech.platform_xyzrpy(q)
+        if devs is not None:
+            values = job.values(index)
+            target = (dict(zip(job.columns, values, strict=True)) if named else
+                      np.array([values[job.columns.index(c)] for c in POSE_COLUMNS]))
+            goal = PoseGoal.of(target)
+            d = goal.error(pin.SE3(mech.platform_pose(q)), mech.length)
+            devs[index] = float(np.linalg.norm(d[list(goal.given)]))
+    return poses, devs
 
 
 def _summarise_notes(notes: Sequence[str]) -> list[str]:

@@ -20,7 +20,12 @@ class Configuration:
         iterations: Newton iterations used to assemble it (0 if given as is).
         pose_deviation: after assembling to a pose, how far the target is off the platform's
             motion (length units: the norm of the x, y, z, roll, pitch, yaw differences, angles
-            times ``L``; see :mod:`urdfscrew.closure.assembly`); None otherwise.
+            times ``L``; see :mod:`urdfscrew.closure.assembly`), only the given coordinates
+            counted for a named pose; None otherwise.
+        pose_target: after assembling to a pose, the coordinates given and their target values
+            by name (``x y z roll pitch yaw``: length units, radians; all six for a six-number
+            pose, the named ones for a named pose, whose others followed the motion); None
+            otherwise.
         actuator_deviation: after holding actuator values that over-determine the mechanism
             (more actuators than the freedoms they control), per actuator the value reached
             minus the value given (rad or length units; :mod:`urdfscrew.closure.overdetermined`);
@@ -32,6 +37,7 @@ class Configuration:
     residuals: dict[str, float] = field(default_factory=dict)
     iterations: int = 0
     pose_deviation: float | None = None
+    pose_target: dict[str, float] | None = None
     actuator_deviation: dict[str, float] | None = None
 
     def to_dict(self) -> dict:
@@ -39,6 +45,7 @@ class Configuration:
         return {"q": self.q.tolist(), "residual": self.residual,
                 "residuals": dict(self.residuals), "iterations": self.iterations,
                 "pose_deviation": self.pose_deviation,
+                "pose_target": None if self.pose_target is None else dict(self.pose_target),
                 "actuator_deviation": (None if self.actuator_deviation is None
                                        else dict(self.actuator_deviation))}
 

@@ -41,6 +41,7 @@ from .constraint_models import loop_joint_specs
 from .free_flyer import lock_free_flyer
 from .kinematic_graph import Edge, Limb, graph_of_model, solve_motion
 from .loop_joints import placement, screw_rows
+from .memo import by_configuration, memoised
 from .pinocchio_adapter import model_from_urdf_xml, twists_from_jacobian
 
 
@@ -96,6 +97,7 @@ class Mechanism:
         self.needs_mounting = False
         #: How the mechanism was mounted (a :class:`urdfscrew.closure.mounting.Mounting`), or None.
         self.mounting = None
+        self._memo: dict | None = None  # see memoised()
 
     # -- construction -----------------------------------------------------------------------
     @classmethod
@@ -390,11 +392,17 @@ class Mechanism:
         self._q_ref = self.check_q(q).copy()
         self.length = self._characteristic_length(self._q_ref)
 
+    def memoised(self):
+        """A block in which the systems of a configuration are computed once (:mod:`.memo`)."""
+        return memoised(self)
+
+    @by_configuration
     def scale(self, state: Configuration | np.ndarray) -> Scale:
         """The :class:`Scale` of rank decisions at a configuration (centre from the axes)."""
         c = self._decision_centre(self.edge_screws(state))
         return Scale(tuple(float(x) for x in c), self.length, True)
 
+    @by_configuration
     def joint_centres(self, state: Configuration | np.ndarray) -> list[np.ndarray | None]:
         """Per graph edge, the joint's centre, or None for a joint without one.
 
@@ -498,6 +506,7 @@ class Mechanism:
                            self.graph.n_rates, tol)
         return sol, scale, tol
 
+    @by_configuration
     def body_motion(self, state: Configuration | np.ndarray, body: int,
                     edge_idx: Sequence[int] | None = None, tol: float | None = None,
                     locked: Sequence[str] = ()) -> ScrewSystem:

@@ -16,11 +16,16 @@ coordinates; :func:`free_coordinates` picks, from the platform's tangent space i
 coordinates, as many coordinates as it has freedoms, the best-conditioned set first (greedy
 pivoting, ties to the earlier coordinate). The other coordinates are *blocked*: they follow from
 the free ones, and the target's value of them is only met if it lies on the motion.
+
+**Named poses.** A pose may also be a mapping of coordinate names to values, e.g.
+``{"z": 0.35, "roll": 0.2, "pitch": 0.0}`` (:func:`named_pose`): only the named coordinates are
+targets; they must be free coordinates of the platform (independent on its motion,
+:func:`independent`), and the others follow the motion. All six names are the six-number form.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,7 +39,52 @@ RPY_NAMES = ("x", "y", "z", "roll", "pitch", "yaw")
 ROTVEC_NAMES = ("x", "y", "z", "rx", "ry", "rz")
 #: Relative singular-value floor of a pose Jacobian's rank (its free coordinates).
 RANK_TOL = 1e-6
+#: Smallest singular value of the given coordinates' rows of the orthonormal tangent basis for
+#: them to be free coordinates (they parametrise the motion; :func:`independent`).
+INDEPENDENT = 0.1
 _GIMBAL = 1e-3
+ALL = tuple(range(6))
+
+
+def named_pose(pose: Mapping) -> tuple[tuple[int, ...], np.ndarray]:
+    """The coordinates and values of a named pose ``{name: value}`` (module docstring).
+
+    Returns:
+        ``(given, values)``: the indices of the named coordinates into :data:`RPY_NAMES`,
+        increasing, and shape (6,) values (0 where not named).
+
+    Raises:
+        UsageError: an unknown name, no name, a non-finite or out-of-range value, a pitch
+            outside [−π/2, π/2], or roll or yaw named with a pitch at ±π/2 (gimbal lock).
+    """
+    if not pose:
+        raise UsageError("a named pose needs at least one coordinate (x y z roll pitch yaw)")
+    values = np.zeros(6)
+    given = []
+    for name, value in pose.items():
+        key = str(name).strip()
+        if key not in RPY_NAMES:
+            raise UsageError(f"unknown pose coordinate '{key}'; the coordinates are"
+                             f" {' '.join(RPY_NAMES)}")
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise UsageError(f"pose coordinate {key} must be a number") from None
+        if not np.isfinite(v):
+            raise UsageError("pose must be finite (no NaN or inf)")
+        if abs(v) > MAX_COORDINATE:
+            raise UsageError(f"pose values must lie within ±{MAX_COORDINATE:g} (length units and"
+                             f" radians), got {abs(v):g}")
+        i = RPY_NAMES.index(key)
+        values[i] = v
+        given.append(i)
+    if 4 in given and abs(values[4]) > np.pi / 2:
+        raise UsageError(f"pitch must lie in [-pi/2, pi/2] (URDF roll-pitch-yaw), got"
+                         f" {values[4]:g}")
+    if 4 in given and abs(np.cos(values[4])) < _GIMBAL and ({3, 5} & set(given)):
+        raise UsageError("at pitch = ±pi/2 roll and yaw are one rotation (gimbal lock): give"
+                         " the pose as six numbers or a 4x4 matrix")
+    return tuple(sorted(given)), values
 
 
 def pose_se3(pose: object) -> pin.SE3:
@@ -90,17 +140,38 @@ class PoseGoal:
         rotvec: True near gimbal lock: orientation compared as a rotation vector.
     """
 
-    se3: pin.SE3
+    se3: pin.SE3 | None
     xyz: np.ndarray
     rpy: np.ndarray
     rotvec: bool
+    given: tuple[int, ...] = ALL
 
     @classmethod
     def of(cls, pose: object) -> PoseGoal:
-        """The goal of a pose in any form :func:`pose_se3` accepts."""
+        """The goal of a pose in any form :func:`pose_se3` accepts, or a named pose.
+
+        A named pose (a mapping, :func:`named_pose`) of fewer than six coordinates has no
+        ``se3``; its ``given`` are the named coordinates and ``xyz``, ``rpy`` hold their
+        values (0 elsewhere). All six names make the six-number form.
+        """
+        if isinstance(pose, Mapping):
+            given, values = named_pose(pose)
+            if len(given) < 6:
+                return cls(None, values[:3].copy(), values[3:].copy(), False, given)
+            pose = values
         m = pose_se3(pose)
         rpy = pin.rpy.matrixToRpy(m.rotation)
         return cls(m, m.translation.copy(), rpy, bool(abs(np.cos(rpy[1])) < _GIMBAL))
+
+    @property
+    def partial(self) -> bool:
+        """True for a named pose of fewer than six coordinates (the others follow)."""
+        return len(self.given) < 6
+
+    def targets(self) -> dict[str, float]:
+        """The given coordinates' target values by name (length units, radians)."""
+        vals = np.concatenate([self.xyz, self.rpy])
+        return {self.names[i]: float(vals[i]) for i in self.given}
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -157,12 +228,60 @@ def free_coordinates(tangent: np.ndarray, previous: Sequence[int] | None = None
     return free_chart(tangent, previous)[0]
 
 
-def free_chart(tangent: np.ndarray, previous: Sequence[int] | None = None, mu: float = 0.0
-               ) -> tuple[tuple[int, ...], np.ndarray]:
+def tangent_basis(tangent: np.ndarray) -> np.ndarray:
+    """Shape (6, r): an orthonormal basis of ``tangent``'s column space (rank at RANK_TOL)."""
+    w, vecs = np.linalg.eigh(tangent @ tangent.T)  # ascending
+    top = float(w[-1]) if w.size else 0.0
+    rank = int(np.sum(w > RANK_TOL ** 2 * top)) if top > 0.0 else 0
+    return vecs[:, w.size - rank:]
+
+
+def independent(tangent: np.ndarray, coordinates: Sequence[int]) -> bool:
+    """True when the platform moves in ``coordinates`` independently (they are free ones).
+
+    Their rows of the orthonormal tangent basis have a smallest singular value of at least
+    :data:`INDEPENDENT`: the motion can be driven in them (locally parametrised by them), so
+    giving their values leaves the other coordinates to follow. The test is unit-free
+    (pose coordinates are lengths, angles times ``L``) and does not depend on the basis.
+    """
+    idx = list(coordinates)
+    basis = tangent_basis(tangent)
+    if len(idx) > basis.shape[1]:
+        return False
+    if not idx:
+        return True
+    return float(np.linalg.svd(basis[idx], compute_uv=False)[-1]) >= INDEPENDENT
+
+
+def complete_chart(tangent: np.ndarray, forced: Sequence[int]) -> tuple[int, ...]:
+    """The free coordinates of ``tangent`` that contain ``forced`` (greedy pivoting after them).
+
+    ``forced`` (independent, :func:`independent`) are taken first, then the greedy choice of
+    :func:`free_coordinates` among the others, up to the rank. Increasing indices.
+    """
+    basis = tangent_basis(tangent)
+    lev = basis @ basis.T
+    chosen: list[int] = []
+    for _ in range(basis.shape[1]):
+        diag = lev.diagonal().copy()
+        diag[chosen] = -1.0
+        todo = [i for i in forced if i not in chosen]
+        i = todo[0] if todo else int(np.argmax(diag))
+        if lev[i, i] <= 0.0:
+            break
+        chosen.append(i)
+        col = lev[:, i] / np.sqrt(lev[i, i])
+        lev = lev - np.outer(col, col)
+    return tuple(sorted(chosen))
+
+
+def free_chart(tangent: np.ndarray, previous: Sequence[int] | None = None, mu: float = 0.0,
+               driven: Sequence[int] | None = None) -> tuple[tuple[int, ...], np.ndarray]:
     """:func:`free_coordinates` and the damped pseudo-inverse of their rows of ``tangent``.
 
     The orthonormal tangent basis comes from the eigenvectors of ``T Tᵀ`` (6 × 6: cheaper
-    than a singular value decomposition of ``T``).
+    than a singular value decomposition of ``T``). With ``driven`` (a named pose's given
+    coordinates) the coordinates are those, whatever the tangent.
 
     Returns:
         ``(free, pinv)``: ``pinv = T_Fᵀ (T_F T_Fᵀ + δ I)⁻¹``, shape (k, len(free)), with
@@ -170,12 +289,15 @@ def free_chart(tangent: np.ndarray, previous: Sequence[int] | None = None, mu: f
     """
     k = tangent.shape[1]
     gram = tangent @ tangent.T
-    w, vecs = np.linalg.eigh(gram)  # ascending
-    top = float(w[-1]) if w.size else 0.0
-    rank = int(np.sum(w > RANK_TOL ** 2 * top)) if top > 0.0 else 0
-    basis = vecs[:, w.size - rank:]
     free: tuple[int, ...] | None = None
-    if previous is not None:
+    if driven is not None:
+        free = tuple(driven)
+    else:
+        w, vecs = np.linalg.eigh(gram)  # ascending
+        top = float(w[-1]) if w.size else 0.0
+        rank = int(np.sum(w > RANK_TOL ** 2 * top)) if top > 0.0 else 0
+        basis = vecs[:, w.size - rank:]
+    if previous is not None and free is None:
         prev = tuple(previous)
         if len(prev) > rank:
             free = prev
@@ -226,5 +348,8 @@ def deviation_message(names: Sequence[str], d: np.ndarray, free: Sequence[int],
     where = "out of the platform's reach" if nearest else "off the platform's motion"
     moves = (f"the platform moves in {', '.join(names[i] for i in free)} here" if free
              else "the platform does not move here")
+    if free and not nearest:  # a named pose of those would let the others follow
+        moves += (f" (name only {', '.join(names[i] for i in free)} and the others follow the"
+                  " motion)")
     return (f"{_join([names[i] for i in off])} {verb} {where} by {_join(vals)}"
             f" (limit {limit:g} L = {limit * length:.3g}); {moves}")

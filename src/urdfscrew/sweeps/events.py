@@ -51,7 +51,7 @@ from ..closure.equations import ASSEMBLY_TOL
 from ..closure.folds import polish_fold
 from ..errors import AssemblyError
 from ..mechanism.mechanism import Configuration, Mechanism
-from ..mechanism.poses import pose_se3
+from ..mechanism.poses import PoseGoal, pose_se3
 from ..screws.wording import screw_to_dict
 from .paths import Path, assemble_at
 
@@ -221,11 +221,13 @@ class _Probe:
             return t, st
         cols = tuple(path.columns) if path.kind == "actuators" else ()
 
-        def drive(tv: float) -> tuple[dict[str, float], pin.SE3 | None]:
+        def drive(tv: float) -> tuple[dict[str, float], pin.SE3 | PoseGoal | None]:
             vals = path.at(tv)
             if path.kind == "actuators":
                 return dict(zip(cols, vals, strict=True)), None
-            return {}, pose_se3(vals)
+            if path.named:  # the given coordinates held, the others follow
+                return {}, PoseGoal.of(path.pose(vals))
+            return {}, pose_se3(path.pose(vals))
 
         fold = polish_fold(self.mech, st.q, cols, drive=drive, t=t, max_dt=max_dt)
         return (t, st) if fold is None else (fold.t, fold.state)

@@ -5,7 +5,9 @@ kinds (between samples values are interpolated linearly):
 
 - ``"pose"``: the platform pose ``x y z roll pitch yaw`` (position in length units; URDF
   roll-pitch-yaw in radians, about the fixed x, y, z axes: ``R = Rz(yaw) Ry(pitch) Rx(roll)``,
-  the convention of :func:`urdfscrew.closure.assembly.pose_se3`);
+  the convention of :func:`urdfscrew.mechanism.poses.pose_se3`), or a *named* pose: only the
+  coordinates the path's columns name (free coordinates of the platform), the others following
+  the motion (:func:`urdfscrew.closure.assembly.assemble`);
 - ``"actuators"``: the values of the actuated joints, in order: the joints named by the path's
   columns, or, when it names none (``columns=None``), the mechanism's actuators (those given
   to :func:`~urdfscrew.sweeps.sweeping.sweep`, else the model's ``<actuator>`` elements), resolved
@@ -18,7 +20,7 @@ kinds (between samples values are interpolated linearly):
 from __future__ import annotations
 
 import csv
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -37,20 +39,23 @@ class Path:
     """Samples of a path (the three kinds: module docstring).
 
     Attributes:
-        kind: "pose" (``x y z roll pitch yaw``: URDF roll-pitch-yaw about the fixed axes),
-            "actuators" (the values of the actuated joints, in order) or "q" (full Pinocchio
-            configurations).
+        kind: "pose" (``x y z roll pitch yaw``: URDF roll-pitch-yaw about the fixed axes, or
+            some of them, named by ``columns``), "actuators" (the values of the actuated joints,
+            in order) or "q" (full Pinocchio configurations).
         t: shape (N,), increasing parameter values.
-        values: shape (N, m): poses (m = 6), actuator values, or q (m = nq).
-        columns: names of the value columns: the pose names, the actuated joints, or
-            ``q0, q1, ...``. Default None: the pose names or ``q0..`` for those kinds; for an
+        values: shape (N, m): poses (m = 6, or the named coordinates), actuator values, or q
+            (m = nq).
+        columns: names of the value columns: the pose names (all six, or the coordinates of a
+            named pose), the actuated joints, or ``q0, q1, ...``. Default None: the six pose
+            names or ``q0..`` for those kinds; for an
             actuator path it stays None, meaning "the mechanism's actuators, in order",
             resolved by :meth:`for_actuators` (which :func:`~urdfscrew.sweeps.sweeping.sweep`
             calls).
 
     Raises:
         UsageError: unknown kind, fewer than 2 samples, non-finite values, ``t`` not strictly
-            increasing, a pose path without 6 values, or columns not matching the values.
+            increasing, a pose path without 6 values or named coordinates, or columns not
+            matching the values.
     """
 
     kind: str
@@ -70,9 +75,15 @@ class Path:
         if np.any(np.diff(t) <= 0):
             raise UsageError("path parameter t must be strictly increasing")
         m = v.shape[1]
-        if self.kind == "pose" and m != 6:
+        if self.kind == "pose" and m != 6 and self.columns is None:
             raise UsageError(f"a pose path needs 6 values per sample ({' '.join(POSE_COLUMNS)}),"
-                             f" got {m}")
+                             f" or named coordinates (columns=), got {m}")
+        if self.kind == "pose" and self.columns is not None:
+            names = [str(c) for c in self.columns]
+            bad = [c for c in names if c not in POSE_COLUMNS]
+            if bad or not names or len(set(names)) < len(names):
+                raise UsageError(f"the columns of a pose path must be distinct pose coordinates"
+                                 f" ({' '.join(POSE_COLUMNS)}), got {', '.join(names) or 'none'}")
         cols = self.columns
         if cols is None and self.kind == "pose":
             cols = POSE_COLUMNS
@@ -86,6 +97,18 @@ class Path:
         object.__setattr__(self, "t", t)
         object.__setattr__(self, "values", v)
         object.__setattr__(self, "columns", cols)
+
+    @property
+    def named(self) -> bool:
+        """True for a pose path naming fewer than six coordinates (the others follow)."""
+        return self.kind == "pose" and len(self.columns) < 6
+
+    def pose(self, values: np.ndarray) -> object:
+        """The pose of one sample's ``values`` (a pose path): six numbers, or named."""
+        if not self.named:
+            named = dict(zip(self.columns, values, strict=True))
+            return np.array([named[c] for c in POSE_COLUMNS])
+        return {c: float(v) for c, v in zip(self.columns, values, strict=True)}
 
     def for_actuators(self, actuators: Sequence[str]) -> Path:
         """This path with its actuator columns resolved: the ``actuators``, in order.
@@ -121,7 +144,8 @@ class Path:
         return (1.0 - w) * self.values[i] + w * self.values[i + 1]
 
 
-def linear_path(kind: str, start: Sequence[float], end: Sequence[float], steps: int = 50,
+def linear_path(kind: str, start: Sequence[float] | Mapping[str, float],
+                end: Sequence[float] | Mapping[str, float], steps: int = 50,
                 columns: Sequence[str] | None = None) -> Path:
     """``steps + 1`` samples from ``start`` to ``end``, ``t`` from 0 to 1.
 
@@ -131,7 +155,9 @@ def linear_path(kind: str, start: Sequence[float], end: Sequence[float], steps: 
             radians about the fixed x, y, z axes);
             ``"actuators"``: the values of the actuated joints, in order;
             ``"q"``: full Pinocchio configurations (``nq`` values).
-        start, end: the two ends (the same number of values).
+        start, end: the two ends (the same number of values), or two mappings of the same
+            names to values (the names are then the columns: e.g. a named pose
+            ``{"z": 0.35, "roll": 0.0}``, whose other coordinates follow the motion).
         steps: the number of intervals (1 to :data:`MAX_STEPS`).
         columns: names of the values. For an actuator path, the joints they drive; default:
             the mechanism's actuators in order (those given to
@@ -142,6 +168,13 @@ def linear_path(kind: str, start: Sequence[float], end: Sequence[float], steps: 
     Raises:
         UsageError: mismatched ends, steps out of range, or columns not matching the values.
     """
+    if isinstance(start, Mapping) or isinstance(end, Mapping):
+        if not (isinstance(start, Mapping) and isinstance(end, Mapping)) or set(start) != set(
+                end):
+            raise UsageError("give both ends as numbers, or both as mappings of the same names")
+        names = [c for c in POSE_COLUMNS if c in start] if kind == "pose" and set(
+            start) <= set(POSE_COLUMNS) else list(start)
+        start, end, columns = [start[c] for c in names], [end[c] for c in names], names
     a, b = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
     if a.shape != b.shape:
         raise UsageError(f"start has {a.size} values and end {b.size}; they must match")
@@ -158,7 +191,8 @@ def linear_path(kind: str, start: Sequence[float], end: Sequence[float], steps: 
 def read_trajectory(path: str, mech: Mechanism, actuators: Sequence[str]) -> Path:
     """A CSV with a header: ``t`` plus pose columns, actuator columns, or q columns.
 
-    Pose columns are ``x,y,z,roll,pitch,yaw``; actuator columns are named by joint; q columns
+    Pose columns are ``x,y,z,roll,pitch,yaw``, or some of them (a named pose: the others
+    follow the motion, e.g. ``t,z,roll,pitch``); actuator columns are named by joint; q columns
     are ``q0, q1, ...`` (all of them). Every row holds one number per header column (blank
     rows are skipped).
 
@@ -189,15 +223,17 @@ def read_trajectory(path: str, mech: Mechanism, actuators: Sequence[str]) -> Pat
     cols = [h for h in header if h != "t"]
     if set(cols) == set(POSE_COLUMNS):
         kind, order = "pose", list(POSE_COLUMNS)
+    elif cols and set(cols) <= set(POSE_COLUMNS) and not set(cols) <= set(mech.free_joints):
+        kind, order = "pose", [c for c in POSE_COLUMNS if c in cols]
     elif cols and set(cols) <= set(mech.free_joints):
         kind, order = "actuators", cols
     elif cols == [f"q{i}" for i in range(mech.model.nq)]:
         kind, order = "q", cols
     else:
         nq = mech.model.nq
-        raise UsageError(f"{path}: columns {', '.join(cols)} are neither"
-                         f" {','.join(POSE_COLUMNS)}, joint names, nor q0..q{nq - 1}"
-                         f" (all {nq} of them)")
+        raise UsageError(f"{path}: columns {', '.join(cols)} are neither pose coordinates"
+                         f" ({','.join(POSE_COLUMNS)} or some of them), joint names, nor"
+                         f" q0..q{nq - 1} (all {nq} of them)")
     idx = [header.index(c) for c in ["t", *order]]
     data = []
     for k, row in numbered[1:]:
@@ -218,12 +254,14 @@ def read_trajectory(path: str, mech: Mechanism, actuators: Sequence[str]) -> Pat
         raise UsageError(f"{path}: {exc}") from None
 
 
-def assemble_at(mech: Mechanism, path: Path, t: float, guess: np.ndarray) -> Configuration:
+def assemble_at(mech: Mechanism, path: Path, t: float, guess: np.ndarray,
+                continuation: bool = False) -> Configuration:
     """The configuration at parameter ``t``, assembled from ``guess`` (shape (nq,)).
 
-    A pose path drives the platform to the pose, an actuator path holds the actuators (an
-    actuator path without columns: the model's actuators, see :meth:`Path.for_actuators`), a q
-    path closes the loops from its q.
+    A pose path drives the platform to the pose (with ``continuation``, along a path from the
+    guess when Newton alone does not get there: :func:`urdfscrew.closure.assembly.assemble`), an
+    actuator path holds the actuators (an actuator path without columns: the model's actuators,
+    see :meth:`Path.for_actuators`), a q path closes the loops from its q.
 
     Raises:
         AssemblyError: when it cannot be assembled.
@@ -231,7 +269,7 @@ def assemble_at(mech: Mechanism, path: Path, t: float, guess: np.ndarray) -> Con
     """
     v = path.at(t)
     if path.kind == "pose":
-        return mech.assemble(q=guess, pose=v)
+        return mech.assemble(q=guess, pose=path.pose(v), continuation=continuation)
     if path.kind == "actuators":
         path = path.for_actuators(mech.actuators)
         return mech.assemble(q=guess, actuators=dict(zip(path.columns, v, strict=True)))

@@ -47,8 +47,16 @@ CHUNK = 256
 STRIDE = 16
 
 
+#: The platform pose columns of a sweep's CSV, after the series (the pose convention).
+POSE_SERIES = ("x", "y", "z", "roll", "pitch", "yaw", "pose_deviation")
+
+
 class SeriesCsv:
-    """A CSV file of sweep series, written as chunks arrive: ``t`` then every :data:`SERIES`.
+    """A CSV file of sweep series, written as chunks arrive.
+
+    Columns: ``t``, every :data:`SERIES`, then the platform pose ``x y z roll pitch yaw``
+    (length units, URDF roll-pitch-yaw in radians) and ``pose_deviation`` (NaN where a sample
+    failed, or for a path that is not a pose path) (:data:`POSE_SERIES`).
 
     Use as a context manager; :meth:`write` appends rows. The header is written through at
     once, so that a file that cannot be written (a full disk, ``/dev/full``) is refused before
@@ -66,7 +74,7 @@ class SeriesCsv:
             raise UsageError(f"{path}: cannot write the CSV: {exc.strerror}") from None
         self.w = csv.writer(self.fh)
         with self._writing():
-            self.w.writerow(["t", *SERIES])
+            self.w.writerow(["t", *SERIES, *POSE_SERIES])
             self.fh.flush()
 
     @contextlib.contextmanager
@@ -79,9 +87,17 @@ class SeriesCsv:
             raise UsageError(f"{self.path}: cannot write the CSV: {exc.strerror or exc}"
                              ) from None
 
-    def write(self, t: np.ndarray, series: dict[str, np.ndarray]) -> None:
-        """Append one row per ``t`` (shape (n,)), from ``series`` (each shape (n,))."""
+    def write(self, t: np.ndarray, series: dict[str, np.ndarray],
+              poses: np.ndarray | None = None, deviations: np.ndarray | None = None) -> None:
+        """Append one row per ``t`` (shape (n,)), from ``series`` (each shape (n,)).
+
+        ``poses`` shape (n, 6) and ``deviations`` shape (n,) (default NaN).
+        """
+        n = len(t)
+        poses = np.full((n, 6), np.nan) if poses is None else poses
+        deviations = np.full(n, np.nan) if deviations is None else deviations
         rows = [[repr(float(tv))] + [repr(float(series[s][i])) for s in SERIES]
+                + [repr(float(x)) for x in poses[i]] + [repr(float(deviations[i]))]
                 for i, tv in enumerate(t)]
         with self._writing():
             self.w.writerows(rows)
@@ -121,6 +137,14 @@ class SweepResult:
             cause.
         notes: warnings in words (a degenerate starting branch, a refinement that left the
             samples' branch).
+        platform_pose: shape (N, 6): the platform pose of each sample, ``x y z roll pitch
+            yaw`` (the pose convention; NaN rows where failed), or None.
+        pose_deviation: shape (N,): for a pose path, each sample's pose deviation
+            (:attr:`~urdfscrew.mechanism.configuration.Configuration.pose_deviation`; NaN where
+            failed), else None.
+        pose_given: for a pose path, the coordinates it gives (all six, or those of a named
+            pose path, whose others followed the motion); else empty.
+        length: the mechanism's characteristic length (0 when not recorded).
     """
 
     model: str
@@ -134,6 +158,17 @@ class SweepResult:
     tol: float = 0.0
     failed_runs: tuple[FailedRun, ...] = ()
     notes: tuple[str, ...] = ()
+    platform_pose: np.ndarray | None = None
+    pose_deviation: np.ndarray | None = None
+    pose_given: tuple[str, ...] = ()
+    length: float = 0.0
+
+    @property
+    def pose_followed(self) -> tuple[str, ...]:
+        """For a named pose path, the pose coordinates that followed the motion."""
+        if not self.pose_given:
+            return ()
+        return tuple(c for c in POSE_SERIES[:6] if c not in self.pose_given)
 
     @property
     def complete(self) -> bool:
@@ -153,12 +188,19 @@ class SweepResult:
                 "failed_runs": [r.to_dict() for r in self.failed_runs],
                 "complete": self.complete, "notes": list(self.notes),
                 "generic_constraint_order": self.generic_constraint_order,
-                "tolerance": {"rank": self.tol}}
+                "tolerance": {"rank": self.tol},
+                "platform_pose": (None if self.platform_pose is None else
+                                  [None if np.isnan(p[0]) else p.tolist()
+                                   for p in self.platform_pose]),
+                "pose_deviation": (None if self.pose_deviation is None
+                                   else clean(self.pose_deviation)),
+                "pose": ({"given": list(self.pose_given), "followed": list(self.pose_followed)}
+                         if self.pose_given else None)}
 
     def write_csv(self, path: str) -> None:
         """Write the series to CSV (``t`` then every series, as ``sweep --csv``)."""
         with SeriesCsv(path) as out:
-            out.write(self.t, self.series)
+            out.write(self.t, self.series, self.platform_pose, self.pose_deviation)
 
 
 def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int,
@@ -175,13 +217,14 @@ def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int
     anchors = []
     last = guess
     first = None
-    cont = Continuation(mech, path.kind, path.columns if path.kind == "actuators" else ())
+    cont = continuation_of(mech, path)
     for i in range(0, path.t.size, stride):
         if i % chunk == 0:
             anchors.append(last.copy())
         try:
-            st = assemble_at(mech, path, float(path.t[i]), last) if first is None \
-                else cont.solve(path.values[i], last)
+            # the first sample from the guess: by continuation when Newton does not get there
+            st = assemble_at(mech, path, float(path.t[i]), last, continuation=True) \
+                if first is None else cont.solve(path.values[i], last)
         except AssemblyError:
             continue
         last = st.q
@@ -207,16 +250,22 @@ class _ChunkJob:
     generic: GenericOrders
 
     def run(self, k: int) -> tuple[int, np.ndarray, dict[str, np.ndarray],
-                                   list[tuple[float, str]]]:
-        """Assemble and analyse chunk ``k``: (k, q (n, nq), series, failed)."""
+                                   list[tuple[float, str]], np.ndarray, np.ndarray]:
+        """Assemble and analyse chunk ``k``.
+
+        Returns:
+            ``(k, q (n, nq), series, failed, platform poses (n, 6), pose deviations (n,))``.
+        """
         mech, path, plan = self.mech, self.path, self.plan
         lo = k * self.chunk
         hi = min(path.t.size, lo + self.chunk)
         guess = self.anchors[k]
         qs = np.full((hi - lo, mech.model.nq), np.nan)
+        poses = np.full((hi - lo, 6), np.nan)
+        devs = np.full(hi - lo, np.nan)
         failed = []
         prev = None
-        cont = Continuation(mech, path.kind, path.columns if path.kind == "actuators" else ())
+        cont = continuation_of(mech, path)
         for i in range(lo, hi):
             try:
                 st = cont.solve(path.values[i], guess)
@@ -225,6 +274,9 @@ class _ChunkJob:
                 prev = None
                 continue
             qs[i - lo] = st.q
+            poses[i - lo] = mech.platform_xyzrpy(st.q)
+            if st.pose_deviation is not None:
+                devs[i - lo] = st.pose_deviation
             # Secant predictor from the last two samples (uniform steps): the next guess is
             # second-order accurate, so one Newton step usually closes the loops.
             guess = st.q if prev is None else pin.integrate(
@@ -238,7 +290,13 @@ class _ChunkJob:
                              g.generic_limb_orders)
             for name in SERIES:
                 series[name][ok] = np.asarray(getattr(b, name), dtype=float)
-        return k, qs, series, failed
+        return k, qs, series, failed, poses, devs
+
+
+def continuation_of(mech: Mechanism, path: Path) -> Continuation:
+    """The continuation of a path's kind (its held joints, or the coordinates it names)."""
+    columns = path.columns if path.kind == "actuators" or path.named else ()
+    return Continuation(mech, path.kind, columns)
 
 
 _WORKER_JOB: _ChunkJob | None = None  # set in each worker process by the pool's initializer
@@ -324,6 +382,8 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
         generic = generic_platform(mech, first, tol)
     job = _ChunkJob(mech, path, plan, anchors, chunk, tol, generic)
     qs = np.full((n, mech.model.nq), np.nan)
+    poses = np.full((n, 6), np.nan)
+    devs = np.full(n, np.nan)
     series = {name: np.full(n, np.nan) for name in SERIES}
     failed: list[tuple[float, str]] = []
     writer = SeriesCsv(csv_path) if csv_path else None
@@ -331,15 +391,18 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
     try:
         results = _map_chunks(job, n_chunks, int(workers))
         done = 0
-        for k, cq, cs, cf in results:
+        for k, cq, cs, cf, cp, cd in results:
             lo = k * chunk
             qs[lo: lo + cq.shape[0]] = cq
+            poses[lo: lo + cq.shape[0]] = cp
+            devs[lo: lo + cq.shape[0]] = cd
             for name in SERIES:
                 series[name][lo: lo + cq.shape[0]] = cs[name]
             failed += cf
             done += cq.shape[0]
             if writer:
-                writer.write(path.t[lo: lo + cq.shape[0]], cs)
+                writer.write(path.t[lo: lo + cq.shape[0]], cs, cp,
+                             cd if path.kind == "pose" else None)
             if progress:
                 progress(done, n)
     except BaseException:  # an interruption or an error: the rows written stay whole
@@ -368,7 +431,9 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
     gco = generic.generic_constraint_order
     return SweepResult(mech.name, acts, path.t.copy(), series, tuple(events), tuple(failed), qs,
                        None if gco is None else int(gco), tol,
-                       failed_runs(path, failed, events), tuple(notes))
+                       failed_runs(path, failed, events), tuple(notes), poses,
+                       devs if path.kind == "pose" else None,
+                       tuple(path.columns) if path.kind == "pose" else (), float(mech.length))
 
 
 def _map_chunks(job: _ChunkJob, n_chunks: int, workers: int) -> Iterator[tuple]:
