@@ -776,6 +776,91 @@ def _hostile_yaml() -> Iterator[Case]:
 
 
 # ------------------------------------------------------------------------------------------
+# Crashes, hangs and tracebacks (issue 22 §3): trees past Pinocchio's reach, devices, a map
+# larger than memory, outputs that cannot be written
+# ------------------------------------------------------------------------------------------
+#: Seconds a case of gen_crashes may take in the driver (each ends in under 5 s here).
+CRASH_SECONDS = 30.0
+
+
+def big_tree(n: int, jtype: str = "fixed", star: bool = False) -> bytes:
+    """Links l0..ln joined as a chain (l(i-1) -> li) or a star (l0 -> li) of ``jtype`` joints."""
+    lim = '<limit lower="-1" upper="1" effort="1" velocity="1"/>' if jtype != "fixed" else ""
+    parts = ['<robot name="big"><link name="l0"/>']
+    for i in range(1, n + 1):
+        parts.append(f'<link name="l{i}"/><joint name="j{i}" type="{jtype}"><parent link='
+                     f'"l{0 if star else i - 1}"/><child link="l{i}"/><axis xyz="0 0 1"/>{lim}'
+                     "</joint>")
+    return ("\n".join(parts) + "</robot>").encode()
+
+
+def _lib_call(fn: Callable[..., object]) -> Callable[[Path], object]:
+    def call(d: Path):
+        import urdfscrew as us
+
+        return fn(us, str(d))
+
+    return call
+
+
+def gen_crashes() -> Iterator[Case]:
+    S = "sweep"
+    for cid, content, names in [
+            ("chain-5000", big_tree(5000), ("5,000 joints deep", "at most 1,000")),
+            ("star-60000", big_tree(60_000, star=True), ("60,001 links", "at most 10,000")),
+            ("movable-500", big_tree(500, "revolute", star=True),
+             ("500 movable joints", "at most 200"))]:
+        case = _file_case(f"tree-size/{cid}", "tree-size", content, names)
+        yield Case(case.id, case.category, case.argv, case.code, case.names, case.files,
+                   case.lib, max_seconds=CRASH_SECONDS)
+    yield Case("input-file/model-device", "input-file", ("analyse", "/dev/zero"), 1,
+               ("/dev/zero", "is a device, not a regular file", "expected a .urdf"), (),
+               _lib_call(lambda us, d: us.load("/dev/zero")), max_seconds=CRASH_SECONDS)
+    yield Case("input-file/trajectory-device", "input-file",
+               (S, "3rps", "--trajectory", "/dev/zero", "--quiet"), 2,
+               ("/dev/zero", "the trajectory is a device, not a regular file",
+                "expected a CSV file"),
+               max_seconds=CRASH_SECONDS)
+    big = ("--axis", "x=-0.1:0.1:1000", "--axis", "y=-0.1:0.1:1000", "--axis", "yaw=0:0.6:1000")
+    for cid, out in [("in-memory", ()), ("npz", ("--out", "{dir}/m.npz"))]:
+        yield Case(f"map-memory/{cid}", "map-memory",
+                   ("map", "3rpr", "--arg", "actuation:=P", "--over", "pose", *big, "--quiet",
+                    *out), 2, ("the map would hold about 177 GB in memory", "--out MAP.zarr"),
+                   lib=_lib_call(lambda us, d, out=out: us.workspace_map(
+                       us.load("3rpr", {"actuation": "P"}), [a for a in big if "=" in a],
+                       over="pose", out=out[1].replace("{dir}", d) if out else None)),
+                   max_seconds=CRASH_SECONDS)
+    actuator_map = ("map", "3rps", "--over", "actuators", "--axis", "P1=-0.1:0:2", "--quiet")
+    path = (*SWEEP_OK[:14], "--steps", "1", "--quiet")
+    for cid, argv, names, files, lib in [
+            ("sweep-csv-full", (S, "3rps", *path, "--csv", "/dev/full"),
+             ("/dev/full: cannot write the CSV",), (),
+             _lib_call(lambda us, d: us.sweep(us.load("3rps"), us.linear_path(
+                 "pose", [0, 0, .35, 0, 0, 0], [0, 0, .36, 0, 0, 0], 1), csv_path="/dev/full"))),
+            ("sweep-csv-folder", (S, "3rps", *path, "--csv", "{dir}/out"),
+             ("{dir}/out: cannot write the CSV: it is a folder",), (("out", None),), None),
+            ("sweep-plot-through-a-file", (S, "3rps", *path, "--plot", "{dir}/afile/p.png"),
+             ("{dir}/afile/p.png: cannot write the figure", "'{dir}/afile' is not a folder"),
+             (("afile", b"x"),), None),
+            ("map-out-folder", (*actuator_map, "--out", "{dir}/m.npz"),
+             ("{dir}/m.npz: cannot write the map: it is a folder",), (("m.npz", None),), None),
+            ("map-npz-truncated", (*actuator_map, "--out", "{dir}/m.npz"),
+             ("{dir}/m.npz exists and is not a map",), (("m.npz", b"PK\x03\x04\x14\x00"),),
+             _lib_call(lambda us, d: us.workspace_map(us.load("3rps"), ["P1=-0.1:0:2"],
+                                                      over="actuators", out=f"{d}/m.npz"))),
+            ("map-html-in-missing-folder", (*actuator_map, "--html", "{dir}/no/v.html"),
+             ("{dir}/no/v.html: cannot write the view", "does not exist"), (), None),
+            ("draw-out-folder", ("draw", "3rps", "--out", "{dir}/f.png"),
+             ("{dir}/f.png: cannot write the figure: it is a folder",), (("f.png", None),),
+             None),
+            ("convert-out-folder", ("convert", "3rps", "{dir}/c.urdf"),
+             ("{dir}/c.urdf: cannot write the file: it is a folder",), (("c.urdf", None),),
+             None)]:
+        yield Case(f"output/{cid}", "output", argv, 2, names, files, lib,
+                   max_seconds=CRASH_SECONDS)
+
+
+# ------------------------------------------------------------------------------------------
 # Paths
 # ------------------------------------------------------------------------------------------
 def gen_paths() -> Iterator[Case]:
@@ -1286,6 +1371,7 @@ def corpus() -> tuple[Case, ...]:
     cases += gen_closed_chain_files()
     cases += gen_xacro()
     cases += gen_hostile()
+    cases += gen_crashes()
     cases += gen_paths()
     cases += gen_flags()
     cases += gen_sweep_draw(file_cases)
