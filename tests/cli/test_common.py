@@ -160,3 +160,20 @@ def test_a_zarr_store_may_be_an_existing_folder_and_devices_are_accepted(tmp_pat
     check_output_path(str(tmp_path / "m.zarr"), "--out")
     check_output_path(str(tmp_path / "new.csv"), "--csv")
     check_output_path("/dev/null", "--csv")
+
+
+def test_an_existing_writable_output_needs_no_writable_folder(tmp_path, monkeypatch):
+    # A user who may not create files in /dev still writes to /dev/null or /dev/stdout (as a
+    # user who is not root: os.access says no for every path but /dev/null here).
+    import urdfscrew.cli.common as common
+
+    monkeypatch.setattr(common.os, "access", lambda path, mode: path == "/dev/null")
+    common.check_output_path("/dev/null", "--csv")
+    with pytest.raises(common.UsageError) as info:
+        common.check_output_path(str(tmp_path / "new.csv"), "--csv")
+    assert str(info.value) == (f"{tmp_path / 'new.csv'}: cannot write the CSV: no permission to"
+                               f" write in the folder '{tmp_path}'")
+    (tmp_path / "old.csv").write_text("")
+    with pytest.raises(common.UsageError, match="old.csv: cannot write the CSV: no permission"
+                                                " to write it"):
+        common.check_output_path(str(tmp_path / "old.csv"), "--csv")

@@ -158,6 +158,10 @@ def check_output_path(path: str, option: str = "") -> None:
     fail = f"{path}: cannot write the {what}: "
     if os.path.isdir(path) and ext != ".zarr":
         raise UsageError(fail + "it is a folder; give a file name")
+    if os.path.exists(path):  # replaced or written into (a device such as /dev/null too)
+        if not os.access(path, os.W_OK):
+            raise UsageError(fail + "no permission to write it")
+        return
     folder = os.path.dirname(os.path.abspath(path.rstrip("/") or path))
     if os.path.isdir(folder):
         if not os.access(folder, os.W_OK | os.X_OK):
