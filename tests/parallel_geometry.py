@@ -303,3 +303,42 @@ def transform_twist(T: pin.SE3, tw) -> np.ndarray:
     tw = np.asarray(tw, dtype=float)
     w = T.rotation @ tw[:3]
     return np.concatenate([w, T.rotation @ tw[3:] + np.cross(T.translation, w)])
+
+
+#: The 3-UPU wrist of the CS/DKS tests (test_singularities): base radius, centre height,
+#: platform radius, height of the platform U joints.
+WRIST = {"rb": 0.3, "h0": 0.3, "rp": 0.15, "hA": 0.35}
+
+
+def wrist_urdf() -> str:
+    """The 3-UPU wrist of tests/analysis/test_singularities.py as URDF text (WRIST sizes)."""
+    from urdf_builders import joint, link, loop_joint, robot
+
+    def v(x):
+        return " ".join(repr(float(c)) for c in x)
+
+    def unit(x):
+        return np.asarray(x, dtype=float) / np.linalg.norm(x)
+
+    rb, h0, rp, ha = WRIST["rb"], WRIST["h0"], WRIST["rp"], WRIST["hA"]
+    o = h0 * Z
+    parts = [link("base"), link("platform"), '<mechanism base="base" platform="platform"/>']
+    for i, th in enumerate(TH, start=1):
+        u = np.array([np.cos(th), np.sin(th), 0.0])
+        t = np.cross(Z, u)
+        b, a = rb * u, rp * u + ha * Z
+        parts += [link(f"l{i}a"), link(f"l{i}lo"), link(f"l{i}up"),
+                  joint(f"Ub{i}_1", "revolute", "base", f"l{i}a", xyz=v(b), axis=v(unit(o - b))),
+                  joint(f"Ub{i}_2", "revolute", f"l{i}a", f"l{i}lo", axis=v(t)),
+                  joint(f"P{i}", "prismatic", f"l{i}lo", f"l{i}up", axis=v(unit(a - b))),
+                  f'<actuator joint="P{i}"/>']
+        if i == 1:  # limb 1 carries the platform (frame at O, world-aligned)
+            parts += [link("l1b"), link("l1tip"),
+                      joint("Up1_1", "revolute", "l1up", "l1b", xyz=v(a - b), axis=v(t)),
+                      joint("Up1_2", "revolute", "l1b", "l1tip", axis=v(unit(o - a))),
+                      joint("mount", "fixed", "l1tip", "platform", xyz=v(o - a))]
+        else:
+            parts.append(loop_joint(f"Up{i}", "universal", f"l{i}up", "platform",
+                                    xyz1=v(a - b), xyz2=v(a - o), axis=v(t),
+                                    axis2=v(unit(o - a))))
+    return robot(*parts, name="upu_wrist")

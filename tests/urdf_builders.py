@@ -132,3 +132,20 @@ def same_span(a_rows, b_rows, rtol: float = 1e-8) -> bool:
 def parallel(u, v, tol: float = 1e-9) -> bool:
     """True if 6-vectors (or 3-vectors) u and v are proportional."""
     return rank(np.vstack([u, v]), tol) == 1
+
+
+def so101_like() -> str:
+    """An SO-101-like 5-DOF arm with a gripper jaw, no <mechanism> element.
+
+    base -pan(z)- shoulder -lift(y)- upper -elbow(y)- lower -flex(y)- wrist -roll(x)- gripper
+    -jaw(z)- jaw. The jaw is the leaf with the most movable joints above it (6), so it is the
+    default platform; the hand (``gripper``) has 5 above it.
+    """
+    return robot(*(link(n) for n in ("base", "shoulder", "upper", "lower", "wrist", "gripper",
+                                      "jaw")),
+                 joint("pan", "revolute", "base", "shoulder", xyz="0 0 0.05", axis="0 0 1"),
+                 joint("lift", "revolute", "shoulder", "upper", xyz="0 0 0.05", axis="0 1 0"),
+                 joint("elbow", "revolute", "upper", "lower", xyz="0.11 0 0.03", axis="0 1 0"),
+                 joint("flex", "revolute", "lower", "wrist", xyz="0.13 0 -0.02", axis="0 1 0"),
+                 joint("roll", "revolute", "wrist", "gripper", xyz="0.05 0 0", axis="1 0 0"),
+                 joint("jaw", "revolute", "gripper", "jaw", xyz="0.02 0.02 0", axis="0 0 1"))

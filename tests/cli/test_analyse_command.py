@@ -405,13 +405,13 @@ def test_report_actuator_line_fits_100_columns(capsys):
 
 # -- --platform / --base on a plain serial URDF ----------------------------------------------
 def test_platform_option_on_an_so101_like_arm(capsys, tmp_path):
-    # The arm of test_mechanism_format.so101_like: pan about z, then lift, elbow and flex about
+    # The arm of urdf_builders.so101_like: pan about z, then lift, elbow and flex about
     # parallel y axes, then roll about the forearm's x axis; the jaw about z on the gripper.
     # Platform = gripper (5 joints): 5 DOF. The three parallel y axes give the rotation about y
     # and the 2 translations perpendicular to y; pan (z) and roll (x at the neutral pose) add
     # two more rotation directions: 3 independent directions, so 2T3R.
     # Default platform = the jaw (6 joints above it): a 6-DOF "platform", with a warning.
-    from test_mechanism_format import so101_like
+    from urdf_builders import so101_like
 
     f = tmp_path / "so101.urdf"
     f.write_text(so101_like())

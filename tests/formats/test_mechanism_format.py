@@ -9,7 +9,7 @@ from __future__ import annotations
 import pytest
 
 import urdfscrew as us
-from urdf_builders import joint, link, loop_joint, robot
+from urdf_builders import joint, link, loop_joint, robot, so101_like
 from urdfscrew.formats.mechanism_format import LOOP_JOINT_TYPES, MAX_COORDINATE, read_description
 
 
@@ -413,23 +413,6 @@ def test_error_carries_its_source():
 
 
 # -- platform and base chosen by the user (--platform / --base) --------------------------------
-def so101_like() -> str:
-    """An SO-101-like 5-DOF arm with a gripper jaw, no <mechanism> element.
-
-    base -pan(z)- shoulder -lift(y)- upper -elbow(y)- lower -flex(y)- wrist -roll(x)- gripper
-    -jaw(z)- jaw. The jaw is the leaf with the most movable joints above it (6), so it is the
-    default platform; the hand (``gripper``) has 5 above it.
-    """
-    return robot(*(link(n) for n in ("base", "shoulder", "upper", "lower", "wrist", "gripper",
-                                      "jaw")),
-                 joint("pan", "revolute", "base", "shoulder", xyz="0 0 0.05", axis="0 0 1"),
-                 joint("lift", "revolute", "shoulder", "upper", xyz="0 0 0.05", axis="0 1 0"),
-                 joint("elbow", "revolute", "upper", "lower", xyz="0.11 0 0.03", axis="0 1 0"),
-                 joint("flex", "revolute", "lower", "wrist", xyz="0.13 0 -0.02", axis="0 1 0"),
-                 joint("roll", "revolute", "wrist", "gripper", xyz="0.05 0 0", axis="1 0 0"),
-                 joint("jaw", "revolute", "gripper", "jaw", xyz="0.02 0.02 0", axis="0 0 1"))
-
-
 def test_default_platform_of_a_serial_arm_is_named_in_a_warning():
     d = read(so101_like())
     assert (d.base, d.platform) == ("base", "jaw")

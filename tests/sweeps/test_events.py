@@ -234,7 +234,7 @@ def test_dks_coinciding_with_a_cs_is_reported_by_a_sweep():
     # leg line meets the vertical through O (DKS: with the legs locked the platform turns about
     # it) and the constraint forces are horizontal (CS: the vertical translation is gained).
     # Turning about the vertical (yaw) leaves both; the path crosses yaw = 0 at t* = 0.2 / 0.45.
-    from test_singularities import WRIST, wrist_urdf
+    from parallel_geometry import WRIST, wrist_urdf
 
     mech = us.Mechanism.from_urdf_string(wrist_urdf())
     h = WRIST["h0"]
