@@ -250,3 +250,19 @@ def test_lint_imports_breaks_on_an_upward_import(tmp_path, upward):
                          cwd=tmp_path, capture_output=True, text=True, timeout=300, env=env)
     assert run.returncode != 0
     assert "urdfscrew.screws.pairs" in run.stdout
+
+
+def test_no_test_module_imports_another():
+    """Shared test helpers live in tests/*.py beside the package folders, not in test modules.
+
+    A test module importing another works only when pytest happens to have put the other's
+    folder on the path (a whole run), so a folder run alone fails.
+    """
+    tests = Path(__file__).resolve().parent
+    found = []
+    for path in tests.rglob("test_*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = ([node.module or ""] if isinstance(node, ast.ImportFrom) and not node.level
+                     else [a.name for a in node.names] if isinstance(node, ast.Import) else [])
+            found += [(path.name, n) for n in names if n.split(".")[0].startswith("test_")]
+    assert found == []
