@@ -81,6 +81,13 @@ def test_srs7_straight_elbow_is_an_inverse_singularity_with_every_joint_actuated
     assert (m.mechanism, m.dof, m.idle) == (7, 5, 2)
     assert m.idle_kinds.to_dict() == {"self_motion": 2, "appendage": 0, "loop_spin": 0}
     assert m.idle_kinds.words() == "2 self-motions"
+    # At this IKS the platform has 5 freedoms, so 7 actuators read as 2 redundant: a count of
+    # this point only (at a regular pose: 1 redundant, the test above). The report says so.
+    red = m.redundancy
+    assert (red.dof, red.redundant, red.at_singularity) == (5, 2, True)
+    assert red.headline.endswith("(2 redundant) here, at a singular configuration (first-order"
+                                 " counts of this point, not the generic redundancy)")
+    assert red.to_dict()["at_singularity"] is True
 
 
 RB, RP, H = 1.0, 0.3, 0.4

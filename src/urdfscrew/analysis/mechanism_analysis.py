@@ -230,6 +230,9 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
     elif singularities:
         sing = classify(mech, state, result, None, tol, generic_constraint_order,
                         generic_limb_orders=generic_limb_orders)
+    if (result.redundancy is not None and sing is not None
+            and (sing.inverse or sing.direct or sing.constraint)):
+        result = replace(result, redundancy=replace(result.redundancy, at_singularity=True))
     return Analysis(mech.name, state, acts, result, act, sing, reader=mech.reader,
                     warnings=mech.warnings, mounting=mech.mounting,
                     platform_pose=tuple(float(v) for v in mech.platform_xyzrpy(state.q)))

@@ -88,6 +88,9 @@ class ActuationRedundancy:
             of largest magnitude is 1).
         self_motions: per actuated self-motion, the joint rates of every free joint (the first
             of largest magnitude is 1; the platform stays still).
+        at_singularity: the configuration is singular (IKS, DKS or CS): the counts are this
+            point's first-order ones (at a DKS the actuator rates are dependent here only), not
+            the mechanism's generic redundancy.
     """
 
     actuators: tuple[str, ...]
@@ -96,12 +99,18 @@ class ActuationRedundancy:
     over_determined: int
     relations: tuple[dict[str, float], ...]
     self_motions: tuple[dict[str, float], ...]
+    at_singularity: bool = False
 
     @property
     def headline(self) -> str:
-        """``"actuation redundant: 4 actuators for 3 DOF (1 redundant)"``."""
+        """``"actuation redundant: 4 actuators for 3 DOF (1 redundant)"``.
+
+        At a singular configuration the line says that the counts are this point's.
+        """
+        where = (" here, at a singular configuration (first-order counts of this point, not"
+                 " the generic redundancy)" if self.at_singularity else "")
         return (f"actuation redundant: {len(self.actuators)} actuators for {self.dof} DOF"
-                f" ({self.redundant} redundant)")
+                f" ({self.redundant} redundant){where}")
 
     def details(self) -> list[str]:
         """One sentence per redundancy: the relations, then the self-motions."""
@@ -120,7 +129,7 @@ class ActuationRedundancy:
     def to_dict(self) -> dict:
         """JSON-ready form (``mobility.actuation_redundancy`` of ``analyse --json``)."""
         return {"actuators": len(self.actuators), "dof": self.dof, "redundant": self.redundant,
-                "over_determined": self.over_determined,
+                "at_singularity": self.at_singularity, "over_determined": self.over_determined,
                 "relations": [dict(r) for r in self.relations],
                 "self_motions": [dict(r) for r in self.self_motions],
                 "text": self.headline, "details": self.details()}
