@@ -36,6 +36,7 @@ from xml.dom import Node
 from xml.parsers.expat import ExpatError
 
 from ..errors import ModelError
+from .xacro_patching import Refusals, patched
 
 #: Largest magnitude of an exponent (and of a product of nested exponents) ``**`` accepts.
 MAX_EXPONENT = 64
@@ -53,7 +54,6 @@ _TRUST = "pass --trust-xacro, or trust_xacro=True in the library, to render a fi
 TRUST_HINT = ("urdfscrew evaluates only arithmetic, comparisons, conditionals, property names and"
               f" xacro's math functions in files it does not trust ({_TRUST})")
 
-_MISSING = object()
 _NAMESPACES = frozenset({"math", "xacro", "python"})
 _LITERALS = (int, float, complex, str, bool, type(None))
 _ARITHMETIC = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
@@ -174,56 +174,45 @@ def guarded_evaluation(source: str) -> Iterator[None]:
             raise ModelError(f"this xacro release has no {module.__name__}.{name}, through which"
                              " urdfscrew checks xacro expressions, so it renders no file it does"
                              f" not trust ({_TRUST})", source)
-    state: dict[str, Any] = {"permits": 0, "refusal": None}
-
-    def refuse(error: ModelError) -> NoReturn:
-        state["refusal"] = state["refusal"] or error
-        raise error
+    refusals = Refusals()
+    permits = [0]  # evaluations the wrapper in progress allows (the one of the original)
 
     def checked(original: Callable[..., Any], opening: str, closing: str) -> Callable[..., Any]:
         @functools.wraps(original)
         def wrapper(expr: Any, *args: Any, **kwargs: Any) -> Any:
             reason = _reason(expr)  # a SyntaxError propagates as xacro's compile would raise it
             if reason is not None:
-                refuse(UnsafeExpressionError(f"{opening}{expr}{closing}", reason, source))
-            before, state["permits"] = state["permits"], 1  # the one eval of the original
+                refusals.refuse(UnsafeExpressionError(f"{opening}{expr}{closing}", reason, source))
+            before, permits[0] = permits[0], 1
             try:
                 return original(expr, *args, **kwargs)
             finally:
-                state["permits"] = before
+                permits[0] = before
         return wrapper
 
     def counted_eval(*args: Any, **kwargs: Any) -> Any:
-        if state["permits"] <= 0:
+        if permits[0] <= 0:
             unchecked()
-        state["permits"] -= 1
+        permits[0] -= 1
         return builtins.eval(*args, **kwargs)
 
     def unchecked(*_: Any, **__: Any) -> NoReturn:
-        refuse(ModelError("xacro evaluates an expression by a path urdfscrew does not check (a"
-                          " xacro release other than 2.2?), so it renders no file it does not"
-                          f" trust ({_TRUST})", source))
+        refusals.refuse(ModelError("xacro evaluates an expression by a path urdfscrew does not"
+                                   " check (a xacro release other than 2.2?), so it renders no"
+                                   f" file it does not trust ({_TRUST})", source))
 
-    patches = {key: checked(getattr(*key), *form) for key, form in hooks.items()}
+    patches = {key: (checked(getattr(*key), *form), "wraps to check every expression")
+               for key, form in hooks.items()}
     for module in (xacro, substitution_args):
-        patches.update({(module, "eval"): counted_eval, (module, "exec"): unchecked})
-    saved = {key: vars(key[0]).get(key[1], _MISSING) for key in patches}
+        patches[(module, "eval")] = (counted_eval, "shadows to count the checked evaluations")
+        patches[(module, "exec")] = (unchecked, "shadows to refuse unchecked evaluation")
     try:
-        for (module, name), patch in patches.items():
-            setattr(module, name, patch)
-        yield
+        with patched(patches, source):
+            yield
     except Exception:
-        if state["refusal"] is not None:
-            raise state["refusal"] from None
+        refusals.raise_recorded()
         raise
-    finally:
-        for (module, name), old in saved.items():
-            if old is _MISSING:
-                vars(module).pop(name, None)
-            else:
-                setattr(module, name, old)
-    if state["refusal"] is not None:
-        raise state["refusal"]
+    refusals.raise_recorded()
 
 
 def _scan(text: str, found: list[Expression]) -> str:

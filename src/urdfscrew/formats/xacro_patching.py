@@ -12,6 +12,7 @@ are recorded where they are raised (:class:`Refusals`) and re-raised after xacro
 
 from __future__ import annotations
 
+import builtins
 import contextlib
 from collections.abc import Iterator, Mapping
 from types import ModuleType
@@ -67,15 +68,15 @@ def patched(patches: Mapping[tuple[ModuleType, str], tuple[Any, str]],
 
     Args:
         patches: (module, name) -> (new value, what urdfscrew does with it, for the error: e.g.
-            ``"wraps to confine includes"``). The name must exist in the module already, except
-            for ``open`` and ``print``, which shadow the builtins in that module.
+            ``"wraps to confine includes"``). The name must exist in the module already, unless
+            it is a builtin (``open``, ``print``, ``eval``...): the patch shadows it there.
         source: the file named in errors.
 
     Raises:
         ModelError: a patched name is missing (this xacro release differs): nothing is patched.
     """
     for (module, name), (_, what) in patches.items():
-        if name not in ("open", "print") and not hasattr(module, name):
+        if not hasattr(builtins, name) and not hasattr(module, name):
             raise missing_attribute(module, name, what, source)
     saved = {key: vars(key[0]).get(key[1], _MISSING) for key in patches}
     try:
