@@ -228,11 +228,6 @@ def bullets(lines: Sequence[str], indent: str = "    ") -> list[str]:
     return out
 
 
-def yes_no(flag: bool | None) -> str:
-    """"yes", "no", or "n/a" for None."""
-    return "n/a" if flag is None else ("yes" if flag else "no")
-
-
 def progress_bar(enabled: bool):
     """A progress callback ``(i, n)`` drawing a bar on stderr, or None when disabled."""
     if not enabled:
