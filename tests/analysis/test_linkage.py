@@ -197,7 +197,7 @@ def test_linkage_report_on_the_command_line(capsys):
     rc = main(["analyse", "fourbar"])
     out, err = capsys.readouterr()
     assert rc == 0 and err == ""
-    assert "fourbar: a linkage (no platform), 1 loop group(s)" in out
+    assert "fourbar: a linkage (no platform), 1 loop group;" in out
     assert ("mechanism mobility: 1 (idle 0); Grübler–Kutzbach: -2; redundant closure"
             " constraints: 3 of 5") in out
     assert "loop group 1 (RD): mobility 1; Grübler–Kutzbach -2; redundant 3 of 5" in out
@@ -312,7 +312,7 @@ def test_two_legs_report_is_one_block_per_leg(capsys, tmp_path):
     out, err = capsys.readouterr()
     assert rc == 0
     assert "urdfscrew: warning: the floating joint 'free_flyer' (world -> pelvis)" in err
-    assert "a linkage (no platform), 2 loop group(s)" in " ".join(out.split())
+    assert "a linkage (no platform), 2 loop groups" in " ".join(out.split())
     assert ("loop group 1 (knee_close_L, ankle_close_L): mobility 2; Grübler–Kutzbach -4;"
             " redundant 6 of 10") in out
     assert "loop group 2 (knee_close_R, ankle_close_R)" in out

@@ -6,6 +6,7 @@ import argparse
 import json
 from typing import TYPE_CHECKING
 
+from ..screws.wording import counted
 from .common import add_configuration_options, bullets, configure, wrap
 
 if TYPE_CHECKING:
@@ -59,7 +60,8 @@ def format_analysis(a: Analysis) -> str:
     r = a.mobility
     c = a.configuration
     dev = "" if c.pose_deviation is None else f"; pose deviation {c.pose_deviation:.2g}"
-    out = wrap(f"{a.model}: {len(r.limbs)} limbs; assembled with residual {c.residual:.2g}"
+    out = wrap(f"{a.model}: {counted(len(r.limbs), 'limb')}; assembled with residual"
+                f" {c.residual:.2g}"
                 f" ({c.iterations} iterations){dev}; characteristic length {r.length:.4g}")
     out += wrap(f"reader: {a.reader}", "  ") + mounting_lines(a) + pose_lines(a)
     if c.actuator_deviation is not None:
@@ -127,7 +129,8 @@ def format_linkage(a: Analysis) -> str:
     """The report of a mechanism without a platform: the whole, then one block per loop group."""
     k = a.linkage
     c = a.configuration
-    out = wrap(f"{a.model}: a linkage (no platform), {len(k.groups)} loop group(s); assembled"
+    out = wrap(f"{a.model}: a linkage (no platform), {counted(len(k.groups), 'loop group')};"
+               " assembled"
                 f" with residual {c.residual:.2g} ({c.iterations} iterations); characteristic"
                 f" length {k.length:.4g}")
     out += wrap(f"reader: {a.reader}", "  ") + mounting_lines(a)

@@ -11,6 +11,7 @@ from .common import finite_number
 def run(args: argparse.Namespace) -> int:
     """Run ``urdfscrew pairs``; returns the exit code."""
     from ..screws.pairs import standard_pairs
+    from ..screws.wording import counted
 
     pairs = standard_pairs(pitch=args.pitch)
     if args.json:
@@ -24,7 +25,7 @@ def run(args: argparse.Namespace) -> int:
         c = p.constraint
         print(
             f"\n{p.symbol}  {p.name}: {p.dof} DOF; constraint {c.order}-system "
-            f"({c.translations} moments, {c.rotations} force directions)"
+            f"({counted(c.translations, 'moment')}, {counted(c.rotations, 'force direction')})"
         )
         print(f"   motion:     {p.motion.name('twist')}")
         print(f"   constraint: {c.name('wrench')}")

@@ -406,7 +406,8 @@ class ScrewSystem:
         from .wording import describe_screw
 
         return [
-            describe_screw(sc, role, length=self.scale.length) for sc in self.interpretable_basis()
+            describe_screw(sc, role, length=self.scale.length, tol=self.tol)
+            for sc in self.interpretable_basis()
         ]
 
     def transformed(self, rotation: object, translation: object) -> ScrewSystem:

@@ -3,7 +3,8 @@
 A ``role`` says what a screw stands for: ``"twist"`` (a line is a rotation, a couple a
 translation), ``"wrench"`` (a line is a force, a couple a pure moment) or None (plain
 "line vector" / "couple vector"). Numbers are printed with 4 significant digits, lengths in the
-model's units.
+model's units; a length below the decision tolerance × L (``tol * length``: round-off, not
+geometry) prints as 0, and a unit component (a direction) below ``tol``.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import numpy as np
 
 from ..errors import ScrewError
 from .interpretation import common_point
+from .rank_decisions import DEFAULT_TOL
 from .screw import Screw
 
 if TYPE_CHECKING:
@@ -51,19 +53,28 @@ def _words(role: str | None) -> dict[str, str]:
     return _WORDS[role]
 
 
-def fmt_num(x: float) -> str:
-    """A number with 4 significant digits, without '-0'."""
-    if abs(x) < 5e-13:
+def counted(n: int, noun: str, plural: str | None = None) -> str:
+    """``"1 limb"``, ``"3 limbs"``: ``n`` and the noun in the number it takes."""
+    return f"{n} {noun if n == 1 else (plural or noun + 's')}"
+
+
+def fmt_num(x: float, floor: float = 5e-13) -> str:
+    """A number with 4 significant digits, without '-0'; ``|x| < floor`` prints as 0."""
+    if abs(x) < floor:
         x = 0.0
     s = f"{x:.4g}"
     return "0" if s in ("-0", "0") else s
 
 
-def fmt_vec(v: object) -> str:
-    """A 3-vector as ``(a, b, c)``, each with 4 significant digits."""
+def fmt_vec(v: object, floor: float = 0.0) -> str:
+    """A 3-vector as ``(a, b, c)``, each with 4 significant digits.
+
+    Components below ``1e-9`` of the largest, or below ``floor`` (absolute, e.g. the decision
+    tolerance × L for a point), print as 0.
+    """
     arr = np.asarray(v, dtype=float)
     scale = max(1e-300, float(np.abs(arr).max(initial=0.0)))
-    arr = np.where(np.abs(arr) < 1e-9 * scale, 0.0, arr)
+    arr = np.where(np.abs(arr) < max(1e-9 * scale, floor), 0.0, arr)
     return "(" + ", ".join(fmt_num(float(x)) for x in arr) + ")"
 
 
@@ -74,7 +85,8 @@ def _nice_direction(d: np.ndarray) -> np.ndarray:
 
 
 def describe_screw(
-    sc: Screw, role: str | None = None, length: float = 1.0, reference: object | None = None
+    sc: Screw, role: str | None = None, length: float = 1.0, reference: object | None = None,
+    tol: float = DEFAULT_TOL,
 ) -> str:
     """One sentence describing ``sc``.
 
@@ -85,16 +97,20 @@ def describe_screw(
         role: "twist", "wrench" or None.
         length: characteristic length for the kind decision.
         reference: the described point is the axis point nearest to it (default: the origin).
+        tol: the decision tolerance: point coordinates and a pitch below ``tol * length``, and
+            direction components below ``tol``, print as 0 (round-off, not geometry).
     """
     w = _words(role)
     kind = sc.classify(length=length)
     if kind == "couple":
-        return f"{w['couple']} along {fmt_vec(sc.direction)}"
+        return f"{w['couple']} along {fmt_vec(sc.direction, tol)}"
     p = sc.point if reference is None else sc.point_nearest(reference)
     prep = "about" if role == "twist" else "along"
-    text = f"{w[kind]} {prep} the line through {fmt_vec(p)} with direction {fmt_vec(sc.direction)}"
+    floor = tol * length
+    text = (f"{w[kind]} {prep} the line through {fmt_vec(p, floor)} with direction"
+            f" {fmt_vec(sc.direction, tol)}")
     if kind == "screw":
-        text += f", pitch {fmt_num(sc.pitch)}"
+        text += f", pitch {fmt_num(sc.pitch, floor)}"
     return text
 
 
@@ -150,7 +166,7 @@ def name_system(system: ScrewSystem, role: str | None = None, _depth: int = 0) -
     basis = system.interpretable_basis()
     kinds = system.kinds()
     if k == 1:
-        return describe_screw(basis[0], role, system.scale.length)
+        return describe_screw(basis[0], role, system.scale.length, tol=system.tol)
     cdirs = np.array([b.direction for b, kd in zip(basis, kinds, strict=True) if kd == "couple"])
     parts = []
     point = _common_point(system) if r else None
@@ -158,8 +174,9 @@ def name_system(system: ScrewSystem, role: str | None = None, _depth: int = 0) -
         if point is not None:
             c = np.asarray(system.scale.centre)
             pw = point * system.scale.length + c
+            floor = system.tol * system.scale.length
             if r == 3:
-                parts.append(f"{_every(role, w)} through {fmt_vec(pw)}")
+                parts.append(f"{_every(role, w)} through {fmt_vec(pw, floor)}")
             elif r == 2:
                 dirs = [b.direction for b, kd in zip(basis, kinds, strict=True) if kd != "couple"]
                 n = np.cross(dirs[0], dirs[1])
@@ -167,12 +184,12 @@ def name_system(system: ScrewSystem, role: str | None = None, _depth: int = 0) -
                 normal = [i for i, c in enumerate(cdirs) if t == 1 and abs(float(c @ n)) > 0.999]
                 if normal:
                     # A pencil plus the couple normal to its plane: every line of the plane.
-                    parts.append(f"{_every(role, w)} in the plane through {fmt_vec(pw)} "
+                    parts.append(f"{_every(role, w)} in the plane through {fmt_vec(pw, floor)} "
                                  f"normal to {fmt_vec(n)}")
                     cdirs = np.delete(cdirs, normal[0], axis=0)
                 else:
                     parts.append(
-                        f"the planar pencil of {w['lines']} through {fmt_vec(pw)} "
+                        f"the planar pencil of {w['lines']} through {fmt_vec(pw, floor)} "
                         f"in the plane normal to {fmt_vec(n)}"
                     )
             else:
@@ -185,7 +202,8 @@ def name_system(system: ScrewSystem, role: str | None = None, _depth: int = 0) -
                     dd = fmt_vec(_nice_direction(d.direction))
                     prep = "about" if role == "twist" else "along"
                     parts.append(
-                        f"{noun} {prep} the line through {fmt_vec(pw)} with direction {dd}"
+                        f"{noun} {prep} the line through {fmt_vec(pw, floor)} with direction"
+                        f" {dd}"
                     )
         elif _depth == 0:
             return f"reciprocal to: {name_system(system.reciprocal(), _flip(role), 1)}"
