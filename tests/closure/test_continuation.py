@@ -150,3 +150,22 @@ def test_fivebar_pose_path_typed_to_8_digits_assembles_every_sample():
     for q, target in zip(res.q, path.values, strict=True):
         np.testing.assert_allclose(mech.platform_xyzrpy(q)[:2], target[:2],
                                    atol=1e-12 * mech.length)
+
+
+def test_follow_assembles_a_run_and_skips_a_sample_that_cannot_be():
+    # The run shared by sweeps and maps: every sample closes its loops and holds its values
+    # (checked independently of the solver); an unreachable sample in the middle is recorded
+    # with its message and a NaN row, and the run goes on from the last assembled sample.
+    mech = us.load("3rps")
+    cont = Continuation(mech, "actuators", mech.actuators)
+    values = np.outer(np.linspace(0.0, 0.02, 7), [1.0, -0.5, 0.25])
+    values[3] = [10.0, 0.0, 0.0]  # 10 L beyond the legs' reach
+    run = cont.follow(values, mech.reference_q())
+    assert run.ok.tolist() == [True, True, True, False, True, True, True]
+    assert list(run.errors) == [3] and "cannot close loop" in run.errors[3]
+    assert np.isnan(run.q[3]).all()
+    for i in np.flatnonzero(run.ok):
+        r = closure_equations(mech, run.q[i], jacobian=False).residual
+        assert np.abs(r).max() <= ASSEMBLY_TOL * mech.length
+        for joint, v in zip(mech.actuators, values[i], strict=True):
+            assert mech.joint_value(run.q[i], joint) == pytest.approx(v, abs=1e-12)

@@ -29,10 +29,12 @@ gives the same numbers however the chunks are distributed over processes.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
+from ..errors import AssemblyError
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.poses import RPY_NAMES, PoseGoal
 from .assembly import assemble, hold_actuators
@@ -199,3 +201,68 @@ class Continuation:
             return assemble(mech, q=guess, pose=self.pose(values), pose_tol=self.pose_tol,
                             continuation=False)
         return assemble(mech, q=values)
+
+    def follow(self, values: np.ndarray, guess: np.ndarray) -> Followed:
+        """Assemble a run of samples in order, each warm-started from the last assembled ones.
+
+        The assembly along a line of samples shared by sweeps (each chunk) and maps (each grid
+        line and each homing path): sample ``i`` is solved (:meth:`solve`) from a secant
+        prediction of the last two assembled samples (uniform steps: second-order accurate),
+        or from the last one after a failed sample, or from ``guess`` first. A sample that
+        cannot be assembled is recorded and skipped.
+
+        Args:
+            values: shape (n, m): the samples' driven values, in order.
+            guess: shape (nq,): the configuration the first sample starts from.
+
+        Returns:
+            The configurations (NaN rows where not assembled), pose deviations and errors.
+        """
+        model = self.mech.model
+        n = len(values)
+        qs = np.full((n, model.nq), np.nan)
+        dev = np.full(n, np.nan)
+        errors: dict[int, str] = {}
+        prev = None
+        for i in range(n):
+            try:
+                st = self.solve(values[i], guess)
+            except AssemblyError as exc:
+                errors[i] = str(exc)
+                prev = None
+                continue
+            qs[i] = st.q
+            if st.pose_deviation is not None:
+                dev[i] = st.pose_deviation
+            guess = st.q if prev is None else pin.integrate(model, st.q,
+                                                            pin.difference(model, prev, st.q))
+            prev = st.q
+        return Followed(qs, dev, errors)
+
+
+@dataclass(frozen=True)
+class Followed:
+    """A run of samples assembled by :meth:`Continuation.follow`.
+
+    Attributes:
+        q: shape (n, nq): the configurations, NaN rows where a sample was not assembled.
+        pose_deviation: shape (n,): the pose deviation of each sample (length units; NaN
+            where not assembled or not a pose sample).
+        errors: the error message of each sample not assembled, by its index.
+    """
+
+    q: np.ndarray
+    pose_deviation: np.ndarray
+    errors: dict[int, str]
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Shape (n,): True where the sample was assembled."""
+        return ~np.isnan(self.q[:, 0]) if self.q.shape[1] else np.ones(len(self.q), bool)
+
+    def to_dict(self) -> dict:
+        """JSON-ready form (NaN as null)."""
+        return {"q": [None if np.isnan(r[0]) else r.tolist() for r in self.q],
+                "pose_deviation": [None if np.isnan(d) else float(d)
+                                   for d in self.pose_deviation],
+                "errors": {str(i): m for i, m in self.errors.items()}}

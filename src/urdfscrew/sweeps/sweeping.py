@@ -25,7 +25,6 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 
 from ..analysis.redundancy import over_determined
 from ..analysis.singularities import GenericOrders, generic_platform
@@ -259,30 +258,14 @@ class _ChunkJob:
         mech, path, plan = self.mech, self.path, self.plan
         lo = k * self.chunk
         hi = min(path.t.size, lo + self.chunk)
-        guess = self.anchors[k]
-        qs = np.full((hi - lo, mech.model.nq), np.nan)
+        # The samples in order, each from a secant prediction of the last two (uniform steps:
+        # second-order accurate, so one Newton step usually closes the loops).
+        run = continuation_of(mech, path).follow(path.values[lo:hi], self.anchors[k])
+        qs, devs, ok = run.q, run.pose_deviation, run.ok
+        failed = [(float(path.t[lo + i]), m) for i, m in sorted(run.errors.items())]
         poses = np.full((hi - lo, 6), np.nan)
-        devs = np.full(hi - lo, np.nan)
-        failed = []
-        prev = None
-        cont = continuation_of(mech, path)
-        for i in range(lo, hi):
-            try:
-                st = cont.solve(path.values[i], guess)
-            except AssemblyError as exc:
-                failed.append((float(path.t[i]), str(exc)))
-                prev = None
-                continue
-            qs[i - lo] = st.q
-            poses[i - lo] = mech.platform_xyzrpy(st.q)
-            if st.pose_deviation is not None:
-                devs[i - lo] = st.pose_deviation
-            # Secant predictor from the last two samples (uniform steps): the next guess is
-            # second-order accurate, so one Newton step usually closes the loops.
-            guess = st.q if prev is None else pin.integrate(
-                mech.model, st.q, pin.difference(mech.model, prev, st.q))
-            prev = st.q
-        ok = ~np.isnan(qs[:, 0]) if qs.shape[1] else np.ones(hi - lo, bool)
+        for i in np.flatnonzero(ok):
+            poses[i] = mech.platform_xyzrpy(qs[i])
         series = {name: np.full(hi - lo, np.nan) for name in SERIES}
         if ok.any():
             g = self.generic
