@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 
 from ..errors import UsageError
+from ..screws.wording import counted
 from .common import add_configuration_options, check_outputs, configure, wrap
 
 
@@ -24,7 +25,8 @@ def _cmd_convert(args: argparse.Namespace) -> int:
     path = write_urdf(urdf_from_mechanism(mech, state.q, acts), args.out)
     acts = mech.resolve_actuators(acts)
     print("\n".join(wrap(
-        f"wrote {path}: {mech.model.njoints - 1} joints, {len(mech.loop_joints)} loop joints,"
+        f"wrote {path}: {counted(mech.model.njoints - 1, 'joint')},"
+        f" {counted(len(mech.loop_joints), 'loop joint')},"
         f" actuators {', '.join(acts) or 'none'}; base {mech.base}, platform"
         f" {mech.platform or 'none'}; drawn at the assembled configuration (residual"
         f" {state.residual:.2g})")))

@@ -22,12 +22,10 @@ xacro arguments or from an edited file.
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import json
 import os
 import shutil
-import tempfile
 import zipfile
 import zlib
 from collections.abc import Mapping
@@ -35,6 +33,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..errors import UsageError
+from ..formats.output_files import atomic_write, missing_folder
 from .grids import Grid
 from .map_result import ARRAYS, MapResult
 
@@ -171,8 +170,9 @@ class NpzStore:
             _refuse(path, old, definition)
             self.complete = True
             return
+        _refuse_missing_folder(path)
         try:
-            os.makedirs(self.partial, exist_ok=True)
+            os.makedirs(self.partial, exist_ok=True)  # its folder exists: one level
             if os.path.isfile(spec):
                 with open(spec, encoding="utf-8") as fh:
                     old = json.load(fh)
@@ -242,6 +242,7 @@ class ZarrStore:
             raise UsageError("a .zarr output needs zarr: pip install 'urdfscrew[dask]'") from None
         self.path, self.definition = path, definition
         self.complete = False
+        _refuse_missing_folder(path)
         try:
             root = zarr.open_group(path, mode="a")
         except Exception as exc:  # zarr raises several kinds for a path that is not a store
@@ -350,6 +351,14 @@ class ZarrStore:
         root.attrs["complete"] = True
 
 
+def _refuse_missing_folder(path: str) -> None:
+    """No map creates a folder: the output's folder must exist (as for every output)."""
+    folder = missing_folder(path)
+    if folder is not None:
+        raise UsageError(f"--out {path}: cannot write the map: the folder '{folder}' does not"
+                         " exist")
+
+
 def _axes(definition: dict):
     from .grids import Axis
 
@@ -359,28 +368,23 @@ def _axes(definition: dict):
 def _atomic_npz(path: str, save, **arrays) -> None:
     """``save(tmp, **arrays)`` into a temporary file beside ``path``, then renamed onto it.
 
+    The file gets the umask's mode, as every output (:mod:`urdfscrew.formats.output_files`).
+
     Raises:
         UsageError: it cannot be written (the temporary file is removed).
     """
-    folder = os.path.dirname(os.path.abspath(path))
-    tmp = None
     try:
-        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp.npz")
-        os.close(fd)
-        save(tmp, **arrays)
-        os.replace(tmp, path)
+        atomic_write(path, lambda tmp: save(tmp, **arrays), suffix=".tmp.npz")
     except OSError as exc:
-        if tmp is not None:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
         raise UsageError(f"--out {path}: cannot write the map: {exc.strerror or exc}") from None
 
 
 def _atomic_text(path: str, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), suffix=".tmp")
-    with os.fdopen(fd, "w", encoding="utf-8") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
+    def write(tmp: str) -> None:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
+
+    atomic_write(path, write)
 
 
 def load_map(path: str):

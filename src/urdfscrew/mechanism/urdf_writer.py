@@ -24,8 +24,6 @@ not written (the analysis does not use it).
 
 from __future__ import annotations
 
-import os
-import tempfile
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from pathlib import Path
@@ -35,6 +33,7 @@ import pinocchio as pin
 
 from ..errors import UsageError
 from ..formats.mechanism_format import number_text, vector_text
+from ..formats.output_files import atomic_write, missing_folder
 from .mechanism import Mechanism
 
 #: Bound written for an infinite joint limit (position, effort or velocity).
@@ -195,15 +194,15 @@ def write_urdf(text: str, path: str | Path) -> Path:
     out = Path(path)
     if out.suffix.lower() != ".urdf":
         raise UsageError(f"{out}: the output must be a .urdf file")
+    def write(tmp: str) -> None:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
+
+    folder = missing_folder(out)
+    if folder is not None:
+        raise UsageError(f"{out}: cannot write the file (the folder '{folder}' does not exist)")
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", dir=out.parent or ".")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                fh.write(text)
-            os.replace(tmp, out)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        atomic_write(out, write)  # the umask's mode, as every output
     except OSError as exc:
         raise UsageError(f"{out}: cannot write the file ({exc.strerror or exc})") from None
     return out
