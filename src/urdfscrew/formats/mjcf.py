@@ -37,6 +37,9 @@ Mapping (MuJoCo semantics, from the compiled model):
   (warned);
 - one ``free`` joint on the only top-level body: that body is the base (a floating base does
   not change the closures; warned).
+- mesh (hfield, texture) files that do not exist: the file is compiled without them, mesh
+  geoms dropped and explicit inertials kept (:mod:`urdfscrew.formats.mjcf_assets`; one
+  warning naming how many and the first).
 
 Refused with a one-line :class:`~urdfscrew.errors.ModelError`: free joints elsewhere, tendon
 and flex equalities, flex bodies, polynomial joint couplings, cycles of couplings. Tendons
@@ -51,8 +54,9 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ModelError
+from ..errors import MissingDependency, ModelError
 from .mechanism_format import MAX_COORDINATE, MechanismDescription, number_text, vector_text
+from .mjcf_assets import WithoutAssets, compile_without_missing_assets
 from .translation import read_translated
 
 #: Largest relative difference of a connect pair's anchor spacings on its two bodies for the
@@ -71,20 +75,35 @@ def _mujoco():
     try:
         import mujoco
     except ImportError:
-        raise ModelError("reading MJCF needs the mujoco package: pip install"
-                         " 'urdfscrew[mjcf]' (or pip install mujoco)") from None
+        raise MissingDependency("mujoco", "reading MJCF") from None
     return mujoco
 
 
-def _compile(mj, source, text: str):
+def _compile(mj, source, text: str) -> tuple[object, WithoutAssets | None]:
+    """The compiled model, and how it was compiled without missing asset files (or None).
+
+    The file is compiled as written; only when that fails and some of its asset files are
+    missing is it compiled without them (:mod:`urdfscrew.formats.mjcf_assets`).
+    """
+    from_path = source.path is not None and source.path.is_file()
     try:
-        if source.path is not None and source.path.is_file():
-            return mj.MjModel.from_xml_path(str(source.path))
-        return mj.MjModel.from_xml_string(text)
+        if from_path:
+            return mj.MjModel.from_xml_path(str(source.path)), None
+        return mj.MjModel.from_xml_string(text), None
     except Exception as exc:  # MuJoCo raises ValueError with a multi-line message
-        lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
-        raise ModelError("MuJoCo cannot compile the MJCF: " + "; ".join(lines),
-                         source.name) from None
+        failure = exc
+    try:
+        spec = (mj.MjSpec.from_file(str(source.path)) if from_path
+                else mj.MjSpec.from_string(text))
+        without = compile_without_missing_assets(mj, spec)
+    except Exception as exc:  # noqa: BLE001 - the compile error without the assets
+        failure = exc
+        without = None
+    if without is not None:
+        return without.model, without
+    lines = [ln.strip() for ln in str(failure).splitlines() if ln.strip()]
+    raise ModelError("MuJoCo cannot compile the MJCF: " + "; ".join(lines),
+                     source.name) from None
 
 
 def _se3(pos, quat=None) -> pin.SE3:
@@ -100,8 +119,9 @@ def _xyz_rpy(m: pin.SE3) -> tuple[str, str]:
 class _Writer:
     """The compiled MuJoCo model written as urdfscrew URDF text."""
 
-    def __init__(self, mj, m, src: str):
+    def __init__(self, mj, m, src: str, massless_below: float = 0.0):
         self.mj, self.m, self.src = mj, m, src
+        self.massless_below = massless_below  # bodies at most this heavy: no inertial
         self.parts: list[str] = []
         self.warnings: list[str] = []
         self.link_names: set[str] = set()
@@ -128,7 +148,7 @@ class _Writer:
         self.link_names.add(name)
         inertial = ""
         m = self.m
-        if body is not None and body > 0 and m.body_mass[body] > 0:
+        if body is not None and body > 0 and m.body_mass[body] > self.massless_below:
             xyz, rpy = _xyz_rpy(_se3(m.body_ipos[body], m.body_iquat[body]))
             ixx, iyy, izz = (number_text(v) for v in m.body_inertia[body])
             inertial = (f'<inertial><origin xyz="{xyz}" rpy="{rpy}"/><mass value='
@@ -411,8 +431,10 @@ def read(source, text: str, options) -> MechanismDescription:
     """
     mj = _mujoco()
     src = source.name
-    m = _compile(mj, source, text)
-    w = _Writer(mj, m, src)
+    m, without = _compile(mj, source, text)
+    w = _Writer(mj, m, src, without.massless_below if without is not None else 0.0)
+    if without is not None:
+        w.warnings.append(without.warning())
     if getattr(m, "nflex", 0):
         w._fail("flex (deformable) elements are not supported")
     locked, mimic = _couplings(w)
