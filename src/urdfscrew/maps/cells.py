@@ -187,21 +187,17 @@ class MapJob:
             qs[j], reason[j], seed = st.q, 0, j
             messages.pop(j, None)
             break
-        if seed is not None:
-            for rng in (range(seed + 1, n), range(seed - 1, -1, -1)):
-                cont = self.continuation()
-                guess, prev = qs[seed].copy(), None
-                for j in rng:
-                    try:
-                        st = cont.solve(vals[j], guess)
-                    except AssemblyError as exc:
-                        reason[j], messages[j] = reason_code(str(exc)), str(exc)
-                        prev = None
-                        continue
-                    qs[j], reason[j] = st.q, 0
-                    messages.pop(j, None)
-                    guess = self._predict(st.q, prev)
-                    prev = st.q
+        if seed is not None:  # outwards from the seed: the sweep's run of samples, each way
+            for idx in (np.arange(seed + 1, n), np.arange(seed - 1, -1, -1)):
+                if not idx.size:
+                    continue
+                run = self.continuation().follow(vals[idx], qs[seed].copy())
+                qs[idx] = run.q
+                reason[idx] = 0
+                for j in idx[run.ok]:
+                    messages.pop(int(j), None)  # a homing that failed there: reached now
+                for i, msg in run.errors.items():
+                    reason[idx[i]], messages[int(idx[i])] = reason_code(msg), msg
         return qs, reason, messages
 
     def run(self, k: int) -> ChunkResult:
