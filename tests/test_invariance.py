@@ -112,6 +112,16 @@ def assert_same_analysis(a1: us.Analysis, a2: us.Analysis) -> None:
     assert facts(a2) == facts(a1)
     for k, v in a1.singularity.indices.items():
         assert same_index(v, a2.singularity.indices[k]), (k, v, a2.singularity.indices[k])
+    t1, t2 = a1.transmission, a2.transmission  # power coefficients (analysis.transmission)
+    assert (t1 is None) == (t2 is None)
+    if t1 is not None:
+        for name in ("input", "output", "constraint"):
+            x, y = getattr(t1, name), getattr(t2, name)
+            assert (x is None) == (y is None), name
+            if x is not None:
+                x, y = sorted(v for v in x if v is not None), sorted(v for v in y if v is not None)
+                assert len(x) == len(y) and all(map(same_index, x, y)), (name, x, y)
+        assert same_index(t1.lti, t2.lti)
 
 
 def assert_same_batch(b1, b2, sort_limbs: bool = False) -> None:
@@ -597,6 +607,13 @@ def test_sliding_revolute_frames_changes_no_order_index_or_reported_screw(model,
             np.testing.assert_allclose(act2.transmission, act1.transmission,
                                        atol=PLACEMENT_TOL)
             np.testing.assert_allclose(act2.canonical, act1.canonical, atol=PLACEMENT_TOL)
+            t1, t2 = a1.transmission, a2.transmission
+            for name in ("input", "output", "constraint"):
+                x, y = getattr(t1, name), getattr(t2, name)
+                assert (x is None) == (y is None), name
+                if x is not None:
+                    np.testing.assert_allclose(np.array(y, dtype=float),
+                                               np.array(x, dtype=float), atol=PLACEMENT_TOL)
         if a1.singularity.motions:
             _same_system(us.ScrewSystem([t.vector for t in a1.singularity.motions]),
                          us.ScrewSystem([t.vector for t in a2.singularity.motions]))

@@ -33,6 +33,7 @@ from .singularities import (
     generic_platform,
     nearby_configurations,
 )
+from .transmission import Transmission, transmission
 
 
 @dataclass(frozen=True)
@@ -55,6 +56,8 @@ class Analysis:
         platform_pose: the platform's pose at the configuration, ``(x, y, z, roll, pitch,
             yaw)`` (length units, URDF roll-pitch-yaw in radians: the convention of
             :func:`urdfscrew.mechanism.poses.pose_se3`); None without a platform.
+        transmission: the transmission and constraint indices of the actuators
+            (:mod:`urdfscrew.analysis.transmission`); None without actuators.
     """
 
     model: str
@@ -68,6 +71,7 @@ class Analysis:
     warnings: tuple[str, ...] = ()
     mounting: object | None = None
     platform_pose: tuple[float, ...] | None = None
+    transmission: Transmission | None = None
 
     @property
     def singular(self) -> bool:
@@ -134,6 +138,8 @@ class Analysis:
             d["jacobian"] = self.actuation.to_dict()
         if self.singularity is not None:
             d["singularity"] = self.singularity.to_dict()
+        if self.transmission is not None:
+            d["transmission"] = self.transmission.to_dict()
         return d
 
 
@@ -233,9 +239,12 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
     if (result.redundancy is not None and sing is not None
             and (sing.inverse or sing.direct or sing.constraint)):
         result = replace(result, redundancy=replace(result.redundancy, at_singularity=True))
+    trans = None if act is None else transmission(mech, state, result, act,
+                                                  sing.generic_constraint_order, tol)
     return Analysis(mech.name, state, acts, result, act, sing, reader=mech.reader,
                     warnings=mech.warnings, mounting=mech.mounting,
-                    platform_pose=tuple(float(v) for v in mech.platform_xyzrpy(state.q)))
+                    platform_pose=tuple(float(v) for v in mech.platform_xyzrpy(state.q)),
+                    transmission=trans)
 
 
 def generic_orders(mech: Mechanism, state: Configuration, tol: float) -> GenericOrders:

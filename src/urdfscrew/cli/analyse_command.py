@@ -119,10 +119,35 @@ def format_analysis(a: Analysis) -> str:
         idx = ", ".join(f"{k} {v:.3g}" for k, v in sorted(s.indices.items()))
         out += wrap(f"singularity: {s.text}", "  ")
         out += wrap(f"indices (0 = singular, unit-free): {idx}", "    ")
+    out += transmission_lines(a)
     if r.marginal:
         out.append("warning: a rank decision lies within a factor 100 of the tolerance"
                    " (marginal); see --json 'tolerance'")
     return "\n".join(out)
+
+
+def transmission_lines(a: Analysis) -> list[str]:
+    """The transmission and constraint indices (power coefficients), when there are actuators."""
+    t = a.transmission
+    if t is None:
+        return []
+
+    def each(values) -> str:
+        return ", ".join(f"{j} {'n/a' if v is None else format(v, '.3g')}"
+                         for j, v in zip(t.actuators, values, strict=True))
+
+    good = "good" if t.good() else "below 0.7"
+    out = wrap(f"transmission (power coefficients, 1 = best, 0 = singular): LTI {t.lti:.3g}"
+               f" ({good}); input {each(t.input)}; output {each(t.output)}", "  ")
+    if t.constraint is None:
+        ci = "not defined (the limb constraints are redundant)"
+    elif not t.constraint:
+        ci = "1 (no limb constraint)"
+    else:
+        ci = f"{t.ci:.3g} (" + ", ".join(f"{lb} {v:.3g}" for lb, v in zip(
+            t.constraint_limbs, t.constraint, strict=True)) + ")"
+    out += wrap(f"constraint index: {ci}", "    ")
+    return out
 
 
 def format_linkage(a: Analysis) -> str:

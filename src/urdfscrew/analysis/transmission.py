@@ -1,0 +1,367 @@
+"""Motion/force transmission and constraint indices (power coefficients) at one configuration.
+
+The indices of the motion/force transmissibility literature, beside (not instead of) the
+singularity indices of :mod:`urdfscrew.analysis.singularities`:
+
+- **input transmission index** of actuator ``i`` (Wang, Wu & Liu, *Mech. Mach. Theory* 45
+  (2010)): ``λ_i = |$_T ∘ $_I| / max``, ``$_I`` the actuated joint's twist, ``$_T`` the
+  limb's transmission wrench. 0 exactly where the wrench does no work on the actuator
+  (an inverse kinematic singularity of that actuator).
+- **output transmission index** ``η_i = |$_T ∘ $_O| / max``, ``$_O`` the platform twist with
+  the other actuators locked (reciprocal to the platform constraints and the other
+  transmission wrenches; where that motion has more than one freedom, under-actuation, the
+  member on which ``$_T`` does the most power, in the normalised frame). 0 exactly at a
+  direct kinematic singularity. **LTI** = the smallest ``λ_i``, ``η_i`` (Wang et al. 2010).
+- **constraint index** of each limb constraint wrench ``$_C`` (Liu, Wu & Wang, *J. Mech.
+  Robot.* 4 (2012) 041001): ``κ = |$_C ∘ $_R| / max``, ``$_R`` the *restricted twist*, the
+  platform twist reciprocal to every transmission wrench and every other constraint wrench.
+  0 exactly at a constraint singularity. Defined, as in that paper, where the limb constraints
+  are not redundant (their orders add up to the generic platform constraint order); else
+  None (a planar mechanism's limbs all apply the same planar constraints).
+
+**Normalisation** (the "maximum power coefficient"). For a wrench of pitch ``h`` whose axis
+passes through its application point ``p`` with unit direction ``f``, and a twist
+``(ω ; v_O)``: ``$_T ∘ $ = f · (v_p + h ω)`` with ``v_p = v_O + ω × p``; its maximum over the
+wrench's direction (its axis turned about ``p``, pitch kept) is ``|v_p + h ω|``, which is
+Wang et al.'s ``sqrt((h_T + h_O)² + d_max²)`` with ``d_max`` the distance from ``p`` to the
+twist axis. For a couple ``m``: ``m · ω``, maximum ``|ω|``. Each index is a cosine, in
+[0, 1], unit-free, and frame-invariant (only geometry enters). Where the maximum is 0 (the
+twist leaves ``p`` still) so is the power: the index is 0.
+
+**Transmission wrench** (``$_T``). Defined up to the limb's constraints; the literature's
+choice is the force the limb passes to the platform. Here: the force through ``p`` (the centre
+of the limb's joint on the platform) whose direction is in ``W`` (reciprocal to the limb's
+joints with the actuator locked) and orthogonal to the forces through ``p`` the limb's
+constraints hold (a 3-RPS leg: along the leg; a five-bar distal link: along it; a proximal
+link driving the platform joint directly: perpendicular to it); where no force through ``p``
+transmits (a spherical wrist), the couple chosen the same way; else the elimination screw of
+:mod:`urdfscrew.analysis.actuation`. The input index uses the point of that axis nearest the
+centre of the first joint after the actuator (toward the platform).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..mechanism.mechanism import Configuration, Mechanism
+from ..screws.screw import Screw, couple, line, swap_halves
+from ..screws.systems import ScrewSystem
+from ..screws.wording import screw_to_dict
+from .actuation import Actuation
+from .mobility import MobilityResult
+
+#: The share of the maximum below which a direction is dropped from a span (unit-free).
+SPAN_TOL = 1e-9
+
+#: The field's usual threshold of good transmission (LTI ≥ 0.7: pressure angle ≤ 45.6°).
+GOOD_TRANSMISSION = 0.7
+
+
+@dataclass(frozen=True)
+class Transmission:
+    """Transmission and constraint indices at one configuration (module docstring).
+
+    Attributes:
+        actuators: the actuated joints; limbs: the limb of each.
+        input: per actuator, ``λ_i`` in [0, 1].
+        output: per actuator, ``η_i`` in [0, 1], or None where locking the others leaves no
+            platform motion (redundant actuation: the index is not defined).
+        lti: the local transmission index, the smallest of ``input`` and ``output``.
+        constraint: per limb constraint wrench, ``κ`` in [0, 1], or None when the limb
+            constraints are redundant (not defined); ``ci`` their smallest (None likewise).
+        constraint_limbs: the limb of each ``constraint`` entry.
+        wrenches: the transmission wrench of each actuator (world frame; None where the limb
+            has lost the actuator's motion).
+        output_twists: per actuator, ``$_O`` (world frame, unit ω or unit v), or None.
+        length: the characteristic length (for the JSON form of the screws).
+    """
+
+    actuators: tuple[str, ...]
+    limbs: tuple[str, ...]
+    input: tuple[float, ...]
+    output: tuple[float | None, ...]
+    lti: float
+    constraint: tuple[float, ...] | None
+    constraint_limbs: tuple[str, ...]
+    ci: float | None
+    wrenches: tuple[Screw | None, ...]
+    output_twists: tuple[Screw | None, ...]
+    length: float = 1.0
+
+    def good(self, threshold: float = GOOD_TRANSMISSION) -> bool:
+        """Whether the LTI reaches ``threshold`` (good transmission)."""
+        return self.lti >= threshold
+
+    def to_dict(self) -> dict:
+        """JSON-ready form (the "transmission" key of ``analyse --json``)."""
+        L = self.length
+        return {"actuators": list(self.actuators), "limbs": list(self.limbs),
+                "input": list(self.input), "output": list(self.output), "lti": self.lti,
+                "constraint": None if self.constraint is None else list(self.constraint),
+                "constraint_limbs": list(self.constraint_limbs), "ci": self.ci,
+                "wrenches": [None if w is None else screw_to_dict(w, "wrench", L)
+                             for w in self.wrenches],
+                "output_twists": [None if t is None else screw_to_dict(t, "twist", L)
+                                  for t in self.output_twists]}
+
+
+def power_coefficient(wrench: np.ndarray, twist: np.ndarray, point: np.ndarray | None,
+                      length: float) -> float:
+    """``|w ∘ t| / max``: the normalised power of a wrench on a twist (module docstring).
+
+    Args:
+        wrench: shape (6,), ``(f ; m_O)`` (world frame).
+        twist: shape (6,), ``(ω ; v_O)`` (world frame).
+        point: shape (3,), the application point on the wrench's axis (None for a couple).
+        length: the characteristic length (what "0" means for a velocity at ``point``).
+
+    Returns:
+        A value in [0, 1]; 0 where the maximum vanishes.
+    """
+    f, m = wrench[:3], wrench[3:]
+    w, v = twist[:3], twist[3:]
+    power = abs(float(f @ v + m @ w))
+    nf = float(np.linalg.norm(f))
+    if nf <= 1e-12 * float(np.linalg.norm(m)) / length or point is None:
+        top = float(np.linalg.norm(m)) * float(np.linalg.norm(w))
+        scale = float(np.linalg.norm(m)) * (float(np.linalg.norm(w))
+                                            + float(np.linalg.norm(v)) / length)
+    else:
+        h = float(f @ m) / nf ** 2
+        vp = v + np.cross(w, point) + h * w
+        top = nf * float(np.linalg.norm(vp))
+        scale = nf * (float(np.linalg.norm(vp)) + float(np.linalg.norm(w)) * length)
+    if top <= 1e-12 * scale or top == 0.0:
+        return 0.0
+    return min(1.0, power / top)
+
+
+def _span(rows: np.ndarray) -> np.ndarray:
+    """Orthonormal rows spanning ``rows`` (directions below ``SPAN_TOL`` × the largest dropped)."""
+    if rows.shape[0] == 0:
+        return np.zeros((0, rows.shape[1]))
+    _, sv, vt = np.linalg.svd(rows, full_matrices=False)
+    if sv.size == 0 or sv[0] <= 0.0:
+        return np.zeros((0, rows.shape[1]))
+    return vt[: int(np.sum(sv > SPAN_TOL * max(1.0, sv[0])))]
+
+
+def _velocities(system: ScrewSystem, point: np.ndarray, length: float) -> tuple[np.ndarray,
+                                                                                  np.ndarray]:
+    """Shape (k, 3) each: ``v_p / L`` and ``ω`` of a system's basis (normalised frame rows)."""
+    scale = system.scale
+    rows = system.normalised_basis
+    c = np.asarray(scale.centre)
+    w = rows[:, :3]
+    vp = rows[:, 3:] + np.cross(w, point - c) / length
+    return vp, w
+
+
+def _orthogonal_in(full: np.ndarray, locked: np.ndarray) -> np.ndarray | None:
+    """The unit vector of span(full) orthogonal to span(locked), or None (none stands out)."""
+    q = _span(locked)
+    b = _span(full)
+    resid = b - (b @ q.T) @ q if q.size else b
+    if resid.shape[0] == 0:
+        return None
+    _, sv, vt = np.linalg.svd(resid, full_matrices=False)
+    if sv[0] <= 1e-6:
+        return None
+    d = vt[0]
+    return d if d[int(np.argmax(np.abs(d)))] > 0 else -d
+
+
+def transmission_wrench(full: ScrewSystem, locked: ScrewSystem, point: np.ndarray,
+                        length: float) -> Screw | None:
+    """The limb's transmission wrench through ``point`` (module docstring), or None.
+
+    Args:
+        full: the limb's motion system; locked: with the actuator locked.
+        point: shape (3,), the application point (world frame, length units).
+        length: the characteristic length.
+
+    Returns:
+        The unit force through ``point`` (or the unit couple) in ``W = locked⊥`` orthogonal to
+        those in ``C = full⊥``; None when neither exists.
+    """
+    vf, wf = _velocities(full, point, length)
+    vl, wl = _velocities(locked, point, length)
+    # A force f through p is reciprocal to a twist iff f · v_p = 0: the forces through p in
+    # W are span(v_p of locked)⊥, those in C span(v_p of full)⊥; the wanted one lies in
+    # span(v_p of full) and is orthogonal to span(v_p of locked).
+    f = _orthogonal_in(vf, vl)
+    if f is not None:
+        return line(f, point)
+    m = _orthogonal_in(wf, wl)
+    return None if m is None else couple(m)
+
+
+def _platform_distances(mech: Mechanism, edges: Sequence[int]) -> dict[int, int]:
+    """Per limb edge, the number of joints between it and the platform (0: on the platform)."""
+    g = mech.graph
+    dist = {g.platform: 0}
+    frontier = [g.platform]
+    while frontier:
+        nxt = []
+        for b in frontier:
+            for i in edges:
+                e = g.edges[i]
+                for u, v in ((e.parent, e.child), (e.child, e.parent)):
+                    if u == b and v not in dist and v != g.base:
+                        dist[v] = dist[b] + 1
+                        nxt.append(v)
+        frontier = nxt
+    far = len(edges) + 1
+    return {i: min(dist.get(g.edges[i].parent, far), dist.get(g.edges[i].child, far))
+            for i in edges}
+
+
+def application_points(mech: Mechanism, state: Configuration, edges: Sequence[int],
+                       actuator: int | None) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """The output and input reference points of a limb's transmission wrench (world frame).
+
+    ``actuator`` is the edge index of the actuated joint (None: only the output point).
+
+    The output point is the centre of the limb's joint nearest the platform (the first with a
+    centre, counting from the platform); the input point the centre of the joint nearest the
+    actuator on its platform side. None where the limb has no such centre.
+    """
+    centres = mech.joint_centres(state)
+    dist = _platform_distances(mech, edges)
+    located = sorted((dist[i], i) for i in edges if centres[i] is not None and i != actuator)
+    out = located[0][1] if located else None
+    after = [(d, i) for d, i in located if actuator in dist and d < dist[actuator]]
+    inp = max(after)[1] if after else out
+    return (None if out is None else np.asarray(centres[out], dtype=float),
+            None if inp is None else np.asarray(centres[inp], dtype=float))
+
+
+def _best_twist(rows: np.ndarray, wrench_n: np.ndarray) -> np.ndarray | None:
+    """The unit twist (normalised frame) reciprocal to ``rows`` with the most power of ``wrench_n``.
+
+    ``rows`` and ``wrench_n`` are normalised-frame wrenches. None when ``rows`` leave no twist.
+    """
+    if rows.shape[0]:
+        _, sv, vt = np.linalg.svd(rows, full_matrices=True)
+        rank = int(np.sum(sv > SPAN_TOL * max(1.0, float(sv[0])) * 1e3))
+        null = vt[rank:]
+    else:
+        null = np.eye(6)
+    if null.shape[0] == 0:
+        return None
+    n = null.T @ (null @ wrench_n)
+    nn = float(np.linalg.norm(n))
+    if nn <= 1e-14:
+        n = null[0]
+        nn = float(np.linalg.norm(n))
+    return swap_halves(n / nn)
+
+
+def _world_twist(scale, row_n: np.ndarray) -> np.ndarray:
+    return scale.denormalise(row_n[None])[0]
+
+
+def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult,
+                 act: Actuation, generic_constraint_order: int | None,
+                 tol: float) -> Transmission:
+    """The transmission and constraint indices of ``act``'s actuators (module docstring).
+
+    Args:
+        mech: the mechanism; state: an assembled configuration.
+        mobility: its platform mobility (limb systems, platform constraint).
+        act: the actuation (elimination screws, limbs of the actuators).
+        generic_constraint_order: the platform constraint order away from constraint
+            singularities (decides whether the limb constraints are redundant); None: this
+            configuration's.
+        tol: rank tolerance of the limb systems.
+    """
+    scale = mech.scale(state)
+    L = mech.length
+    limb_no = {lb.name: k for k, lb in enumerate(mech.limbs)}
+    wrenches, inputs, points = [], [], []
+    for a, limb_name, sa, se in zip(act.actuators, act.limbs, act.actuation_screws,
+                                    act.elimination_screws, strict=True):
+        lb = mech.limbs[limb_no[limb_name]]
+        ia = next(i for i in lb.edges if mech.graph.edges[i].name == a)
+        p_out, p_in = application_points(mech, state, lb.edges, ia)
+        wrench = None
+        if se is not None:
+            full = mobility.limbs[limb_no[limb_name]].motion.rescaled(scale)
+            locked = mech.limb_motion(state, lb, tol, locked=[a]).rescaled(scale)
+            if p_out is not None:
+                wrench = transmission_wrench(full, locked, p_out, L)
+            if wrench is None:
+                wrench = se.normalized()
+        wrenches.append(wrench)
+        points.append(None if wrench is None else wrench.point_nearest(p_out)
+                      if p_out is not None else wrench.point_nearest(scale.centre))
+        if wrench is None:
+            inputs.append(0.0)
+        else:
+            p = wrench.point_nearest(p_in if p_in is not None else scale.centre)
+            inputs.append(power_coefficient(wrench.vector, sa.vector, p, L))
+    c_rows = mobility.platform_constraint.rescaled(scale).normalised_basis
+    w_rows = [np.zeros(6) if w is None else scale.normalise(w.vector[None])[0]
+              for w in wrenches]
+    outputs, twists = [], []
+    for i, w in enumerate(wrenches):
+        if w is None:
+            outputs.append(0.0)
+            twists.append(None)
+            continue
+        others = [w_rows[j] for j in range(len(wrenches)) if j != i]
+        rows = np.vstack([c_rows, *others]) if others else c_rows
+        rows = rows[np.linalg.norm(rows, axis=1) > 0] if rows.size else rows.reshape(0, 6)
+        t = _best_twist(rows, w_rows[i] / np.linalg.norm(w_rows[i]))
+        if t is None:
+            outputs.append(None)
+            twists.append(None)
+            continue
+        tw = _world_twist(scale, t)
+        twists.append(Screw.from_vector(tw).normalized())
+        outputs.append(power_coefficient(w.vector, tw, points[i], L))
+    constraint, c_limbs = _constraint_indices(mech, state, mobility, w_rows,
+                                              generic_constraint_order, scale)
+    defined = [*inputs, *(o for o in outputs if o is not None)]
+    return Transmission(tuple(act.actuators), tuple(act.limbs), tuple(inputs), tuple(outputs),
+                        float(min(defined)) if defined else 1.0,
+                        None if constraint is None else tuple(constraint), tuple(c_limbs),
+                        None if not constraint else float(min(constraint)),
+                        tuple(wrenches), tuple(twists), L)
+
+
+def _constraint_indices(mech: Mechanism, state: Configuration, mobility: MobilityResult,
+                        w_rows: list[np.ndarray], generic_order: int | None, scale
+                        ) -> tuple[list[float] | None, list[str]]:
+    """Per limb constraint wrench, ``κ`` (module docstring), or None when not defined."""
+    limbs = mobility.limbs
+    orders = [lb.constraint.order for lb in limbs]
+    generic = mobility.constraint_order if generic_order is None else generic_order
+    if sum(orders) != generic:
+        return None, []
+    L = mech.length
+    bases, names, pts = [], [], []
+    for k, lb in enumerate(limbs):
+        limb = mech.limbs[k]
+        p_out, _ = application_points(mech, state, limb.edges, None)
+        for c in lb.constraint.interpretable_basis():
+            bases.append(c.vector)
+            names.append(lb.name)
+            pts.append(None if p_out is None else c.point_nearest(p_out))
+    if not bases:
+        return [], []
+    rows_n = scale.normalise(np.array(bases))
+    out = []
+    for j, c in enumerate(bases):
+        others = [rows_n[i] for i in range(len(bases)) if i != j]
+        rows = np.vstack([*others, *w_rows]) if others or w_rows else np.zeros((0, 6))
+        rows = rows[np.linalg.norm(rows, axis=1) > 0]
+        t = _best_twist(rows, rows_n[j] / np.linalg.norm(rows_n[j]))
+        if t is None:
+            out.append(0.0)
+            continue
+        out.append(power_coefficient(c, _world_twist(scale, t), pts[j], L))
+    return out, names

@@ -1,0 +1,193 @@
+"""Transmission and constraint indices (urdfscrew.analysis.transmission) against hand values.
+
+Every expected value is derived here from the models' geometry (their READMEs): the index of a
+force through ``p`` on a twist is ``|f · v_p| / |v_p|``, the cosine of the angle between the
+force and the velocity of its application point (Wang, Wu & Liu 2010, pitch 0).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import urdfscrew as us
+from parallel_geometry import assemble_rps, rpr_concurrent_phi, rps_example10_pose
+from urdfscrew.analysis.transmission import power_coefficient
+
+
+def unit(v) -> np.ndarray:
+    v = np.asarray(v, dtype=float)
+    return v / np.linalg.norm(v)
+
+
+def cross2(a, b) -> float:
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
+def analysed(model: str, args: dict | None = None, **where) -> us.Analysis:
+    mech = us.load(model, args or {})
+    state = mech.assemble(**where) if where else None
+    return us.analyse(mech, state, finite=False)
+
+
+# ---------------------------------------------------------------------------------------------
+# The power coefficient itself
+# ---------------------------------------------------------------------------------------------
+def test_power_coefficient_of_a_force_on_a_rotation_is_the_cosine_at_its_point():
+    # Rotation about z through the origin; a force through p = (1, 0, 0) at 30° to y:
+    # v_p = z × p = (0, 1, 0), so the index is cos 30°.
+    twist = np.array([0, 0, 1, 0, 0, 0.0])
+    p = np.array([1.0, 0, 0])
+    f = np.array([math.sin(math.pi / 6), math.cos(math.pi / 6), 0])
+    wrench = np.concatenate([f, np.cross(p, f)])
+    assert power_coefficient(wrench, twist, p, 1.0) == pytest.approx(math.cos(math.pi / 6))
+    # the twist leaves p still: no power and no maximum, index 0
+    still = np.concatenate([[0, 0, 1.0], -np.cross([0, 0, 1.0], p)])
+    assert power_coefficient(wrench, still, p, 1.0) == 0.0
+    # a couple on a rotation: cosine of the angle between the couple and the axis
+    assert power_coefficient(np.array([0, 0, 0, 0, 0.6, 0.8]), twist, None, 1.0) == (
+        pytest.approx(0.8))
+
+
+# ---------------------------------------------------------------------------------------------
+# Planar five-bar (models/fivebar/README.md): A1 = (-0.1, 0), A2 = (0.1, 0), P = (0.03, 0.3),
+# B1, B2 as given there; platform = distal link 1 (B1 P).
+# ---------------------------------------------------------------------------------------------
+A1, A2, P = np.array([-0.1, 0.0]), np.array([0.1, 0.0]), np.array([0.03, 0.3])
+B1, B2 = np.array([-0.1888631709, 0.1791740407]), np.array([0.2309021840, 0.1512105096])
+
+
+def test_fivebar_indices_are_sines_of_angles_between_links():
+    t = analysed("fivebar").transmission
+    assert t.actuators == ("R1_base", "R2_base")
+    # Limb 1 drives the platform joint B1 directly: its transmission force is the one through
+    # B1 perpendicular to the proximal link (the force along it is a constraint), and B1 moves
+    # perpendicular to A1B1 under R1_base: λ1 = 1. With R2_base locked, B2 is fixed and the
+    # platform turns about Q = (line A1B1) ∩ (line B2P); B1 moves ⊥ QB1 = ⊥ A1B1: η1 = 1.
+    # Limb 2 transmits the force along distal 2 (B2P): λ2 = |sin(A2B2, B2P)|; with R1_base
+    # locked the platform turns about B1, P moves ⊥ B1P: η2 = |sin(B1P, B2P)|.
+    sin_in2 = abs(cross2(unit(B2 - A2), unit(P - B2)))
+    sin_out2 = abs(cross2(unit(P - B1), unit(P - B2)))
+    assert t.input == pytest.approx((1.0, sin_in2), abs=1e-7)
+    assert t.output == pytest.approx((1.0, sin_out2), abs=1e-7)
+    assert t.lti == pytest.approx(min(sin_in2, sin_out2), abs=1e-7)
+    assert t.constraint is None  # planar: the limb constraints are redundant
+    f2 = t.wrenches[1]
+    assert abs(cross2(f2.direction[:2], unit(P - B2))) < 1e-9
+
+
+def test_fivebar_zeros_at_its_documented_dks_and_iks():
+    # README: DKS with the distal links aligned (B1, P, B2 collinear): η2 = sin 0 = 0.
+    dks = analysed("fivebar", pose=[0.0525182126, 0.1140969502, 0, 0, 0, -0.7677662212])
+    assert dks.singularity.direct
+    assert dks.transmission.output[1] < 1e-6 and dks.transmission.lti < 1e-6
+    # README: IKS with limb 2 stretched (A2, B2, P collinear): λ2 = 0.
+    iks = analysed("fivebar", actuators=[0, 1.1470445181])
+    assert iks.singularity.inverse
+    assert iks.transmission.input[1] < 1e-6 and iks.transmission.lti < 1e-6
+
+
+# ---------------------------------------------------------------------------------------------
+# Planar 3-RPR (models/3rpr/README.md): th_i = 2π(i−1)/3, B_i = rb u(th_i),
+# A_i = (x, y) + rp u(th_i + φ); defaults rb 0.4, rp 0.15, x 0.02, y 0.01, φ 0.3.
+# ---------------------------------------------------------------------------------------------
+def rpr_points(x=0.02, y=0.01, phi=0.3, rb=0.4, rp=0.15):
+    th = [2 * math.pi * i / 3 for i in range(3)]
+    b = [rb * np.array([math.cos(t), math.sin(t)]) for t in th]
+    a = [np.array([x, y]) + rp * np.array([math.cos(t + phi), math.sin(t + phi)]) for t in th]
+    return b, a
+
+
+def meet(p1, d1, p2, d2) -> np.ndarray:
+    """The intersection of the lines p1 + s d1 and p2 + u d2 (plane)."""
+    s = np.linalg.solve(np.column_stack([d1, -d2]), p2 - p1)[0]
+    return p1 + s * d1
+
+
+def output_indices(points, dirs) -> list[float]:
+    """η_i for forces along lines (points[i], dirs[i]): the platform turns about the meeting
+    point Q of the two other lines, so A_i moves ⊥ (A_i − Q)."""
+    out = []
+    for i in range(3):
+        j, k = [m for m in range(3) if m != i]
+        q = meet(points[j], dirs[j], points[k], dirs[k])
+        v = np.array([-(points[i] - q)[1], (points[i] - q)[0]])
+        out.append(abs(float(unit(dirs[i]) @ unit(v))))
+    return out
+
+
+def test_3rpr_with_p_actuated_transmits_along_the_legs():
+    b, a = rpr_points()
+    legs = [ai - bi for ai, bi in zip(a, b, strict=True)]
+    t = analysed("3rpr", {"actuation": "P"}).transmission
+    assert t.input == pytest.approx((1.0, 1.0, 1.0), abs=1e-9)  # force ∥ slider
+    assert t.output == pytest.approx(tuple(output_indices(a, legs)), abs=1e-7)
+
+
+def test_3rpr_with_r_actuated_transmits_across_the_legs():
+    # R actuated: the force through A_i perpendicular to the leg (the P joint passes no
+    # force across... along the leg, which is free); A_i moves ⊥ leg under R_i: λ_i = 1.
+    b, a = rpr_points()
+    across = [np.array([-(ai - bi)[1], (ai - bi)[0]]) for ai, bi in zip(a, b, strict=True)]
+    t = analysed("3rpr").transmission
+    assert t.input == pytest.approx((1.0, 1.0, 1.0), abs=1e-9)
+    assert t.output == pytest.approx(tuple(output_indices(a, across)), abs=1e-7)
+
+
+def test_3rpr_zero_output_indices_at_the_seed_example_8_dks():
+    # x = y = 0, cos φ = rp/rb: the three transmission forces meet at the centre.
+    a = analysed("3rpr", pose=(0, 0, 0, 0, 0, rpr_concurrent_phi()))
+    assert a.singularity.direct
+    assert max(a.transmission.output) < 1e-6
+
+
+# ---------------------------------------------------------------------------------------------
+# 3-RPS (models/3rps/README.md): rb 0.3, rp 0.15, h 0.35, drawn at the symmetric home pose
+# ---------------------------------------------------------------------------------------------
+def test_3rps_home_pose_by_hand():
+    # Legs 2 and 3 locked: the S centres A_2, A_3 keep their height and the constraint forces
+    # (through A_i along t_i) hold: ω_z = 0, v_x = v_y = 0 and v_z + rp (ω × u_j)_z = 0 for
+    # j = 2, 3 give ω = (0, 1, 0), v_centre = (0, 0, −rp/2), so v(A_1) = (0, 0, −3 rp / 2):
+    # vertical. η_1 = the vertical component of the leg's unit vector, h / √((rb − rp)² + h²).
+    # λ = 1: the force is along the slider. Removing limb 1's constraint force (along t_1 = y)
+    # frees the twist ω = (2 (rb − rp)/h, 0, 1), v_centre = (0, 2 rp, 0), under which
+    # v(A_1) = (0, 3 rp, 0) ∥ t_1: κ_1 = 1 (and likewise for limbs 2, 3 by symmetry).
+    rb, rp, h = 0.3, 0.15, 0.35
+    t = analysed("3rps").transmission
+    eta = h / math.hypot(rb - rp, h)
+    assert t.input == pytest.approx((1.0,) * 3, abs=1e-9)
+    assert t.output == pytest.approx((eta,) * 3, abs=1e-9)
+    assert t.constraint == pytest.approx((1.0,) * 3, abs=1e-9)
+    assert t.constraint_limbs == ("limb 1", "limb 2", "limb 3")
+
+
+def test_3rps_constraint_index_zero_at_the_seed_example_10_cs():
+    mech = us.load("3rps")
+    R, c, _ = rps_example10_pose()
+    a = us.analyse(mech, assemble_rps(mech, R, c)[0], finite=False)
+    assert a.singularity.constraint
+    assert a.transmission.ci < 1e-6
+
+
+# ---------------------------------------------------------------------------------------------
+# 3-PRS (models/3prs/README.md): vertical sliders, legs from R_i = rb u_i to A_i = rp u_i + h z
+# ---------------------------------------------------------------------------------------------
+def test_3prs_home_pose_and_documented_singularities():
+    # Leg unit vector ((rp − rb) u_i + h z)/l = (−0.6, 0.8) in its plane (rb 0.3, rp 0.15, h 0.2,
+    # l = 0.25): λ = cos(slider, leg) = 0.8; η = its vertical component (the 3-RPS argument,
+    # the same constraint and transmission lines), 0.8.
+    t = analysed("3prs").transmission
+    assert t.input == pytest.approx((0.8,) * 3, abs=1e-9)
+    assert t.output == pytest.approx((0.8,) * 3, abs=1e-9)
+    dks = analysed("3prs", pose=[-0.0157894737, 0, 0.1539661693, 0, 0.6608452958, 0])
+    assert dks.singularity.direct and dks.transmission.lti < 1e-6
+    iks = analysed("3prs", actuators=[0.3870828693, 0, 0])
+    assert iks.singularity.inverse and iks.transmission.input[0] < 1e-6
+
+
+def test_json_holds_the_indices():
+    d = analysed("fivebar").to_dict()["transmission"]
+    assert set(d) >= {"input", "output", "lti", "constraint", "ci", "wrenches"}
+    assert d["lti"] == pytest.approx(min(d["input"] + d["output"]))
