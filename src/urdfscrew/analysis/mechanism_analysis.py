@@ -14,7 +14,6 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..batch.plan import BatchPlan
 from ..closure.equations import check_closed
 from ..closure.freedoms import mechanism_freedoms
 from ..errors import AnalysisError
@@ -29,6 +28,7 @@ from .redundancy import idle_and_redundancy
 from .singularities import (
     GenericOrders,
     Singularity,
+    batch_plan,
     classify,
     generic_platform,
     nearby_configurations,
@@ -198,6 +198,8 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
         state = mech.assemble()
     else:
         check_closed(mech, mech.check_q(state.q))
+    # A file closed at its precision (closure.mounting.FilePrecision) decides above its rounding.
+    tol = max(tol, mech.rank_floor)
     acts = mech.resolve_actuators(actuators)
     if mech.platform is None:
         fm = finite_motion(mech, state, tol) if finite else None
@@ -222,9 +224,9 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
     result = _with_idle(result)
     kinds, redundancy = idle_and_redundancy(mech, state, result.idle or 0, result.dof, acts, tol)
     result = replace(result, idle_kinds=kinds, redundancy=redundancy)
-    act = sing = None
+    act = sing = here = None
     if generic_constraint_order is None and (acts or singularities):
-        generic = generic_orders(mech, state, tol)
+        generic, here = generic_orders_here(mech, state, tol, theta)
         generic_constraint_order = generic.generic_constraint_order
         generic_limb_orders = generic.generic_limb_orders
     if acts:
@@ -232,10 +234,10 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
         locked = locked_motion(mech, state, acts, result, act, tol)
         result = replace(result, actuated=acts, locked_dof=locked.order, locked_motion=locked)
         sing = classify(mech, state, result, act, tol, generic_constraint_order,
-                        generic_limb_orders=generic_limb_orders)
+                        generic_limb_orders=generic_limb_orders, limb_here=here)
     elif singularities:
         sing = classify(mech, state, result, None, tol, generic_constraint_order,
-                        generic_limb_orders=generic_limb_orders)
+                        generic_limb_orders=generic_limb_orders, limb_here=here)
     if (result.redundancy is not None and sing is not None
             and (sing.inverse or sing.direct or sing.constraint)):
         result = replace(result, redundancy=replace(result.redundancy, at_singularity=True))
@@ -257,18 +259,49 @@ def generic_orders(mech: Mechanism, state: Configuration, tol: float) -> Generic
     configuration) instead of one screw system at a time. The generic motion is not kept: the
     classification finds it again where it needs it (at a constraint singularity).
     """
-    nearby = nearby_configurations(mech, state, tol)
+    return _generic_orders(mech, state, tol, None, False)[0]
+
+
+def generic_orders_here(mech: Mechanism, state: Configuration, tol: float,
+                        freedoms: np.ndarray | None = None
+                        ) -> tuple[GenericOrders, tuple[np.ndarray, np.ndarray] | None]:
+    """:func:`generic_orders`, and the limb decisions at ``state`` in the same batch.
+
+    ``state`` joins the nearby configurations in one pass of the engine
+    (:meth:`~urdfscrew.batch.plan.BatchPlan.limb_decisions`): its limb motion orders and
+    indices at the generic limb orders are those
+    :func:`~urdfscrew.analysis.singularities.classify` would decide in a pass of its own.
+
+    Args:
+        mech, state, tol: as :func:`generic_orders`.
+        freedoms: the first-order freedoms Θ at ``state`` and ``tol``, when known.
+
+    Returns:
+        (the generic orders, (limb orders (limbs,), limb indices (limbs,)) at ``state``, or
+        None where no nearby configuration assembled).
+    """
+    return _generic_orders(mech, state, tol, freedoms, True)
+
+
+def _generic_orders(mech: Mechanism, state: Configuration, tol: float,
+                    freedoms: np.ndarray | None, here: bool):
+    nearby = nearby_configurations(mech, state, tol, freedoms=freedoms)
     if not nearby:
-        return generic_platform(mech, state, tol)
-    b = BatchPlan(mech, ()).analyse(np.array([st.q for st in nearby]), tol)
+        return generic_platform(mech, state, tol), None
+    qs = np.array([st.q for st in ([state] if here else []) + nearby])
+    b = batch_plan(mech).limb_decisions(qs, tol)
+    first = 1 if here else 0
 
     def mode(values):
         return max(set(values), key=lambda v: (values.count(v), v))
 
-    limb_orders = 6 - np.asarray(b.limb_constraint_orders, dtype=int)
-    return GenericOrders(mode([int(o) for o in b.constraint_order]), None,
-                         tuple(mode([int(o) for o in limb_orders[:, k]])
-                               for k in range(limb_orders.shape[1])))
+    limb_orders = np.asarray(b.limb_orders, dtype=int)
+    generic = GenericOrders(mode([int(o) for o in b.constraint_order[first:]]), None,
+                            tuple(mode([int(o) for o in limb_orders[first:, k]])
+                                  for k in range(limb_orders.shape[1])))
+    if not here:
+        return generic, None
+    return generic, (limb_orders[0], b.indices(generic.generic_limb_orders)[0])
 
 
 def locked_motion(mech: Mechanism, state: Configuration, acts: Sequence[str],

@@ -60,6 +60,7 @@ from ..closure.equations import closure_equations
 from ..closure.freedoms import coordinate_scales, mechanism_freedoms
 from ..errors import AssemblyError
 from ..mechanism.mechanism import Configuration, Mechanism
+from ..mechanism.memo import by_mechanism
 from ..screws import rank_decisions as rd
 from ..screws.motion_quotients import (
     limit_subsystem,
@@ -127,6 +128,18 @@ class Singularity:
                 else self.generic_motion.name("twist")}
 
 
+def batch_plan(mech: Mechanism, actuators: Sequence[str] | None = ()) -> BatchPlan:
+    """The mechanism's :class:`~urdfscrew.batch.plan.BatchPlan` for ``actuators``, made once.
+
+    The plan is the mechanism's fixed structure (rows of every joint, limbs, actuators,
+    kinematic tables): it depends on nothing else, so it is kept on the mechanism
+    (:func:`urdfscrew.mechanism.memo.by_mechanism`) and made again only when the mechanism
+    changes. ``actuators`` None: the model's; ``()``: none.
+    """
+    acts = mech.resolve_actuators(actuators)
+    return by_mechanism(mech, "batch plan", acts, lambda: BatchPlan(mech, acts))
+
+
 def constraint_stack(limb_constraints: list[ScrewSystem]) -> np.ndarray:
     """Shape (Σk, 6): the limb constraint bases stacked, in their (shared) normalised frame."""
     rows = [c.normalised_basis for c in limb_constraints]
@@ -143,14 +156,17 @@ def ratio_index(rows: np.ndarray, k: int) -> float:
 
 
 def nearby_configurations(mech: Mechanism, state: Configuration, tol: float, samples: int = 4,
-                          step: float = 1e-2, seed: int = 0) -> list[Configuration]:
+                          step: float = 1e-2, seed: int = 0,
+                          freedoms: np.ndarray | None = None) -> list[Configuration]:
     """Assembled configurations a small random step away along the first-order freedoms.
 
     Each step is a fixed random joint-space vector (seeded) projected on the freedoms: the
     projector does not depend on the (arbitrary) basis of the freedoms, so the samples, and
-    what is derived from them, move with the mechanism under rigid motions.
+    what is derived from them, move with the mechanism under rigid motions. ``freedoms``: the
+    Θ of :func:`~urdfscrew.closure.freedoms.mechanism_freedoms` at ``state`` and ``tol``, when
+    the caller has it (default: computed here).
     """
-    theta, _ = mechanism_freedoms(mech, state.q, tol)
+    theta = mechanism_freedoms(mech, state.q, tol)[0] if freedoms is None else freedoms
     if theta.shape[0] == 0:
         return []
     red, w = mech.rate_reduction(), coordinate_scales(mech)
@@ -184,7 +200,10 @@ def _scaled_newton(mech: Mechanism, q: np.ndarray, red: np.ndarray, w: np.ndarra
         if eq.residual.size == 0 or float(np.abs(eq.residual).max()) < 1e-13 * mech.length:
             break
         jac = eq.jacobian @ red * w[None, :] / mech.length
-        dx = np.linalg.lstsq(jac, -eq.residual / mech.length, rcond=1e-12)[0]
+        # rcond: a file closed at its precision has directions of its rounding's size (below
+        # its rank floor, closure.mounting) that Newton must not follow.
+        dx = np.linalg.lstsq(jac, -eq.residual / mech.length,
+                             rcond=max(1e-12, mech.rank_floor))[0]
         q = mech.apply_mimic(pin.integrate(mech.model, q, red @ (w * dx)))
     return q
 
@@ -329,8 +348,14 @@ TIGHT_CLOSURE = 1e-14
 def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
              act: Actuation | None, tol: float, generic_constraint_order: int | None = None,
              generic_motion: ScrewSystem | None = None,
-             generic_limb_orders: Sequence[int] | None = None) -> Singularity:
-    """Classify the configuration (module docstring)."""
+             generic_limb_orders: Sequence[int] | None = None,
+             limb_here: tuple[np.ndarray, np.ndarray] | None = None) -> Singularity:
+    """Classify the configuration (module docstring).
+
+    ``limb_here``: the limb motion orders and indices at ``state`` (each shape (limbs,), at
+    ``generic_limb_orders``) when the caller decided them with the generic orders
+    (:meth:`urdfscrew.batch.plan.BatchPlan.limb_decisions`); default: decided here.
+    """
     generic = GenericOrders(generic_constraint_order, generic_motion,
                             None if generic_limb_orders is None else tuple(generic_limb_orders))
     if generic_constraint_order is None:
@@ -361,9 +386,11 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
     losing = []
     limb_indices: tuple[float, ...] = ()
     if limb_generic is not None:
-        orders, limb_idx = BatchPlan(mech, ()).limb_motions(state.q[None], limb_generic, tol)
-        limb_indices = tuple(float(x) for x in limb_idx[0])
-        for lb, g, order in zip(mobility.limbs, limb_generic, orders[0], strict=True):
+        if limb_here is None:
+            orders, limb_idx = batch_plan(mech).limb_motions(state.q[None], limb_generic, tol)
+            limb_here = (orders[0], limb_idx[0])
+        limb_indices = tuple(float(x) for x in limb_here[1])
+        for lb, g, order in zip(mobility.limbs, limb_generic, limb_here[0], strict=True):
             if order < g:
                 losing.append(f"{lb.name} loses {g - order} motion(s) (its motion"
                               f" order drops from {g} to {order})")

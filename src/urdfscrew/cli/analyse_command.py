@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 from typing import TYPE_CHECKING
 
 from ..screws.wording import counted
-from .common import add_configuration_options, bullets, configure, wrap
+from .common import WARNINGS, add_configuration_options, bullets, configure, wrap
+from .json_output import print_json
 
 if TYPE_CHECKING:
     from ..analysis.mechanism_analysis import Analysis
@@ -18,6 +18,12 @@ def mounting_lines(a: Analysis) -> list[str]:
     mt = a.mounting
     if mt is None:
         return []
+    fp = mt.precision
+    if fp is not None:  # closed at the file's precision (closure.mounting.FilePrecision)
+        return wrap(f"closed at the file's precision: the loops close to {fp.gap:.2g}"
+                    f" ({fp.relative:.2g} L, accepted up to {fp.bound:g} L) and no joint motion"
+                    " closes them further; analysed as closed, rank decisions at tolerance"
+                    f" {fp.rank_tol:.2g} (√(gap/L), above the file's rounding)", "  ")
     if mt.steps == 0:
         return wrap(f"mounted: the drawn configuration closes the loops (closure error"
                      f" {mt.drawn_residual:.2g})", "  ")
@@ -194,8 +200,13 @@ def run(args: argparse.Namespace) -> int:
 
     mech, state, acts = configure(args)
     result = analyse(mech, state, acts, tol=args.tol, finite=not args.no_finite)
+    WARNINGS.extend(result.warnings)  # with those of assembly (a file closed at its precision)
     if args.json:
-        print(json.dumps(result.to_dict(), indent=2))
+        from ..mechanism.pinocchio_adapter import q_names
+
+        d = result.to_dict()
+        d["configuration"]["q_names"] = q_names(mech.model)  # beside "q", entry by entry
+        print_json(d)
     else:
         print(format_analysis(result))
     return 0

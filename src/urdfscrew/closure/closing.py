@@ -25,7 +25,9 @@ def close_loops(mech: Mechanism, q0: np.ndarray, red: np.ndarray, thresh: float,
         mech: the mechanism.
         q0: shape (nq,), the guess (mimic joints applied).
         red: shape (nv, n), the rate reduction (:meth:`Mechanism.rate_reduction`).
-        thresh: the largest accepted residual (length units: ``tol × L``).
+        thresh: the largest accepted residual (length units: ``tol × L``); at least the
+            mechanism's ``closure_floor`` (a file accepted at its precision:
+            :mod:`urdfscrew.closure.mounting`).
         max_iter: Newton iteration limit.
 
     Returns:
@@ -34,6 +36,7 @@ def close_loops(mech: Mechanism, q0: np.ndarray, red: np.ndarray, thresh: float,
     Raises:
         AssemblyError: the residual stays above ``thresh`` (or is NaN); names the worst loop.
     """
+    thresh = max(thresh, mech.closure_floor)
     eq = closure_equations(mech, q0)
     err = float(np.abs(eq.residual).max(initial=0.0))
     mu, it = 1e-12, 0

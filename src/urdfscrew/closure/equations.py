@@ -138,15 +138,17 @@ def check_closed(mech: Mechanism, q: np.ndarray, tol: float = ASSEMBLY_TOL,
         what: how the message names the configuration.
 
     Raises:
-        AssemblyError: a loop is open by more than ``tol × L``; the message names the worst
-            loop and its residual (the largest entry of its residual, as assembly measures it).
+        AssemblyError: a loop is open by more than ``tol × L`` (or the mechanism's
+            ``closure_floor``, for a file accepted at its precision:
+            :mod:`urdfscrew.closure.mounting`); the message names the worst loop and its
+            residual (the largest entry of its residual, as assembly measures it).
     """
     eq = closure_equations(mech, q, jacobian=False)
     per_loop = {name: float(np.abs(eq.residual[s]).max(initial=0.0))
                 for name, s in eq.slices.items()}
     worst = max(per_loop, key=per_loop.get) if per_loop else None
     err = per_loop[worst] if worst is not None else 0.0
-    thresh = tol * mech.length
+    thresh = max(tol * mech.length, mech.closure_floor)  # a file's precision, if accepted
     if not err <= thresh:  # also NaN
         raise AssemblyError(
             f"{mech.name}: {what} is not assembled: loop '{worst}' is open by"

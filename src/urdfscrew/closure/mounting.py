@@ -25,11 +25,31 @@ The result is deterministic (a fixed seed). :func:`mount` also makes the mounted
 the mechanism's reference (:meth:`~urdfscrew.mechanism.mechanism.Mechanism.set_reference`), so the
 characteristic length and every later assembly start from an assembled configuration, as for
 a file drawn assembled.
+
+**Closures at the file's precision** (:func:`close_at_file_precision`). A file that writes its
+numbers to a few digits (CAD exports: 6 significant digits) may close its loops only to its
+rounding: where joint axes should meet they pass ~1e-7 apart, and no joint motion closes the
+last gap (a spherical mechanism's loops close in position only if its axes are concurrent).
+When the drawn configuration cannot be closed to ``tol × L``, the closure is solved in least
+squares from it (Gauss–Newton in scaled coordinates, singular values below
+:data:`CLOSURE_PRECISION` of the Jacobian's largest dropped: the directions the rounding
+opened); a gap that remains, of at most :data:`CLOSURE_PRECISION` ``× L``, is accepted as the
+file's rounding, with a warning. ``L`` is then computed with axes spread by at most
+:data:`CLOSURE_PRECISION` of the coordinates read as concurrent
+(:func:`urdfscrew.screws.decision_frame.characteristic_length`), so the gap is judged against the
+mechanism's size, not against the spread of its rounded axes. From then on the mechanism is
+analysed as if closed (:class:`FilePrecision`): residuals up to
+``max(10 × gap, tol × L)`` (at most :data:`CLOSURE_PRECISION` ``× L``) count as closed, and
+every rank decision uses a tolerance of at least ``√(gap / L)`` (:data:`RANK_FLOOR_MIN` at
+least): singular values of the rounding's size (≈ gap / L) then lie a factor ``√(L / gap)``
+(over 300) below it, so the screws of axes that the file makes concurrent read as concurrent,
+while generic singular values (≈ 1) stay far above it. A file that closes to ``tol × L`` is
+never changed by this; a loop open by more than :data:`CLOSURE_PRECISION` ``× L`` is refused.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
@@ -52,6 +72,55 @@ MIN_DT = 1.0 / 2048
 PATH_TOL = 1e-3
 #: Gauss–Newton corrections allowed over all starts.
 MAX_ITERATIONS = 800
+#: The largest closure gap, relative to ``L``, accepted as a file's rounding (module
+#: docstring): 6 significant digits round each number by up to 5e-6 of its size (5e-7 for
+#: most), and a loop adds several of them up.
+CLOSURE_PRECISION = 1e-5
+#: Least-squares iterations of :func:`close_at_file_precision`.
+PRECISION_ITERATIONS = 30
+#: A file accepted at its precision counts residuals up to this multiple of its gap as closed.
+PRECISION_CLOSURE_FACTOR = 10.0
+#: The smallest rank tolerance of a file accepted at its precision.
+RANK_FLOOR_MIN = 1e-6
+
+
+@dataclass(frozen=True)
+class FilePrecision:
+    """A closure gap accepted as the file's rounding (module docstring).
+
+    Attributes:
+        gap: the least closure error joint motion leaves near the drawn configuration (the
+            largest residual entry: length units, angles times ``L``).
+        length: ``L`` it is judged against (axes concurrent to the file's precision).
+        bound: the largest gap accepted, relative to ``L`` (:data:`CLOSURE_PRECISION`).
+        closure_tol: residuals up to this count as closed from then on (length units).
+        rank_tol: the least rank tolerance of every decision (relative, unit-free).
+        worst: the loop joint with the largest gap.
+    """
+
+    gap: float
+    length: float
+    bound: float
+    closure_tol: float
+    rank_tol: float
+    worst: str
+
+    @property
+    def relative(self) -> float:
+        """``gap / L``."""
+        return self.gap / self.length
+
+    def warning(self) -> str:
+        """The one-line warning of an accepted gap."""
+        return (f"the loops close only to {self.gap:.3g} ({self.relative:.2g} L, worst at loop"
+                f" '{self.worst}'): the file's precision (at most {self.bound:g} L accepted);"
+                f" analysed as closed, rank decisions at tolerance {self.rank_tol:.2g}")
+
+    def to_dict(self) -> dict:
+        """JSON-ready form."""
+        return {"gap": self.gap, "relative_gap": self.relative, "length": self.length,
+                "bound": self.bound, "closure_tol": self.closure_tol,
+                "rank_tol": self.rank_tol, "worst_loop": self.worst}
 
 
 @dataclass(frozen=True)
@@ -66,6 +135,8 @@ class Mounting:
         steps: homotopy steps taken on the successful path (0: the drawing was closed).
         iterations: Gauss–Newton corrections over all starts.
         restarts: perturbed starts tried after the drawn one.
+        precision: the closure gap accepted as the file's rounding, or None (closed to
+            ``tol × L``).
     """
 
     drawn_residual: float
@@ -74,12 +145,14 @@ class Mounting:
     steps: int
     iterations: int
     restarts: int
+    precision: FilePrecision | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready form."""
         return {"drawn_residual": self.drawn_residual, "residual": self.residual,
                 "distance": self.distance, "steps": self.steps,
-                "iterations": self.iterations, "restarts": self.restarts}
+                "iterations": self.iterations, "restarts": self.restarts,
+                "precision": None if self.precision is None else self.precision.to_dict()}
 
 
 class _Path:
@@ -149,6 +222,80 @@ class _Path:
         return q, steps, 0.0
 
 
+def _least_squares(mech: Mechanism, q: np.ndarray) -> np.ndarray:
+    """``q`` moved to the least-squares closure nearby (:func:`close_at_file_precision`).
+
+    Gauss–Newton in scaled coordinates (prismatic rates over ``L``, residual over ``L``), the
+    Jacobian's singular values up to :data:`CLOSURE_PRECISION` of its largest dropped, each step
+    at most :data:`MAX_JOINT_STEP`; the best iterate (least residual norm) is returned.
+    """
+    red = mech.rate_reduction()
+    w = coordinate_scales(mech)
+    best_q, best = q, float(np.linalg.norm(closure_residual(mech, q)))
+    for _ in range(PRECISION_ITERATIONS):
+        eq = closure_equations(mech, q)
+        if eq.residual.size == 0 or not np.all(np.isfinite(eq.residual)):
+            break
+        jac = eq.jacobian @ red * w[None, :] / mech.length
+        u, sv, vt = np.linalg.svd(jac, full_matrices=False)
+        keep = sv > CLOSURE_PRECISION * max(float(sv[0]) if sv.size else 0.0, 1e-300)
+        dx = -vt[keep].T @ ((u[:, keep].T @ eq.residual) / mech.length / sv[keep])
+        big = float(np.abs(dx).max(initial=0.0))
+        if big > MAX_JOINT_STEP:
+            dx *= MAX_JOINT_STEP / big
+        q = mech.apply_mimic(pin.integrate(mech.model, q, red @ (w * dx)))
+        norm = float(np.linalg.norm(closure_residual(mech, q)))
+        if not norm < best:
+            break
+        done = norm > 0.999 * best
+        best_q, best = q, norm
+        if done:
+            break
+    return best_q
+
+
+def close_at_file_precision(mech: Mechanism, q0: np.ndarray, tol: float = ASSEMBLY_TOL
+                            ) -> tuple[Configuration, FilePrecision] | None:
+    """The loops closed near ``q0`` to the file's precision (module docstring), or None.
+
+    When the least-squares closure near ``q0`` leaves a gap of at most
+    :data:`CLOSURE_PRECISION` ``× L`` (``L`` with axes concurrent to that precision), the
+    mechanism is set to analyse as closed: its reference becomes that configuration, and its
+    ``round_off``, ``closure_floor`` and ``rank_floor`` those of the returned
+    :class:`FilePrecision`. Otherwise the mechanism is left as it was and None returned.
+
+    Args:
+        mech: the mechanism.
+        q0: shape (nq,), the drawn configuration (mimic joints applied).
+        tol: the closure tolerance relative to ``L`` that could not be met.
+    """
+    saved_q, saved_round_off = mech.reference_q(), mech.round_off
+    mech.round_off = max(saved_round_off, CLOSURE_PRECISION)
+    mech.set_reference(q0)  # L with axes concurrent to the file's precision
+    q = _least_squares(mech, mech.apply_mimic(q0))
+    mech.set_reference(q)
+    eq = closure_equations(mech, q, jacobian=False)
+    per_loop = {name: float(np.abs(eq.residual[s]).max(initial=0.0))
+                for name, s in eq.slices.items()}
+    worst = max(per_loop, key=per_loop.get) if per_loop else "?"
+    gap = per_loop.get(worst, 0.0)
+    length = mech.length
+    if not gap <= CLOSURE_PRECISION * length:  # also NaN
+        mech.round_off = saved_round_off
+        mech.set_reference(saved_q)
+        return None
+    closure_tol = min(CLOSURE_PRECISION * length,
+                      max(PRECISION_CLOSURE_FACTOR * gap, tol * length))
+    rank_tol = max(RANK_FLOOR_MIN, float(np.sqrt(gap / length)))
+    precision = FilePrecision(gap, length, CLOSURE_PRECISION, closure_tol, rank_tol, worst)
+    mech.closure_floor, mech.rank_floor = closure_tol, rank_tol
+    if mech.description is not None:  # with the reader's warnings (Mechanism.warnings)
+        mech.description = replace(mech.description,
+                                   warnings=(*mech.description.warnings, precision.warning()))
+    residuals = {name: float(np.linalg.norm(eq.residual[s])) for name, s in eq.slices.items()}
+    return Configuration(q.copy(), gap, residuals, 0), precision
+
+
 def mount(mech: Mechanism, q: np.ndarray | None = None, tol: float = ASSEMBLY_TOL,
           seed: int = 0) -> tuple[Configuration, Mounting]:
     """The assembly nearest the drawn configuration (module docstring).
@@ -202,6 +349,14 @@ def mount(mech: Mechanism, q: np.ndarray | None = None, tol: float = ASSEMBLY_TO
         if scale is None:
             break
     if not found:
+        closed = close_at_file_precision(mech, q0, tol)
+        if closed is not None:
+            state, precision = closed
+            dist = float(np.linalg.norm(pin.difference(mech.model, q0, state.q)))
+            info = Mounting(drawn, state.residual, dist, 0, path.iterations, restarts,
+                            precision)
+            mech.needs_mounting, mech.mounting = False, info
+            return state, info
         loops = {lj.name: float(np.linalg.norm(c0[s])) for lj, s in
                  zip(mech.loop_joints, closure_equations(mech, q0, jacobian=False).slices.values(),
                      strict=False)}

@@ -29,6 +29,7 @@ from ..formats.mechanism_format import (
     read_description,
 )
 from ..screws.decision_frame import (
+    DEGENERATE,
     anchor_point,
     characteristic_length,
     decision_centres,
@@ -90,6 +91,11 @@ class Mechanism:
             if inertia.mass > 0)
         self._located = tuple(k for k, lj in enumerate(self.loop_joints)
                               if lj.type in ("spherical", "universal"))
+        #: Closures accepted at a file's precision (:mod:`urdfscrew.closure.mounting`): axis
+        #: spreads up to ``round_off`` of the coordinates are concurrent in ``L``, residuals up
+        #: to ``closure_floor`` (length units) are closed, and rank decisions use a tolerance of
+        #: at least ``rank_floor``. The defaults (round-off, 0, 0) change nothing.
+        self.round_off, self.closure_floor, self.rank_floor = DEGENERATE, 0.0, 0.0
         self.length = 1.0
         self.length = self._characteristic_length(self._q_ref)
         #: True while the drawn configuration is known not to close the loops: the default
@@ -385,7 +391,8 @@ class Mechanism:
         screws = self.edge_screws(q)
         centre = self._decision_centre(screws)
         return characteristic_length(np.concatenate([np.zeros((0, 6)), *screws]),
-                                     self.fixed_points()[0], self._points(), centre)
+                                     self.fixed_points()[0], self._points(), centre,
+                                     self.round_off)
 
     def set_reference(self, q: np.ndarray) -> None:
         """Use ``q`` as the reference configuration (recomputes ``L``)."""
@@ -452,6 +459,7 @@ class Mechanism:
             out.append(c)
         return out
 
+    @by_configuration(refresh=True)
     def edge_screws(self, state: Configuration | np.ndarray) -> list[np.ndarray]:
         """Per graph edge, shape (dofs, 6): its world-frame screws (ray coordinates)."""
         q = self.check_q(state.q if isinstance(state, Configuration) else state)

@@ -107,7 +107,7 @@ def axis_spread(rows: np.ndarray, centre: np.ndarray) -> tuple[float, float]:
 
 
 def characteristic_length(rows: np.ndarray, fixed: np.ndarray, origins: np.ndarray,
-                          centre: np.ndarray) -> float:
+                          centre: np.ndarray, round_off: float = DEGENERATE) -> float:
     """``L`` of joint screw rows (k, 6) with centre ``c`` (module docstring).
 
     Args:
@@ -115,11 +115,14 @@ def characteristic_length(rows: np.ndarray, fixed: np.ndarray, origins: np.ndarr
         fixed: the mechanism's fixed points (m, 3).
         origins: joint-frame origins (n, 3), for the last fallback and the round-off scale.
         centre: ``c`` at that configuration.
+        round_off: spreads up to this fraction of the largest coordinate are round-off (the
+            axes concurrent): :data:`DEGENERATE`, or a file's precision for a file whose
+            closures are accepted at it (:mod:`urdfscrew.closure.mounting`).
     """
     _, f, _, _ = axes(rows)
     coords = [np.abs(centre).max(initial=0.0), np.abs(f).max(initial=0.0),
               np.abs(fixed).max(initial=0.0), np.abs(origins).max(initial=0.0)]
-    floor = DEGENERATE * max(coords)
+    floor = max(DEGENERATE, round_off) * max(coords)
     spread, pitch = axis_spread(rows, centre)
     for value in (max(spread, pitch), _rms_distance(fixed, centre),
                   _rms_distance(origins, centre)):
