@@ -17,12 +17,12 @@ from dataclasses import replace
 import numpy as np
 
 from ..batch.batch_result import BatchResult
-from ..batch.plan import BatchPlan
 from ..closure.equations import ASSEMBLY_TOL, check_closed
 from ..errors import UsageError
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws.systems import DEFAULT_TOL, check_tol
 from .mechanism_analysis import generic_orders
+from .singularities import batch_plan
 
 
 def analyse_many(mech: Mechanism, qs: object, actuators: Sequence[str] | None = None,
@@ -69,7 +69,7 @@ def analyse_many(mech: Mechanism, qs: object, actuators: Sequence[str] | None = 
         raise UsageError(f"qs must have shape (N, {nq}) with N at least 1, got {q.shape}")
     if not np.all(np.isfinite(q)):
         raise UsageError("qs must be finite (no NaN or inf)")
-    plan = BatchPlan(mech, actuators)
+    plan = batch_plan(mech, actuators)
     if check:
         for i, row in enumerate(q):
             check_closed(mech, row, ASSEMBLY_TOL, f"configuration {i} (of {q.shape[0]})")

@@ -96,6 +96,35 @@ class LimbPlan(NamedTuple):
     rows: np.ndarray
 
 
+def _limb_index(sv: np.ndarray, generic: int, serial: bool) -> np.ndarray:
+    """Shape (N,): a limb's motion index at generic order ``generic`` from its σ (N, m)."""
+    n = sv.shape[0]
+    if generic <= 0:
+        return np.ones(n)
+    return np.broadcast_to(rd.index_ratio(sv, generic, absolute=not serial), (n,)).copy()
+
+
+class LimbDecisions(NamedTuple):
+    """The limb decisions of N configurations (:meth:`BatchPlan.limb_decisions`).
+
+    Attributes:
+        limb_orders: shape (N, limbs): each limb's motion order.
+        constraint_order: shape (N,): the platform constraint order.
+        singular_values: per limb, shape (N, m): the singular values behind its motion order.
+        serial: per limb, whether it is serial (the absolute or relative rank rule).
+    """
+
+    limb_orders: np.ndarray
+    constraint_order: np.ndarray
+    singular_values: tuple[np.ndarray, ...]
+    serial: tuple[bool, ...]
+
+    def indices(self, generic_limb_orders: Sequence[int]) -> np.ndarray:
+        """Shape (N, limbs): the limb motion indices (:meth:`BatchPlan.limb_motion_index`)."""
+        return np.stack([_limb_index(sv, int(g), serial) for sv, g, serial in zip(
+            self.singular_values, generic_limb_orders, self.serial, strict=True)], axis=1)
+
+
 class ActuatorPlan(NamedTuple):
     """An actuated joint's place: its name, its limb's index and its graph edge's index."""
 
@@ -287,12 +316,14 @@ class BatchPlan:
         n = nrows.shape[0]
         if generic <= 0:
             return np.ones(n)
-        plan = self.limbs[k]
-        if plan.serial:
-            sv = self._serial(k, nrows, tol)[3]
-        else:
-            sv = self._graph_unlocked(k, nrows, tol)[2]
-        return np.broadcast_to(rd.index_ratio(sv, generic, absolute=not plan.serial), (n,)).copy()
+        return _limb_index(self._limb_singular_values(k, nrows, tol), generic,
+                           self.limbs[k].serial)
+
+    def _limb_singular_values(self, k: int, nrows: np.ndarray, tol: float) -> np.ndarray:
+        """The singular values (N, m) behind limb ``k``'s motion decision (cached per pass)."""
+        if self.limbs[k].serial:
+            return self._serial(k, nrows, tol)[3]
+        return self._graph_unlocked(k, nrows, tol)[2]
 
     def _serial(self, k: int, nrows: np.ndarray, tol: float):
         """SVD of a serial limb's swapped unit screw rows (cached per call of :meth:`analyse`).
@@ -386,6 +417,26 @@ class BatchPlan:
         idx = np.stack([self.limb_motion_index(k, nrows, tol, int(g))
                         for k, g in enumerate(generic_limb_orders)], axis=1)
         return orders, idx
+
+    def limb_decisions(self, qs: np.ndarray, tol: float) -> LimbDecisions:
+        """The limb and platform constraint orders of configurations ``qs`` (N, nq), one pass.
+
+        The decisions of :meth:`analyse` and :meth:`limb_motions` (the same rows, bases and
+        rules), without what they derive from them, and with what the limb motion index at
+        any generic order needs (:meth:`LimbDecisions.indices`): generic orders found among
+        some of the configurations can then be applied to the others without a second pass.
+        """
+        q = np.asarray(qs, dtype=float).reshape(-1, self.mech.model.nq)
+        rows, centres = self.gather(q)
+        nrows = self.joint_bases(self.normalise(rows, centres))
+        self._cache = {}
+        limb_c = [self.limb_constraint(k, nrows, tol) for k in range(len(self.limbs))]
+        stack = np.concatenate([_masked(b, m) for b, m in limb_c], axis=1)
+        _, _, um, _ = _reciprocal_of_rows(stack, tol)
+        return LimbDecisions(
+            np.stack([6 - m.sum(axis=1) for _, m in limb_c], axis=1), um.sum(axis=1),
+            tuple(self._limb_singular_values(k, nrows, tol) for k in range(len(self.limbs))),
+            tuple(plan.serial for plan in self.limbs))
 
     # -- the analysis ------------------------------------------------------------------------
     def analyse(self, qs: object, tol: float | None = None,

@@ -7,14 +7,21 @@ inside ``with mech.memoised():`` (:func:`memoised`) each is computed once per co
 arguments, outside it every call computes. The methods marked are pure functions of the
 configuration, the mechanism (its characteristic length is part of the key) and their
 arguments, so the values are those computed without the block; a call that hits the memo does
-not update the mechanism's Pinocchio ``data``, which no caller may rely on (``update`` does).
+not update the mechanism's Pinocchio ``data``, which no caller may rely on (``update`` does),
+except for a method marked ``refresh=True``, whose hit brings ``data`` to the configuration
+as the call would have.
+
+What depends on the mechanism alone (a batch plan, the structure of its graph) is kept on it
+by :func:`by_mechanism`, keyed by the mechanism's :func:`fingerprint`: a change to anything it
+is made of (its length ``L``, joints, loop joints, base, platform, actuators, mimic table, or a
+new Pinocchio model) finds a new entry, and the entries of the old state are dropped.
 """
 
 from __future__ import annotations
 
 import contextlib
 import functools
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Hashable, Iterator
 
 import numpy as np
 
@@ -25,8 +32,25 @@ def _frozen(value: object) -> object:
     return value
 
 
-def by_configuration(method: Callable) -> Callable:
-    """Memoise ``method(self, state, *args, **kwargs)`` inside :func:`memoised` blocks."""
+def _read_only(value: object) -> object:
+    """``value`` with its arrays (itself, or the items of a list) made read-only."""
+    for v in value if isinstance(value, list) else (value,):
+        if isinstance(v, np.ndarray):
+            v.setflags(write=False)
+    return value
+
+
+def by_configuration(method: Callable | None = None, *, refresh: bool = False) -> Callable:
+    """Memoise ``method(self, state, *args, **kwargs)`` inside :func:`memoised` blocks.
+
+    Args:
+        method: the method (``@by_configuration``), or None for ``@by_configuration(...)``.
+        refresh: on a hit, run ``self.update(q)`` (a cheap forward pass) so that the
+            mechanism's Pinocchio ``data`` is at the configuration, as after a call (for a
+            method whose callers read ``data`` after it). Arrays it returns are read-only.
+    """
+    if method is None:
+        return functools.partial(by_configuration, refresh=refresh)
 
     @functools.wraps(method)
     def wrapper(self, state, *args, **kwargs):
@@ -37,11 +61,60 @@ def by_configuration(method: Callable) -> Callable:
         key = (method.__name__, q.tobytes(), self.length, _frozen(args),
                tuple(sorted((k, _frozen(v)) for k, v in kwargs.items())))
         if key not in memo:
-            memo[key] = method(self, state, *args, **kwargs)
+            value = method(self, state, *args, **kwargs)
+            memo[key] = _read_only(value) if refresh else value
+        elif refresh:
+            self.update(self.check_q(q))
         value = memo[key]
         return list(value) if isinstance(value, list) else value
 
     return wrapper
+
+
+def fingerprint(mech) -> tuple:
+    """What a mechanism is made of, as a key: equal while nothing it depends on changes.
+
+    The identities of its Pinocchio model, data and kinematic graph (replaced, not edited, by
+    every change of structure), its length ``L``, base, platform, actuators, loop joints,
+    mimic table and the precision its closures are accepted at (``round_off``,
+    ``closure_floor``, ``rank_floor``). The model itself is the mechanism's own copy; editing
+    it in place (its joint placements) is not seen, as it is not by the graph built from it.
+    """
+    return (id(mech.model), id(mech.data), id(mech.graph), float(mech.length), mech.base,
+            mech.platform, tuple(mech.actuators), tuple(mech.loop_joints),
+            tuple(sorted(mech.mimic.items())),
+            tuple(getattr(mech, name, None) for name in PRECISION))
+
+
+#: The mechanism's attributes of file precision (:mod:`urdfscrew.closure.mounting`), part of
+#: its :func:`fingerprint` where it has them.
+PRECISION = ("round_off", "closure_floor", "rank_floor")
+
+
+def by_mechanism(mech, name: str, key: Hashable, build: Callable[[], object]) -> object:
+    """``build()``, computed once per mechanism state and ``key``, kept on ``mech``.
+
+    For values that depend only on the mechanism (not on a configuration) and on ``key``
+    (e.g. the actuators, a tolerance): they are reused across calls and configurations as long
+    as :func:`fingerprint` is unchanged, and dropped when it changes.
+
+    Args:
+        mech: the mechanism.
+        name: what the value is (part of the key).
+        key: the arguments the value depends on besides the mechanism (hashable).
+        build: computes the value.
+    """
+    fp = fingerprint(mech)
+    held = getattr(mech, "_by_mechanism", None)
+    if held is None or held[0] != fp:
+        # the model, data and graph are held with their ids, so no new object takes an id
+        held = (fp, (mech.model, mech.data, mech.graph), {})
+        mech._by_mechanism = held
+    cache = held[2]
+    k = (name, key)
+    if k not in cache:
+        cache[k] = build()
+    return cache[k]
 
 
 @contextlib.contextmanager
