@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
+from ..errors import UsageError
 from ..screws.wording import counted
 from .common import WARNINGS, add_configuration_options, bullets, configure, wrap
 from .json_output import print_json
@@ -165,6 +166,8 @@ def format_linkage(a: Analysis) -> str:
                 f" with residual {c.residual:.2g} ({c.iterations} iterations); characteristic"
                 f" length {k.length:.4g}")
     out += wrap(f"reader: {a.reader}", "  ") + mounting_lines(a)
+    if a.platform_fallback is not None:
+        out += wrap(a.platform_fallback, "  ")
     out.append(f"  mechanism mobility: {k.mechanism} (idle {k.idle}); Grübler–Kutzbach:"
                f" {k.grubler_kutzbach}; redundant closure constraints:"
                f" {k.redundant_constraints} of {k.equations}")
@@ -201,14 +204,31 @@ def run(args: argparse.Namespace) -> int:
     mech, state, acts = configure(args)
     result = analyse(mech, state, acts, tol=args.tol, finite=not args.no_finite)
     WARNINGS.extend(result.warnings)  # with those of assembly (a file closed at its precision)
+    balance = None
+    if args.load is not None:
+        from ..analysis.statics import statics
+
+        if result.actuation is None:
+            raise UsageError("--load needs actuators (the model's <actuator>s or --actuators)")
+        balance = statics(mech, result.configuration, result.mobility, result.actuation,
+                          args.load, args.load_point)
+    elif args.load_point is not None:
+        raise UsageError("--load-point is the point of --load's moment: give --load too")
     if args.json:
         from ..mechanism.pinocchio_adapter import q_names
 
         d = result.to_dict()
         d["configuration"]["q_names"] = q_names(mech.model)  # beside "q", entry by entry
+        if balance is not None:
+            d["statics"] = balance.to_dict()
         print_json(d)
     else:
-        print(format_analysis(result))
+        text = format_analysis(result)
+        if balance is not None:
+            from .statics_text import statics_lines
+
+            text += "\n" + "\n".join(statics_lines(result, balance))
+        print(text)
     return 0
 
 
@@ -219,4 +239,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_configuration_options(p)
     p.add_argument("--no-finite", action="store_true", help="skip the finite-motion check")
     p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--load", nargs=6, type=float, metavar=("FX", "FY", "FZ", "MX", "MY", "MZ"),
+                   help="a wrench on the platform (world frame, N and N·m): report the actuator"
+                        " efforts and limb reactions that hold it")
+    p.add_argument("--load-point", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                   help="the point --load's moment is about (default: the platform frame's"
+                        " origin)")
     p.set_defaults(func=run)
