@@ -58,6 +58,9 @@ class Analysis:
             :func:`urdfscrew.mechanism.poses.pose_se3`); None without a platform.
         transmission: the transmission and constraint indices of the actuators
             (:mod:`urdfscrew.analysis.transmission`); None without actuators.
+        platform_fallback: why the file's default platform was given up and the mechanism
+            analysed as a linkage (one line:
+            :func:`urdfscrew.mechanism.loading.linkage_if_actuators_outside`), else None.
     """
 
     model: str
@@ -72,6 +75,7 @@ class Analysis:
     mounting: object | None = None
     platform_pose: tuple[float, ...] | None = None
     transmission: Transmission | None = None
+    platform_fallback: str | None = None
 
     @property
     def singular(self) -> bool:
@@ -120,6 +124,7 @@ class Analysis:
         d = {"model": self.model,
              "reader": self.reader,
              "warnings": list(self.warnings),
+             "platform_fallback": self.platform_fallback,
              "configuration": {"q": self.configuration.q.tolist(),
                                "residual": self.configuration.residual,
                                "iterations": self.configuration.iterations,
@@ -205,7 +210,8 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
         fm = finite_motion(mech, state, tol) if finite else None
         return Analysis(mech.name, state, acts, None,
                         linkage=linkage_mobility(mech, state, acts, tol, fm),
-                        reader=mech.reader, warnings=mech.warnings, mounting=mech.mounting)
+                        reader=mech.reader, warnings=mech.warnings, mounting=mech.mounting,
+                        platform_fallback=mech.platform_fallback)
     limbs = []
     for lb in mech.limbs:
         motion = mech.limb_motion(state, lb, tol)

@@ -111,6 +111,12 @@ class MechanismDescription:
         drawn_assembled: False when the format draws its mechanisms unassembled (closure
             errors of order 1 at ``drawn_q``): the default assembly then mounts it
             (:mod:`urdfscrew.closure.mounting`) instead of a local Newton solve.
+        path: the model file it was read from (its folder holds relative mesh files), or
+            None (a text without a file).
+        platform_default: True when neither the caller nor the file named the platform: it
+            is the default leaf (:func:`urdfscrew.formats.urdf_tree.choose_ends`), which
+            :func:`urdfscrew.mechanism.loading.load` gives up for a linkage when the file's
+            actuators are not all in its limbs.
     """
 
     source: str
@@ -128,6 +134,8 @@ class MechanismDescription:
     drawn_q: tuple[float, ...] | None = None
     warnings: tuple[str, ...] = ()
     drawn_assembled: bool = True
+    path: str | None = None
+    platform_default: bool = False
 
     def joint(self, name: str) -> JointSpec:
         """The tree joint called ``name``."""
@@ -394,7 +402,9 @@ def read_description(text: str | bytes, source: str, args: dict[str, str] | None
         text_str = ET.tostring(root, encoding="unicode")
     return MechanismDescription(source, text_str, tuple(links), tree_root, tuple(joints), base,
                                 plat, tuple(loops), tuple(acts), dict(args or {}),
-                                warnings=warnings)
+                                warnings=warnings,
+                                platform_default=(platform is None and file_ends is None
+                                                  and plat is not None))
 
 
 def _drop_floating_root(root: ET.Element) -> tuple[str | None, str | None]:

@@ -190,9 +190,7 @@ def choose_ends(links: Sequence[str], joints: Sequence[JointSpec], tree_root: st
     else:
         plat = _default_platform(tree_root, list(joints))
         if plat is not None:
-            warnings.append(f"no <mechanism> element: the platform is '{plat}', the leaf link"
-                            " with the most movable joints above it; choose another with"
-                            " --platform LINK (platform= in load)")
+            warnings.append(default_platform_warning(plat))
     fixed_to_root = _fixed_to(tree_root, joints)
     if chosen_base not in fixed_to_root:
         path = _joints_between(tree_root, chosen_base, joints)
@@ -210,6 +208,12 @@ def choose_ends(links: Sequence[str], joints: Sequence[JointSpec], tree_root: st
             raise UsageError(msg + "; choose two different links")
         raise ModelError(msg, source)
     return chosen_base, plat, tuple(warnings)
+
+
+def default_platform_warning(platform: str) -> str:
+    """The warning of a platform chosen by default (no ``<mechanism>``, none given)."""
+    return (f"no <mechanism> element: the platform is '{platform}', the leaf link with the most"
+            " movable joints above it; choose another with --platform LINK (platform= in load)")
 
 
 def _fixed_to(root: str, joints: Sequence[JointSpec]) -> set[str]:

@@ -8,11 +8,13 @@ format's reader (:mod:`urdfscrew.formats.registry`) → validated description
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import replace
 from pathlib import Path
 
 from ..errors import UsageError
 from ..formats.models import read_model_text, resolve_model
 from ..formats.registry import ReadOptions, read
+from ..formats.urdf_tree import default_platform_warning
 from .mechanism import Mechanism
 
 
@@ -45,4 +47,36 @@ def load(model: str, args: Mapping[str, object] | None = None, *,
                           platform, base)
     source = resolve_model(model)
     text = read_model_text(source, dict(str_args), trust_xacro=bool(trust_xacro))
-    return Mechanism.from_description(read(source, text, options))
+    return linkage_if_actuators_outside(Mechanism.from_description(read(source, text, options)))
+
+
+def linkage_if_actuators_outside(mech: Mechanism) -> Mechanism:
+    """``mech``, or the same file as a linkage when its default platform does not fit.
+
+    A platform chosen by default (no ``<mechanism>`` element and none given:
+    ``platform_default``) is only a guess; a legged robot's is a foot, and the other legs'
+    actuators then lie in no limb between base and platform. Such a mechanism is rebuilt
+    without a platform (as ``--no-platform`` reads it); its ``platform_fallback`` says why in
+    one line, which replaces the default platform's warning. A platform the user or the file
+    named is kept (its actuators are checked where they are used).
+    """
+    desc = mech.description
+    if desc is None or not desc.platform_default or desc.platform is None:
+        return mech
+    limb_joints = {j for lb in mech.limbs for j in lb.joints}
+    outside = [a for a in mech.actuators if a not in limb_joints]
+    if not outside:
+        return mech
+    shown = ", ".join(f"'{a}'" for a in outside[:3])
+    more = f" and {len(outside) - 3} more" if len(outside) > 3 else ""
+    reason = (f"analysed as a linkage (no platform): the file's actuator"
+              f"{'s' if len(outside) > 1 else ''} {shown}{more}"
+              f" {'are' if len(outside) > 1 else 'is'} in no limb between the base"
+              f" '{desc.base}' and the default platform '{desc.platform}' (the file has no"
+              " <mechanism> element); name a platform with --platform LINK (platform= in load)")
+    dropped = default_platform_warning(desc.platform)
+    linkage = Mechanism.from_description(replace(
+        desc, platform=None, platform_default=False,
+        warnings=(*(w for w in desc.warnings if w != dropped), reason)))
+    linkage.platform_fallback = reason
+    return linkage

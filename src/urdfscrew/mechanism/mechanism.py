@@ -103,6 +103,9 @@ class Mechanism:
         self.needs_mounting = False
         #: How the mechanism was mounted (a :class:`urdfscrew.closure.mounting.Mounting`), or None.
         self.mounting = None
+        #: Why a default platform was given up for a linkage (one line), or None
+        #: (:func:`urdfscrew.mechanism.loading.linkage_if_actuators_outside`).
+        self.platform_fallback: str | None = None
         self._memo: dict | None = None  # see memoised()
 
     # -- construction -----------------------------------------------------------------------
