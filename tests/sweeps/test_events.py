@@ -396,10 +396,10 @@ def test_cli_start_q_is_the_first_guess(capsys):
 
 
 def test_candidate_prefilter_keeps_every_dip_and_flag_onset():
-    # The scan decides only at the prefilter's samples; every sample where _dips holds or a
+    # The scan decides only at the prefilter's samples; every sample where dips holds or a
     # flag region starts (the per-sample rules) must be among them. Random series with
     # plateaus (values from a small set), NaN and failed samples.
-    from urdfscrew.sweeps.events import _candidates, _dips
+    from urdfscrew.sweeps.events import candidate_samples, dips
 
     rng = np.random.default_rng(7)
     for _ in range(200):
@@ -407,13 +407,13 @@ def test_candidate_prefilter_keeps_every_dip_and_flag_onset():
         idx = rng.choice([0.0, 1e-12, 0.3, 0.5, 0.5, 1.0, np.nan], size=n)
         flag = rng.choice([0.0, 1.0], size=n)
         ok = rng.random(n) > 0.2
-        cand = set(_candidates(idx, flag, ok).tolist())
+        cand = set(candidate_samples(idx, flag, ok).tolist())
         for i in range(n):
             if not ok[i]:
                 continue
             on = ok[i] and flag[i] == 1.0
             starts = on and (i == 0 or not (ok[i - 1] and flag[i - 1] == 1.0))
-            if starts or _dips(idx, list(ok), i, 1e-6):
+            if starts or dips(idx, list(ok), i, 1e-6):
                 assert i in cand, (idx, flag, ok, i)
 
 

@@ -62,11 +62,12 @@ def _cmd_map(args: argparse.Namespace) -> int:
         from ..maps.execution import dask_client
 
         client = dask_client(args.dask or None, args.workers if args.workers > 1 else 2)
-    show = progress_bar(not args.quiet and sys.stderr.isatty())
+    show = _phases(progress_bar(not args.quiet and sys.stderr.isatty()))
     try:
         result = workspace_map(mech, axes, over=args.over, fixed=fixed, actuators=acts,
                                executor=client, workers=args.workers, tol=args.tol,
-                               out=args.out, progress=show)
+                               out=args.out, progress=show,
+                               boundaries=not args.no_boundaries)
     finally:
         if client is not None:
             cluster = getattr(client, "cluster", None)
@@ -102,6 +103,23 @@ def _cmd_map(args: argparse.Namespace) -> int:
         lines.append(html_line)
     print("\n".join(lines))
     return status
+
+
+def _phases(show):
+    """The progress bar of every phase of a map: the cells, then the boundary search.
+
+    :func:`~urdfscrew.maps.workspace.workspace_map` starts the boundary search with ``(0, n)``
+    (lines to search): its bar is a second one, named on the line above it.
+    """
+    if show is None:
+        return None
+
+    def phase(done: int, total: int) -> None:
+        if done == 0:
+            sys.stderr.write(f"searching {total} grid line(s) for boundary points\n")
+        show(done, total)
+
+    return phase
 
 
 def format_map(result) -> list[str]:
@@ -159,6 +177,8 @@ def format_map(result) -> list[str]:
                          "    ")
         if len(pts) > SHOW_POINTS:
             out.append(f"    ... and {len(pts) - SHOW_POINTS} more (all in --json and --out)")
+    elif n_ok and not result.boundaries_searched:
+        out.append("  boundary points: not searched (--no-boundaries)")
     elif n_ok:
         out.append("  no singular point located on the grid's edges")
     for note in result.notes:
@@ -205,6 +225,9 @@ def add_parser(sub) -> None:
     p.add_argument("--dask", nargs="?", const="", default=None, metavar="ADDRESS",
                    help="run the chunks on Dask: a new LocalCluster (of --workers processes,"
                    " at least 2) or the scheduler at ADDRESS (needs urdfscrew[dask])")
+    p.add_argument("--no-boundaries", action="store_true",
+                   help="skip the search for singular points on the grid's edges (the cells"
+                   " only)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_map)

@@ -27,10 +27,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..batch.plan import BatchPlan
 from ..mechanism.mechanism import Configuration
 from ..screws.wording import screw_to_dict
 from ..sweeps.events import KINDS, find_events
 from ..sweeps.paths import Path
+from .edge_search import LineSearch, run_lockstep, searches
 
 #: Index minima below this are refined (the sweep's event threshold).
 THRESHOLD = 0.05
@@ -114,8 +116,58 @@ def line_candidate(reachable: np.ndarray, series: dict[str, np.ndarray]) -> bool
     return False
 
 
+def _passes(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
+            series: dict[str, np.ndarray]) -> list[tuple[Path, np.ndarray, np.ndarray, dict]]:
+    """The line searched forwards, then reversed when a flag is on at a cell.
+
+    Each pass: ``(path, qs, ok, series)`` in the pass's order (reversed: ``t`` is minus the
+    axis value, so that it increases).
+    """
+    ax = job.grid.axes[axis]
+    vals = job.line_values(outer, axis)
+    ok = ~np.isnan(qs[:, 0])
+    flags = [np.asarray(series[key], dtype=float) == 1.0 for key in KINDS]
+    out = []
+    for flip in (False, True):
+        if flip and not any(f[ok].any() for f in flags):
+            break
+        sl = slice(None, None, -1) if flip else slice(None)
+        t = -ax.values[sl] if flip else ax.values
+        out.append((Path(job.over, t, vals[sl], job.columns), qs[sl], ok[sl],
+                    {k: np.asarray(v, dtype=float)[sl] for k, v in series.items()}))
+    return out
+
+
+def lines_points(job, axis: int, items: Sequence[tuple]) -> tuple[list[BoundaryPoint],
+                                                                   list[str]]:
+    """The boundary points of several lines along ``axis`` (``(outer, qs, series)`` each).
+
+    Their refinements run in lockstep, every round's points analysed in one batch
+    (:mod:`urdfscrew.maps.edge_search`); then each line's points are located and described
+    by :func:`line_points` from what the refinements found.
+    """
+    t_tol = T_TOL * (job.grid.axes[axis].hi - job.grid.axes[axis].lo)
+    searched = []
+    for outer, qs, series in items:
+        passes = _passes(job, axis, outer, qs, series)
+        searched.append([LineSearch(path, pq, pok, searches(path.t, ser, pok, job.tol,
+                                                            THRESHOLD, t_tol),
+                                    job.continuation())
+                         for path, pq, pok, ser in passes])
+    run_lockstep([s for line in searched for s in line], BatchPlan(job.mech, job.actuators),
+                 job.tol, job.generic)
+    points: list[BoundaryPoint] = []
+    notes: list[str] = []
+    for (outer, qs, series), line in zip(items, searched, strict=True):
+        p, n = line_points(job, axis, outer, qs, series, [s.known for s in line])
+        points += p
+        notes += n
+    return points, notes
+
+
 def line_points(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
-                series: dict[str, np.ndarray]) -> tuple[list[BoundaryPoint], list[str]]:
+                series: dict[str, np.ndarray], known: Sequence[dict] | None = None
+                ) -> tuple[list[BoundaryPoint], list[str]]:
     """The boundary points on the line through ``outer`` along ``axis``.
 
     Args:
@@ -124,29 +176,25 @@ def line_points(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
         outer: the indices of the other axes.
         qs: shape (n, nq): the line's configurations (NaN rows where not reachable).
         series: ``index_<kind>`` and the flags along the line (floats, NaN where not reachable).
+        known: per pass (forwards, reversed), the points already assembled and analysed
+            (:mod:`urdfscrew.maps.edge_search`); default none: the refinement computes each.
 
     Returns:
         (the points, sorted along the line; notes of the refinement).
     """
     grid = job.grid
     ax = grid.axes[axis]
-    vals = job.line_values(outer, axis)
     ok = ~np.isnan(qs[:, 0])
     out: list[BoundaryPoint] = []
     notes: list[str] = []
     t_tol = T_TOL * (ax.hi - ax.lo)
     flags = {key: np.asarray(series[key], dtype=float) == 1.0 for key in KINDS}
-    for flip in (False, True):
-        if flip and not any(f[ok].any() for f in flags.values()):
-            break
-        sl = slice(None, None, -1) if flip else slice(None)
-        t = -ax.values[sl] if flip else ax.values
-        path = Path(job.over, t, vals[sl], job.columns)
-        states = [Configuration(q, 0.0) if o else None for q, o in zip(qs[sl], ok[sl],
-                                                                        strict=True)]
-        ser = {k: np.asarray(v, dtype=float)[sl] for k, v in series.items()}
+    for k, (path, pq, pok, ser) in enumerate(_passes(job, axis, outer, qs, series)):
+        flip = k == 1
+        states = [Configuration(q, 0.0) if o else None for q, o in zip(pq, pok, strict=True)]
         events, nts = find_events(job.mech, path, job.actuators, job.tol, job.generic, ser,
-                                  states, True, THRESHOLD, ZERO_TOL, t_tol)
+                                  states, True, THRESHOLD, ZERO_TOL, t_tol,
+                                  None if known is None else known[k])
         notes += nts
         for e in events:
             if e.t_accuracy == 0.0:

@@ -40,15 +40,10 @@ def execute(job, task: tuple):
             if store.streams:  # the arrays stay in the store: the caller reads them there
                 return type(res)(res.k, None, res.messages)
         return res
-    from .boundaries import line_points
+    from .boundaries import lines_points
 
     _, axis, items = task
-    points, notes = [], []
-    for outer, qs, series in items:
-        p, n = line_points(job, axis, outer, qs, series)
-        points += p
-        notes += n
-    return points, notes
+    return lines_points(job, axis, items)
 
 
 _WORKER_JOB = None  # set in each worker process by the pool's initializer

@@ -59,6 +59,8 @@ class MapResult:
         pose_deviation: grid, float64: for a pose map, each cell's pose deviation (the
             given coordinates' distance to the cell's values, angles times ``L``; NaN where
             not reachable); None otherwise, or as ``platform_pose``.
+        boundaries_searched: False when the grid's edges were not searched for boundary
+            points (``boundaries=False``, ``--no-boundaries``): ``boundaries`` is then empty.
     """
 
     model: str
@@ -93,6 +95,7 @@ class MapResult:
     followed: tuple[str, ...] = ()
     platform_pose: np.ndarray | None = None
     pose_deviation: np.ndarray | None = None
+    boundaries_searched: bool = True
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -114,7 +117,8 @@ class MapResult:
                 "unreachable": {str(k): {"cells": c, "first_error": m}
                                 for k, (c, m) in self.unreachable.items()},
                 "notes": list(self.notes), "chunk_cells": self.chunk_cells,
-                "resumed_chunks": self.resumed_chunks, "followed": list(self.followed)}
+                "resumed_chunks": self.resumed_chunks, "followed": list(self.followed),
+                "boundaries_searched": self.boundaries_searched}
 
     def to_dict(self, arrays: bool = True) -> dict:
         """JSON of ``urdfscrew map --json``.

@@ -435,4 +435,5 @@ def load_map(path: str):
                      bps, meta["generic_constraint_order"], meta["tolerance"]["rank"], length,
                      unreachable, tuple(meta["notes"]), meta["chunk_cells"],
                      meta["resumed_chunks"], tuple(meta.get("followed", ())),
-                     poses.get("platform_pose"), poses.get("pose_deviation"))
+                     poses.get("platform_pose"), poses.get("pose_deviation"),
+                     bool(meta.get("boundaries_searched", True)))

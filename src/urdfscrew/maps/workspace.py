@@ -153,6 +153,7 @@ def make_job(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose",
             raise UsageError(f"fixed value {name} must be finite, got {val}")
         base[c] = float(val)
     tol = DEFAULT_TOL if tol is None else float(tol)
+    tol = max(tol, mech.rank_floor)  # decisions above a file's rounding (closure.mounting)
     generic = (GenericOrders(generic_constraint_order) if generic_constraint_order is not None
                else generic_platform(mech, state, tol))
     return MapJob(mech, over, grid, columns, axis_cols, base, drawn, state.q.copy(), acts, tol,
@@ -318,7 +319,9 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
         tol: rank tolerance (default 1e-9).
         out: keep the map in this ``.npz`` or ``.zarr``; a re-run with the same map resumes.
         boundaries: locate the singular points on the grid's edges.
-        progress: called with (cells done, total) as chunks finish.
+        progress: called with (cells done, total cells) as chunks finish; then, when the
+            boundary search has lines to search, with ``(0, lines)`` as it starts and
+            (lines searched, lines) as they finish.
         chunk_cells: cells per chunk (the work and storage unit; the numbers do not depend on
             it).
         generic_constraint_order: the platform constraint order away from CS (default: found
@@ -382,8 +385,14 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
     if boundaries:
         btasks = _boundary_tasks(job, arrays)
         found: dict[int, tuple[list[BoundaryPoint], list[str]]] = {}
+        n_lines, lines_done = sum(len(t[2]) for t in btasks), 0
+        if progress and n_lines:
+            progress(0, n_lines)  # the boundary search starts: counted in lines searched
         for i, res in run_tasks(job, btasks, workers, executor):
             found[i] = res
+            lines_done += len(btasks[i][2])
+            if progress:
+                progress(lines_done, n_lines)
         for i in range(len(btasks)):
             points += found[i][0]
             notes += found[i][1]
@@ -407,7 +416,7 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
                        *(arrays[name] for name in ARRAYS), arrays["q"], tuple(points),
                        None if gco is None else int(gco), job.tol, float(mech.length),
                        unreachable, tuple(note_out), job.chunk_cells, len(done), followed,
-                       poses, deviations)
+                       poses, deviations, bool(boundaries))
     if store is not None:
         store.finish(result.keys(definition))
     return result

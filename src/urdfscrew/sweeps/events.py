@@ -32,7 +32,7 @@ event of the region's kind.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -302,7 +302,7 @@ def kind_text(sing: Singularity, key: str) -> str:
     return "; ".join(parts) if parts else f"{key} singularity"
 
 
-def _dips(idx: np.ndarray, ok: Sequence[bool], i: int, threshold: float) -> bool:
+def dips(idx: np.ndarray, ok: Sequence[bool], i: int, threshold: float) -> bool:
     """Whether sample ``i`` is a local minimum of the index that may hide a zero.
 
     A minimum counts when it is below ``threshold``, or when the index falls to it at least as
@@ -336,12 +336,12 @@ def _dips(idx: np.ndarray, ok: Sequence[bool], i: int, threshold: float) -> bool
     return here < threshold or max(finite) - here >= here
 
 
-def _candidates(idx: np.ndarray, flag: np.ndarray, ok: np.ndarray) -> np.ndarray:
-    """Samples where a flag region starts or :func:`_dips` may hold, in increasing order.
+def candidate_samples(idx: np.ndarray, flag: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """Samples where a flag region starts or :func:`dips` may hold, in increasing order.
 
     A superset of both, computed at once: a flag switching on after a sample that is not on,
     and a sample whose index is below its left neighbour's and not above its right one's
-    (invalid neighbours read as +inf, as in :func:`_dips`); :func:`_dips` decides each.
+    (invalid neighbours read as +inf, as in :func:`dips`); :func:`dips` decides each.
     """
     on = ok & (flag == 1.0)
     starts = on & ~np.concatenate([[False], on[:-1]])
@@ -427,18 +427,23 @@ def _boundary(probe: _Probe, lo: float, hi: float, st_lo: Configuration, t_tol: 
 def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
                 generic: GenericOrders, series: dict[str, np.ndarray],
                 states: Sequence[Configuration | None], refine: bool, threshold: float,
-                zero_tol: float, t_tol: float) -> tuple[list[SweepEvent], list[str]]:
+                zero_tol: float, t_tol: float,
+                known: Mapping[float, tuple[Configuration, BatchResult] | None] | None = None
+                ) -> tuple[list[SweepEvent], list[str]]:
     """The located singularities of a sweep (module docstring), and notes on what was not.
 
     Args:
         series: the sweep's series (``index_<kind>`` and the flags), shape (N,) each.
         states: per sample, its assembled configuration or None where it failed.
+        known: points of the path already assembled and analysed in a batch, by ``t`` (None
+            where not assemblable): the refinement reads them instead of assembling again.
 
     Returns:
         (events sorted by ``t``, notes: refinements that left the samples' assembly branch).
     """
     notes: list[str] = []
     probe = _Probe(mech, path, acts, tol, generic)
+    probe.quick.update(known or {})
     ts = path.t
     n = ts.size
     ok = [s is not None for s in states]
@@ -462,9 +467,9 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
         def on(i: int, flag=flag) -> bool:
             return ok[i] and flag[i] == 1.0
 
-        for i in _candidates(idx, flag, ok_arr):
+        for i in candidate_samples(idx, flag, ok_arr):
             starts = on(i) and (i == 0 or not on(i - 1))
-            dip = _dips(idx, ok, i, threshold)
+            dip = dips(idx, ok, i, threshold)
             if not (starts or dip):
                 continue
             st_i = states[i]

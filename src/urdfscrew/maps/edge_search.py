@@ -1,0 +1,220 @@
+"""The refinement of a map's boundary points, run for many grid edges at once.
+
+A sweep's event search (:func:`urdfscrew.sweeps.events.find_events`) refines each candidate
+between two samples on its own: a bisection on a flag (a flag region's onset), a golden-section
+search on an index (a dip, an isolated flag) and the bisection of both edges of the floor where
+the index reads 0. Each step re-assembles one point robustly and analyses it alone. On a map
+the same searches run on hundreds of grid edges, so here they run **in lockstep**: every
+search is a generator that asks for the index or flag at its next point; each round assembles
+the asked points by continuation (:meth:`~urdfscrew.closure.continuation.Continuation.solve`,
+from the nearest point the search has assembled) and analyses all of them in **one batch**
+(:class:`~urdfscrew.batch.plan.BatchPlan`, the decisions of the cells). The searches are the
+sweep's, step for step (the same arithmetic on the same values), so the points they visit are
+the ones :func:`~urdfscrew.sweeps.events.find_events` visits: what they found is handed to it
+(its ``known`` points) and it reads them instead of assembling again; it then describes each
+point (a full analysis) as for a sweep. A point it asks for that is not known is computed by it
+as before, so the result never depends on this module but on the sweep's rules.
+
+Only candidates the sweep's rules refine are searched: a flag switching on (or off, on the
+line reversed) between two cells, and an index dipping (:func:`~urdfscrew.sweeps.events.dips`).
+Where the reachable set ends, the sweep's own bisection runs (robust assembly: rarer edges).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Generator, Sequence
+
+import numpy as np
+
+from ..batch.batch_result import BatchResult
+from ..batch.plan import BatchPlan
+from ..errors import AssemblyError
+from ..mechanism.mechanism import Configuration
+from ..sweeps.events import KINDS, candidate_samples, dips
+from ..sweeps.paths import Path
+
+#: A search asks for ``(t, key, what)`` (``what``: "index" or "flag") and is sent the value.
+Search = Generator[tuple[float, str, str], float, None]
+
+
+def _golden(a: float, b: float, key: str, t_tol: float) -> Search:
+    """:func:`urdfscrew.sweeps.events.golden_section` on the index ``key``, step for step."""
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    c, d = b - g * (b - a), a + g * (b - a)
+    fc = yield c, key, "index"
+    fd = yield d, key, "index"
+    while b - a > t_tol:
+        if fc <= fd:
+            b, d, fd = d, c, fc
+            c = b - g * (b - a)
+            fc = yield c, key, "index"
+        else:
+            a, c, fc = c, d, fd
+            d = a + g * (b - a)
+            fd = yield d, key, "index"
+    return 0.5 * (a + b)
+
+
+def _dip(lo: float, hi: float, key: str, tol: float, t_tol: float) -> Search:
+    """A dip's refinement, as :func:`~urdfscrew.sweeps.events.find_events` runs it.
+
+    Golden section, then the centre of the floor where the index reads below ``tol``, and
+    that point.
+    """
+    t = yield from _golden(lo, hi, key, t_tol)
+    val = yield t, key, "index"
+    if not val < tol:
+        return
+
+    def edge(inside: float, outside: float) -> Search:
+        v = yield outside, key, "index"
+        if v < tol:
+            return outside
+        while abs(outside - inside) > t_tol:
+            mid = 0.5 * (inside + outside)
+            v = yield mid, key, "index"
+            if v < tol:
+                inside = mid
+            else:
+                outside = mid
+        return inside
+
+    left = yield from edge(t, lo)
+    right = yield from edge(t, hi)
+    yield 0.5 * (left + right), key, "index"
+
+
+def _onset(lo: float, hi: float, key: str, t_tol: float) -> Search:
+    """:func:`urdfscrew.sweeps.events` ``_onset``'s bisection on the flag ``key``."""
+    while hi - lo > t_tol:
+        mid = 0.5 * (lo + hi)
+        on = yield mid, key, "flag"
+        if on != 0.0:  # on, or not assembled (NaN): the onset is before
+            hi = mid
+        else:
+            lo = mid
+
+
+def searches(ts: np.ndarray, series: dict[str, np.ndarray], ok: np.ndarray, tol: float,
+             threshold: float, t_tol: float) -> list[Search]:
+    """The searches :func:`~urdfscrew.sweeps.events.find_events` runs on a sampled line.
+
+    Args:
+        ts: shape (n,): the line's parameter values.
+        series: ``index_<kind>`` and the flags along the line, shape (n,) each.
+        ok: shape (n,): the assembled samples.
+        tol, threshold, t_tol: the rank tolerance, the dip threshold and the refinement's
+            tolerance on ``t``.
+    """
+    n = ts.size
+    okl = [bool(x) for x in ok]
+    out: list[Search] = []
+    for key in KINDS:
+        idx, flag = series[f"index_{key}"], series[key]
+
+        def on(i: int, flag=flag) -> bool:
+            return okl[i] and flag[i] == 1.0
+
+        for i in candidate_samples(idx, flag, ok):
+            starts = on(i) and (i == 0 or not on(i - 1))
+            dip = dips(idx, okl, i, threshold)
+            prev_ok = i > 0 and okl[i - 1]
+            if not (starts or dip) or (starts and not prev_ok and not dip):
+                continue
+            if starts and prev_ok and i + 1 < n and on(i + 1):
+                out.append(_onset(float(ts[i - 1]), float(ts[i]), key, t_tol))
+                continue
+            lo = float(ts[i - 1]) if prev_ok else float(ts[i])
+            hi = float(ts[i + 1]) if i + 1 < n else float(ts[i])
+            if hi > lo:
+                out.append(_dip(lo, hi, key, tol, t_tol))
+    return out
+
+
+class LineSearch:
+    """The searches of one sampled line (a :class:`~urdfscrew.sweeps.paths.Path`).
+
+    ``known`` holds what they found: the points assembled and analysed, by ``t`` (``known``
+    of :func:`~urdfscrew.sweeps.events.find_events`).
+    """
+
+    def __init__(self, path: Path, qs: np.ndarray, ok: np.ndarray, found: list[Search],
+                 continuation) -> None:
+        self.path, self.found = path, found
+        self.known: dict[float, tuple[Configuration, BatchResult] | None] = {}
+        self._points = [(float(t), q) for t, q, o in zip(path.t, qs, ok, strict=True) if o]
+        self._cont = continuation
+
+    def nearest(self, t: float) -> np.ndarray:
+        """The configuration assembled nearest ``t`` (a cell's, or a point's of the search)."""
+        return min(self._points, key=lambda p: abs(p[0] - t))[1]
+
+    def assemble(self, t: float) -> Configuration | None:
+        """The configuration at ``t`` by continuation from the nearest one (None: not reached)."""
+        try:
+            st = self._cont.solve(self.path.at(t), self.nearest(t))
+        except AssemblyError:
+            return None
+        self._points.append((t, st.q))
+        return st
+
+
+def _value(row: tuple[Configuration, BatchResult] | None, key: str, what: str) -> float:
+    """What a search is sent: the index or the flag at a point.
+
+    The index is inf where not assembled or NaN; the flag 1.0 or 0.0, NaN where not assembled.
+    """
+    if row is None:
+        return np.inf if what == "index" else np.nan
+    b = row[1]
+    if what == "flag":
+        return 1.0 if bool(getattr(b, key)[0]) else 0.0
+    val = float(getattr(b, f"index_{key}")[0])
+    return np.inf if np.isnan(val) else val
+
+
+def _row(b: BatchResult, i: int) -> BatchResult:
+    """Configuration ``i`` of a batched result, as a result of one configuration."""
+    n = len(b.dof)
+    fields = {k: (v[i:i + 1] if isinstance(v, np.ndarray) and v.ndim and v.shape[0] == n
+                  else v) for k, v in b.__dict__.items()}
+    return BatchResult(**fields)
+
+
+def run_lockstep(lines: Sequence[LineSearch], plan: BatchPlan, tol: float, generic) -> None:
+    """Run every search of ``lines`` to its end, each round's points analysed in one batch.
+
+    Fills each line's ``known`` points. A point asked twice (by two searches of one line, or
+    again by one) is assembled and analysed once.
+    """
+    active: list[tuple[LineSearch, Search, tuple[float, str, str]]] = []
+    for ln in lines:
+        for s in ln.found:
+            try:
+                active.append((ln, s, next(s)))
+            except StopIteration:
+                continue
+    while active:
+        new: dict[tuple[int, float], Configuration] = {}
+        for ln, _, (t, _, _) in active:
+            if t not in ln.known and (id(ln), t) not in new:
+                st = ln.assemble(t)
+                if st is None:
+                    ln.known[t] = None
+                else:
+                    new[(id(ln), t)] = st
+        if new:
+            g = generic
+            b = plan.analyse(np.array([st.q for st in new.values()]), tol,
+                             g.generic_constraint_order, g.generic_limb_orders)
+            by_id = {id(ln): ln for ln, _, _ in active}
+            for i, ((lid, t), st) in enumerate(new.items()):
+                by_id[lid].known[t] = (st, _row(b, i))
+        nxt = []
+        for ln, s, (t, key, what) in active:
+            try:
+                nxt.append((ln, s, s.send(_value(ln.known[t], key, what))))
+            except StopIteration:
+                continue
+        active = nxt

@@ -1,0 +1,73 @@
+"""The boundary search of maps: the lockstep refinement against the sweep's, its progress, and
+skipping it.
+
+The reference is the sweep's event search run line by line, each point re-assembled and
+analysed alone (:func:`urdfscrew.maps.boundaries.line_points` without ``known``, the search of
+every map before issue 26); the lockstep search (:mod:`urdfscrew.maps.edge_search`) must
+locate the same points, to the refinement's tolerance, with the same words.
+"""
+
+import numpy as np
+import pytest
+
+import urdfscrew as us
+from urdfscrew.maps import boundaries as bd
+from urdfscrew.maps import execution
+from urdfscrew.maps.workspace import workspace_map
+
+RPR_AXES = ["x=0.15:0.3:6"]  # crosses the DKS curve (radius about 0.26) at y = 0
+HELD = {"y": 0.0, "yaw": 0.3}
+
+
+@pytest.fixture(scope="module")
+def rpr():
+    return us.load("3rpr", {"actuation": "P"})
+
+
+def reference_execute(job, task, lockstep=execution.execute):
+    """The search of every map before issue 26: line by line, nothing known in advance."""
+    if task[0] == "chunk":
+        return lockstep(job, task)
+    points, notes = [], []
+    for outer, qs, series in task[2]:
+        p, n = bd.line_points(job, task[1], outer, qs, series)
+        points += p
+        notes += n
+    return points, notes
+
+
+def test_lockstep_search_finds_the_reference_points(rpr, monkeypatch):
+    fast = workspace_map(rpr, RPR_AXES, over="pose", fixed=HELD)
+    monkeypatch.setattr(execution, "execute", reference_execute)
+    ref = workspace_map(rpr, RPR_AXES, over="pose", fixed=HELD)
+    assert len(ref.boundaries) >= 1  # the curve crosses the grid: the test tests something
+    assert len(fast.boundaries) == len(ref.boundaries)
+    for a, b in zip(fast.boundaries, ref.boundaries, strict=True):
+        assert (a.kind, a.axis, a.cell, a.change, a.text) == (b.kind, b.axis, b.cell, b.change,
+                                                              b.text)
+        assert np.abs(a.coordinates - b.coordinates).max() <= 2 * bd.T_TOL * 0.15
+    assert fast.notes == ref.notes
+
+
+def test_the_boundary_search_reports_its_progress(rpr):
+    calls = []
+    m = workspace_map(rpr, RPR_AXES, over="pose", fixed=HELD,
+                      progress=lambda d, n: calls.append((d, n)))
+    cells = [c for c in calls if c[1] == 6]
+    assert cells[-1] == (6, 6)
+    after = calls[len(cells):]
+    # The search starts at 0 of its lines, counts up, and ends with all of them.
+    lines = after[0][1]
+    assert after[0] == (0, lines) and after[-1] == (lines, lines) and lines >= 1
+    assert all(n == lines for _, n in after)
+    assert [d for d, _ in after] == sorted(d for d, _ in after)
+    assert m.boundaries and m.boundaries_searched
+
+
+def test_no_boundaries_skips_the_search_and_says_so(rpr):
+    calls = []
+    m = workspace_map(rpr, RPR_AXES, over="pose", fixed=HELD, boundaries=False,
+                      progress=lambda d, n: calls.append((d, n)))
+    assert m.boundaries == () and not m.boundaries_searched
+    assert all(n == 6 for _, n in calls)
+    assert m.to_dict(arrays=False)["boundaries_searched"] is False
