@@ -906,6 +906,21 @@ def gen_paths() -> Iterator[Case]:
                ("{dir}/model.urdf", "--arg", "xacro arguments apply to .urdf.xacro models"),
                (("model.urdf", ok),), plain_with_args)
 
+    def package_dir_missing(d):
+        import urdfscrew as us
+
+        return us.load("3rps", packages={"mypkg": str(d / "no_such_folder")})
+
+    # --package NAME=DIR (issue 25 §5): no '=' is refused by the option's parser (the CLI
+    # only); a folder that does not exist by the library too
+    yield Case("path/package-without-equals", "path", ("analyse", "3rps", "--package",
+                                                       "mypkg"), 2,
+               ("--package 'mypkg'", "NAME=DIR"))
+    yield Case("path/package-folder-missing", "path",
+               ("analyse", "3rps", "--package", "mypkg={dir}/no_such_folder"), 2,
+               ("package 'mypkg'", "{dir}/no_such_folder", "does not exist", "NAME=DIR"), (),
+               package_dir_missing)
+
 
 # ------------------------------------------------------------------------------------------
 # Command-line flags on a valid model

@@ -62,12 +62,14 @@ def load_model(args: argparse.Namespace):
     The reader's warnings are printed on stderr once the command has succeeded (an error stays
     one line).
     """
+    from ..formats.ros_packages import parse_package_options
     from ..mechanism.loading import load
 
     platform = "" if args.no_platform else args.platform
     mech = load(args.model, parse_args_kv(args.arg), platform=platform, base=args.base,
                 loops=args.loops, closing=args.closing,
-                trust_xacro=getattr(args, "trust_xacro", False))
+                trust_xacro=getattr(args, "trust_xacro", False),
+                packages=parse_package_options(getattr(args, "package", None)))
     WARNINGS.extend(mech.warnings)
     return mech
 
@@ -349,6 +351,9 @@ def add_reader_options(p: argparse.ArgumentParser) -> None:
                    help="render a .xacro file you trust as xacro does: its ${...} expressions"
                    " may then run any code (default: only arithmetic, comparisons,"
                    " conditionals, property names and xacro's math functions are evaluated)")
+    p.add_argument("--package", action="append", metavar="NAME=DIR",
+                   help="a xacro $(find NAME) resolves to DIR (repeat for more; tried before"
+                   " the model's own folder, ROS_PACKAGE_PATH and AMENT_PREFIX_PATH)")
 
 
 def add_configuration_options(p: argparse.ArgumentParser) -> None:

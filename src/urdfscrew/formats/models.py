@@ -12,6 +12,7 @@ from __future__ import annotations
 import importlib.metadata
 import os
 import stat
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -206,19 +207,25 @@ def resolve_model(name_or_path: str) -> ModelSource:
 
 
 def read_model_text(source: ModelSource, args: dict[str, str] | None = None,
-                    trust_xacro: bool = False) -> str:
+                    trust_xacro: bool = False, packages: Mapping[str, Path] | None = None
+                    ) -> str:
     """The URDF text of a resolved model (xacro rendered with ``args``).
 
     ``trust_xacro`` lets a xacro file's expressions run unchecked
-    (:func:`urdfscrew.formats.xacro_rendering.render_xacro`).
+    (:func:`urdfscrew.formats.xacro_rendering.render_xacro`). ``packages`` maps package names
+    to folders for ``$(find pkg)``, before the model's own folder, ``ROS_PACKAGE_PATH`` and
+    ``AMENT_PREFIX_PATH`` (:mod:`urdfscrew.formats.ros_packages`; checked folders).
 
     Raises:
         ModelError: unreadable file, or xacro failure; or ``args`` given for a plain URDF.
     """
     if source.is_xacro:
+        from .ros_packages import PackageSearch, checked_packages
         from .xacro_rendering import render_xacro
 
-        return render_xacro(source.path, args, package_map(), trust_xacro=trust_xacro)
+        search = PackageSearch.from_environment(checked_packages(packages))
+        return render_xacro(source.path, args, package_map(), trust_xacro=trust_xacro,
+                            search=search)
     if args:
         raise UsageError(f"{source.name}: --arg/args were given but the model is not a .xacro"
                          " file; xacro arguments apply to .urdf.xacro models only")

@@ -2,16 +2,19 @@
 
 xacro can include other files (``<xacro:include>``), read environment variables
 (``$(env VAR)``, ``$(optenv VAR)``) and locate ROS packages (``$(find pkg)``). Without ROS,
-urdfscrew resolves ``$(find pkg)`` itself, and **only** to the model's own folder (when ``pkg``
-is that folder's name or its parent folder's name) and to the packages the caller passes in
-(:func:`urdfscrew.formats.models.package_map`: the bundled models folder as ``urdfscrew`` or
-``urdfscrew_models``, each bundled model by its name, and installed example-robot-data as
-``example-robot-data`` / ``example_robot_data`` or one of its ``*_description`` packages).
-Any other package is an error naming the accepted ones.
+urdfscrew resolves ``$(find pkg)`` itself, and **only** to, in this order: a folder the user
+mapped to ``pkg`` (``--package NAME=DIR``), the model's own folder (when ``pkg`` is that
+folder's name or its parent folder's name), a package of that name on ``ROS_PACKAGE_PATH`` or
+``AMENT_PREFIX_PATH`` (:mod:`urdfscrew.formats.ros_packages`), and the packages the caller
+passes in (:func:`urdfscrew.formats.models.package_map`: the bundled models folder as
+``urdfscrew`` or ``urdfscrew_models``, each bundled model by its name, and installed
+example-robot-data as ``example-robot-data`` / ``example_robot_data`` or one of its
+``*_description`` packages). Any other package is an error naming the accepted ones.
 
-xacro reads only files inside those folders: every include (and, in a trusted file, every YAML
-file ``xacro.load_yaml`` opens) is resolved to its real path, symbolic links followed, and one
-outside every package folder is refused with its path (never its text), trusted file or not.
+xacro reads only files inside those folders (of the environment's packages, only those the
+file named): every include (and, in a trusted file, every YAML file ``xacro.load_yaml`` opens)
+is resolved to its real path, symbolic links followed, and one outside every package folder is
+refused with its path (never its text), trusted file or not.
 Environment variables are read as xacro reads them. Rendering is bounded in time and memory
 (:mod:`urdfscrew.formats.xacro_limits`) and, unless the file is trusted, evaluates only the
 expressions :mod:`urdfscrew.formats.xacro_expressions` accepts.
@@ -27,16 +30,16 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ModelError, UsageError, one_line
+from .ros_packages import PackageSearch
 from .xacro_expressions import guarded_evaluation
 from .xacro_limits import bounded_rendering
 from .xacro_patching import Refusals, missing_attribute, patched, patched_items, xacro_version
 
 
-def _packages(model_path: Path, packages: Mapping[str, Path]) -> dict[str, Path]:
-    """The given packages plus the model's own folder (by its name and its parent's)."""
-    pkgs = {str(k): Path(v) for k, v in packages.items()}
+def _own_packages(model_path: Path) -> dict[str, Path]:
+    """The model's own folder, by its name and (if not taken) by its parent's."""
     folder = model_path.resolve().parent
-    pkgs[folder.name] = folder
+    pkgs = {folder.name: folder}
     if folder.parent != folder:
         pkgs.setdefault(folder.parent.name, folder.parent)
     return pkgs
@@ -45,21 +48,40 @@ def _packages(model_path: Path, packages: Mapping[str, Path]) -> dict[str, Path]
 class _Confinement:
     """What xacro may find, read and substitute while it renders one file (module docstring)."""
 
-    def __init__(self, model_path: Path, packages: Mapping[str, Path], refusals: Refusals
-                 ) -> None:
+    def __init__(self, model_path: Path, packages: Mapping[str, Path], refusals: Refusals,
+                 search: PackageSearch | None = None) -> None:
         self.source, self.refusals = str(model_path), refusals
-        self.packages = _packages(model_path, packages)
-        self.roots = sorted({Path(os.path.realpath(v)) for v in self.packages.values()})
+        self.search = search if search is not None else PackageSearch()
+        self.own = _own_packages(model_path)
+        self.known = {str(k): Path(v) for k, v in packages.items()}
+        self.roots = sorted({Path(os.path.realpath(v)) for v in (
+            *self.search.given.values(), *self.own.values(), *self.known.values())})
+
+    def _resolve(self, pkg: str) -> Path | None:
+        """The package's folder: the user's, the model's own, the environment's, urdfscrew's."""
+        for table in (self.search.given, self.own):
+            if pkg in table:
+                return table[pkg]
+        found = self.search.find_in_environment(pkg)
+        if found is not None:
+            real = Path(os.path.realpath(found))
+            if real not in self.roots:  # a package named is readable from now on
+                self.roots.append(real)
+            return found
+        return self.known.get(pkg)
 
     def find(self, pkg: str) -> str:
         """``$(find pkg)``: the package's folder, or a refusal naming the accepted ones."""
-        if pkg not in self.packages:
-            accepted = ", ".join(sorted(k for k in self.packages
-                                        if not k.endswith("_description")))
+        found = self._resolve(pkg)
+        if found is None:
+            names = {*self.own, *self.known, *self.search.given}
+            accepted = ", ".join(sorted(k for k in names if not k.endswith("_description")))
             self.refusals.refuse(ModelError(
                 f"$(find {_clip(pkg)}): unknown package '{_clip(pkg)}'; urdfscrew resolves only"
-                f" {accepted} and example-robot-data's *_description packages", self.source))
-        return str(self.packages[pkg])
+                f" {accepted}, a --package NAME=DIR mapping (packages= in the library),"
+                f" {self.search.describe()} and example-robot-data's *_description packages",
+                self.source))
+        return str(found)
 
     def check_read(self, filename: object, root_dir: object) -> None:
         """Refuse ``filename`` (as xacro opens it, under ``root_dir``) outside every root."""
@@ -155,7 +177,8 @@ def declared_args(path: Path) -> list[str]:
 
 def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
                  packages: Mapping[str, Path] | None = None, trust_xacro: bool = False,
-                 messages: list[str] | None = None) -> str:
+                 messages: list[str] | None = None, search: PackageSearch | None = None
+                 ) -> str:
     """Render the xacro file at ``path`` with ``name:=value`` arguments ``args``.
 
     Args:
@@ -170,6 +193,11 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
             functions), in the file and in everything it includes; any other is refused
             before it runs. Trusted or not, the folders read and the structural limits of
             :mod:`urdfscrew.formats.xacro_limits` hold.
+        search: the user's package mappings and the environment's packages
+            (:class:`~urdfscrew.formats.ros_packages.PackageSearch`: ``ROS_PACKAGE_PATH``,
+            ``AMENT_PREFIX_PATH``); ``$(find pkg)`` tries the user's mappings, the model's own
+            folder, the environment, then ``packages``. None: only the model's own folder and
+            ``packages``.
         messages: receives what xacro would print (its warnings, a file's ``xacro.message``
             calls), a line each with control characters escaped; without it they are dropped
             (the library prints nothing).
@@ -193,7 +221,7 @@ def render_xacro(path: str | os.PathLike, args: Mapping[str, str] | None = None,
     given = dict(mappings)
     refusals = Refusals()
     try:
-        confinement = _Confinement(p, packages or {}, refusals)
+        confinement = _Confinement(p, packages or {}, refusals, search)
         guard = contextlib.nullcontext() if trust_xacro else guarded_evaluation(str(p))
         console = _captured_console([] if messages is None else messages, str(p))
         with console, confinement.installed(), bounded_rendering(str(p), refusals,

@@ -14,6 +14,7 @@ from pathlib import Path
 from ..errors import UsageError
 from ..formats.models import read_model_text, resolve_model
 from ..formats.registry import ReadOptions, read
+from ..formats.ros_packages import checked_packages
 from ..formats.urdf_tree import default_platform_warning
 from .mechanism import Mechanism
 
@@ -21,7 +22,8 @@ from .mechanism import Mechanism
 def load(model: str, args: Mapping[str, object] | None = None, *,
          loops: str | Path | None = None, closing: str = "point",
          platform: str | None = None, base: str | None = None,
-         trust_xacro: bool = False) -> Mechanism:
+         trust_xacro: bool = False, packages: Mapping[str, str | Path] | None = None
+         ) -> Mechanism:
     """Load a bundled model, an example-robot-data robot, or a model file.
 
     Args:
@@ -35,6 +37,11 @@ def load(model: str, args: Mapping[str, object] | None = None, *,
             ``eval``: a file can then run any code). By default only arithmetic, comparisons,
             conditionals, property names and xacro's math functions are evaluated, and a file
             with any other expression is refused (:mod:`urdfscrew.formats.xacro_expressions`).
+        packages: package name -> folder for a ``.xacro`` file's ``$(find pkg)`` (one-off
+            mappings, tried first); then the model's own folder, ``ROS_PACKAGE_PATH``,
+            ``AMENT_PREFIX_PATH`` and urdfscrew's packages
+            (:mod:`urdfscrew.formats.ros_packages`). Includes are read only inside the folders
+            found.
 
     Raises:
         ModelError: unreadable, malformed or invalid model.
@@ -43,10 +50,12 @@ def load(model: str, args: Mapping[str, object] | None = None, *,
     if args is not None and not isinstance(args, Mapping):
         raise UsageError("args must be a mapping name -> value")
     str_args = {str(k): str(v) for k, v in (args or {}).items()}
+    package_dirs = checked_packages(packages)
     options = ReadOptions(str_args, Path(loops) if loops is not None else None, closing,
                           platform, base)
     source = resolve_model(model)
-    text = read_model_text(source, dict(str_args), trust_xacro=bool(trust_xacro))
+    text = read_model_text(source, dict(str_args), trust_xacro=bool(trust_xacro),
+                           packages=package_dirs)
     return linkage_if_actuators_outside(Mechanism.from_description(read(source, text, options)))
 
 
