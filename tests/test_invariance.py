@@ -121,7 +121,8 @@ def assert_same_analysis(a1: us.Analysis, a2: us.Analysis) -> None:
             if x is not None:
                 x, y = sorted(v for v in x if v is not None), sorted(v for v in y if v is not None)
                 assert len(x) == len(y) and all(map(same_index, x, y)), (name, x, y)
-        assert same_index(t1.lti, t2.lti)
+        assert (t1.lti is None) == (t2.lti is None)
+        assert t1.lti is None or same_index(t1.lti, t2.lti)
 
 
 def assert_same_batch(b1, b2, sort_limbs: bool = False) -> None:

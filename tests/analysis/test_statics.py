@@ -142,3 +142,20 @@ def test_fivebar_at_its_dks_cannot_hold_a_load_on_the_uncontrolled_rotation():
     assert abs(abs(turn.direction[2]) - 1) < 1e-9
     assert np.linalg.norm(turn.point_nearest(b1) - b1) < 1e-7
     assert set(s.unbounded) == {"R1_base", "R2_base"}
+
+
+def test_a_kinematically_redundant_arm_gets_the_serial_statics():
+    # The panda (7R) holding 10 N down at its end-effector frame: one serial limb, every joint
+    # actuated, so its wrench on the platform is F = −w and each joint carries τ_k = F ∘ S_k
+    # (τ = Jᵀ F), with S_k the joint twists (unique: no preload, although 7 > 6 joints).
+    mech = us.load("panda")
+    acts = [f"panda_joint{k}" for k in range(1, 8)]
+    a = us.analyse(mech, actuators=acts, finite=False)
+    s = statics(mech, a.configuration, a.mobility, a.actuation, [0, 0, -10, 0, 0, 0])
+    p = mech.platform_xyzrpy(a.configuration.q)[:3]
+    f = np.concatenate([[0, 0, 10.0], np.cross(p, [0, 0, 10.0])])
+    sk = [sa.vector for sa in a.actuation.actuation_screws]
+    expected = [float(f[:3] @ t[3:] + f[3:] @ t[:3]) for t in sk]
+    assert s.balanced and s.preload.shape == (0, 7)
+    assert s.efforts == pytest.approx(tuple(expected), abs=1e-9)
+    assert a.transmission.lti is None  # redundancy, not a singularity

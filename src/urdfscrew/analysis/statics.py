@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..batch.redundant_limbs import redundant_limbs
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws.screw import Screw, swap_halves
 from .actuation import Actuation
@@ -126,8 +127,12 @@ def statics(mech: Mechanism, state: Configuration, mobility: MobilityResult, act
         load: six numbers ``FX FY FZ MX MY MZ`` (world frame; force units, force × length).
         load_point: shape (3,), the point the moment is about (default: the platform frame's
             origin).
-        transmission_tol: below this ``|Sa ∘ Se|`` (unit screws, normalised) an actuator is at
+        transmission_tol: below this ``|Sa ∘ Se⊥|`` (unit screws, normalised) an actuator is at
             an inverse singularity: it carries no effort, its limb holds the wrench by itself.
+
+    A kinematically redundant limb (serial, more joint freedoms than 6: a 7R arm) has no
+    elimination screws; its wrench on the platform is an unknown ``F`` reciprocal to its
+    passive joints, and its actuators' efforts are ``F ∘ S`` (``τ = Jᵀ F``).
     """
     scale = mech.scale(state)
     L = mech.length
@@ -138,83 +143,115 @@ def statics(mech: Mechanism, state: Configuration, mobility: MobilityResult, act
     n_act = len(act.actuators)
     kinds = tuple("torque" if float(np.linalg.norm(sa.vector[:3])) > 0 else "force"
                   for sa in act.actuation_screws)
-    cols, lost = [], []
+    units = np.array([L if k == "torque" else 1.0 for k in kinds])  # effort = unknown × unit
+    limb_no = {lb.name: k for k, lb in enumerate(mobility.limbs)}
+    red = redundant_limbs(mech)
+    in_red = [red[limb_no[name]] for name in act.limbs]
+    # Unknowns: x = [τ' of ordinary actuators | passive magnitudes | F' of redundant limbs].
+    cols, e_rows, lost = [], [], []
     for i, (sa, se) in enumerate(zip(act.actuation_screws, act.elimination_screws,
                                      strict=True)):
-        gain = 0.0 if se is None else float(sa.vector @ swap_halves(se.vector))
+        if in_red[i]:
+            continue
         if se is None or act.transmission[i] < transmission_tol:
-            cols.append(np.zeros(6))
             lost.append(i)
             continue
-        unit = L if kinds[i] == "torque" else 1.0  # unknown: the effort / L for a torque
-        cols.append(scale.normalise(se.vector[None])[0] * unit / gain)
-    passive, owners, norms, bases = [], [], [], []
+        gain = float(sa.vector @ swap_halves(se.vector))
+        cols.append(scale.normalise(se.vector[None])[0] * units[i] / gain)
+        e_rows.append((i, len(cols) - 1))
+    n_tau = len(cols)
+    owners, norms, bases, carried = [], [], [], []
     for k, lb in enumerate(mobility.limbs):
-        basis = lb.constraint.interpretable_basis()
+        basis = () if red[k] else lb.constraint.interpretable_basis()
         bases.append(tuple(basis))
         for c in basis:
             row = scale.normalise(c.vector[None])[0]
             nr = float(np.linalg.norm(row))
-            passive.append(row / nr)
+            cols.append(row / nr)
             owners.append(k)
             norms.append(nr)
+            carried.append(c.vector / nr)
     for i in lost:  # an actuator at an IKS: its limb holds its transmission wrench passively
         se = act.elimination_screws[i]
         if se is not None:
             row = scale.normalise(se.vector[None])[0]
-            passive.append(row / np.linalg.norm(row))
-            owners.append(-1)
-            norms.append(0.0)
-    a_act = np.array(cols).reshape(-1, 6).T
-    a_pas = np.array(passive).reshape(-1, 6).T
-    a = np.hstack([a_act, a_pas])
-    b = -scale.normalise(w[None])[0]
-    u, sv, vt, rank = _null(a, STATICS_TOL) if a.size else (np.eye(6), np.zeros(0),
-                                                            np.zeros((0, 0)), 0)
-    x0 = vt[:rank].T @ ((u[:, :rank].T @ b) / sv[:rank]) if rank else np.zeros(a.shape[1])
-    resid = b - a @ x0
+            cols.append(row / np.linalg.norm(row))
+            owners.append(limb_no[act.limbs[i]])
+            norms.append(0.0)  # not a basis wrench: no magnitude reported
+            carried.append(se.vector / float(np.linalg.norm(row)))
+    n_cols = len(cols)
+    red_limbs = [k for k in range(len(mobility.limbs)) if red[k]]
+    a = np.zeros((6, n_cols + 6 * len(red_limbs)))
+    if n_cols:
+        a[:, :n_cols] = np.array(cols).T
+    extra_rows = []
+    screws = mech.edge_screws(state)
+    acts = set(act.actuators)
+    for r, k in enumerate(red_limbs):
+        a[:, n_cols + 6 * r: n_cols + 6 * r + 6] = np.eye(6)
+        for e in mech.limbs[k].edges:
+            if mech.graph.edges[e].name in acts:
+                continue
+            for srow in screws[e]:
+                row = np.zeros(a.shape[1])
+                row[n_cols + 6 * r: n_cols + 6 * r + 6] = swap_halves(
+                    scale.normalise(srow[None])[0])
+                extra_rows.append(row)
+    # efforts' = E x
+    e = np.zeros((n_act, a.shape[1]))
+    for i, c in e_rows:
+        e[i, c] = 1.0
+    for i in range(n_act):
+        if in_red[i]:
+            r = red_limbs.index(limb_no[act.limbs[i]])
+            sa_n = scale.normalise(act.actuation_screws[i].vector[None])[0]
+            e[i, n_cols + 6 * r: n_cols + 6 * r + 6] = swap_halves(sa_n) * (L / units[i])
+    a_full = np.vstack([a, *extra_rows]) if extra_rows else a
+    b = np.concatenate([-scale.normalise(w[None])[0], np.zeros(len(extra_rows))])
+    u, sv, vt, rank = _null(a_full, STATICS_TOL) if a_full.size else (
+        np.eye(a_full.shape[0]), np.zeros(0), np.zeros((0, 0)), 0)
+    x0 = vt[:rank].T @ ((u[:, :rank].T @ b) / sv[:rank]) if rank else np.zeros(a_full.shape[1])
+    resid = b - a_full @ x0
     bnorm = max(float(np.linalg.norm(b)), 1e-300)
     null = vt[rank:]
     if float(np.linalg.norm(resid)) > 1e-7 * bnorm:
         # The load works on twists reciprocal to every column: the left null space of a.
-        free = u[:, rank:]
         twists = []
-        for col in free.T:
-            if abs(float(col @ resid)) > 1e-7 * bnorm:
+        for col in u[:6, rank:].T:
+            if float(np.linalg.norm(col)) > 1e-9 and abs(float(col @ resid[:6])) > 1e-7 * bnorm:
                 twists.append(Screw.from_vector(
                     scale.denormalise(swap_halves(col)[None])[0]).normalized())
+        moving = (e @ null.T) if null.size else np.zeros((n_act, 0))
         unb = tuple(act.actuators[i] for i in range(n_act)
-                    if i not in lost and null.size and float(np.abs(null[:, i]).max()) > 1e-6)
+                    if i not in lost and moving.size and float(np.abs(moving[i]).max()) > 1e-6)
         return Statics(w, point, tuple(act.actuators), kinds, None, False, tuple(twists), unb,
                        np.zeros((0, n_act)), tuple(), tuple(bases), False, L)
-    nt = null[:, :n_act] if null.size else np.zeros((0, n_act))
-    q = _row_span(nt)
-    tau = x0[:n_act] - (q.T @ (q @ x0[:n_act]) if q.size else 0.0)
-    rest = b - a_act @ tau if n_act else b
-    mu = np.linalg.lstsq(a_pas, rest, rcond=None)[0] if a_pas.size else np.zeros(0)
-    indeterminate = bool(a_pas.size) and int(np.linalg.matrix_rank(
-        a_pas, tol=STATICS_TOL * max(1.0, float(np.linalg.norm(a_pas, 2))))) < a_pas.shape[1]
-    efforts = tuple(float(t * (L if kinds[i] == "torque" else 1.0)) for i, t in enumerate(tau))
-    limb_index = {lb.name: k for k, lb in enumerate(mobility.limbs)}
+    q = _row_span((e @ null.T).T) if null.size else np.zeros((0, n_act))
+    tau0 = e @ x0
+    tau = tau0 - (q.T @ (q @ tau0) if q.size else 0.0)
+    # the unknowns that give these efforts, minimum-norm: [A; E] x = [b; τ']
+    x = np.linalg.lstsq(np.vstack([a_full, e]), np.concatenate([b, tau]), rcond=None)[0]
+    passive = x[n_tau:n_cols]
+    indeterminate = bool(null.size) and float(np.abs(null[:, n_tau:]).max()) > 1e-6
+    efforts = tuple(float(t * units[i]) for i, t in enumerate(tau))
     results = []
     for k, lb in enumerate(mobility.limbs):
-        mags = tuple(float(mu[j] / norms[j]) for j in range(len(owners)) if owners[j] == k)
+        mags = tuple(float(passive[j - n_tau] / norms[j - n_tau])
+                     for j in range(n_tau, n_cols) if owners[j - n_tau] == k
+                     and norms[j - n_tau] > 0)
         total = np.zeros(6)
-        for c, m in zip(bases[k], mags, strict=True):
-            total += m * c.vector
-        for i, name in enumerate(act.limbs):
-            se = act.elimination_screws[i]
-            if limb_index[name] == k and se is not None:
-                if i in lost:
-                    j = len(owners) - len(lost) + lost.index(i)
-                    row = scale.normalise(se.vector[None])[0]
-                    total += mu[j] / float(np.linalg.norm(row)) * se.vector
-                else:
-                    total += efforts[i] / float(act.actuation_screws[i].vector
-                                                @ swap_halves(se.vector)) * se.vector
+        for j in range(n_tau, n_cols):
+            if owners[j - n_tau] == k:
+                total += passive[j - n_tau] * carried[j - n_tau]
+        for i, _ in e_rows:
+            if limb_no[act.limbs[i]] == k:
+                se, sa = act.elimination_screws[i], act.actuation_screws[i]
+                total += efforts[i] / float(sa.vector @ swap_halves(se.vector)) * se.vector
+        if red[k]:
+            r = red_limbs.index(k)
+            total += scale.denormalise(x[n_cols + 6 * r: n_cols + 6 * r + 6][None])[0]
         results.append((lb.name, mags, total))
-    scales = np.array([L if kd == "torque" else 1.0 for kd in kinds])
-    pre = q * scales[None, :] if q.size else np.zeros((0, n_act))
+    pre = q * units[None, :] if q.size else np.zeros((0, n_act))
     return Statics(w, point, tuple(act.actuators), kinds, efforts, True, (), (), pre,
                    tuple(results), tuple(bases), indeterminate, L)
 

@@ -46,6 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..batch.redundant_limbs import redundant_limbs
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws.screw import Screw, couple, line, swap_halves
 from ..screws.systems import ScrewSystem
@@ -66,10 +67,13 @@ class Transmission:
 
     Attributes:
         actuators: the actuated joints; limbs: the limb of each.
-        input: per actuator, ``λ_i`` in [0, 1].
+        input: per actuator, ``λ_i`` in [0, 1], or None for an actuator of a kinematically
+            redundant limb (a 7R arm: it has no transmission wrench of its own, which is
+            redundancy, not a singularity).
         output: per actuator, ``η_i`` in [0, 1], or None where locking the others leaves no
             platform motion (redundant actuation: the index is not defined).
-        lti: the local transmission index, the smallest of ``input`` and ``output``.
+        lti: the local transmission index, the smallest of ``input`` and ``output`` (None
+            when none is defined).
         constraint: per limb constraint wrench, ``κ`` in [0, 1], or None when the limb
             constraints are redundant (not defined); ``ci`` their smallest (None likewise).
         constraint_limbs: the limb of each ``constraint`` entry.
@@ -81,9 +85,9 @@ class Transmission:
 
     actuators: tuple[str, ...]
     limbs: tuple[str, ...]
-    input: tuple[float, ...]
+    input: tuple[float | None, ...]
     output: tuple[float | None, ...]
-    lti: float
+    lti: float | None
     constraint: tuple[float, ...] | None
     constraint_limbs: tuple[str, ...]
     ci: float | None
@@ -92,8 +96,8 @@ class Transmission:
     length: float = 1.0
 
     def good(self, threshold: float = GOOD_TRANSMISSION) -> bool:
-        """Whether the LTI reaches ``threshold`` (good transmission)."""
-        return self.lti >= threshold
+        """Whether the LTI reaches ``threshold`` (good transmission; False when undefined)."""
+        return self.lti is not None and self.lti >= threshold
 
     def to_dict(self) -> dict:
         """JSON-ready form (the "transmission" key of ``analyse --json``)."""
@@ -281,10 +285,16 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
     scale = mech.scale(state)
     L = mech.length
     limb_no = {lb.name: k for k, lb in enumerate(mech.limbs)}
+    red = redundant_limbs(mech)
     wrenches, inputs, points = [], [], []
     for a, limb_name, sa, se in zip(act.actuators, act.limbs, act.actuation_screws,
                                     act.elimination_screws, strict=True):
         lb = mech.limbs[limb_no[limb_name]]
+        if red[limb_no[limb_name]]:
+            wrenches.append(None)
+            points.append(None)
+            inputs.append(None)
+            continue
         ia = next(i for i in lb.edges if mech.graph.edges[i].name == a)
         p_out, p_in = application_points(mech, state, lb.edges, ia)
         wrench = None
@@ -309,7 +319,7 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
     outputs, twists = [], []
     for i, w in enumerate(wrenches):
         if w is None:
-            outputs.append(0.0)
+            outputs.append(None if inputs[i] is None else 0.0)
             twists.append(None)
             continue
         others = [w_rows[j] for j in range(len(wrenches)) if j != i]
@@ -325,9 +335,9 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
         outputs.append(power_coefficient(w.vector, tw, points[i], L))
     constraint, c_limbs = _constraint_indices(mech, state, mobility, w_rows,
                                               generic_constraint_order, scale)
-    defined = [*inputs, *(o for o in outputs if o is not None)]
+    defined = [v for v in (*inputs, *outputs) if v is not None]
     return Transmission(tuple(act.actuators), tuple(act.limbs), tuple(inputs), tuple(outputs),
-                        float(min(defined)) if defined else 1.0,
+                        float(min(defined)) if defined else None,
                         None if constraint is None else tuple(constraint), tuple(c_limbs),
                         None if not constraint else float(min(constraint)),
                         tuple(wrenches), tuple(twists), L)

@@ -138,14 +138,17 @@ def transmission_lines(a: Analysis) -> list[str]:
     t = a.transmission
     if t is None:
         return []
+    if t.lti is None:
+        return wrap("transmission: not defined (every actuator is in a kinematically redundant"
+                    " limb, which has no transmission wrench of its own)", "  ")
 
     def each(values) -> str:
         return ", ".join(f"{j} {'n/a' if v is None else format(v, '.3g')}"
                          for j, v in zip(t.actuators, values, strict=True))
 
-    good = "good" if t.good() else "below 0.7"
-    out = wrap(f"transmission (power coefficients, 1 = best, 0 = singular): LTI {t.lti:.3g}"
-               f" ({good}); input {each(t.input)}; output {each(t.output)}", "  ")
+    lti = "n/a" if t.lti is None else f"{t.lti:.3g} ({'good' if t.good() else 'below 0.7'})"
+    out = wrap(f"transmission (power coefficients, 1 = best, 0 = singular): LTI {lti};"
+               f" input {each(t.input)}; output {each(t.output)}", "  ")
     if t.constraint is None:
         ci = "not defined (the limb constraints are redundant)"
     elif not t.constraint:
