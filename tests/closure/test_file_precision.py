@@ -229,3 +229,18 @@ def test_cli_says_so_in_text_and_json(tmp_path, capsys):
     assert d["tolerance"]["rank"] == fp["rank_tol"]
     assert (d["mobility"]["platform"], d["mobility"]["type"], d["mobility"]["mechanism"]) == (
         3, "0T3R", 3)
+
+
+@pytest.mark.parametrize("kind,name,writer", _loaders(), ids=["mjcf", "urdf"])
+def test_a_sweep_decides_above_the_rounding_too(kind, name, writer, tmp_path, capsys):
+    # Turning the three base joints moves the platform in rotations about O (the hand
+    # derivation holds at every configuration of the exact mechanism): 3 DOF, 0T3R throughout.
+    if kind == "mjcf":
+        pytest.importorskip("mujoco")
+    path = _write(tmp_path, name, writer(6))
+    assert main(["sweep", path, "--from-actuators", "0", "0", "0", "--to-actuators", "0.2",
+                 "0.1", "-0.1", "--steps", "4", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["complete"] and d["generic_constraint_order"] == 3
+    assert d["series"]["dof"] == [3] * 5 and d["series"]["rotations"] == [3] * 5
+    assert d["tolerance"]["rank"] > 1e-6 and d["events"] == []

@@ -38,9 +38,9 @@ from ..formats.mechanism_format import MAX_COORDINATE
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.poses import PoseGoal
 from .closing import close_loops
-from .equations import ASSEMBLY_TOL, closure_residual
+from .equations import ASSEMBLY_TOL
 from .folds import polish_fold
-from .mounting import Mounting, close_at_file_precision, mount
+from .mounting import mount, record_file_precision
 from .overdetermined import hold_least_squares
 from .pose_solve import POSE_TOL, prioritised_step, reach_pose
 
@@ -156,13 +156,9 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
         if q is None and not held and mech.mounting is None:
             # The drawn configuration of a file closing only to its rounding
             # (urdfscrew.closure.mounting.close_at_file_precision).
-            closed = close_at_file_precision(mech, q0, tol)
-            if closed is None:
+            state = record_file_precision(mech, q0, tol)
+            if state is None:
                 raise
-            state, precision = closed
-            drawn = float(np.abs(closure_residual(mech, q0)).max(initial=0.0))
-            dist = float(np.linalg.norm(pin.difference(mech.model, q0, state.q)))
-            mech.mounting = Mounting(drawn, state.residual, dist, 0, 0, 0, precision)
             return state
         # More actuator values than the freedoms they control: met in least squares
         # (urdfscrew.closure.overdetermined); otherwise the closure error stands.

@@ -296,6 +296,44 @@ def close_at_file_precision(mech: Mechanism, q0: np.ndarray, tol: float = ASSEMB
     return Configuration(q.copy(), gap, residuals, 0), precision
 
 
+def settle_drawn(mech: Mechanism, tol: float = ASSEMBLY_TOL) -> None:
+    """Find out, once, whether a file drawn assembled closes only to its precision.
+
+    For callers that start from the drawn configuration without assembling it (a sweep's
+    first samples): when Newton from it does not close the loops to ``tol × L``,
+    :func:`close_at_file_precision` decides (and, when it accepts, sets the mechanism's
+    precision and :attr:`~urdfscrew.mechanism.mechanism.Mechanism.mounting`, as
+    :func:`urdfscrew.closure.assembly.assemble` does). Nothing is raised: a configuration
+    that stays open is refused where it is assembled. Files drawn open are mounted instead
+    (:func:`mount`); a mechanism already mounted or without loops is left alone.
+    """
+    if mech.needs_mounting or mech.mounting is not None or not mech.loop_joints:
+        return
+    q0 = mech.apply_mimic(mech.reference_q())
+    try:
+        close_loops(mech, q0, mech.rate_reduction(), tol * mech.length)
+    except AssemblyError:
+        record_file_precision(mech, q0, tol)
+
+
+def record_file_precision(mech: Mechanism, q0: np.ndarray, tol: float = ASSEMBLY_TOL
+                          ) -> Configuration | None:
+    """:func:`close_at_file_precision` from a drawn ``q0``, recorded as its mounting.
+
+    The result is also the mechanism's
+    :attr:`~urdfscrew.mechanism.mechanism.Mechanism.mounting` (no homotopy: 0 steps); None
+    when refused.
+    """
+    closed = close_at_file_precision(mech, q0, tol)
+    if closed is None:
+        return None
+    state, precision = closed
+    drawn = float(np.abs(closure_residual(mech, q0)).max(initial=0.0))
+    dist = float(np.linalg.norm(pin.difference(mech.model, q0, state.q)))
+    mech.mounting = Mounting(drawn, state.residual, dist, 0, 0, 0, precision)
+    return state
+
+
 def mount(mech: Mechanism, q: np.ndarray | None = None, tol: float = ASSEMBLY_TOL,
           seed: int = 0) -> tuple[Configuration, Mounting]:
     """The assembly nearest the drawn configuration (module docstring).

@@ -352,10 +352,14 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
     plan = BatchPlan(mech, acts)
     n = path.t.size
     n_chunks = (n + chunk - 1) // chunk
-    if start is None and mech.needs_mounting:  # a file drawn open: start from its mounting
-        from ..closure.mounting import mount
+    if start is None:  # a file drawn open starts from its mounting
+        from ..closure.mounting import mount, settle_drawn
 
-        mount(mech)
+        if mech.needs_mounting:
+            mount(mech)
+        else:  # a file that closes only to its precision (closure.mounting)
+            settle_drawn(mech)
+    tol = max(tol, mech.rank_floor)  # decisions above a file's rounding (closure.mounting)
     guess = mech.reference_q() if start is None else mech.check_q(start).copy()
     anchors, first = _anchors(mech, path, n_chunks, chunk, STRIDE, guess)
     generic = GenericOrders(generic_constraint_order)
