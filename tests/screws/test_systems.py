@@ -244,3 +244,27 @@ def test_transformed_default_scale_resolves_no_round_off():
     # An explicit scale moves with the system.
     given = us.ScrewSystem(np.array([[*s, 0.0, 0.0, 0.0]]), scale=us.Scale.given(2.0))
     assert given.transformed(np.eye(3), np.array([0.0, 0.0, 0.5])).scale.centre == (0, 0, 0.5)
+
+
+def test_what_is_derived_from_a_system_is_kept_on_it_and_read_only():
+    # A system is immutable, so its reciprocal, its interpretable basis and its direction
+    # singular values are computed once. The reciprocal of the planar motion (z-rotations
+    # about the origin, x and y translations) is that of the planar constraints: the force
+    # along z through the origin and the couples about x and y (a 3-system; every member has
+    # the form (0, 0, fz ; mx, my, 0)).
+    planar = us.ScrewSystem(np.array([[0, 0, 1, 0, 0, 0], [0, 0, 0, 1, 0, 0],
+                                      [0, 0, 0, 0, 1, 0]], dtype=float))
+    rec = planar.reciprocal()
+    assert rec is planar.reciprocal()
+    assert rec.order == 3
+    assert np.allclose(rec.basis[:, [0, 1, 5]], 0.0)
+    basis = planar.interpretable_basis()
+    assert basis == planar.interpretable_basis()
+    assert all(x is y for x, y in zip(basis, planar.interpretable_basis(), strict=True))
+    sv = planar.direction_singular_values
+    assert sv is planar.direction_singular_values and not sv.flags.writeable
+    # one direction (z) among the three: 1 rotation, 2 translations
+    assert (planar.rotations, planar.translations) == (1, 2)
+    other = us.Scale.given(2.0, (1.0, 0.0, 0.0))
+    assert planar.rescaled(other) is planar.rescaled(other)
+    assert planar.rescaled(other) == planar

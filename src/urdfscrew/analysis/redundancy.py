@@ -40,6 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..mechanism.mechanism import Configuration, Mechanism
+from ..mechanism.memo import by_mechanism
 from .linkage import loop_groups, point_velocities, rank_of
 
 
@@ -174,6 +175,17 @@ def _off_loop_rates(mech: Mechanism) -> list[int]:
                    for ri, _ in e.rates})
 
 
+def _rate_indices(mech: Mechanism) -> tuple[list[int], list[int], dict[str, int]]:
+    """The rate indices on the limbs, those off every loop, and the free joints' columns.
+
+    They depend on the mechanism alone (kept on it by
+    :func:`~urdfscrew.mechanism.memo.by_mechanism`).
+    """
+    g = mech.graph
+    on_limbs = sorted({ri for lb in g.limbs for i in lb.edges for ri, _ in g.edges[i].rates})
+    return on_limbs, _off_loop_rates(mech), _rate_columns(mech)
+
+
 def _rate_columns(mech: Mechanism) -> dict[str, int]:
     """Per free tree joint with one freedom, its rate index."""
     out = {}
@@ -209,18 +221,20 @@ def idle_and_redundancy(mech: Mechanism, state: Configuration, idle: int, dof: i
         u, _, _ = np.linalg.svd(plat, full_matrices=True)
         coeffs = u[:, n - k:].T  # the freedoms moving the platform least: the idle ones
     rates = coeffs @ sol.rates  # (k, n_rates)
-    on_limbs = sorted({ri for lb in g.limbs for i in lb.edges for ri, _ in g.edges[i].rates})
+    on_limbs, off_loops, cols = by_mechanism(mech, "rate columns", None,
+                                             lambda: _rate_indices(mech))
     appendage = _null(rates[:, on_limbs], tol)
-    twists = np.einsum("kn,nbd->kbd", coeffs, sol.twists) if n else np.zeros((0, 0, 6))
-    vel = point_velocities(mech, state, twists, scale)
-    off_loops = _off_loop_rates(mech)
+    if k:
+        twists = np.einsum("kn,nbd->kbd", coeffs, sol.twists) if n else np.zeros((0, 0, 6))
+        vel = point_velocities(mech, state, twists, scale)
+    else:  # no idle freedom: nothing to classify (the null spaces below have no rows)
+        vel = np.zeros((0, 0))
     spins = _null(np.hstack([vel, rates[:, off_loops]]), tol)
     both = _null(np.hstack([vel, rates[:, off_loops], rates[:, on_limbs]]), tol)
     spin_only = spins.shape[0] - both.shape[0]
     kinds = IdleKinds(k - appendage.shape[0] - spin_only, appendage.shape[0], spin_only)
     if not actuators:
         return kinds, None
-    cols = _rate_columns(mech)
     act_cols = [cols[a] for a in actuators if a in cols]
     if len(act_cols) != len(actuators):
         return kinds, None

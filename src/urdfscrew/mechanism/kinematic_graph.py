@@ -17,6 +17,7 @@ included; its projection on a body's twist is that body's motion system.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -160,26 +161,21 @@ class MotionSolution:
     singular_values: np.ndarray
 
 
-def solve_motion(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarray], fixed: int,
-                 n_rates: int, tol: float) -> MotionSolution:
-    """Null space of the velocity-closure equations of the given edges.
+@functools.lru_cache(maxsize=256)
+def _closure_template(n_bodies: int, edges: tuple[Edge, ...], fixed: int, n_rates: int
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """The velocity-closure matrix of :func:`solve_motion` without its screws, and its columns.
 
-    Args:
-        n_bodies: number of bodies (twist unknowns; ``fixed`` has zero twist).
-        edges: the edges taking part.
-        edge_screws: per edge, shape (dofs, 6): its screws (normalised frame, unit rows).
-        fixed: the body held still.
-        n_rates: number of rate unknowns (indices used by edges' ``rates``).
-        tol: relative tolerance on singular values.
+    It depends on the edges alone (read-only, kept): shape (6 edges, 6 bodies + rates), the
+    body-twist blocks ``+I`` (child) and ``−I`` (parent); and the mask of the columns kept
+    (not the fixed body's, not an untouched body's, not an unused rate's).
     """
     nb = 6 * n_bodies
     a = np.zeros((6 * len(edges), nb + n_rates))
-    for k, (e, s) in enumerate(zip(edges, edge_screws, strict=True)):
+    for k, e in enumerate(edges):
         rows = slice(6 * k, 6 * k + 6)
         a[rows, 6 * e.child: 6 * e.child + 6] += np.eye(6)
         a[rows, 6 * e.parent: 6 * e.parent + 6] -= np.eye(6)
-        for (ri, mult), screw in zip(e.rates, s, strict=True):
-            a[rows, nb + ri] -= mult * screw
     keep = np.ones(nb + n_rates, dtype=bool)
     keep[6 * fixed: 6 * fixed + 6] = False
     used = np.zeros(n_rates, dtype=bool)
@@ -193,6 +189,30 @@ def solve_motion(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarray]
     for b in range(n_bodies):
         if not touched[b]:
             keep[6 * b: 6 * b + 6] = False
+    a.setflags(write=False)
+    keep.setflags(write=False)
+    return a, keep
+
+
+def solve_motion(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarray], fixed: int,
+                 n_rates: int, tol: float) -> MotionSolution:
+    """Null space of the velocity-closure equations of the given edges.
+
+    Args:
+        n_bodies: number of bodies (twist unknowns; ``fixed`` has zero twist).
+        edges: the edges taking part.
+        edge_screws: per edge, shape (dofs, 6): its screws (normalised frame, unit rows).
+        fixed: the body held still.
+        n_rates: number of rate unknowns (indices used by edges' ``rates``).
+        tol: relative tolerance on singular values.
+    """
+    nb = 6 * n_bodies
+    template, keep = _closure_template(n_bodies, tuple(edges), fixed, n_rates)
+    a = template.copy()
+    for k, (e, s) in enumerate(zip(edges, edge_screws, strict=True)):
+        rows = slice(6 * k, 6 * k + 6)
+        for (ri, mult), screw in zip(e.rates, s, strict=True):
+            a[rows, nb + ri] -= mult * screw
     sub = a[:, keep]
     if sub.shape[0] == 0 or sub.shape[1] == 0:
         null = np.eye(sub.shape[1])

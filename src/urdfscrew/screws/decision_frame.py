@@ -190,14 +190,14 @@ def joint_centres(edge_rows: Sequence[np.ndarray], points: Sequence[np.ndarray |
 def _meeting(u: np.ndarray, f: np.ndarray, ou: np.ndarray, of: np.ndarray,
              length: float) -> float | None:
     """The parameter ``t`` of the point ``f + t u`` where the two axes meet, or None."""
-    cross = np.cross(u, ou)
+    cross = cross3(u, ou)
     sin = float(np.linalg.norm(cross))
     if sin <= MEET_ANGLE:
         return None
     d = of - f
     if abs(float(d @ cross)) / sin > MEET_DISTANCE * length:
         return None
-    return float(np.cross(d, ou) @ cross) / sin**2
+    return float(cross3(d, ou) @ cross) / sin**2
 
 
 def _nearest_on_axis(u: np.ndarray, f: np.ndarray, ou: np.ndarray, of: np.ndarray,
@@ -206,7 +206,7 @@ def _nearest_on_axis(u: np.ndarray, f: np.ndarray, ou: np.ndarray, of: np.ndarra
 
     Axes parallel to it do not count; without any other, the point nearest ``centre``.
     """
-    sin2 = np.sum(np.cross(u[None, :], ou) ** 2, axis=1)
+    sin2 = np.sum(cross3(u[None, :], ou) ** 2, axis=1)
     skew = sin2 > MEET_ANGLE**2
     if not np.any(skew):
         return f + float(u @ (centre - f)) * u

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .screw import cross
+
 
 def _orthonormal_rows(rows: np.ndarray) -> np.ndarray:
     if rows.shape[0] == 0:
@@ -167,4 +169,4 @@ def _tidy_lines(lines: np.ndarray, cdirs: np.ndarray, tol: float) -> list[tuple[
         return [("line", x) for x in lines]
     s = lines[:, :3] / np.linalg.norm(lines[:, :3], axis=1)[:, None]
     dirs = nice_directions(_orthonormal_rows(s))
-    return [("line", np.concatenate([d, np.cross(p, d)])) for d in dirs]
+    return [("line", np.concatenate([d, cross(p, d)])) for d in dirs]

@@ -174,7 +174,7 @@ class Screw:
         """Shape (3,): the foot of the perpendicular from the origin; None for a couple."""
         if self.kind == "couple":
             return None
-        return np.cross(self.s, self.s0) / float(self.s @ self.s)
+        return cross(self.s, self.s0) / float(self.s @ self.s)
 
     def point_nearest(self, reference: object) -> np.ndarray | None:
         """Shape (3,): the point of the axis nearest to ``reference``; None for a couple."""
@@ -214,7 +214,7 @@ class Screw:
         rot = check_rotation(rotation)
         p = check_vector(translation, 3, "translation")
         s = rot @ self.s
-        return Screw(s, rot @ self.s0 + np.cross(p, s))
+        return Screw(s, rot @ self.s0 + cross(p, s))
 
     def with_length_unit(self, factor: float) -> Screw:
         """The screw with lengths multiplied by ``factor`` (e.g. 1000 for metres to millimetres).
@@ -255,7 +255,7 @@ def line(direction: object, point: object) -> Screw:
     """
     s = unit_vector(direction, "line direction")
     r = check_vector(point, 3, "line point")
-    return Screw(s, np.cross(r, s))
+    return Screw(s, cross(r, s))
 
 
 def couple(direction: object) -> Screw:
@@ -274,7 +274,7 @@ def screw(direction: object, point: object, pitch: float) -> Screw:
         raise ScrewError(f"pitch must be finite (use couple() for infinite pitch), got {pitch!r}")
     s = unit_vector(direction, "screw direction")
     r = check_vector(point, 3, "screw point")
-    return Screw(s, np.cross(r, s) + h * s)
+    return Screw(s, cross(r, s) + h * s)
 
 
 def as_vector(x: object, name: str = "screw") -> np.ndarray:

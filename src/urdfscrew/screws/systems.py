@@ -115,7 +115,7 @@ class Scale:
         """Inverse of :meth:`normalise`."""
         c = np.asarray(self.centre)
         s = rows[:, :3]
-        return np.concatenate([s, rows[:, 3:] * self.length + np.cross(c, s)], axis=1)
+        return np.concatenate([s, rows[:, 3:] * self.length + cross(c, s)], axis=1)
 
 
 def _unit_rows(rows: np.ndarray) -> np.ndarray:
@@ -241,6 +241,8 @@ class ScrewSystem:
         self.basis = self.scale.denormalise(self._nbasis)
         self.basis.setflags(write=False)
         self.singular_values.setflags(write=False)
+        # A system is immutable (read-only arrays): what is derived from it is kept on it.
+        self._cache: dict = {}
 
     # -- sizes ------------------------------------------------------------------------------
     @property
@@ -264,8 +266,13 @@ class ScrewSystem:
         """
         if self.order == 0:
             return np.zeros(0)
-        sv = rd.svd(self._nbasis[:, :3], compute_uv=False)
-        return np.concatenate([sv, np.zeros(self.order - sv.size)])
+        if "direction_sv" not in self._cache:
+            sv = rd.svd(self._nbasis[:, :3], compute_uv=False)
+            out = np.concatenate([sv, np.zeros(self.order - sv.size)])
+            out.setflags(write=False)
+            self._cache["direction_sv"] = out
+            return out
+        return self._cache["direction_sv"]
 
     @property
     def direction_threshold(self) -> float:
@@ -303,19 +310,28 @@ class ScrewSystem:
 
         Its order is ``6 - order``; it shares this system's scale and tolerance.
         """
+        if "reciprocal" in self._cache:
+            return self._cache["reciprocal"]
         if self.order == 0:
             nb = np.eye(6)
         else:
             # x∘y = swap(x) · y: the reciprocal is the orthogonal complement of swap(basis).
             nb = rd.complement(self._nbasis)[self.order :]
-        return ScrewSystem._from_normalised(nb.copy(), self.scale, self.tol, self.singular_values,
-                                            self.conditioning)
+        out = ScrewSystem._from_normalised(nb.copy(), self.scale, self.tol,
+                                           self.singular_values, self.conditioning)
+        self._cache["reciprocal"] = out
+        return out
 
     def rescaled(self, scale: Scale) -> ScrewSystem:
         """The same system with its rank decisions made in ``scale``'s normalised frame."""
         if scale == self.scale:
             return self
-        return ScrewSystem(self.basis, tol=self.tol, scale=scale)
+        key = ("rescaled", scale)
+        if key in self._cache:
+            return self._cache[key]
+        out = ScrewSystem(self.basis, tol=self.tol, scale=scale)
+        self._cache[key] = out
+        return out
 
     def union(self, other: ScrewSystem) -> ScrewSystem:
         """The span of both systems (the smallest system containing both)."""
@@ -368,6 +384,8 @@ class ScrewSystem:
         the lines. General screws remain only when that form is definite on a subspace.
         Each screw is returned with unit amplitude (|s| = 1, or |s0| = 1 for a couple).
         """
+        if "interpretable" in self._cache:
+            return self._cache["interpretable"]
         from .interpretation import interpretable_rows
 
         rows = interpretable_rows(self._nbasis, self.tol)
@@ -383,6 +401,7 @@ class ScrewSystem:
             if kind == "line":
                 s0 = s0 - s * float(s @ s0)
             out.append(Screw(s, s0))
+        self._cache["interpretable"] = tuple(out)
         return tuple(out)
 
     def kinds(self) -> tuple[str, ...]:
