@@ -86,3 +86,21 @@ def test_edge_screws_are_computed_once_per_configuration_and_leave_data_there(mo
     for x, y, z in zip(fresh_a, first, again, strict=True):
         assert np.array_equal(x, y) and np.array_equal(y, z)
         assert not z.flags.writeable  # shared values are read-only
+
+
+def test_normalised_edge_screws_are_the_edge_screws_in_the_decision_frame():
+    # (s ; (s0 − c × s) / L) per row, c and L those of mech.scale: written out here
+    mech = us.load("3rps")
+    st = mech.assemble(actuators={"P1": 0.01, "P2": 0.0, "P3": -0.02})
+    scale = mech.scale(st)
+    c = np.asarray(scale.centre)
+    with mech.memoised():
+        normalised = mech.normalised_edge_screws(st)
+        assert all(x is y for x, y in zip(normalised, mech.normalised_edge_screws(st),
+                                          strict=True))
+    for rows, world in zip(normalised, mech.edge_screws(st), strict=True):
+        assert rows.shape == world.shape
+        for n, w in zip(rows, world, strict=True):
+            s, s0 = w[:3], w[3:]
+            assert np.allclose(n, np.concatenate([s, (s0 - np.cross(c, s)) / scale.length]),
+                               rtol=0, atol=1e-15)

@@ -42,7 +42,7 @@ from .constraint_models import loop_joint_specs
 from .free_flyer import lock_free_flyer
 from .kinematic_graph import Edge, Limb, graph_of_model, solve_motion
 from .loop_joints import placement, screw_rows
-from .memo import by_configuration, memoised
+from .memo import by_configuration, by_mechanism, memoised
 from .pinocchio_adapter import model_from_urdf_xml, twists_from_jacobian
 
 
@@ -430,10 +430,15 @@ class Mechanism:
             m1, _ = self.loop_frames(k)
             points.append(m1.translation.copy() if k in self._located else None)
             axial.append(lj.type in ("revolute", "continuous", "cylindrical"))
+        groups, adjacent = by_mechanism(self, "edge groups", None, self._edge_adjacency)
+        return joint_centres(screws, points, axial, groups, adjacent, centre, self.length)
+
+    def _edge_adjacency(self) -> tuple[list[tuple[int, ...]], list[tuple[int, ...]]]:
+        """Per edge, its group (:meth:`_edge_groups`) and the edges of it sharing a body."""
         groups, edges = self._edge_groups(), self.graph.edges
         adjacent = [tuple(j for j in groups[i] if j != i and {edges[j].parent, edges[j].child}
                           & {e.parent, e.child}) for i, e in enumerate(edges)]
-        return joint_centres(screws, points, axial, groups, adjacent, centre, self.length)
+        return groups, adjacent
 
     def _edge_groups(self) -> list[tuple[int, ...]]:
         everything = tuple(range(len(self.graph.edges)))
@@ -502,7 +507,7 @@ class Mechanism:
         """
         tol = DEFAULT_TOL if tol is None else tol
         scale = self.scale(state)
-        screws = self.edge_screws(state)
+        normalised = self.normalised_edge_screws(state)
         edges, rows = [], []
         for i in edge_idx:
             e = self.graph.edges[i]
@@ -510,12 +515,22 @@ class Mechanism:
                 e = Edge(e.name, e.parent, e.child, (), (), e.loop)
                 rows.append(np.zeros((0, 6)))
             else:
-                n = scale.normalise(screws[i])
-                rows.append(n)
+                rows.append(normalised[i])
             edges.append(e)
         sol = solve_motion(len(self.graph.bodies), edges, rows, self.graph.base,
                            self.graph.n_rates, tol)
         return sol, scale, tol
+
+    @by_configuration
+    def normalised_edge_screws(self, state: Configuration | np.ndarray) -> list[np.ndarray]:
+        """Per graph edge, shape (dofs, 6): :meth:`edge_screws` in the normalised frame.
+
+        That of :meth:`scale` (moments about its centre, divided by ``L``; not unit).
+        """
+        scale = self.scale(state)
+        screws = self.edge_screws(state)
+        rows = scale.normalise(np.concatenate([np.zeros((0, 6)), *screws]))
+        return np.split(rows, np.cumsum([s.shape[0] for s in screws])[:-1])
 
     @by_configuration
     def body_motion(self, state: Configuration | np.ndarray, body: int,

@@ -153,10 +153,16 @@ def joint_centres(edge_rows: Sequence[np.ndarray], points: Sequence[np.ndarray |
         centre: ``c``.
         length: ``L``.
     """
+    # the axes of every edge's rows in one pass (row by row: the same values), split per edge
+    blocks = [np.asarray(rows, dtype=float).reshape(-1, 6) for rows in edge_rows]
+    u_all, f_all, _, line_all = axes(np.concatenate([np.zeros((0, 6)), *blocks]))
     lines = []
-    for rows in edge_rows:
-        u, f, _, is_line = axes(np.asarray(rows).reshape(-1, 6))
-        lines.append((u[is_line], f[is_line]))
+    start = 0
+    for rows in blocks:
+        stop = start + rows.shape[0]
+        keep = line_all[start:stop]
+        lines.append((u_all[start:stop][keep], f_all[start:stop][keep]))
+        start = stop
     axis = [axial and pt is None and lines[i][0].shape[0] > 0
             for i, (pt, axial) in enumerate(zip(points, has_axis, strict=True))]
     # 1. points fixed by the joint type, and where an axis meets its neighbours' axes
