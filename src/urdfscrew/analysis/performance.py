@@ -1,0 +1,92 @@
+"""Transmission indices and the largest actuator effort of many configurations, as series.
+
+For sweeps and maps (:mod:`urdfscrew.sweeps`, :mod:`urdfscrew.maps`): per assembled
+configuration, the same numbers as ``analyse`` (:mod:`.transmission`, :mod:`.statics`),
+computed configuration by configuration on the single-configuration path (one memo block
+each), so a series entry equals what ``analyse`` reports at that sample.
+
+Series (floats; NaN where a configuration is not given):
+
+- ``lti``: the local transmission index; ``transmission_input`` and ``transmission_output``:
+  the smallest input and output index over the actuators; ``constraint_index``: the smallest
+  constraint index (NaN where not defined: redundant limb constraints);
+- ``max_effort``: with a load, the largest ``|effort|`` over the actuators (force units for
+  P, force × length for R, mixed as given); ``inf`` where the load cannot be balanced.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..mechanism.mechanism import Configuration, Mechanism
+from .actuation import actuation
+from .mobility import LimbMobility, combine_limbs
+from .statics import statics
+from .transmission import transmission
+
+#: The series of :class:`PerformanceSeries`, in order (``max_effort`` only with a load).
+TRANSMISSION_SERIES = ("lti", "transmission_input", "transmission_output", "constraint_index")
+
+
+@dataclass(frozen=True)
+class PerformanceSeries:
+    """What to compute at each configuration (picklable, for worker processes).
+
+    Attributes:
+        actuators: the actuated joints.
+        generic_constraint_order: the platform constraint order away from a CS (decides
+            whether the limb constraints are redundant), or None (each configuration's).
+        load: shape (6,), a platform load ``(f ; m_p)`` about ``load_point`` (world frame), or
+            None (no ``max_effort`` series).
+        load_point: shape (3,) or None (the platform frame's origin at each configuration).
+    """
+
+    actuators: tuple[str, ...]
+    generic_constraint_order: int | None = None
+    load: tuple[float, ...] | None = None
+    load_point: tuple[float, ...] | None = None
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The series names, in order."""
+        return TRANSMISSION_SERIES + (("max_effort",) if self.load is not None else ())
+
+    def compute(self, mech: Mechanism, qs: np.ndarray, tol: float) -> dict[str, np.ndarray]:
+        """The series at ``qs`` (shape (n, nq), assembled configurations), each shape (n,)."""
+        n = qs.shape[0]
+        out = {name: np.full(n, np.nan) for name in self.names}
+        for i in range(n):
+            values = self.at(mech, Configuration(np.asarray(qs[i], dtype=float), 0.0), tol)
+            for name, v in values.items():
+                out[name][i] = v
+        return out
+
+    def at(self, mech: Mechanism, state: Configuration, tol: float) -> dict[str, float]:
+        """The series' values at one assembled configuration."""
+        with mech.memoised():
+            limbs = []
+            for lb in mech.limbs:
+                motion = mech.limb_motion(state, lb, tol)
+                limbs.append(LimbMobility(lb.name, lb.joints, motion, motion.reciprocal()))
+            mob = combine_limbs(limbs, tol, mech.length)
+            act = actuation(mech, state, self.actuators, mob.platform_constraint, tol)
+            t = transmission(mech, state, mob, act, self.generic_constraint_order, tol)
+            out = {"lti": _value(t.lti), "transmission_input": _smallest(t.input),
+                   "transmission_output": _smallest(t.output),
+                   "constraint_index": _value(t.ci)}
+            if self.load is not None:
+                s = statics(mech, state, mob, act, self.load, self.load_point)
+                out["max_effort"] = s.largest_effort
+        return out
+
+
+def _value(x: float | None) -> float:
+    return float("nan") if x is None else float(x)
+
+
+def _smallest(values: Sequence[float | None]) -> float:
+    defined = [v for v in values if v is not None]
+    return float(min(defined)) if defined else float("nan")
