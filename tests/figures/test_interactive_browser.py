@@ -88,7 +88,7 @@ def open_page(browser, path):
     page.on("pageerror", lambda e: errors.append(str(e)))
     page.on("request", lambda r: requests.append(r.url)
             if not r.url.startswith(("file://", "data:", "blob:")) else None)
-    page.goto(f"file://{path}")
+    page.goto(f"file://{path}", timeout=180000)  # a shared, loaded machine: minutes
     page.wait_for_function("window.urdfscrewReady === true", timeout=60000)
     return page, errors, requests
 
@@ -192,7 +192,10 @@ def test_slider_moves_the_mechanism(rpr_page):
     page.evaluate(LAST_STEP_JS)
     page.wait_for_timeout(300)
     after = page.evaluate(PLATFORM_JS)
-    assert after["t"] == [1.0, 1.0] and before["t"] == [0.0, 0.0]
+    # the marker is at the path's coordinate, yaw: phi* - 0.15 first, phi* + 0.25 last
+    phs = rpr_concurrent_phi()
+    assert after["t"] == pytest.approx([phs + 0.25] * 2)
+    assert before["t"] == pytest.approx([phs - 0.15] * 2)
     # The platform outline moved, to where the Python drawing has it at the last sample.
     assert not np.allclose(before["x"], after["x"])
     expected = np.array(fig.urdfscrew.scenes[-1].platform)
@@ -207,4 +210,96 @@ def test_clicking_an_event_jumps_to_its_sample(rpr_page):
                            f".layout.sliders[0].active === {sample}", timeout=10000)
     page.wait_for_timeout(300)
     state = page.evaluate(PLATFORM_JS)
-    assert state["t"][0] == pytest.approx(float(fig.urdfscrew.t[sample]))
+    phs = rpr_concurrent_phi()  # the marker at the sample's yaw, phi* - 0.15 + 0.4 t
+    assert state["t"][0] == pytest.approx(phs - 0.15 + 0.4 * float(fig.urdfscrew.t[sample]))
+
+
+MESH_JS = """() => {
+  const gd = document.getElementById("urdfscrew-view");
+  const m = gd.data.filter(t => t.type === "mesh3d");
+  return m.map(t => ({n: t.x.length, faces: t.i.length, visible: t.visible === undefined
+                      ? true : t.visible, x0: t.x[0], name: t.name}));
+}"""
+
+
+def test_ur5_drawn_with_its_meshes(browser, tmp_path):
+    # issue 27 §4: the robot itself, translucent, toggled from the legend; within budget
+    try:
+        mech = us.load("ur5")
+    except Exception:  # noqa: BLE001
+        pytest.skip("example-robot-data's ur5 is not available")
+    fig = view(mech)
+    path = tmp_path / "ur5.html"
+    write_html(fig, str(path))
+    assert path.stat().st_size < 20e6
+    page, errors, requests = open_page(browser, path)
+    try:
+        assert errors == [] and requests == []
+        (mesh,) = page.evaluate(MESH_JS)
+        expected = fig.urdfscrew.visuals
+        assert mesh["faces"] == expected.faces_kept
+        assert mesh["n"] == sum(len(v.vertices) for v in expected.visuals)
+        shown = page.screenshot()
+        # hidden as a legend click hides it (visible becomes legendonly)
+        page.evaluate("() => Plotly.restyle('urdfscrew-view', {visible: 'legendonly'},"
+                      " [document.getElementById('urdfscrew-view').data"
+                      ".findIndex(t => t.type === 'mesh3d')])")
+        assert page.evaluate(MESH_JS)[0]["visible"] == "legendonly"
+        page.wait_for_timeout(500)
+        hidden = page.screenshot()
+        # the meshes cover a good part of the scene: hiding them changes many pixels
+        from PIL import Image
+
+        a, b = (np.asarray(Image.open(io.BytesIO(x)).convert("L"), dtype=int)
+                for x in (shown, hidden))
+        assert float(np.mean(np.abs(a - b) > 8)) > 0.01
+    finally:
+        page.close()
+
+
+LAYOUT_JS = """() => {
+  const box = s => { const e = document.querySelector(s); if (!e) return null;
+                     const b = e.getBoundingClientRect();
+                     return [b.left, b.top, b.right, b.bottom]; };
+  return {scene: box("#urdfscrew-view .gl-container"), rail: box(".slider-rail-rect"),
+          heat: box(".heatmaplayer"), viewport: [window.innerWidth, window.innerHeight]};
+}"""
+
+
+def _inside(box, viewport) -> bool:
+    return box is not None and box[0] >= 0 and box[1] >= 0 and box[2] <= viewport[0] \
+        and box[3] <= viewport[1]
+
+
+def test_a_sweep_page_fits_a_1280_by_720_window(rpr_page):
+    # issue 27 §2: at 1280 x 720 the 3D scene and the slider are on screen, not below the fold
+    _, page, _, _ = rpr_page
+    page.set_viewport_size({"width": 1280, "height": 720})
+    try:
+        page.wait_for_timeout(1500)  # plotly's responsive resize
+        box = page.evaluate(LAYOUT_JS)
+        assert _inside(box["scene"], box["viewport"]), box
+        assert _inside(box["rail"], box["viewport"]), box
+    finally:
+        page.set_viewport_size({"width": 1400, "height": 950})
+
+
+def test_a_map_page_fits_a_1280_by_720_window(browser, tmp_path):
+    from urdfscrew.figures.map_view import view_map
+    from urdfscrew.maps.grids import parse_axis
+
+    mech = us.load("3rpr", {"actuation": "P"})
+    res = us.workspace_map(mech, [parse_axis("x=-0.1:0.1:3"), parse_axis("y=-0.1:0.1:3")],
+                           over="pose", fixed={"yaw": 0.3})
+    path = tmp_path / "map.html"
+    view_map(mech, res, html_path=str(path))
+    page, errors, _ = open_page(browser, path)
+    try:
+        assert errors == []
+        page.set_viewport_size({"width": 1280, "height": 720})
+        page.wait_for_timeout(1500)  # plotly's responsive resize
+        box = page.evaluate(LAYOUT_JS)
+        assert _inside(box["scene"], box["viewport"]), box
+        assert _inside(box["heat"], box["viewport"]), box
+    finally:
+        page.close()

@@ -37,6 +37,7 @@ from .plotly_traces import (
     scene_layout,
 )
 from .scene import LEGEND, check_show, scene, systems
+from .visual_traces import face_budget, mechanism_visuals, visual_traces
 
 if TYPE_CHECKING:
     from ..mechanism.mechanism import Configuration, Mechanism
@@ -44,7 +45,9 @@ if TYPE_CHECKING:
 
 _INDEX_STYLE = (("index_inverse", "inverse (IKS)", "solid", "circle", "#1f77b4"),
                 ("index_direct", "direct (DKS)", "dash", "square", "#d62728"),
-                ("index_constraint", "constraint (CS)", "dot", "diamond", "#2ca02c"))
+                ("index_constraint", "constraint (CS)", "dot", "diamond", "#2ca02c"),
+                ("lti", "LTI (transmission)", "dashdot", "triangle-up", "#9467bd"),
+                ("max_effort", "largest effort (load)", "solid", "triangle-down", "#8c564b"))
 DIV_ID = "urdfscrew-view"
 
 
@@ -64,7 +67,8 @@ def _analyses(mech, states, actuators, tol, generic_order=None):
 
 def view(mech: Mechanism, state_or_sweep: Configuration | SweepResult | None = None,
          actuators: Sequence[str] | None = None, show: Sequence[str] | str | None = None,
-         tol: float | None = None, html_path: str | None = None):
+         tol: float | None = None, html_path: str | None = None,
+         visuals: bool | None = None):
     """The interactive view of ``mech``; returns a :class:`ViewFigure` (a plotly Figure).
 
     Args:
@@ -78,9 +82,12 @@ def view(mech: Mechanism, state_or_sweep: Configuration | SweepResult | None = N
             legend, hidden.
         tol: rank tolerance of the analysis.
         html_path: also write the self-contained HTML there (:func:`write_html`).
+        visuals: draw the links' visual geometry (:mod:`urdfscrew.figures.visual_traces`):
+            None draws it when the model file has any, False never (the skeleton only).
 
     Raises:
         UsageError: plotly missing, an unknown ``show`` key, or a sweep of another model.
+        ModelError: the model file's visual elements cannot be read.
     """
     from ..mechanism.mechanism import Configuration
     from ..sweeps.sweeping import SweepResult
@@ -112,17 +119,26 @@ def view(mech: Mechanism, state_or_sweep: Configuration | SweepResult | None = N
     if sw is not None:
         events = tuple((e.kind, float(e.t), int(np.argmin(np.abs(sw.t - e.t))), e.text)
                        for e in sw.events)
-    drawing = ViewDrawing(mech.name, specs, shown, scenes,
-                          None if sw is None else tuple(float(x) for x in sw.t), events, LEGEND)
     pitched = {s.system for sc in scenes if sc is not None for s in sc.screws
                if s.kind == "screw"}
     b = TraceBuilder(specs, joint_types(mech), mech.length, shown, pitched=sorted(pitched))
     styles = b.styles()
     first = next((sc for sc in scenes if sc is not None), None)
     data = [dict(st, **tr) for st, tr in zip(styles, b.traces(scenes[0]), strict=True)]
+    geom, vis_frames = None, None
+    if visuals is not False:
+        geom, trace, vis_frames = visual_traces(
+            mech, [None if s is None else s.q for s in states],
+            mechanism_visuals(mech, face_budget(len(states))))
+        if geom.visuals:
+            data.append(trace)
+        else:
+            vis_frames = None
+            if not geom.unread:
+                geom = None
     title = f"{mech.name}: {first.summary if first else 'no sample assembled'}"
     layout: dict = {"title": {"text": f"{title}<br><sub>{LEGEND}</sub>", "x": 0.01},
-                    "height": 760, "margin": {"l": 10, "r": 10, "t": 70, "b": 10},
+                    "autosize": True, "margin": {"l": 10, "r": 10, "t": 70, "b": 10},
                     "legend": {"groupclick": "togglegroup", "itemsizing": "constant",
                                "font": {"size": 11}},
                     "hoverlabel": {"align": "left"}, "uirevision": "keep"}
@@ -133,19 +149,28 @@ def view(mech: Mechanism, state_or_sweep: Configuration | SweepResult | None = N
         layout["scene"] = scene_layout(scenes, {"x": [0, 0.52], "y": [0, 1]}, mech.length)
         layout["margin"]["b"] = 90
         fig = fig_cls(data=data, layout=layout)
-        _add_sweep(fig, b, sw, scenes, events)
-    fig.urdfscrew = drawing
+        _add_sweep(fig, b, sw, scenes, events,
+                   None if vis_frames is None else (len(data) - 1, vis_frames))
+    fig.urdfscrew = ViewDrawing(mech.name, specs, shown, scenes,
+                                None if sw is None else tuple(float(x) for x in sw.t), events,
+                                LEGEND, geom)
     if html_path is not None:
         write_html(fig, html_path)
     return fig
 
 
-def _add_sweep(fig, b: TraceBuilder, sw: SweepResult, scenes, events) -> None:
-    """Index plot, current-t marker, events, frames, slider and play button."""
-    n3d = len(fig.data)
+def _add_sweep(fig, b: TraceBuilder, sw: SweepResult, scenes, events,
+               extra: tuple[int, list[dict]] | None = None) -> None:
+    """Index plot, current-t marker, events, frames, slider and play button.
+
+    ``extra``: a trace's index and its data in every frame (the visual geometry).
+    """
     present = [st for st in _INDEX_STYLE if st[0] in sw.series
                and not np.all(np.isnan(sw.series[st[0]]))]
     kind_of = {"index_inverse": "IKS", "index_direct": "DKS", "index_constraint": "CS"}
+    # Against the path's own coordinate (the crank angle of a one-actuator path), else t.
+    coord, xs = sw.coordinate
+    failed = [[float(x) for x in sw.coordinate_at(list(span))] for span in sw.failed_intervals()]
     # One panel per index (stacked, sharing t), so no curve hides another.
     top, bottom, gap = 1.0, 0.36, 0.04
     n_p = max(len(present), 1)
@@ -159,16 +184,16 @@ def _add_sweep(fig, b: TraceBuilder, sw: SweepResult, scenes, events) -> None:
         yv = [None if math.isnan(v) else max(float(v), 1e-16) for v in y]
         vals = [v for v in yv if v is not None]
         ylo, yhi = min(min(vals) / 3, 1e-2), max(max(vals) * 3, 1.5)
-        fig.add_scatter(x=sw.t.tolist(), y=yv, mode="lines+markers", name=label,
+        fig.add_scatter(x=xs.tolist(), y=yv, mode="lines+markers", name=label,
                         line={"dash": dash, "color": colour, "width": 2},
                         marker={"symbol": symbol, "size": 5, "color": colour},
                         xaxis=xa, yaxis=ya, legendgroup="indices",
                         meta={"system": label, "part": "index"})
         mine = [(e, ev) for e, ev in zip(events, sw.events, strict=True)
-                if kind_of[key] == e[0] or (p == 0 and e[0] not in
-                                            {kind_of[st[0]] for st in present})]
+                if kind_of.get(key) == e[0] or (p == 0 and e[0] not in
+                                                {kind_of.get(st[0]) for st in present})]
         if mine:
-            fig.add_scatter(x=[e[1] for e, _ in mine],
+            fig.add_scatter(x=[float(sw.coordinate_at(e[1])) for e, _ in mine],
                             y=[max(float(ev.index), ylo * 1.5) for _, ev in mine],
                             mode="markers", name="events (click: go to sample)",
                             showlegend=p == 0, legendgroup="events",
@@ -179,7 +204,7 @@ def _add_sweep(fig, b: TraceBuilder, sw: SweepResult, scenes, events) -> None:
                             customdata=[e[2] for e, _ in mine],
                             hovertemplate="%{hovertext}<extra></extra>", xaxis=xa, yaxis=ya,
                             meta={"system": "events", "part": "events"})
-        t0 = float(sw.t[0])
+        t0 = float(xs[0])
         markers.append((len(fig.data), [ylo, yhi]))
         fig.add_scatter(x=[t0, t0], y=[ylo, yhi], mode="lines", name="current t",
                         showlegend=p == 0, legendgroup="current t",
@@ -188,24 +213,33 @@ def _add_sweep(fig, b: TraceBuilder, sw: SweepResult, scenes, events) -> None:
                         meta={"system": "current t", "part": "marker"})
         y0 = top - (p + 1) * h - p * gap
         axes_layout[f"xaxis{ax}"] = {"domain": [0.58, 0.83], "anchor": ya,
-                                     **({"title": "t"} if ax == "" else
+                                     **({"title": coord} if ax == "" else
                                         {"matches": "x", "showticklabels": False})}
         axes_layout[f"yaxis{ax}"] = {"domain": [y0, y0 + h], "anchor": xa, "type": "log",
                                      "title": {"text": f"{label}", "font": {"size": 11}},
                                      "range": [math.log10(ylo), math.log10(yhi)]}
     fig.update_layout(**axes_layout,
-                      legend={"x": 0.85, "y": 1.0, "yanchor": "top", "orientation": "v"})
+                      legend={"x": 0.85, "y": 1.0, "yanchor": "top", "orientation": "v"},
+                      # the samples not assembled, shaded in every panel
+                      shapes=[{"type": "rect", "xref": "x", "yref": "paper", "x0": lo,
+                               "x1": hi, "y0": bottom, "y1": top, "fillcolor": "#d9d9d9",
+                               "opacity": 0.6, "line": {"width": 0}, "layer": "below"}
+                              for lo, hi in failed])
     per_frame = [b.traces(sc) for sc in scenes]
-    varying = [i for i in range(n3d) if any(ts[i] != per_frame[0][i] for ts in per_frame)]
+    varying = [i for i in range(len(per_frame[0]))
+               if any(ts[i] != per_frame[0][i] for ts in per_frame)]
     frames, steps = [], []
     for k, sc in enumerate(scenes):
         name = str(k)
-        tk = float(sw.t[k])
+        tk, xk = float(sw.t[k]), float(xs[k])
         note = sc.summary if sc is not None else "not assembled"
-        data = [per_frame[k][i] for i in varying] + [{"type": "scatter", "x": [tk, tk],
+        data = [per_frame[k][i] for i in varying] + [{"type": "scatter", "x": [xk, xk],
                                                           "y": yr} for _, yr in markers]
+        more = [] if extra is None else [extra[0]]
+        if extra is not None:
+            data.append(extra[1][k])
         frames.append({"name": name, "data": data,
-                       "traces": [*varying, *(i for i, _ in markers)],
+                       "traces": [*varying, *(i for i, _ in markers), *more],
                        "layout": {"title": {"text": f"{sw.model}: t = {tk:.6g} (sample {k}):"
                                             f" {note}<br><sub>{LEGEND}</sub>"}}})
         steps.append({"method": "animate", "label": f"{tk:.4g}",
@@ -238,7 +272,7 @@ _PAGE = """<!DOCTYPE html>
 margin:2px 0;font-size:13px;cursor:pointer;background:#f4f4f4;border:1px solid #ccc;
 padding:3px 6px;width:100%}} p.note{{color:#444;font-size:13px;margin:4px 0}}</style>
 </head><body>
-<div id="{div}" style="width:100%;height:760px"></div>
+<div id="{div}" style="width:100%;height:calc(100vh - 16px);min-height:540px"></div>
 <p class="note">{legend}. Click a legend entry to show or hide a system; hover the dot in a
 screw's middle for its words and Plücker coordinates (ray coordinates, direction first).</p>
 {events}

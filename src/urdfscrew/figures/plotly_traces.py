@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import UsageError
+from ..errors import MissingDependency
 from .scene import Scene, SystemSpec
 
 _JOINT_SYMBOLS = {"revolute": "circle", "prismatic": "square", "spherical": "diamond",
@@ -38,6 +38,9 @@ class ViewDrawing:
         t: the sweep's samples, or None for a single configuration.
         events: ``(kind, t, sample index, text)`` of a sweep's events.
         legend: the drawing convention in words.
+        visuals: the links' visual geometry drawn
+            (:class:`~urdfscrew.formats.visual_geometry.VisualGeometry`), or None (the skeleton
+            only).
     """
 
     model: str
@@ -47,15 +50,15 @@ class ViewDrawing:
     t: tuple[float, ...] | None
     events: tuple[tuple[str, float, int, str], ...]
     legend: str
+    visuals: object | None = None
 
 
 def plotly_objects():
-    """``plotly.graph_objects``, or a UsageError naming the extra to install."""
+    """``plotly.graph_objects``, or a MissingDependency naming the extra to install."""
     try:
         import plotly.graph_objects as go
     except ImportError as exc:
-        raise UsageError("the view needs plotly: pip install 'urdfscrew[view]'"
-                         " (or pip install plotly)") from exc
+        raise MissingDependency("plotly", "the view") from exc
     return go
 
 
@@ -237,7 +240,7 @@ def scene_layout(scenes: Sequence[Scene | None], domain: dict, length: float) ->
     for k, name in enumerate("xyz"):
         axes[f"{name}axis"] = {"range": [mid[k] - half, mid[k] + half], "title": name}
     return dict(axes, aspectmode="cube", domain=domain,
-                camera={"eye": {"x": 1.25, "y": -1.25, "z": 0.8}})
+                camera={"eye": {"x": 1.6, "y": -1.6, "z": 1.05}})
 
 
 def hover_lines(text: str, width: int = 90) -> str:

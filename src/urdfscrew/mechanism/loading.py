@@ -56,7 +56,10 @@ def load(model: str, args: Mapping[str, object] | None = None, *,
     source = resolve_model(model)
     text = read_model_text(source, dict(str_args), trust_xacro=bool(trust_xacro),
                            packages=package_dirs)
-    return linkage_if_actuators_outside(Mechanism.from_description(read(source, text, options)))
+    description = read(source, text, options)
+    if description.path is None:
+        description = replace(description, path=str(source.path))
+    return linkage_if_actuators_outside(Mechanism.from_description(description))
 
 
 def linkage_if_actuators_outside(mech: Mechanism) -> Mechanism:
