@@ -110,9 +110,18 @@ def test_resolve_empty_name():
 
 
 def test_resolve_unknown_name_lists_the_known_ones():
-    with pytest.raises(us.ModelError, match=r"nosuchmodel: unknown model; expected a file path"
-                                            r" or one of: 3prrr, (3prs, )?3rpr, 3rps, 3rrr"):
+    with pytest.raises(us.ModelError, match=r"nosuchmodel: unknown model; expected a file path,"
+                                            r" a bundled model \(3prrr, (3prs, )?3rpr, 3rps, 3rrr"):
         resolve_model("nosuchmodel")
+
+
+@needs_erd
+def test_resolve_unknown_name_counts_the_robots_and_suggests_a_close_one():
+    with pytest.raises(us.ModelError) as err:
+        resolve_model("talosx")
+    message = str(err.value)
+    assert "example-robot-data's" in message and "'urdfscrew models'" in message
+    assert message.endswith("did you mean 'talos'?")
 
 
 def test_resolve_missing_file(tmp_path):

@@ -1,15 +1,15 @@
 """Where models come from: bundled mechanisms, example-robot-data robots, and user files.
 
 A *model name* is either a bundled model (a folder of ``models/`` holding ``<name>.urdf.xacro``)
-or a serial robot of example-robot-data (located through ``importlib.metadata``; that package
-has no Python loader). Anything else is taken as a path to a ``.urdf`` or ``.xacro`` file, an
+or a robot of example-robot-data (every URDF and SDF it ships, named by
+:mod:`urdfscrew.formats.example_robots`; located through ``importlib.metadata``, that package
+has no Python loader here). Anything else is taken as a path to a ``.urdf`` or ``.xacro`` file, an
 SDF ``.sdf`` or an MJCF ``.xml`` file (the format is detected from the content,
 :mod:`urdfscrew.formats.registry`).
 """
 
 from __future__ import annotations
 
-import importlib.metadata
 import os
 import stat
 from collections.abc import Mapping
@@ -17,6 +17,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ModelError, UsageError
+from .example_robots import ExampleRobot, example_robot_data_robots, example_robots
+from .example_robots import ExampleRobot as SerialRobot
+
+__all__ = ["MAX_FILE_BYTES", "SERIAL_ROBOTS", "ExampleRobot", "ModelSource", "SerialRobot",
+           "bundled_model_names", "bundled_models_dir", "example_robot_data_robots",
+           "example_robots", "input_file_problem", "model_names", "package_map",
+           "read_input_bytes", "read_model_text", "resolve_model"]
 
 #: Largest input file read (a model, a trajectory), in bytes: 64 MB.
 MAX_FILE_BYTES = 64_000_000
@@ -59,22 +66,8 @@ def read_input_bytes(path: str | os.PathLike) -> bytes | None:
     return None if len(data) > MAX_FILE_BYTES else data
 
 
-@dataclass(frozen=True)
-class SerialRobot:
-    """An example-robot-data robot used as a one-limb mechanism.
-
-    Attributes:
-        name: the name urdfscrew knows it by.
-        path: the URDF path relative to example-robot-data's ``robots`` folder.
-        platform: the link taken as the end effector (platform).
-    """
-
-    name: str
-    path: str
-    platform: str
-
-
-#: Serial robots of example-robot-data that load as one-limb mechanisms.
+#: The arms of example-robot-data whose end effector is known, as one-limb mechanisms (every
+#: robot it ships can be named: :func:`example_robots`).
 SERIAL_ROBOTS: dict[str, SerialRobot] = {
     r.name: r
     for r in (
@@ -93,20 +86,6 @@ def bundled_models_dir() -> Path:
         if (cand / "macros.urdf.xacro").is_file():
             return cand
     raise ModelError("the bundled models folder is missing from this installation")
-
-
-def example_robot_data_robots() -> Path | None:
-    """example-robot-data's ``robots`` folder, or None if the package is not installed."""
-    try:
-        dist = importlib.metadata.distribution("example-robot-data")
-    except importlib.metadata.PackageNotFoundError:
-        return None
-    for f in dist.files or []:
-        parts = Path(str(f)).parts
-        if "robots" in parts and "example-robot-data" in parts:
-            i = parts.index("robots")
-            return Path(str(dist.locate_file(Path(*parts[: i + 1]))))
-    return None
 
 
 def package_map() -> dict[str, Path]:
@@ -141,12 +120,21 @@ def bundled_model_names() -> list[str]:
     )
 
 
+def robot_origin(robot: ExampleRobot) -> str:
+    """One line saying where an example-robot-data robot comes from."""
+    text = f"example-robot-data ({robot.path})"
+    if robot.alias_of is not None:
+        text += f", example-robot-data's name for {robot.alias_of}"
+    if robot.platform is not None:
+        text += f", platform {robot.platform}"
+    return text
+
+
 def model_names() -> dict[str, str]:
-    """Every nameable model: name -> one-line origin."""
+    """Every nameable model: name -> one-line origin (bundled first, then example-robot-data)."""
     out = {n: "bundled" for n in bundled_model_names()}
-    if example_robot_data_robots() is not None:
-        for r in SERIAL_ROBOTS.values():
-            out[r.name] = f"example-robot-data ({r.path}), platform {r.platform}"
+    for name, robot in example_robots().items():
+        out.setdefault(name, robot_origin(robot))
     return out
 
 
@@ -195,15 +183,21 @@ def resolve_model(name_or_path: str) -> ModelSource:
     if text in bundled_model_names():
         path = bundled_models_dir() / text / f"{text}.urdf.xacro"
         return ModelSource(text, path, True)
-    if text in SERIAL_ROBOTS:
-        robots = example_robot_data_robots()
-        if robots is None:
-            raise ModelError("example-robot-data is not installed (pip install"
-                             " example-robot-data)", text)
-        r = SERIAL_ROBOTS[text]
-        return ModelSource(text, robots / r.path, False, r.platform)
-    known = ", ".join(sorted(model_names()))
-    raise ModelError(f"unknown model; expected a file path or one of: {known}", text)
+    robots = example_robots()
+    if text in robots:
+        r = robots[text]
+        return ModelSource(text, example_robot_data_robots() / r.path, False, r.platform)
+    if not robots and text in SERIAL_ROBOTS:
+        raise ModelError("example-robot-data is not installed (pip install"
+                         " example-robot-data)", text)
+    import difflib
+
+    bundled = ", ".join(bundled_model_names())
+    close = difflib.get_close_matches(text, [*bundled_model_names(), *robots], n=1)
+    erd = (f", or one of example-robot-data's {len(robots)} robots (see 'urdfscrew models')"
+           if robots else "")
+    raise ModelError(f"unknown model; expected a file path, a bundled model ({bundled}){erd}"
+                     + (f"; did you mean '{close[0]}'?" if close else ""), text)
 
 
 def read_model_text(source: ModelSource, args: dict[str, str] | None = None,
