@@ -1,25 +1,38 @@
-"""Benchmark: one ``us.analyse`` of the 3-RPS, today's path against the baseline, in one run.
+"""Benchmark: one ``us.analyse`` of the 3-RPS, today's path against two baselines, in one run.
 
 Times ``us.analyse(mech, state, finite=False)`` of the bundled 3-RPS at its drawn configuration
-and at assembled actuator values:
+and at assembled actuator values, on three paths run in this process by switching off, around
+the calls, what replaced the older ones:
 
-1. **baseline**: the path before issue 23, run in this process by switching off what replaced
-   it: every screw system of the configuration computed afresh at each request
+1. **before issue 23**: every screw system of the configuration computed afresh at each request
    (``Mechanism.memoised`` a no-op) and the generic orders from
-   ``singularities.generic_platform`` (one screw system per limb per nearby configuration);
-2. **now**: the per-configuration memo and the generic orders decided in one batch
-   (``mechanism_analysis.generic_orders``);
-3. **analyse_many**: ``us.analyse_many`` per configuration, for N = 1 and for a batch of N.
+   ``singularities.generic_platform`` (one screw system per limb per nearby configuration), with
+   nothing kept on the mechanism or on a screw system (as in 2);
+2. **issue 23 start** (the baseline of this round, 23 ms when it began): the per-configuration
+   memo and the generic orders decided in a batch of their own, but nothing kept on the
+   mechanism (``memo.by_mechanism`` builds every time: the batch plan twice per call), nothing
+   kept on a screw system (its reciprocal, interpretable basis, ... computed at each request),
+   ``edge_screws`` and their normalisation computed at each request, and the limb decisions at
+   the configuration in a second batched pass. The changes that cannot be switched off (the
+   same bits by construction: the closure template of ``solve_motion``, the axes of the joint
+   centres in one pass, ``screws.screw.cross`` for ``numpy.cross``) are in both, so this
+   baseline is a little faster than the code it stands for;
+3. **now**; and ``us.analyse_many`` per configuration, for N = 1 and for a batch of N.
 
-Rounds are interleaved (baseline, now, many, baseline, ...) and the medians are printed, with
-the ratios and their range over the rounds; the JSON of both single paths is compared (it must
-be identical: the speed-ups change no result). One BLAS thread: tiny SVDs on a loaded machine
-are slower threaded.
+Rounds are interleaved (before, start, now, many, ...) and the medians are printed, with the
+ratios and their range over the rounds; the JSON of the three single paths is compared on the
+configurations: it must be identical (the speed-ups change no result; the tests compare them
+at singular configurations too, ``tests/analysis/test_mechanism_analysis.py``). ``--stages``
+adds the time of each stage of ``analyse`` (µs per configuration, inclusive, from timers
+wrapped around the stage functions in a separate instrumented run) for the start and now. One
+BLAS thread: tiny SVDs on a loaded machine are slower threaded. Times are process CPU times
+(``time.process_time``): on a shared machine the wall clock counts other processes' turns.
 
 Usage::
 
-    python benchmarks/analyse.py             # 5 rounds of 20 analyses, a batch of 1000
-    python benchmarks/analyse.py --quick     # 2 rounds of 3, a batch of 20 (used by the tests)
+    python benchmarks/analyse.py             # 5 rounds of 4 passes, a batch of 1000
+    python benchmarks/analyse.py --stages    # and the per-stage breakdown
+    python benchmarks/analyse.py --quick     # 2 rounds of 1, a batch of 20 (used by the tests)
 """
 
 from __future__ import annotations
@@ -30,6 +43,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
+import collections  # noqa: E402
 import contextlib  # noqa: E402
 import statistics  # noqa: E402
 import time  # noqa: E402
@@ -38,28 +52,98 @@ import numpy as np  # noqa: E402
 
 import urdfscrew as us  # noqa: E402
 import urdfscrew.analysis.mechanism_analysis as ma  # noqa: E402
-from urdfscrew.analysis.singularities import generic_platform  # noqa: E402
+import urdfscrew.analysis.singularities as sg  # noqa: E402
+import urdfscrew.screws.systems as systems  # noqa: E402
+
+#: The stages of ``analyse`` timed by ``--stages`` (functions of mechanism_analysis).
+STAGES = ("check_closed", "mechanism_freedoms", "combine_limbs", "idle_and_redundancy",
+          "generic_orders_here", "actuation", "locked_motion", "classify", "transmission")
+
+
+class _NothingKept(dict):
+    """A cache that keeps nothing (a screw system's, on the baseline paths)."""
+
+    def __setitem__(self, key, value) -> None:
+        pass
+
+    def __contains__(self, key) -> bool:
+        return False
 
 
 @contextlib.contextmanager
-def baseline_path():
-    """The analysis as before: no memo, generic orders one screw system at a time."""
-    memo, generic = us.Mechanism.memoised, ma.generic_orders
-    us.Mechanism.memoised = lambda self: contextlib.nullcontext()
-    ma.generic_orders = lambda mech, state, tol: generic_platform(mech, state, tol)
+def issue23_start():
+    """The analysis as this round found it (module docstring, 2)."""
+    mech_cls, screw_cls = us.Mechanism, systems.ScrewSystem
+    saved = (sg.by_mechanism, ma.generic_orders_here, mech_cls.edge_screws,
+             mech_cls.normalised_edge_screws, screw_cls._derived)
+    derived = screw_cls._derived
+
+    def derived_nothing_kept(self) -> None:
+        derived(self)
+        self._cache = _NothingKept()
+
+    sg.by_mechanism = lambda mech, name, key, build: build()
+    ma.generic_orders_here = lambda mech, state, tol, freedoms=None: (
+        ma.generic_orders(mech, state, tol), None)
+    mech_cls.edge_screws = mech_cls.edge_screws.__wrapped__
+    mech_cls.normalised_edge_screws = mech_cls.normalised_edge_screws.__wrapped__
+    screw_cls._derived = derived_nothing_kept
     try:
         yield
     finally:
-        us.Mechanism.memoised, ma.generic_orders = memo, generic
+        (sg.by_mechanism, ma.generic_orders_here, mech_cls.edge_screws,
+         mech_cls.normalised_edge_screws, screw_cls._derived) = saved
+
+
+@contextlib.contextmanager
+def before_issue23():
+    """The analysis before issue 23 (module docstring, 1)."""
+    memo, here = us.Mechanism.memoised, ma.generic_orders_here
+    with issue23_start():
+        us.Mechanism.memoised = lambda self: contextlib.nullcontext()
+        ma.generic_orders_here = lambda mech, state, tol, freedoms=None: (
+            sg.generic_platform(mech, state, tol), None)
+        try:
+            yield
+        finally:
+            us.Mechanism.memoised, ma.generic_orders_here = memo, here
 
 
 def per_call(fn, states, repeat: int) -> float:
-    """Seconds per call of ``fn(state)``, over ``repeat`` passes of ``states``."""
-    t = time.perf_counter()
+    """CPU seconds per call of ``fn(state)``, over ``repeat`` passes of ``states``."""
+    t = time.process_time()
     for _ in range(repeat):
         for st in states:
             fn(st)
-    return (time.perf_counter() - t) / (repeat * len(states))
+    return (time.process_time() - t) / (repeat * len(states))
+
+
+def stage_times(fn, states, repeat: int) -> dict[str, float]:
+    """Seconds per configuration in each of :data:`STAGES` (inclusive), and in total."""
+    acc: dict[str, float] = collections.defaultdict(float)
+    saved = {name: getattr(ma, name) for name in STAGES if hasattr(ma, name)}
+
+    def timed(name, f):
+        def wrapper(*args, **kwargs):
+            t = time.process_time()
+            try:
+                return f(*args, **kwargs)
+            finally:
+                acc[name] += time.process_time() - t
+        return wrapper
+
+    for name, f in saved.items():
+        setattr(ma, name, timed(name, f))
+    try:
+        total = per_call(fn, states, repeat)
+    finally:
+        for name, f in saved.items():
+            setattr(ma, name, f)
+    n = repeat * len(states)
+    out = {name: acc[name] / n for name in saved}
+    out["rest"] = total - sum(out.values())
+    out["total"] = total
+    return out
 
 
 def main() -> int:
@@ -68,6 +152,7 @@ def main() -> int:
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--repeat", type=int, default=4, help="passes over the states per round")
     ap.add_argument("--batch", type=int, default=1000, help="N of the analyse_many batch")
+    ap.add_argument("--stages", action="store_true", help="print the per-stage breakdown")
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args()
     rounds, repeat, n_batch = (2, 1, 20) if args.quick else (args.rounds, args.repeat,
@@ -82,36 +167,55 @@ def main() -> int:
     def analyse(st):
         return us.analyse(mech, st, finite=False)
 
-    now = [analyse(st).to_dict() for st in states]  # warm-up (and numba's cache)
-    with baseline_path():
-        before = [analyse(st).to_dict() for st in states]
+    checked = states
+    now = [analyse(st).to_dict() for st in checked]  # warm-up (and numba's cache)
+    with issue23_start():
+        start = [analyse(st).to_dict() for st in checked]
+    with before_issue23():
+        before = [analyse(st).to_dict() for st in checked]
     us.analyse_many(mech, batch[:2])
     us.analyse_many(mech, batch)  # the compiled kernels load on the first large batch
-    times: dict[str, list[float]] = {"baseline": [], "now": [], "many1": [], "manyN": []}
+    times: dict[str, list[float]] = {"before": [], "start": [], "now": [], "many1": [],
+                                     "manyN": []}
     for _ in range(rounds):
-        with baseline_path():
-            times["baseline"].append(per_call(analyse, states, repeat))
+        with before_issue23():
+            times["before"].append(per_call(analyse, states, repeat))
+        with issue23_start():
+            times["start"].append(per_call(analyse, states, repeat))
         times["now"].append(per_call(analyse, states, repeat))
         times["many1"].append(per_call(lambda st: us.analyse_many(mech, st.q[None]), states,
                                        repeat))
-        t = time.perf_counter()
+        t = time.process_time()
         us.analyse_many(mech, batch)
-        times["manyN"].append((time.perf_counter() - t) / n_batch)
+        times["manyN"].append((time.process_time() - t) / n_batch)
     med = {k: statistics.median(v) for k, v in times.items()}
-    ratios = [b / n for b, n in zip(times["baseline"], times["now"], strict=True)]
+
+    def ratio(a: str, b: str) -> str:
+        r = [x / y for x, y in zip(times[a], times[b], strict=True)]
+        return (f"{a}/{b} {statistics.median(r):.2f}x (rounds {min(r):.2f}x .."
+                f" {max(r):.2f}x)")
+
     print(f"3-RPS, us.analyse(finite=False), {len(states)} configurations, {rounds} rounds"
-          f" x {repeat} passes (medians):")
-    print(f"  baseline (before issue 23): {med['baseline'] * 1e3:8.2f} ms/configuration")
+          f" x {repeat} passes (medians of CPU time):")
+    print(f"  before issue 23:            {med['before'] * 1e3:8.2f} ms/configuration")
+    print(f"  issue 23 start (baseline):  {med['start'] * 1e3:8.2f} ms/configuration")
     print(f"  now:                        {med['now'] * 1e3:8.2f} ms/configuration"
-          f"  baseline/now {statistics.median(ratios):.2f}x"
-          f" (rounds {min(ratios):.2f}x .. {max(ratios):.2f}x)")
+          f"  {ratio('start', 'now')}; {ratio('before', 'now')}")
     print(f"  analyse_many, N=1:          {med['many1'] * 1e3:8.2f} ms/configuration"
-          f"  baseline/many1 {med['baseline'] / med['many1']:.1f}x")
+          f"  before/many1 {med['before'] / med['many1']:.1f}x")
     print(f"  analyse_many, N={n_batch}:{' ' * max(0, 9 - len(str(n_batch)))}"
           f"{med['manyN'] * 1e3:8.3f} ms/configuration"
-          f"  baseline/manyN {med['baseline'] / med['manyN']:.0f}x")
-    print(f"  identical JSON (now vs baseline, {len(states)} configurations): {now == before}")
-    return 0 if now == before else 1
+          f"  before/manyN {med['before'] / med['manyN']:.0f}x")
+    if args.stages:
+        with issue23_start():
+            at_start = stage_times(analyse, states, repeat)
+        at_now = stage_times(analyse, states, repeat)
+        print("  stages (µs per configuration, inclusive):   start      now")
+        for name in at_now:
+            print(f"    {name:<40s} {at_start.get(name, 0.0) * 1e6:8.0f} {at_now[name] * 1e6:8.0f}")
+    same = now == start == before
+    print(f"  identical JSON (now, start, before; {len(checked)} configurations): {same}")
+    return 0 if same else 1
 
 
 if __name__ == "__main__":

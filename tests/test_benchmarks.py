@@ -52,6 +52,7 @@ def test_analyse_benchmark_quick_mode_runs_and_changes_no_result():
                          text=True, timeout=600)
     assert res.returncode == 0, res.stderr
     out = res.stdout
-    assert "baseline (before issue 23):" in out and "baseline/now" in out
+    assert "before issue 23:" in out and "issue 23 start (baseline):" in out
+    assert "start/now" in out and "before/now" in out
     assert "analyse_many, N=1:" in out and "analyse_many, N=20:" in out
-    assert "identical JSON (now vs baseline, 5 configurations): True" in out
+    assert "identical JSON (now, start, before; 5 configurations): True" in out

@@ -565,12 +565,15 @@ def test_an_open_loop_configuration_is_refused():
 
 @pytest.mark.parametrize("name", ["3rps", "3upu", "agileeye", "3rrr", "rdelta", "fivebar"])
 def test_analysis_speedups_change_no_result(name, monkeypatch):
-    # The per-configuration memo (Mechanism.memoised) and the batched generic orders
-    # (mechanism_analysis.generic_orders) against the path they replace: every system computed
-    # afresh, generic orders from singularities.generic_platform. The JSON must be identical.
+    # The per-configuration memo (Mechanism.memoised), the batched generic orders decided
+    # with the limb decisions here (mechanism_analysis.generic_orders_here) and what is kept
+    # on the mechanism (memo.by_mechanism) against the path they replace: every system
+    # computed afresh, generic orders from singularities.generic_platform, nothing kept. The
+    # JSON must be identical.
     import contextlib
 
     import urdfscrew.analysis.mechanism_analysis as ma
+    import urdfscrew.analysis.singularities as sg
     from urdfscrew.analysis.singularities import generic_platform
 
     mech = us.load(name)
@@ -585,6 +588,8 @@ def test_analysis_speedups_change_no_result(name, monkeypatch):
     fast = [us.analyse(mech, st, finite=False).to_dict() for st in states]
     assert name != "3rps" or fast[-1]["singularity"]["constraint"]
     monkeypatch.setattr(type(mech), "memoised", lambda self: contextlib.nullcontext())
-    monkeypatch.setattr(ma, "generic_orders", lambda m, s, t: generic_platform(m, s, t))
+    monkeypatch.setattr(ma, "generic_orders_here",
+                        lambda m, s, t, f=None: (generic_platform(m, s, t), None))
+    monkeypatch.setattr(sg, "by_mechanism", lambda mech, name, key, build: build())
     slow = [us.analyse(mech, st, finite=False).to_dict() for st in states]
     assert fast == slow
