@@ -13,6 +13,7 @@ from .closure.assembly import ASSEMBLY_TOL, assemble
 from .errors import (
     AnalysisError,
     AssemblyError,
+    MissingDependency,
     ModelError,
     ScrewError,
     UrdfScrewError,
@@ -68,6 +69,7 @@ __all__ = [
     "MapResult",
     "Mechanism",
     "MechanismDescription",
+    "MissingDependency",
     "MobilityResult",
     "ModelError",
     "Path",

@@ -3,7 +3,8 @@
 Every error the library raises derives from :class:`UrdfScrewError`, so callers can catch the
 library as a whole. Each subclass keeps the data behind its message as attributes.
 
-The command line maps :class:`UsageError` to exit code 2 and every other
+The command line maps :class:`UsageError` to exit code 2, :class:`MissingDependency` (an optional
+dependency not installed: the environment, not the input) to exit code 3 and every other
 :class:`UrdfScrewError` to exit code 1.
 
 Every message is one line: :func:`one_line` escapes the line breaks and terminal controls a
@@ -13,6 +14,7 @@ prints.
 
 from __future__ import annotations
 
+import importlib.util
 import unicodedata
 
 #: Escapes Python writes itself (``repr``) for the commonest controls.
@@ -100,3 +102,44 @@ class AssemblyError(UrdfScrewError):
 
 class AnalysisError(UrdfScrewError):
     """An analysis cannot be carried out on the given data (e.g. no platform, bad actuation)."""
+
+
+#: The optional dependencies: import name -> the extra of urdfscrew that installs it.
+EXTRAS = {"plotly": "view", "zarr": "dask", "dask": "dask", "distributed": "dask",
+          "mujoco": "mjcf", "numba": "fast"}
+
+
+class MissingDependency(UrdfScrewError, ImportError):
+    """An optional dependency (an extra of urdfscrew) is not installed.
+
+    Also an :class:`ImportError`, so code catching that keeps working.
+
+    Attributes:
+        module: the import name (``"plotly"``).
+        extra: the extra that installs it (``"view"``), or None.
+        purpose: what needed it (``"the view (--html)"``).
+    """
+
+    def __init__(self, module: str, purpose: str) -> None:
+        self.module, self.purpose = module, purpose
+        self.extra = EXTRAS.get(module.partition(".")[0])
+        how = (f"pip install 'urdfscrew[{self.extra}]' (or pip install {module})"
+               if self.extra else f"pip install {module}")
+        super().__init__(f"{purpose} needs {module}, which is not installed: {how}")
+
+
+def require(module: str, purpose: str) -> None:
+    """Check that an optional dependency can be imported, without importing it.
+
+    Meant to run before any work, so that a missing extra fails at once rather than after a
+    long computation. A module set to None in ``sys.modules`` counts as missing.
+
+    Raises:
+        MissingDependency: ``module`` is not installed.
+    """
+    try:
+        found = importlib.util.find_spec(module) is not None
+    except (ImportError, ValueError):  # a parent package missing, or a module without spec
+        found = False
+    if not found:
+        raise MissingDependency(module, purpose)

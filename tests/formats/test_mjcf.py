@@ -456,7 +456,8 @@ def test_closure_that_cannot_be_mounted(tmp_path, capsys):
 
 def test_without_the_mujoco_package(tmp_path, monkeypatch):
     monkeypatch.setitem(__import__("sys").modules, "mujoco", None)
-    with pytest.raises(ModelError, match=r"needs the mujoco package: pip install"):
+    # an environment problem (exit 3 on the command line), naming the extra that installs it
+    with pytest.raises(us.MissingDependency, match=r"needs mujoco.*'urdfscrew\[mjcf\]'"):
         us.load(write(tmp_path, "m.xml", TWO_HINGES.format(extra="")))
 
 

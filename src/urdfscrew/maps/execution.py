@@ -20,7 +20,7 @@ import signal
 import sys
 from collections.abc import Iterator, Sequence
 
-from ..errors import UsageError
+from ..errors import MissingDependency, UsageError
 
 #: How long to wait for a Dask scheduler at an address before giving up.
 CONNECT_TIMEOUT = "10s"
@@ -143,13 +143,13 @@ def dask_client(address: str | None, workers: int):
     scheduler to have a worker (without one, no task would ever run).
 
     Raises:
-        UsageError: Dask is not installed, the scheduler cannot be reached, or it has no
-            worker.
+        MissingDependency: Dask (distributed) is not installed.
+        UsageError: the scheduler cannot be reached, or it has no worker.
     """
     try:
         from distributed import Client, LocalCluster
     except ImportError:
-        raise UsageError("--dask needs Dask: pip install 'urdfscrew[dask]'") from None
+        raise MissingDependency("distributed", "--dask") from None
     if address:
         try:
             client = Client(address, timeout=CONNECT_TIMEOUT)
