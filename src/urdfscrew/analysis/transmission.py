@@ -357,7 +357,11 @@ def _constraint_indices(mech: Mechanism, state: Configuration, mobility: Mobilit
     for k, lb in enumerate(limbs):
         limb = mech.limbs[k]
         p_out, _ = application_points(mech, state, limb.edges, None)
-        for c in lb.constraint.interpretable_basis():
+        system = lb.constraint
+        # a 1-system's basis is its one screw (up to scale): no interpretation needed
+        basis = ([Screw.from_vector(system.basis[0])] if system.order == 1
+                 else system.interpretable_basis())
+        for c in basis:
             bases.append(c.vector)
             names.append(lb.name)
             pts.append(None if p_out is None else c.point_nearest(p_out))
