@@ -28,10 +28,12 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
 
+import reader_fixtures as fx
 import urdfscrew as us
 from urdfscrew.analysis.mechanism_analysis import analyse
 from urdfscrew.cli.main import main
@@ -166,14 +168,39 @@ def test_rounded_spherical_3rrr_is_analysed_as_closed(kind, name, writer, tmp_pa
     _check_spherical(a)
     assert a.mobility.finite.finite == 3
     fp = a.mounting.precision
-    # the gap is the rounding: well above assembly's 1e-10 L, within the accepted 1e-5 L
-    assert 1e-9 < fp.relative <= 1e-5
+    # the gap is the rounding: well above assembly's 1e-10 L, within the accepted 1e-5 of the
+    # size of the coordinates (the largest here: a platform site, |x| < 0.2)
+    assert 1e-9 < fp.relative and fp.gap <= fp.bound == pytest.approx(1e-5 * fp.size)
+    assert mech.length <= fp.size < 0.2
     assert fp.rank_tol == pytest.approx(math.sqrt(fp.relative))
     assert a.mobility.tol == fp.rank_tol  # every decision at the tolerance that covers it
     assert any("the file's precision" in w and f"{fp.gap:.3g}" in w for w in a.warnings)
     # L is the mechanism's size (joint frames at R = 0.1 from the centre), not the 1e-7
     # spread of the rounded axes
     assert mech.length == pytest.approx(R, rel=1e-3)
+
+
+def test_point_closures_where_the_axes_meet_far_from_the_origin(tmp_path):
+    # The Orbita-like spherical 3-RRR of reader_fixtures (limbs 2 and 3 close on the platform
+    # by a point closure at a point of their last axis, as onshape-to-robot's orbita does;
+    # centre (0.02, -0.01, 0.25), about 5 L from the origin, drawn open by order-1 turns),
+    # every number rounded to 6 digits. By hand: limb 1 (RRR through O) is constrained by the
+    # forces through O, limbs 2 and 3 (RR through O, then S at a point P_i ≠ O of the axis
+    # through O) by the force along O P_i; their union is the forces through O: 3 DOF, 0T3R
+    # about O, mechanism 3; GK = 6 (8 − 1 − 9) + 7 + 2·3 = 1.
+    m = fx.spherical_3rrr()
+    text = re.sub(r"-?\d+\.\d+(e-?\d+)?", lambda mt: f"{float(mt.group(0)):.6g}",
+                  fx.urdfscrew_text(m))
+    mech = us.load(_write(tmp_path, "orbita.urdf", text))
+    a = analyse(mech, finite=False)
+    r = a.mobility
+    assert (r.dof, r.motion_type, r.mechanism, r.grubler_kutzbach) == (3, "0T3R", 3, 1)
+    centre = np.array([0.02, -0.01, 0.25])
+    for tw in r.platform_motion.basis:
+        w, v = np.asarray(tw[:3]), np.asarray(tw[3:])
+        assert np.linalg.norm(v + np.cross(w, centre)) <= 1e-4 * np.linalg.norm(w)
+    fp = a.mounting.precision
+    assert fp.size > 4 * fp.length and fp.gap <= fp.bound  # judged against the coordinates
 
 
 @pytest.mark.parametrize("kind,name,writer", _loaders(), ids=["mjcf", "urdf"])
@@ -225,7 +252,8 @@ def test_cli_says_so_in_text_and_json(tmp_path, capsys):
     assert main(["analyse", path, "--no-finite", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     fp = d["configuration"]["mounting"]["precision"]
-    assert set(fp) >= {"gap", "relative_gap", "bound", "rank_tol", "closure_tol", "worst_loop"}
+    assert set(fp) >= {"gap", "relative_gap", "size", "bound", "rank_tol", "closure_tol",
+                       "worst_loop"}
     assert d["tolerance"]["rank"] == fp["rank_tol"]
     assert (d["mobility"]["platform"], d["mobility"]["type"], d["mobility"]["mechanism"]) == (
         3, "0T3R", 3)

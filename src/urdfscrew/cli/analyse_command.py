@@ -22,7 +22,7 @@ def mounting_lines(a: Analysis) -> list[str]:
     fp = mt.precision
     if fp is not None:  # closed at the file's precision (closure.mounting.FilePrecision)
         return wrap(f"closed at the file's precision: the loops close to {fp.gap:.2g}"
-                    f" ({fp.relative:.2g} L, accepted up to {fp.bound:g} L) and no joint motion"
+                    f" ({fp.relative:.2g} L, accepted up to {fp.bound:.2g}) and no joint motion"
                     " closes them further; analysed as closed, rank decisions at tolerance"
                     f" {fp.rank_tol:.2g} (√(gap/L), above the file's rounding)", "  ")
     if mt.steps == 0:

@@ -33,18 +33,21 @@ last gap (a spherical mechanism's loops close in position only if its axes are c
 When the drawn configuration cannot be closed to ``tol × L``, the closure is solved in least
 squares from it (Gauss–Newton in scaled coordinates, singular values below
 :data:`CLOSURE_PRECISION` of the Jacobian's largest dropped: the directions the rounding
-opened); a gap that remains, of at most :data:`CLOSURE_PRECISION` ``× L``, is accepted as the
-file's rounding, with a warning. ``L`` is then computed with axes spread by at most
+opened); a gap that remains, of at most :data:`CLOSURE_PRECISION` ``× S``, is accepted as the
+file's rounding, with a warning. ``S`` is the size of the numbers the file writes (rounding
+is relative to them): the larger of ``L`` and the largest coordinate of a frame of the model
+at that configuration (a mechanism drawn 5 L from the origin rounds 5 times coarser than one
+at it). ``L`` is then computed with axes spread by at most
 :data:`CLOSURE_PRECISION` of the coordinates read as concurrent
 (:func:`urdfscrew.screws.decision_frame.characteristic_length`), so the gap is judged against the
 mechanism's size, not against the spread of its rounded axes. From then on the mechanism is
 analysed as if closed (:class:`FilePrecision`): residuals up to
-``max(10 × gap, tol × L)`` (at most :data:`CLOSURE_PRECISION` ``× L``) count as closed, and
+``max(10 × gap, tol × L)`` (at most :data:`CLOSURE_PRECISION` ``× S``) count as closed, and
 every rank decision uses a tolerance of at least ``√(gap / L)`` (:data:`RANK_FLOOR_MIN` at
 least): singular values of the rounding's size (≈ gap / L) then lie a factor ``√(L / gap)``
 (over 300) below it, so the screws of axes that the file makes concurrent read as concurrent,
 while generic singular values (≈ 1) stay far above it. A file that closes to ``tol × L`` is
-never changed by this; a loop open by more than :data:`CLOSURE_PRECISION` ``× L`` is refused.
+never changed by this; a loop open by more than :data:`CLOSURE_PRECISION` ``× S`` is refused.
 """
 
 from __future__ import annotations
@@ -72,12 +75,13 @@ MIN_DT = 1.0 / 2048
 PATH_TOL = 1e-3
 #: Gauss–Newton corrections allowed over all starts.
 MAX_ITERATIONS = 800
-#: The largest closure gap, relative to ``L``, accepted as a file's rounding (module
-#: docstring): 6 significant digits round each number by up to 5e-6 of its size (5e-7 for
-#: most), and a loop adds several of them up.
+#: The largest closure gap, relative to the size ``S`` of the file's coordinates (module
+#: docstring), accepted as its rounding: 6 significant digits round each number by up to 5e-6
+#: of its size (5e-7 for most), and a loop adds several of them up.
 CLOSURE_PRECISION = 1e-5
-#: Least-squares iterations of :func:`close_at_file_precision`.
+#: Least-squares iterations of :func:`close_at_file_precision`, and step halvings in each.
 PRECISION_ITERATIONS = 30
+PRECISION_HALVINGS = 8
 #: A file accepted at its precision counts residuals up to this multiple of its gap as closed.
 PRECISION_CLOSURE_FACTOR = 10.0
 #: The smallest rank tolerance of a file accepted at its precision.
@@ -91,8 +95,9 @@ class FilePrecision:
     Attributes:
         gap: the least closure error joint motion leaves near the drawn configuration (the
             largest residual entry: length units, angles times ``L``).
-        length: ``L`` it is judged against (axes concurrent to the file's precision).
-        bound: the largest gap accepted, relative to ``L`` (:data:`CLOSURE_PRECISION`).
+        length: ``L`` (axes concurrent to the file's precision).
+        size: ``S``, the size of the file's coordinates (module docstring; length units).
+        bound: the largest gap accepted, :data:`CLOSURE_PRECISION` ``× S`` (length units).
         closure_tol: residuals up to this count as closed from then on (length units).
         rank_tol: the least rank tolerance of every decision (relative, unit-free).
         worst: the loop joint with the largest gap.
@@ -100,6 +105,7 @@ class FilePrecision:
 
     gap: float
     length: float
+    size: float
     bound: float
     closure_tol: float
     rank_tol: float
@@ -113,13 +119,14 @@ class FilePrecision:
     def warning(self) -> str:
         """The one-line warning of an accepted gap."""
         return (f"the loops close only to {self.gap:.3g} ({self.relative:.2g} L, worst at loop"
-                f" '{self.worst}'): the file's precision (at most {self.bound:g} L accepted);"
+                f" '{self.worst}'): the file's precision (at most {self.bound:.2g} accepted,"
+                f" {CLOSURE_PRECISION:g} of its coordinates' size {self.size:.3g});"
                 f" analysed as closed, rank decisions at tolerance {self.rank_tol:.2g}")
 
     def to_dict(self) -> dict:
         """JSON-ready form."""
         return {"gap": self.gap, "relative_gap": self.relative, "length": self.length,
-                "bound": self.bound, "closure_tol": self.closure_tol,
+                "size": self.size, "bound": self.bound, "closure_tol": self.closure_tol,
                 "rank_tol": self.rank_tol, "worst_loop": self.worst}
 
 
@@ -227,11 +234,12 @@ def _least_squares(mech: Mechanism, q: np.ndarray) -> np.ndarray:
 
     Gauss–Newton in scaled coordinates (prismatic rates over ``L``, residual over ``L``), the
     Jacobian's singular values up to :data:`CLOSURE_PRECISION` of its largest dropped, each step
-    at most :data:`MAX_JOINT_STEP`; the best iterate (least residual norm) is returned.
+    at most :data:`MAX_JOINT_STEP` and halved until the residual norm decreases (at most
+    :data:`PRECISION_HALVINGS` times); it stops when a step gains less than 0.1 %.
     """
     red = mech.rate_reduction()
     w = coordinate_scales(mech)
-    best_q, best = q, float(np.linalg.norm(closure_residual(mech, q)))
+    best = float(np.linalg.norm(closure_residual(mech, q)))
     for _ in range(PRECISION_ITERATIONS):
         eq = closure_equations(mech, q)
         if eq.residual.size == 0 or not np.all(np.isfinite(eq.residual)):
@@ -243,15 +251,19 @@ def _least_squares(mech: Mechanism, q: np.ndarray) -> np.ndarray:
         big = float(np.abs(dx).max(initial=0.0))
         if big > MAX_JOINT_STEP:
             dx *= MAX_JOINT_STEP / big
-        q = mech.apply_mimic(pin.integrate(mech.model, q, red @ (w * dx)))
-        norm = float(np.linalg.norm(closure_residual(mech, q)))
-        if not norm < best:
+        for _ in range(PRECISION_HALVINGS + 1):
+            q1 = mech.apply_mimic(pin.integrate(mech.model, q, red @ (w * dx)))
+            norm = float(np.linalg.norm(closure_residual(mech, q1)))
+            if norm < best:
+                break
+            dx = 0.5 * dx
+        else:
             break
         done = norm > 0.999 * best
-        best_q, best = q, norm
+        q, best = q1, norm
         if done:
             break
-    return best_q
+    return q
 
 
 def close_at_file_precision(mech: Mechanism, q0: np.ndarray, tol: float = ASSEMBLY_TOL
@@ -259,7 +271,9 @@ def close_at_file_precision(mech: Mechanism, q0: np.ndarray, tol: float = ASSEMB
     """The loops closed near ``q0`` to the file's precision (module docstring), or None.
 
     When the least-squares closure near ``q0`` leaves a gap of at most
-    :data:`CLOSURE_PRECISION` ``× L`` (``L`` with axes concurrent to that precision), the
+    :data:`CLOSURE_PRECISION` ``× S`` (``S`` the larger of ``L``, with axes concurrent to
+    that precision, and the largest frame coordinate; angles weighted by ``S`` in the
+    solution and the judgement, and by ``L`` too), the
     mechanism is set to analyse as closed: its reference becomes that configuration, and its
     ``round_off``, ``closure_floor`` and ``rank_floor`` those of the returned
     :class:`FilePrecision`. Otherwise the mechanism is left as it was and None returned.
@@ -272,22 +286,29 @@ def close_at_file_precision(mech: Mechanism, q0: np.ndarray, tol: float = ASSEMB
     saved_q, saved_round_off = mech.reference_q(), mech.round_off
     mech.round_off = max(saved_round_off, CLOSURE_PRECISION)
     mech.set_reference(q0)  # L with axes concurrent to the file's precision
+    closure_residual(mech, q0)
+    size = max(mech.length, max((float(np.abs(m.translation).max()) for m in mech.data.oMf),
+                                default=0.0))
+    # Solved and judged with angles times S: an L set by axes that nearly meet (a real gap
+    # across a nearly spherical mechanism) would make angular errors look small.
+    mech.length = size
     q = _least_squares(mech, mech.apply_mimic(q0))
-    mech.set_reference(q)
+    judged = float(np.abs(closure_residual(mech, q)).max(initial=0.0))
+    mech.set_reference(q)  # the mechanism's L again, at q
     eq = closure_equations(mech, q, jacobian=False)
     per_loop = {name: float(np.abs(eq.residual[s]).max(initial=0.0))
                 for name, s in eq.slices.items()}
     worst = max(per_loop, key=per_loop.get) if per_loop else "?"
     gap = per_loop.get(worst, 0.0)
     length = mech.length
-    if not gap <= CLOSURE_PRECISION * length:  # also NaN
+    bound = CLOSURE_PRECISION * size
+    if not (judged <= bound and gap <= bound):  # also NaN
         mech.round_off = saved_round_off
         mech.set_reference(saved_q)
         return None
-    closure_tol = min(CLOSURE_PRECISION * length,
-                      max(PRECISION_CLOSURE_FACTOR * gap, tol * length))
+    closure_tol = min(bound, max(PRECISION_CLOSURE_FACTOR * gap, tol * length))
     rank_tol = max(RANK_FLOOR_MIN, float(np.sqrt(gap / length)))
-    precision = FilePrecision(gap, length, CLOSURE_PRECISION, closure_tol, rank_tol, worst)
+    precision = FilePrecision(gap, length, size, bound, closure_tol, rank_tol, worst)
     mech.closure_floor, mech.rank_floor = closure_tol, rank_tol
     if mech.description is not None:  # with the reader's warnings (Mechanism.warnings)
         mech.description = replace(mech.description,
