@@ -120,3 +120,17 @@ def test_the_face_budget_is_shared_between_the_visuals(tmp_path):
     g = urdf_visuals(text, max_faces=200)
     assert g.faces_read == 640 and g.faces_kept <= 200
     assert all(0 < len(v.faces) <= 100 for v in g.visuals)  # an equal share each
+
+
+def test_package_uris_on_ros_package_path(tmp_path, monkeypatch):
+    ws = tmp_path / "ws" / "src" / "arm_pkg"
+    (ws / "meshes").mkdir(parents=True)
+    (ws / "package.xml").write_text("<package><name>arm</name></package>")
+    (ws / "meshes" / "t.obj").write_text(TETRA_OBJ)
+    model_dir = tmp_path / "model"
+    model_dir.mkdir()
+    monkeypatch.setenv("ROS_PACKAGE_PATH", str(tmp_path / "ws"))
+    text = robot('<visual><geometry><mesh filename="package://arm/meshes/t.obj"/></geometry>'
+                 '</visual>')
+    (v,) = urdf_visuals(text, model_dir).visuals
+    assert len(v.vertices) == 4

@@ -52,7 +52,8 @@ def mechanism_visuals(mech, max_faces: int = MAX_FACES) -> VisualGeometry:
         return mjcf_visuals(Path(d.path), max_faces)
     if "<visual" not in d.urdf:
         return VisualGeometry()
-    return urdf_visuals(d.urdf, model_dir, max_faces=max_faces)
+    packages = {k: Path(v) for k, v in getattr(d, "packages", ())}
+    return urdf_visuals(d.urdf, model_dir, packages, max_faces=max_faces)
 
 
 def _decimals(length: float) -> int:

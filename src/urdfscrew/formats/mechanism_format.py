@@ -113,6 +113,8 @@ class MechanismDescription:
             (:mod:`urdfscrew.closure.mounting`) instead of a local Newton solve.
         path: the model file it was read from (its folder holds relative mesh files), or
             None (a text without a file).
+        packages: the user's ROS package mappings ``(name, folder)`` it was read with (for
+            ``package://`` mesh files).
         platform_default: True when neither the caller nor the file named the platform: it
             is the default leaf (:func:`urdfscrew.formats.urdf_tree.choose_ends`), which
             :func:`urdfscrew.mechanism.loading.load` gives up for a linkage when the file's
@@ -135,6 +137,7 @@ class MechanismDescription:
     warnings: tuple[str, ...] = ()
     drawn_assembled: bool = True
     path: str | None = None
+    packages: tuple[tuple[str, str], ...] = ()
     platform_default: bool = False
 
     def joint(self, name: str) -> JointSpec:

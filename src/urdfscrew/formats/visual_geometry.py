@@ -33,6 +33,7 @@ import numpy as np
 from ..errors import ModelError
 from .mesh_decimation import decimate
 from .models import MAX_FILE_BYTES
+from .ros_packages import PackageSearch
 
 #: Colour of a visual that states none (RGBA, 0..1).
 DEFAULT_RGBA = (0.62, 0.64, 0.70, 1.0)
@@ -87,8 +88,7 @@ class VisualGeometry:
             return ()
         n = len(self.unread)
         return (f"{n} visual mesh file{'s' if n > 1 else ''} not drawn (first: "
-                f"{self.unread[0]}); {'their links are' if n > 1 else 'its link is'} drawn"
-                " as the skeleton only",)
+                f"{self.unread[0]}); the view shows the rest of the robot and its skeleton",)
 
     def to_dict(self) -> dict:
         """Counts, the visuals' summaries and what was not drawn."""
@@ -129,17 +129,16 @@ def package_folder(pkg: str, model_dir: Path | None,
     """The folder of ROS package ``pkg`` for a mesh's ``package://pkg/...``, or None.
 
     In this order: ``packages`` (the user's mapping); example-robot-data's share folder for
-    ``example-robot-data``; then, from the model's folder up to the file system's root, a
-    folder called ``pkg`` or holding a ``package.xml`` that names ``pkg``, itself or one of
-    its subfolders.
+    ``example-robot-data``; from the model's folder up to the file system's root, a folder
+    called ``pkg`` or holding a ``package.xml`` that names ``pkg``, itself or one of its
+    subfolders; then ``ROS_PACKAGE_PATH`` and ``AMENT_PREFIX_PATH`` as ``$(find pkg)`` searches
+    them (:mod:`urdfscrew.formats.ros_packages`).
     """
     if packages and pkg in packages:
         return Path(packages[pkg])
     if pkg == "example-robot-data":
         return example_robot_data_share()
-    if model_dir is None:
-        return None
-    for folder in (model_dir, *model_dir.parents):
+    for folder in () if model_dir is None else (model_dir, *model_dir.parents):
         candidates = [folder]
         try:
             candidates += sorted(p for p in folder.iterdir() if p.is_dir())
@@ -148,7 +147,7 @@ def package_folder(pkg: str, model_dir: Path | None,
         for c in candidates:
             if c.name == pkg or _package_name(c) == pkg:
                 return c
-    return None
+    return PackageSearch.from_environment().find_in_environment(pkg)
 
 
 def mesh_path(uri: str, model_dir: Path | None,

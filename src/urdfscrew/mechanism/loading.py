@@ -59,6 +59,9 @@ def load(model: str, args: Mapping[str, object] | None = None, *,
     description = read(source, text, options)
     if description.path is None:
         description = replace(description, path=str(source.path))
+    if package_dirs:
+        description = replace(description, packages=tuple(
+            (k, str(v)) for k, v in sorted(package_dirs.items())))
     return linkage_if_actuators_outside(Mechanism.from_description(description))
 
 
