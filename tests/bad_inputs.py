@@ -850,7 +850,7 @@ def gen_crashes() -> Iterator[Case]:
                                                       over="actuators", out=f"{d}/m.npz"))),
             ("map-html-in-missing-folder", (*actuator_map, "--html", "{dir}/no/v.html"),
              ("{dir}/no/v.html: cannot write the view", "does not exist"), (), None),
-            ("draw-out-folder", ("draw", "3rps", "--out", "{dir}/f.png"),
+            ("draw-out-folder", ("draw", "3rps", "--plot", "{dir}/f.png"),
              ("{dir}/f.png: cannot write the figure: it is a folder",), (("f.png", None),),
              None),
             ("convert-out-folder", ("convert", "3rps", "{dir}/c.urdf"),
@@ -1008,7 +1008,7 @@ def gen_flags() -> Iterator[Case]:
             ("arg-without-name", [A, "3rps", "--arg", ":=0.4"],
              ["--arg ':=0.4' must look like name:=value"]),
             ("empty-actuator-list", [A, "3rps", "--actuators", ","],
-             ["--actuators must be a comma-separated list of joint names"])]:
+             ["--actuators must name joints, separated by spaces"])]:
         yield flag(cid, argv, 2, names)
     for acts, phrase in [("Q1,Q2", "unknown actuator 'Q1'; movable joints are: R1, P1"),
                          ("platform_mount", "unknown actuator 'platform_mount'"),
@@ -1066,7 +1066,7 @@ def gen_sweep_draw(file_cases: list[Case]) -> Iterator[Case]:
         yield Case(f"sweep-file/{c.id}", "sweep-file", ("sweep", rel, *SWEEP_OK), c.code,
                    c.names, c.files, c.lib)
         yield Case(f"draw-file/{c.id}", "draw-file",
-                   ("draw", rel, "--out", "{dir}/fig.png"), c.code, c.names, c.files, c.lib)
+                   ("draw", rel, "--plot", "{dir}/fig.png"), c.code, c.names, c.files, c.lib)
     S = "sweep"
     p0, p1 = list(SWEEP_OK[1:7]), list(SWEEP_OK[8:14])
 
@@ -1135,18 +1135,18 @@ def gen_sweep_draw(file_cases: list[Case]) -> Iterator[Case]:
                    (("path.csv", content),))
     D = "draw"
     for cid, argv, code, names in [
-            ("no-out", [D, "3rps"], 2, ["--out FIG.png is required"]),
-            ("out-not-png", [D, "3rps", "--out", "{dir}/fig.pdf"], 2,
-             ["--out {dir}/fig.pdf: the output must be a .png file"]),
-            ("out-in-missing-dir", [D, "3rps", "--out", "{dir}/no/dir/fig.png"], 2,
+            ("no-out", [D, "3rps"], 2, ["--plot FIG.png is required"]),
+            ("out-not-png", [D, "3rps", "--plot", "{dir}/fig.pdf"], 2,
+             ["--plot {dir}/fig.pdf: the output must be a .png file"]),
+            ("out-in-missing-dir", [D, "3rps", "--plot", "{dir}/no/dir/fig.png"], 2,
              ["{dir}/no/dir/fig.png: cannot write the figure"]),
-            ("out-through-a-file", [D, "3rps", "--out", "{dir}/afile/fig.png"], 2,
+            ("out-through-a-file", [D, "3rps", "--plot", "{dir}/afile/fig.png"], 2,
              ["{dir}/afile/fig.png: cannot write the figure"]),
-            ("show-bogus", [D, "3rps", "--out", "{dir}/fig.png", "--show", "bogus"], 2,
+            ("show-bogus", [D, "3rps", "--plot", "{dir}/fig.png", "--show", "bogus"], 2,
              ["--show", "bogus"]),
-            ("q-length", [D, "3rps", "--out", "{dir}/fig.png", "--q", "0"], 2,
+            ("q-length", [D, "3rps", "--plot", "{dir}/fig.png", "--q", "0"], 2,
              ["q has 1 values; this model needs 9"]),
-            ("pose-nan", [D, "3rps", "--out", "{dir}/fig.png", "--pose", "0", "0", "nan", "0",
+            ("pose-nan", [D, "3rps", "--plot", "{dir}/fig.png", "--pose", "0", "0", "nan", "0",
                           "0", "0"], 2, ["pose must be finite"])]:
         yield Case(f"draw-flags/{cid}", "draw-flags", tuple(argv), code, tuple(names),
                    (("afile", b"x"),))

@@ -72,7 +72,7 @@ def test_json(tmp_path):
     (["--axis", "P1=0:0.1:3", "--axis", "P2=0:0.1:3", "--axis", "P3=0:0.1:3", "--plot",
       "m.png"], "give --slice NAME=VALUE for all but two"),
     (["--axis", "P1=0:0.1:3", "--workers", "0"], "--workers must be at least 1"),
-    ([], "give at least one --axis"),
+    ([], "--axis"),  # required (argparse's words; the option named)
 ])
 def test_usage_errors(tmp_path, capsys, extra, match):
     code = main(["map", "3rps", "--over", "actuators", *extra])

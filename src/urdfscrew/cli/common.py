@@ -17,6 +17,7 @@ import textwrap
 from collections.abc import Mapping, Sequence
 
 from ..errors import ModelError, UsageError
+from .conventions import NamesAction, split_names
 
 
 class Parser(argparse.ArgumentParser):
@@ -46,14 +47,23 @@ def parse_args_kv(items: Sequence[str] | None) -> dict[str, str]:
     return out
 
 
-def split_joints(text: str | None) -> list[str] | None:
-    """A comma-separated joint list (None when the option is absent)."""
-    if text is None:
+def split_joints(names: str | Sequence[str] | None) -> list[str] | None:
+    """The joint names of ``--actuators`` (None when the option is absent).
+
+    ``names`` is the list :class:`~urdfscrew.cli.conventions.NamesAction` stores (names
+    separated by spaces), or one comma-separated string (the old form, as the library takes).
+
+    Raises:
+        UsageError: text that names no joint (``--actuators ,``); ``''`` alone means none.
+    """
+    if names is None:
         return None
-    names = [s.strip() for s in text.split(",") if s.strip()]
-    if text.strip() and not names:
-        raise UsageError("--actuators must be a comma-separated list of joint names")
-    return names
+    items = [names] if isinstance(names, str) else list(names)
+    out = split_names(items)
+    if not out and any(v.strip() for v in items):
+        raise UsageError("--actuators must name joints, separated by spaces (--actuators R1 R2"
+                         " R3), or be '' for none")
+    return out
 
 
 def load_model(args: argparse.Namespace):
@@ -70,12 +80,47 @@ def load_model(args: argparse.Namespace):
                 loops=args.loops, closing=args.closing,
                 trust_xacro=getattr(args, "trust_xacro", False),
                 packages=parse_package_options(getattr(args, "package", None)))
+    if getattr(args, "model_name", None):  # MODEL '-': named <stdin>, not its temporary file
+        mech.name = args.model_name
     WARNINGS.extend(mech.warnings)
     return mech
 
 
 #: Warnings of the running command, printed by :func:`main` when it succeeds.
 WARNINGS: list[str] = []
+
+#: The name of a model read from the standard input (MODEL ``-``), in messages.
+STDIN_NAME = "<stdin>"
+
+
+def model_from_stdin(folder: str) -> str:
+    """Write the model on the standard input (MODEL ``-``) to a file in ``folder``; its path.
+
+    The file is named ``stdin`` plus the extension of its format, told from its root element
+    (:func:`urdfscrew.formats.root_element.model_suffix`). At most
+    :data:`~urdfscrew.formats.models.MAX_FILE_BYTES` are read, as from a file. The model has no
+    folder of its own: relative includes, meshes and ``model://`` URIs are not found, and an
+    example-parallel-robots YAML must be given with ``--loops``.
+
+    Raises:
+        UsageError: the standard input is a terminal (nothing piped in).
+        ModelError: empty, too large, not UTF-8 XML, or a root element of no format.
+    """
+    from ..formats.models import MAX_FILE_BYTES
+    from ..formats.root_element import model_suffix
+
+    stream = sys.stdin
+    if stream is None or stream.isatty():
+        raise UsageError("MODEL '-' reads the model from the standard input, which is a"
+                         " terminal: pipe or redirect a file (urdfscrew analyse - < robot.urdf)")
+    data = stream.buffer.read(MAX_FILE_BYTES + 1)
+    if len(data) > MAX_FILE_BYTES:
+        raise ModelError(f"holds more than {MAX_FILE_BYTES:,} bytes; models of at most"
+                         f" {MAX_FILE_BYTES:,} bytes are read", STDIN_NAME)
+    path = os.path.join(folder, "stdin" + model_suffix(data, STDIN_NAME))
+    with open(path, "wb") as fh:
+        fh.write(data)
+    return path
 
 
 def _input_files(args: argparse.Namespace) -> list[tuple[str, str]]:
@@ -193,9 +238,30 @@ def check_outputs(args: argparse.Namespace, outputs: Mapping[str, str | None]) -
 
 
 def configure(args: argparse.Namespace):
-    """Load the model and assemble the configuration the options ask for."""
+    """Load the model and assemble the configuration the options ask for.
+
+    Returns:
+        ``(mechanism, configuration, actuators)``: the actuators as ``--actuators`` names them
+        (None: the model's).
+    """
     mech = load_model(args)
     acts = split_joints(args.actuators)
+    return mech, assemble_configuration(args, mech, acts), acts
+
+
+def start_configuration(args: argparse.Namespace, mech):
+    """What a sweep or a map starts from: shape (nq,) Pinocchio q, or None (the drawn one).
+
+    ``--q`` alone is the guess itself (closed by the command); with ``--actuator-values`` or
+    ``--pose`` the configuration is assembled first and its q returned.
+    """
+    if args.actuator_values is None and args.pose is None:
+        return None if args.q is None else mech.check_q(args.q)
+    return assemble_configuration(args, mech, split_joints(args.actuators)).q
+
+
+def assemble_configuration(args: argparse.Namespace, mech, acts: list[str] | None):
+    """The configuration of ``--q``, ``--actuator-values`` or ``--pose`` (default: the drawn)."""
     guess = None if args.q is None else mech.check_q(args.q)
     if args.actuator_values is not None:
         names = list(mech.actuators) if acts is None else acts
@@ -210,7 +276,7 @@ def configure(args: argparse.Namespace):
         state = mech.assemble(q=guess)
     else:
         state = mech.assemble()
-    return mech, state, acts
+    return state
 
 
 WIDTH = 100
@@ -262,6 +328,20 @@ def finite_number(text: str) -> float:
     return val
 
 
+def show_system(text: str) -> str:
+    """The type of ``--show`` (draw, view): a system key, or several separated by commas.
+
+    The keys are :data:`urdfscrew.figures.scene.SHOW_KEYS` and ``all``.
+    """
+    from ..figures.scene import SHOW_KEYS
+
+    for key in (k.strip() for k in text.split(",")):
+        if key not in (*SHOW_KEYS, "all"):
+            raise argparse.ArgumentTypeError(f"unknown system '{key}'; accepted: "
+                                             + ", ".join((*SHOW_KEYS, "all")))
+    return text
+
+
 def tolerance(text: str) -> float:
     """The type of --tol: a number in (0, 1)."""
     try:
@@ -273,7 +353,13 @@ def tolerance(text: str) -> float:
     return val
 
 
-MODEL_HELP = "bundled model name, robot name, or .urdf/.urdf.xacro/.xml path"
+MODEL_HELP = ("the model: a bundled name or an example-robot-data robot name (see 'urdfscrew"
+              " models'), or a file: URDF .urdf (the urdfscrew format with <loop_joint> and"
+              " <mechanism>, URDF+, onshape-to-robot closing_* frames, <gazebo> joints), xacro"
+              " .urdf.xacro, an example-parallel-robots URDF with its YAML (beside it, or"
+              " --loops), SDFormat .sdf, MJCF .xml (needs urdfscrew[mjcf]); '-' reads the"
+              " model from the standard input, its format told by its root element (<robot>:"
+              " URDF, or xacro when it declares the xacro namespace; <sdf>; <mujoco>)")
 
 POSE_HELP = ("the platform's link frame in the base frame: six numbers X Y Z (the model's length"
              " units) ROLL PITCH YAW (radians, URDF roll-pitch-yaw about the fixed axes x, y, z:"
@@ -338,44 +424,72 @@ def _is_number(text: str) -> bool:
 
 
 def add_reader_options(p: argparse.ArgumentParser) -> None:
-    """The options of the readers of other formats (``--loops``, ``--closing``)."""
+    """The model and every option of its readers (every command that reads a model takes them).
+
+    ``MODEL``, ``--arg``, ``--trust-xacro``, ``--package``, ``--loops``, ``--closing``,
+    ``--platform`` / ``--no-platform`` and ``--base``, in the help's "reader options" group.
+    """
     from ..formats.registry import CLOSING_CHOICES
 
-    p.add_argument("--loops", metavar="FILE.yaml", default=None,
+    p.add_argument("model", help=MODEL_HELP)
+    r = p.add_argument_group("reader options (every command that reads a model)")
+    r.add_argument("--arg", action="append", metavar="NAME:=VALUE",
+                   help="xacro argument (repeat for more)")
+    r.add_argument("--loops", metavar="FILE.yaml", default=None,
                    help="closure file of an example-parallel-robots URDF (default: the model's"
                    " stem .yaml, or robot.yaml, beside it)")
-    p.add_argument("--closing", choices=CLOSING_CHOICES, default="point",
+    r.add_argument("--closing", choices=CLOSING_CHOICES, default="point",
                    help="how onshape-to-robot closing_<name>_1/_2 frames close: point (their"
                    " origins coincide; default) or frame (the frames coincide)")
-    p.add_argument("--trust-xacro", action="store_true",
+    r.add_argument("--trust-xacro", action="store_true",
                    help="render a .xacro file you trust as xacro does: its ${...} expressions"
                    " may then run any code (default: only arithmetic, comparisons,"
                    " conditionals, property names and xacro's math functions are evaluated)")
-    p.add_argument("--package", action="append", metavar="NAME=DIR",
+    r.add_argument("--package", action="append", metavar="NAME=DIR",
                    help="a xacro $(find NAME) resolves to DIR (repeat for more; tried before"
                    " the model's own folder, ROS_PACKAGE_PATH and AMENT_PREFIX_PATH)")
+    add_link_options(r)
 
 
-def add_configuration_options(p: argparse.ArgumentParser) -> None:
-    """The model, reader, configuration, actuation and tolerance options."""
-    p.add_argument("model", help=MODEL_HELP)
-    p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
+def add_configuration_options(p: argparse.ArgumentParser, start: str | None = None) -> None:
+    """The model and reader options, then the configuration, actuation and tolerance options.
+
+    ``--q``, ``--actuator-values`` | ``--pose``, ``--actuators`` and ``--tol``, the same in
+    every command that reads a model (the help's "configuration options" group).
+
+    Args:
+        p: the subcommand's parser.
+        start: None for a command analysing the configuration (analyse, draw, view, convert);
+            else what starts from it (``"the sweep"``, ``"the map"``), for the help text.
+    """
     add_reader_options(p)
-    p.add_argument("--q", nargs="+", type=float, metavar="V",
-                   help="Pinocchio q: the loops are closed nearest it; with --pose or"
-                   " --actuator-values it is the starting guess, which picks the assembly mode")
-    g = p.add_mutually_exclusive_group()
-    g.add_argument("--actuator-values", nargs="+", type=float, metavar="V",
-                   help="hold the actuated joints at these values (forward kinematics)")
+    c = p.add_argument_group("configuration options (every command that reads a model)")
+    if start is None:
+        c.add_argument("--q", nargs="+", type=float, metavar="V",
+                       help="Pinocchio q: the loops are closed nearest it; with --pose or"
+                       " --actuator-values it is the starting guess, which picks the assembly"
+                       " mode")
+        values = "hold the actuated joints at these values (forward kinematics)"
+        pose = "drive the platform to this pose (inverse kinematics); "
+    else:
+        c.add_argument("--q", nargs="+", type=float, metavar="V",
+                       help=f"Pinocchio q that {start} starts from (the loops closed nearest it;"
+                       " with --pose or --actuator-values the starting guess): it picks the"
+                       " assembly mode followed (default: the drawn configuration)")
+        values = f"{start} starts from the assembly at these actuator values"
+        pose = f"{start} starts from the assembly at this pose; "
+    g = c.add_mutually_exclusive_group()
+    g.add_argument("--actuator-values", nargs="+", type=float, metavar="V", help=values)
     g.add_argument("--pose", nargs="+", action=PoseAction, metavar="X|NAME=VALUE",
-                   help="drive the platform to this pose (inverse kinematics); " + POSE_HELP)
-    p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
-    p.add_argument("--tol", type=tolerance, default=None, help="rank tolerance (default 1e-9)")
-    add_link_options(p)
+                   help=pose + POSE_HELP)
+    c.add_argument("--actuators", nargs="+", action=NamesAction, metavar="JOINT",
+                   help="the actuated joints, separated by spaces (default: the model's; ''"
+                   " for none)")
+    c.add_argument("--tol", type=tolerance, default=None, help="rank tolerance (default 1e-9)")
 
 
-def add_link_options(p: argparse.ArgumentParser) -> None:
-    """The ``--platform`` / ``--no-platform`` and ``--base`` options."""
+def add_link_options(p) -> None:
+    """The ``--platform`` / ``--no-platform`` and ``--base`` options (on a parser or group)."""
     g = p.add_mutually_exclusive_group()
     g.add_argument("--platform", metavar="LINK", help="the platform link (default: the file's"
                    " <mechanism>, else the leaf with the most movable joints above it)")
@@ -383,5 +497,3 @@ def add_link_options(p: argparse.ArgumentParser) -> None:
                    " mechanism as a linkage (e.g. the legs of a legged robot)")
     p.add_argument("--base", metavar="LINK", help="the base link (default: the file's"
                    " <mechanism>, else the URDF root; the root or a link fixed to it)")
-
-

@@ -12,16 +12,14 @@ import sys
 
 import numpy as np
 
-from ..errors import UsageError
+from ..errors import UsageError, require
 from .common import (
-    MODEL_HELP,
-    add_link_options,
-    add_reader_options,
+    add_configuration_options,
     check_outputs,
     load_model,
     progress_bar,
     split_joints,
-    tolerance,
+    start_configuration,
     wrap,
 )
 
@@ -36,8 +34,6 @@ def _cmd_map(args: argparse.Namespace) -> int:
     from ..maps.workspace import workspace_map
 
     axes = [parse_axis(a) for a in args.axis or []]
-    if not axes:
-        raise UsageError("give at least one --axis NAME=LO:HI:N (e.g. --axis x=-0.1:0.1:41)")
     fixed = dict(parse_fix(f) for f in args.fix or [])
     section = dict(parse_fix(s) for s in args.slice or [])
     if args.plot and not args.plot.lower().endswith(".png"):
@@ -53,10 +49,17 @@ def _cmd_map(args: argparse.Namespace) -> int:
         from ..figures.map_plot import section_index  # checked before the map runs: fail fast
 
         section_index(axes, section)
+    if args.html:  # the extras, before the map (not after it)
+        require("plotly", "--html (the interactive view)")
+    if args.out and args.out.rstrip("/").lower().endswith(".zarr"):
+        require("zarr", "--out MAP.zarr")
+    if args.dask is not None:
+        require("distributed", "--dask")
     check_outputs(args, {"--out": args.out, "--plot": args.plot,
                                      "--html": args.html})
     mech = load_model(args)
     acts = split_joints(args.actuators)
+    start = start_configuration(args, mech)
     client = None
     if args.dask is not None:
         from ..maps.execution import dask_client
@@ -66,7 +69,7 @@ def _cmd_map(args: argparse.Namespace) -> int:
     try:
         result = workspace_map(mech, axes, over=args.over, fixed=fixed, actuators=acts,
                                executor=client, workers=args.workers, tol=args.tol,
-                               out=args.out, progress=show,
+                               out=args.out, progress=show, start=start,
                                boundaries=not args.no_boundaries)
     finally:
         if client is not None:
@@ -195,22 +198,17 @@ def add_parser(sub) -> None:
                        " assembly mode, by continuation) and analysed, and the singular points"
                        " on the grid's edges located. Exits 0 when a cell was assembled, 1"
                        " when none was.")
-    p.add_argument("model", help=MODEL_HELP)
-    p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
-    add_reader_options(p)
-    add_link_options(p)
+    add_configuration_options(p, start="the map")
     p.add_argument("--over", choices=("actuators", "pose", "q"), required=True,
                    help="what the axes are: actuator values, platform pose coordinates (x y z"
                    " roll pitch yaw, as sweep: unless all six are named by --axis and --fix,"
                    " only coordinates the platform moves in freely, the free ones not named"
                    " held at the drawn configuration's values and the others following the"
                    " motion), or q coordinates")
-    p.add_argument("--axis", action="append", metavar="NAME=LO:HI:N",
-                   help="a grid axis (repeat for more axes)")
+    p.add_argument("--axis", action="append", metavar="NAME=LO:HI:N", required=True,
+                   help="a grid axis, e.g. x=-0.1:0.1:41 (at least one; repeat for more axes)")
     p.add_argument("--fix", action="append", metavar="NAME=VALUE",
                    help="hold a coordinate not on an axis (default: the drawn configuration's)")
-    p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
-    p.add_argument("--tol", type=tolerance, default=None, help="rank tolerance (default 1e-9)")
     p.add_argument("--out", metavar="MAP.npz|MAP.zarr",
                    help="keep the map (a re-run with the same map resumes)")
     p.add_argument("--plot", metavar="MAP.png", help="heatmap of an index")
@@ -229,6 +227,5 @@ def add_parser(sub) -> None:
                    help="skip the search for singular points on the grid's edges (the cells"
                    " only)")
     p.add_argument("--json", action="store_true", help="print JSON")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_map)
 

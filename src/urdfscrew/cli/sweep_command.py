@@ -7,21 +7,19 @@ import json
 import sys
 from typing import TYPE_CHECKING
 
-from ..errors import UsageError
+from ..errors import UsageError, require
 from .common import (
-    MODEL_HELP,
     POSE_HELP,
     PoseAction,
-    add_link_options,
-    add_reader_options,
+    add_configuration_options,
     check_outputs,
-    finite_number,
     load_model,
     progress_bar,
     split_joints,
-    tolerance,
+    start_configuration,
     wrap,
 )
+from .conventions import add_deprecated
 
 if TYPE_CHECKING:
     from ..sweeps.sweeping import SweepResult
@@ -32,6 +30,12 @@ def run(args: argparse.Namespace) -> int:
     from ..sweeps.paths import linear_path, read_trajectory
     from ..sweeps.sweeping import sweep
 
+    if args.plot and not args.plot.lower().endswith(".png"):
+        raise UsageError(f"--plot {args.plot}: the output must be a .png file")
+    if args.html and not args.html.lower().endswith((".html", ".htm")):
+        raise UsageError(f"--html {args.html}: the output must be an .html file")
+    if args.html:
+        require("plotly", "--html (the interactive view)")  # before the sweep, not after it
     check_outputs(args, {"--csv": args.csv, "--plot": args.plot,
                                      "--html": args.html})
     mech = load_model(args)
@@ -64,13 +68,10 @@ def run(args: argparse.Namespace) -> int:
     else:
         raise UsageError("give a path: --from-pose/--to-pose, --from-actuators/--to-actuators"
                          " or --trajectory FILE.csv")
+    start = start_configuration(args, mech)
     show = progress_bar(not args.quiet and sys.stderr.isatty())
-    if args.plot and not args.plot.lower().endswith(".png"):
-        raise UsageError(f"--plot {args.plot}: the output must be a .png file")
-    if args.html and not args.html.lower().endswith((".html", ".htm")):
-        raise UsageError(f"--html {args.html}: the output must be an .html file")
     result = sweep(mech, path, acts, tol=args.tol, progress=show, workers=args.workers,
-                   csv_path=args.csv, start=args.start_q)
+                   csv_path=args.csv, start=start)
     if args.plot:
         from ..figures.pictures import plot_sweep, save
 
@@ -149,9 +150,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                        description="Singularities along a path. Exits 0 when every sample was"
                        " assembled, 1 otherwise (the report, --json, --csv and --plot are"
                        " still written, with a summary of what failed and why).")
-    p.add_argument("model", help=MODEL_HELP)
-    p.add_argument("--arg", action="append", metavar="NAME:=VALUE", help="xacro argument")
-    add_reader_options(p)
+    add_configuration_options(p, start="the sweep")
     p.add_argument("--from-pose", nargs="+", action=PoseAction, metavar="X|NAME=VALUE",
                    help="start pose; " + POSE_HELP)
     p.add_argument("--to-pose", nargs="+", action=PoseAction, metavar="X|NAME=VALUE",
@@ -169,17 +168,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    " nearest); one number per column per row (docs/analysis.md, 'Trajectory"
                    " files')")
     p.add_argument("--steps", type=int, default=50, help="intervals of a linear path (50)")
-    p.add_argument("--start-q", nargs="+", type=finite_number, metavar="Q",
-                   help="initial guess of the first sample (Pinocchio q; default: the drawn"
-                   " configuration): picks the assembly mode followed")
-    p.add_argument("--actuators", metavar="J1,J2,...", help="actuated joints (default: model's)")
-    p.add_argument("--tol", type=tolerance, default=None, help="rank tolerance (default 1e-9)")
+    add_deprecated(p, "--start-q", "q", "--q (the configuration the sweep starts from)",
+                   nargs="+", type=float, metavar="Q")
     p.add_argument("--csv", metavar="OUT.csv", help="write the series to CSV (streamed)")
     p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--plot", metavar="OUT.png", help="plot the indices against t")
     p.add_argument("--html", metavar="OUT.html", help="interactive view of the sweep (slider,"
                    " play, indices, events); needs plotly: pip install 'urdfscrew[view]'")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
-    add_link_options(p)
     p.set_defaults(func=run)

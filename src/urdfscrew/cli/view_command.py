@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import os
 
-from ..errors import UsageError
+from ..errors import UsageError, require
 from ..figures.scene import SHOW_KEYS
 
 
@@ -53,6 +53,7 @@ def _cmd_view(args: argparse.Namespace) -> int:
 
     path = _check_html(args.html, "--html")
     show = check_show(args.show)
+    require("plotly", "the view")  # before the model is read and analysed
     check_outputs(args, {"--html": path})
     mech, state, acts = configure(args)
     fig = view(mech, state, acts, show=show, tol=args.tol, html_path=path)
@@ -62,7 +63,7 @@ def _cmd_view(args: argparse.Namespace) -> int:
 
 def add_parser(sub) -> None:
     """Add the ``view`` subcommand to ``sub`` (argparse subparsers)."""
-    from .common import add_configuration_options
+    from .common import add_configuration_options, show_system
 
     p = sub.add_parser("view", help="interactive 3D view of the mechanism and its screws (HTML)",
                        description="Write a self-contained HTML page (plotly.js embedded, works"
@@ -73,7 +74,7 @@ def add_parser(sub) -> None:
                        " (click to show or hide it); hover a screw's middle dot for its words and"
                        " Plücker coordinates. Needs plotly: pip install 'urdfscrew[view]'.")
     add_configuration_options(p)
-    p.add_argument("--show", nargs="+", metavar="SYSTEM",
+    p.add_argument("--show", nargs="+", metavar="SYSTEM", type=show_system,
                    help="systems shown at first (the rest are hidden, in the legend): "
                    + ", ".join(SHOW_KEYS) + " or all (default: limb-constraints"
                    " platform-motions actuation elimination)")

@@ -119,7 +119,7 @@ def _plane(mech, state, projection: str) -> np.ndarray | None:
 
 
 def draw(mech: Mechanism, state: Configuration | None = None,
-         actuators: Sequence[str] | None = None, show: str = "all",
+         actuators: Sequence[str] | None = None, show: str | Sequence[str] = "all",
          tol: float | None = None, projection: str = "auto") -> Figure:
     """The mechanism with its screws; returns a matplotlib Figure.
 
@@ -127,24 +127,31 @@ def draw(mech: Mechanism, state: Configuration | None = None,
         mech: the mechanism (without a platform: its skeleton only).
         state: the configuration (default: assembled from the drawn pose).
         actuators: for elimination screws (default: the model's).
-        show: one of :data:`SHOW_CHOICES`.
+        show: one of :data:`SHOW_CHOICES` (``"all"``: limb constraints, platform motions and
+            elimination screws), or a sequence of the view's system keys
+            (:data:`~urdfscrew.figures.scene.SHOW_KEYS`, ``"all"`` there for every system).
         tol: rank tolerance of the analysis.
         projection: "auto" (in the plane for a planar mechanism, else 3D), "plane" or "3d".
 
     Raises:
         UsageError: unknown ``show`` or ``projection``, or "plane" for a spatial mechanism.
     """
-    if show not in SHOW_CHOICES:
-        raise UsageError(f"show must be one of {', '.join(SHOW_CHOICES)}, got {show!r}")
+    from .scene import check_show, scene, systems
+
+    if isinstance(show, str):
+        if show not in SHOW_CHOICES:
+            raise UsageError(f"show must be one of {', '.join(SHOW_CHOICES)}, got {show!r}")
+        keys = _KEYS[show]
+    else:
+        keys = check_show(show)
     from ..analysis.mechanism_analysis import analyse
-    from .scene import scene, systems
 
     if state is None:
         state = mech.assemble()
     n = _plane(mech, state, projection)
     result = analyse(mech, state, actuators, tol=tol, finite=False,
                      singularities=bool(actuators or mech.actuators))
-    specs = [s for s in systems(mech, result.actuators) if s.key in _KEYS[show]]
+    specs = [s for s in systems(mech, result.actuators) if s.key in keys]
     sc = scene(mech, state, result, specs)
     fig = new_figure()
     if n is None:

@@ -32,7 +32,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from ..errors import UsageError
+from ..errors import MissingDependency, UsageError
 from ..formats.output_files import atomic_write, missing_folder
 from .grids import Grid
 from .map_result import ARRAYS, MapResult
@@ -239,7 +239,7 @@ class ZarrStore:
         try:
             import zarr
         except ImportError:
-            raise UsageError("a .zarr output needs zarr: pip install 'urdfscrew[dask]'") from None
+            raise MissingDependency("zarr", "a .zarr output") from None
         self.path, self.definition = path, definition
         self.complete = False
         _refuse_missing_folder(path)

@@ -292,7 +292,7 @@ def _unconfirmed(kind: str, ts: np.ndarray, i: int, prev_ok: bool) -> str:
     return (f"the {kind} flagged at the samples from t = {t:.10g} on was not found when the"
             f" path was re-assembled between t = {float(ts[i - 1]):.10g} and {t:.10g}: the"
             " samples there may lie on another assembly mode than the points between them"
-            " (compare their q in --json or --csv; more --steps, or --start-q, can keep one"
+            " (compare their q in --json or --csv; more --steps, or --q, can keep one"
             f" mode); it is reported at t = {t:.10g}, one sample spacing accurate")
 
 

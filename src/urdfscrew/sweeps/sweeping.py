@@ -407,7 +407,7 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
             generic.generic_constraint_order) >= 6:
         notes.insert(0, "the platform cannot move at the first assembled sample, nor at"
                      " configurations near it: the path may follow a degenerate assembly branch"
-                     " (start it from another configuration with start=/--start-q)")
+                     " (start it from another configuration with start=/--q)")
     over = over_determined(mech, first, acts, tol) if first is not None and acts else 0
     if path.kind == "actuators" and over:
         notes.append(f"the {len(acts)} actuators over-determine the freedoms they control ({over}"
