@@ -40,9 +40,13 @@ def test_json_holds_statics_and_transmission(capsys):
 
 
 @pytest.mark.parametrize("args", [["--actuators", "", "--load", "0", "0", "1", "0", "0", "0"],
-                                  ["--load-point", "0", "0", "0"]])
+                                  ["--load-point", "0", "0", "0"],
+                                  ["--load", "nan", "0", "0", "0", "0", "0"],
+                                  ["--load", "0", "0", "1", "0", "0", "0", "--load-point", "inf",
+                                   "0", "0"]])
 def test_load_errors_are_one_line_usage_errors(capsys, args):
     rc, out, err = cli(capsys, "analyse", "3rps", "--no-finite", *args)
     assert rc == 2 and out == ""
     lines = err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("urdfscrew: error: --load")
+    assert len(lines) == 1 and lines[0].startswith("urdfscrew: error: ")
+    assert "load" in lines[0]

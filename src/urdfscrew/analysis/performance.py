@@ -21,10 +21,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import UsageError
 from ..mechanism.mechanism import Configuration, Mechanism
 from .actuation import actuation
 from .mobility import LimbMobility, combine_limbs
-from .statics import statics
+from .statics import check_load, statics
 from .transmission import transmission
 
 #: The series of :class:`PerformanceSeries`, in order (``max_effort`` only with a load).
@@ -48,6 +49,13 @@ class PerformanceSeries:
     generic_constraint_order: int | None = None
     load: tuple[float, ...] | None = None
     load_point: tuple[float, ...] | None = None
+
+    def __post_init__(self) -> None:
+        """Check the load before any configuration is analysed (UsageError, one line)."""
+        if self.load is not None:
+            check_load(self.load, self.load_point)
+        elif self.load_point is not None:
+            raise UsageError("a load point without a load: give the load too")
 
     @property
     def names(self) -> tuple[str, ...]:

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..batch.redundant_limbs import redundant_limbs
+from ..errors import UsageError
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws.screw import Screw, swap_halves
 from .actuation import Actuation
@@ -102,10 +103,32 @@ class Statics:
                                                     strict=True)]}
 
 
+def check_load(load: object, point: object | None = None) -> tuple[np.ndarray,
+                                                                   np.ndarray | None]:
+    """A load (shape (6,)) and load point (shape (3,) or None) as finite float arrays.
+
+    Raises:
+        UsageError: not six (three) finite numbers.
+    """
+    out = []
+    for value, size, name, what in ((load, 6, "load", "FX FY FZ MX MY MZ"),
+                                    (point, 3, "load point", "X Y Z")):
+        if value is None and size == 3:
+            out.append(None)
+            continue
+        try:
+            arr = np.asarray(value, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            arr = np.zeros(0)
+        if arr.size != size or not np.all(np.isfinite(arr)):
+            raise UsageError(f"the {name} must be {size} finite numbers ({what})")
+        out.append(arr)
+    return out[0], out[1]
+
+
 def load_wrench(load: Sequence[float], point: Sequence[float]) -> np.ndarray:
     """Shape (6,): ``(f ; m_p)`` about ``point`` as ``(f ; m_O)`` about the world origin."""
-    w = np.asarray(load, dtype=float).reshape(6)
-    p = np.asarray(point, dtype=float).reshape(3)
+    w, p = check_load(load, point)
     return np.concatenate([w[:3], w[3:] + np.cross(p, w[:3])])
 
 
@@ -130,10 +153,14 @@ def statics(mech: Mechanism, state: Configuration, mobility: MobilityResult, act
         transmission_tol: below this ``|Sa ∘ Se⊥|`` (unit screws, normalised) an actuator is at
             an inverse singularity: it carries no effort, its limb holds the wrench by itself.
 
+    Raises:
+        UsageError: the load is not six finite numbers, or the load point not three.
+
     A kinematically redundant limb (serial, more joint freedoms than 6: a 7R arm) has no
     elimination screws; its wrench on the platform is an unknown ``F`` reciprocal to its
     passive joints, and its actuators' efforts are ``F ∘ S`` (``τ = Jᵀ F``).
     """
+    check_load(load, load_point)
     scale = mech.scale(state)
     L = mech.length
     if load_point is None:
