@@ -208,7 +208,9 @@ def add_parser(sub) -> None:
     p.add_argument("--axis", action="append", metavar="NAME=LO:HI:N", required=True,
                    help="a grid axis, e.g. x=-0.1:0.1:41 (at least one; repeat for more axes)")
     p.add_argument("--fix", action="append", metavar="NAME=VALUE",
-                   help="hold a coordinate not on an axis (default: the drawn configuration's)")
+                   help="hold a coordinate not on an axis (default: its value where the map"
+                   " starts: the drawn configuration, or the one --q, --actuator-values or"
+                   " --pose give)")
     p.add_argument("--out", metavar="MAP.npz|MAP.zarr",
                    help="keep the map (a re-run with the same map resumes)")
     p.add_argument("--plot", metavar="MAP.png", help="heatmap of an index")
