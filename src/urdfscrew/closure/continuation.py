@@ -76,7 +76,8 @@ class Continuation:
         # the held coordinates' places in q when each is one number (else set one by one)
         joints = [mech.model.joints[mech.model.getJointId(c)] for c in self.columns
                   if mech.model.existJointName(c)]
-        self._held_q = np.array([j.idx_q for j in joints], dtype=int) if (
+        #: the held coordinates' places in q (int, shape (k,)), or None (set one by one)
+        self.held_q = np.array([j.idx_q for j in joints], dtype=np.int64) if (
             kind == "actuators" and len(joints) == len(self.columns)
             and all(j.nq == 1 for j in joints)) else None
         self._step_op: np.ndarray | None = None
@@ -144,12 +145,11 @@ class Continuation:
         goal = None
         if self.kind == "actuators":
             if self._first:  # validates names and values once, with the library's messages
-                hold_actuators(mech, dict(zip(self.columns, values, strict=True)), q)
-                self._first = False
+                self.validate(values)
             elif not np.isfinite(values).all():
                 hold_actuators(mech, dict(zip(self.columns, values, strict=True)), q)  # raises
-            if self._held_q is not None and len(values) == self._held_q.size:
-                q[self._held_q] = values
+            if self.held_q is not None and len(values) == self.held_q.size:
+                q[self.held_q] = values
             else:
                 for joint, v in zip(self.columns, values, strict=True):
                     mech.set_joint_value(q, joint, float(v))
@@ -194,6 +194,31 @@ class Continuation:
             if deviation <= self.pose_tol * mech.length:
                 return Configuration(q, err, {}, total, pose_deviation=deviation,
                                      pose_target=goal.targets())
+        return self.fallback(values, guess)
+
+    def validate(self, values: np.ndarray | None) -> None:
+        """Check a first sample's held values once, with the library's messages (kind actuators).
+
+        Raises:
+            UsageError: a wrong count, an unknown or mimic joint, a value not finite or out of
+                range (:func:`~urdfscrew.closure.assembly.hold_actuators`).
+        """
+        if self.kind == "actuators" and self._first and values is not None:
+            hold_actuators(self.mech, dict(zip(self.columns, values, strict=True)),
+                           self.mech.reference_q())
+            self._first = False
+
+    def fallback(self, values: np.ndarray, guess: np.ndarray) -> Configuration:
+        """The robust assembly of a sample from ``guess``, when the chord steps do not converge.
+
+        Forgets the step operator (:meth:`reset`), then
+        :func:`~urdfscrew.closure.assembly.assemble` from ``guess`` holding the sample's values
+        (for a pose: Newton only, the samples are close; for a q: the loops nearest it).
+
+        Raises:
+            AssemblyError: when even the robust assembly cannot close the loops.
+        """
+        mech = self.mech
         self.reset()
         if self.kind == "actuators":
             return assemble(mech, q=guess, actuators=dict(zip(self.columns, values, strict=True)))
@@ -202,24 +227,39 @@ class Continuation:
                             continuation=False)
         return assemble(mech, q=values)
 
-    def follow(self, values: np.ndarray, guess: np.ndarray) -> Followed:
+    def follow(self, values: np.ndarray, guess: np.ndarray, secant: bool = True,
+               compiled: bool | None = None) -> Followed:
         """Assemble a run of samples in order, each warm-started from the last assembled ones.
 
         The assembly along a line of samples shared by sweeps (each chunk) and maps (each grid
         line and each homing path): sample ``i`` is solved (:meth:`solve`) from a secant
-        prediction of the last two assembled samples (uniform steps: second-order accurate),
-        or from the last one after a failed sample, or from ``guess`` first. A sample that
-        cannot be assembled is recorded and skipped.
+        prediction of the last two assembled samples (uniform steps: second-order accurate;
+        ``secant=False``: from the last one), or from the last one after a failed sample, or
+        from ``guess`` first. A sample that cannot be assembled is recorded and skipped.
+
+        The same iteration runs compiled when it can
+        (:mod:`urdfscrew.closure.continuation_kernels`: kinds "actuators" and "q", runs of at
+        least 16 samples on the compiled backend, mechanisms of one-freedom revolute and
+        prismatic joints); this method is its reference.
 
         Args:
             values: shape (n, m): the samples' driven values, in order.
             guess: shape (nq,): the configuration the first sample starts from.
+            secant: predict each guess from the last two assembled samples.
+            compiled: None (the rule above), False (the reference), True (compiled whenever
+                the mechanism and the kind allow, whatever ``n``).
 
         Returns:
-            The configurations (NaN rows where not assembled), pose deviations and errors.
+            The configurations (NaN rows where not assembled), pose deviations, errors and
+            the platform poses.
         """
-        model = self.mech.model
+        from . import continuation_kernels as ck  # the kernels' module imports this one's
+
         n = len(values)
+        if compiled is not False and ck.compiled_for(self, n, force=bool(compiled)):
+            run = ck.follow_compiled(self, values, guess, secant)
+            return Followed(run.q, np.full(n, np.nan), run.errors, run.platform_pose, True)
+        model = self.mech.model
         qs = np.full((n, model.nq), np.nan)
         dev = np.full(n, np.nan)
         errors: dict[int, str] = {}
@@ -234,10 +274,15 @@ class Continuation:
             qs[i] = st.q
             if st.pose_deviation is not None:
                 dev[i] = st.pose_deviation
-            guess = st.q if prev is None else pin.integrate(model, st.q,
-                                                            pin.difference(model, prev, st.q))
+            guess = st.q if prev is None or not secant else pin.integrate(
+                model, st.q, pin.difference(model, prev, st.q))
             prev = st.q
-        return Followed(qs, dev, errors)
+        poses = None
+        if self.mech.platform is not None:
+            poses = np.full((n, 6), np.nan)
+            for i in np.flatnonzero(~np.isnan(qs[:, 0]) if model.nq else np.ones(n, bool)):
+                poses[i] = self.mech.platform_xyzrpy(qs[i])
+        return Followed(qs, dev, errors, poses)
 
 
 @dataclass(frozen=True)
@@ -249,11 +294,17 @@ class Followed:
         pose_deviation: shape (n,): the pose deviation of each sample (length units; NaN
             where not assembled or not a pose sample).
         errors: the error message of each sample not assembled, by its index.
+        platform_pose: shape (n, 6): the platform's ``x y z roll pitch yaw`` at each sample
+            (length units, URDF roll-pitch-yaw in radians; NaN rows where not assembled), or
+            None without a platform.
+        compiled: True when the compiled loop assembled the run.
     """
 
     q: np.ndarray
     pose_deviation: np.ndarray
     errors: dict[int, str]
+    platform_pose: np.ndarray | None = None
+    compiled: bool = False
 
     @property
     def ok(self) -> np.ndarray:
@@ -265,4 +316,8 @@ class Followed:
         return {"q": [None if np.isnan(r[0]) else r.tolist() for r in self.q],
                 "pose_deviation": [None if np.isnan(d) else float(d)
                                    for d in self.pose_deviation],
-                "errors": {str(i): m for i, m in self.errors.items()}}
+                "errors": {str(i): m for i, m in self.errors.items()},
+                "platform_pose": (None if self.platform_pose is None else
+                                  [None if np.isnan(p[0]) else p.tolist()
+                                   for p in self.platform_pose]),
+                "compiled": self.compiled}

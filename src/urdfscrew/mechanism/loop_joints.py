@@ -103,6 +103,15 @@ def _selection(jtype: str, axis: tuple[float, float, float] | None) -> np.ndarra
     return np.block(blocks)
 
 
+def residual_selection(jtype: str, axis: Sequence[float] | None) -> np.ndarray:
+    """Shape (m, 6): the rows of ``(p ; L w)`` that form a loop joint's residual.
+
+    ``m`` is :data:`EQUATIONS` of the type, except universal (3: its fourth row ``L a·R a2`` is
+    not a row of ``(p ; L w)``). A copy.
+    """
+    return _selection(jtype, None if axis is None else tuple(float(x) for x in axis)).copy()
+
+
 def _residual_and_jacobian(spec, m1, m2, j1, j2, length):
     m = m1.inverse() * m2
     rot, p = m.rotation, m.translation

@@ -1,0 +1,113 @@
+"""Tests of urdfscrew.closure.continuation_kernels: the compiled continuation assembles alike.
+
+The reference is Continuation.follow's per-sample chord Newton through Pinocchio's bindings
+(compiled=False); the compiled loop computes its own forward kinematics, loop residuals and
+Jacobians, so these are checked against Pinocchio's closure equations first, then whole runs
+of samples against the reference: the same samples assembled, the same ones failed, the same
+q to the closure tolerance (both stop anywhere below tol x L, so q agree to about that over
+the closure's smallest singular value), every q closing its loops and holding its actuators.
+"""
+
+import numpy as np
+import pytest
+
+import urdfscrew as us
+from urdfscrew.closure import continuation_kernels as ck
+from urdfscrew.closure.continuation import Continuation
+from urdfscrew.closure.equations import ASSEMBLY_TOL, closure_equations
+
+pytestmark = pytest.mark.skipif(not ck.available(), reason="numba (the fast extra) is missing")
+
+
+@pytest.mark.parametrize("name", ["3rps", "6ups", "3upu", "3rpr", "rdelta", "agileeye",
+                                  "fivebar", "parallelogram"])
+def test_residual_and_jacobian_are_those_of_the_closure_equations(name):
+    from urdfscrew.closure import continuation_kernels_numba as kn
+
+    mech = us.load(name)
+    t = ck.continuation_tables(mech)
+    assert t is not None
+    rng = np.random.default_rng(7)
+    for scale in (0.05, 1.0, 3.0):  # large relative rotations too (log3 near pi)
+        q = mech.reference_q() + scale * rng.uniform(-1.0, 1.0, mech.model.nq)
+        r, jac = kn.closure_at(q, *t[:21], float(mech.length), t.m, mech.model.nv)
+        eq = closure_equations(mech, q)
+        np.testing.assert_allclose(r, eq.residual, rtol=0, atol=1e-12 * mech.length)
+        scale_j = max(1.0, float(np.abs(eq.jacobian).max()))
+        np.testing.assert_allclose(jac, eq.jacobian, rtol=0, atol=1e-9 * scale_j)
+
+
+def issue_path(n: int, amplitude: float = 0.1) -> np.ndarray:
+    """The curved 3-RPS path of issue 26: P_i(t) = a (sin(2 pi t + 2 pi i/3) - sin(2 pi i/3))."""
+    t = np.linspace(0.0, 1.0, n)[:, None]
+    phase = 2.0 * np.pi * np.arange(3)[None, :] / 3.0
+    return amplitude * (np.sin(2.0 * np.pi * t + phase) - np.sin(phase))
+
+
+def straight(mech, n: int, end) -> np.ndarray:
+    return np.linspace(0.0, 1.0, n)[:, None] * np.asarray(end, dtype=float)[None, :]
+
+
+CASES = {
+    "3rps straight": ("3rps", lambda m: straight(m, 48, [0.03, -0.02, 0.01])),
+    "6ups straight": ("6ups", lambda m: straight(m, 32, 0.02 * np.cos(np.arange(6)))),
+    # the issue's path leaves the reachable set twice (folds at t = 0.139 and 0.671)
+    "3rps curved": ("3rps", lambda m: issue_path(30)),
+    "3rps curved, inside": ("3rps", lambda m: issue_path(64, 0.03)),
+    # the README's 3-PRS path through its fold: the last 8 of 21 samples fail
+    "3prs fold": ("3prs", lambda m: straight(m, 21, [-0.15, 0.0, 0.0])),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+@pytest.mark.parametrize("secant", [True, False])
+def test_compiled_and_reference_assemble_alike(case, secant):
+    name, values_of = CASES[case]
+    mech = us.load(name)
+    values = values_of(mech)
+    guess = mech.reference_q()
+    ref = Continuation(mech, "actuators", mech.actuators).follow(values, guess, secant,
+                                                                 compiled=False)
+    run = Continuation(mech, "actuators", mech.actuators).follow(values, guess, secant,
+                                                                 compiled=True)
+    assert run.compiled and not ref.compiled
+    assert sorted(run.errors) == sorted(ref.errors)
+    np.testing.assert_array_equal(run.ok, ref.ok)
+    if case in ("3rps curved", "3prs fold"):
+        assert run.errors  # the failures are part of what is compared
+    ok = run.ok
+    np.testing.assert_allclose(run.q[ok], ref.q[ok], rtol=0, atol=1e-8)
+    np.testing.assert_allclose(run.platform_pose[ok], ref.platform_pose[ok], rtol=0, atol=1e-8)
+    idx = [mech.model.joints[mech.model.getJointId(a)].idx_q for a in mech.actuators]
+    for i in np.flatnonzero(ok):
+        r = closure_equations(mech, run.q[i], jacobian=False).residual
+        assert np.abs(r).max() <= ASSEMBLY_TOL * mech.length
+        np.testing.assert_array_equal(run.q[i, idx], values[i])
+        np.testing.assert_allclose(run.platform_pose[i], mech.platform_xyzrpy(run.q[i]),
+                                   rtol=0, atol=1e-12)
+
+
+def test_q_paths_close_the_loops_nearest_each_q():
+    mech = us.load("3rpr")
+    rng = np.random.default_rng(3)
+    start = mech.reference_q()
+    qs = start[None, :] + 0.02 * np.linspace(0, 1, 24)[:, None] * rng.normal(size=start.size)
+    ref = Continuation(mech, "q").follow(qs, start, compiled=False)
+    run = Continuation(mech, "q").follow(qs, start, compiled=True)
+    assert run.compiled and not run.errors and not ref.errors
+    np.testing.assert_allclose(run.q, ref.q, rtol=0, atol=1e-8)
+
+
+def test_follow_picks_the_compiled_loop_by_the_rule():
+    mech = us.load("3rps")
+    values = straight(mech, 20, [0.01, 0.0, 0.0])
+    cont = Continuation(mech, "actuators", mech.actuators)
+    assert cont.follow(values, mech.reference_q()).compiled  # 20 samples: compiled
+    assert not cont.follow(values[:3], mech.reference_q()).compiled  # too few to compile
+    pose = Continuation(mech, "pose")  # pose goals: the reference
+    assert not ck.compiled_for(pose, 1000, force=True)
+
+
+def test_the_cache_state_is_known_once_compiled():
+    assert ck.available()
+    assert ck.kernels_cached() is True
