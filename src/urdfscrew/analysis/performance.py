@@ -23,8 +23,9 @@ import numpy as np
 
 from ..errors import UsageError
 from ..mechanism.mechanism import Configuration, Mechanism
-from .actuation import actuation
-from .mobility import LimbMobility, combine_limbs
+from ..screws.screw import Screw, swap_halves
+from .actuation import Actuation, canonical_elimination
+from .mobility import LimbMobility, MobilityResult, combine_limbs
 from .statics import check_load, statics
 from .transmission import transmission
 
@@ -80,7 +81,7 @@ class PerformanceSeries:
                 motion = mech.limb_motion(state, lb, tol)
                 limbs.append(LimbMobility(lb.name, lb.joints, motion, motion.reciprocal()))
             mob = combine_limbs(limbs, tol, mech.length)
-            act = actuation(mech, state, self.actuators, mob.platform_constraint, tol)
+            act = transmission_actuation(mech, state, self.actuators, mob, tol)
             t = transmission(mech, state, mob, act, self.generic_constraint_order, tol)
             out = {"lti": _value(t.lti), "transmission_input": _smallest(t.input),
                    "transmission_output": _smallest(t.output),
@@ -89,6 +90,55 @@ class PerformanceSeries:
                 s = statics(mech, state, mob, act, self.load, self.load_point)
                 out["max_effort"] = s.largest_effort
         return out
+
+
+def transmission_actuation(mech: Mechanism, state: Configuration, actuators: Sequence[str],
+                           mob: MobilityResult, tol: float) -> Actuation:
+    """What :func:`.transmission` and :func:`.statics` read of an :class:`.Actuation`, cheaply.
+
+    Each actuator's elimination screw is its canonical one (``Se⊥``,
+    :func:`.actuation.canonical_elimination`) instead of the geometric choice of
+    :func:`.actuation.elimination_screw` (no candidate search): any member of
+    ``W`` outside ``C`` gives the same efforts, and the transmission indices use their own
+    representative (:func:`.transmission.transmission_wrench`). No Jacobians.
+
+    Raises:
+        UsageError: an actuator outside every limb.
+    """
+    scale = mech.scale(state)
+    limb_of = {}
+    for k, lb in enumerate(mech.limbs):
+        for j in lb.joints:
+            limb_of.setdefault(j, k)
+    screws = mech.edge_screws(state)
+    sas, ses, trans, names, perps = [], [], [], [], []
+    for a in actuators:
+        if a not in limb_of:
+            raise UsageError(f"actuator '{a}' is not in a limb between base and platform")
+        k = limb_of[a]
+        lb = mech.limbs[k]
+        ia = next(i for i in lb.edges if mech.graph.edges[i].name == a)
+        sa = Screw.from_vector(screws[ia][0])
+        c = mob.limbs[k].constraint
+        w = mech.limb_motion(state, lb, tol, locked=[a]).reciprocal()
+        perp = canonical_elimination(w.normalised_basis, c.rescaled(w.scale).normalised_basis,
+                                     tol)
+        if w.order <= c.order or perp is None:
+            ses.append(None)
+            trans.append(0.0)
+            perps.append(np.zeros(6))
+        else:
+            sa_n = scale.normalise(sa.vector[None])[0]
+            sa_n = sa_n / float(np.linalg.norm(sa_n))
+            trans.append(abs(float(sa_n @ swap_halves(perp))))
+            ses.append(Screw.from_vector(w.scale.denormalise(perp[None])[0]))
+            perps.append(perp)
+        sas.append(sa)
+        names.append(lb.name)
+    n = len(actuators)
+    return Actuation(tuple(actuators), tuple(names), tuple(sas), tuple(ses), tuple(trans),
+                     np.array(perps).reshape(-1, 6), (), np.zeros((0, 6)), np.zeros((0, n)),
+                     mech.length)
 
 
 def _value(x: float | None) -> float:
