@@ -7,7 +7,6 @@ still written), 2 for usage errors.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 import numpy as np
@@ -22,6 +21,7 @@ from .common import (
     start_configuration,
     wrap,
 )
+from .json_output import print_json
 
 #: Boundary points listed in the text report (all are in --json and --out).
 SHOW_POINTS = 20
@@ -95,7 +95,7 @@ def _cmd_map(args: argparse.Namespace) -> int:
             d["arrays"] = None
             d["notes"].append(f"the arrays of a map of more than {JSON_ARRAYS_MAX:,} cells are"
                               " not printed: keep them with --out MAP.npz or MAP.zarr")
-        print(json.dumps(d, indent=2))
+        print_json(d)
         return status
     lines = format_map(result)
     if args.out:

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import json
+
+from .json_output import print_json
 
 
 def run(args: argparse.Namespace) -> int:
@@ -13,7 +14,7 @@ def run(args: argparse.Namespace) -> int:
     names = model_names()
     loops = robot_loops(names)
     if args.json:
-        print(json.dumps({"models": names, "loops": loops}, indent=2))
+        print_json({"models": names, "loops": loops})
         return 0
     width = max(len(n) for n in names)
     for name, origin in names.items():

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 from .common import finite_number
+from .json_output import print_json
 
 
 def run(args: argparse.Namespace) -> int:
@@ -15,7 +15,7 @@ def run(args: argparse.Namespace) -> int:
 
     pairs = standard_pairs(pitch=args.pitch)
     if args.json:
-        print(json.dumps({"pairs": [p.to_dict() for p in pairs]}, indent=2))
+        print_json({"pairs": [p.to_dict() for p in pairs]})
         return 0
     print(
         "Kinematic pairs (axes along z through the origin; U: x then y; H pitch "

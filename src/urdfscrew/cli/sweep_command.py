@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from typing import TYPE_CHECKING
 
@@ -20,6 +19,7 @@ from .common import (
     wrap,
 )
 from .conventions import add_deprecated
+from .json_output import print_json
 
 if TYPE_CHECKING:
     from ..sweeps.sweeping import SweepResult
@@ -83,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
         html_line = write_sweep_view(mech, result, args.html)
     status = 0 if result.complete else 1
     if args.json:
-        print(json.dumps(result.to_dict(), indent=2))
+        print_json(result.to_dict())
         return status
     print("\n".join(format_sweep(result)))
     if html_line:

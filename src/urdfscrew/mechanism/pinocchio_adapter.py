@@ -148,6 +148,29 @@ def joint_kind(joint: object) -> JointKind:
     return JointKind(_NO_AXIS.get(cls, "other"))
 
 
+#: The names of the q entries of a joint that takes more than one, by its nq.
+_Q_PARTS = {2: ("cos", "sin"), 4: ("qx", "qy", "qz", "qw"),
+            7: ("x", "y", "z", "qx", "qy", "qz", "qw")}
+
+
+def q_names(model: pin.Model) -> list[str]:
+    """The name of each entry of Pinocchio's q (shape (nq,)), in order.
+
+    A joint with one coordinate gives its name; one with several its name and the part:
+    ``J.cos``, ``J.sin`` (a continuous joint: q holds cos and sin of its angle), ``J.qx`` ..
+    ``J.qw`` (a spherical joint's quaternion), ``J.x`` .. ``J.qw`` (a free flyer), else
+    ``J.0``, ``J.1``, ...
+    """
+    names: list[str] = []
+    for j in range(1, model.njoints):
+        n, name = model.nqs[j], model.names[j]
+        if n == 1:
+            names.append(name)
+        else:
+            names += [f"{name}.{p}" for p in _Q_PARTS.get(n, tuple(map(str, range(n))))]
+    return names
+
+
 class _Console:
     text = ""
 
