@@ -3,7 +3,8 @@
 One convention per kind of option, the same in every subcommand:
 
 - **lists are separated by spaces**, values and names alike: ``--q V ...``,
-  ``--actuator-values V ...``, ``--actuators J1 J2 ...``, ``--show SYSTEM ...``;
+  ``--actuator-values V ...``, ``--actuators J1 J2 ...``, ``--show SYSTEM ...`` (a list takes
+  the words up to the next option, so MODEL comes first);
 - **outputs are named after what they write**: ``--plot FILE.png`` (a picture: ``draw``,
   ``sweep``, ``map``), ``--html FILE.html``, ``--csv FILE.csv``, ``--out`` the data a command
   keeps for a later run (``map``'s ``MAP.npz|MAP.zarr``), ``--json`` on the standard output;
