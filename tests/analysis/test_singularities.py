@@ -554,3 +554,22 @@ def test_example10_gained_motion_is_a_rotation_about_a_line_through_p0(rps, upsi
     for x in (couple(Z), line(Z, p0), line(mode_axis, p0)):
         assert gm.residual(x) < 1e-6
     assert gm.residual(g.vector) > 0.5
+
+
+@pytest.mark.parametrize("name", ["3rps", "agileeye", "fivebar"])
+def test_nearby_configurations_are_what_assemble_gives(name, monkeypatch):
+    # A nearby sample that Gauss-Newton left closed (to 1e-13 L) is taken as it is, without
+    # assemble's second evaluation of the same equations: it must be exactly what assemble
+    # returns for it (q to the bit, residuals, no iteration).
+    from urdfscrew.analysis import singularities as sg
+
+    mech = us.load(name)
+    st = mech.assemble()
+    taken = sg.nearby_configurations(mech, st, 1e-6)
+    monkeypatch.setattr(sg, "_closed_as_is", lambda m, q, eq: None)  # assemble every one
+    assembled = sg.nearby_configurations(mech, st, 1e-6)
+    assert len(taken) == len(assembled) == 4
+    for a, b in zip(taken, assembled, strict=True):
+        assert np.array_equal(a.q, b.q)
+        assert (a.residual, a.residuals, a.iterations) == (b.residual, b.residuals, b.iterations)
+        assert a.residual <= 1e-10 * mech.length

@@ -56,7 +56,7 @@ from ..batch.direct_decision import direct_decision
 from ..batch.plan import BatchPlan
 from ..batch.redundant_limbs import actuation_wrenches, counted_rows, redundant_limbs
 from ..closure.assembly import assemble
-from ..closure.equations import closure_equations
+from ..closure.equations import ASSEMBLY_TOL, closure_equations
 from ..closure.freedoms import coordinate_scales, mechanism_freedoms
 from ..errors import AssemblyError
 from ..mechanism.mechanism import Configuration, Mechanism
@@ -180,32 +180,52 @@ def nearby_configurations(mech: Mechanism, state: Configuration, tol: float, sam
             continue
         d = d / nd
         q1 = mech.apply_mimic(pin.integrate(mech.model, state.q, red @ (w * d) * step))
+        q1, eq = _scaled_newton(mech, q1, red, w, equations=True)
         try:
-            out.append(assemble(mech, _scaled_newton(mech, q1, red, w)))
+            closed = _closed_as_is(mech, q1, eq)
+            out.append(assemble(mech, q1) if closed is None else closed)
         except AssemblyError:
             continue
     return out
 
 
+def _closed_as_is(mech: Mechanism, q: np.ndarray, eq) -> Configuration | None:
+    """``assemble(mech, q)`` for a ``q`` whose closure equations ``eq`` show it closed.
+
+    That call would evaluate the same equations at the same ``q`` (mimic joints applied: it is
+    idempotent), find them within the assembly tolerance and return ``q`` unchanged, with no
+    iteration; None where ``eq`` is unknown or not within it (then ``assemble`` runs).
+    """
+    if eq is None:
+        return None
+    err = float(np.abs(eq.residual).max(initial=0.0))
+    if not err <= max(ASSEMBLY_TOL * mech.length, mech.closure_floor):
+        return None
+    residuals = {name: float(np.linalg.norm(eq.residual[s])) for name, s in eq.slices.items()}
+    return Configuration(mech.apply_mimic(mech.check_q(q).copy()), err, residuals, 0)
+
+
 def _scaled_newton(mech: Mechanism, q: np.ndarray, red: np.ndarray, w: np.ndarray,
-                   iterations: int = 30) -> np.ndarray:
+                   iterations: int = 30, equations: bool = False):
     """``q`` brought onto the closure set by minimum-norm Gauss–Newton in scaled coordinates.
 
     Prismatic rates divided by ``L`` (as the freedoms): near a singularity, where several
     assembly modes meet, the closed configuration reached does not depend on the length unit.
     The result is only a starting point for :func:`urdfscrew.closure.assembly.assemble`.
+    With ``equations``: ``(q, the closure equations at q)``, the equations None when the
+    iterations ran out (the last ones evaluated are not at the q returned).
     """
     for _ in range(iterations):
         eq = closure_equations(mech, q)
         if eq.residual.size == 0 or float(np.abs(eq.residual).max()) < 1e-13 * mech.length:
-            break
+            return (q, eq) if equations else q
         jac = eq.jacobian @ red * w[None, :] / mech.length
         # rcond: a file closed at its precision has directions of its rounding's size (below
         # its rank floor, closure.mounting) that Newton must not follow.
         dx = np.linalg.lstsq(jac, -eq.residual / mech.length,
                              rcond=max(1e-12, mech.rank_floor))[0]
         q = mech.apply_mimic(pin.integrate(mech.model, q, red @ (w * dx)))
-    return q
+    return (q, None) if equations else q
 
 
 class GenericOrders(NamedTuple):

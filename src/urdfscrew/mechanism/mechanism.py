@@ -422,7 +422,7 @@ class Mechanism:
         else nearest its axes, else nearest the decision centre), prismatic and planar joints none.
         """
         screws = self.edge_screws(state)
-        centre = self._decision_centre(screws)
+        centre = np.array(self.scale(state).centre)  # the decision centre of these screws
         n_tree = self.model.njoints - 1
         points: list[np.ndarray | None] = [None] * n_tree
         axial = [True] * n_tree
