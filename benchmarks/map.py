@@ -14,11 +14,18 @@ processes, kept in a .npz) and reports the peak resident memory of the process t
 map and of the largest worker (target: under 1 GB). Ratios come from the same run, so a noisy
 shared machine affects every side alike.
 
+Then the **phases**, serial, with boundary points on: the cell phase (assembly and analysis)
+and the boundary phase (the search of the grid's edges), each as cells/s and µs per cell, on
+the same 3-RPS grid and on the README's 3-RPR pose map (``x, y`` in [-0.3, 0.3] at yaw 0.3,
+40 × 40), now and for the code before issue 26's map work (:data:`BASELINE`, extracted with
+``git archive`` and run in a subprocess in the same run; ``--no-baseline`` skips it).
+
 Usage::
 
     python benchmarks/map.py            # 47^3 = 103 823 cells
     python benchmarks/map.py --quick    # 6^3 cells (used by the tests so the script cannot rot)
     python benchmarks/map.py --million  # also the 10^6-cell map's memory
+    python benchmarks/map.py --phases-only  # only the phases (now and baseline)
 """
 
 from __future__ import annotations
@@ -52,6 +59,91 @@ def timed(label: str, mech, n: int, **kwargs):
     print(f"  {label:<22} {cells} cells in {dt:8.2f} s: {cells / dt:9.1f} cells/s"
           f" ({int(np.asarray(m.reachable).sum())} reachable)")
     return m, dt
+
+
+#: The commit before issue 26's map work (the baseline of the phases).
+BASELINE = "29d1f938699c5e2f6ba67cfd285801e4672e72a1"
+
+PHASES_SCRIPT = r"""
+import json, sys, time
+import numpy as np
+import urdfscrew as us
+case, n = sys.argv[1], int(sys.argv[2])
+if case == "3rps":
+    mech = us.load("3rps")
+    axes, kw = [f"P{i}=-0.05:0.05:{n}" for i in (1, 2, 3)], {"over": "actuators"}
+    small = [f"P{i}=-0.05:0.05:3" for i in (1, 2, 3)]
+else:
+    mech = us.load("3rpr", {"actuation": "P"})
+    axes = [f"x=-0.3:0.3:{n}", f"y=-0.3:0.3:{n}"]
+    kw = {"over": "pose", "fixed": {"yaw": 0.3}}
+    small = ["x=-0.3:0.3:3", "y=-0.3:0.3:3"]
+us.workspace_map(mech, small, **kw)  # compiled kernels warm
+cells = int(np.prod([int(a.rsplit(":", 1)[1]) for a in axes]))
+mark = {}
+
+def progress(done, total):
+    if done == cells and total == cells and "cells" not in mark:
+        mark["cells"] = time.perf_counter()
+
+t0 = time.perf_counter()
+m = us.workspace_map(mech, axes, progress=progress, **kw)
+t1 = time.perf_counter()
+tc = mark.get("cells", t1) - t0
+print(json.dumps({"cells": cells, "t_cells": tc, "t_boundaries": t1 - t0 - tc,
+                  "points": len(m.boundaries), "reachable": int(np.asarray(m.reachable).sum())}))
+"""
+
+
+def phases(case: str, n: int, src: str | None) -> dict | None:
+    """The phases of one serial map with boundaries, run on ``src`` (None: this tree)."""
+    import json
+    import subprocess
+
+    env = dict(os.environ)
+    if src is not None:
+        env["PYTHONPATH"] = src
+    res = subprocess.run([sys.executable, "-c", PHASES_SCRIPT, case, str(n)],
+                         capture_output=True, text=True, env=env, timeout=7200)
+    if res.returncode:
+        print(f"  {case}: failed ({(res.stderr.strip().splitlines() or ['?'])[-1]})")
+        return None
+    return json.loads(res.stdout.strip().splitlines()[-1])
+
+
+def baseline_source(d: str) -> str | None:
+    """The baseline's ``src`` folder, extracted into ``d`` (None without git or the commit)."""
+    import subprocess
+
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    arch = subprocess.run(["git", "-C", root, "archive", BASELINE, "src", "models"],
+                          capture_output=True)
+    if arch.returncode:
+        return None
+    subprocess.run(["tar", "-x", "-C", d], input=arch.stdout, check=True)
+    return os.path.join(d, "src")
+
+
+def show_phases(cases: list[tuple[str, int]], baseline: bool) -> None:
+    print("phases, serial, boundary points on (cells/s and µs per cell of each phase):")
+    with tempfile.TemporaryDirectory() as d:
+        base = baseline_source(d) if baseline else None
+        if baseline and base is None:
+            print(f"  baseline {BASELINE[:10]}: not available (git archive failed)")
+        for case, n in cases:
+            runs = [("now", phases(case, n, None))]
+            if base is not None:
+                runs.append((f"baseline {BASELINE[:7]}", phases(case, n, base)))
+            for label, r in runs:
+                if r is None:
+                    continue
+                c = r["cells"]
+                tb = max(r["t_boundaries"], 1e-9)
+                print(f"  {case} {c} cells, {label:<17} cells {r['t_cells']:8.2f} s"
+                      f" ({c / r['t_cells']:8.1f} cells/s, {1e6 * r['t_cells'] / c:7.0f} µs),"
+                      f" boundaries {tb:8.2f} s ({c / tb:8.1f} cells/s,"
+                      f" {1e6 * tb / c:7.0f} µs), whole map {c / (r['t_cells'] + tb):8.1f}"
+                      f" cells/s; {r['points']} points, {r['reachable']} reachable")
 
 
 def same(a, b) -> bool:
@@ -111,8 +203,14 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="a 6^3 grid")
     ap.add_argument("--million", action="store_true", help="also a 10^6-cell map's memory")
+    ap.add_argument("--no-baseline", action="store_true", help="phases without the baseline")
+    ap.add_argument("--phases-only", action="store_true", help="only the phases")
     args = ap.parse_args(argv)
     n = 6 if args.quick else 47
+    cases = [("3rps", n), ("3rpr", 6 if args.quick else 40)]
+    if args.phases_only:
+        show_phases(cases, not args.no_baseline)
+        return 0
     mech = us.load("3rps")
     print(f"3rps actuator map, grid {n}^3 = {n ** 3} cells (boundary points off)")
     serial, t_serial = timed("serial", mech, n)
@@ -131,6 +229,7 @@ def main(argv=None) -> int:
           f" dask overhead vs workers=2: {100 * overhead:+.1f} % (target <= 25 %);"
           f" identical arrays: {agree}")
     print(f"  peak resident memory: {peak_mb():.0f} MB here")
+    show_phases(cases, not (args.no_baseline or args.quick))
     print("  " + million_cell_memory(serial))
     if args.million:
         with tempfile.TemporaryDirectory() as d:

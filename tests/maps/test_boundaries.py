@@ -71,3 +71,55 @@ def test_no_boundaries_skips_the_search_and_says_so(rpr):
     assert m.boundaries == () and not m.boundaries_searched
     assert all(n == 6 for _, n in calls)
     assert m.to_dict(arrays=False)["boundaries_searched"] is False
+
+
+class Interrupt(Exception):
+    pass
+
+
+def counting_map(rpr, axes, out=None, progress=None):
+    """The map, and the kinds of the tasks it ran (``"chunk"``, ``"lines"``)."""
+    import unittest.mock
+
+    ran = []
+
+    def count(job, task, run=execution.execute):
+        ran.append(task[0])
+        return run(job, task)
+
+    with unittest.mock.patch.object(execution, "execute", count):
+        m = workspace_map(rpr, axes, over="pose", fixed={"yaw": 0.3}, chunk_cells=6, out=out,
+                          progress=progress)
+    return m, ran
+
+
+@pytest.mark.parametrize("ext", ["npz", "zarr"])
+def test_an_interrupted_boundary_search_resumes_with_its_finished_tasks(rpr, tmp_path, ext):
+    # Interrupted once the first boundary task (a group of lines) is done: the re-run reads
+    # it back instead of searching it again, its progress starts there, and the map is the
+    # uninterrupted one.
+    if ext == "zarr":
+        pytest.importorskip("zarr")
+    axes = ["x=0.15:0.3:6", "y=-0.05:0.05:2"]
+    ref, ran = counting_map(rpr, axes)
+    tasks = ran.count("lines")
+    assert tasks >= 2 and ref.boundaries
+    out = str(tmp_path / f"m.{ext}")
+    calls = []
+
+    def stop(done, total):
+        calls.append((done, total))
+        if len(calls) > 2 and calls[-2][0] == 0 and done > 0:  # the search's first task
+            raise Interrupt
+
+    with pytest.raises(Interrupt):
+        workspace_map(rpr, axes, over="pose", fixed={"yaw": 0.3}, chunk_cells=6, out=out,
+                      progress=stop)
+    first = calls[-1]
+    again_calls = []
+    again, ran = counting_map(rpr, axes, out, lambda d, n: again_calls.append((d, n)))
+    assert ran.count("lines") == tasks - 1 and "chunk" not in ran
+    start = again_calls.index((0, first[1]))
+    assert again_calls[start + 1] == first
+    assert [p.to_dict() for p in again.boundaries] == [p.to_dict() for p in ref.boundaries]
+    assert again.notes == ref.notes

@@ -29,6 +29,7 @@ import numpy as np
 
 from ..batch.plan import BatchPlan
 from ..mechanism.mechanism import Configuration
+from ..screws.screw import Screw
 from ..screws.wording import screw_to_dict
 from ..sweeps.events import KINDS, find_events
 from ..sweeps.paths import Path
@@ -93,6 +94,18 @@ class BoundaryPoint:
                 "text": self.text, "configuration": {"q": self.q.tolist()},
                 "accuracy": self.accuracy}
 
+    @classmethod
+    def from_dict(cls, d: dict, length: float) -> BoundaryPoint:
+        """The point of :meth:`to_dict`.
+
+        JSON numbers read back exactly; the motions from their ray coordinates.
+        """
+        return cls(d["kind"], d["axis"], np.array(d["coordinates"], dtype=float),
+                   tuple(int(i) for i in d["cell"]), d["index"], d["change"],
+                   tuple(Screw.from_vector(m["plucker"]) for m in d["motions"]),
+                   tuple(d["lost"]), d["reachable_edge"], d["text"],
+                   np.array(d["configuration"]["q"], dtype=float), d["accuracy"], float(length))
+
 
 def line_candidate(reachable: np.ndarray, series: dict[str, np.ndarray]) -> bool:
     """Whether a line (arrays shape (n,)) can hold a boundary point (module docstring)."""
@@ -152,7 +165,7 @@ def lines_points(job, axis: int, items: Sequence[tuple]) -> tuple[list[BoundaryP
         passes = _passes(job, axis, outer, qs, series)
         searched.append([LineSearch(path, pq, pok, searches(path.t, ser, pok, job.tol,
                                                             THRESHOLD, t_tol),
-                                    job.continuation())
+                                    job.continuation)
                          for path, pq, pok, ser in passes])
     run_lockstep([s for line in searched for s in line], BatchPlan(job.mech, job.actuators),
                  job.tol, job.generic)

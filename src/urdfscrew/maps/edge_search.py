@@ -22,13 +22,16 @@ Where the reachable set ends, the sweep's own bisection runs (robust assembly: r
 
 from __future__ import annotations
 
+import bisect
 import math
-from collections.abc import Generator, Sequence
+from collections.abc import Callable, Generator, Sequence
 
 import numpy as np
+import pinocchio as pin
 
 from ..batch.batch_result import BatchResult
 from ..batch.plan import BatchPlan
+from ..closure.continuation import Continuation
 from ..errors import AssemblyError
 from ..mechanism.mechanism import Configuration
 from ..sweeps.events import KINDS, candidate_samples, dips
@@ -140,23 +143,50 @@ class LineSearch:
     """
 
     def __init__(self, path: Path, qs: np.ndarray, ok: np.ndarray, found: list[Search],
-                 continuation) -> None:
+                 continuation: Callable[[], Continuation]) -> None:
         self.path, self.found = path, found
         self.known: dict[float, tuple[Configuration, BatchResult] | None] = {}
-        self._points = [(float(t), q) for t, q, o in zip(path.t, qs, ok, strict=True) if o]
-        self._cont = continuation
+        # the points assembled, sorted by t: the cells', then the searches'
+        self._t = [float(t) for t, o in zip(path.t, ok, strict=True) if o]
+        self._q = [q for q, o in zip(qs, ok, strict=True) if o]
+        self._new = continuation
+        self.model = continuation().mech.model
+        # Between two cells, the branch may turn: interpolate only inside a cell spacing.
+        self._spacing = float(np.min(np.diff(path.t))) if path.t.size > 1 else np.inf
+        # One continuation per search: its operator stays where that search's bracket shrinks.
+        self._conts: dict[int, Continuation] = {}
 
-    def nearest(self, t: float) -> np.ndarray:
-        """The configuration assembled nearest ``t`` (a cell's, or a point's of the search)."""
-        return min(self._points, key=lambda p: abs(p[0] - t))[1]
+    def guess(self, t: float) -> np.ndarray:
+        """A guess at ``t``: interpolated between the assembled points either side of it.
 
-    def assemble(self, t: float) -> Configuration | None:
-        """The configuration at ``t`` by continuation from the nearest one (None: not reached)."""
+        Beyond the points, or where they are a cell spacing or more apart, the nearest one.
+        """
+        ts, qs = self._t, self._q
+        i = bisect.bisect_left(ts, t)
+        if i < len(ts) and ts[i] == t:
+            return qs[i]
+        if 0 < i < len(ts):
+            lo, hi = ts[i - 1], ts[i]
+            if hi - lo <= (1.0 + 1e-9) * self._spacing:
+                return pin.interpolate(self.model, qs[i - 1], qs[i], (t - lo) / (hi - lo))
+        j = min((k for k in (i - 1, i) if 0 <= k < len(ts)), key=lambda k: abs(ts[k] - t))
+        return qs[j]
+
+    def assemble(self, t: float, search: int) -> Configuration | None:
+        """The configuration at ``t`` by continuation from the nearest one (None: not reached).
+
+        ``search``: the search asking (its own continuation).
+        """
+        cont = self._conts.get(search)
+        if cont is None:
+            cont = self._conts[search] = self._new()
         try:
-            st = self._cont.solve(self.path.at(t), self.nearest(t))
+            st = cont.solve(self.path.at(t), self.guess(t))
         except AssemblyError:
             return None
-        self._points.append((t, st.q))
+        i = bisect.bisect_left(self._t, t)
+        self._t.insert(i, t)
+        self._q.insert(i, st.q)
         return st
 
 
@@ -197,9 +227,9 @@ def run_lockstep(lines: Sequence[LineSearch], plan: BatchPlan, tol: float, gener
                 continue
     while active:
         new: dict[tuple[int, float], Configuration] = {}
-        for ln, _, (t, _, _) in active:
+        for ln, s, (t, _, _) in active:
             if t not in ln.known and (id(ln), t) not in new:
-                st = ln.assemble(t)
+                st = ln.assemble(t, id(s))
                 if st is None:
                     ln.known[t] = None
                 else:

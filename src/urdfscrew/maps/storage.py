@@ -210,6 +210,22 @@ class NpzStore:
             return None
         return (arrays, msgs) if chunk_digest(arrays) == digest else None
 
+    def write_lines(self, i: int, digest: str, found: dict) -> None:
+        """Keep boundary task ``i`` (its points and notes, as JSON)."""
+        _atomic_text(os.path.join(self.partial, f"lines_{i}.json"),
+                     json.dumps({"digest": digest, **found}))
+
+    def read_lines(self, i: int, digest: str) -> dict | None:
+        """Boundary task ``i`` as kept, or None (not kept, damaged, or of other lines)."""
+        if self.complete:
+            return None
+        try:
+            with open(os.path.join(self.partial, f"lines_{i}.json"), encoding="utf-8") as fh:
+                got = json.load(fh)
+        except (OSError, ValueError):
+            return None
+        return got if isinstance(got, dict) and got.get("digest") == digest else None
+
     def read_complete(self) -> dict[str, np.ndarray]:
         """The arrays of a complete map file.
 
@@ -329,6 +345,19 @@ class ZarrStore:
             return None
         return (arrays, msgs) if chunk_digest(arrays) == digest else None
 
+    def write_lines(self, i: int, digest: str, found: dict) -> None:
+        """Keep boundary task ``i`` (its points and notes as JSON) in ``boundary_tasks/``."""
+        grp = self._root().require_group("boundary_tasks")
+        grp.attrs[f"task_{i}"] = json.dumps({"digest": digest, **found})
+
+    def read_lines(self, i: int, digest: str) -> dict | None:
+        """Boundary task ``i`` as kept, or None (not kept, damaged, or of other lines)."""
+        try:
+            got = json.loads(self._root()["boundary_tasks"].attrs[f"task_{i}"])
+        except Exception:  # not there (zarr's KeyError), or damaged
+            return None
+        return got if isinstance(got, dict) and got.get("digest") == digest else None
+
     def arrays(self) -> dict:
         """The map's arrays as Zarr arrays (read lazily)."""
         root = self._root()
@@ -387,6 +416,15 @@ def _atomic_text(path: str, text: str) -> None:
     atomic_write(path, write)
 
 
+def lines_digest(task: tuple) -> str:
+    """The SHA-256 (hex) of a boundary task ``("lines", axis, items)``: what it searches."""
+    h = hashlib.sha256(f"{task[1]}:{len(task[2])};".encode())
+    for outer, qs, series in task[2]:
+        h.update(repr(tuple(outer)).encode())
+        h.update(chunk_digest({"q": qs, **series}).encode())
+    return h.hexdigest()
+
+
 def load_map(path: str):
     """A stored map (``.npz`` or ``.zarr``) as a :class:`~urdfscrew.maps.map_result.MapResult`.
 
@@ -395,7 +433,6 @@ def load_map(path: str):
     Raises:
         UsageError: the file is not a complete map written by urdfscrew.
     """
-    from ..screws.screw import Screw
     from .boundaries import BoundaryPoint
     from .grids import Axis
 
@@ -424,11 +461,7 @@ def load_map(path: str):
         raise UsageError(f"{path}: not a complete urdfscrew map ({exc})") from None
     axes = tuple(Axis(a["name"], a["lo"], a["hi"], a["n"]) for a in meta["axes"])
     length = float(meta["length"])
-    bps = tuple(BoundaryPoint(
-        p["kind"], p["axis"], np.array(p["coordinates"]), tuple(p["cell"]), p["index"],
-        p["change"], tuple(Screw.from_vector(m["plucker"]) for m in p["motions"]),
-        tuple(p["lost"]), p["reachable_edge"], p["text"], np.array(p["configuration"]["q"]),
-        p["accuracy"], length) for p in points)
+    bps = tuple(BoundaryPoint.from_dict(p, length) for p in points)
     unreachable = {int(k): (v["cells"], v["first_error"]) for k, v in meta["unreachable"].items()}
     return MapResult(meta["model"], meta["over"], axes, dict(meta["fixed"]),
                      tuple(meta["actuators"]), *(arrays[name] for name in ARRAYS), arrays["q"],

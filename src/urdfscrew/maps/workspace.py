@@ -48,7 +48,7 @@ from .cells import BOOL_SERIES, FLOAT_SERIES, INT_SERIES, REASONS, MapJob, empty
 from .execution import run_tasks
 from .grids import CHUNK_CELLS, Axis, Grid, parse_axis
 from .map_result import ARRAYS, MapResult
-from .storage import open_store
+from .storage import lines_digest, open_store
 
 OVER = ("actuators", "pose", "q")
 
@@ -385,11 +385,25 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
     if boundaries:
         btasks = _boundary_tasks(job, arrays)
         found: dict[int, tuple[list[BoundaryPoint], list[str]]] = {}
-        n_lines, lines_done = sum(len(t[2]) for t in btasks), 0
+        digests = [lines_digest(t) for t in btasks] if store is not None else []
+        for i in range(len(digests)):  # resumed: the boundary tasks an earlier run finished
+            kept = store.read_lines(i, digests[i])
+            if kept is not None:
+                found[i] = ([BoundaryPoint.from_dict(p, mech.length) for p in kept["points"]],
+                            list(kept["notes"]))
+        n_lines = sum(len(t[2]) for t in btasks)
+        lines_done = sum(len(btasks[i][2]) for i in found)
         if progress and n_lines:
             progress(0, n_lines)  # the boundary search starts: counted in lines searched
-        for i, res in run_tasks(job, btasks, workers, executor):
+            if lines_done:
+                progress(lines_done, n_lines)
+        todo = [i for i in range(len(btasks)) if i not in found]
+        for j, res in run_tasks(job, [btasks[i] for i in todo], workers, executor):
+            i = todo[j]
             found[i] = res
+            if store is not None:
+                store.write_lines(i, digests[i], {"points": [p.to_dict() for p in res[0]],
+                                                  "notes": list(res[1])})
             lines_done += len(btasks[i][2])
             if progress:
                 progress(lines_done, n_lines)
