@@ -204,9 +204,13 @@ def test_sweep_view_has_one_frame_per_sample_and_the_events(rpr_sweep):
     # One panel per index, so no curve hides another (the three are all drawn).
     index_axes = [t.yaxis for t in fig.data if t.meta and t.meta.get("part") == "index"]
     assert len(index_axes) == len(set(index_axes)) == 3
-    # The current-t marker moves with the frame.
+    # The current-sample marker moves with the frame, along the path's own coordinate: only
+    # yaw changes (phi* - 0.15 .. phi* + 0.25), so the panels are drawn against yaw, not t.
+    phs = rpr_concurrent_phi()
+    assert fig.layout.xaxis.title.text == "yaw"
     marker = [list(f.data[-1].x) for f in fig.frames]  # (plotly may hold a tuple or a list)
-    assert marker[0] == [0.0, 0.0] and marker[-1] == [1.0, 1.0]
+    assert marker[0] == pytest.approx([phs - 0.15] * 2)
+    assert marker[-1] == pytest.approx([phs + 0.25] * 2)
 
 
 def test_view_of_a_sweep_of_another_model_is_refused(rpr_sweep):

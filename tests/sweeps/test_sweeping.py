@@ -2,7 +2,6 @@
 
 import csv
 import json
-import math
 
 import numpy as np
 import pinocchio as pin
@@ -174,8 +173,9 @@ def test_unreachable_sample_is_reported_and_the_sweep_goes_on():
     assert t_fail == 2.0
     assert isinstance(msg, str) and msg
     for k, v in res.series.items():
-        assert math.isnan(v[2]), k
-        assert not np.isnan(v[[0, 1, 3, 4]]).any(), k
+        # indices NaN there; counts and flags masked there (ints and bools elsewhere)
+        missing = np.ma.getmaskarray(v) | np.isnan(np.ma.filled(v.astype(float), np.nan))
+        assert missing.tolist() == [False, False, True, False, False], k
     assert np.isnan(res.q[2]).all()
     # Samples after the failure are assembled at their own poses.
     for i in (3, 4):
@@ -423,8 +423,8 @@ def test_sweep_csv_output_has_a_header_and_one_row_per_sample(tmp_path, rpr):
     res.write_csv(str(out))
     with open(out, newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
-    assert rows[0] == ["t", *res.series, "x", "y", "z", "roll", "pitch", "yaw",
-                       "pose_deviation"]
+    assert rows[0] == ["t", "R1_base", "R2_base", "R3_base", "x", "y", "z", "roll", "pitch",
+                       "yaw", "pose_deviation", *res.series]
     assert len(rows) == 1 + res.t.size
     assert [float(r[0]) for r in rows[1:]] == pytest.approx(list(res.t))
     # the platform pose of each sample, in the convention of the path: (0.02, 0.01, yaw)

@@ -303,11 +303,20 @@ class _CanvasPlane:
         ax.set_ylabel(f"along {fmt_vec(e2)}")
 
 
-def plot_sweep(result: SweepResult) -> Figure:
-    """Indices against ``t`` with the events marked; returns a matplotlib Figure.
+#: The index each event kind is plotted on.
+_EVENT_INDEX = {"IKS": "index_inverse", "DKS": "index_direct", "CS": "index_constraint"}
 
-    One panel per index (log scale), so no curve hides another; each index has its own colour,
-    line style and marker. Dotted vertical lines mark the located events in every panel.
+
+def plot_sweep(result: SweepResult) -> Figure:
+    """Indices along the path with the events marked; returns a matplotlib Figure.
+
+    The x axis is the path's own coordinate when it has one (the crank angle of a one-actuator
+    path: :attr:`~urdfscrew.sweeps.sweeping.SweepResult.coordinate`), else ``t``, over the
+    whole path: the stretches where samples failed to assemble are shaded grey. One panel per
+    index (log scale), so no curve hides another; each index has its own colour, line style
+    and marker. Dotted vertical lines mark the located events in every panel, and each event's
+    index is a point in its panel: an index below the panel's floor (a singular point, index
+    ~0) is drawn at the floor as a triangle pointing down, with its value.
     """
     present = [st for st in _INDEX_STYLE if st[0] in result.series
                and not np.all(np.isnan(result.series[st[0]]))]
@@ -318,38 +327,79 @@ def plot_sweep(result: SweepResult) -> Figure:
                 ha="center", va="center", transform=ax.transAxes)
         fig.urdfscrew = Drawing((), "indices against t", ())
         return fig
+    name, xs = result.coordinate
     axes = fig.subplots(len(present), 1, sharex=True, squeeze=False)[:, 0]
+    failed = [tuple(result.coordinate_at(list(span))) for span in result.failed_intervals()]
     labels = []
     for ax, (key, label, ls, marker, colour) in zip(axes, present, strict=True):
-        y = np.maximum(result.series[key], 1e-16)
-        ax.semilogy(result.t, y, ls=ls, marker=marker, ms=4, color=colour, label=label)
+        y = np.maximum(np.ma.filled(np.asarray(result.series[key], dtype=float), np.nan), 1e-16)
+        ax.semilogy(xs, y, ls=ls, marker=marker, ms=4, color=colour, label=label)
         # At least two decades, up to above 1: rounding noise on a constant index (1 - 1e-16)
         # must not be magnified into dips.
         finite = y[np.isfinite(y)]
+        floor = min(float(finite.min()) / 2, 1e-2) if finite.size else 1e-2
         if finite.size:
-            ax.set_ylim(min(float(finite.min()) / 2, 1e-2), max(float(finite.max()) * 2, 1.5))
+            ax.set_ylim(floor, max(float(finite.max()) * 2, 1.5))
         ax.set_ylabel(f"{label}\n(0 = singular)", fontsize=9)
         ax.grid(True, which="major", color="0.9")
         labels.append(label)
+        for lo, hi in failed:
+            ax.axvspan(min(lo, hi), max(lo, hi), color="0.85", zorder=0, lw=0)
         for e in result.events:
-            ax.axvline(e.t, color="k", ls=":", lw=1)
+            ex = float(result.coordinate_at(e.t))
+            ax.axvline(ex, color="k", ls=":", lw=1)
+            if _EVENT_INDEX.get(e.kind) != key:
+                continue
+            if e.index >= floor:
+                ax.plot([ex], [e.index], marker="*", ms=11, color=colour, mec="k", zorder=5)
+            else:  # below the axis: at the floor, marked, with its value
+                ax.plot([ex], [floor], marker="v", ms=9, color=colour, mec="k", zorder=5,
+                        clip_on=False)
+                ax.annotate(f"{e.index:.1e}", (ex, floor), xytext=(4, 3),
+                            textcoords="offset points", fontsize=7, va="bottom")
         ax.legend(loc="best", fontsize=9)
     for k, e in enumerate(result.events):
-        axes[0].annotate(f"{e.kind} t={e.t:.6g}", (e.t, 1.01 + 0.07 * (k % 2)),
+        axes[0].annotate(f"{e.kind} {name}={float(result.coordinate_at(e.t)):.6g}",
+                         (float(result.coordinate_at(e.t)), 1.01 + 0.07 * (k % 2)),
                          xycoords=("data", "axes fraction"), fontsize=8, va="bottom",
                          ha="center", annotation_clip=False)
-    if result.events:
-        from matplotlib.lines import Line2D
+    lo, hi = float(np.min(xs)), float(np.max(xs))
+    if hi > lo:
+        pad = 0.02 * (hi - lo)
+        axes[-1].set_xlim(lo - pad, hi + pad)
+        if xs[-1] < xs[0]:  # the path's direction reads left to right
+            axes[-1].invert_xaxis()
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
 
-        axes[-1].legend(handles=[*axes[-1].get_legend_handles_labels()[0],
-                                 Line2D([], [], color="k", ls=":", label="located event")],
+    extra = []
+    if result.events:
+        extra += [Line2D([], [], color="k", ls=":", label="located event"),
+                  Line2D([], [], color="0.4", marker="v", ls="", label="event index below the"
+                         " axis (value written)")]
+    if failed:
+        extra.append(Patch(color="0.85", label="samples not assembled"))
+    if extra:
+        axes[-1].legend(handles=[*axes[-1].get_legend_handles_labels()[0], *extra],
                         loc="best", fontsize=9)
-        labels.append("located event")
-    axes[-1].set_xlabel("t")
+        labels += [h.get_label() for h in extra]
+    axes[-1].set_xlabel(_coordinate_label(result, name))
     axes[0].set_title(f"{result.model}: singularity indices along the path", pad=28)
-    fig.urdfscrew = Drawing((), "indices against t; dotted lines: located events",
-                            tuple(labels))
+    fig.urdfscrew = Drawing((), f"indices against {name}; dotted lines: located events;"
+                            " grey: samples not assembled", tuple(labels))
     return fig
+
+
+def _coordinate_label(result: SweepResult, name: str) -> str:
+    """The x label: the path's coordinate with its unit, or ``t``."""
+    if name == "t":
+        return "t (path parameter)"
+    if name in ("roll", "pitch", "yaw"):
+        return f"{name} (rad)"
+    if name in ("x", "y", "z"):
+        return f"{name} (length units)"
+    kind = "actuator" if result.path_kind == "actuators" else "joint"
+    return f"{name} ({kind} value: rad or length units)"
 
 
 def save(fig: Figure, path: str) -> None:

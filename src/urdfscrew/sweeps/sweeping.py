@@ -46,16 +46,69 @@ CHUNK = 256
 STRIDE = 16
 
 
-#: The platform pose columns of a sweep's CSV, after the series (the pose convention).
+#: The platform pose columns of a sweep's CSV, before the series (the pose convention).
 POSE_SERIES = ("x", "y", "z", "roll", "pitch", "yaw", "pose_deviation")
+
+#: Series that count (ints) and flags (bools). Every other series, in :data:`SERIES` or added
+#: by a later module (an index, a transmission ratio), is a float: NaN where a sample failed.
+COUNT_SERIES = ("dof", "translations", "rotations", "constraint_order", "locked_dof")
+FLAG_SERIES = ("lie_closed", "inverse", "direct", "constraint", "underactuated")
+
+
+def series_kind(name: str) -> str:
+    """``"count"`` (int), ``"flag"`` (bool) or ``"float"``: the type of a series by its name."""
+    return "count" if name in COUNT_SERIES else "flag" if name in FLAG_SERIES else "float"
+
+
+def typed_series(name: str, values: np.ndarray) -> np.ndarray:
+    """A series (shape (N,), floats with NaN where a sample failed) in its own type.
+
+    Counts become ``int64`` and flags ``bool`` masked arrays (:class:`numpy.ma.MaskedArray`,
+    masked where a sample failed: ``tolist()`` gives None there); floats stay as they are.
+    """
+    kind = series_kind(name)
+    v = np.ma.filled(np.ma.asarray(values, dtype=float), np.nan)
+    if kind == "float":
+        return v
+    bad = np.isnan(v)
+    return np.ma.MaskedArray(np.where(bad, 0, v).astype(np.int64 if kind == "count" else bool),
+                             mask=bad)
+
+
+def csv_cells(name: str, values: np.ndarray) -> list[str]:
+    """The CSV text of one series: ints, ``true``/``false``, or floats (exact ``repr``).
+
+    A failed sample is an empty cell in a count or flag column, ``nan`` in a float column.
+    """
+    v = np.ma.filled(np.ma.asarray(values, dtype=float), np.nan)
+    kind = series_kind(name)
+    if kind == "float":
+        return [repr(float(x)) for x in v]
+    if kind == "count":
+        return ["" if np.isnan(x) else str(int(x)) for x in v]
+    return ["" if np.isnan(x) else ("true" if x else "false") for x in v]
+
+
+def actuator_columns(actuators: Sequence[str], series: Sequence[str] = SERIES
+                     ) -> tuple[str, ...]:
+    """The CSV columns of the actuator values: the joint names.
+
+    A joint name that is already a column (``t``, ``x``, ``dof``, ...) is written
+    ``NAME (joint)``.
+    """
+    taken = {"t", *POSE_SERIES, *series}
+    return tuple(f"{a} (joint)" if a in taken else a for a in actuators)
 
 
 class SeriesCsv:
     """A CSV file of sweep series, written as chunks arrive.
 
-    Columns: ``t``, every :data:`SERIES`, then the platform pose ``x y z roll pitch yaw``
-    (length units, URDF roll-pitch-yaw in radians) and ``pose_deviation`` (NaN where a sample
-    failed, or for a path that is not a pose path) (:data:`POSE_SERIES`).
+    Columns: ``t``; the value of each actuator, named after its joint (rad or length units:
+    :func:`actuator_columns`); the platform pose ``x y z roll pitch yaw`` (length units, URDF
+    roll-pitch-yaw in radians) and ``pose_deviation`` (NaN where a sample failed, or for a
+    path that is not a pose path) (:data:`POSE_SERIES`); then every series of ``series``
+    (default :data:`SERIES`) in its type: counts as ints, flags as ``true``/``false`` (empty
+    where a sample failed), indices as floats (:func:`csv_cells`).
 
     Use as a context manager; :meth:`write` appends rows. The header is written through at
     once, so that a file that cannot be written (a full disk, ``/dev/full``) is refused before
@@ -65,15 +118,18 @@ class SeriesCsv:
         UsageError: the file cannot be written (opening, writing or closing it).
     """
 
-    def __init__(self, path: str) -> None:
+    def __init__(self, path: str, actuators: Sequence[str] = (),
+                 series: Sequence[str] = SERIES) -> None:
         self.path = path
+        self.actuators, self.series = tuple(actuators), tuple(series)
         try:
             self.fh = open(path, "w", newline="", encoding="utf-8")  # noqa: SIM115
         except OSError as exc:
             raise UsageError(f"{path}: cannot write the CSV: {exc.strerror}") from None
         self.w = csv.writer(self.fh)
         with self._writing():
-            self.w.writerow(["t", *SERIES, *POSE_SERIES])
+            self.w.writerow(["t", *actuator_columns(self.actuators, self.series),
+                             *POSE_SERIES, *self.series])
             self.fh.flush()
 
     @contextlib.contextmanager
@@ -87,16 +143,22 @@ class SeriesCsv:
                              ) from None
 
     def write(self, t: np.ndarray, series: dict[str, np.ndarray],
-              poses: np.ndarray | None = None, deviations: np.ndarray | None = None) -> None:
+              poses: np.ndarray | None = None, deviations: np.ndarray | None = None,
+              actuator_values: np.ndarray | None = None) -> None:
         """Append one row per ``t`` (shape (n,)), from ``series`` (each shape (n,)).
 
-        ``poses`` shape (n, 6) and ``deviations`` shape (n,) (default NaN).
+        ``poses`` shape (n, 6), ``deviations`` shape (n,) and ``actuator_values`` shape
+        (n, actuators) (default NaN).
         """
         n = len(t)
         poses = np.full((n, 6), np.nan) if poses is None else poses
         deviations = np.full(n, np.nan) if deviations is None else deviations
-        rows = [[repr(float(tv))] + [repr(float(series[s][i])) for s in SERIES]
+        acts = (np.full((n, len(self.actuators)), np.nan) if actuator_values is None
+                else np.asarray(actuator_values, dtype=float).reshape(n, len(self.actuators)))
+        cells = [csv_cells(name, series[name]) for name in self.series]
+        rows = [[repr(float(tv))] + [repr(float(x)) for x in acts[i]]
                 + [repr(float(x)) for x in poses[i]] + [repr(float(deviations[i]))]
+                + [c[i] for c in cells]
                 for i, tv in enumerate(t)]
         with self._writing():
             self.w.writerows(rows)
@@ -125,7 +187,9 @@ class SweepResult:
         model: model name.
         actuators: actuated joints.
         t: shape (N,).
-        series: "dof", "constraint_order", the index names, and flag names, each shape (N,).
+        series: "dof", "constraint_order", the index names, and flag names, each shape (N,),
+            in its type (:func:`typed_series`): counts ``int64`` and flags ``bool`` masked
+            arrays (masked where a sample failed), indices floats (NaN there).
         events: the located singularities.
         failed: ``(t, message)`` of samples that did not assemble.
         q: shape (N, nq), the assembled configurations (NaN rows where failed).
@@ -144,6 +208,12 @@ class SweepResult:
         pose_given: for a pose path, the coordinates it gives (all six, or those of a named
             pose path, whose others followed the motion); else empty.
         length: the mechanism's characteristic length (0 when not recorded).
+        actuator_values: shape (N, len(actuators)): each actuator's value at each sample (rad
+            or length units; NaN rows where failed), or None.
+        path_kind: the path's kind ("pose", "actuators" or "q"; empty when not recorded).
+        path_columns: the names of the path's value columns.
+        path_values: shape (N, m): the path's values (given, failed samples included), or None.
+        q_names: the name of each entry of q (``pinocchio_adapter.q_names``).
     """
 
     model: str
@@ -161,6 +231,64 @@ class SweepResult:
     pose_deviation: np.ndarray | None = None
     pose_given: tuple[str, ...] = ()
     length: float = 0.0
+    actuator_values: np.ndarray | None = None
+    path_kind: str = ""
+    path_columns: tuple[str, ...] = ()
+    path_values: np.ndarray | None = None
+    q_names: tuple[str, ...] = ()
+
+    def __repr__(self) -> str:
+        """A short summary (the arrays are not printed)."""
+        kinds = ", ".join(e.kind for e in self.events[:6]) + (", ..." if len(self.events) > 6
+                                                              else "")
+        return (f"SweepResult(model={self.model!r}, samples={self.t.size},"
+                f" failed={len(self.failed)}, events={len(self.events)}"
+                + (f" ({kinds})" if kinds else "") + f", actuators={self.actuators!r},"
+                f" coordinate={self.coordinate[0]!r})")
+
+    @property
+    def coordinate(self) -> tuple[str, np.ndarray]:
+        """The path's own coordinate: ``(name, values shape (N,))``.
+
+        The one column of the path that changes (the crank angle of a one-actuator path, the
+        ``z`` of a path in z only), given at every sample, failed ones included; ``("t", t)``
+        when several columns change (or none is recorded).
+        """
+        v = self.path_values
+        if v is not None and v.ndim == 2 and len(self.path_columns) == v.shape[1]:
+            moving = [j for j in range(v.shape[1]) if np.ptp(v[:, j]) > 0]
+            if len(moving) == 1:
+                return self.path_columns[moving[0]], v[:, moving[0]]
+        return "t", self.t
+
+    def coordinate_at(self, t: object) -> np.ndarray:
+        """The path's own coordinate (:attr:`coordinate`) at parameter values ``t``.
+
+        Linear between samples, as the path itself; shape of ``t``.
+        """
+        return np.interp(np.asarray(t, dtype=float), self.t, self.coordinate[1])
+
+    def failed_intervals(self) -> tuple[tuple[float, float], ...]:
+        """Each run of failed samples as ``(t_lo, t_hi)``, the stretch the series miss.
+
+        From the last assembled sample before the run to the first after it (or the path's
+        first or last sample).
+        """
+        ok = ~np.isnan(self.q[:, 0]) if self.q.ndim == 2 and self.q.shape[1] else None
+        if ok is None or ok.all():
+            return ()
+        out = []
+        i, n = 0, ok.size
+        while i < n:
+            if ok[i]:
+                i += 1
+                continue
+            j = i
+            while j + 1 < n and not ok[j + 1]:
+                j += 1
+            out.append((float(self.t[max(i - 1, 0)]), float(self.t[min(j + 1, n - 1)])))
+            i = j + 1
+        return tuple(out)
 
     @property
     def pose_followed(self) -> tuple[str, ...]:
@@ -179,8 +307,13 @@ class SweepResult:
         def clean(a):
             return [None if (isinstance(x, float) and math.isnan(x)) else x for x in a.tolist()]
 
+        name, values = self.coordinate
+        acts = (None if self.actuator_values is None else
+                {a: clean(self.actuator_values[:, k]) for k, a in enumerate(self.actuators)})
         return {"model": self.model, "actuators": list(self.actuators),
                 "samples": int(self.t.size), "t": self.t.tolist(),
+                "coordinate": {"name": name, "values": values.tolist()},
+                "actuator_values": acts,
                 "series": {k: clean(v) for k, v in self.series.items()},
                 "events": [e.to_dict() for e in self.events],
                 "failed": [{"t": t, "message": m} for t, m in self.failed],
@@ -194,12 +327,15 @@ class SweepResult:
                 "pose_deviation": (None if self.pose_deviation is None
                                    else clean(self.pose_deviation)),
                 "pose": ({"given": list(self.pose_given), "followed": list(self.pose_followed)}
-                         if self.pose_given else None)}
+                         if self.pose_given else None),
+                "q_names": list(self.q_names),
+                "q": [None if np.isnan(r).any() else r.tolist() for r in self.q]}
 
     def write_csv(self, path: str) -> None:
-        """Write the series to CSV (``t`` then every series, as ``sweep --csv``)."""
-        with SeriesCsv(path) as out:
-            out.write(self.t, self.series, self.platform_pose, self.pose_deviation)
+        """Write the series to CSV (the columns of :class:`SeriesCsv`, as ``sweep --csv``)."""
+        with SeriesCsv(path, self.actuators, tuple(self.series)) as out:
+            out.write(self.t, self.series, self.platform_pose, self.pose_deviation,
+                      self.actuator_values)
 
 
 def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int,
@@ -247,13 +383,16 @@ class _ChunkJob:
     chunk: int
     tol: float
     generic: GenericOrders
+    actuators: tuple[str, ...] = ()
 
     def run(self, k: int) -> tuple[int, np.ndarray, dict[str, np.ndarray],
-                                   list[tuple[float, str]], np.ndarray, np.ndarray]:
+                                   list[tuple[float, str]], np.ndarray, np.ndarray,
+                                   np.ndarray]:
         """Assemble and analyse chunk ``k``.
 
         Returns:
-            ``(k, q (n, nq), series, failed, platform poses (n, 6), pose deviations (n,))``.
+            ``(k, q (n, nq), series, failed, platform poses (n, 6), pose deviations (n,),
+            actuator values (n, actuators))``.
         """
         mech, path, plan = self.mech, self.path, self.plan
         lo = k * self.chunk
@@ -264,8 +403,10 @@ class _ChunkJob:
         qs, devs, ok = run.q, run.pose_deviation, run.ok
         failed = [(float(path.t[lo + i]), m) for i, m in sorted(run.errors.items())]
         poses = np.full((hi - lo, 6), np.nan)
+        acts = np.full((hi - lo, len(self.actuators)), np.nan)
         for i in np.flatnonzero(ok):
             poses[i] = mech.platform_xyzrpy(qs[i])
+            acts[i] = [mech.joint_value(qs[i], a) for a in self.actuators]
         series = {name: np.full(hi - lo, np.nan) for name in SERIES}
         if ok.any():
             g = self.generic
@@ -273,7 +414,7 @@ class _ChunkJob:
                              g.generic_limb_orders)
             for name in SERIES:
                 series[name][ok] = np.asarray(getattr(b, name), dtype=float)
-        return k, qs, series, failed, poses, devs
+        return k, qs, series, failed, poses, devs, acts
 
 
 def continuation_of(mech: Mechanism, path: Path) -> Continuation:
@@ -367,29 +508,31 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
         # Near the first sample that assembles (the generic limb orders too: a limb losing
         # motion is an inverse singularity with or without actuators).
         generic = generic_platform(mech, first, tol)
-    job = _ChunkJob(mech, path, plan, anchors, chunk, tol, generic)
+    job = _ChunkJob(mech, path, plan, anchors, chunk, tol, generic, tuple(acts))
     qs = np.full((n, mech.model.nq), np.nan)
     poses = np.full((n, 6), np.nan)
     devs = np.full(n, np.nan)
+    act_values = np.full((n, len(acts)), np.nan)
     series = {name: np.full(n, np.nan) for name in SERIES}
     failed: list[tuple[float, str]] = []
-    writer = SeriesCsv(csv_path) if csv_path else None
+    writer = SeriesCsv(csv_path, acts) if csv_path else None
     results = None
     try:
         results = _map_chunks(job, n_chunks, int(workers))
         done = 0
-        for k, cq, cs, cf, cp, cd in results:
+        for k, cq, cs, cf, cp, cd, ca in results:
             lo = k * chunk
             qs[lo: lo + cq.shape[0]] = cq
             poses[lo: lo + cq.shape[0]] = cp
             devs[lo: lo + cq.shape[0]] = cd
+            act_values[lo: lo + cq.shape[0]] = ca
             for name in SERIES:
                 series[name][lo: lo + cq.shape[0]] = cs[name]
             failed += cf
             done += cq.shape[0]
             if writer:
                 writer.write(path.t[lo: lo + cq.shape[0]], cs, cp,
-                             cd if path.kind == "pose" else None)
+                             cd if path.kind == "pose" else None, ca)
             if progress:
                 progress(done, n)
     except BaseException:  # an interruption or an error: the rows written stay whole
@@ -416,11 +559,16 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
                      " than 1e-6 are refused; sweep a --trajectory of consistent values, a pose"
                      " path, or fewer actuators")
     gco = generic.generic_constraint_order
-    return SweepResult(mech.name, acts, path.t.copy(), series, tuple(events), tuple(failed), qs,
+    from ..mechanism.pinocchio_adapter import q_names
+
+    typed = {name: typed_series(name, v) for name, v in series.items()}
+    return SweepResult(mech.name, acts, path.t.copy(), typed, tuple(events), tuple(failed), qs,
                        None if gco is None else int(gco), tol,
                        failed_runs(path, failed, events), tuple(notes), poses,
                        devs if path.kind == "pose" else None,
-                       tuple(path.columns) if path.kind == "pose" else (), float(mech.length))
+                       tuple(path.columns) if path.kind == "pose" else (), float(mech.length),
+                       act_values, path.kind, tuple(path.columns), path.values.copy(),
+                       tuple(q_names(mech.model)))
 
 
 def _map_chunks(job: _ChunkJob, n_chunks: int, workers: int) -> Iterator[tuple]:
