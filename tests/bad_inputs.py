@@ -992,6 +992,16 @@ def gen_flags() -> Iterator[Case]:
         yield flag(f"actuator-values-{v}", [A, "3rps", "--actuator-values", v, "0", "0"], 2,
                    ["actuator value for 'P1' must"],
                    _mech_call(lambda us, m, v=v: m.assemble(actuators=[float(v), 0, 0])))
+    # a platform load (analyse --load, issue 28): six finite numbers, a point only with a load
+    load = ["0", "0", "-30", "0", "0", "0"]
+    for i in range(6):
+        w = ["nan" if k == i else v for k, v in enumerate(load)]
+        yield flag(f"load-nan-at-{i}", [A, "3rps", "--load", *w, *NO_FIN], 2,
+                   ["the load must be 6 finite numbers"])
+    yield flag("load-point-inf", [A, "3rps", "--load", *load, "--load-point", "0", "inf", "0",
+                                  *NO_FIN], 2, ["the load point must be 3 finite numbers"])
+    yield flag("load-point-without-load", [A, "3rps", "--load-point", "0", "0", "0"], 2,
+               ["--load-point", "--load"])
     # conflicting flags (one mutually exclusive group; --q is the guess of either)
     acts = ["--actuator-values", "0", "0", "0"]
     for cid, argv in [("pose-actuator-values", ["--pose", *pose, *acts])]:
