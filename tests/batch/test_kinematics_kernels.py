@@ -205,3 +205,27 @@ def test_one_analysis_does_not_import_numba():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+# -- no silent compile: the hook the CLI uses ---------------------------------------------------
+@needs_numba
+def test_prepare_announces_a_compile_only_when_one_is_pending(monkeypatch):
+    heard = []
+    monkeypatch.setattr(kk, "compile_pending", lambda: True)
+    assert kk.prepare(heard.append)  # the kernels run
+    assert heard == [kk.COMPILE_SECONDS]
+    heard.clear()
+    monkeypatch.setattr(kk, "compile_pending", lambda: False)
+    assert kk.prepare(heard.append)
+    assert heard == []
+
+
+@needs_numba
+def test_once_loaded_every_kernel_is_in_the_cache_and_nothing_is_pending():
+    assert kk.prepare()
+    assert kk.compile_pending() is False
+
+
+def test_the_numpy_backend_never_compiles(monkeypatch):
+    monkeypatch.setenv("URDFSCREW_KERNELS", "numpy")
+    assert kk.compile_pending() is False

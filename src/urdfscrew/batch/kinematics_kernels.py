@@ -36,10 +36,12 @@ to 1e-12 on every bundled model with a platform).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
 
+from ..closure import continuation_kernels as ck
 from ..mechanism.loop_joints import row_table
 from ..screws import rank_decisions as rd
 from ..screws.decision_frame import DEGENERATE
@@ -161,6 +163,48 @@ def wanted(n: int) -> bool:
 def available() -> bool:
     """True when the compiled kernels can run (numba importable and compiling)."""
     return _get() is not None
+
+
+#: About how long numba takes to compile every kernel on a first use (s, on 2 shared cores):
+#: the small SVDs, the gather and the continuation (measured by ``benchmarks/sweep.py
+#: --first-use``).
+COMPILE_SECONDS = 60.0
+
+
+def compile_pending() -> bool:
+    """True when a compiled kernel is not in numba's on-disk cache: its first use compiles it.
+
+    False when every kernel will load from the cache, or none will run (numba missing, or
+    ``URDFSCREW_KERNELS=numpy``). Imports numba and the kernels' modules, compiles nothing
+    (:func:`urdfscrew.closure.continuation_kernels.numba_cached`).
+    """
+    if rd.environment_backend() == "numpy":
+        return False
+    try:
+        from ..closure import continuation_kernels_numba as cn
+        from ..linalg import small_svd_kernels as sk
+        from . import kinematics_kernels_numba as kn
+    except Exception:  # noqa: BLE001 - no numba: nothing compiles
+        return False
+    kernels = (sk.block_svd, kn.gather, kn.normalise, kn.orthonormalise, cn.strand)
+    return any(ck.numba_cached(k) is False for k in kernels)
+
+
+def prepare(notice: Callable[[float], None] | None = None) -> bool:
+    """Load every compiled kernel now, compiling those not cached, before the work uses them.
+
+    The hook for "no silent compile": the library never prints, so a caller that wants to say
+    why the first run waits passes ``notice``, called with :data:`COMPILE_SECONDS` before
+    anything compiles (only when :func:`compile_pending`); the CLI writes it on stderr.
+
+    Returns:
+        True when the compiled kernels run (else NumPy and the reference continuation do).
+    """
+    if notice is not None and compile_pending():
+        notice(COMPILE_SECONDS)
+    if rd.backend() != "compiled":
+        return False
+    return available() and ck.available()
 
 
 def gather(tables: GatherTables, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
