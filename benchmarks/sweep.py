@@ -25,6 +25,11 @@ Usage::
     python benchmarks/sweep.py --million  # also a streamed 1e6-sample 3-RPS sweep (peak memory)
     python benchmarks/sweep.py --workers  # also a 2-worker sweep (identical results checked)
     python benchmarks/sweep.py --rounds 9 # more interleaved rounds (medians)
+    python benchmarks/sweep.py --first-use  # also the first use (compiling) against a warm one
+
+For the 3-RPS it also sweeps the curved path of issue 26 at an amplitude that stays reachable
+(:func:`curved_path`, ``CURVED_INSIDE``), in the same rounds, and (not with ``--quick``) the
+issue's path itself once, whose samples beyond its two folds fail.
 
 Each model's line is followed by a per-stage breakdown (µs per configuration, exclusive wall
 time of the batched analysis and of the sweep, from timers wrapped around the stages' methods
@@ -36,6 +41,7 @@ from __future__ import annotations
 import argparse
 import os
 import resource
+import subprocess
 import sys
 import tempfile
 import time
@@ -60,6 +66,26 @@ def actuator_path(mech, n: int, amplitude: float = 0.03) -> us.Path:
     phases = np.arange(k) * 2.0 * np.pi / k
     values = amplitude * np.sin(2.0 * np.pi * t[:, None] + phases[None, :])
     return us.Path("actuators", t, values, tuple(mech.actuators))
+
+
+def curved_path(mech, n: int, amplitude: float = 0.1) -> us.Path:
+    """The curved 3-RPS path of issue 26: ``P_i(t) = a (sin(2πt + 2πi/3) − sin(2πi/3))``.
+
+    At ``a = 0.1`` (the issue's) it leaves the reachable set twice (folds at t = 0.139 and
+    0.671: about half its samples cannot be assembled, each costing a robust assembly that
+    fails); at ``a = 0.03`` (:data:`CURVED_INSIDE`) it stays inside, and compares with the
+    straight benchmark path sample for sample.
+    """
+    k = len(mech.actuators)
+    t = np.linspace(0.0, 1.0, n)
+    phases = np.arange(k) * 2.0 * np.pi / k
+    values = amplitude * (np.sin(2.0 * np.pi * t[:, None] + phases[None, :])
+                          - np.sin(phases)[None, :])
+    return us.Path("actuators", t, values, tuple(mech.actuators))
+
+
+#: The amplitude of the curved path that stays inside the 3-RPS's reachable set.
+CURVED_INSIDE = 0.03
 
 
 # -- the naive baseline, written as a careful user would, without thinking of speed ----------
@@ -155,19 +181,25 @@ STAGES = (
     ("_lie_closed", "counts"), ("_actuated", "actuation"), ("_dual", "actuation"),
     ("limb_motion_index", "indices"),
 )
-ORDER = ("assembly", "gather", "spans", "unions", "counts", "actuation", "indices")
+ORDER = ("assembly", "gather", "spans", "unions", "counts", "actuation", "indices", "events",
+         "rest")
 STAGE_NOTE = ("stages (us/config): gather = Pinocchio + screw rows + normalised frame;"
               " spans = limb systems (span and reciprocal, one SVD);"
               " unions = platform constraint and motion (union and reciprocal, one SVD);"
               " counts = translations + Lie closure; actuation = elimination screws,"
-              " transmission, DKS; indices = limb motion indices; assembly = sweep closure")
+              " transmission, DKS; indices = limb motion indices; assembly = sweep closure (the"
+              " continuation, compiled or not, with its robust fallbacks); events = locating"
+              " events between samples; rest = the sweep's own bookkeeping")
 
 
 def instrument(timer: StageTimer) -> list:
     from urdfscrew.closure import continuation
     undo = [timer.wrap(BatchPlan, attr, stage) for attr, stage in STAGES
             if hasattr(BatchPlan, attr)]
+    from urdfscrew.sweeps import sweeping
     undo.append(timer.wrap(continuation.Continuation, "solve", "assembly"))
+    undo.append(timer.wrap(continuation.Continuation, "follow", "assembly"))
+    undo.append(timer.wrap(sweeping, "find_events", "events"))
     return undo
 
 
@@ -192,12 +224,17 @@ def bench_model(name: str, sizes: list[int], workers: bool, rounds: int = 5,
     for n in sizes:
         path = actuator_path(mech, n)
         plan = BatchPlan(mech)
-        t_sweeps, t_batches, t_naives = [], [], []
+        curved = curved_path(mech, n, CURVED_INSIDE) if name == "3rps" else None
+        t_sweeps, t_batches, t_naives, t_curved = [], [], [], []
         naive_at: dict[int, tuple] = {}
         for r in range(rounds):
             t0 = time.perf_counter()
             sw = us.sweep(mech, path)
             t_sweeps.append((time.perf_counter() - t0) / n)
+            if curved is not None:
+                t0 = time.perf_counter()
+                sc = us.sweep(mech, curved)
+                t_curved.append((time.perf_counter() - t0) / n)
             qs = sw.q[~np.isnan(sw.q[:, 0])]
             if r == 0:
                 plan.analyse(qs[:64])  # warm up (the compiled kernels load on first use)
@@ -223,8 +260,18 @@ def bench_model(name: str, sizes: list[int], workers: bool, rounds: int = 5,
             plan.analyse(qs)
             analysis_stages = dict(timer.times)
             timer.times = {}
+            t0 = time.perf_counter()
             us.sweep(mech, path)
             sweep_stages = dict(timer.times)
+            sweep_stages["rest"] = time.perf_counter() - t0 - sum(sweep_stages.values())
+            curved_stages = None
+            if curved is not None:
+                timer.times = {}
+                t0 = time.perf_counter()
+                us.sweep(mech, curved)
+                curved_stages = dict(timer.times)
+                curved_stages["rest"] = (time.perf_counter() - t0
+                                         - sum(curved_stages.values()))
         finally:
             for u in reversed(undo):
                 u()
@@ -244,9 +291,59 @@ def bench_model(name: str, sizes: list[int], workers: bool, rounds: int = 5,
         print(line, flush=True)
         print(f"      analysis stages: {stage_text(analysis_stages, len(qs))}", flush=True)
         print(f"      sweep stages:    {stage_text(sweep_stages, n)}", flush=True)
+        if curved is not None:
+            rate_c = 1.0 / float(np.median(t_curved))
+            print(f"      curved path (issue 26, amplitude {CURVED_INSIDE}): sweep {rate_c:8.0f}/s"
+                  f" = {rate_c / rate_s:.2f} x the straight path's, failed {len(sc.failed)}",
+                  flush=True)
+            print(f"      curved stages:   {stage_text(curved_stages, n)}", flush=True)
         out.append(dict(name=name, n=n, batched=rate_b, sweep=rate_s, naive=rate_n,
                         us_per_config=1e6 * t_batch, agree=agree))
     return out
+
+
+def issue_path(n: int = 2000) -> None:
+    """The issue's curved path itself (amplitude 0.1, through two folds), one sweep, staged."""
+    mech = us.load("3rps")
+    path = curved_path(mech, n)
+    timer = StageTimer()
+    undo = instrument(timer)
+    try:
+        t0 = time.perf_counter()
+        res = us.sweep(mech, path)
+        dt = time.perf_counter() - t0
+    finally:
+        for u in reversed(undo):
+            u()
+    times = dict(timer.times)
+    times["rest"] = dt - sum(times.values())
+    print(f"3rps  issue-26 path (amplitude 0.1) N={n}: {n / dt:.0f}/s ({1e3 * dt / n:.2f} ms a"
+          f" sample), failed {len(res.failed)} (beyond its folds), events {len(res.events)}",
+          flush=True)
+    print(f"      stages: {stage_text(times, n)}", flush=True)
+
+
+#: A first use of the compiled kernels, timed in a fresh process (its CLI and its stderr).
+FIRST_USE = ("sweep", "6ups", "--from-actuators", "0", "0", "0", "0", "0", "0",
+             "--to-actuators", "0.02", "-0.02", "0.01", "0", "0.01", "-0.01", "--steps", "255",
+             "--quiet")
+
+
+def first_use() -> None:
+    """``urdfscrew sweep 6ups`` in a fresh process, with an empty numba cache, then warm."""
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        times, notes = [], []
+        for _ in range(2):
+            t0 = time.perf_counter()
+            res = subprocess.run([sys.executable, "-m", "urdfscrew", *FIRST_USE], env=env,
+                                 capture_output=True, text=True, timeout=1200)
+            times.append(time.perf_counter() - t0)
+            notes.append(next((ln for ln in res.stderr.splitlines() if "compiling" in ln),
+                              "(no notice)"))
+    print(f"first use of the compiled kernels (empty numba cache): {times[0]:.1f} s, stderr"
+          f" '{notes[0]}'; warm (cache filled): {times[1]:.1f} s, stderr '{notes[1]}'"
+          f" (urdfscrew {' '.join(FIRST_USE[:2])}, 256 samples)", flush=True)
 
 
 def million(n: int = 1_000_000) -> None:
@@ -270,6 +367,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--million", action="store_true",
                         help="also a streamed 1e6-sample 3-RPS sweep and its peak memory (slow)")
     parser.add_argument("--workers", action="store_true", help="also time a 2-worker sweep")
+    parser.add_argument("--first-use", action="store_true",
+                        help="also time a first use of the compiled kernels (an empty numba"
+                        " cache: they compile) against a warm one, in fresh processes")
     parser.add_argument("--rounds", type=int, default=5,
                         help="interleaved timing rounds per N (medians are printed; default 5)")
     args = parser.parse_args(argv)
@@ -294,6 +394,10 @@ def main(argv: list[str] | None = None) -> int:
             ratio = per["6ups"]["us_per_config"] / per["3rps"]["us_per_config"]
             print(f"6-UPS / 3-RPS cost per configuration (batched analysis, {n} samples):"
                   f" {ratio:.2f}", flush=True)
+    if not args.quick:
+        issue_path()
+        if args.first_use:
+            first_use()
     if args.million:
         million()
     return 0
