@@ -70,8 +70,22 @@ def run(args: argparse.Namespace) -> int:
                          " or --trajectory FILE.csv")
     start = start_configuration(args, mech)
     show = progress_bar(not args.quiet and sys.stderr.isatty())
+    perf = None
+    if args.transmission or args.load is not None:
+        from ..analysis.performance import PerformanceSeries
+
+        perf = PerformanceSeries((), None, None if args.load is None else tuple(args.load),
+                                 None if args.load_point is None else tuple(args.load_point))
+    elif args.load_point is not None:
+        raise UsageError("--load-point is the point of --load's moment: give --load too")
+    if path.t.size >= 16:  # the compiled kernels run: a first use compiles them, and says so
+        from ..batch.kinematics_kernels import prepare
+
+        prepare(lambda s: print(f"urdfscrew: compiling kernels, once: ~{s:.0f} s",
+                                file=sys.stderr, flush=True))
     result = sweep(mech, path, acts, tol=args.tol, progress=show, workers=args.workers,
-                   csv_path=args.csv, start=start)
+                   csv_path=args.csv, start=start, performance=perf)
+
     if args.plot:
         from ..figures.pictures import plot_sweep, save
 
@@ -107,6 +121,7 @@ def format_sweep(result: SweepResult) -> list[str]:
                      f" {r.message}", "  ")
     for note in result.notes:
         out += wrap(f"note: {note}", "  ")
+    out += performance_lines(result)
     for e in result.events:
         where = f"t = {e.t:.10g}"
         if e.t_accuracy:
@@ -119,6 +134,32 @@ def format_sweep(result: SweepResult) -> list[str]:
                    if n_bad else "no singularity found along the path")
     return out
 
+
+
+def performance_lines(result: SweepResult, good: float = 0.7) -> list[str]:
+    """The transmission and effort series in one line each (with --transmission / --load)."""
+    import numpy as np
+
+    out = []
+    lti = result.series.get("lti")
+    if lti is not None and not np.all(np.isnan(lti)):
+        ok = ~np.isnan(lti)
+        k = int(np.nanargmin(lti))
+        out += wrap(f"transmission: LTI {np.nanmin(lti):.3g} (smallest, at t = {result.t[k]:.6g})"
+                    f" to {np.nanmax(lti):.3g}; good (LTI ≥ {good:g}) at"
+                    f" {int(np.sum(lti[ok] >= good))} of {int(ok.sum())} assembled samples",
+                    "  ")
+    eff = result.series.get("max_effort")
+    if eff is not None and not np.all(np.isnan(eff)):
+        finite = np.isfinite(eff)
+        if finite.any():
+            k = int(np.argmax(np.where(finite, eff, -np.inf)))
+            out += wrap(f"largest actuator effort for the load: {eff[k]:.4g} (N, or N·m for a"
+                        f" revolute actuator) at t = {result.t[k]:.6g}", "  ")
+        if (~finite & ~np.isnan(eff)).any():
+            out += wrap(f"the load cannot be balanced at {int(np.sum(np.isinf(eff)))} sample(s)"
+                        " (a singularity: efforts without bound)", "  ")
+    return out
 
 
 def pose_lines(result: SweepResult) -> list[str]:
@@ -176,4 +217,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot", metavar="OUT.png", help="plot the indices against t")
     p.add_argument("--html", metavar="OUT.html", help="interactive view of the sweep (slider,"
                    " play, indices, events); needs plotly: pip install 'urdfscrew[view]'")
+    p.add_argument("--transmission", action="store_true",
+                   help="also the transmission series (lti, transmission_input/_output,"
+                        " constraint_index) at every sample (slower)")
+    p.add_argument("--load", nargs=6, type=float, metavar=("FX", "FY", "FZ", "MX", "MY", "MZ"),
+                   help="a platform load (world frame, N and N·m): the series max_effort, the"
+                        " largest actuator effort at each sample (with the transmission series)")
+    p.add_argument("--load-point", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                   help="the point --load's moment is about (default: the platform frame's"
+                        " origin at each sample)")
     p.set_defaults(func=run)

@@ -48,7 +48,9 @@ _JOINT_MARKERS = {"revolute": "o", "prismatic": "s", "spherical": "D", "universa
                   "cylindrical": "h", "planar": "p", "helical": "*"}
 _INDEX_STYLE = (("index_inverse", "inverse (IKS)", "-", "o", "tab:blue"),
                 ("index_direct", "direct (DKS)", "--", "s", "tab:red"),
-                ("index_constraint", "constraint (CS)", ":", "D", "tab:green"))
+                ("index_constraint", "constraint (CS)", ":", "D", "tab:green"),
+                ("lti", "LTI (transmission)", "-.", "^", "tab:purple"),
+                ("max_effort", "largest effort (load)", "-", "v", "tab:brown"))
 
 
 @dataclass(frozen=True)
@@ -340,7 +342,8 @@ def plot_sweep(result: SweepResult) -> Figure:
         floor = min(float(finite.min()) / 2, 1e-2) if finite.size else 1e-2
         if finite.size:
             ax.set_ylim(floor, max(float(finite.max()) * 2, 1.5))
-        ax.set_ylabel(f"{label}\n(0 = singular)", fontsize=9)
+        ax.set_ylabel(f"{label}\n" + ("(N, or N·m)" if key == "max_effort" else "(0 = singular)"),
+                      fontsize=9)
         ax.grid(True, which="major", color="0.9")
         labels.append(label)
         for lo, hi in failed:

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..analysis.performance import PerformanceSeries
 from ..analysis.redundancy import over_determined
 from ..analysis.singularities import GenericOrders, generic_platform
 from ..batch.plan import BatchPlan
@@ -384,6 +385,7 @@ class _ChunkJob:
     tol: float
     generic: GenericOrders
     actuators: tuple[str, ...] = ()
+    performance: PerformanceSeries | None = None  # transmission / effort series (opt-in)
 
     def run(self, k: int) -> tuple[int, np.ndarray, dict[str, np.ndarray],
                                    list[tuple[float, str]], np.ndarray, np.ndarray,
@@ -407,13 +409,17 @@ class _ChunkJob:
         for i in np.flatnonzero(ok):
             poses[i] = mech.platform_xyzrpy(qs[i])
             acts[i] = [mech.joint_value(qs[i], a) for a in self.actuators]
-        series = {name: np.full(hi - lo, np.nan) for name in SERIES}
+        extra = () if self.performance is None else self.performance.names
+        series = {name: np.full(hi - lo, np.nan) for name in (*SERIES, *extra)}
         if ok.any():
             g = self.generic
             b = plan.analyse(qs[ok], self.tol, g.generic_constraint_order,
                              g.generic_limb_orders)
             for name in SERIES:
                 series[name][ok] = np.asarray(getattr(b, name), dtype=float)
+            if self.performance is not None:
+                for name, v in self.performance.compute(mech, qs[ok], self.tol).items():
+                    series[name][ok] = v
         return k, qs, series, failed, poses, devs, acts
 
 
@@ -444,7 +450,8 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
           refine: bool = True, event_threshold: float = 0.05, zero_tol: float = 1e-6,
           t_tol: float = 1e-10, progress: Callable[[int, int], None] | None = None,
           workers: int = 1, chunk: int = CHUNK, csv_path: str | None = None,
-          start: Configuration | np.ndarray | None = None) -> SweepResult:
+          start: Configuration | np.ndarray | None = None,
+          performance: PerformanceSeries | None = None) -> SweepResult:
     """Sweep ``mech`` along ``path`` (module docstring).
 
     Samples are processed in chunks of ``chunk``: a continuation pass over every 16th sample
@@ -469,6 +476,9 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
         start: the initial guess of the first sample, shape (nq,) (default: the drawn
             configuration, mounted first when the file draws it open); it picks the assembly
             mode the sweep follows.
+        performance: also the transmission series (and with its load the largest effort) of
+            :mod:`urdfscrew.analysis.performance` at every assembled sample (slower: the
+            single-configuration path per sample); its actuators must be the sweep's.
     """
     acts = mech.resolve_actuators(actuators)
     path = path.for_actuators(acts)  # an actuator path without columns: these actuators
@@ -508,14 +518,20 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
         # Near the first sample that assembles (the generic limb orders too: a limb losing
         # motion is an inverse singularity with or without actuators).
         generic = generic_platform(mech, first, tol)
-    job = _ChunkJob(mech, path, plan, anchors, chunk, tol, generic, tuple(acts))
+    if performance is not None:
+        from dataclasses import replace
+
+        performance = replace(performance, actuators=tuple(acts),
+                              generic_constraint_order=generic.generic_constraint_order)
+    job = _ChunkJob(mech, path, plan, anchors, chunk, tol, generic, tuple(acts), performance)
+    names = (*SERIES, *(() if performance is None else performance.names))
     qs = np.full((n, mech.model.nq), np.nan)
     poses = np.full((n, 6), np.nan)
     devs = np.full(n, np.nan)
     act_values = np.full((n, len(acts)), np.nan)
-    series = {name: np.full(n, np.nan) for name in SERIES}
+    series = {name: np.full(n, np.nan) for name in names}
     failed: list[tuple[float, str]] = []
-    writer = SeriesCsv(csv_path, acts) if csv_path else None
+    writer = SeriesCsv(csv_path, acts, names) if csv_path else None
     results = None
     try:
         results = _map_chunks(job, n_chunks, int(workers))
@@ -526,7 +542,7 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
             poses[lo: lo + cq.shape[0]] = cp
             devs[lo: lo + cq.shape[0]] = cd
             act_values[lo: lo + cq.shape[0]] = ca
-            for name in SERIES:
+            for name in names:
                 series[name][lo: lo + cq.shape[0]] = cs[name]
             failed += cf
             done += cq.shape[0]
