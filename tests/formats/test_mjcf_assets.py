@@ -148,7 +148,7 @@ def test_missing_meshes_read_as_the_file_without_its_mesh_geoms(tmp_path):
                       platform="coupler")
     same_analysis(missing, removed)
     warned = [w for w in missing.warnings if "crank.stl" in w]
-    assert len(warned) == 1 and "2 asset files" in warned[0]   # both meshes, the first named
+    assert len(warned) == 1 and "2 mesh files" in warned[0]   # both meshes, the first named
     mobility = analyse(missing, missing.assemble(), finite=False).mobility
     assert (mobility.mechanism, mobility.idle, mobility.grubler_kutzbach,
             mobility.redundant_constraints) == (1, 0, -2, 3)
@@ -161,12 +161,12 @@ def test_a_body_massive_only_through_its_missing_mesh_compiles_and_moves_alike(t
     missing = us.load(write(tmp_path / "missing", fourbar(), False), platform="coupler")
     present = us.load(write(tmp_path / "present", fourbar(), True), platform="coupler")
     same_analysis(missing, present)
-    assert any("2 asset files" in w and "crank.stl" in w for w in missing.warnings)
+    assert any("2 mesh files" in w and "crank.stl" in w for w in missing.warnings)
 
 
 def test_meshes_present_are_read_as_written(tmp_path):
     mech = us.load(write(tmp_path, fourbar(), True), platform="coupler")
-    assert not any("asset" in w for w in mech.warnings)
+    assert not any("not found" in w for w in mech.warnings)
     # the coupler's mass is its mesh's: a cube of side 0.02 at 1000 kg/m^3
     # (rel 1e-6: an STL holds float32 vertices)
     coupler = mech.model.inertias[mech.model.getJointId("B")]

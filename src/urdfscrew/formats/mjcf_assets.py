@@ -41,16 +41,19 @@ class WithoutAssets:
         missing: the missing files as the MJCF names them (mesh files first), in file order.
         massless_below: a body whose mass is at most this (kg) had its mass only from
             removed geoms (or none at all): it is written without an inertial.
+        meshes_only: True when every missing file is a mesh's.
     """
 
     model: object
     missing: tuple[str, ...]
     massless_below: float
+    meshes_only: bool = True
 
     def warning(self) -> str:
         """One line naming how many files were missing and the first."""
         n = len(self.missing)
-        return (f"{n} asset file{'s' if n != 1 else ''} of the MJCF not found (first:"
+        kind = "mesh" if self.meshes_only else "asset"
+        return (f"{n} {kind} file{'s' if n != 1 else ''} of the MJCF not found (first:"
                 f" '{self.missing[0]}'): compiled without {'them' if n != 1 else 'it'} (mesh"
                 " geoms dropped, explicit inertials kept); the kinematics needs no mesh")
 
@@ -113,4 +116,4 @@ def compile_without_missing_assets(mj, spec) -> WithoutAssets | None:
         compiler.boundinertia = PLACEHOLDER_INERTIA
     model = spec.compile()
     below = compiler.boundmass if compiler.boundmass == PLACEHOLDER_MASS else 0.0
-    return WithoutAssets(model, missing, below)
+    return WithoutAssets(model, missing, below, not (hfields or textures))
