@@ -91,10 +91,8 @@ class Mechanism:
             if inertia.mass > 0)
         self._located = tuple(k for k, lj in enumerate(self.loop_joints)
                               if lj.type in ("spherical", "universal"))
-        #: Closures accepted at a file's precision (:mod:`urdfscrew.closure.mounting`): axis
-        #: spreads up to ``round_off`` of the coordinates are concurrent in ``L``, residuals up
-        #: to ``closure_floor`` (length units) are closed, and rank decisions use a tolerance of
-        #: at least ``rank_floor``. The defaults (round-off, 0, 0) change nothing.
+        #: A file's precision (closure.mounting): axis spread read as concurrent in ``L``,
+        #: residual counted as closed, least rank tolerance (the defaults change nothing).
         self.round_off, self.closure_floor, self.rank_floor = DEGENERATE, 0.0, 0.0
         self.length = 1.0
         self.length = self._characteristic_length(self._q_ref)
@@ -103,9 +101,7 @@ class Mechanism:
         self.needs_mounting = False
         #: How the mechanism was mounted (a :class:`urdfscrew.closure.mounting.Mounting`), or None.
         self.mounting = None
-        #: Why a default platform was given up for a linkage (one line), or None
-        #: (:func:`urdfscrew.mechanism.loading.linkage_if_actuators_outside`).
-        self.platform_fallback: str | None = None
+        self.platform_fallback: str | None = None  #: why a default platform was dropped (load)
         self._memo: dict | None = None  # see memoised()
 
     # -- construction -----------------------------------------------------------------------
