@@ -163,8 +163,8 @@ def lines_points(job, axis: int, items: Sequence[tuple]) -> tuple[list[BoundaryP
     searched = []
     for outer, qs, series in items:
         passes = _passes(job, axis, outer, qs, series)
-        searched.append([LineSearch(path, pq, pok, searches(path.t, ser, pok, job.tol,
-                                                            THRESHOLD, t_tol),
+        searched.append([LineSearch(path, pq, pok, ser, searches(path.t, ser, pok, job.tol,
+                                                                 THRESHOLD, t_tol),
                                     job.continuation)
                          for path, pq, pok, ser in passes])
     run_lockstep([s for line in searched for s in line], BatchPlan(job.mech, job.actuators),
@@ -172,7 +172,8 @@ def lines_points(job, axis: int, items: Sequence[tuple]) -> tuple[list[BoundaryP
     points: list[BoundaryPoint] = []
     notes: list[str] = []
     for (outer, qs, series), line in zip(items, searched, strict=True):
-        p, n = line_points(job, axis, outer, qs, series, [s.known for s in line])
+        p, n = line_points(job, axis, outer, qs, series,
+                           [s.known if s.found or not s.quiet else None for s in line])
         points += p
         notes += n
     return points, notes
@@ -190,7 +191,9 @@ def line_points(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
         qs: shape (n, nq): the line's configurations (NaN rows where not reachable).
         series: ``index_<kind>`` and the flags along the line (floats, NaN where not reachable).
         known: per pass (forwards, reversed), the points already assembled and analysed
-            (:mod:`urdfscrew.maps.edge_search`); default none: the refinement computes each.
+            (:mod:`urdfscrew.maps.edge_search`), or None for a pass with nothing to find
+            (every cell reachable, no search, no flag at its first cell: the sweep's rules
+            locate nothing there); default none: the refinement computes each.
 
     Returns:
         (the points, sorted along the line; notes of the refinement).
@@ -204,6 +207,8 @@ def line_points(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
     flags = {key: np.asarray(series[key], dtype=float) == 1.0 for key in KINDS}
     for k, (path, pq, pok, ser) in enumerate(_passes(job, axis, outer, qs, series)):
         flip = k == 1
+        if known is not None and known[k] is None:
+            continue
         states = [Configuration(q, 0.0) if o else None for q, o in zip(pq, pok, strict=True)]
         events, nts = find_events(job.mech, path, job.actuators, job.tol, job.generic, ser,
                                   states, True, THRESHOLD, ZERO_TOL, t_tol,

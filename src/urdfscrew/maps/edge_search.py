@@ -142,9 +142,12 @@ class LineSearch:
     of :func:`~urdfscrew.sweeps.events.find_events`).
     """
 
-    def __init__(self, path: Path, qs: np.ndarray, ok: np.ndarray, found: list[Search],
-                 continuation: Callable[[], Continuation]) -> None:
+    def __init__(self, path: Path, qs: np.ndarray, ok: np.ndarray, series: dict[str, np.ndarray],
+                 found: list[Search], continuation: Callable[[], Continuation]) -> None:
         self.path, self.found = path, found
+        #: Every cell reachable and no flag on at the first: with no search, nothing to find.
+        self.quiet = bool(ok.all()) and not any(
+            bool(ok[0]) and series[key][0] == 1.0 for key in KINDS)
         self.known: dict[float, tuple[Configuration, BatchResult] | None] = {}
         # the points assembled, sorted by t: the cells', then the searches'
         self._t = [float(t) for t, o in zip(path.t, ok, strict=True) if o]
