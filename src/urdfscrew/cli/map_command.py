@@ -45,6 +45,7 @@ def _cmd_map(args: argparse.Namespace) -> int:
                          " section drawn)")
     if args.workers < 1:
         raise UsageError(f"--workers must be at least 1, got {args.workers}")
+    check_performance_options(args)
     if args.plot or args.html:
         from ..figures.map_plot import section_index  # checked before the map runs: fail fast
 
@@ -77,11 +78,21 @@ def _cmd_map(args: argparse.Namespace) -> int:
             client.close()
             if cluster is not None and args.dask == "":
                 cluster.close()
+    perf = None
+    if args.index in ("transmission", "effort") or args.load is not None or (
+            args.good_transmission is not None):
+        from ..maps.performance_map import performance_map
+
+        perf = performance_map(mech, result, load=args.load, load_point=args.load_point,
+                               threshold=0.7 if args.good_transmission is None
+                               else args.good_transmission)
     if args.plot:
         from ..figures.map_plot import plot_map
         from ..figures.pictures import save
 
-        save(plot_map(result, args.index, section), args.plot)
+        fields = {} if perf is None else {"transmission": perf.lti, "effort": perf.max_effort}
+        save(plot_map(result, args.index, section, fields), args.plot)
+
     html_line = None
     if args.html and np.asarray(result.reachable).any():
         from .view_command import write_map_view
@@ -91,13 +102,15 @@ def _cmd_map(args: argparse.Namespace) -> int:
     if args.json:
         size = int(np.asarray(result.reachable).size)
         d = result.to_dict(arrays=size <= JSON_ARRAYS_MAX)
+        if perf is not None:
+            d["performance"] = perf.to_dict(arrays=size <= JSON_ARRAYS_MAX)
         if size > JSON_ARRAYS_MAX:
             d["arrays"] = None
             d["notes"].append(f"the arrays of a map of more than {JSON_ARRAYS_MAX:,} cells are"
                               " not printed: keep them with --out MAP.npz or MAP.zarr")
         print_json(d)
         return status
-    lines = format_map(result)
+    lines = format_map(result) + ([] if perf is None else performance_lines(result, perf))
     if args.out:
         lines.append(f"wrote {args.out}")
     if args.plot:
@@ -106,6 +119,53 @@ def _cmd_map(args: argparse.Namespace) -> int:
         lines.append(html_line)
     print("\n".join(lines))
     return status
+
+
+def check_performance_options(args: argparse.Namespace) -> None:
+    """The transmission and effort options, checked before the map runs."""
+    t = args.good_transmission
+    if t is not None and not 0.0 < t <= 1.0:
+        raise UsageError(f"--good-transmission must be in (0, 1] (an LTI), got {t:g}")
+    if args.index == "effort" and args.load is None:
+        raise UsageError("--index effort needs --load FX FY FZ MX MY MZ (the platform load)")
+    if args.load_point is not None and args.load is None:
+        raise UsageError("--load-point is the point of --load's moment: give --load too")
+    if args.load is not None:
+        from ..analysis.statics import check_load
+
+        check_load(args.load, args.load_point)
+    if args.html and args.index in ("transmission", "effort"):
+        raise UsageError(f"--index {args.index} is drawn by --plot; --html draws the"
+                         " singularity indices (direct, inverse, constraint)")
+
+
+def performance_lines(result, perf) -> list[str]:
+    """The good-transmission share and the largest effort over the grid."""
+    out = []
+    if perf.reachable:
+        out += wrap(f"good-transmission workspace: {perf.good} of {perf.reachable} reachable"
+                    f" cells ({100 * perf.share:.1f} %) with LTI ≥ {perf.threshold:g}; LTI"
+                    f" {np.nanmin(perf.lti):.3g} to {np.nanmax(perf.lti):.3g}", "  ")
+    else:
+        out += wrap("good-transmission workspace: no reachable cell has an LTI (no actuators,"
+                    " or kinematically redundant limbs)", "  ")
+    eff = perf.max_effort
+    if eff is not None:
+        finite = np.isfinite(eff)
+        if finite.any():
+            flat = int(np.argmax(np.where(finite, eff, -np.inf)))
+            where = np.unravel_index(flat, eff.shape)
+            at = ", ".join(f"{a.name} = {a.values[i]:.6g}" for a, i in
+                           zip(result.axes, where, strict=True))
+            top = float(eff.flat[flat])
+            top = 0.0 if top < 1e-12 * float(np.abs(perf.load).max()) else top
+            out += wrap(f"largest actuator effort for the load: {top:.4g} (N, or N·m"
+                        f" for a revolute actuator) at {at}", "  ")
+        bad = int(np.sum(np.isinf(eff)))
+        if bad:
+            out += wrap(f"the load cannot be balanced at {bad} cell(s) (a singularity: efforts"
+                        " without bound)", "  ")
+    return out
 
 
 def _phases(show):
@@ -216,8 +276,19 @@ def add_parser(sub) -> None:
     p.add_argument("--plot", metavar="MAP.png", help="heatmap of an index")
     p.add_argument("--html", metavar="OUT.html", help="interactive view: the heatmap beside the"
                    " mechanism, drawn at the cell clicked (sub-grid); needs plotly")
-    p.add_argument("--index", choices=("direct", "inverse", "constraint"), default="direct",
-                   help="the index drawn by --plot and --html (default direct)")
+    p.add_argument("--index", choices=("direct", "inverse", "constraint", "transmission",
+                                        "effort"), default="direct",
+                   help="the index drawn by --plot and --html (default direct); transmission"
+                        " (the LTI) and effort (with --load) by --plot")
+    p.add_argument("--good-transmission", type=float, metavar="T",
+                   help="report the share of reachable cells with LTI ≥ T (default 0.7 when"
+                        " --index transmission or --load is given)")
+    p.add_argument("--load", nargs=6, type=float, metavar=("FX", "FY", "FZ", "MX", "MY", "MZ"),
+                   help="a platform load (world frame, N and N·m): the largest actuator effort"
+                        " over the grid (--index effort)")
+    p.add_argument("--load-point", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                   help="the point --load's moment is about (default: the platform frame's"
+                        " origin at each cell)")
     p.add_argument("--slice", action="append", metavar="NAME=VALUE",
                    help="for --plot or --html of 3 or more axes: hold these axes (all but"
                    " two)")

@@ -57,20 +57,29 @@ def section_index(axes: Sequence[Axis], section: Mapping[str, float]) -> tuple[
 
 
 def plot_map(result: MapResult, index: str = "direct",
-             section: Mapping[str, float] | None = None) -> Figure:
+             section: Mapping[str, float] | None = None,
+             fields: Mapping[str, np.ndarray] | None = None) -> Figure:
     """The heatmap of ``index_<index>`` (module docstring); returns a matplotlib Figure.
+
+    ``fields``: further arrays of the grid's shape by name (``transmission``: the LTI,
+    ``effort``: the largest actuator effort, :mod:`urdfscrew.maps.performance_map`), drawn when
+    ``index`` names one.
 
     Raises:
         UsageError: an unknown index, or a section that does not leave 2 axes.
     """
-    if index not in INDICES:
-        raise UsageError(f"index must be one of {', '.join(INDICES)}, got {index!r}")
+    fields = dict(fields or {})
+    if index not in INDICES and index not in fields:
+        raise UsageError(f"index must be one of {', '.join((*INDICES, *fields))}, got"
+                         f" {index!r}")
     from matplotlib import colormaps
     from matplotlib.colors import LogNorm
 
     section = dict(section or {})
     idx, free = section_index(result.axes, section)
-    vals = np.asarray(getattr(result, f"index_{index}")[idx], dtype=float)
+    grid = fields[index] if index in fields else getattr(result, f"index_{index}")
+    vals = np.asarray(grid[idx], dtype=float)
+    vals = np.where(np.isinf(vals), np.nan, vals)  # an effort without bound: drawn grey
     if vals.ndim == 1:  # one axis: one row
         vals, free = vals[:, None], (free[0] if free else 0, None)
     fig = new_figure()
@@ -85,8 +94,10 @@ def plot_map(result: MapResult, index: str = "direct",
     low = float(data.min()) if data.count() else FLOOR
     mesh = ax.pcolormesh(xs, ys, data, shading="nearest", cmap=cmap,
                          norm=LogNorm(vmin=low, vmax=top if top > low else 10 * low))
-    fig.colorbar(mesh, ax=ax, label=f"{index} index (log scale; 0 = singular; grey:"
-                 " not reachable)")
+    what = {"transmission": "LTI", "effort": "largest actuator effort (N, or N·m)"}
+    fig.colorbar(mesh, ax=ax, label=f"{what.get(index, index + ' index')} (log scale;"
+                 + (" grey: not reachable or unbalanced)" if index == "effort" else
+                    " 0 = singular; grey: not reachable)"))
     fixed_axes = [i for i, s in enumerate(idx) if not isinstance(s, slice)]
     plotted = {result.axes[i].name for i in free if i is not None}
     shown = 0
