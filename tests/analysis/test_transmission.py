@@ -13,7 +13,13 @@ import numpy as np
 import pytest
 
 import urdfscrew as us
-from parallel_geometry import assemble_rps, rpr_concurrent_phi, rps_example10_pose
+from parallel_geometry import (
+    assemble_rps,
+    rpr_concurrent_phi,
+    rps_example9_p_pose,
+    rps_example9_r_pose,
+    rps_example10_pose,
+)
 from urdfscrew.analysis.transmission import power_coefficient
 
 
@@ -191,3 +197,34 @@ def test_json_holds_the_indices():
     d = analysed("fivebar").to_dict()["transmission"]
     assert set(d) >= {"input", "output", "lti", "constraint", "ci", "wrenches"}
     assert d["lti"] == pytest.approx(min(d["input"] + d["output"]))
+
+
+# ---------------------------------------------------------------------------------------------
+# Agile Eye (models/agileeye/README.md): on the yaw path R = Rot(z, φ), actuators (0, 0, φ),
+# the distal-link plane normals are n1 = (−cos φ, −sin φ, 0), n2 = −y, n3 = −z and the
+# actuator axes u1 = x, u2 = y, u3 = z. Each limb transmits the couple along n_i: λ_i =
+# |u_i · n_i| = (|cos φ|, 1, 1); with two actuators locked the platform turns about
+# n_j × n_k: η = (|n1 · x|, |n2 · (−sin φ, cos φ, 0)|, |n3 · z|) = (|cos φ|, |cos φ|, 1).
+# ---------------------------------------------------------------------------------------------
+def test_agileeye_yaw_path_by_hand_and_zero_at_its_combined_singularity():
+    phi = 0.6
+    a = analysed("agileeye", actuators=[0, 0, phi])
+    t = a.transmission
+    c = math.cos(phi)
+    assert t.input == pytest.approx((c, 1.0, 1.0), abs=1e-7)
+    assert t.output == pytest.approx((c, c, 1.0), abs=1e-7)
+    assert t.lti == pytest.approx(c, abs=1e-7)
+    s = analysed("agileeye", actuators=[0, 0, math.pi / 2])  # README: IKS and DKS at φ = π/2
+    assert s.singularity.inverse and s.singularity.direct
+    assert s.transmission.lti < 1e-6
+
+
+def test_3rps_seed_example_9_dks_zero_output_index():
+    # Example 9 (parallel_geometry): P actuated, limb 2 in the platform plane; R actuated,
+    # the plane of the S centres perpendicular to limb 2: both direct singularities.
+    mech = us.load("3rps")
+    a = us.analyse(mech, assemble_rps(mech, *rps_example9_p_pose())[0], finite=False)
+    assert a.singularity.direct and min(a.transmission.output) < 1e-6
+    a = us.analyse(mech, assemble_rps(mech, *rps_example9_r_pose())[0], ["R1", "R2", "R3"],
+                   finite=False)
+    assert a.singularity.direct and min(a.transmission.output) < 1e-6
