@@ -272,3 +272,11 @@ def test_a_sweep_decides_above_the_rounding_too(kind, name, writer, tmp_path, ca
     assert d["complete"] and d["generic_constraint_order"] == 3
     assert d["series"]["dof"] == [3] * 5 and d["series"]["rotations"] == [3] * 5
     assert d["tolerance"]["rank"] > 1e-6 and d["events"] == []
+
+
+def test_analyse_many_decides_as_analyse(tmp_path):
+    mech = us.load(_write(tmp_path, "spm.urdf", urdf(6)))
+    state = mech.assemble()
+    b = us.analyse_many(mech, state.q[None])
+    assert b.tol == mech.rank_floor
+    assert (int(b.dof[0]), int(b.constraint_order[0])) == (3, 3)

@@ -61,6 +61,7 @@ def analyse_many(mech: Mechanism, qs: object, actuators: Sequence[str] | None = 
         AnalysisError: no platform.
     """
     tol = check_tol(DEFAULT_TOL if tol is None else tol)
+    tol = max(tol, mech.rank_floor)  # decisions above a file's rounding (closure.mounting)
     q = np.asarray(qs, dtype=float)
     nq = mech.model.nq
     if q.ndim == 1 and q.size == nq:
