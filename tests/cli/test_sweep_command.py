@@ -252,3 +252,16 @@ def test_trajectory_of_the_free_coordinates_only(tmp_path, capsys):
 def test_named_pose_ends_must_name_the_same_coordinates(capsys):
     check_error(capsys, ["sweep", "3rps", "--from-pose", "z=0.35", "roll=0", "--to-pose",
                          "z=0.35", "pitch=0.1"], 2)
+
+
+def test_a_first_use_of_the_compiled_kernels_says_so_on_stderr(capsys, monkeypatch):
+    from urdfscrew.batch import kinematics_kernels as kk
+
+    monkeypatch.setattr(kk, "compile_pending", lambda: True)  # as with an empty numba cache
+    argv = ["sweep", "3rps", "--from-actuators", "0", "0", "0", "--to-actuators", "0.01", "0",
+            "0", "--quiet"]
+    assert main([*argv, "--steps", "20"]) == 0
+    err = capsys.readouterr().err
+    assert err.count("urdfscrew: compiling kernels, once: ~") == 1
+    assert main([*argv, "--steps", "4"]) == 0  # too few samples to compile anything
+    assert "compiling" not in capsys.readouterr().err

@@ -353,21 +353,32 @@ def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int
     anchors = []
     last = guess
     first = None
-    cont = continuation_of(mech, path)
-    for i in range(0, path.t.size, stride):
+    idx = np.arange(0, path.t.size, stride)
+    j = 0
+    while first is None and j < idx.size:
+        i = int(idx[j])
+        j += 1
         if i % chunk == 0:
             anchors.append(last.copy())
         try:
             # the first sample from the guess: by continuation when Newton does not get there
-            st = assemble_at(mech, path, float(path.t[i]), last, continuation=True) \
-                if first is None else cont.solve(path.values[i], last)
+            first = assemble_at(mech, path, float(path.t[i]), last, continuation=True)
         except AssemblyError:
             continue
-        last = st.q
-        if first is None:
-            first = st
+        last = first.q
         if i % chunk == 0:
             anchors[-1] = last.copy()
+    rest = idx[j:]
+    # the others one after another from the previous one (compiled when it can)
+    run = continuation_of(mech, path).follow(path.values[rest], last, secant=False) \
+        if rest.size else None
+    for s, i in enumerate(rest):
+        if i % chunk == 0:
+            anchors.append(last.copy())
+        if s not in run.errors:
+            last = run.q[s]
+            if i % chunk == 0:
+                anchors[-1] = last.copy()
     while len(anchors) < n_chunks:  # pragma: no cover - stride divides chunk
         anchors.append(last.copy())
     return anchors, first
@@ -404,11 +415,13 @@ class _ChunkJob:
         run = continuation_of(mech, path).follow(path.values[lo:hi], self.anchors[k])
         qs, devs, ok = run.q, run.pose_deviation, run.ok
         failed = [(float(path.t[lo + i]), m) for i, m in sorted(run.errors.items())]
-        poses = np.full((hi - lo, 6), np.nan)
+        poses = run.platform_pose if run.platform_pose is not None else np.full(
+            (hi - lo, 6), np.nan)
         acts = np.full((hi - lo, len(self.actuators)), np.nan)
-        for i in np.flatnonzero(ok):
-            poses[i] = mech.platform_xyzrpy(qs[i])
-            acts[i] = [mech.joint_value(qs[i], a) for a in self.actuators]
+        for c, a in enumerate(self.actuators):  # a joint of one coordinate: a column of q
+            jm = mech.model.joints[mech.model.getJointId(a)]
+            acts[ok, c] = qs[ok, jm.idx_q] if jm.nq == 1 else [
+                mech.joint_value(q, a) for q in qs[ok]]
         extra = () if self.performance is None else self.performance.names
         series = {name: np.full(hi - lo, np.nan) for name in (*SERIES, *extra)}
         if ok.any():
