@@ -40,6 +40,7 @@ from ..screws.systems import DEFAULT_TOL, check_tol, normalise_rows
 from . import kinematics_kernels as kk
 from .batch_result import BatchResult
 from .direct_decision import direct_decision
+from .limb_decisions import LimbDecisions, limb_index
 from .redundant_limbs import actuation_wrenches, counted_rows, redundant_limbs, serial_limbs
 
 
@@ -94,35 +95,6 @@ class LimbPlan(NamedTuple):
     limb: Limb
     serial: bool
     rows: np.ndarray
-
-
-def _limb_index(sv: np.ndarray, generic: int, serial: bool) -> np.ndarray:
-    """Shape (N,): a limb's motion index at generic order ``generic`` from its σ (N, m)."""
-    n = sv.shape[0]
-    if generic <= 0:
-        return np.ones(n)
-    return np.broadcast_to(rd.index_ratio(sv, generic, absolute=not serial), (n,)).copy()
-
-
-class LimbDecisions(NamedTuple):
-    """The limb decisions of N configurations (:meth:`BatchPlan.limb_decisions`).
-
-    Attributes:
-        limb_orders: shape (N, limbs): each limb's motion order.
-        constraint_order: shape (N,): the platform constraint order.
-        singular_values: per limb, shape (N, m): the singular values behind its motion order.
-        serial: per limb, whether it is serial (the absolute or relative rank rule).
-    """
-
-    limb_orders: np.ndarray
-    constraint_order: np.ndarray
-    singular_values: tuple[np.ndarray, ...]
-    serial: tuple[bool, ...]
-
-    def indices(self, generic_limb_orders: Sequence[int]) -> np.ndarray:
-        """Shape (N, limbs): the limb motion indices (:meth:`BatchPlan.limb_motion_index`)."""
-        return np.stack([_limb_index(sv, int(g), serial) for sv, g, serial in zip(
-            self.singular_values, generic_limb_orders, self.serial, strict=True)], axis=1)
 
 
 class ActuatorPlan(NamedTuple):
@@ -316,8 +288,8 @@ class BatchPlan:
         n = nrows.shape[0]
         if generic <= 0:
             return np.ones(n)
-        return _limb_index(self._limb_singular_values(k, nrows, tol), generic,
-                           self.limbs[k].serial)
+        return limb_index(self._limb_singular_values(k, nrows, tol), generic,
+                          self.limbs[k].serial)
 
     def _limb_singular_values(self, k: int, nrows: np.ndarray, tol: float) -> np.ndarray:
         """The singular values (N, m) behind limb ``k``'s motion decision (cached per pass)."""

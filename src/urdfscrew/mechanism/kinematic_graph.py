@@ -146,6 +146,24 @@ def split_limbs(bodies: int, edges: list[Edge], base: int,
     return limbs, apps
 
 
+def edge_groups(graph: KinematicGraph) -> tuple[list[tuple[int, ...]], list[tuple[int, ...]]]:
+    """The structure of the joint centres: per edge its group, and its neighbours in it.
+
+    Returns:
+        (groups, adjacent): per edge, "its limb" (the edges of the limb it is in, else every
+        edge); per edge, the edges of its group next to it (sharing a body).
+    """
+    everything = tuple(range(len(graph.edges)))
+    groups = [everything] * len(everything)
+    for lb in graph.limbs:
+        for i in lb.edges:
+            groups[i] = tuple(lb.edges)
+    edges = graph.edges
+    adjacent = [tuple(j for j in groups[i] if j != i and {edges[j].parent, edges[j].child}
+                      & {e.parent, e.child}) for i, e in enumerate(edges)]
+    return groups, adjacent
+
+
 @dataclass(frozen=True)
 class MotionSolution:
     """Velocity-closure solution space.

@@ -40,7 +40,7 @@ from ..screws.systems import DEFAULT_TOL, Scale, ScrewSystem
 from .configuration import Configuration, JointScrew
 from .constraint_models import loop_joint_specs
 from .free_flyer import lock_free_flyer
-from .kinematic_graph import Edge, Limb, graph_of_model, solve_motion
+from .kinematic_graph import Edge, Limb, edge_groups, graph_of_model, solve_motion
 from .loop_joints import placement, screw_rows
 from .memo import by_configuration, by_mechanism, memoised
 from .pinocchio_adapter import model_from_urdf_xml, twists_from_jacobian
@@ -426,23 +426,8 @@ class Mechanism:
             m1, _ = self.loop_frames(k)
             points.append(m1.translation.copy() if k in self._located else None)
             axial.append(lj.type in ("revolute", "continuous", "cylindrical"))
-        groups, adjacent = by_mechanism(self, "edge groups", None, self._edge_adjacency)
+        groups, adjacent = by_mechanism(self, "edge groups", None, lambda: edge_groups(self.graph))
         return joint_centres(screws, points, axial, groups, adjacent, centre, self.length)
-
-    def _edge_adjacency(self) -> tuple[list[tuple[int, ...]], list[tuple[int, ...]]]:
-        """Per edge, its group (:meth:`_edge_groups`) and the edges of it sharing a body."""
-        groups, edges = self._edge_groups(), self.graph.edges
-        adjacent = [tuple(j for j in groups[i] if j != i and {edges[j].parent, edges[j].child}
-                          & {e.parent, e.child}) for i, e in enumerate(edges)]
-        return groups, adjacent
-
-    def _edge_groups(self) -> list[tuple[int, ...]]:
-        everything = tuple(range(len(self.graph.edges)))
-        groups = [everything] * len(everything)
-        for lb in self.graph.limbs:
-            for i in lb.edges:
-                groups[i] = tuple(lb.edges)
-        return groups
 
     def edge_points(self, state: Configuration | np.ndarray) -> list[np.ndarray]:
         """Per graph edge, shape (3,): where the joint is drawn.
@@ -453,7 +438,7 @@ class Mechanism:
         centres = self.joint_centres(state)
         origins = [self.data.oMi[j].translation.copy() for j in range(1, self.model.njoints)]
         origins += [self.data.oMf[f1].translation.copy() for f1, _ in self._frames]
-        edges, groups = self.graph.edges, self._edge_groups()
+        edges, groups = self.graph.edges, edge_groups(self.graph)[0]
         out = []
         for i, (c, e) in enumerate(zip(centres, edges, strict=True)):
             if c is None:
@@ -519,13 +504,9 @@ class Mechanism:
 
     @by_configuration
     def normalised_edge_screws(self, state: Configuration | np.ndarray) -> list[np.ndarray]:
-        """Per graph edge, shape (dofs, 6): :meth:`edge_screws` in the normalised frame.
-
-        That of :meth:`scale` (moments about its centre, divided by ``L``; not unit).
-        """
-        scale = self.scale(state)
+        """Per graph edge, shape (dofs, 6): :meth:`edge_screws` in :meth:`scale`'s frame."""
         screws = self.edge_screws(state)
-        rows = scale.normalise(np.concatenate([np.zeros((0, 6)), *screws]))
+        rows = self.scale(state).normalise(np.concatenate([np.zeros((0, 6)), *screws]))
         return np.split(rows, np.cumsum([s.shape[0] for s in screws])[:-1])
 
     @by_configuration
