@@ -203,6 +203,20 @@ def test_point_closures_where_the_axes_meet_far_from_the_origin(tmp_path):
     assert fp.size > 4 * fp.length and fp.gap <= fp.bound  # judged against the coordinates
 
 
+def test_drawn_open_and_rounded_is_mounted_to_its_precision(tmp_path):
+    # The same Orbita-like mechanism as example-parallel-robots writes it (closure frames as
+    # links, a YAML of 3d closures, drawn open by order-1 turns), every number to 6 digits:
+    # mounting's homotopy cannot close the last gap; the least squares from the drawing does.
+    m = fx.spherical_3rrr()
+    for name, text in fx.epr_files(m).items():
+        _write(tmp_path, name, re.sub(r"-?\d+\.\d+(e-?\d+)?",
+                                      lambda mt: f"{float(mt.group(0)):.6g}", text))
+    mech = us.load(str(tmp_path / "robot.urdf"))
+    a = analyse(mech, finite=False)
+    assert (a.mobility.dof, a.mobility.motion_type, a.mobility.mechanism) == (3, "0T3R", 3)
+    assert a.mounting.precision is not None and a.mounting.drawn_residual > 1e-3
+
+
 @pytest.mark.parametrize("kind,name,writer", _loaders(), ids=["mjcf", "urdf"])
 def test_the_same_mechanism_written_exactly_is_unaffected(kind, name, writer, tmp_path):
     if kind == "mjcf":
