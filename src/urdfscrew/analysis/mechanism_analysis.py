@@ -77,6 +77,16 @@ class Analysis:
     transmission: Transmission | None = None
     platform_fallback: str | None = None
 
+    def __repr__(self) -> str:
+        """A short summary (the systems and arrays are not printed; see :meth:`to_dict`)."""
+        if self.mobility is None:
+            what = ("linkage" if self.linkage is None
+                    else f"linkage, mobility={self.linkage.mechanism}")
+        else:
+            what = f"dof={self.mobility.dof}, motion_type={self.mobility.motion_type!r}"
+        return (f"Analysis(model={self.model!r}, {what}, singular={self.singular},"
+                f" actuators={self.actuators!r})")
+
     @property
     def singular(self) -> bool:
         """True at a singular configuration.

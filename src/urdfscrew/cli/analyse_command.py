@@ -11,7 +11,10 @@ from .common import WARNINGS, add_configuration_options, bullets, configure, wra
 from .json_output import print_json
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     from ..analysis.mechanism_analysis import Analysis
+    from ..mechanism.pairs import Pair
 
 
 def mounting_lines(a: Analysis) -> list[str]:
@@ -60,8 +63,14 @@ def pose_lines(a: Analysis) -> list[str]:
     return wrap(line, "  ")
 
 
-def format_analysis(a: Analysis) -> str:
-    """Human-readable report of an :class:`~urdfscrew.analysis.Analysis` (≤ 100 columns)."""
+def format_analysis(a: Analysis, pairs: Sequence[Pair] = ()) -> str:
+    """Human-readable report of an :class:`~urdfscrew.analysis.Analysis` (≤ 100 columns).
+
+    ``pairs``: the mechanism's pairs (:func:`~urdfscrew.mechanism.pairs.joint_pairs`): a limb's
+    joints are named as the pairs they are written as (``S1`` for ``S1_x, S1_y, S1_z``).
+    """
+    from ..mechanism.pairs import pair_names
+
     if a.mobility is None:
         return format_linkage(a)
     r = a.mobility
@@ -77,7 +86,7 @@ def format_analysis(a: Analysis) -> str:
                     f" {r.dof - (r.locked_dof or 0)} freedoms they control; met in least"
                     f" squares, reached − given: {each}", "  ")
     for lb in r.limbs:
-        out += wrap(f"{lb.name} ({', '.join(lb.joints)}):")
+        out += wrap(f"{lb.name} ({', '.join(pair_names(lb.joints, pairs))}):")
         name = lb.constraint.name("wrench")
         out += wrap(f"motion {lb.motion.order}-system, constraint {lb.constraint.order}-system:"
                      f" {name}", "  ")
@@ -218,15 +227,22 @@ def run(args: argparse.Namespace) -> int:
     elif args.load_point is not None:
         raise UsageError("--load-point is the point of --load's moment: give --load too")
     if args.json:
+        from ..mechanism.pairs import joint_pairs, pair_names
         from ..mechanism.pinocchio_adapter import q_names
 
         d = result.to_dict()
         d["configuration"]["q_names"] = q_names(mech.model)  # beside "q", entry by entry
+        pairs = joint_pairs(mech)
+        d["pairs"] = [p.to_dict() for p in pairs]  # S, U, C as the file writes them
+        for lb in d.get("limbs", []):
+            lb["pairs"] = pair_names(lb["joints"], pairs)
         if balance is not None:
             d["statics"] = balance.to_dict()
         print_json(d)
     else:
-        text = format_analysis(result)
+        from ..mechanism.pairs import joint_pairs
+
+        text = format_analysis(result, joint_pairs(mech))
         if balance is not None:
             from .statics_text import statics_lines
 

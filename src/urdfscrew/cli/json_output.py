@@ -15,10 +15,14 @@ SCHEMA = 1
 
 
 def document(body: Mapping) -> dict:
-    """``body`` with ``urdfscrew_version`` and ``schema`` at the top."""
-    from .. import __version__
+    """``body`` with ``urdfscrew_version`` (the installed package's) and ``schema`` at the top."""
+    from importlib.metadata import PackageNotFoundError, version
 
-    return {"urdfscrew_version": __version__, "schema": SCHEMA, **body}
+    try:
+        installed = version("urdfscrew")
+    except PackageNotFoundError:  # pragma: no cover - a source tree not installed
+        installed = "unknown (not installed)"
+    return {"urdfscrew_version": installed, "schema": SCHEMA, **body}
 
 
 def print_json(body: Mapping) -> None:

@@ -30,6 +30,25 @@ MARKERS = {"DKS": ("o", "#d62728"), "IKS": ("s", "#1f77b4"), "CS": ("^", "#2ca02
 INDICES = ("direct", "inverse", "constraint")
 
 
+def colour_range(values: np.ndarray, reachable: np.ndarray | None = None) -> tuple[float, float]:
+    """The colour scale of a map's index, one rule for the PNG and the HTML view.
+
+    From the smallest to the largest index drawn (reachable, finite cells; each at least
+    :data:`FLOOR`), a decade wide at least where they are all equal; ``(FLOOR, 1)`` when none is.
+
+    Args:
+        values: the index of the cells drawn (any shape).
+        reachable: which of them are reachable (same shape; default: the finite ones).
+    """
+    v = np.asarray(values, dtype=float)
+    keep = np.isfinite(v) if reachable is None else np.isfinite(v) & np.asarray(reachable, bool)
+    if not keep.any():
+        return FLOOR, 1.0
+    d = np.maximum(v[keep], FLOOR)
+    low, top = float(d.min()), float(d.max())
+    return low, top if top > low else 10 * low
+
+
 def section_index(axes: Sequence[Axis], section: Mapping[str, float]) -> tuple[
         tuple[int | slice, ...], tuple[int, ...]]:
     """The grid index of a 2-D section of a grid of ``axes``, and the two axes left.
@@ -90,10 +109,9 @@ def plot_map(result: MapResult, index: str = "direct",
     vals = vals.T  # rows: the second axis (vertical), columns: the first (horizontal)
     data = np.ma.masked_invalid(np.maximum(vals, FLOOR))
     cmap = colormaps["viridis"].with_extremes(bad="0.7")
-    top = float(data.max()) if data.count() else 1.0
-    low = float(data.min()) if data.count() else FLOOR
+    low, top = colour_range(vals)
     mesh = ax.pcolormesh(xs, ys, data, shading="nearest", cmap=cmap,
-                         norm=LogNorm(vmin=low, vmax=top if top > low else 10 * low))
+                         norm=LogNorm(vmin=low, vmax=top))
     what = {"transmission": "LTI", "effort": "largest actuator effort (N, or N·m)"}
     fig.colorbar(mesh, ax=ax, label=f"{what.get(index, index + ' index')} (log scale;"
                  + (" grey: not reachable or unbalanced)" if index == "effort" else

@@ -49,7 +49,7 @@ def view_map(mech: Mechanism, result: MapResult, index: str = "direct",
     from ..analysis.mechanism_analysis import analyse
     from ..mechanism.mechanism import Configuration
     from .interactive import write_html
-    from .map_plot import FLOOR, INDICES, section_index
+    from .map_plot import FLOOR, INDICES, colour_range, section_index
     from .plotly_traces import TraceBuilder, ViewDrawing, figure_class, scene_layout
 
     if index not in INDICES:
@@ -103,20 +103,21 @@ def view_map(mech: Mechanism, result: MapResult, index: str = "direct",
               + (f"<br>{index} index {values[i, j]:.3g}" if reach[i, j] else
                  "<br>not reachable") for i in range(n0)] for j in range(n1)]
     y_vals = ax1.values.tolist() if ax1 is not None else [0.0]
+    low, top = colour_range(values, reach)  # the PNG's scale (map_plot.colour_range)
     fig = figure_class()(data=data, layout={
         "title": {"text": f"{mech.name}: {index} index over {result.over}<br><sub>{LEGEND}</sub>",
                   "x": 0.01},
-        "height": 760, "margin": {"l": 10, "r": 10, "t": 70, "b": 10},
+        "autosize": True, "margin": {"l": 10, "r": 10, "t": 70, "b": 10},
         "legend": {"groupclick": "togglegroup", "x": 0.62, "y": 0.42, "yanchor": "top",
                    "font": {"size": 9}, "tracegroupgap": 0},
         "hoverlabel": {"align": "left"}, "uirevision": "keep",
-        "scene": scene_layout(scenes, {"x": [0, 0.56], "y": [0, 1]}, mech.length),
+        "scene": scene_layout(scenes, {"x": [0, 0.5], "y": [0, 1]}, mech.length),
         "xaxis": {"domain": [0.62, 0.92], "anchor": "y", "title": ax0.name},
         "yaxis": {"domain": [0.5, 1.0], "anchor": "x", "title": label1}})
     n3d = len(fig.data)
     fig.add_heatmap(x=ax0.values.tolist(), y=y_vals, z=z, customdata=nearest, hovertext=hover,
                     hovertemplate="%{hovertext}<extra>click: draw it</extra>",
-                    colorscale="Viridis", zmin=math.log10(FLOOR), zmax=0.0,
+                    colorscale="Viridis", zmin=math.log10(low), zmax=math.log10(top),
                     colorbar={"title": {"text": f"log10 {index}"}, "x": 0.94, "len": 0.5,
                               "y": 0.75},
                     meta={"system": "cells", "part": "cells"})

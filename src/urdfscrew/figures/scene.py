@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import UsageError
+from ..mechanism.pairs import joint_pairs
 from ..mechanism.pinocchio_adapter import joint_kind
 from ..screws.wording import fmt_num, screw_to_dict
 
@@ -96,11 +97,16 @@ class ViewScrew:
 
 @dataclass(frozen=True)
 class ViewJoint:
-    """A joint of the skeleton: name, type ("revolute", "prismatic", "spherical", ...), point."""
+    """A pair of the skeleton: name, type ("revolute", "prismatic", "spherical", ...), point.
+
+    A pair written as several joints (an S as ``S1_x, S1_y, S1_z``:
+    :mod:`urdfscrew.mechanism.pairs`) is one ViewJoint, named as the pair, with its joints.
+    """
 
     name: str
     type: str
     point: tuple[float, float, float]
+    joints: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -169,7 +175,7 @@ def systems(mech, actuators: Sequence[str]) -> tuple[SystemSpec, ...]:
     return tuple(out)
 
 
-def joint_types(mech) -> list[str]:
+def edge_types(mech) -> list[str]:
     """Per graph edge, its joint type in words ("revolute", "prismatic", "spherical", ...)."""
     n_tree = mech.model.njoints - 1
     out = []
@@ -180,6 +186,16 @@ def joint_types(mech) -> list[str]:
             t = mech.loop_joints[i - n_tree].type
             out.append("revolute" if t == "continuous" else t)
     return out
+
+
+def joint_types(mech) -> list[str]:
+    """Per pair of the mechanism, its type in words.
+
+    The pairs of :func:`~urdfscrew.mechanism.pairs.joint_pairs`: an S written as three
+    revolutes is "spherical", a single joint its own type (:func:`edge_types`).
+    """
+    edges = edge_types(mech)
+    return [edges[p.edges[0]] if len(p.edges) == 1 else p.type for p in joint_pairs(mech)]
 
 
 def _tuple(x) -> tuple[float, ...]:
@@ -225,9 +241,10 @@ def _skeleton(mech, state):
             for b in range(a + 1, len(members)):
                 if float(np.linalg.norm(members[a] - members[b])) > 1e-9 * mech.length:
                     links.append((_tuple(members[a]), _tuple(members[b])))
-    types = joint_types(mech)
-    joints = tuple(ViewJoint(e.name, t, _tuple(p))
-                   for e, t, p in zip(g.edges, types, pts, strict=True))
+    # one marker per pair: an S written as three revolutes is one spherical joint
+    joints = tuple(ViewJoint(pr.name, t, _tuple(np.mean([pts[i] for i in pr.edges], axis=0)),
+                             pr.joints)
+                   for pr, t in zip(joint_pairs(mech), joint_types(mech), strict=True))
     base = _polygon(anchor.get(g.base, []))
     platform = _polygon(anchor.get(g.platform, [])) if g.platform is not None else ()
     return pts, anchor, joints, tuple(links), base, platform

@@ -97,6 +97,14 @@ class MapResult:
     pose_deviation: np.ndarray | None = None
     boundaries_searched: bool = True
 
+    def __repr__(self) -> str:
+        """A short summary (the arrays are not printed)."""
+        reach = np.asarray(self.reachable)
+        axes = ", ".join(f"{a.name}={a.lo:g}:{a.hi:g}:{a.n}" for a in self.axes)
+        return (f"MapResult(model={self.model!r}, over={self.over!r}, axes=({axes}),"
+                f" cells={reach.size}, reachable={int(reach.sum())},"
+                f" boundaries={len(self.boundaries)})")
+
     @property
     def shape(self) -> tuple[int, ...]:
         """The grid's shape."""
