@@ -387,7 +387,7 @@ def test_completion_bash_completes_commands_options_and_models(tmp_path):
     assert complete("urdfscrew ana") == ["analyse", "analyze"]
     assert complete("urdfscrew comp") == ["completion"]
     assert complete("urdfscrew map 3rps --pl") == ["--platform", "--plot"]
-    assert complete("urdfscrew sweep 3rps --no-") == ["--no-platform"]
+    assert complete("urdfscrew sweep 3rps --no-") == ["--no-platform", "--no-visuals"]
     assert complete("urdfscrew analyse 3r") == [n for n in bundled if n.startswith("3r")]
     assert complete("urdfscrew draw 3rps --sh") == ["--show"]
 

@@ -85,7 +85,6 @@ def run(args: argparse.Namespace) -> int:
                                 file=sys.stderr, flush=True))
     result = sweep(mech, path, acts, tol=args.tol, progress=show, workers=args.workers,
                    csv_path=args.csv, start=start, performance=perf)
-
     if args.plot:
         from ..figures.pictures import plot_sweep, save
 
@@ -94,7 +93,8 @@ def run(args: argparse.Namespace) -> int:
     if args.html:
         from .view_command import write_sweep_view
 
-        html_line = write_sweep_view(mech, result, args.html)
+        html_line = write_sweep_view(mech, result, args.html,
+                                     visuals=not getattr(args, "no_visuals", False))
     status = 0 if result.complete else 1
     if args.json:
         print_json(result.to_dict())
@@ -217,6 +217,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot", metavar="OUT.png", help="plot the indices against t")
     p.add_argument("--html", metavar="OUT.html", help="interactive view of the sweep (slider,"
                    " play, indices, events); needs plotly: pip install 'urdfscrew[view]'")
+    from .view_command import add_visuals_option
+
+    add_visuals_option(p)
     p.add_argument("--transmission", action="store_true",
                    help="also the transmission series (lti, transmission_input/_output,"
                         " constraint_index) at every sample (slower)")

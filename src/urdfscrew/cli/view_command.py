@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 
 from ..errors import UsageError, require
 from ..figures.scene import SHOW_KEYS
@@ -26,15 +27,27 @@ def _report(fig, path: str) -> str:
     n = sum(len(sc.screws) for sc in d.scenes[:1] if sc is not None)
     size = os.path.getsize(path) / 1e6
     frames = f", {len(d.scenes)} frames" if d.t is not None else ""
+    geom = getattr(d, "visuals", None)
+    if geom is not None and geom.visuals:
+        frames += (f"; visual geometry {geom.faces_kept:,} triangles"
+                   + (f" of {geom.faces_read:,}" if geom.faces_read > geom.faces_kept else ""))
     return (f"wrote {path} ({size:.1f} MB{frames}; {n} screws in the first frame, in"
             f" {len(d.systems)} systems; open it in a browser: file://{os.path.abspath(path)})")
 
 
-def write_sweep_view(mech, result, path: str, show=None) -> str:
+def visual_warnings(fig) -> None:
+    """Say on stderr what of the robot's visual geometry was not drawn (one line each)."""
+    geom = fig.urdfscrew.visuals
+    for line in () if geom is None else geom.warnings:
+        print(f"urdfscrew: warning: {line}", file=sys.stderr)
+
+
+def write_sweep_view(mech, result, path: str, show=None, visuals: bool = True) -> str:
     """Write the view of a sweep to ``path``; returns the line the CLI prints."""
     from ..figures.interactive import view
 
-    fig = view(mech, result, show=show, html_path=path)
+    fig = view(mech, result, show=show, html_path=path, visuals=None if visuals else False)
+    visual_warnings(fig)
     return _report(fig, path)
 
 
@@ -56,7 +69,9 @@ def _cmd_view(args: argparse.Namespace) -> int:
     require("plotly", "the view")  # before the model is read and analysed
     check_outputs(args, {"--html": path})
     mech, state, acts = configure(args)
-    fig = view(mech, state, acts, show=show, tol=args.tol, html_path=path)
+    fig = view(mech, state, acts, show=show, tol=args.tol, html_path=path,
+               visuals=False if args.no_visuals else None)
+    visual_warnings(fig)
     print(_report(fig, path))
     return 0
 
@@ -79,4 +94,13 @@ def add_parser(sub) -> None:
                    + ", ".join(SHOW_KEYS) + " or all (default: limb-constraints"
                    " platform-motions actuation elimination)")
     p.add_argument("--html", metavar="OUT.html", help="output HTML file (required)")
+    add_visuals_option(p)
     p.set_defaults(func=_cmd_view)
+
+
+def add_visuals_option(p) -> None:
+    """``--no-visuals``: the skeleton only, without the links' visual geometry."""
+    p.add_argument("--no-visuals", action="store_true",
+                   help="draw the skeleton only, not the links' visual geometry (URDF"
+                   " <visual> meshes and shapes, MJCF geoms; drawn translucent by default"
+                   " when the file has any)")
