@@ -90,8 +90,12 @@ class ViewScrew:
 
     @property
     def plucker_text(self) -> str:
-        """``(s ; s0) = (a, b, c ; d, e, f)`` with 4 significant digits."""
-        p = [fmt_num(x) for x in self.plucker]
+        """``(s ; s0) = (a, b, c ; d, e, f)`` with 4 significant digits.
+
+        A component below the decision tolerance (1e-9) of the largest prints as 0: round-off.
+        """
+        top = max((abs(x) for x in self.plucker), default=0.0)
+        p = [fmt_num(x, floor=max(5e-13, 1e-9 * top)) for x in self.plucker]
         return f"(s ; s0) = ({', '.join(p[:3])} ; {', '.join(p[3:])})"
 
 
