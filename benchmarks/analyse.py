@@ -12,11 +12,13 @@ the calls, what replaced the older ones:
    memo and the generic orders decided in a batch of their own, but nothing kept on the
    mechanism (``memo.by_mechanism`` builds every time: the batch plan twice per call), nothing
    kept on a screw system (its reciprocal, interpretable basis, ... computed at each request),
-   ``edge_screws`` and their normalisation computed at each request, and the limb decisions at
-   the configuration in a second batched pass. The changes that cannot be switched off (the
-   same bits by construction: the closure template of ``solve_motion``, the axes of the joint
-   centres in one pass, ``screws.screw.cross`` for ``numpy.cross``) are in both, so this
-   baseline is a little faster than the code it stands for;
+   ``edge_screws`` and their normalisation computed at each request, the limb decisions at the
+   configuration in a second batched pass, and every nearby configuration re-assembled after
+   its Gauss-Newton closure. The changes that cannot be switched off (the same bits by
+   construction: the closure template of ``solve_motion``, the axes of the joint centres in one
+   pass, ``screws.screw.cross`` for ``numpy.cross``) are in both, so this baseline is a little
+   faster than the code it stands for; what ``analyse`` has gained since (the transmission
+   indices of issue 28, about 3 ms) is in all three paths;
 3. **now**; and ``us.analyse_many`` per configuration, for N = 1 and for a batch of N.
 
 Rounds are interleaved (before, start, now, many, ...) and the medians are printed, with the
@@ -75,7 +77,7 @@ def issue23_start():
     """The analysis as this round found it (module docstring, 2)."""
     mech_cls, screw_cls = us.Mechanism, systems.ScrewSystem
     saved = (sg.by_mechanism, ma.generic_orders_here, mech_cls.edge_screws,
-             mech_cls.normalised_edge_screws, screw_cls._derived)
+             mech_cls.normalised_edge_screws, screw_cls._derived, sg._closed_as_is)
     derived = screw_cls._derived
 
     def derived_nothing_kept(self) -> None:
@@ -88,11 +90,12 @@ def issue23_start():
     mech_cls.edge_screws = mech_cls.edge_screws.__wrapped__
     mech_cls.normalised_edge_screws = mech_cls.normalised_edge_screws.__wrapped__
     screw_cls._derived = derived_nothing_kept
+    sg._closed_as_is = lambda mech, q, eq: None
     try:
         yield
     finally:
         (sg.by_mechanism, ma.generic_orders_here, mech_cls.edge_screws,
-         mech_cls.normalised_edge_screws, screw_cls._derived) = saved
+         mech_cls.normalised_edge_screws, screw_cls._derived, sg._closed_as_is) = saved
 
 
 @contextlib.contextmanager
