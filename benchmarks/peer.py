@@ -24,6 +24,7 @@ Usage::
 
     python benchmarks/peer.py              # 2 000 targets, 3 rounds
     python benchmarks/peer.py --n 500 --rounds 1
+    python benchmarks/peer.py --amplitudes 0.03   # inside the reachable set only
 """
 
 from __future__ import annotations
@@ -144,6 +145,9 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=2000, help="targets along the path")
     parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds (medians)")
+    parser.add_argument("--amplitudes", type=float, nargs="+", default=[0.1, 0.03],
+                        help="path amplitudes (default 0.1, the issue's, and 0.03; the peer"
+                        " takes ~1 s a target beyond the folds of 0.1)")
     args = parser.parse_args(argv)
     stub_pinocchio_casadi()
     try:
@@ -154,7 +158,7 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     print(f"urdfscrew {us.__version__}, pinocchio {pin.__version__}, toolbox-parallel-robots"
           " closedLoopForwardKinematicsScipy", flush=True)
-    for amplitude in (0.1, 0.03):
+    for amplitude in args.amplitudes:
         compare(args.n, amplitude, max(1, args.rounds))
     return 0
 

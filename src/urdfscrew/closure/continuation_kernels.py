@@ -176,7 +176,8 @@ def continuation_tables(mech: Mechanism) -> ContinuationTables | None:
     if mech.platform is not None:
         f = model.frames[model.getBodyId(mech.platform)]
         pj = int(f.parentJoint)
-        prot, ppos = np.array(f.placement.rotation), np.array(f.placement.translation)
+        prot = np.ascontiguousarray(f.placement.rotation, dtype=float)  # C: one signature
+        ppos = np.array(f.placement.translation, dtype=float)
     return ContinuationTables(
         *(np.ascontiguousarray(t[k]) for k in
           ("parent", "prismatic", "idx_q", "idx_v", "axis", "r0", "p0", "r0k", "r0k2", "r0a")),
