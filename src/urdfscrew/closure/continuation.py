@@ -24,6 +24,16 @@ reached.
 
 The result depends only on the sequence of calls, never on timing, so a sweep split into chunks
 gives the same numbers however the chunks are distributed over processes.
+
+**Runs of samples** (a sweep's chunk, a map's grid line): ``Continuation(mech, kind,
+columns).follow(values, guess)`` assembles ``values`` (n, m) in order from ``guess`` (nq,),
+each sample from the secant prediction of the last two (``secant=False``: from the last one),
+and returns a :class:`Followed` (``q`` (n, nq) with NaN rows where a sample failed, ``errors``
+by index, ``platform_pose`` (n, 6), ``pose_deviation``). For kinds "actuators" and "q" and runs
+of at least 16 samples it runs compiled (:mod:`urdfscrew.closure.continuation_kernels`: the
+same iteration in one numba loop, a few microseconds a sample; ``compiled=False`` forces this
+module's reference, ``compiled=True`` the kernel whatever the run's length); pose runs use the
+reference. Use one Continuation per run: its step operator carries from sample to sample.
 """
 
 from __future__ import annotations
