@@ -121,3 +121,17 @@ def test_a_closed_reader_still_ends_quietly():
     res = subprocess.run(f"{sys.executable} -m urdfscrew pairs | head -c 1 > /dev/null",
                          shell=True, capture_output=True, text=True, timeout=120)
     assert res.returncode == 0 and res.stderr == ""
+
+
+def test_a_file_error_no_command_reported_names_the_file(monkeypatch, capsys):
+    # A map resumed onto a finished store wrote into a folder that was gone, and the user read
+    # "cannot write the standard output: No such file or directory": the file, not stdout.
+    from urdfscrew.cli import pairs_command
+
+    def fails(args):
+        raise FileNotFoundError(2, "No such file or directory", "/gone/m.npz.partial/x.json")
+
+    monkeypatch.setattr(pairs_command, "run", fails)  # looked up when the parser is built
+    assert main(["pairs"]) == 1
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line == "urdfscrew: error: /gone/m.npz.partial/x.json: No such file or directory"

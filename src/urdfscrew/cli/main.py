@@ -128,10 +128,14 @@ def _run(argv: list[str], folder: str, stdin_model: list[str], debug: bool) -> i
         os.dup2(devnull, sys.stdout.fileno())
         return 0
     except OSError as exc:
-        # Every file a command writes reports its own failures (a UsageError naming it): an
-        # OSError reaching here is the standard output refusing the report (a full disk).
+        # Every file a command writes should report its own failures (a UsageError naming
+        # it). An OSError that names a file is one that did not: say which, an input/output
+        # failure (1). One without a file is the standard output refusing the report (2).
         if debug:
             raise
+        if getattr(exc, "filename", None):
+            print(f"urdfscrew: error: {exc.filename}: {exc.strerror or exc}", file=sys.stderr)
+            return 1
         print(f"urdfscrew: error: cannot write the standard output: {exc.strerror or exc}",
               file=sys.stderr)
         return 2
