@@ -368,6 +368,16 @@ class BatchPlan:
         vt6, rmask, _, sv6 = _reciprocal_of_rows(proj, tol, absolute=True)
         return vt6, rmask, sv6
 
+    def start_pass(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """World rows (N, rows, 6), centres (N, 3) and joint bases of ``qs`` (N, nq), a new pass.
+
+        What :meth:`limb_constraint` reads (its per-pass cache emptied) for a caller of its own
+        (:mod:`urdfscrew.batch.transmission_batch`).
+        """
+        rows, centres = self.gather(np.asarray(qs, dtype=float).reshape(-1, self.mech.model.nq))
+        self._cache = {}
+        return rows, centres, self.joint_bases(self.normalise(rows, centres))
+
     def limb_motions(self, qs: np.ndarray, generic_limb_orders: Sequence[int], tol: float
                      ) -> tuple[np.ndarray, np.ndarray]:
         """Per configuration and limb, its motion order and motion index.
