@@ -241,11 +241,14 @@ def test_a_loop_open_by_1e_3_L_is_still_refused(kind, name, writer, tmp_path):
     if kind == "mjcf":
         pytest.importorskip("mujoco")
     mech = us.load(_write(tmp_path, name, writer(6, open_by=1e-3 * R)))
+    # (the load reads the written digits: round_off is then 10 x 5e-6, the L of a rounded file)
+    before = (mech.round_off, mech.closure_floor, mech.rank_floor)
     with pytest.raises(AssemblyError) as err:
         mech.assemble()
     assert "\n" not in str(err.value) and "top3" in str(err.value)
     # refused without changing the mechanism's tolerances
-    assert (mech.round_off, mech.closure_floor, mech.rank_floor) == (DEGENERATE, 0.0, 0.0)
+    assert (mech.round_off, mech.closure_floor, mech.rank_floor) == before
+    assert before[1:] == (0.0, 0.0) and before[0] >= DEGENERATE
 
 
 def test_a_loop_open_by_1e_4_L_is_refused_too(tmp_path):

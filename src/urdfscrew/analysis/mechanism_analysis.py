@@ -21,6 +21,7 @@ from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws import rank_decisions as rd
 from ..screws.systems import DEFAULT_TOL, ScrewSystem, check_tol
 from .actuation import Actuation, actuation
+from .file_precision import PrecisionReport, file_precision_report
 from .finite_motion import finite_motion
 from .linkage import LinkageMobility, linkage_mobility
 from .mobility import LimbMobility, MobilityResult, combine_limbs, grubler_kutzbach
@@ -61,6 +62,8 @@ class Analysis:
         platform_fallback: why the file's default platform was given up and the mechanism
             analysed as a linkage (one line:
             :func:`urdfscrew.mechanism.loading.linkage_if_actuators_outside`), else None.
+        file_precision: the rank decisions within the file's written precision
+            (:mod:`urdfscrew.analysis.file_precision`), None for an exact file.
     """
 
     model: str
@@ -76,6 +79,7 @@ class Analysis:
     platform_pose: tuple[float, ...] | None = None
     transmission: Transmission | None = None
     platform_fallback: str | None = None
+    file_precision: PrecisionReport | None = None
 
     def __repr__(self) -> str:
         """A short summary (the systems and arrays are not printed; see :meth:`to_dict`)."""
@@ -155,6 +159,14 @@ class Analysis:
             d["singularity"] = self.singularity.to_dict()
         if self.transmission is not None:
             d["transmission"] = self.transmission.to_dict()
+        if self.file_precision is not None:  # a flag on each decision within it
+            d["file_precision"] = self.file_precision.to_dict()
+            flagged = {p.key for p in self.file_precision.decisions}
+            for k, lb in enumerate(d["limbs"]):
+                lb["within_file_precision"] = f"limbs.{k}" in flagged
+            for key in ("platform", "mobility"):
+                d[key]["within_file_precision"] = key in flagged
+            d["mobility"]["locked_within_file_precision"] = "locked" in flagged
         return d
 
 
@@ -259,8 +271,11 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
         result = replace(result, redundancy=replace(result.redundancy, at_singularity=True))
     trans = None if act is None else transmission(mech, state, result, act,
                                                   sing.generic_constraint_order, tol)
+    precision = file_precision_report(mech, state, result, tol)
+    line = None if precision is None else precision.warning()
     return Analysis(mech.name, state, acts, result, act, sing, reader=mech.reader,
-                    warnings=mech.warnings, mounting=mech.mounting,
+                    warnings=(*mech.warnings, line) if line else mech.warnings,
+                    mounting=mech.mounting, file_precision=precision,
                     platform_pose=tuple(float(v) for v in mech.platform_xyzrpy(state.q)),
                     transmission=trans)
 

@@ -16,6 +16,7 @@ from ..formats.models import read_model_text, resolve_model
 from ..formats.registry import ReadOptions, read
 from ..formats.ros_packages import checked_packages
 from ..formats.urdf_tree import default_platform_warning
+from ..formats.written_precision import WrittenPrecision, written_precision
 from .mechanism import Mechanism
 
 
@@ -62,7 +63,33 @@ def load(model: str, args: Mapping[str, object] | None = None, *,
     if package_dirs:
         description = replace(description, packages=tuple(
             (k, str(v)) for k, v in sorted(package_dirs.items())))
-    return linkage_if_actuators_outside(Mechanism.from_description(description))
+    mech = linkage_if_actuators_outside(Mechanism.from_description(description))
+    with_written_precision(mech, written_precision(text))
+    return mech
+
+
+#: A file's axes spread by up to this multiple of its written precision read as concurrent in
+#: ``L`` (``Mechanism.round_off``): a position rounds by at most ``ε S``, a unit axis by ``ε``.
+WRITTEN_ROUND_OFF = 10.0
+
+
+def with_written_precision(mech: Mechanism, written: WrittenPrecision | None) -> None:
+    """Record the precision ``mech``'s file writes its geometry to (once, at load).
+
+    ``mech.written`` becomes ``written``; for a rounded file, ``L`` is computed again with axes
+    that spread by at most :data:`WRITTEN_ROUND_OFF` ``× ε`` of the coordinates read as
+    concurrent (otherwise a rounded spherical mechanism's ``L`` is the 1e-7 spread of its axes,
+    as for a closure gap: :func:`urdfscrew.closure.mounting.close_at_file_precision`). Rank
+    tolerances are not changed: a decision the rounding could have made is reported after
+    the analysis (:mod:`urdfscrew.analysis.file_precision`). An exact file is left as it is.
+    """
+    mech.written = written
+    if written is None:
+        return
+    round_off = max(mech.round_off, WRITTEN_ROUND_OFF * written.relative)
+    if round_off != mech.round_off:
+        mech.round_off = round_off
+        mech.set_reference(mech.reference_q())
 
 
 def linkage_if_actuators_outside(mech: Mechanism) -> Mechanism:

@@ -94,6 +94,7 @@ class Mechanism:
         #: A file's precision (closure.mounting): axis spread read as concurrent in ``L``,
         #: residual counted as closed, least rank tolerance (the defaults change nothing).
         self.round_off, self.closure_floor, self.rank_floor = DEGENERATE, 0.0, 0.0
+        self.written = None  #: the file's written precision (formats.written_precision), or None
         self.length = 1.0
         self.length = self._characteristic_length(self._q_ref)
         #: True while the drawn configuration is known not to close the loops: the default
