@@ -142,6 +142,19 @@ def test_above_the_rounding_the_hand_answer_and_no_warning(tmp_path):
     assert not any("within the file's precision" in w for w in a.warnings)
 
 
+def test_a_finite_motion_count_the_rounding_decides_is_reported(tmp_path):
+    # By hand the exact mechanism's 3 freedoms are finite (rotations about O); the rounded one
+    # is rigid at second order (its axes miss O), so a re-assembly after a step closes only to
+    # the rounding: a count below 3 must come with the flag, never silently.
+    mech, _ = _load(tmp_path, mjcf(6))
+    a = analyse(mech, finite=False)
+    a = analyse(mech, a.configuration, tol=a.file_precision.remedy_tol, finite=True)
+    fm = a.mobility.finite
+    assert fm.first_order == 3
+    assert fm.finite == 3 or "finite" in {d.key for d in a.file_precision.decisions}
+    assert fm.finite == 3 or a.to_dict()["finite_motion"]["within_file_precision"] is True
+
+
 def test_the_exact_file_is_unchanged(tmp_path):
     mech, _ = _load(tmp_path, mjcf(17))
     assert mech.written is None and mech.round_off == us.load(  # defaults: nothing changed
@@ -154,16 +167,22 @@ def test_the_exact_file_is_unchanged(tmp_path):
 
 def test_not_meant_concurrent_is_not_read_concurrent(tmp_path):
     # Its L is the spread of its axes (~0.002: the rule for nearly concurrent axes), so its
-    # rounding (5e-7) is ~2.5e-4 L at most, and the shift's closure-Jacobian values (of order
-    # shift / L ~ 2.6, against a largest ~ 1 / L ~ 500 of its moment rows) are relatively
-    # small too: 1e-4 is chosen between, by hand (not the warning's suggested tolerance).
+    # rounding (5e-7) is up to ~2.5e-4 L, and at 1e-9 the rounding's values are kept (DOF 0):
+    # reported, and the tolerance the warning suggests keeps the shift's values.
     mech, _ = _load(tmp_path, mjcf(6, shifted=True))
-    a = analyse(mech, tol=1e-4, finite=False)
+    a = analyse(mech, finite=False)
+    assert a.mobility.dof == 0 and a.file_precision.decisions
+    a = analyse(mech, a.configuration, tol=a.file_precision.remedy_tol, finite=False)
     r = a.mobility
     assert (r.dof, r.motion_type, r.mechanism) == (1, "0T1R", 1)
     assert r.platform_constraint.order == 5
     # the rotation about the line O O': zero velocity at O and at O'
     assert _rotations_about(a, CENTRE) and _rotations_about(a, CENTRE + SHIFT)
+    # the shift's own closure-Jacobian value (~3e-4 of the largest, L being small) is still in
+    # the band: reported, and no larger tolerance is suggested (it would drop it)
+    assert {d.key for d in a.file_precision.decisions} <= {"mobility"}
+    assert a.file_precision.remedy_tol is None
+    assert all("more digits" in w for w in a.warnings if "file's precision" in w)
 
 
 def test_cli_text_and_json(tmp_path, capsys):
@@ -179,7 +198,9 @@ def test_cli_text_and_json(tmp_path, capsys):
     assert d["platform"]["within_file_precision"] is True
     assert d["mobility"]["within_file_precision"] is True
     assert d["file_precision"]["digits"] == 6
-    tol = f"{10.0 ** math.ceil(math.log10(d['file_precision']['band'][0])):.0e}"
+    kept = [x["singular_value"] for x in d["file_precision"]["decisions"] if x["kept"]]
+    tol = f"{10.0 ** math.ceil(math.log10(2 * max(kept))):.0e}"
+    assert f"--tol {tol}" in warned[0]
     assert main(["analyse", path, "--no-finite", "--json", "--tol", tol]) == 0
     d = json.loads(capsys.readouterr().out)
     assert (d["mobility"]["platform"], d["mobility"]["type"], d["mobility"]["mechanism"]) == (

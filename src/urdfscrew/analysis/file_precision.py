@@ -16,7 +16,8 @@ A decision is **within the file's precision** when its deciding singular value (
 or unmade: a kept value below ``√ε_L``, or a dropped one of at least ``ε_L`` (below the
 tolerance: only with a tolerance above ``ε_L``). The decision is not changed (a floor of
 ``√ε_L`` from a bound, not a measured gap, would move every rounded file's singularities); it
-is reported, with the remedy: decide above the rounding (``--tol``) or write more digits.
+is reported, with the remedy: decide above the rounding (``--tol``,
+:attr:`PrecisionReport.remedy_tol`) or write more digits.
 """
 
 from __future__ import annotations
@@ -36,9 +37,11 @@ class PrecisionDecision:
     Attributes:
         system: what was decided (``"limb 2 motion/constraint system"``, ``"platform
             constraint system"``, ``"mechanism mobility"``, ...).
-        key: where its flag is in the JSON (``"limbs.1"``, ``"platform"``, ``"mobility"``).
-        order: the order decided.
-        value: the deciding singular value, relative to ``max(1, σ₁)``.
+        key: where its flag is in the JSON (``"limbs.1"``, ``"platform"``, ``"mobility"``,
+            ``"locked"``, ``"finite"``).
+        order: the order decided (for ``"finite"``: the freedoms found finite).
+        value: the deciding singular value, relative to ``max(1, σ₁)`` (for ``"finite"``: the
+            largest ratio below the check's threshold).
         kept: True for the smallest kept value, False for the largest dropped.
     """
 
@@ -48,8 +51,16 @@ class PrecisionDecision:
     value: float
     kept: bool
 
+    def text(self) -> str:
+        """The decision in words."""
+        if self.key == "finite":
+            return (f"{self.system} ({self.order} finite; a freedom kept {self.value:.2g} of"
+                    " its step: the re-assembly closes only to the rounding)")
+        return (f"{self.system} (order {self.order}, {'kept' if self.kept else 'dropped'}"
+                f" singular value {self.value:.2g})")
+
     def to_dict(self) -> dict:
-        """JSON-ready form."""
+        """JSON-ready form (``singular_value``: the finite-motion ratio for that check)."""
         return {"system": self.system, "order": self.order, "singular_value": self.value,
                 "kept": self.kept}
 
@@ -73,21 +84,36 @@ class PrecisionReport:
     decisions: tuple[PrecisionDecision, ...]
 
     @property
-    def remedy_tol(self) -> float:
-        """A tolerance above the rounding: the power of ten at or above ``ε_L``."""
-        return 10.0 ** math.ceil(math.log10(self.band[0]))
+    def remedy_tol(self) -> float | None:
+        """The tolerance the warning suggests, or None (only more digits can tell).
+
+        With kept values in the band and a tolerance below a tenth of ``ε_L``: the smallest
+        power of ten at least twice the largest of them (read as rounding, they are then
+        dropped). A tolerance already near the rounding's bound gets no further suggestion:
+        a value left in the band may be the geometry's. A rule of thumb: the singular values
+        are in the JSON.
+        """
+        kept = [d.value for d in self.decisions if d.kept]
+        if not kept or self.tol >= 0.1 * self.band[0]:
+            return None
+        return 10.0 ** math.ceil(math.log10(2.0 * max(kept)))
 
     def warning(self) -> str | None:
         """One line naming the decisions, or None when there are none."""
         if not self.decisions:
             return None
-        each = "; ".join(f"{d.system} (order {d.order}, {'kept' if d.kept else 'dropped'}"
-                         f" singular value {d.value:.2g})" for d in self.decisions)
+        each = "; ".join(d.text() for d in self.decisions)
         return (f"rank decisions within the file's precision (numbers written to"
                 f" {self.digits} significant digits, rounding up to {self.relative:.2g};"
                 f" singular values {self.band[0]:.2g} to {self.band[1]:.2g} may be rounding):"
-                f" {each}; the answer may depend on digits beyond the file's precision:"
-                f" decide above its rounding with --tol {self.remedy_tol:.0e}, or write the"
+                f" {each}; the answer may depend on digits beyond the file's precision: "
+                + self.remedy())
+
+    def remedy(self) -> str:
+        """What to do: a tolerance above the rounding (:attr:`remedy_tol`), or more digits."""
+        if self.remedy_tol is None:
+            return "write the file with more digits"
+        return (f"decide above its rounding with --tol {self.remedy_tol:.0e}, or write the"
                 " file with more digits")
 
     def to_dict(self) -> dict:
@@ -150,6 +176,12 @@ def file_precision_report(mech: Mechanism, state: Configuration, result, tol: fl
             out.append(PrecisionDecision(name, key, order, kept, True))
         elif dropped is not None and lo <= dropped < tol:
             out.append(PrecisionDecision(name, key, order, dropped, False))
+    fm = result.finite
+    if fm is not None and fm.finite < fm.first_order:
+        # a freedom the rounded file's geometry makes rigid at second order: the re-assembly
+        # after a step closes the loops only to the rounding (module docstring)
+        out.append(PrecisionDecision("finite-motion check", "finite", fm.finite,
+                                     float(fm.ratios[fm.finite]), False))
     written = mech.written
     return PrecisionReport(written.relative, written.digits, band, tol, tuple(out))
 

@@ -167,6 +167,8 @@ class Analysis:
             for key in ("platform", "mobility"):
                 d[key]["within_file_precision"] = key in flagged
             d["mobility"]["locked_within_file_precision"] = "locked" in flagged
+            if d.get("finite_motion") is not None:
+                d["finite_motion"]["within_file_precision"] = "finite" in flagged
         return d
 
 

@@ -143,8 +143,7 @@ def format_analysis(a: Analysis, pairs: Sequence[Pair] = ()) -> str:
     if fp is not None and fp.decisions:  # analysis.file_precision
         out += wrap("warning: rank decisions within the file's precision ("
                     + ", ".join(d.system for d in fp.decisions) + "): the answer may depend on"
-                    f" digits beyond it; try --tol {fp.remedy_tol:.0e} (see --json"
-                    " 'file_precision')", "")
+                    f" digits beyond it; {fp.remedy()} (see --json 'file_precision')", "")
     return "\n".join(out)
 
 
