@@ -9,10 +9,15 @@ baseline page in the same run: a trivial one-trace 3D plotly figure through the 
 writer (the cost of loading plotly.js and starting a WebGL scene), so a loaded machine shows
 as a slow baseline rather than a slow view.
 
+With ``--meshes`` the same is measured for a 200-sample sweep of example-robot-data's UR5 drawn
+with its links' visual meshes (issue 27: under 20 MB, open in under 3 s), beside the same view
+without them (``visuals=False``), so the meshes' own cost shows as a ratio.
+
 Usage::
 
     python benchmarks/view.py            # 200 samples, 5 loads each
     python benchmarks/view.py --quick    # 20 samples, 2 loads each
+    python benchmarks/view.py --meshes   # also the UR5 with and without its meshes
 """
 
 from __future__ import annotations
@@ -48,7 +53,7 @@ def open_times(paths: dict[str, str], loads: int) -> dict[str, list[float]]:
                 errors: list[str] = []
                 page.on("console", lambda m, e=errors: e.append(m.text)
                         if m.type == "error" else None)
-                page.goto(f"file://{path}")
+                page.goto(f"file://{path}", timeout=180000)
                 page.wait_for_function("window.urdfscrewReady === true", timeout=120000)
                 out[name].append(page.evaluate("window.urdfscrewReadyMs") / 1000.0)
                 if errors:
@@ -61,6 +66,8 @@ def open_times(paths: dict[str, str], loads: int) -> dict[str, list[float]]:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="20 samples, 2 loads")
+    ap.add_argument("--meshes", action="store_true",
+                    help="also a 200-sample UR5 sweep with and without its visual meshes")
     args = ap.parse_args(argv)
     samples, loads = (20, 2) if args.quick else (200, 5)
     if not os.path.exists(CHROMIUM):
@@ -98,7 +105,40 @@ def main(argv=None) -> int:
           f" [{', '.join(f'{x:.2f}' for x in times['view'])}], baseline {b:.2f} s"
           f" [{', '.join(f'{x:.2f}' for x in times['baseline'])}], view/baseline {v / b:.2f};"
           f" budget {OPEN_BUDGET_S:g} s: {'within' if v < OPEN_BUDGET_S else 'OVER'}")
+    if args.meshes:
+        meshes(samples, loads)
     return 0
+
+
+MESH_SIZE_BUDGET_MB = 20.0
+
+
+def meshes(samples: int, loads: int) -> None:
+    """The UR5 swept with and without its visual meshes: sizes, build and open times."""
+    mech = us.load("ur5")
+    path = us.linear_path("q", [0, -1, 1, 0, 1, 0], [1, -0.5, 1.5, 1, 1.5, 1], samples - 1)
+    sw = us.sweep(mech, path)
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        paths = {}
+        for name, visuals in (("meshes", None), ("skeleton", False)):
+            t0 = time.perf_counter()
+            fig = view(mech, sw, visuals=visuals)
+            built = time.perf_counter() - t0
+            paths[name] = os.path.join(tmp, f"ur5-{name}.html")
+            write_html(fig, paths[name])
+            out[name] = (built, os.path.getsize(paths[name]) / 1e6, fig.urdfscrew.visuals)
+        times = open_times(paths, loads)
+    m, k = statistics.median(times["meshes"]), statistics.median(times["skeleton"])
+    geom = out["meshes"][2]
+    print(f"ur5 sweep, {sw.t.size} samples: with meshes ({geom.faces_kept:,} of"
+          f" {geom.faces_read:,} triangles) built in {out['meshes'][0]:.1f} s, without in"
+          f" {out['skeleton'][0]:.1f} s")
+    print(f"HTML size: meshes {out['meshes'][1]:.2f} MB (budget {MESH_SIZE_BUDGET_MB:g} MB:"
+          f" {'within' if out['meshes'][1] < MESH_SIZE_BUDGET_MB else 'OVER'}), skeleton"
+          f" {out['skeleton'][1]:.2f} MB")
+    print(f"open (median of {loads}): meshes {m:.2f} s, skeleton {k:.2f} s, ratio {m / k:.2f};"
+          f" budget {OPEN_BUDGET_S:g} s: {'within' if m < OPEN_BUDGET_S else 'OVER'}")
 
 
 if __name__ == "__main__":
