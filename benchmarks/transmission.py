@@ -3,7 +3,10 @@
 1. ``us.analyse`` of the 3-RPS at its drawn configuration, with the transmission indices (today)
    and without them (``mechanism_analysis.transmission`` replaced by a no-op in this process);
 2. a 3-RPS sweep of N samples along a smooth actuator path, without and with the transmission
-   series (``performance=PerformanceSeries(...)``, the ``sweep --transmission --load`` path);
+   series (``performance=PerformanceSeries(...)``, the ``sweep --transmission --load`` path):
+   the series-off sweep is the baseline, and the ratio (target of issue 28: ≤ 1.20) is printed;
+   once, the same sweep with the series computed one configuration at a time (the reference
+   path, ``PerformanceSeries.compute_reference``), for comparison;
 3. ``statics`` of one configuration.
 
 Medians over interleaved rounds are printed with the ratios. One BLAS thread.
@@ -68,14 +71,23 @@ def main() -> None:
         rows["sweep"].append(timed(lambda: us.sweep(mech, path, refine=False)))
         rows["sweep+"].append(timed(lambda: us.sweep(mech, path, refine=False,
                                                      performance=perf)))
+    real_compute = PerformanceSeries.compute
+    PerformanceSeries.compute = PerformanceSeries.compute_reference
+    try:
+        one_by_one = timed(lambda: us.sweep(mech, path, refine=False, performance=perf))
+    finally:
+        PerformanceSeries.compute = real_compute
     med = {k: statistics.median(v) for k, v in rows.items()}
     share = med["analyse"] / med["without"] - 1.0
     print(f"analyse 3rps: {1e3 * med['analyse']:.1f} ms with the transmission indices,"
           f" {1e3 * med['without']:.1f} ms without (+{100 * share:.0f} %)")
     print(f"statics 3rps: {1e3 * med['statics']:.2f} ms")
-    added = med["sweep+"] / med["sweep"] - 1.0
-    print(f"sweep 3rps N={n}: {med['sweep']:.2f} s default (transmission series off: +0 %),"
-          f" {med['sweep+']:.2f} s with --transmission --load (+{100 * added:.0f} %)")
+    ratio = med["sweep+"] / med["sweep"]
+    print(f"sweep 3rps N={n}: {med['sweep']:.3f} s with the series off (the baseline),"
+          f" {med['sweep+']:.3f} s with --transmission --load (batched):"
+          f" ratio {ratio:.3f} (+{100 * (ratio - 1.0):.0f} %; target <= 1.20)")
+    print(f"  the series one configuration at a time (reference path): {one_by_one:.2f} s"
+          f" (ratio {one_by_one / med['sweep']:.1f})")
 
 
 if __name__ == "__main__":

@@ -1,9 +1,13 @@
 """Transmission indices and the largest actuator effort of many configurations, as series.
 
 For sweeps and maps (:mod:`urdfscrew.sweeps`, :mod:`urdfscrew.maps`): per assembled
-configuration, the same numbers as ``analyse`` (:mod:`.transmission`, :mod:`.statics`),
-computed configuration by configuration on the single-configuration path (one memo block
-each), so a series entry equals what ``analyse`` reports at that sample.
+configuration, the same numbers as ``analyse`` (:mod:`.transmission`, :mod:`.statics`):
+computed for the whole batch at once (:mod:`urdfscrew.batch.transmission_batch`, equal to
+round-off), and configuration by configuration on the single-configuration path (one memo block
+each, :meth:`PerformanceSeries.at`, the reference) where the batch leaves a configuration: a
+decision near its threshold (at and near singularities, where indices vanish or are not
+defined), a limb constraint of order two or more, a kinematically redundant limb. So a series
+entry equals what ``analyse`` reports at that sample.
 
 Series (floats; NaN where a configuration is not given):
 
@@ -21,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..batch.plan import BatchPlan
+from ..batch.transmission_batch import transmission_batch
 from ..errors import UsageError
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws.screw import Screw, swap_halves
@@ -63,8 +69,39 @@ class PerformanceSeries:
         """The series names, in order."""
         return TRANSMISSION_SERIES + (("max_effort",) if self.load is not None else ())
 
-    def compute(self, mech: Mechanism, qs: np.ndarray, tol: float) -> dict[str, np.ndarray]:
-        """The series at ``qs`` (shape (n, nq), assembled configurations), each shape (n,)."""
+    def compute(self, mech: Mechanism, qs: np.ndarray, tol: float,
+                plan: BatchPlan | None = None) -> dict[str, np.ndarray]:
+        """The series at ``qs`` (shape (n, nq), assembled configurations), each shape (n,).
+
+        Batched (:func:`urdfscrew.batch.transmission_batch.transmission_batch`, on ``plan`` or
+        a plan of ``self.actuators``); the configurations it leaves (near a decision's
+        threshold: at and near singularities) one by one through :meth:`at`, the reference.
+        """
+        n = qs.shape[0]
+        out = {name: np.full(n, np.nan) for name in self.names}
+        if n == 0:
+            return out
+        if plan is None or tuple(plan.actuators) != tuple(self.actuators):
+            plan = BatchPlan(mech, self.actuators)
+        b = transmission_batch(plan, qs, tol, self.generic_constraint_order, self.load,
+                               self.load_point)
+        out["lti"], out["constraint_index"] = b.lti, b.constraint_index
+        out["transmission_input"] = np.fmin.reduce(b.input, axis=1, initial=np.nan)
+        out["transmission_output"] = np.fmin.reduce(b.output, axis=1, initial=np.nan)
+        if self.load is not None:
+            out["max_effort"] = b.max_effort
+        for i in np.flatnonzero(b.fallback):
+            for name, v in self.at(mech, Configuration(np.asarray(qs[i], dtype=float), 0.0),
+                                   tol).items():
+                out[name][i] = v
+        return out
+
+    def compute_reference(self, mech: Mechanism, qs: np.ndarray, tol: float,
+                          plan: BatchPlan | None = None) -> dict[str, np.ndarray]:
+        """:meth:`compute` one configuration at a time (:meth:`at`): the reference path.
+
+        ``plan`` is not used (the signature of :meth:`compute`).
+        """
         n = qs.shape[0]
         out = {name: np.full(n, np.nan) for name in self.names}
         for i in range(n):

@@ -33,6 +33,28 @@ def _lines_point(u: np.ndarray, f: np.ndarray) -> np.ndarray:
     return np.linalg.solve(a, b.sum(axis=1)[..., None])[..., 0]
 
 
+def _step_one(i, located, axis, lines, adjacent, n, length):
+    """An edge's centre from its type or where its axis meets its neighbours' (or None)."""
+    if located[i]:
+        return _lines_point(*lines[i]), np.ones(n, bool)
+    if not axis[i]:
+        return None
+    u, f = lines[i][0][:, 0], lines[i][1][:, 0]
+    total, count = np.zeros(n), np.zeros(n)
+    for j in adjacent[i]:
+        for r in range(lines[j][0].shape[1]):
+            ou, of = lines[j][0][:, r], lines[j][1][:, r]
+            cr = cross(u, ou)
+            sin = np.linalg.norm(cr, axis=-1)
+            d = of - f
+            safe = np.where(sin > MEET_ANGLE, sin, 1.0)
+            ok = (sin > MEET_ANGLE) & (np.abs(_dot(d, cr)) / safe <= MEET_DISTANCE * length)
+            total += np.where(ok, _dot(cross(d, ou), cr) / safe**2, 0.0)
+            count += ok
+    t = np.divide(total, count, out=np.zeros(n), where=count > 0)
+    return f + t[:, None] * u, count > 0
+
+
 def joint_centres_batch(mech, edge_rows: Sequence[slice], rows: np.ndarray, centres: np.ndarray,
                         wanted: Sequence[int]) -> tuple[dict[int, np.ndarray | None], np.ndarray]:
     """The centres of edges ``wanted`` at N configurations (module docstring).
@@ -60,42 +82,35 @@ def joint_centres_batch(mech, edge_rows: Sequence[slice], rows: np.ndarray, cent
     groups, adjacent = edge_groups(mech.graph)
     axis = [ax and not loc and lines[i][0].shape[1] > 0
             for i, (ax, loc) in enumerate(zip(has_axis, located, strict=True))]
-    known: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # edge: (point (N, 3), defined (N,))
-    for i in range(len(edge_rows)):
-        if located[i]:
-            known[i] = (_lines_point(*lines[i]), np.ones(n, bool))
-        elif axis[i]:
-            u, f = lines[i][0][:, 0], lines[i][1][:, 0]
-            total, count = np.zeros(n), np.zeros(n)
-            for j in adjacent[i]:
-                for r in range(lines[j][0].shape[1]):
-                    ou, of = lines[j][0][:, r], lines[j][1][:, r]
-                    cr = cross(u, ou)
-                    sin = np.linalg.norm(cr, axis=-1)
-                    d = of - f
-                    safe = np.where(sin > MEET_ANGLE, sin, 1.0)
-                    ok = (sin > MEET_ANGLE) & (np.abs(_dot(d, cr)) / safe <= MEET_DISTANCE * length)
-                    total += np.where(ok, _dot(cross(d, ou), cr) / safe**2, 0.0)
-                    count += ok
-            t = np.divide(total, count, out=np.zeros(n), where=count > 0)
-            known[i] = (f + t[:, None] * u, count > 0)
+    memo: dict[int, tuple[np.ndarray, np.ndarray] | None] = {}
+
+    def known(i: int) -> tuple[np.ndarray, np.ndarray] | None:
+        """Step 1 of edge ``i``: (point (N, 3), defined (N,)), or None (no such point)."""
+        if i not in memo:
+            memo[i] = _step_one(i, located, axis, lines, adjacent, n, length)
+        return memo[i]
+
     out: dict[int, np.ndarray | None] = {}
     for i in wanted:
         if located[i]:
-            out[i] = known[i][0]
+            out[i] = known(i)[0]
             continue
         if not axis[i]:
             out[i] = None
             continue
-        point, done = known[i]
+        point, done = known(i)
+        if done.all():
+            out[i] = point
+            continue
         u, f = lines[i][0][:, 0], lines[i][1][:, 0]
         others = [j for j in groups[i] if j != i]
         # 2a. nearest the centres of step 1 among the limb's other joints
         total, count = np.zeros(n), np.zeros(n)
         for j in others:
-            if j in known:
-                total += np.where(known[j][1], _dot(u, known[j][0] - f), 0.0)
-                count += known[j][1]
+            kj = known(j)
+            if kj is not None:
+                total += np.where(kj[1], _dot(u, kj[0] - f), 0.0)
+                count += kj[1]
         near = f + np.divide(total, count, out=np.zeros(n), where=count > 0)[:, None] * u
         # 2b. nearest the other axes of the limb, else nearest c
         num, den = np.zeros(n), np.zeros(n)

@@ -117,7 +117,7 @@ def _normalise(rows: np.ndarray, centres: np.ndarray, length: float) -> np.ndarr
 
 def _span(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Orthonormal rows (N, d, d) spanning rows (N, k, d), zero rows past the rank; marginal."""
-    _, sv, vt = np.linalg.svd(rows, full_matrices=True)
+    sv, vt = rd.svd(rows)
     top = np.maximum(1.0, sv[:, :1])
     keep = (sv > SPAN_TOL * top) & (sv[:, :1] > 0)
     out = np.zeros_like(vt)
@@ -130,8 +130,8 @@ def _orthogonal_in(full: np.ndarray, locked: np.ndarray):
     """The unit vector (N, 3) of span(full) orthogonal to span(locked); found, marginal (N,)."""
     q, m1 = _span(locked)
     b, m2 = _span(full)
-    resid = b - np.einsum("nij,nkj,nkl->nil", b, q, q)
-    _, sv, vt = np.linalg.svd(resid)
+    resid = b - np.einsum("nik,nkl->nil", np.einsum("nij,nkj->nik", b, q), q)
+    sv, vt = rd.svd(resid)
     d = vt[:, 0]
     big = np.take_along_axis(d, np.argmax(np.abs(d), axis=1)[:, None], axis=1)
     d = np.where(big > 0, d, -d)
@@ -149,7 +149,7 @@ def _best_twist(rows: np.ndarray, wrench_n: np.ndarray):
         null_mask, sv_m = np.ones((n, 6), bool), np.zeros(n, bool)
         vt = np.broadcast_to(np.eye(6), (n, 6, 6))
     else:
-        _, sv, vt = np.linalg.svd(rows, full_matrices=True)
+        sv, vt = rd.svd(rows)
         thr = SPAN_TOL * np.maximum(1.0, sv[:, :1]) * 1e3
         rank = np.sum(sv > thr, axis=1)
         null_mask = np.arange(6)[None, :] >= rank[:, None]
@@ -225,8 +225,13 @@ def _nearest_on(wrench: np.ndarray, ref: np.ndarray) -> np.ndarray:
 
 
 def _rows(basis: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """Rows of ``basis`` (N, 6, 6) kept by ``mask`` (N, 6), the others zero."""
-    return basis * mask[..., None]
+    """Rows of ``basis`` (N, 6, 6) kept by ``mask`` (N, 6), the others zero: (N, r, 6).
+
+    Rows no configuration keeps are left out (they change no span, projection or non-zero
+    singular value).
+    """
+    used = mask.any(axis=0)
+    return basis[:, used] * mask[:, used, None]
 
 
 def _elimination(w: np.ndarray, c: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
@@ -234,18 +239,25 @@ def _elimination(w: np.ndarray, c: np.ndarray, tol: float) -> tuple[np.ndarray, 
 
     :func:`urdfscrew.analysis.actuation.canonical_elimination` per configuration; (Se⊥, found).
     """
-    resid = w - np.einsum("nij,nkj,nkl->nil", w, c, c)
-    _, sv, vt = np.linalg.svd(resid)
+    if w.shape[1] == 0:
+        return np.zeros((w.shape[0], 6)), np.zeros(w.shape[0], bool)
+    resid = w - np.einsum("nik,nkl->nil", np.einsum("nij,nkj->nik", w, c), c)
+    sv, vt = rd.svd(resid)
     v = vt[:, 0]
     big = np.take_along_axis(v, np.argmax(np.abs(v), axis=1)[:, None], axis=1)
     return np.where(big >= 0, v, -v), sv[:, 0] > max(tol, 1e-12) * 10.0
 
 
-def _load_points(mech, q: np.ndarray, point) -> np.ndarray:
+def _load_points(plan: BatchPlan, q: np.ndarray, point) -> np.ndarray:
     """Shape (N, 3): the load point given, else the platform frame's origin per configuration."""
     if point is not None:
         return np.broadcast_to(np.asarray(point, dtype=float).reshape(3), (q.shape[0], 3))
-    return np.array([mech.platform_pose(qi)[:3, 3] for qi in q]).reshape(-1, 3)
+    mech, kin = plan.mech, plan.kinematics
+    if not kin.supported:
+        return np.array([mech.platform_pose(qi)[:3, 3] for qi in q]).reshape(-1, 3)
+    frame = mech.model.frames[mech.model.getBodyId(mech.platform)]
+    rot, pos = kin.placements(q)
+    return kin.act(rot, pos, frame.parentJoint, np.array(frame.placement.translation))
 
 
 def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
@@ -317,8 +329,11 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
             return m[..., 3:] + cross(m[..., :3], np.broadcast_to(rel, m[..., :3].shape))
         locked = swap_halves(_rows(wb, ~wm))
         f, fok, fmarg = _orthogonal_in(velocities(motions[k]), velocities(locked))
-        mo, mok, mmarg = _orthogonal_in(motions[k][..., :3], locked[..., :3])
-        fb |= fmarg | (~fok & (mmarg | ~mok))
+        mo = np.zeros_like(f)
+        if not fok.all():  # the couple rule, where no force transmits
+            mo, mok, mmarg = _orthogonal_in(motions[k][..., :3], locked[..., :3])
+            fb |= ~fok & (mmarg | ~mok)
+        fb |= fmarg
         line = np.concatenate([f, cross(p_out, f)], axis=1)
         cpl = np.concatenate([np.zeros_like(mo), mo], axis=1)
         wrench = np.where(fok[:, None], line, cpl)
@@ -332,8 +347,12 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
         points.append(point)
     w_rows = [_normalise(w[:, None], centres, L)[:, 0] for w in wrenches]
     # the platform constraint: one decision over every limb's constraint (combine_limbs)
-    sv_p, vt_p, rank_p = rd.span(np.concatenate(c_rows, axis=1), tol, swap=True)
-    pc = swap_halves(vt_p * (np.arange(6)[None, :] < rank_p[:, None])[..., None])
+    stack = np.concatenate(c_rows, axis=1)
+    if stack.shape[1]:
+        _, vt_p, rank_p = rd.span(stack, tol, swap=True)
+        pc = swap_halves(_rows(vt_p, np.arange(6)[None, :] < rank_p[:, None]))
+    else:
+        pc, rank_p = np.zeros((n, 0, 6)), np.zeros(n, dtype=np.int64)
     outputs = []
     for i in range(na):
         others = [w_rows[j] for j in range(na) if j != i]
@@ -350,7 +369,7 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
     fb |= cfb
     effort = None
     if load is not None:
-        effort, sfb = _largest_effort(mech, q, sas, perps, c_rows, centres, load, load_point)
+        effort, sfb = _largest_effort(plan, q, sas, perps, c_rows, centres, load, load_point)
         fb |= sfb
         effort = np.where(fb, np.nan, effort)
     return TransmissionBatch(np.where(fb[:, None], np.nan, inp),
@@ -388,16 +407,16 @@ def _constraint_index(mech, cons, c_rows, w_rows, rank_p, generic, points, centr
     return np.where(np.isfinite(kappa) & defined, kappa, np.nan), fb
 
 
-def _largest_effort(mech, q, sas, perps, c_rows, centres, load, load_point):
+def _largest_effort(plan, q, sas, perps, c_rows, centres, load, load_point):
     """The largest ``|effort|`` (N,) for ``load`` (``inf``: no balance), and what to fall back.
 
     :func:`urdfscrew.analysis.statics.statics` in the normalised frame: columns the
     elimination screws over their gain (revolute efforts over ``L``) and the limb constraint
     bases; the minimum-norm efforts of the equilibrium (its preload removed).
     """
-    n, L = q.shape[0], mech.length
+    n, L = q.shape[0], plan.mech.length
     f = np.asarray(load, dtype=float).reshape(6)
-    p = _load_points(mech, q, load_point)
+    p = _load_points(plan, q, load_point)
     w = np.concatenate([np.broadcast_to(f[:3], (n, 3)), f[3:] + cross(p, np.broadcast_to(
         f[:3], (n, 3)))], axis=1)
     b = -_normalise(w[:, None], centres, L)[:, 0]
@@ -410,7 +429,7 @@ def _largest_effort(mech, q, sas, perps, c_rows, centres, load, load_point):
         cols.append(perp * (units[:, i] / np.where(gain != 0, gain, 1.0))[:, None])
     a = np.concatenate([np.stack(cols, axis=2), *(np.swapaxes(c, 1, 2) for c in c_rows)], axis=2)
     na, m = len(sas), a.shape[2]
-    u, sv, vt = np.linalg.svd(a, full_matrices=True)
+    u, sv, vt = rd.svd(a, compute_u=True)
     top = np.maximum(sv[:, :1], 1e-300)
     keep = sv > STATICS_TOL * top
     rank = keep.sum(axis=1)
@@ -423,7 +442,7 @@ def _largest_effort(mech, q, sas, perps, c_rows, centres, load, load_point):
     unbalanced = resid > 1e-7 * bnorm
     fb |= _near(resid / bnorm, 1e-7)
     null = vt * (np.arange(m)[None, :] >= rank[:, None])[..., None]
-    _, sv2, vt2 = np.linalg.svd(null[:, :, :na], full_matrices=True)
+    sv2, vt2 = rd.svd(null[:, :, :na])
     thr = 1e-6 * np.maximum(1.0, sv2[:, :1])
     span = vt2[:, : sv2.shape[1]] * (sv2 > thr)[..., None]
     fb |= np.any(_near(sv2, thr), axis=1) & ~unbalanced

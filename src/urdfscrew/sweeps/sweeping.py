@@ -431,7 +431,7 @@ class _ChunkJob:
             for name in SERIES:
                 series[name][ok] = np.asarray(getattr(b, name), dtype=float)
             if self.performance is not None:
-                for name, v in self.performance.compute(mech, qs[ok], self.tol).items():
+                for name, v in self.performance.compute(mech, qs[ok], self.tol, plan).items():
                     series[name][ok] = v
         return k, qs, series, failed, poses, devs, acts
 
