@@ -261,7 +261,8 @@ LAYOUT_JS = """() => {
   const box = s => { const e = document.querySelector(s); if (!e) return null;
                      const b = e.getBoundingClientRect();
                      return [b.left, b.top, b.right, b.bottom]; };
-  return {scene: box("#urdfscrew-view .gl-container"), rail: box(".slider-rail-rect"),
+  window.scrollTo(0, 0);  // as the page opens (an earlier test may have scrolled it)
+  return {scene: box("#urdfscrew-view #scene"), rail: box(".slider-rail-rect"),
           heat: box(".heatmaplayer"), viewport: [window.innerWidth, window.innerHeight]};
 }"""
 
