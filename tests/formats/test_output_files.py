@@ -48,17 +48,21 @@ def test_file_mode_reads_the_umask_without_changing_it():
     assert after == mask
 
 
-def test_an_npz_map_and_a_converted_urdf_honour_the_umask(tmp_path):
-    # the CLI writers of the two atomic outputs, under umask 027: rw-r----- (0640)
+def test_every_output_honours_the_umask(tmp_path):
+    # the CLI's writers (the atomic .npz and .urdf, the CSV, the PNG), under umask 027:
+    # rw-r----- (0640)
     _run("""
         from urdfscrew.cli.main import main
         assert main(["convert", "fourbar", "f.urdf"]) == 0
         assert main(["map", "3rrr", "--over", "actuators", "--axis", "R1_base=0:0.1:2",
                      "--fix", "R2_base=0", "--fix", "R3_base=0", "--out", "m.npz",
                      "--quiet"]) == 0
+        assert main(["sweep", "3rpr", "--from-actuators", "0.3", "0.3", "0.3",
+                     "--to-actuators", "0.31", "0.3", "0.3", "--steps", "2", "--csv", "s.csv",
+                     "--plot", "s.png", "--quiet"]) == 0
     """, tmp_path, 0o027)
-    assert _mode(tmp_path / "f.urdf") == 0o640
-    assert _mode(tmp_path / "m.npz") == 0o640
+    for name in ("f.urdf", "m.npz", "s.csv", "s.png"):
+        assert _mode(tmp_path / name) == 0o640, name
 
 
 def test_a_failed_atomic_write_leaves_nothing(tmp_path):
