@@ -24,7 +24,6 @@ the joint before it).
 from __future__ import annotations
 
 import re
-import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -32,6 +31,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
+from .memo import by_mechanism
 from .pinocchio_adapter import joint_kind
 
 if TYPE_CHECKING:
@@ -79,17 +79,14 @@ class Pair:
                 "joints": list(self.joints)}
 
 
-_PAIRS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
 def joint_pairs(mech: Mechanism) -> tuple[Pair, ...]:
     """Every pair of ``mech``, in the order of their first edge (module docstring).
 
-    Computed once per mechanism, in its reference configuration (its own data untouched).
+    Computed once per mechanism state (:func:`~urdfscrew.mechanism.memo.by_mechanism`: again
+    after anything it depends on changes), in its reference configuration (its own data
+    untouched).
     """
-    if mech not in _PAIRS:
-        _PAIRS[mech] = _recognise(mech)
-    return _PAIRS[mech]
+    return by_mechanism(mech, "joint_pairs", None, lambda: _recognise(mech))
 
 
 def pair_names(joints: Sequence[str], pairs: Sequence[Pair]) -> list[str]:
