@@ -315,7 +315,7 @@ class BatchPlan:
             self._cache[key] = (vt, rmask, u, sv, rank, list(rows), unit)
         return self._cache[key]
 
-    def _dual(self, k: int, row: int, nrows: np.ndarray, tol: float) -> np.ndarray:
+    def dual(self, k: int, row: int, nrows: np.ndarray, tol: float) -> np.ndarray:
         """Unit ``Se⊥`` of the joint row ``row`` of serial limb ``k``; zero where none exists.
 
         The vector ``e`` of the limb screws' row space with ``swap(S_j) · e = δ_ja`` is
@@ -368,13 +368,13 @@ class BatchPlan:
         vt6, rmask, _, sv6 = _reciprocal_of_rows(proj, tol, absolute=True)
         return vt6, rmask, sv6
 
-    def start_pass(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """World rows (N, rows, 6), centres (N, 3) and joint bases of ``qs`` (N, nq), a new pass.
-
-        What :meth:`limb_constraint` reads (its per-pass cache emptied) for a caller of its own
-        (:mod:`urdfscrew.batch.transmission_batch`).
-        """
-        rows, centres = self.gather(np.asarray(qs, dtype=float).reshape(-1, self.mech.model.nq))
+    def start_pass(self, qs: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Rows, centres, joint bases of ``qs`` (the last analyse's if same ``qs``, ``tol``)."""
+        q = np.asarray(qs, dtype=float).reshape(-1, self.mech.model.nq)
+        last = getattr(self, "_last_pass", None)
+        if last and last[5] is self._cache and last[1] == tol and np.array_equal(last[0], q):
+            return last[2:5]
+        rows, centres = self.gather(q)
         self._cache = {}
         return rows, centres, self.joint_bases(self.normalise(rows, centres))
 
@@ -464,6 +464,7 @@ class BatchPlan:
         rows, centres = self.gather(q)
         nrows = self.joint_bases(self.normalise(rows, centres))
         self._cache: dict = {}
+        self._last_pass = (q, tol, rows, centres, nrows, self._cache)  # kept for start_pass
         n = q.shape[0]
         limb_c = [self.limb_constraint(k, nrows, tol) for k in range(len(self.limbs))]
         c_orders = np.stack([m.sum(axis=1) for _, m in limb_c], axis=1)
@@ -528,7 +529,7 @@ class BatchPlan:
                 extra.setdefault(k, []).append(perps[-1])
                 continue
             if self.limbs[k].serial:
-                perp = self._dual(k, row, nrows, tol)
+                perp = self.dual(k, row, nrows, tol)
                 extra.setdefault(k, []).append(perp)
             else:
                 wb, wm = self.limb_constraint(k, nrows, tol, locked=[row])

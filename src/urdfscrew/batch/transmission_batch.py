@@ -162,6 +162,35 @@ def _best_twist(rows: np.ndarray, wrench_n: np.ndarray):
     return t, null_mask.any(axis=1), sv_m | (null_mask.any(axis=1) & (nn < 1e-10))
 
 
+def _duals(full: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per row ``j`` of ``full`` (N, m, 6), a twist (dot) reciprocal to every other row.
+
+    Where ``full`` has six non-zero rows and ``σ_6 > MARGIN × 1e-6 × max(1, σ_1)``, leaving
+    row ``j`` out leaves five rows of rank 5 clearly (``σ_5`` of a submatrix is at least
+    ``σ_6``), whose one null direction :func:`_best_twist` would find: column ``j`` of the
+    pseudo-inverse. Returns (columns (N, 6, m), clear (N,)).
+    """
+    n, m = full.shape[:2]
+    if m < 6:
+        return np.zeros((n, 6, m)), np.zeros(n, bool)
+    u, sv, vt = rd.svd(full, compute_u=True)
+    clear = ((np.linalg.norm(full, axis=2) > 0).sum(axis=1) == 6) & (
+        sv[:, 5] > MARGIN * 1e-6 * np.maximum(1.0, sv[:, 0]))
+    inv = np.divide(1.0, sv, out=np.zeros_like(sv), where=sv > 0)
+    return np.einsum("nki,nk,njk->nij", vt[:, :6], inv, u[:, :, :6]), clear
+
+
+def _reciprocal_twist(full, duals, clear, j, rows, target):
+    """:func:`_best_twist` of ``rows`` (``full`` without row ``j``), from ``duals`` where clear."""
+    v = duals[:, :, j]
+    t = swap_halves(v / np.where(clear, np.linalg.norm(v, axis=1), 1.0)[:, None])
+    exists, marg = np.ones(t.shape[0], bool), np.zeros(t.shape[0], bool)
+    rest = np.flatnonzero(~clear)
+    if rest.size:
+        t[rest], exists[rest], marg[rest] = _best_twist(rows[rest], target[rest])
+    return t, exists, marg
+
+
 def _power(wrench: np.ndarray, twist: np.ndarray, point: np.ndarray | None,
            length: float) -> np.ndarray:
     """Shape (N,): :func:`urdfscrew.analysis.transmission.power_coefficient` of N pairs.
@@ -287,7 +316,7 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
     if n == 0 or na == 0 or any(redundant_limbs(mech)) or mech.graph.platform is None:
         return TransmissionBatch(np.full((n, na), np.nan), np.full((n, na), np.nan), nan,
                                  nan.copy(), None if load is None else nan.copy(), ~fb)
-    rows, centres, nrows = plan.start_pass(q)
+    rows, centres, nrows = plan.start_pass(q, tol)
     L = mech.length
     nl = len(plan.limbs)
     cons = [plan.limb_constraint(k, nrows, tol) for k in range(nl)]
@@ -313,9 +342,19 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
     sas, perps, wrenches, inputs, points = [], [], [], [], []
     for ap, (e_out, e_in) in zip(plan.actuator_plans, refs, strict=True):
         k, r = ap.limb, plan.edge_rows[ap.edge].start
-        wb, wm = plan.limb_constraint(k, nrows, tol, locked=[r])
-        perp, found = _elimination(_rows(wb, wm), c_rows[k], tol)
-        found &= wm.sum(axis=1) > cons[k][1].sum(axis=1)
+        if plan.limbs[k].serial:
+            # W = C ⊕ Se⊥ (Se⊥ from the limb's own decomposition, BatchPlan.dual), its
+            # reciprocal the limb's motion without the direction dual to Se⊥: one row fewer
+            # (a spanning set with the singular values of an orthonormal basis, and a zero)
+            perp = plan.dual(k, r, nrows, tol)
+            found = np.linalg.norm(perp, axis=1) > 0.5
+            m = swap_halves(motions[k])
+            locked = swap_halves(m - np.einsum("nk,nj->nkj", _dot(m, perp[:, None]), perp))
+        else:
+            wb, wm = plan.limb_constraint(k, nrows, tol, locked=[r])
+            perp, found = _elimination(_rows(wb, wm), c_rows[k], tol)
+            found &= wm.sum(axis=1) > cons[k][1].sum(axis=1)
+            locked = swap_halves(_rows(wb, ~wm))
         sa = rows[:, r]
         sa_n = _normalise(sa[:, None], centres, L)[:, 0]
         sa_n = sa_n / np.linalg.norm(sa_n, axis=1, keepdims=True)
@@ -327,7 +366,6 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
 
         def velocities(m: np.ndarray, rel=rel) -> np.ndarray:
             return m[..., 3:] + cross(m[..., :3], np.broadcast_to(rel, m[..., :3].shape))
-        locked = swap_halves(_rows(wb, ~wm))
         f, fok, fmarg = _orthogonal_in(velocities(motions[k]), velocities(locked))
         mo = np.zeros_like(f)
         if not fok.all():  # the couple rule, where no force transmits
@@ -354,11 +392,13 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
     else:
         pc, rank_p = np.zeros((n, 0, 6)), np.zeros(n, dtype=np.int64)
     outputs = []
+    full = np.concatenate([pc, np.stack(w_rows, axis=1)], axis=1)
+    duals, clear = _duals(full)
     for i in range(na):
         others = [w_rows[j] for j in range(na) if j != i]
         rows_i = np.concatenate([pc, *(o[:, None] for o in others)], axis=1)
         wn = w_rows[i] / np.linalg.norm(w_rows[i], axis=1, keepdims=True)
-        t, exists, marg = _best_twist(rows_i, wn)
+        t, exists, marg = _reciprocal_twist(full, duals, clear, pc.shape[1] + i, rows_i, wn)
         fb |= marg
         tw = _denormalise(t[:, None], centres, L)[:, 0]
         outputs.append(np.where(exists, _power(wrenches[i], tw, points[i], L), np.nan))
@@ -389,11 +429,14 @@ def _constraint_index(mech, cons, c_rows, w_rows, rank_p, generic, points, centr
         return np.full(n, np.nan), defined & np.any(orders > 0, axis=1)
     c_n = {k: c_rows[k].sum(axis=1) for k in singles}  # the one row where order 1
     kappa = np.full(n, np.inf)
-    for k in singles:
+    masked = [c_n[j] * (orders[:, j] == 1)[:, None] for j in singles]
+    full = np.stack([*masked, *w_rows], axis=1) if masked or w_rows else np.zeros((n, 0, 6))
+    duals, clear = _duals(full)
+    for pos, k in enumerate(singles):
         one = orders[:, k] == 1
         others = [c_n[j] * (orders[:, j] == 1)[:, None] for j in singles if j != k]
         rows = np.stack([*others, *w_rows], axis=1) if others or w_rows else np.zeros((n, 0, 6))
-        t, exists, marg = _best_twist(rows, c_n[k])
+        t, exists, marg = _reciprocal_twist(full, duals, clear, pos, rows, c_n[k])
         c = _denormalise(c_n[k][:, None], centres, L)[:, 0]
         ns, nm = np.linalg.norm(c[:, :3], axis=1), np.linalg.norm(c[:, 3:], axis=1)
         ratio = ns / np.where(nm > 0, nm, 1.0)
