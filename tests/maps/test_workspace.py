@@ -348,3 +348,21 @@ def test_the_fingerprint_follows_the_mechanism_only(rps):
     # Assembling (which may mount a mechanism drawn open) does not change it.
     rps.assemble()
     assert mechanism_fingerprint(rps) == fp
+
+
+@pytest.mark.parametrize("name, args", [("3rps", None), ("6ups", None),
+                                        ("3rpr", {"actuation": "P"})])
+def test_platform_poses_batched_are_pinocchios(name, args):
+    # The cells' platform poses in one batch (no per-cell Pinocchio call), against Pinocchio's
+    # forward kinematics of each configuration, the frame's placement read back as xyz + rpy.
+    from urdfscrew.maps.workspace import platform_poses
+
+    mech = us.load(name, args)
+    # one-freedom joints only (the batched kinematics' domain): any reals are a q
+    qs = np.random.default_rng(3).uniform(-1.0, 1.0, (7, mech.model.nq))
+    fid = mech.model.getBodyId(mech.platform)
+    for q, got in zip(qs, platform_poses(mech, qs), strict=True):
+        pin.framesForwardKinematics(mech.model, mech.data, q)
+        m = mech.data.oMf[fid]
+        np.testing.assert_allclose(got[:3], m.translation, atol=1e-12)
+        np.testing.assert_allclose(pin.rpy.rpyToMatrix(*got[3:]), m.rotation, atol=1e-12)

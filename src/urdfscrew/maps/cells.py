@@ -24,7 +24,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 
 from ..analysis.singularities import GenericOrders
 from ..batch.plan import BatchPlan
@@ -131,15 +130,13 @@ class MapJob:
         for a, c in zip(self.grid.axes, self.axis_columns, strict=True):
             scale[c] = min(scale[c], HOMING_SPACING * a.step)
         steps = int(min(MAX_HOMING, max(1, math.ceil(float(np.max(delta / scale))))))
-        guess, prev = self.drawn_q.copy(), None
-        st = None
-        for s in range(1, steps + 1):
-            v = self.drawn_values + (s / steps) * (target - self.drawn_values)
-            st = cont.solve(v, guess)
-            guess = self._predict(st.q, prev)
-            prev = st.q
-        assert st is not None
-        return st
+        frac = np.arange(1, steps + 1)[:, None] / steps
+        path = self.drawn_values + frac * (target - self.drawn_values)
+        # The sweep's run of samples (compiled where it can be, however short: one per line)
+        run = cont.follow(path, self.drawn_q.copy(), compiled=None if steps >= 16 else True)
+        if run.errors:  # the first point of the path that cannot be assembled
+            raise AssemblyError(run.errors[min(run.errors)])
+        return Configuration(run.q[-1], 0.0)
 
     def units(self) -> np.ndarray:
         """Shape (m,): per driven value, ``L`` for a length and 1 for an angle (radians)."""
@@ -153,13 +150,6 @@ class MapJob:
                 kind = joint_kind(model.joints[model.getJointId(c)]).type
                 out[i] = length if kind == "prismatic" else 1.0
         return out
-
-    def _predict(self, q: np.ndarray, prev: np.ndarray | None) -> np.ndarray:
-        """The secant predictor of the next cell from the last two (uniform steps)."""
-        if prev is None:
-            return q
-        model = self.mech.model
-        return pin.integrate(model, q, pin.difference(model, prev, q))
 
     def line(self, outer: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, dict[int, str]]:
         """Assemble the line through ``outer`` (along the last axis; module docstring).

@@ -37,8 +37,10 @@ import numpy as np
 import pinocchio as pin
 
 from ..analysis.singularities import GenericOrders, generic_platform
+from ..closure.continuation_kernels import xyzrpy
 from ..closure.pose_solve import check_given, generic_motion
 from ..errors import UsageError
+from ..mechanism.batched_kinematics import BatchedKinematics
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.poses import PoseGoal, complete_chart
 from ..screws.systems import DEFAULT_TOL
@@ -451,9 +453,13 @@ def pose_arrays(job: MapJob, arrays: Mapping[str, np.ndarray]
     poses = np.full((*reach.shape, 6), np.nan)
     devs = np.full(reach.shape, np.nan) if job.over == "pose" else None
     named = len(job.columns) < 6
+    batched = platform_poses(mech, qs[reach])
+    if batched is not None:
+        poses[reach] = batched
     for index in zip(*np.nonzero(reach), strict=True):
         q = qs[index]
-        poses[index] = mech.platform_xyzrpy(q)
+        if batched is None:
+            poses[index] = mech.platform_xyzrpy(q)
         if devs is not None:
             values = job.values(index)
             target = (dict(zip(job.columns, values, strict=True)) if named else
@@ -462,6 +468,36 @@ def pose_arrays(job: MapJob, arrays: Mapping[str, np.ndarray]
             d = goal.error(pin.SE3(mech.platform_pose(q)), mech.length)
             devs[index] = float(np.linalg.norm(d[list(goal.given)]))
     return poses, devs
+
+
+#: Configurations per block of :func:`platform_poses` (the placements of every joint are held).
+POSE_BLOCK = 4096
+
+
+def platform_poses(mech: Mechanism, qs: np.ndarray) -> np.ndarray | None:
+    """Shape (N, 6): the platform's ``x y z roll pitch yaw`` at ``qs`` (N, nq), batched.
+
+    :meth:`~urdfscrew.mechanism.mechanism.Mechanism.platform_xyzrpy` for many configurations
+    (forward kinematics of :class:`~urdfscrew.mechanism.batched_kinematics.BatchedKinematics`
+    in blocks of :data:`POSE_BLOCK`, the convention of
+    :func:`urdfscrew.closure.continuation_kernels.xyzrpy`). None without a platform or where
+    the batched kinematics do not apply (joints other than one-freedom revolute or prismatic).
+    """
+    if mech.platform is None:
+        return None
+    kin = BatchedKinematics(mech.model)
+    if not kin.supported:
+        return None
+    frame = mech.model.frames[mech.model.getBodyId(mech.platform)]
+    j = int(frame.parentJoint)
+    f_rot = np.asarray(frame.placement.rotation, dtype=float)
+    f_pos = np.asarray(frame.placement.translation, dtype=float)
+    out = np.empty((len(qs), 6))
+    for lo in range(0, len(qs), POSE_BLOCK):
+        rot, pos = kin.placements(qs[lo:lo + POSE_BLOCK])
+        r = rot[:, j]
+        out[lo:lo + POSE_BLOCK] = xyzrpy(r @ f_rot, pos[:, j] + r @ f_pos)
+    return out
 
 
 def _summarise_notes(notes: Sequence[str]) -> list[str]:
