@@ -151,8 +151,11 @@ def test_a_finite_motion_count_the_rounding_decides_is_reported(tmp_path):
     a = analyse(mech, a.configuration, tol=a.file_precision.remedy_tol, finite=True)
     fm = a.mobility.finite
     assert fm.first_order == 3
-    assert fm.finite == 3 or "finite" in {d.key for d in a.file_precision.decisions}
-    assert fm.finite == 3 or a.to_dict()["finite_motion"]["within_file_precision"] is True
+    if fm.finite < 3:
+        assert "finite" in {d.key for d in a.file_precision.decisions}
+        d = a.to_dict()
+        assert d["finite_motion"]["within_file_precision"] is True
+        assert d["file_precision"]["digits"] == 6
 
 
 def test_the_exact_file_is_unchanged(tmp_path):
@@ -205,5 +208,4 @@ def test_cli_text_and_json(tmp_path, capsys):
     d = json.loads(capsys.readouterr().out)
     assert (d["mobility"]["platform"], d["mobility"]["type"], d["mobility"]["mechanism"]) == (
         3, "0T3R", 3)
-    assert d["platform"]["within_file_precision"] is False
-    assert d["file_precision"]["decisions"] == []
+    assert "within_file_precision" not in d["platform"] and "file_precision" not in d

@@ -159,16 +159,15 @@ class Analysis:
             d["singularity"] = self.singularity.to_dict()
         if self.transmission is not None:
             d["transmission"] = self.transmission.to_dict()
-        if self.file_precision is not None:  # a flag on each decision within it
-            d["file_precision"] = self.file_precision.to_dict()
-            flagged = {p.key for p in self.file_precision.decisions}
-            for k, lb in enumerate(d["limbs"]):
-                lb["within_file_precision"] = f"limbs.{k}" in flagged
-            for key in ("platform", "mobility"):
-                d[key]["within_file_precision"] = key in flagged
-            d["mobility"]["locked_within_file_precision"] = "locked" in flagged
-            if d.get("finite_motion") is not None:
-                d["finite_motion"]["within_file_precision"] = "finite" in flagged
+        if self.file_precision is not None and self.file_precision.decisions:
+            d["file_precision"] = self.file_precision.to_dict()  # and a flag on each decision
+            for p in self.file_precision.decisions:
+                if p.key.startswith("limbs."):
+                    d["limbs"][int(p.key[6:])]["within_file_precision"] = True
+                elif p.key == "locked":
+                    d["mobility"]["locked_within_file_precision"] = True
+                else:
+                    d[{"finite": "finite_motion"}.get(p.key, p.key)]["within_file_precision"] = True
         return d
 
 

@@ -11,6 +11,9 @@ from collections.abc import Mapping
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
+import pinocchio as pin
+
 from ..errors import UsageError
 from ..formats.models import read_model_text, resolve_model
 from ..formats.registry import ReadOptions, read
@@ -89,7 +92,10 @@ def with_written_precision(mech: Mechanism, written: WrittenPrecision | None) ->
     round_off = max(mech.round_off, WRITTEN_ROUND_OFF * written.relative)
     if round_off != mech.round_off:
         mech.round_off = round_off
-        mech.set_reference(mech.reference_q())
+        # the reference as construction set it (mimic joints not applied, as there)
+        drawn = None if mech.description is None else mech.description.drawn_q
+        mech.set_reference(pin.neutral(mech.model) if drawn is None
+                           else np.asarray(drawn, dtype=float))
 
 
 def linkage_if_actuators_outside(mech: Mechanism) -> Mechanism:
