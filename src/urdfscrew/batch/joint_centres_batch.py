@@ -29,8 +29,11 @@ def _lines_point(u: np.ndarray, f: np.ndarray) -> np.ndarray:
     """Shape (N, 3): the point nearest the lines (N, k, 3) ``(u, f)`` (least squares)."""
     eye = np.eye(3)
     a = np.einsum("nk,ij->nij", np.ones(u.shape[:2]), eye) - np.einsum("nki,nkj->nij", u, u)
-    b = f - u * _dot(u, f)[..., None]
-    return np.linalg.solve(a, b.sum(axis=1)[..., None])[..., 0]
+    b = (f - u * _dot(u, f)[..., None]).sum(axis=1)
+    # A⁻¹ b by the adjugate (A symmetric, well conditioned: lines not all parallel)
+    c0, c1, c2 = a[:, :, 0], a[:, :, 1], a[:, :, 2]
+    adj = np.stack([cross(c1, c2), cross(c2, c0), cross(c0, c1)], axis=1)
+    return np.einsum("nij,nj->ni", adj, b) / _dot(c0, cross(c1, c2))[:, None]
 
 
 def _step_one(i, located, axis, lines, adjacent, n, length):

@@ -378,7 +378,7 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
         point = np.where(fok[:, None], _nearest_on(np.where(fok[:, None], line, 1.0), p_out),
                          np.nan)
         p = np.where(fok[:, None], _nearest_on(np.where(fok[:, None], line, 1.0), p_in), np.nan)
-        inputs.append(_power(wrench, sa, p, L))
+        inputs.append(p)  # the input point; the powers of every actuator below, at once
         sas.append(sa)
         perps.append(perp)
         wrenches.append(wrench)
@@ -400,9 +400,13 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
         wn = w_rows[i] / np.linalg.norm(w_rows[i], axis=1, keepdims=True)
         t, exists, marg = _reciprocal_twist(full, duals, clear, pc.shape[1] + i, rows_i, wn)
         fb |= marg
-        tw = _denormalise(t[:, None], centres, L)[:, 0]
-        outputs.append(np.where(exists, _power(wrenches[i], tw, points[i], L), np.nan))
-    inp, out = np.stack(inputs, axis=1), np.stack(outputs, axis=1)
+        outputs.append((_denormalise(t[:, None], centres, L)[:, 0], exists))
+    # the powers of every actuator in one pass: (actuators × N) pairs
+    w_all = np.concatenate(wrenches)
+    inp = _power(w_all, np.concatenate(sas), np.concatenate(inputs), L).reshape(na, n).T
+    out = _power(w_all, np.concatenate([tw for tw, _ in outputs]), np.concatenate(points),
+                 L).reshape(na, n).T
+    out = np.where(np.stack([e for _, e in outputs], axis=1), out, np.nan)
     lti = np.fmin.reduce(np.concatenate([inp, out], axis=1), axis=1)
     ci, cfb = _constraint_index(mech, cons, c_rows, w_rows, rank_p, generic_constraint_order,
                                 [None if e is None else pts[e] for e in limb_out], centres, L)
