@@ -488,12 +488,13 @@ def _largest_effort(plan, q, sas, perps, c_rows, centres, load, load_point):
     bnorm = np.maximum(np.linalg.norm(b, axis=1), 1e-300)
     unbalanced = resid > 1e-7 * bnorm
     fb |= _near(resid / bnorm, 1e-7)
-    null = vt * (np.arange(m)[None, :] >= rank[:, None])[..., None]
-    sv2, vt2 = rd.svd(null[:, :, :na])
-    thr = 1e-6 * np.maximum(1.0, sv2[:, :1])
-    span = vt2[:, : sv2.shape[1]] * (sv2 > thr)[..., None]
-    fb |= np.any(_near(sv2, thr), axis=1) & ~unbalanced
-    tau0 = x0[:, :na]
-    tau = tau0 - np.einsum("nki,nk->ni", span, np.einsum("nki,ni->nk", span, tau0))
+    tau = tau0 = x0[:, :na]
+    if np.any(rank < m):  # a null space: the efforts' share of it (the preload) removed
+        null = vt * (np.arange(m)[None, :] >= rank[:, None])[..., None]
+        sv2, vt2 = rd.svd(null[:, :, :na])
+        thr = 1e-6 * np.maximum(1.0, sv2[:, :1])
+        span = vt2[:, : sv2.shape[1]] * (sv2 > thr)[..., None]
+        fb |= np.any(_near(sv2, thr), axis=1) & ~unbalanced
+        tau = tau0 - np.einsum("nki,nk->ni", span, np.einsum("nki,ni->nk", span, tau0))
     largest = np.max(np.abs(tau * units), axis=1)
     return np.where(unbalanced, np.inf, largest), fb
