@@ -104,7 +104,12 @@ def test_streamed_csv_has_every_sample(tmp_path):
     out = tmp_path / "s.csv"
     us.sweep(mech, path, chunk=16, csv_path=str(out))
     lines = out.read_text().splitlines()
-    assert lines[0].split(",")[:3] == ["t", "dof", "translations"]
+    # the documented order (sweeps.series_files.SeriesCsv): t, each actuator by its joint's
+    # name, the pose and its deviation, then the series
+    acts = list(mech.resolve_actuators(None))
+    head = ["t", *acts, "x", "y", "z", "roll", "pitch", "yaw", "pose_deviation", "dof",
+            "translations"]
+    assert lines[0].split(",")[:len(head)] == head
     assert len(lines) == 1 + 41
 
 
