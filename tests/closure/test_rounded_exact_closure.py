@@ -209,3 +209,20 @@ def test_cli_text_and_json(tmp_path, capsys):
     assert (d["mobility"]["platform"], d["mobility"]["type"], d["mobility"]["mechanism"]) == (
         3, "0T3R", 3)
     assert "within_file_precision" not in d["platform"] and "file_precision" not in d
+
+
+def test_the_suggested_tolerance_only_for_rounding_sized_values():
+    from urdfscrew.analysis.file_precision import PrecisionDecision, PrecisionReport
+
+    def report(*values, tol=1e-9):
+        ds = tuple(PrecisionDecision("s", "platform", 6, v, True) for v in values)
+        return PrecisionReport(5e-6, 6, (1e-5, math.sqrt(1e-5)), tol, ds)
+
+    # kept values of rounding size (<= eps_L = 1e-5): the power of ten at or above twice 3e-6
+    assert report(3e-6, 1e-7).remedy_tol == pytest.approx(1e-5)
+    # a value between eps_L and sqrt(eps_L) may be the geometry's: no tolerance suggested
+    assert report(3e-6, 7e-4).remedy_tol is None
+    assert "more digits" in report(7e-4).warning() and "--tol" not in report(7e-4).warning()
+    # a tolerance already near the rounding's bound: none either
+    assert report(3e-6, tol=5e-6).remedy_tol is None
+    assert report().warning() is None

@@ -87,14 +87,16 @@ class PrecisionReport:
     def remedy_tol(self) -> float | None:
         """The tolerance the warning suggests, or None (only more digits can tell).
 
-        With kept values in the band and a tolerance below a tenth of ``ε_L``: the smallest
-        power of ten at least twice the largest of them (read as rounding, they are then
-        dropped). A tolerance already near the rounding's bound gets no further suggestion:
-        a value left in the band may be the geometry's. A rule of thumb: the singular values
-        are in the JSON.
+        When every decision in the band is a kept value of at most ``ε_L`` (the size of a
+        first-order rounding) and the tolerance is below a tenth of ``ε_L``: the smallest power
+        of ten at least twice the largest of them (read as rounding, they are then dropped).
+        Otherwise no tolerance is suggested: a value between ``ε_L`` and ``√ε_L``, or one left
+        under a tolerance already near the rounding's bound, may be the geometry's. A rule of
+        thumb: the singular values are in the JSON.
         """
         kept = [d.value for d in self.decisions if d.kept]
-        if not kept or self.tol >= 0.1 * self.band[0]:
+        if (len(kept) < len(self.decisions) or not kept or max(kept) > self.band[0]
+                or self.tol >= 0.1 * self.band[0]):
             return None
         return 10.0 ** math.ceil(math.log10(2.0 * max(kept)))
 
