@@ -20,7 +20,8 @@ with ``δ_i = 0`` they span 3 dimensions, and the rounding adds ``E`` with ``‖
 By Weyl's bound every singular value moves by at most ``‖E‖``: the three that are 0 become
 ``O(ε_L)``, ``ε_L = ε max(S, L) / L`` (``ε = 5e-6`` the relative rounding of 6 digits, ``S``
 the size of the coordinates), far above the default tolerance 1e-9, so at 1e-9 the platform
-constraint reads order 6 (DOF 0) and the closure Jacobian rank 9 minus ... (mobility 0): wrong.
+constraint reads order 6 (DOF 0) and the closure Jacobian 3 ranks more (mobility 0): wrong,
+and silent before the digits were read.
 At a configuration solved from the rounded closure near a fold, the configuration moves by
 ``√ε`` and the values by up to ``√ε_L``: the band ``[ε_L, √ε_L]``.
 
