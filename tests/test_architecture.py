@@ -266,3 +266,14 @@ def test_no_test_module_imports_another():
                      else [a.name for a in node.names] if isinstance(node, ast.Import) else [])
             found += [(path.name, n) for n in names if n.split(".")[0].startswith("test_")]
     assert found == []
+
+
+def test_test_module_names_are_unique():
+    """Test folders are not packages, so pytest imports each test module by its base name: two
+    of one name (tests/screws/test_pairs.py beside tests/mechanism/test_pairs.py) stop the
+    whole run at collection. A module's test is then named after what it tests there."""
+    tests = Path(__file__).resolve().parent
+    names: dict[str, list[str]] = {}
+    for path in tests.rglob("test_*.py"):
+        names.setdefault(path.name, []).append(str(path.relative_to(tests)))
+    assert {n: p for n, p in names.items() if len(p) > 1} == {}
