@@ -486,15 +486,18 @@ def test_3rps_pose_typed_to_8_digits_meets_z_roll_pitch_exactly():
     assert got.to_dict()["pose_deviation"] == got.pose_deviation
 
 
-@pytest.mark.parametrize(("coord", "text"), [(0, "x is off the platform's motion by 0.01 "),
-                                             (1, "y is off the platform's motion by 0.01 "),
-                                             (5, "yaw is off the platform's motion by 0.01 rad")])
+# The limit is POSE_TOL relative to L: in length units for a position (1e-6 L), in rad for an
+# angle (an angle times L is a length, so the same relative limit is 1e-6 rad).
+@pytest.mark.parametrize(("coord", "text"), [
+    (0, "x is off the platform's motion by 0.01 (limit 1e-06 L = "),
+    (1, "y is off the platform's motion by 0.01 (limit 1e-06 L = "),
+    (5, "yaw is off the platform's motion by 0.01 rad (limit 1e-06 rad)")])
 def test_3rps_blocked_coordinate_off_by_1e_2_is_named(coord, text):
     mech = us.load("3rps")
     xyz, rpy = _3rps_pose(0.3712345678901, 0.4712345678901, -0.3812345678901)
     target = np.array([*xyz, *rpy])
     target[coord] += 1e-2
-    with pytest.raises(us.AssemblyError, match=re.escape(text) + r".*limit 1e-06 L.*; the"
+    with pytest.raises(us.AssemblyError, match=re.escape(text) + r".*; the"
                        r" platform moves in z, roll, pitch here \(name only z, roll, pitch and"
                        r" the others follow the motion\)$") as info:
         mech.assemble(pose=target)
