@@ -129,3 +129,17 @@ def test_models_lists_every_robot_with_its_loops(capsys):
     assert main(["models"]) == 0
     lines = {line.split()[0]: line for line in capsys.readouterr().out.splitlines()}
     assert "4 loops" in lines["cassie_v2"] and "loop" not in lines["ur5"]
+
+
+@needs_erd
+@pytest.mark.parametrize("name", ["talos", "talos_reduced", "talos_reduced_box", "talos_arm",
+                                  "talos_reduced_corrected"])
+def test_the_talos_models_give_their_drawn_configuration(name):
+    # talos_reduced.urdf writes <mimic> on fixed gripper joints (which Pinocchio's model does
+    # not hold): ignored with one warning, so the drawn configuration is Pinocchio's neutral q
+    # (all talos joints are revolute, so all zeros) instead of an "unknown joint" UsageError.
+    mech = us.load(name)
+    q = mech.reference_q()
+    assert q.shape == (mech.model.nq,) and not q.any()
+    (warning,) = [w for w in mech.warnings if "<mimic>" in w]
+    assert "'gripper_left_inner_double_joint'" in warning and "\n" not in warning

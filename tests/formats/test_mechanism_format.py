@@ -282,8 +282,26 @@ def test_free_flyer_root_joint_is_dropped_with_a_warning():
 def test_mimic_of_missing_joint():
     mimic = '<mimic joint="ghost"/>'
     text = robot(link("base"), link("a"), joint("J", "revolute", "base", "a", extra=mimic))
-    with pytest.raises(us.ModelError, match="joint 'J' mimics 'ghost', which is not a movable"):
+    with pytest.raises(us.ModelError,
+                       match="joint 'J' mimics 'ghost', which the file does not have"):
         read(text)
+
+
+def test_mimic_on_a_fixed_joint_is_ignored_with_a_warning():
+    # URDF gives a fixed joint no coordinate, so a <mimic> on it has nothing to set: urdfdom
+    # drops it, and so do we (talos_reduced.urdf's gripper joints are written this way).
+    mimic = '<mimic joint="J1" multiplier="2" offset="0.1"/>'
+    text = robot(link("base"), link("a"), link("b"),
+                 joint("J1", "revolute", "base", "a", axis="0 0 1"),
+                 joint("F", "fixed", "a", "b", xyz="0.3 0 0", extra=mimic))
+    d = read(text)
+    assert d.joint("F").mimic is None
+    (warning,) = [w for w in d.warnings if "mimic" in w]
+    assert "'F'" in warning and "\n" not in warning
+    mech = us.Mechanism.from_description(d)
+    assert mech.mimic == {} and mech.free_joints == ["J1"]
+    q = mech.reference_q()                 # raised UsageError "unknown joint 'F'" before
+    assert q.shape == (1,) and q[0] == 0.0  # neutral revolute; F has no coordinate
 
 
 def test_mimic_of_fixed_joint():

@@ -232,3 +232,27 @@ def test_an_error_in_another_console_format_is_still_refused(monkeypatch):
         us.Mechanism.from_urdf_string(URDF, "m.urdf")
     msg = str(info.value)
     assert msg.startswith("m.urdf: Pinocchio cannot read the URDF: ") and "Link [a]" in msg
+
+
+def test_a_mimic_the_model_lacks_is_a_model_error_at_load():
+    # A description whose mimic joint Pinocchio's model has no joint for (a fixed joint has
+    # none): an error of the file, so a ModelError when the mechanism is built, never the
+    # UsageError "unknown joint" that blames the user when the drawn configuration is asked.
+    import dataclasses
+
+    from urdfscrew.formats.mechanism_format import read_description
+
+    text = URDF.replace('<joint name="p" type="prismatic">', '<joint name="p" type="fixed">')
+    desc = read_description(text, "m.urdf")
+    joints = tuple(dataclasses.replace(j, mimic=("r", 1.0, 0.0)) if j.name == "p" else j
+                   for j in desc.joints)
+    with pytest.raises(us.ModelError, match="joint 'p' mimics 'r'.* has no joint 'p'") as info:
+        us.Mechanism.from_description(dataclasses.replace(desc, joints=joints))
+    assert str(info.value).startswith("m.urdf: ") and "\n" not in str(info.value)
+    model = pin.buildModelFromXML(URDF)
+    joints = [dataclasses.replace(j, mimic=("ghost", 2.0, 0.5)) if j.name == "p" else j
+              for j in us.Mechanism.from_urdf_string(URDF).description.joints]
+    with pytest.raises(us.ModelError, match="has no joint 'ghost'"):
+        pa.model_mimics(model, joints, "m.urdf")
+    joints[1] = dataclasses.replace(joints[1], mimic=("r", 2.0, 0.5))
+    assert pa.model_mimics(model, joints, "m.urdf") == {"p": ("r", 2.0, 0.5)}

@@ -259,8 +259,11 @@ def _name_and_type(el: ET.Element, names: set[str], duplicate: str, types: Seque
     return name, kind
 
 
-def _tree_joints(root: ET.Element, links: set[str], src: str) -> list[JointSpec]:
+def _tree_joints(root: ET.Element, links: set[str], src: str
+                 ) -> tuple[list[JointSpec], list[str]]:
+    """The tree joints, and a warning for each ``<mimic>`` ignored on a fixed joint."""
     joints: list[JointSpec] = []
+    ignored: list[str] = []
     names: set[str] = set()
     for el in root.findall("joint"):
         name, jtype = _name_and_type(el, names, "duplicate joint name '{}'", TREE_JOINT_TYPES,
@@ -285,7 +288,9 @@ def _tree_joints(root: ET.Element, links: set[str], src: str) -> list[JointSpec]
                                    src, (1.0, 0.0, 0.0))
         mimic = None
         mel = el.find("mimic")
-        if mel is not None:
+        if mel is not None and jtype == "fixed":  # no coordinate to set: urdfdom ignores it
+            ignored.append(name)
+        elif mel is not None:
             mult, off = (parse_numbers(mel.get(a), 1, f"joint '{name}' mimic {a}", src, (d,))[0]
                          for a, d in (("multiplier", 1.0), ("offset", 0.0)))
             mimic = (mel.get("joint") or "", mult, off)
@@ -295,7 +300,13 @@ def _tree_joints(root: ET.Element, links: set[str], src: str) -> list[JointSpec]
             raise ModelError(f"joint '{name}': <limit> lower {lo} > upper {hi}; expected lower"
                              " <= upper", src)
         joints.append(JointSpec(name, jtype, p, c, xyz, rpy, axis, mimic))
-    return joints
+    if not ignored:
+        return joints, []
+    many = len(ignored) > 1
+    return joints, [("the <mimic> elements of fixed joints " if many else
+                     "the <mimic> element of fixed joint ")
+                    + listed([f"'{n}'" for n in ignored])
+                    + (" are" if many else " is") + " ignored (a fixed joint has no coordinate)"]
 
 
 def _loop_joints(root: ET.Element, links: set[str], tree_names: set[str], src: str):
@@ -368,7 +379,7 @@ def read_description(text: str | bytes, source: str, args: dict[str, str] | None
     if not links:
         raise ModelError("the robot has no <link>", source)
     check_link_count(len(links), source)
-    joints = _tree_joints(root, known, source)
+    joints, mimic_warnings = _tree_joints(root, known, source)
     tree_root = check_tree(links, joints, source)
     loops = _loop_joints(root, known, {j.name for j in joints}, source)
     mechs = root.findall("mechanism")
@@ -385,6 +396,7 @@ def read_description(text: str | bytes, source: str, args: dict[str, str] | None
                                        source)
     if drop_warning:
         warnings = (drop_warning, *warnings)
+    warnings = (*warnings, *mimic_warnings)
     movable = {j.name for j in joints if j.type != "fixed" and j.mimic is None}
     acts = []
     for el in root.findall("actuator"):

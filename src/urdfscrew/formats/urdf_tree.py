@@ -108,7 +108,11 @@ def check_tree(links: Sequence[str], joints: Sequence[JointSpec], src: str) -> s
     for j in joints:
         if j.mimic is not None:
             target = by_name.get(j.mimic[0])
-            if target is None or target.type == "fixed" or target.mimic is not None:
+            if target is None:
+                raise ModelError(f"joint '{j.name}' mimics '{j.mimic[0]}', which the file does"
+                                 " not have; a mimic follows a movable, non-mimic tree joint",
+                                 src)
+            if target.type == "fixed" or target.mimic is not None:
                 raise ModelError(
                     f"joint '{j.name}' mimics '{j.mimic[0]}', which is not a movable,"
                     " non-mimic tree joint", src)

@@ -43,7 +43,7 @@ from .free_flyer import lock_free_flyer
 from .kinematic_graph import Edge, Limb, edge_groups, graph_of_model, solve_motion
 from .loop_joints import placement, screw_rows
 from .memo import by_configuration, by_mechanism, memoised
-from .pinocchio_adapter import model_from_urdf_xml, twists_from_jacobian
+from .pinocchio_adapter import model_from_urdf_xml, model_mimics, twists_from_jacobian
 
 
 class Mechanism:
@@ -129,7 +129,7 @@ class Mechanism:
                 sys.stderr.write(built.console)
             model = built.model
         model, desc = lock_free_flyer(model, desc)
-        mimic = {j.name: j.mimic for j in desc.joints if j.mimic is not None}
+        mimic = model_mimics(model, desc.joints, desc.source)
         mech = cls(model, desc.loop_joints, desc.base, desc.platform, desc.actuators, mimic,
                    name=desc.source, description=desc)
         if desc.drawn_q is not None:

@@ -24,13 +24,13 @@ import re
 import sys
 import tempfile
 import threading
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ScrewError
+from ..errors import ModelError, ScrewError
 from ..screws.screw import Screw, check_vector
 
 
@@ -169,6 +169,34 @@ def q_names(model: pin.Model) -> list[str]:
         else:
             names += [f"{name}.{p}" for p in _Q_PARTS.get(n, tuple(map(str, range(n))))]
     return names
+
+
+def model_mimics(model: pin.Model, joints: Sequence[object], source: str
+                 ) -> dict[str, tuple[str, float, float]]:
+    """The ``<mimic>`` of each described joint, checked against Pinocchio's model.
+
+    Args:
+        model: the Pinocchio model built from the description.
+        joints: the description's tree joints (``JointSpec``: ``name`` and ``mimic``).
+        source: the file or model name, for messages.
+
+    Returns:
+        ``{joint: (leader, multiplier, offset)}``.
+
+    Raises:
+        ModelError: a mimic joint or its leader that the model has no joint of that name for.
+    """
+    have = set(model.names)
+    out = {}
+    for j in joints:
+        if j.mimic is None:
+            continue
+        for name in (j.name, j.mimic[0]):
+            if name not in have:
+                raise ModelError(f"joint '{j.name}' mimics '{j.mimic[0]}', but the model built"
+                                 f" from the file has no joint '{name}'", source)
+        out[j.name] = j.mimic
+    return out
 
 
 class _Console:
