@@ -152,3 +152,13 @@ def test_pose_map_over_a_dependent_coordinate_is_refused(capsys):
     err = capsys.readouterr().err
     assert "x is not a free coordinate" in err and "z, roll, pitch" in err
     assert err.count("\n") == 1
+
+
+def test_held_pose_coordinate_at_zero_prints_without_a_sign(capsys):
+    # The 3-RPS is drawn with its platform parallel to the base (models/3rps/README.md): pitch
+    # 0, held on a z × roll map. Its roll-pitch-yaw may come out as -0.0: it prints as 0.
+    argv = ["map", "3rps", "--over", "pose", "--axis", "z=0.3:0.4:2", "--axis",
+            "roll=-0.1:0.1:2", "--no-boundaries", "--quiet"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out.replace("\n    ", " ")
+    assert "; held pitch = 0; x, y, yaw follow the motion" in out

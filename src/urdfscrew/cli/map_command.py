@@ -192,7 +192,7 @@ def format_map(result) -> list[str]:
     grid = " × ".join(f"{a.name} {a.lo:.6g}..{a.hi:.6g} ({a.n})" for a in result.axes)
     head = f"{result.model}: map over {result.over}, {grid}: {n} cells, {n_ok} reachable"
     if result.fixed:
-        held = [f"{k} = {v:.6g}" for k, v in result.fixed.items()]
+        held = [f"{k} = {v + 0.0:.6g}" for k, v in result.fixed.items()]  # no -0
         head += "; held " + ", ".join(held[:8]) + (f" and {len(held) - 8} more"
                                                    if len(held) > 8 else "")
     if result.followed:

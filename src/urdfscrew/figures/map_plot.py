@@ -139,7 +139,7 @@ def plot_map(result: MapResult, index: str = "direct",
     ax.set_ylabel(result.axes[free[1]].name if free[1] is not None else "")
     cut = ", ".join(f"{result.axes[i].name} = {result.axes[i].values[idx[i]]:.6g}"
                     for i in fixed_axes)
-    held = ", ".join(f"{k} = {v:.6g}" for k, v in result.fixed.items())
+    held = ", ".join(f"{k} = {v + 0.0:.6g}" for k, v in result.fixed.items())  # no -0
     extra = "; ".join(s for s in (cut, held) if s)
     ax.set_title(f"{result.model}: {index} index over {result.over}" + (
         f" ({extra})" if extra else ""))
