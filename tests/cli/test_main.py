@@ -30,6 +30,12 @@ def test_pairs_human_output_lists_the_seven_pairs(capsys):
         assert word in out
     # Spherical pair: all forces through its centre (seed §3.1.5).
     assert "all forces through (0, 0, 0)" in out
+    assert "H pitch 0.1)" in out.splitlines()[0]  # the default pitch, said in the header
+
+
+def test_pairs_pitch_zero_prints_without_a_sign(capsys):
+    assert main(["pairs", "--pitch", "-0"]) == 0
+    assert "H pitch 0)" in capsys.readouterr().out.splitlines()[0]
 
 
 def test_pairs_json_orders():

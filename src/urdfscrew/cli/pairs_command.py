@@ -19,7 +19,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(
         "Kinematic pairs (axes along z through the origin; U: x then y; H pitch "
-        f"{args.pitch:g}), seed §3.1"
+        f"{args.pitch + 0.0:g}), seed §3.1"  # + 0.0: no -0
     )
     for p in pairs:
         c = p.constraint
@@ -38,6 +38,7 @@ def run(args: argparse.Namespace) -> int:
 def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register ``pairs``."""
     p = sub.add_parser("pairs", help="motion and constraint systems of R P C U S E H")
-    p.add_argument("--pitch", type=finite_number, default=0.1, help="helical pitch (default 0.1)")
+    p.add_argument("--pitch", type=finite_number, default=0.1,
+                   help="the helical pair's pitch (length units per rad; default 0.1)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=run)
