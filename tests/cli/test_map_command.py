@@ -63,7 +63,7 @@ def test_json(tmp_path):
 
 @pytest.mark.parametrize("extra, match", [
     (["--axis", "P1=0:1"], "NAME=LO:HI:N"),
-    (["--axis", "bogus=0:1:3"], "'bogus' is not a coordinate of a actuators map"),
+    (["--axis", "bogus=0:1:3"], "'bogus' is not a coordinate of the map (--over actuators)"),
     (["--axis", "P1=0:0.1:3", "--fix", "P1=0"], "both on an axis and fixed"),
     (["--axis", "P1=0:0.1:3", "--fix", "P2"], "NAME=VALUE"),
     (["--axis", "P1=0:0.1:3", "--out", "m.csv"], "must end in .npz or .zarr"),

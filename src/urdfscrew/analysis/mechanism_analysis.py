@@ -271,7 +271,10 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
             and (sing.inverse or sing.direct or sing.constraint)):
         result = replace(result, redundancy=replace(result.redundancy, at_singularity=True))
     trans = None if act is None else transmission(mech, state, result, act,
-                                                  sing.generic_constraint_order, tol)
+                                                  sing.generic_constraint_order, tol, theta)
+    if (sing is not None and result.dof == 0
+            and not (sing.inverse or sing.direct or sing.constraint)):
+        sing = replace(sing, text=structure_text(result.mechanism, acts))
     precision = file_precision_report(mech, state, result, tol)
     line = None if precision is None else precision.warning()
     return Analysis(mech.name, state, acts, result, act, sing, reader=mech.reader,
@@ -279,6 +282,17 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
                     mounting=mech.mounting, file_precision=precision,
                     platform_pose=tuple(float(v) for v in mech.platform_xyzrpy(state.q)),
                     transmission=trans)
+
+
+def structure_text(mechanism: int | None, actuators: Sequence[str]) -> str:
+    """The singularity text where the platform has 0 DOF (no singularity can be told there).
+
+    ``mechanism`` is the mechanism's mobility (0: a structure, which locks its actuators).
+    """
+    text = "not defined: the platform cannot move (0 DOF)"
+    if mechanism == 0:
+        text += "; a structure" + (" (it locks the actuators itself)" if actuators else "")
+    return text
 
 
 def generic_orders(mech: Mechanism, state: Configuration, tol: float) -> GenericOrders:

@@ -110,16 +110,23 @@ class ActuationRedundancy:
         """
         where = (" here, at a singular configuration (first-order counts of this point, not"
                  " the generic redundancy)" if self.at_singularity else "")
-        return (f"actuation redundant: {len(self.actuators)} actuators for {self.dof} DOF"
-                f" ({self.redundant} redundant){where}")
+        n = len(self.actuators)
+        many = f"{n} {'actuator' if n == 1 else 'actuators'} for {self.dof} DOF"
+        if self.dof == 0:  # a structure, or a platform that cannot move: none can be driven
+            return (f"actuation redundant: {many} (the platform cannot move: the"
+                    f" {'actuator is' if n == 1 else 'actuators are'} locked){where}")
+        return f"actuation redundant: {many} ({self.redundant} redundant){where}"
 
     def details(self) -> list[str]:
         """One sentence per redundancy: the relations, then the self-motions."""
         out = []
         n = len(self.actuators)
         if self.over_determined:
-            out.append(f"over-determined: the {n} actuator values must satisfy"
-                       f" {self.over_determined} relation(s) to be reached together; to first"
+            vals = "the actuator value" if n == 1 else f"the {n} actuator values"
+            rel = "1 relation" if self.over_determined == 1 else (
+                f"{self.over_determined} relations")
+            out.append(f"over-determined: {vals} must satisfy {rel} to be reached"
+                       f"{'' if n == 1 else ' together'}; to first"
                        " order here: " + "; ".join(_combination(r) + " = 0"
                                                      for r in self.relations))
         for rates in self.self_motions:

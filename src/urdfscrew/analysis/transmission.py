@@ -47,6 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..batch.redundant_limbs import redundant_limbs
+from ..closure.freedoms import mechanism_freedoms
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws.screw import Screw, couple, line, swap_halves
 from ..screws.systems import ScrewSystem
@@ -81,6 +82,9 @@ class Transmission:
             has lost the actuator's motion).
         output_twists: per actuator, ``$_O`` (world frame, unit ω or unit v), or None.
         length: the characteristic length (for the JSON form of the screws).
+        immobile: the actuators whose joint rate is zero in every motion of the mechanism
+            (they cannot move: their indices are None).
+        reason: why no index is defined (e.g. ``"the platform cannot move: 0 DOF"``), or None.
     """
 
     actuators: tuple[str, ...]
@@ -94,6 +98,8 @@ class Transmission:
     wrenches: tuple[Screw | None, ...]
     output_twists: tuple[Screw | None, ...]
     length: float = 1.0
+    immobile: tuple[str, ...] = ()
+    reason: str | None = None
 
     def good(self, threshold: float = GOOD_TRANSMISSION) -> bool:
         """Whether the LTI reaches ``threshold`` (good transmission; False when undefined)."""
@@ -109,7 +115,8 @@ class Transmission:
                 "wrenches": [None if w is None else screw_to_dict(w, "wrench", L)
                              for w in self.wrenches],
                 "output_twists": [None if t is None else screw_to_dict(t, "twist", L)
-                                  for t in self.output_twists]}
+                                  for t in self.output_twists],
+                "immobile": list(self.immobile), "reason": self.reason}
 
 
 def power_coefficient(wrench: np.ndarray, twist: np.ndarray, point: np.ndarray | None,
@@ -270,7 +277,7 @@ def _world_twist(scale, row_n: np.ndarray) -> np.ndarray:
 
 def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult,
                  act: Actuation, generic_constraint_order: int | None,
-                 tol: float) -> Transmission:
+                 tol: float, freedoms: np.ndarray | None = None) -> Transmission:
     """The transmission and constraint indices of ``act``'s actuators (module docstring).
 
     Args:
@@ -281,7 +288,19 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
             singularities (decides whether the limb constraints are redundant); None: this
             configuration's.
         tol: rank tolerance of the limb systems.
+        freedoms: the mechanism's first-order freedoms at ``state`` (shape (m, n_free), rows
+            over :attr:`~urdfscrew.mechanism.mechanism.Mechanism.free_joints`; default: found
+            here). An actuator whose column is zero cannot move; with 0 platform DOF, or with
+            no actuator able to move, no index is defined (``reason`` says why).
     """
+    immobile = immobile_actuators(mech, state, act.actuators, tol, freedoms)
+    reason = ("the platform cannot move: 0 DOF" if mobility.dof == 0 else
+              "the actuated joints cannot move in the mechanism" if act.actuators
+              and len(immobile) == len(act.actuators) else None)
+    if reason is not None:
+        none = (None,) * len(act.actuators)
+        return Transmission(tuple(act.actuators), tuple(act.limbs), none, none, None, None, (),
+                            None, none, none, mech.length, immobile, reason)
     scale = mech.scale(state)
     L = mech.length
     limb_no = {lb.name: k for k, lb in enumerate(mech.limbs)}
@@ -333,6 +352,9 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
         tw = _world_twist(scale, t)
         twists.append(Screw.from_vector(tw).normalized())
         outputs.append(power_coefficient(w.vector, tw, points[i], L))
+    for i, a in enumerate(act.actuators):
+        if a in immobile:  # its rate is zero in every motion: no power through it
+            inputs[i] = outputs[i] = None
     constraint, c_limbs = _constraint_indices(mech, state, mobility, w_rows,
                                               generic_constraint_order, scale)
     defined = [v for v in (*inputs, *outputs) if v is not None]
@@ -340,7 +362,28 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
                         float(min(defined)) if defined else None,
                         None if constraint is None else tuple(constraint), tuple(c_limbs),
                         None if not constraint else float(min(constraint)),
-                        tuple(wrenches), tuple(twists), L)
+                        tuple(wrenches), tuple(twists), L, immobile)
+
+
+#: Below this norm (rows orthonormal, so at most 1) a joint's column of the freedoms is zero.
+IMMOBILE_TOL = 1e-6
+
+
+def immobile_actuators(mech: Mechanism, state: Configuration, actuators: Sequence[str],
+                       tol: float, freedoms: np.ndarray | None = None) -> tuple[str, ...]:
+    """The actuators whose joint rate is zero in every first-order motion of the mechanism.
+
+    Args:
+        mech: the mechanism; state: an assembled configuration.
+        actuators: actuated joint names (those not among the free joints are not judged).
+        tol: rank tolerance of the closure Jacobian.
+        freedoms: :func:`~urdfscrew.closure.freedoms.mechanism_freedoms` at ``state`` (shape
+            (m, n_free)); default: found here.
+    """
+    theta = mechanism_freedoms(mech, state.q, tol)[0] if freedoms is None else freedoms
+    col = {n: j for j, n in enumerate(mech.free_joints)}
+    return tuple(a for a in actuators if a in col and (
+        theta.shape[0] == 0 or float(np.linalg.norm(theta[:, col[a]])) < IMMOBILE_TOL))
 
 
 def _constraint_indices(mech: Mechanism, state: Configuration, mobility: MobilityResult,

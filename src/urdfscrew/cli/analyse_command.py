@@ -114,7 +114,12 @@ def format_analysis(a: Analysis, pairs: Sequence[Pair] = ()) -> str:
                    " finite" + ("" if f.all_finite else " (the rest are first order only)"))
     if r.locked_dof is not None:
         s = a.singularity
-        if r.locked_dof == 0:
+        t = a.transmission
+        stuck = t.immobile if t is not None else ()
+        if r.dof == 0 and len(stuck) == len(a.actuators):
+            what = ("cannot move: the structure locks " + ("it" if len(stuck) == 1 else "them")
+                    if r.mechanism == 0 else "cannot move: the platform has 0 DOF")
+        elif r.locked_dof == 0:
             what = "fully controlled"
         elif s is not None and s.underactuated and not s.direct and not s.constraint:
             what = "the motion left free by under-actuation"
@@ -134,7 +139,8 @@ def format_analysis(a: Analysis, pairs: Sequence[Pair] = ()) -> str:
     if s is not None:
         idx = ", ".join(f"{k} {v:.3g}" for k, v in sorted(s.indices.items()))
         out += wrap(f"singularity: {s.text}", "  ")
-        out += wrap(f"indices (0 = singular, unit-free): {idx}", "    ")
+        if r.dof or s.inverse or s.direct or s.constraint:  # none to tell on 0 DOF
+            out += wrap(f"indices (0 = singular, unit-free): {idx}", "    ")
     out += transmission_lines(a)
     if r.marginal:
         out.append("warning: a rank decision lies within a factor 100 of the tolerance"
@@ -152,6 +158,8 @@ def transmission_lines(a: Analysis) -> list[str]:
     t = a.transmission
     if t is None:
         return []
+    if t.reason is not None:
+        return wrap(f"transmission: not defined ({t.reason})", "  ")
     if t.lti is None:
         return wrap("transmission: not defined (every actuator is in a kinematically redundant"
                     " limb, which has no transmission wrench of its own)", "  ")
@@ -198,7 +206,9 @@ def format_linkage(a: Analysis) -> str:
         out.append(f"  finite motion: {f.finite} of {f.first_order} first-order freedoms are"
                    " finite" + ("" if f.all_finite else " (the rest are first order only)"))
     if k.locked_dof is not None:
-        what = "the actuators drive it" if k.locked_dof == 0 else "motion remains"
+        what = ("cannot move: the linkage is a structure, mobility 0"
+                if k.mechanism == 0 else "the actuators drive it" if k.locked_dof == 0
+                else "motion remains")
         out += wrap(f"actuators ({', '.join(k.actuators)}): locked mobility {k.locked_dof}"
                      f" ({what})", "  ")
     for g in k.groups:
@@ -225,6 +235,9 @@ def run(args: argparse.Namespace) -> int:
     if args.load is not None:
         from ..analysis.statics import statics
 
+        if result.mobility is None:  # a linkage: nothing for the load to act on
+            raise UsageError("--load needs a platform (the load acts on it): name one with"
+                             " --platform LINK")
         if result.actuation is None:
             raise UsageError("--load needs actuators (the model's <actuator>s or --actuators)")
         balance = statics(mech, result.configuration, result.mobility, result.actuation,

@@ -17,6 +17,7 @@ import textwrap
 from collections.abc import Mapping, Sequence
 
 from ..errors import ModelError, UsageError
+from ..screws.wording import counted
 from .conventions import NamesAction, split_names
 
 
@@ -267,7 +268,7 @@ def assemble_configuration(args: argparse.Namespace, mech, acts: list[str] | Non
         names = list(mech.actuators) if acts is None else acts
         if len(args.actuator_values) != len(names):
             raise UsageError(f"--actuator-values has {len(args.actuator_values)} values for"
-                             f" {len(names)} actuators ({', '.join(names) or 'none'})")
+                             f" {counted(len(names), 'actuator')} ({', '.join(names) or 'none'})")
         state = mech.assemble(q=guess, actuators=dict(zip(names, args.actuator_values,
                                                           strict=True)))
     elif args.pose is not None:

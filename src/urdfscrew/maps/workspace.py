@@ -82,7 +82,7 @@ def _column_of(mech: Mechanism, over: str, columns: tuple[str, ...], name: str,
                              " --actuators)",
                 "q": "q0..q" + str(mech.model.nq - 1) + " or a 1-coordinate joint ("
                      + ", ".join(mech.free_joints) + ")"}[over]
-    raise UsageError(f"{what} '{name}' is not a coordinate of a {over} map; accepted:"
+    raise UsageError(f"{what} '{name}' is not a coordinate of the map (--over {over}); accepted:"
                      f" {accepted}")
 
 
