@@ -38,3 +38,22 @@ def skew_4r(path) -> str:
     f_path = path / "skew4r.urdf"
     f_path.write_text("\n".join(s) + "\n")
     return str(f_path)
+
+
+def locked_r1(path) -> str:
+    """The 4R with a platform P on L1 by a prismatic Pz along z, R1 and Pz actuated.
+
+    The 4R loop holds L1 (mobility 0 of the loop: R1's rate is zero in every motion); P slides
+    on L1: the platform has 1 DOF (a translation along z) and only Pz can move.
+    """
+    text = open(skew_4r(path)).read()
+    inertia = ('<inertial><origin xyz="0 0 0"/><mass value="0.001"/><inertia ixx="1e-6"'
+               ' ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/></inertial>')
+    text = text.replace('<actuator joint="R1"/>', (
+        f'<link name="P">{inertia}</link>'
+        '<joint name="Pz" type="prismatic"><parent link="L1"/><child link="P"/>'
+        '<origin xyz="0.1 0 0.2" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1"'
+        ' effort="1" velocity="1"/></joint><actuator joint="R1"/><actuator joint="Pz"/>'))
+    f_path = path / "locked_r1.urdf"
+    f_path.write_text(text)
+    return str(f_path)

@@ -60,3 +60,18 @@ def test_redundancy_headline_of_a_structure(tmp_path, platform):
     r = analyse(load(skew_4r(tmp_path), platform=platform), finite=False).mobility.redundancy
     assert r.headline.startswith("actuation redundant: 1 actuator for 0 DOF (")
     assert "cannot move" in r.headline and "1 actuators" not in r.headline
+
+
+def test_an_actuator_locked_by_a_structure_has_no_index(tmp_path):
+    # structure_fixtures.locked_r1: R1 cannot move (held by the 4R), Pz moves the platform
+    from structure_fixtures import locked_r1
+    from urdfscrew.analysis.mechanism_analysis import analyse
+    from urdfscrew.mechanism.loading import load
+
+    a = analyse(load(locked_r1(tmp_path), platform="P"), finite=False)
+    assert a.mobility.dof == 1
+    t = a.transmission
+    assert t.immobile == ("R1",) and t.reason is None
+    assert t.input[0] is None and t.output[0] is None
+    assert t.input[1] is not None and t.output[1] is not None
+    assert t.lti == min(t.input[1], t.output[1])

@@ -56,3 +56,11 @@ def test_map_axis_message_has_no_a_actuators(capsys, over):
     rc, _, err = cli(capsys, "map", "3rps", "--over", over, "--axis", "bogus=0:1:3")
     assert rc == 2
     assert "a actuators" not in err and "'bogus' is not a coordinate of the map" in err
+
+
+def test_the_transmission_line_says_which_actuator_cannot_move(capsys, tmp_path):
+    from structure_fixtures import locked_r1
+
+    rc, out, _ = cli(capsys, "analyse", locked_r1(tmp_path), "--no-finite", "--platform", "P")
+    assert rc == 0
+    assert "n/a for R1: cannot move in the mechanism" in " ".join(out.split())

@@ -170,7 +170,9 @@ def transmission_lines(a: Analysis) -> list[str]:
 
     lti = "n/a" if t.lti is None else f"{t.lti:.3g} ({'good' if t.good() else 'below 0.7'})"
     out = wrap(f"transmission (power coefficients, 1 = best, 0 = singular): LTI {lti};"
-               f" input {each(t.input)}; output {each(t.output)}", "  ")
+               f" input {each(t.input)}; output {each(t.output)}"
+               + (f"; n/a for {', '.join(t.immobile)}: cannot move in the mechanism (rate 0 in"
+                  " every motion)" if t.immobile else ""), "  ")
     if t.constraint is None:
         ci = "not defined (the limb constraints are redundant)"
     elif not t.constraint:
