@@ -56,6 +56,40 @@ def test_3rps_named_pose_meets_z_roll_pitch_and_x_y_yaw_follow():
     assert abs(yaw) > 1e-4
 
 
+def test_3rps_partial_pose_holds_the_free_coordinates_not_named():
+    # Issue 23 §1: {"z": 0.3} names one of the 3-RPS's three free coordinates (z, roll, pitch);
+    # roll and pitch are held at the drawn pose's 0 (models/3rps/README.md: drawn parallel to
+    # the base), not left to drift. By hand at zero tilt, R = Rz(yaw): A_i = p + rp R u_i with
+    # R u_i = cos(yaw) u_i + sin(yaw) t_i, and each S centre stays in the plane of u_i and z
+    # (t_i . A_i = 0): t_i . p + rp sin(yaw) = 0 for i = 1, 2, 3. Summing (sum t_i = 0):
+    # 3 rp sin(yaw) = 0, so yaw = 0; then t_i . p = 0 for two independent t_i: x = y = 0.
+    # So the three legs are equal (|A_i - B_i|² = (rb - rp)² + z² each, by symmetry).
+    mech = us.load("3rps")
+    st = mech.assemble(pose={"z": 0.3})
+    m = platform_placement(mech, st.q)
+    np.testing.assert_allclose(m.translation, [0.0, 0.0, 0.3], atol=1e-10)
+    np.testing.assert_allclose(m.rotation, np.eye(3), atol=1e-10)
+    assert st.pose_target == {"z": 0.3}
+    assert set(st.pose_held) == {"roll", "pitch"}
+    np.testing.assert_allclose(list(st.pose_held.values()), [0.0, 0.0], atol=1e-12)
+    legs = [mech.joint_value(st.q, p) for p in ("P1", "P2", "P3")]
+    np.testing.assert_allclose(legs, [legs[0]] * 3, atol=1e-10)
+    assert loops_closed(mech, st.q) < 1e-9 * mech.length
+
+
+def test_3rps_partial_pose_holds_the_guess_values():
+    # The held values are the start's: from a guess tilted to roll 0.1, pitch -0.05, z = 0.3
+    # keeps that tilt, and x, y, yaw follow it (parallel_geometry.rps_followed, t_i . A_i = 0).
+    mech = us.load("3rps")
+    tilted = mech.assemble(pose={"z": 0.35, "roll": 0.1, "pitch": -0.05})
+    st = mech.assemble(q=tilted.q, pose={"z": 0.3})
+    m = platform_placement(mech, st.q)
+    x, y, yaw = rps_followed(0.3, 0.1, -0.05)
+    np.testing.assert_allclose(m.translation, [x, y, 0.3], atol=1e-10)
+    np.testing.assert_allclose(m.rotation, rpy_matrix(0.1, -0.05, yaw), atol=1e-10)
+    assert st.pose_held == pytest.approx({"roll": 0.1, "pitch": -0.05}, abs=1e-10)
+
+
 @pytest.mark.parametrize("pose", [{"x": 0.01, "z": 0.35, "roll": 0.1},
                                   {"yaw": 0.0, "roll": 0.1}])
 def test_3rps_a_dependent_coordinate_is_refused_naming_the_free_ones(pose):

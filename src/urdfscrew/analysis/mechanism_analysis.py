@@ -121,17 +121,20 @@ class Analysis:
 
         ``platform_pose`` (by name, or None without a platform), ``pose_deviation``, and for a
         configuration assembled to a pose ``pose_given`` (the coordinates given, with their
-        target values) and ``pose_followed`` (the others, with the values they took: empty
-        for a six-number pose); both None otherwise.
+        target values), ``pose_held`` (for a named pose, the free coordinates it did not
+        name, held at the starting configuration's values: empty when none) and
+        ``pose_followed`` (the others, with the values they took: empty for a six-number
+        pose); all None otherwise.
         """
         c = self.configuration
         pose = None if self.platform_pose is None else dict(zip(
             ("x", "y", "z", "roll", "pitch", "yaw"), self.platform_pose, strict=True))
         given = None if c.pose_target is None else dict(c.pose_target)
+        held = None if given is None else dict(c.pose_held or {})
         followed = None if given is None or pose is None else {
-            k: v for k, v in pose.items() if k not in given}
+            k: v for k, v in pose.items() if k not in given and k not in held}
         return {"platform_pose": pose, "pose_deviation": c.pose_deviation,
-                "pose_given": given, "pose_followed": followed}
+                "pose_given": given, "pose_held": held, "pose_followed": followed}
 
     def to_dict(self) -> dict:
         """The JSON of ``urdfscrew analyse --json`` (keys documented in the README)."""

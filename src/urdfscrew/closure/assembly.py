@@ -148,6 +148,8 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
             raise UsageError("a pose was given but the mechanism has no platform")
         done = reach_pose(mech, q0, goal, red, held, thresh, pose_tol, max_iter, continuation)
         if done.pose_deviation is not None and done.pose_deviation <= thresh:
+            if done.pose_held and goal.se3 is None:  # the named and the held coordinates
+                goal = PoseGoal.of({**done.pose_target, **done.pose_held})
             done = _at_fold(mech, done, held, goal.se3 if goal.se3 is not None else goal, tol)
         return done
     try:
@@ -182,4 +184,4 @@ def _at_fold(mech: Mechanism, done: Configuration, held: Sequence[str],
     if fold is None:
         return done
     return replace(fold.state, iterations=done.iterations, pose_deviation=done.pose_deviation,
-                   pose_target=done.pose_target)
+                   pose_target=done.pose_target, pose_held=done.pose_held)

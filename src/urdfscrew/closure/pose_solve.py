@@ -6,7 +6,9 @@ platform's *driven* pose coordinates are met, both to ``tol × L``; the other co
 For a six-number pose the driven ones are its free coordinates
 (:func:`~urdfscrew.mechanism.poses.free_coordinates`: as many of x, y, z, roll, pitch, yaw as the
 platform has freedoms; the blocked ones must then lie on the motion, within ``pose_tol × L``);
-for a named pose (``{"z": 0.35, "roll": 0.2}``) they are the named ones, and the others follow.
+for a named pose (``{"z": 0.35, "roll": 0.2}``) they are the named ones and the free coordinates
+not named, *held* at their value in the start configuration (:func:`held_goal`: completed as
+:func:`~urdfscrew.mechanism.poses.complete_chart` does, the rule of maps too); the others follow.
 
 **The generic motion** (:func:`generic_motion`). Which coordinates are free, and how many
 independent closure equations there are, is decided at the start configuration *and* at two
@@ -39,7 +41,7 @@ The result depends only on the inputs (a fixed seed).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
@@ -51,6 +53,7 @@ from ..mechanism.poses import (
     RANK_TOL,
     RPY_NAMES,
     PoseGoal,
+    complete_chart,
     deviation_message,
     free_chart,
     free_coordinates,
@@ -300,6 +303,29 @@ def chart_of(goal: PoseGoal, motion: GenericMotion) -> tuple[int, ...]:
     return goal.given if goal.partial else motion.free
 
 
+def held_goal(mech: Mechanism, goal: PoseGoal, motion: GenericMotion, q: np.ndarray
+              ) -> PoseGoal:
+    """A named pose with the free coordinates it does not name held at their values at ``q``.
+
+    The held coordinates complete the named ones to a set of free coordinates of ``motion``
+    (:func:`~urdfscrew.mechanism.poses.complete_chart`: greedy pivoting after the named ones);
+    their values are the platform's pose at ``q`` (shape (nq,), the start). A six-number pose,
+    or a named pose already naming as many coordinates as the platform has freedoms, is
+    returned unchanged.
+    """
+    if not goal.partial:
+        return goal
+    chart = complete_chart(motion.tangent, goal.given)
+    return goal.holding(chart, mech.platform_xyzrpy(q))
+
+
+def _with_held(done: Configuration, goal: PoseGoal) -> Configuration:
+    """``done`` recording the coordinates ``goal`` held (a named pose's), if any."""
+    if not goal.held:
+        return done
+    return replace(done, pose_target=goal.targets(), pose_held=goal.held_targets())
+
+
 def pose_newton(mech: Mechanism, q: np.ndarray, goal: PoseGoal, red: np.ndarray,
                 thresh: float, max_iter: int, least_squares: bool,
                 motion: GenericMotion | None = None
@@ -503,10 +529,11 @@ def reach_pose(mech: Mechanism, q0: np.ndarray, goal: PoseGoal, red: np.ndarray,
     motion = generic_motion(mech, start, red, held)
     if continuation:  # a sweep's or map's later samples were checked at their first
         check_given(mech, goal, motion)
+    goal = held_goal(mech, goal, motion, start)  # the free ones not named: held at the start
     done, error, definitive = newton_reach(mech, start, goal, red, thresh, pose_tol, max_iter,
                                            motion)
     if done is not None:
-        return done
+        return _with_held(done, goal)
     assert error is not None
     if definitive or not continuation:
         raise error
@@ -542,4 +569,4 @@ def reach_pose(mech: Mechanism, q0: np.ndarray, goal: PoseGoal, red: np.ndarray,
             break
     if not found:
         raise error
-    return min(found, key=lambda f: f[0])[1]
+    return _with_held(min(found, key=lambda f: f[0])[1], goal)

@@ -24,8 +24,10 @@ class Configuration:
             counted for a named pose; None otherwise.
         pose_target: after assembling to a pose, the coordinates given and their target values
             by name (``x y z roll pitch yaw``: length units, radians; all six for a six-number
-            pose, the named ones for a named pose, whose others followed the motion); None
-            otherwise.
+            pose, the named ones for a named pose); None otherwise.
+        pose_held: after assembling to a named pose, the free coordinates it did not name,
+            held at their value in the starting configuration, by name (length units,
+            radians; the others followed the motion); None otherwise.
         actuator_deviation: after holding actuator values that over-determine the mechanism
             (more actuators than the freedoms they control), per actuator the value reached
             minus the value given (rad or length units; :mod:`urdfscrew.closure.overdetermined`);
@@ -39,6 +41,7 @@ class Configuration:
     pose_deviation: float | None = None
     pose_target: dict[str, float] | None = None
     actuator_deviation: dict[str, float] | None = None
+    pose_held: dict[str, float] | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready form."""
@@ -47,7 +50,8 @@ class Configuration:
                 "pose_deviation": self.pose_deviation,
                 "pose_target": None if self.pose_target is None else dict(self.pose_target),
                 "actuator_deviation": (None if self.actuator_deviation is None
-                                       else dict(self.actuator_deviation))}
+                                       else dict(self.actuator_deviation)),
+                "pose_held": None if self.pose_held is None else dict(self.pose_held)}
 
 
 @dataclass(frozen=True)

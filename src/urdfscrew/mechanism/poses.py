@@ -18,15 +18,19 @@ pivoting, ties to the earlier coordinate). The other coordinates are *blocked*: 
 the free ones, and the target's value of them is only met if it lies on the motion.
 
 **Named poses.** A pose may also be a mapping of coordinate names to values, e.g.
-``{"z": 0.35, "roll": 0.2, "pitch": 0.0}`` (:func:`named_pose`): only the named coordinates are
+``{"z": 0.35, "roll": 0.2, "pitch": 0.0}`` (:func:`named_pose`): the named coordinates are
 targets; they must be free coordinates of the platform (independent on its motion,
-:func:`independent`), and the others follow the motion. All six names are the six-number form.
+:func:`independent`). The free coordinates not named are *held* at their value in the starting
+configuration (the drawn or assembled pose, or the guess: :meth:`PoseGoal.holding`, chosen by
+:func:`complete_chart`), and the dependent ones follow the motion. So ``{"z": 0.3}`` for a
+3-RPS moves the platform along z with roll and pitch held, not tilted. All six names are the
+six-number form.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
@@ -138,6 +142,10 @@ class PoseGoal:
         xyz: shape (3,), its position.
         rpy: shape (3,), its canonical roll, pitch, yaw (``matrixToRpy`` of its rotation).
         rotvec: True near gimbal lock: orientation compared as a rotation vector.
+        given: the coordinates driven (indices into :data:`RPY_NAMES`, increasing): all six,
+            or a named pose's, with the held ones.
+        held: those of ``given`` held at the starting configuration's value rather than named
+            (:meth:`holding`).
     """
 
     se3: pin.SE3 | None
@@ -145,6 +153,7 @@ class PoseGoal:
     rpy: np.ndarray
     rotvec: bool
     given: tuple[int, ...] = ALL
+    held: tuple[int, ...] = ()
 
     @classmethod
     def of(cls, pose: object) -> PoseGoal:
@@ -169,9 +178,36 @@ class PoseGoal:
         return len(self.given) < 6
 
     def targets(self) -> dict[str, float]:
-        """The given coordinates' target values by name (length units, radians)."""
+        """The given (named) coordinates' target values by name (length units, radians)."""
         vals = np.concatenate([self.xyz, self.rpy])
-        return {self.names[i]: float(vals[i]) for i in self.given}
+        return {self.names[i]: float(vals[i]) for i in self.given if i not in self.held}
+
+    def held_targets(self) -> dict[str, float]:
+        """The held coordinates' values by name (length units, radians; empty if none)."""
+        vals = np.concatenate([self.xyz, self.rpy])
+        return {self.names[i]: float(vals[i]) for i in self.held}
+
+    def holding(self, coordinates: Sequence[int], start: np.ndarray) -> PoseGoal:
+        """This named pose with ``coordinates`` also driven, held at their ``start`` values.
+
+        Args:
+            coordinates: indices into :data:`RPY_NAMES` (the free coordinates not named).
+            start: shape (6,), the starting configuration's ``x y z roll pitch yaw``.
+
+        Returns:
+            The goal whose ``given`` are the named and the held coordinates and whose ``held``
+            are the latter; a six-number goal, or no coordinates, is returned unchanged.
+        """
+        extra = sorted(set(int(i) for i in coordinates) - set(self.given))
+        if not self.partial or not extra:
+            return self
+        vals = np.concatenate([self.xyz, self.rpy])
+        vals[extra] = np.asarray(start, dtype=float)[extra]
+        given = tuple(sorted(set(self.given) | set(extra)))
+        held = tuple(sorted(set(self.held) | set(extra)))
+        if len(given) == 6:  # a platform of six freedoms: the six-number form, marked held
+            return replace(PoseGoal.of(vals), held=held)
+        return PoseGoal(None, vals[:3].copy(), vals[3:].copy(), False, given, held)
 
     @property
     def names(self) -> tuple[str, ...]:
