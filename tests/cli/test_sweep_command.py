@@ -220,7 +220,8 @@ def test_3rps_roll_sweep_at_z_035_assembles_every_sample_and_reports_the_followe
     assert main([*argv, "--json", "--csv", str(out_csv)]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["complete"] and d["failed"] == []
-    assert d["pose"] == {"given": ["z", "roll", "pitch"], "followed": ["x", "y", "yaw"]}
+    assert d["pose"] == {"given": ["z", "roll", "pitch"], "held": {},
+                         "followed": ["x", "y", "yaw"]}
     for t, pose, dev in zip(d["t"], d["platform_pose"], d["pose_deviation"], strict=True):
         x, y, yaw = rps_followed(0.35, 0.2 * t, 0.0)
         np.testing.assert_allclose(pose, [x, y, 0.35, 0.2 * t, 0.0, yaw], atol=1e-9)
@@ -247,6 +248,42 @@ def test_trajectory_of_the_free_coordinates_only(tmp_path, capsys):
     x, y, yaw = rps_followed(0.34, 0.1, 0.04)
     np.testing.assert_allclose(d["platform_pose"][-1], [x, y, 0.34, 0.1, 0.04, yaw],
                                atol=1e-9)
+
+
+def test_3rps_analyse_sweep_and_map_agree_on_a_partial_named_pose(capsys):
+    # Issue 23 §1: z=0.3 alone names one of the 3-RPS's free coordinates (z, roll, pitch); the
+    # other two are held at the drawn pose's 0 by every command, and x, y, yaw follow. By hand
+    # at zero tilt (R = Rz(yaw)) the three plane constraints t_i . A_i = t_i . p + rp sin(yaw)
+    # = 0 sum to 3 rp sin(yaw) = 0: yaw = 0, then x = y = 0. So all three read (0, 0, 0.3, 0,
+    # 0, 0), and none tilts.
+    want = [0.0, 0.0, 0.3, 0.0, 0.0, 0.0]
+    names = ("x", "y", "z", "roll", "pitch", "yaw")
+    assert main(["analyse", "3rps", "--no-finite", "--json", "--pose", "z=0.3"]) == 0
+    c = json.loads(capsys.readouterr().out)["configuration"]
+    np.testing.assert_allclose([c["platform_pose"][k] for k in names], want, atol=1e-10)
+    assert c["pose_given"] == {"z": 0.3} and set(c["pose_held"]) == {"roll", "pitch"}
+    assert set(c["pose_followed"]) == {"x", "y", "yaw"}
+    assert main(["sweep", "3rps", "--from-pose", "z=0.3", "--to-pose", "z=0.4", "--steps",
+                 "4", "--json", "--quiet"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    np.testing.assert_allclose(np.array(d["platform_pose"])[:, [0, 1, 3, 4, 5]], 0.0,
+                               atol=1e-10)  # a pure z move: no tilt at any sample
+    np.testing.assert_allclose(d["platform_pose"][0], want, atol=1e-10)
+    assert d["pose"]["given"] == ["z"] and set(d["pose"]["held"]) == {"roll", "pitch"}
+    assert main(["map", "3rps", "--over", "pose", "--axis", "z=0.3:0.4:3", "--json",
+                 "--quiet"]) == 0
+    m = json.loads(capsys.readouterr().out)
+    np.testing.assert_allclose(m["arrays"]["platform_pose"][0], want, atol=1e-10)
+    assert set(m["fixed"]) == {"roll", "pitch"} and m["followed"] == ["x", "y", "yaw"]
+    assert main(["analyse", "3rps", "--no-finite", "--pose", "z=0.3"]) == 0
+    line = " ".join(capsys.readouterr().out.split())
+    assert "z 0.3 given; roll 0, pitch 0 held" in line
+    assert "x 0, y 0, yaw 0 followed the motion" in line
+    assert main(["sweep", "3rps", "--from-pose", "z=0.3", "--to-pose", "z=0.4", "--steps",
+                 "4"]) == 0
+    line = " ".join(capsys.readouterr().out.split())
+    assert "pose: z given; roll 0, pitch 0 held" in line
+    assert "x, y, yaw followed the motion (x 0, y 0, yaw 0)" in line
 
 
 def test_named_pose_ends_must_name_the_same_coordinates(capsys):

@@ -53,3 +53,22 @@ def test_an_actuator_trajectory_row_too_long_is_refused(rps, tmp_path):
     path = write(tmp_path, "t,P1,P2,P3\n0,0,0,0\n1,0.01,0.01,0.01,0.5\n")
     with pytest.raises(UsageError, match="line 3: 5 values for the 4 columns"):
         read_trajectory(path, rps, rps.actuators)
+
+
+def test_holding_adds_constant_columns_in_pose_order():
+    # A named path z 0.3 -> 0.4 holding roll 0.1, pitch -0.05: five samples, the held columns
+    # constant, the columns in x y z roll pitch yaw order; the given ones are still z only.
+    p = us.linear_path("pose", {"z": 0.3}, {"z": 0.4}, 4)
+    h = p.holding({"pitch": -0.05, "roll": 0.1})
+    assert h.columns == ("z", "roll", "pitch") and h.held == ("roll", "pitch")
+    assert h.given == ("z",) and h.named
+    np.testing.assert_allclose(h.values, [[0.3 + 0.025 * k, 0.1, -0.05] for k in range(5)],
+                               atol=1e-15)
+    assert h.pose(h.values[0]) == pytest.approx({"z": 0.3, "roll": 0.1, "pitch": -0.05})
+    assert p.holding({}) is p and p.holding({"z": 1.0}) is p  # nothing to add
+
+
+def test_holding_names_only_pose_coordinates():
+    p = us.linear_path("pose", {"z": 0.3}, {"z": 0.4}, 4)
+    with pytest.raises(UsageError, match="cannot hold 'height': the pose coordinates are x y z"):
+        p.holding({"height": 0.0})

@@ -459,3 +459,46 @@ def test_actuator_path_must_drive_exactly_the_actuators(tmp_path):
     # The same joints named as the actuators are accepted.
     res = us.sweep(mech, path, actuators=["P1", "P2"])
     assert res.complete
+
+
+# -- named pose paths: the free coordinates not named are held (issue 23 §1) ---------------------
+
+
+def test_3rps_named_z_sweep_holds_roll_and_pitch_at_every_sample():
+    # z 0.3 -> 0.4 names one of the 3-RPS's free coordinates (z, roll, pitch): roll and pitch
+    # are held at the drawn pose's 0 (models/3rps/README.md). At zero tilt R = Rz(yaw) and
+    # t_i . A_i = t_i . p + rp sin(yaw) = 0 for the three limbs; summed (sum t_i = 0): yaw = 0,
+    # then x = y = 0. So every sample is the pure z move (0, 0, z, 0, 0, 0).
+    mech = us.load("3rps")
+    res = us.sweep(mech, us.linear_path("pose", {"z": 0.3}, {"z": 0.4}, 8), refine=False)
+    assert res.complete
+    want = np.zeros((9, 6))
+    want[:, 2] = np.linspace(0.3, 0.4, 9)
+    np.testing.assert_allclose(res.platform_pose, want, atol=1e-10)
+    assert res.pose_given == ("z",) and res.pose_followed == ("x", "y", "yaw")
+    assert res.pose_held == pytest.approx({"roll": 0.0, "pitch": 0.0}, abs=1e-12)
+    d = res.to_dict()["pose"]
+    assert d["given"] == ["z"] and d["followed"] == ["x", "y", "yaw"]
+    assert set(d["held"]) == {"roll", "pitch"}
+    assert res.path_columns == ("z",)  # the path as given
+
+
+def test_3rps_analyse_sweep_and_map_agree_on_a_named_pose_from_a_tilted_start():
+    # From a start tilted to roll 0.1, pitch -0.05 (z 0.35), the named pose {"z": 0.3} holds
+    # that tilt in the single assembly, the sweep's first sample and the map's first cell
+    # alike; x, y, yaw follow it (parallel_geometry.rps_followed: t_i . A_i = 0).
+    from parallel_geometry import rps_followed
+
+    mech = us.load("3rps")
+    start = mech.assemble(pose={"z": 0.35, "roll": 0.1, "pitch": -0.05})
+    x, y, yaw = rps_followed(0.3, 0.1, -0.05)
+    want = [x, y, 0.3, 0.1, -0.05, yaw]
+    single = mech.platform_xyzrpy(mech.assemble(q=start.q, pose={"z": 0.3}))
+    res = us.sweep(mech, us.linear_path("pose", {"z": 0.3}, {"z": 0.32}, 2), refine=False,
+                   start=start.q)
+    grid = us.workspace_map(mech, ["z=0.3:0.32:2"], over="pose", start=start.q,
+                            boundaries=False)
+    np.testing.assert_allclose(single, want, atol=1e-10)
+    np.testing.assert_allclose(res.platform_pose[0], want, atol=1e-10)
+    np.testing.assert_allclose(grid.platform_pose[0], want, atol=1e-10)
+    assert res.pose_held == pytest.approx({"roll": 0.1, "pitch": -0.05}, abs=1e-10)

@@ -163,10 +163,11 @@ def performance_lines(result: SweepResult, good: float = 0.7) -> list[str]:
 
 
 def pose_lines(result: SweepResult) -> list[str]:
-    """For a named pose path: the coordinates given and the range the followed ones took."""
+    """For a named pose path: the coordinates given, the held ones' values, the followed range."""
     import numpy as np
 
-    if not result.pose_followed or result.platform_pose is None:
+    held = dict(getattr(result, "pose_held", {}) or {})
+    if not (result.pose_followed or held) or result.platform_pose is None:
         return []
     poses = result.platform_pose
     ok = ~np.isnan(poses[:, 0])
@@ -181,8 +182,16 @@ def pose_lines(result: SweepResult) -> list[str]:
         lo, hi = (0.0 if abs(x) < floor else float(x) for x in (v.min(), v.max()))
         ranges.append(f"{c} {lo:.6g}" if lo == hi else f"{c} {lo:.6g} to {hi:.6g}")
     took = f" ({', '.join(ranges)})" if ranges else ""
-    return wrap(f"pose: {', '.join(result.pose_given)} given; {', '.join(result.pose_followed)}"
-                f" followed the motion{took}", "  ")
+    line = f"pose: {', '.join(result.pose_given)} given"
+    if held:
+        floors = {c: 1e-10 * ((result.length or 1.0) if c in ("x", "y", "z") else 1.0)
+                  for c in held}
+        line += "; " + ", ".join(f"{c} {0.0 if abs(v) < floors[c] else v:.6g}"
+                                 for c, v in held.items())
+        line += " held at their starting values"
+    if result.pose_followed:
+        line += f"; {', '.join(result.pose_followed)} followed the motion{took}"
+    return wrap(line, "  ")
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

@@ -6,8 +6,10 @@ kinds (between samples values are interpolated linearly):
 - ``"pose"``: the platform pose ``x y z roll pitch yaw`` (position in length units; URDF
   roll-pitch-yaw in radians, about the fixed x, y, z axes: ``R = Rz(yaw) Ry(pitch) Rx(roll)``,
   the convention of :func:`urdfscrew.mechanism.poses.pose_se3`), or a *named* pose: only the
-  coordinates the path's columns name (free coordinates of the platform), the others following
-  the motion (:func:`urdfscrew.closure.assembly.assemble`);
+  coordinates the path's columns name (free coordinates of the platform), the free coordinates
+  it does not name held at their value in the starting configuration (:meth:`Path.holding`,
+  which :func:`~urdfscrew.sweeps.sweeping.sweep` applies with the values its first sample held),
+  the others following the motion (:func:`urdfscrew.closure.assembly.assemble`);
 - ``"actuators"``: the values of the actuated joints, in order: the joints named by the path's
   columns, or, when it names none (``columns=None``), the mechanism's actuators (those given
   to :func:`~urdfscrew.sweeps.sweeping.sweep`, else the model's ``<actuator>`` elements), resolved
@@ -51,6 +53,9 @@ class Path:
             actuator path it stays None, meaning "the mechanism's actuators, in order",
             resolved by :meth:`for_actuators` (which :func:`~urdfscrew.sweeps.sweeping.sweep`
             calls).
+        held: of a pose path's columns, those added by :meth:`holding` (constant: the
+            free coordinates a named pose does not name, held at the starting configuration's
+            values); empty otherwise.
 
     Raises:
         UsageError: unknown kind, fewer than 2 samples, non-finite values, ``t`` not strictly
@@ -62,6 +67,7 @@ class Path:
     t: np.ndarray
     values: np.ndarray
     columns: tuple[str, ...] | None = None
+    held: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if self.kind not in ("pose", "actuators", "q"):
@@ -102,6 +108,40 @@ class Path:
     def named(self) -> bool:
         """True for a pose path naming fewer than six coordinates (the others follow)."""
         return self.kind == "pose" and len(self.columns) < 6
+
+    @property
+    def given(self) -> tuple[str, ...]:
+        """A pose path's columns other than the :attr:`held` ones (the coordinates named)."""
+        return tuple(c for c in self.columns if c not in self.held)
+
+    def holding(self, held: Mapping[str, float]) -> Path:
+        """This named pose path with the coordinates ``held`` added as constant columns.
+
+        Args:
+            held: pose coordinate name to value (length units, radians): the free coordinates
+                the path does not name, at their value in the starting configuration
+                (:attr:`~urdfscrew.mechanism.configuration.Configuration.pose_held` of the
+                first sample).
+
+        Returns:
+            The path with the columns in ``x y z roll pitch yaw`` order and :attr:`held` set;
+            this path when it is not a named pose path or ``held`` adds nothing.
+
+        Raises:
+            UsageError: a name that is not a pose coordinate.
+        """
+        extra = {str(k): float(v) for k, v in held.items() if str(k) not in self.columns}
+        if not self.named or not extra:
+            return self
+        bad = [k for k in extra if k not in POSE_COLUMNS]
+        if bad:
+            raise UsageError(f"cannot hold '{bad[0]}': the pose coordinates are"
+                             f" {' '.join(POSE_COLUMNS)}")
+        cols = tuple(c for c in POSE_COLUMNS if c in self.columns or c in extra)
+        values = np.column_stack([self.values[:, self.columns.index(c)] if c in self.columns
+                                  else np.full(self.t.size, extra[c]) for c in cols])
+        return Path(self.kind, self.t, values, cols, tuple(sorted(
+            set(self.held) | set(extra), key=POSE_COLUMNS.index)))
 
     def pose(self, values: np.ndarray) -> object:
         """The pose of one sample's ``values`` (a pose path): six numbers, or named."""

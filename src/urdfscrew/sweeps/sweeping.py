@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 import signal
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -79,7 +79,7 @@ class SweepResult:
             (:attr:`~urdfscrew.mechanism.configuration.Configuration.pose_deviation`; NaN where
             failed), else None.
         pose_given: for a pose path, the coordinates it gives (all six, or those of a named
-            pose path, whose others followed the motion); else empty.
+            pose path); else empty.
         length: the mechanism's characteristic length (0 when not recorded).
         actuator_values: shape (N, len(actuators)): each actuator's value at each sample (rad
             or length units; NaN rows where failed), or None.
@@ -87,6 +87,10 @@ class SweepResult:
         path_columns: the names of the path's value columns.
         path_values: shape (N, m): the path's values (given, failed samples included), or None.
         q_names: the name of each entry of q (``pinocchio_adapter.q_names``).
+        pose_held: for a named pose path, the free coordinates it does not name, held at
+            their value in the starting configuration at every sample (name to value: length
+            units, radians); else empty. The coordinates neither given nor held followed the
+            motion (:attr:`pose_followed`).
     """
 
     model: str
@@ -109,6 +113,7 @@ class SweepResult:
     path_columns: tuple[str, ...] = ()
     path_values: np.ndarray | None = None
     q_names: tuple[str, ...] = ()
+    pose_held: dict[str, float] = field(default_factory=dict)
 
     def __repr__(self) -> str:
         """A short summary (the arrays are not printed)."""
@@ -168,7 +173,8 @@ class SweepResult:
         """For a named pose path, the pose coordinates that followed the motion."""
         if not self.pose_given:
             return ()
-        return tuple(c for c in POSE_SERIES[:6] if c not in self.pose_given)
+        return tuple(c for c in POSE_SERIES[:6]
+                     if c not in self.pose_given and c not in self.pose_held)
 
     @property
     def complete(self) -> bool:
@@ -199,8 +205,8 @@ class SweepResult:
                                    for p in self.platform_pose]),
                 "pose_deviation": (None if self.pose_deviation is None
                                    else clean(self.pose_deviation)),
-                "pose": ({"given": list(self.pose_given), "followed": list(self.pose_followed)}
-                         if self.pose_given else None),
+                "pose": ({"given": list(self.pose_given), "held": dict(self.pose_held),
+                          "followed": list(self.pose_followed)} if self.pose_given else None),
                 "q_names": list(self.q_names),
                 "q": [None if np.isnan(r).any() else r.tolist() for r in self.q]}
 
@@ -212,15 +218,18 @@ class SweepResult:
 
 
 def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int,
-             guess: np.ndarray) -> tuple[list[np.ndarray], Configuration | None]:
+             guess: np.ndarray) -> tuple[list[np.ndarray], Configuration | None, Path]:
     """Sequential continuation over every ``stride``-th sample.
 
     The first sample that assembles is closed by the robust assembly from ``guess`` (it picks
-    the assembly mode); the others by the chord continuation from the previous one (which falls
-    back to the robust assembly when its steps do not converge).
+    the assembly mode, and for a named pose path the values of the free coordinates not named,
+    held from then on: :meth:`~urdfscrew.sweeps.paths.Path.holding`); the others by the chord
+    continuation from the previous one (which falls back to the robust assembly when its steps
+    do not converge).
 
     Returns:
-        (the guess at each chunk start, the first of those samples that assembled or None).
+        (the guess at each chunk start, the first of those samples that assembled or None,
+        the path with the held coordinates).
     """
     anchors = []
     last = guess
@@ -238,6 +247,8 @@ def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int
         except AssemblyError:
             continue
         last = first.q
+        if path.named and first.pose_held:  # the same held values at every sample
+            path = path.holding(first.pose_held)
         if i % chunk == 0:
             anchors[-1] = last.copy()
     rest = idx[j:]
@@ -253,7 +264,7 @@ def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int
                 anchors[-1] = last.copy()
     while len(anchors) < n_chunks:  # pragma: no cover - stride divides chunk
         anchors.append(last.copy())
-    return anchors, first
+    return anchors, first, path
 
 
 @dataclass(frozen=True)
@@ -397,7 +408,8 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
             settle_drawn(mech)
     tol = max(tol, mech.rank_floor)  # decisions above a file's rounding (closure.mounting)
     guess = mech.reference_q() if start is None else mech.check_q(start).copy()
-    anchors, first = _anchors(mech, path, n_chunks, chunk, STRIDE, guess)
+    given = path  # the path as given (a named pose path without its held coordinates)
+    anchors, first, path = _anchors(mech, path, n_chunks, chunk, STRIDE, guess)
     generic = GenericOrders(generic_constraint_order)
     if generic_constraint_order is None and first is not None:
         # Near the first sample that assembles (the generic limb orders too: a limb losing
@@ -467,9 +479,10 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
                        None if gco is None else int(gco), tol,
                        failed_runs(path, failed, events), tuple(notes), poses,
                        devs if path.kind == "pose" else None,
-                       tuple(path.columns) if path.kind == "pose" else (), float(mech.length),
-                       act_values, path.kind, tuple(path.columns), path.values.copy(),
-                       tuple(q_names(mech.model)))
+                       path.given if path.kind == "pose" else (), float(mech.length),
+                       act_values, given.kind, tuple(given.columns), given.values.copy(),
+                       tuple(q_names(mech.model)),
+                       {c: float(path.values[0, path.columns.index(c)]) for c in path.held})
 
 
 def _map_chunks(job: _ChunkJob, n_chunks: int, workers: int) -> Iterator[tuple]:
