@@ -157,13 +157,15 @@ def test_duplicate_joint():
 
 def test_missing_parent_link():
     text = robot(link("a"), joint("J", "revolute", "ghost", "a"))
-    with pytest.raises(us.ModelError, match="joint 'J': parent link 'ghost' does not exist"):
+    with pytest.raises(us.ModelError,
+                       match="joint 'J': parent link 'ghost' does not exist; links are: a$"):
         read(text)
 
 
 def test_missing_child_link():
     text = robot(link("base"), joint("J", "revolute", "base", "ghost"))
-    with pytest.raises(us.ModelError, match="joint 'J': child link 'ghost' does not exist"):
+    with pytest.raises(us.ModelError,
+                       match="joint 'J': child link 'ghost' does not exist; links are: base$"):
         read(text)
 
 
@@ -315,8 +317,12 @@ def test_mimic_of_fixed_joint():
 # -- bad inputs: loop joints --------------------------------------------------------------------
 def test_loop_joint_missing_link():
     text = chain(loop_joint("S", "spherical", "b", "ghost"))
-    with pytest.raises(us.ModelError, match="loop_joint 'S': link2 link 'ghost' does not exist"):
+    # chain() writes the links base, a, b (in that order): the valid names, listed.
+    with pytest.raises(us.ModelError, match="loop_joint 'S': link2 link 'ghost' does not exist;"
+                       " links are: base, a, b$"):
         read(text)
+    with pytest.raises(us.ModelError, match="link1 link 'ghost' does not exist; links are: "):
+        read(chain(loop_joint("S", "spherical", "ghost", "b")))
 
 
 def test_loop_joint_without_link_element():

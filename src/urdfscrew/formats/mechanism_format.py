@@ -259,7 +259,7 @@ def _name_and_type(el: ET.Element, names: set[str], duplicate: str, types: Seque
     return name, kind
 
 
-def _tree_joints(root: ET.Element, links: set[str], src: str
+def _tree_joints(root: ET.Element, links: Mapping[str, None], src: str
                  ) -> tuple[list[JointSpec], list[str]]:
     """The tree joints, and a warning for each ``<mimic>`` ignored on a fixed joint."""
     joints: list[JointSpec] = []
@@ -274,7 +274,8 @@ def _tree_joints(root: ET.Element, links: set[str], src: str
         p, c = parent.get("link"), child.get("link")
         for role, link in (("parent", p), ("child", c)):
             if link not in links:
-                raise ModelError(f"joint '{name}': {role} link '{link}' does not exist", src)
+                raise ModelError(f"joint '{name}': {role} link '{link}' does not exist; links"
+                                 " are: " + listed(list(links)), src)
         xyz, rpy = parse_origin(el.find("origin"), f"joint '{name}' origin", src)
         ax = el.find("axis")
         axis = (1.0, 0.0, 0.0)
@@ -309,7 +310,7 @@ def _tree_joints(root: ET.Element, links: set[str], src: str
                     + (" are" if many else " is") + " ignored (a fixed joint has no coordinate)"]
 
 
-def _loop_joints(root: ET.Element, links: set[str], tree_names: set[str], src: str):
+def _loop_joints(root: ET.Element, links: Mapping[str, None], tree_names: set[str], src: str):
     out: list[LoopJointSpec] = []
     names = set(tree_names)
     for el in root.findall("loop_joint"):
@@ -324,7 +325,8 @@ def _loop_joints(root: ET.Element, links: set[str], tree_names: set[str], src: s
                                  src)
             link = fe.get("link")
             if link not in links:
-                raise ModelError(f"loop_joint '{name}': {tag} link '{link}' does not exist", src)
+                raise ModelError(f"loop_joint '{name}': {tag} link '{link}' does not exist;"
+                                 " links are: " + listed(list(links)), src)
             frames.append((link, *parse_origin(fe, f"loop_joint '{name}' {tag}", src)))
         if frames[0][0] == frames[1][0]:
             raise ModelError(f"loop_joint '{name}' joins link '{frames[0][0]}' to itself", src)
@@ -367,7 +369,7 @@ def read_description(text: str | bytes, source: str, args: dict[str, str] | None
     root = parse_xml(text, source)
     dropped, drop_warning = _drop_floating_root(root)
     links: list[str] = []
-    known: set[str] = set()
+    known: dict[str, None] = {}  # the link names in file order (for the messages)
     for el in root.findall("link"):
         name = el.get("name")
         if not name:
@@ -375,7 +377,7 @@ def read_description(text: str | bytes, source: str, args: dict[str, str] | None
         if name in known:
             raise ModelError(f"duplicate link name '{name}'", source)
         links.append(name)
-        known.add(name)
+        known[name] = None
     if not links:
         raise ModelError("the robot has no <link>", source)
     check_link_count(len(links), source)
