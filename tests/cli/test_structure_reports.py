@@ -64,3 +64,20 @@ def test_the_transmission_line_says_which_actuator_cannot_move(capsys, tmp_path)
     rc, out, _ = cli(capsys, "analyse", locked_r1(tmp_path), "--no-finite", "--platform", "P")
     assert rc == 0
     assert "n/a for R1: cannot move in the mechanism" in " ".join(out.split())
+
+
+def test_under_actuation_by_one_actuator_is_singular(capsys):
+    # the five-bar has 2 DOF (models/fivebar/README.md): one actuator leaves one uncontrolled
+    rc, out, _ = cli(capsys, "analyse", "fivebar", "--no-finite", "--actuators", "R1_base")
+    assert rc == 0
+    assert "under-actuated: 1 actuator for 2 DOF" in " ".join(out.split())
+
+
+def test_one_actuator_value_on_a_structure_is_counted_in_the_singular(capsys, tmp_path):
+    # the structure has 0 freedoms: R1's value, off its drawn 0, cannot be reached
+    rc, out, err = cli(capsys, "analyse", skew_4r(tmp_path), "--no-finite", "--platform", "L2",
+                       "--actuator-values", "0.1")
+    assert rc == 1 and out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("urdfscrew: error: ")
+    assert "the actuator value over-determines the 0 freedoms it controls (1 relation)" in err

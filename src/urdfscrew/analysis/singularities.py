@@ -70,7 +70,7 @@ from ..screws.motion_quotients import (
 )
 from ..screws.screw import Screw
 from ..screws.systems import ScrewSystem
-from ..screws.wording import describe_screw, screw_to_dict
+from ..screws.wording import counted, describe_screw, screw_to_dict
 from .actuation import Actuation
 from .mobility import MobilityResult, is_lie_closed
 
@@ -466,7 +466,7 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
                           + (" (within its generic motion)" if cs else "")
                           + ": " + _describe(unc, mobility.platform_motion, mech.length)))
         if under:
-            texts.append(("underactuated", f"under-actuated: {n_act} actuators for"
+            texts.append(("underactuated", f"under-actuated: {counted(n_act, 'actuator')} for"
                           f" {generic_dof} DOF ({generic_dof - n_act} motion(s) uncontrolled"
                           " by design)"))
     text = "; ".join(t for _, t in texts) if texts else "no singularity"

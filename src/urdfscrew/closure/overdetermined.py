@@ -151,9 +151,14 @@ def hold_least_squares(mech: Mechanism, q0: np.ndarray, targets: Mapping[str, fl
     size = float(np.linalg.norm(d))
     if size > ACTUATOR_TOL:
         each = ", ".join(f"{a} {v:+.3g}" for a, v in deviation.items())
+        n_rel, one = len(cols) - rank, len(cols) == 1
+        what = "the actuator value" if len(cols) == 1 else f"the {len(cols)} actuator values"
+        relations = ("1 relation" if n_rel == 1 else f"{n_rel} relations") + (
+            "" if len(cols) == 1 else " among them")
         raise AssemblyError(
-            f"{mech.name}: the {len(cols)} actuator values over-determine the {rank} freedoms"
-            f" they control ({len(cols) - rank} relation(s) among them) and are {size:.3g} from"
+            f"{mech.name}: {what} over-determine{'s' if one else ''} the {rank}"
+            f" freedom{'' if rank == 1 else 's'} {'it controls' if one else 'they control'}"
+            f" ({relations}) and {'is' if one else 'are'} {size:.3g} from"
             f" consistent (least-squares deviation, rad or /L; accepted up to {ACTUATOR_TOL:g},"
             f" e.g. values typed to 8 digits): reached − given {each}",
             {"actuators": size}, it)
