@@ -367,7 +367,8 @@ POSE_HELP = ("the platform's link frame in the base frame: six numbers X Y Z (th
              " R = Rz(yaw) Ry(pitch) Rx(roll)), of which the coordinates the platform moves in"
              " are met exactly and the others may be off its motion by up to 1e-6 L (L the"
              " characteristic length; the deviation is reported); or only the coordinates the"
-             " platform moves in freely, named, e.g. z=0.35 roll=0.2 pitch=0: those are met and"
+             " platform moves in freely, named, e.g. z=0.35 roll=0.2 pitch=0: those are met, the"
+             " free ones not named are held at their values in the starting configuration and"
              " the others follow the motion")
 
 

@@ -205,7 +205,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="start pose; " + POSE_HELP)
     p.add_argument("--to-pose", nargs="+", action=PoseAction, metavar="X|NAME=VALUE",
                    help="end pose, in the form of --from-pose (the path is linear in the values"
-                   " given; named coordinates not given follow the motion)")
+                   " given; of the coordinates not named, the free ones are held at their"
+                   " starting values, the others follow the motion)")
     p.add_argument("--from-actuators", nargs="+", type=float, metavar="V", help="start values")
     p.add_argument("--to-actuators", nargs="+", type=float, metavar="V", help="end values")
     p.add_argument("--trajectory", metavar="FILE.csv", help="CSV with t and pose/joint columns"

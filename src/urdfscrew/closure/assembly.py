@@ -100,7 +100,9 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
             (:func:`~urdfscrew.mechanism.poses.pose_se3`): the free pose coordinates are met to
             ``tol``, the blocked ones follow within ``pose_tol``; or a named pose, a mapping of
             some of ``x y z roll pitch yaw`` to values, e.g. ``{"z": 0.35, "roll": 0.2}``: those
-            (free coordinates of the platform's generic motion only) are met to ``tol`` and the
+            (free coordinates of the platform's generic motion only) are met to ``tol``, the
+            free coordinates not named are held at their value in the starting configuration
+            (``q``, or the drawn one: :func:`~urdfscrew.closure.pose_solve.held_goal`) and the
             others follow the motion. ``q`` (the guess) picks the assembly mode (module
             docstring).
         tol: closure tolerance relative to ``mech.length``.

@@ -197,7 +197,8 @@ def linear_path(kind: str, start: Sequence[float] | Mapping[str, float],
             ``"q"``: full Pinocchio configurations (``nq`` values).
         start, end: the two ends (the same number of values), or two mappings of the same
             names to values (the names are then the columns: e.g. a named pose
-            ``{"z": 0.35, "roll": 0.0}``, whose other coordinates follow the motion).
+            ``{"z": 0.35, "roll": 0.0}``: the free coordinates not named are held at their
+            starting values, the others follow the motion).
         steps: the number of intervals (1 to :data:`MAX_STEPS`).
         columns: names of the values. For an actuator path, the joints they drive; default:
             the mechanism's actuators in order (those given to
@@ -232,7 +233,8 @@ def read_trajectory(path: str, mech: Mechanism, actuators: Sequence[str]) -> Pat
     """A CSV with a header: ``t`` plus pose columns, actuator columns, or q columns.
 
     Pose columns are ``x,y,z,roll,pitch,yaw``, or some of them (a named pose: the others
-    follow the motion, e.g. ``t,z,roll,pitch``); actuator columns are named by joint; q columns
+    follow the motion or, when free, are held at their starting values, e.g.
+    ``t,z,roll,pitch``); actuator columns are named by joint; q columns
     are ``q0, q1, ...`` (all of them). Every row holds one number per header column (blank
     rows are skipped).
 
