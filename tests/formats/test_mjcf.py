@@ -464,3 +464,14 @@ def test_without_the_mujoco_package(tmp_path, monkeypatch):
 def test_a_urdf_named_xml_is_still_urdf(tmp_path, files):
     text = open(files["fivebar"][0]).read()
     assert us.load(write(tmp_path, "fivebar.xml", text)).reader == "urdfscrew"
+
+
+def test_a_serial_arm_is_not_mounted(tmp_path, capsys):
+    # MJCF draws its closures open, so a file with loops is mounted; a serial arm has no loop
+    # to close, so there is nothing to mount and nothing to say about it.
+    path = write(tmp_path, "arm.xml", TWO_HINGES.format(extra=""))
+    mech = us.load(path, platform="b")
+    assert not mech.loop_joints and not mech.needs_mounting
+    assert mech.assemble().residual == 0.0 and mech.mounting is None
+    assert main(["analyse", path, "--platform", "b"]) == 0
+    assert "mounted" not in capsys.readouterr().out  # no "mounted: ... closes the loops"

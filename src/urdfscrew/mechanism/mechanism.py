@@ -134,7 +134,7 @@ class Mechanism:
                    name=desc.source, description=desc)
         if desc.drawn_q is not None:
             mech.set_reference(np.asarray(desc.drawn_q, dtype=float))
-        mech.needs_mounting = not desc.drawn_assembled
+        mech.needs_mounting = not desc.drawn_assembled and bool(desc.loop_joints)
         return mech
 
     @property
