@@ -180,7 +180,8 @@ def pose_lines(result: SweepResult) -> list[str]:
         # below the assembly tolerance (1e-10 L, or rad) is written 0
         floor = 1e-10 * ((result.length or 1.0) if c in ("x", "y", "z") else 1.0)
         lo, hi = (0.0 if abs(x) < floor else float(x) for x in (v.min(), v.max()))
-        ranges.append(f"{c} {lo:.6g}" if lo == hi else f"{c} {lo:.6g} to {hi:.6g}")
+        a, b = f"{lo:.6g}", f"{hi:.6g}"
+        ranges.append(f"{c} {a}" if a == b else f"{c} {a} to {b}")
     took = f" ({', '.join(ranges)})" if ranges else ""
     line = f"pose: {', '.join(result.pose_given)} given"
     if held:

@@ -185,7 +185,7 @@ class PoseGoal:
     def held_targets(self) -> dict[str, float]:
         """The held coordinates' values by name (length units, radians; empty if none)."""
         vals = np.concatenate([self.xyz, self.rpy])
-        return {self.names[i]: float(vals[i]) for i in self.held}
+        return {self.names[i]: float(vals[i]) + 0.0 for i in self.held}  # no -0.0
 
     def holding(self, coordinates: Sequence[int], start: np.ndarray) -> PoseGoal:
         """This named pose with ``coordinates`` also driven, held at their ``start`` values.
