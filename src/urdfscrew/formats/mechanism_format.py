@@ -12,7 +12,8 @@ three top-level elements that URDF parsers ignore::
     </loop_joint>
     <actuator joint="P1"/>
 
-Tree joints may be revolute, continuous, prismatic or fixed (and ``mimic`` them). URDF
+Tree joints may be revolute, continuous, prismatic or fixed (and ``mimic`` them; a ``<mimic>``
+on a fixed joint, which has no coordinate, is ignored with a warning, as urdfdom does). URDF
 ``planar`` and ``floating`` joints are refused: Pinocchio ignores a planar joint's axis, and a
 floating base has no place in a mechanism fixed to its base. Every check raises
 :class:`~urdfscrew.errors.ModelError` naming the file, the element and what is accepted.
