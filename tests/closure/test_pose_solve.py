@@ -90,6 +90,20 @@ def test_3rps_partial_pose_holds_the_guess_values():
     assert st.pose_held == pytest.approx({"roll": 0.1, "pitch": -0.05}, abs=1e-10)
 
 
+def test_6ups_one_named_coordinate_holds_the_other_five():
+    # A 6-UPS platform moves freely in all six coordinates: naming z alone holds x, y, roll,
+    # pitch, yaw at the drawn pose's values, so the pose reached is the drawn one raised by
+    # 0.01 (the six-number form of those values), every loop closed.
+    mech = us.load("6ups")
+    drawn = mech.platform_xyzrpy(mech.assemble())
+    st = mech.assemble(pose={"z": float(drawn[2]) + 0.01})
+    want = drawn + [0.0, 0.0, 0.01, 0.0, 0.0, 0.0]
+    np.testing.assert_allclose(mech.platform_xyzrpy(st), want, atol=1e-10)
+    assert set(st.pose_held) == {"x", "y", "roll", "pitch", "yaw"}
+    assert st.pose_target == pytest.approx({"z": float(drawn[2]) + 0.01})
+    assert loops_closed(mech, st.q) < 1e-9 * mech.length
+
+
 @pytest.mark.parametrize("pose", [{"x": 0.01, "z": 0.35, "roll": 0.1},
                                   {"yaw": 0.0, "roll": 0.1}])
 def test_3rps_a_dependent_coordinate_is_refused_naming_the_free_ones(pose):
