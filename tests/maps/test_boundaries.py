@@ -13,6 +13,8 @@ import pytest
 import urdfscrew as us
 from urdfscrew.maps import boundaries as bd
 from urdfscrew.maps import execution
+from urdfscrew.maps.grids import Grid, parse_axis
+from urdfscrew.maps.storage import load_map
 from urdfscrew.maps.workspace import workspace_map
 
 RPR_AXES = ["x=0.15:0.3:6"]  # crosses the DKS curve (radius about 0.26) at y = 0
@@ -123,3 +125,64 @@ def test_an_interrupted_boundary_search_resumes_with_its_finished_tasks(rpr, tmp
     assert again_calls[start + 1] == first
     assert [p.to_dict() for p in again.boundaries] == [p.to_dict() for p in ref.boundaries]
     assert again.notes == ref.notes
+
+
+def ran_tasks(mech, axes, **kw):
+    """The map, and the kinds of the tasks it ran (``"chunk"``, ``"lines"``)."""
+    import unittest.mock
+
+    ran = []
+
+    def count(job, task, run=execution.execute):
+        ran.append(task[0])
+        return run(job, task)
+
+    with unittest.mock.patch.object(execution, "execute", count):
+        m = workspace_map(mech, axes, **kw)
+    return m, ran
+
+
+# The 3-RPR pose map (one boundary point, every cell reachable) and the 3-RPS actuator map
+# (boundary points, and cells where a loop cannot be closed: the first error is kept).
+RERUN = {"3rpr": ("3rpr", RPR_AXES, {"over": "pose", "fixed": {"yaw": 0.3}}),
+         "3rps": ("3rps", ["P1=-0.12:0.0:5", "P2=0.0:0.05:2"], {"over": "actuators"})}
+
+
+@pytest.mark.parametrize("name", list(RERUN))
+def test_a_rerun_of_a_finished_npz_map_reads_its_boundaries_back(rpr, tmp_path, name):
+    # Found by a new-user trial: re-running a finished .npz map with the same output searched
+    # its boundaries again and kept each task in MAP.npz.partial/, which finishing the map had
+    # removed: "No such file or directory", exit 1. A finished map is read back whole, its
+    # cells and the boundary points in the file: no task runs, no .partial folder appears,
+    # the file is not rewritten, and the result is the first run's.
+    model, axes, kw = RERUN[name]
+    mech = rpr if model == "3rpr" else us.load(model)
+    out = tmp_path / "m.npz"
+    first, ran = ran_tasks(mech, axes, out=str(out), chunk_cells=6, **kw)  # 1 or 2 chunks
+    assert "lines" in ran and first.boundaries  # the first run searched, and found points
+    assert name == "3rpr" or first.unreachable  # the 3-RPS: the first error is read back
+    written = out.read_bytes()
+    again, ran = ran_tasks(mech, axes, out=str(out), chunk_cells=6, **kw)
+    assert ran == []
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.npz"]
+    assert out.read_bytes() == written
+    chunks = len(Grid(tuple(parse_axis(a) for a in axes)).chunks(6))
+    assert (first.resumed_chunks, again.resumed_chunks) == (0, chunks)
+    assert {**again.to_dict(), "resumed_chunks": 0} == first.to_dict()
+    assert np.array_equal(again.q, first.q, equal_nan=True)
+
+
+def test_a_finished_npz_map_without_boundaries_searches_them_on_a_rerun(rpr, tmp_path):
+    # Written with boundaries=False, the file holds no points: a re-run asking for them
+    # searches (the cells read back) and writes them into the file, as a fresh map finds them.
+    axes = RPR_AXES
+    out = tmp_path / "m.npz"
+    workspace_map(rpr, axes, over="pose", fixed={"yaw": 0.3}, chunk_cells=6, out=str(out),
+                  boundaries=False)
+    ref, _ = counting_map(rpr, axes)
+    again, ran = counting_map(rpr, axes, str(out))
+    assert "chunk" not in ran and ran.count("lines") >= 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.npz"]
+    assert {**again.to_dict(), "resumed_chunks": 0} == ref.to_dict()
+    back = load_map(str(out))
+    assert [p.to_dict() for p in back.boundaries] == [p.to_dict() for p in ref.boundaries]

@@ -156,19 +156,20 @@ class NpzStore:
         self.path, self.definition = path, definition
         self.partial = path + ".partial"
         spec = os.path.join(self.partial, "definition.json")
-        self.complete = False
+        self.complete, self.meta = False, {}
         if os.path.isdir(path):
             raise UsageError(f"--out {path}: cannot write the map: it is a folder; give a file"
                              " name ending in .npz")
         if os.path.isfile(path) and not os.path.isdir(self.partial):
             try:
                 with np.load(path) as data:
-                    old = json.loads(str(data["meta_json"]))["definition"]
-            except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
+                    meta = json.loads(str(data["meta_json"]))
+                old = meta["definition"]
+            except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile, TypeError):
                 raise UsageError(f"{path} exists and is not a map; remove it or choose another"
                                  " output") from None
             _refuse(path, old, definition)
-            self.complete = True
+            self.complete, self.meta = True, meta
             return
         _refuse_missing_folder(path)
         try:
@@ -211,7 +212,13 @@ class NpzStore:
         return (arrays, msgs) if chunk_digest(arrays) == digest else None
 
     def write_lines(self, i: int, digest: str, found: dict) -> None:
-        """Keep boundary task ``i`` (its points and notes, as JSON)."""
+        """Keep boundary task ``i`` (its points and notes, as JSON).
+
+        Not kept for a complete map (its ``.partial`` folder is gone): :meth:`finish` writes
+        the points found into the map file.
+        """
+        if self.complete:
+            return
         _atomic_text(os.path.join(self.partial, f"lines_{i}.json"),
                      json.dumps({"digest": digest, **found}))
 
@@ -238,6 +245,27 @@ class NpzStore:
         except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile, zlib.error):
             raise UsageError(f"{self.path} is not a whole map (an array is missing or damaged);"
                              " remove it or choose another output") from None
+
+    def read_boundaries(self) -> tuple[list[dict], dict] | None:
+        """A complete map's boundary points (each as ``BoundaryPoint.to_dict``) and its meta.
+
+        None when the map was written without searching its boundaries (``boundaries_searched``
+        false) or is not complete (its points are in its boundary tasks, :meth:`read_lines`).
+
+        Raises:
+            UsageError: the points are missing or damaged.
+        """
+        if not self.complete or not self.meta.get("boundaries_searched", True):
+            return None
+        try:
+            with np.load(self.path) as data:
+                points = json.loads(str(data["boundaries_json"]))
+        except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile, zlib.error):
+            points = None
+        if not isinstance(points, list) or not all(isinstance(p, dict) for p in points):
+            raise UsageError(f"{self.path} is not a whole map (its boundary points are missing"
+                             " or damaged); remove it or choose another output")
+        return points, self.meta
 
     def finish(self, keys: dict[str, np.ndarray]) -> None:
         """Write the complete map (atomically) and drop the partial chunks."""

@@ -31,6 +31,7 @@ import dataclasses
 import hashlib
 import json
 import math
+import re
 from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
@@ -350,8 +351,13 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
     done = store.done_chunks(len(blocks)) if store is not None else set()
     messages: dict[int, str] = {}
     complete = getattr(store, "complete", False) and not zarr_store
+    reused = None  # a complete map's boundary points and meta, read back
     if complete:
         arrays = store.read_complete()
+        reused = store.read_boundaries() if boundaries else None
+        meta = reused[1] if reused is not None else store.meta
+        messages = {int(r): str(u.get("first_error", ""))
+                    for r, u in dict(meta.get("unreachable", {})).items()}
     n_done = 0
 
     def place(k: int, arr, msgs) -> None:
@@ -384,7 +390,13 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
     assert arrays is not None
     points: list[BoundaryPoint] = []
     notes: list[str] = []
-    if boundaries:
+    note_out: list[str] = []
+    searched = False  # the boundary search ran (else a complete map's points are read back)
+    if reused is not None:
+        points = [BoundaryPoint.from_dict(p, mech.length) for p in reused[0]]
+        note_out = [n for n in reused[1].get("notes", ()) if not _cell_note(n)]
+    elif boundaries:
+        searched = True
         btasks = _boundary_tasks(job, arrays)
         found: dict[int, tuple[list[BoundaryPoint], list[str]]] = {}
         digests = [lines_digest(t) for t in btasks] if store is not None else []
@@ -412,17 +424,15 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
         for i in range(len(btasks)):
             points += found[i][0]
             notes += found[i][1]
+        note_out = _summarise_notes(notes)
     points.sort(key=lambda p: (grid.names.index(p.axis), p.cell, p.kind))
     reason = np.asarray(arrays["reason"][...])
     unreachable = {r: (int(np.sum(reason == r)), messages.get(r, ""))
                    for r in range(1, len(REASONS)) if np.any(reason == r)}
-    note_out = _summarise_notes(notes)
     if damaged:
-        note_out.insert(0, f"{damaged} chunk(s) kept in {out} were not whole (an array"
-                        " missing, truncated or changed) and were computed again")
+        note_out.insert(0, DAMAGED_NOTE.format(damaged=damaged, out=out))
     if not np.asarray(arrays["reachable"][...]).any():
-        note_out.insert(0, "no cell could be assembled (is the grid reachable from the drawn"
-                        " configuration?)")
+        note_out.insert(0, NO_CELL_NOTE)
     gco = job.generic.generic_constraint_order
     held = {job.columns[c]: float(job.base[c]) for c in range(len(job.columns))
             if c not in job.axis_columns}
@@ -433,7 +443,7 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
                        None if gco is None else int(gco), job.tol, float(mech.length),
                        unreachable, tuple(note_out), job.chunk_cells, len(done), followed,
                        poses, deviations, bool(boundaries))
-    if store is not None:
+    if store is not None and not (complete and not searched):  # a complete map: nothing new
         store.finish(result.keys(definition))
     return result
 
@@ -498,6 +508,20 @@ def platform_poses(mech: Mechanism, qs: np.ndarray) -> np.ndarray | None:
         r = rot[:, j]
         out[lo:lo + POSE_BLOCK] = xyzrpy(r @ f_rot, pos[:, j] + r @ f_pos)
     return out
+
+
+#: The notes :func:`workspace_map` adds about the cells (the others are the boundary search's).
+NO_CELL_NOTE = ("no cell could be assembled (is the grid reachable from the drawn"
+                " configuration?)")
+DAMAGED_NOTE = ("{damaged} chunk(s) kept in {out} were not whole (an array missing, truncated"
+                " or changed) and were computed again")
+_DAMAGED_RE = re.compile(re.escape(DAMAGED_NOTE).replace(re.escape("{damaged}"), r"\d+")
+                         .replace(re.escape("{out}"), ".+"))
+
+
+def _cell_note(note: str) -> bool:
+    """Whether a stored note is one about the cells (recomputed on a re-run, not read back)."""
+    return note == NO_CELL_NOTE or _DAMAGED_RE.fullmatch(note) is not None
 
 
 def _summarise_notes(notes: Sequence[str]) -> list[str]:
