@@ -13,6 +13,9 @@ chunk, written by the worker that computed it, then marked in ``chunk_done``). E
 with the SHA-256 of its arrays (:func:`chunk_digest`). Re-running the same map with the same
 output resumes: finished chunks are read back, not recomputed; a chunk whose arrays are not all
 there, or not what was written (a file deleted, truncated or changed), is computed again.
+A complete ``.npz`` map re-run is read back whole, its cells and its boundary points
+(:meth:`NpzStore.read_boundaries`): nothing is computed and the file is not rewritten (unless
+it was written without boundaries and the re-run asks for them).
 
 A store remembers the map's *definition* (a JSON object: what its numbers depend on, built by
 :func:`urdfscrew.maps.workspace.workspace_map`) and refuses to resume another map: one line
