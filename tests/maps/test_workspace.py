@@ -219,7 +219,8 @@ def test_resume_after_an_interruption(rps, rps_map, tmp_path, ext):
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    ({"axes": ["yaw=0:1:3"], "over": "actuators"}, r"not a coordinate of the map \(--over actuators\)"),
+    ({"axes": ["yaw=0:1:3"], "over": "actuators"},
+     r"not a coordinate of the map \(--over actuators\)"),
     ({"axes": ["P1=0:1:3"], "over": "pose"}, r"not a coordinate of the map \(--over pose\)"),
     ({"axes": ["x=0:1:3"], "over": "wrench"}, "over must be one of"),
     ({"axes": ["z=0:1:3"], "over": "pose", "fixed": {"z": 0.1}}, "both on an axis and fixed"),
