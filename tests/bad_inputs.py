@@ -470,7 +470,7 @@ def gen_actuators() -> Iterator[Case]:
 
 def gen_mimic() -> Iterator[Case]:
     for k, (target, extra, phrase) in enumerate([
-            ("ghost_joint", {}, "joint 'R2' mimics 'ghost_joint', which is not a movable"),
+            ("ghost_joint", {}, "joint 'R2' mimics 'ghost_joint', which the file does not"),
             ("platform_mount", {}, "joint 'R2' mimics 'platform_mount', which is not a movable"),
             ("R2", {}, "joint 'R2' mimics 'R2', which is not a movable"),
             ("R1", {"multiplier": "nan"}, "joint 'R2' mimic multiplier='nan' must be finite"),
