@@ -424,6 +424,32 @@ def _boundary(probe: _Probe, lo: float, hi: float, st_lo: Configuration, t_tol: 
     return t_f, st_f, 0.5 * abs(hi - lo)
 
 
+class AssembledStates(Sequence):
+    """Per sample of a sweep, its assembled configuration, or None where it failed.
+
+    Built from the sweep's ``qs`` (N, nq) (a row of NaN where assembly failed); a sample's
+    :class:`Configuration` (residual 0) is made when read, so a sweep of N samples does not
+    build N objects to read the few where events are.
+
+    Attributes:
+        assembled: shape (N,), bool: where a configuration exists.
+    """
+
+    def __init__(self, qs: np.ndarray) -> None:
+        self._qs = qs
+        self.assembled = ~np.isnan(qs[:, 0])
+
+    def __len__(self) -> int:
+        return int(self._qs.shape[0])
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return [self[j] for j in range(*i.indices(len(self)))]
+        if not self.assembled[i]:
+            return None
+        return Configuration(self._qs[i], 0.0)
+
+
 def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
                 generic: GenericOrders, series: dict[str, np.ndarray],
                 states: Sequence[Configuration | None], refine: bool, threshold: float,
@@ -446,8 +472,9 @@ def find_events(mech: Mechanism, path: Path, acts: Sequence[str], tol: float,
     probe.quick.update(known or {})
     ts = path.t
     n = ts.size
-    ok = [s is not None for s in states]
-    ok_arr = np.array(ok, dtype=bool)
+    ok_arr = (states.assembled.copy() if isinstance(states, AssembledStates)
+              else np.array([s is not None for s in states], dtype=bool))
+    ok = ok_arr.tolist()
     events: list[SweepEvent] = []
 
     def add(ev: SweepEvent | None) -> None:

@@ -32,7 +32,7 @@ from ..closure.continuation import Continuation
 from ..errors import AssemblyError, UsageError
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws.systems import DEFAULT_TOL
-from .events import SweepEvent, find_events
+from .events import AssembledStates, SweepEvent, find_events
 from .failures import FailedRun, failed_runs
 from .paths import Path, assemble_at
 from .series_files import (  # noqa: F401 - the series' names and types, shared with callers
@@ -50,6 +50,10 @@ from .series_files import (  # noqa: F401 - the series' names and types, shared 
 #: Samples per chunk, and the stride of the continuation pass that seeds the chunks.
 CHUNK = 256
 STRIDE = 16
+#: Chunks analysed in one batch (each still assembled from its own anchor): the batched
+#: analysis's fixed cost per call (about 2 ms on the 3-RPS) is shared by more samples. The
+#: same for any number of workers: a batch's size picks its backend (compiled from 16).
+GROUP = 4
 
 
 @dataclass(frozen=True)
@@ -280,26 +284,35 @@ class _ChunkJob:
     generic: GenericOrders
     actuators: tuple[str, ...] = ()
     performance: PerformanceSeries | None = None  # transmission / effort series (opt-in)
+    group: int = GROUP  # chunks per unit of work, analysed in one batch
+
+    def units(self) -> int:
+        """How many units of work (groups of chunks) the path makes."""
+        return (self.path.t.size + self.chunk * self.group - 1) // (self.chunk * self.group)
 
     def run(self, k: int) -> tuple[int, np.ndarray, dict[str, np.ndarray],
                                    list[tuple[float, str]], np.ndarray, np.ndarray,
                                    np.ndarray]:
-        """Assemble and analyse chunk ``k``.
+        """Assemble the chunks of unit ``k`` (``group`` chunks), and analyse them in one batch.
 
         Returns:
-            ``(k, q (n, nq), series, failed, platform poses (n, 6), pose deviations (n,),
-            actuator values (n, actuators))``.
+            ``(first chunk's index, q (n, nq), series, failed, platform poses (n, 6), pose
+            deviations (n,), actuator values (n, actuators))``, n the unit's samples.
         """
         mech, path, plan = self.mech, self.path, self.plan
-        lo = k * self.chunk
-        hi = min(path.t.size, lo + self.chunk)
-        # The samples in order, each from a secant prediction of the last two (uniform steps:
-        # second-order accurate, so one Newton step usually closes the loops).
-        run = continuation_of(mech, path).follow(path.values[lo:hi], self.anchors[k])
-        qs, devs, ok = run.q, run.pose_deviation, run.ok
-        failed = [(float(path.t[lo + i]), m) for i, m in sorted(run.errors.items())]
-        poses = run.platform_pose if run.platform_pose is not None else np.full(
-            (hi - lo, 6), np.nan)
+        lo = k * self.chunk * self.group
+        hi = min(path.t.size, lo + self.chunk * self.group)
+        parts, failed = [], []
+        for a in range(lo, hi, self.chunk):  # each chunk from its anchor, as in any grouping
+            b = min(hi, a + self.chunk)
+            # The samples in order, each from a secant prediction of the last two (uniform
+            # steps: second-order accurate, so one Newton step usually closes the loops).
+            run = continuation_of(mech, path).follow(path.values[a:b],
+                                                     self.anchors[a // self.chunk])
+            failed += [(float(path.t[a + i]), m) for i, m in sorted(run.errors.items())]
+            parts.append((run.q, run.pose_deviation, run.ok, run.platform_pose if
+                          run.platform_pose is not None else np.full((b - a, 6), np.nan)))
+        qs, devs, ok, poses = (np.concatenate([p[c] for p in parts]) for c in range(4))
         acts = np.full((hi - lo, len(self.actuators)), np.nan)
         for c, a in enumerate(self.actuators):  # a joint of one coordinate: a column of q
             jm = mech.model.joints[mech.model.getJointId(a)]
@@ -316,7 +329,7 @@ class _ChunkJob:
             if self.performance is not None:
                 for name, v in self.performance.compute(mech, qs[ok], self.tol, plan).items():
                     series[name][ok] = v
-        return k, qs, series, failed, poses, devs, acts
+        return k * self.group, qs, series, failed, poses, devs, acts
 
 
 def continuation_of(mech: Mechanism, path: Path) -> Continuation:
@@ -431,7 +444,7 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
     writer = SeriesCsv(csv_path, acts, names) if csv_path else None
     results = None
     try:
-        results = _map_chunks(job, n_chunks, int(workers))
+        results = _map_chunks(job, job.units(), int(workers))
         done = 0
         for k, cq, cs, cf, cp, cd, ca in results:
             lo = k * chunk
@@ -456,7 +469,7 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
         raise
     if writer:
         writer.close()
-    states = [None if np.isnan(qs[i, 0]) else Configuration(qs[i], 0.0) for i in range(n)]
+    states = AssembledStates(qs)  # a sample's Configuration made when read
     events, notes = find_events(mech, path, acts, tol, generic, series, states, refine,
                                 event_threshold, zero_tol, t_tol)
     if first is not None and generic.generic_constraint_order is not None and int(
