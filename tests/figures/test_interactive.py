@@ -20,6 +20,7 @@ from parallel_geometry import rpr_concurrent_phi
 from urdfscrew.figures import scene as view_scene
 from urdfscrew.figures.interactive import to_html, view, write_html
 from urdfscrew.figures.scene import Scene, SystemSpec, ViewScrew
+from urdfscrew.mechanism.pairs import joint_pairs, pair_names
 from urdfscrew.screws.wording import fmt_num
 
 
@@ -67,7 +68,9 @@ def test_3rps_constraint_forces_pass_through_the_spherical_centres(rps_view):
         u = (b - a) / np.linalg.norm(b - a)
         # The force passes through the limb's spherical centre (where its last joint is
         # drawn, for a tree S too: three revolutes at one point) ...
-        centre = np.array(next(j.point for j in sc.joints if j.name == lb.joints[-1]))
+        # (the scene names the S as the pair the three revolutes make: mechanism.pairs)
+        (last,) = pair_names([lb.joints[-1]], joint_pairs(mech))
+        centre = np.array(next(j.point for j in sc.joints if j.name == last))
         assert np.linalg.norm(np.cross(centre - a, u)) < 1e-9 * mech.length
         # ... parallel to the axis of its revolute joint (the limb's first joint).
         r_twist = next(x for x in sc.screws if x.label == lb.joints[0])
