@@ -328,10 +328,10 @@ class BatchPlan:
         keep = np.arange(m)[None, :] < rank[:, None]
         inv = np.divide(1.0, sv, out=np.zeros_like(sv), where=keep & (sv > 0))
         coef = u[:, pos, :m] * inv  # (N, m): Σ⁺ Uᵀ e_a
-        e = np.einsum("nm,nmd->nd", coef, vt[:, :m, :])
+        e = (coef[:, None, :] @ vt[:, :m, :])[:, 0]
         target = np.zeros(len(rows))
         target[pos] = 1.0
-        resid = np.linalg.norm(np.einsum("nkd,nd->nk", swap_halves(a), e) - target[None, :], axis=1)
+        resid = np.linalg.norm((swap_halves(a) @ e[:, :, None])[:, :, 0] - target[None, :], axis=1)
         ne = np.linalg.norm(e, axis=-1, keepdims=True)
         ok = (resid < 1e-6)[:, None] & (ne > 0)
         return np.divide(e, ne, out=np.zeros_like(e), where=ok)

@@ -130,7 +130,7 @@ def _orthogonal_in(full: np.ndarray, locked: np.ndarray):
     """The unit vector (N, 3) of span(full) orthogonal to span(locked); found, marginal (N,)."""
     q, m1 = _span(locked)
     b, m2 = _span(full)
-    resid = b - np.einsum("nik,nkl->nil", np.einsum("nij,nkj->nik", b, q), q)
+    resid = b - (b @ np.swapaxes(q, 1, 2)) @ q
     sv, vt = rd.svd(resid)
     d = vt[:, 0]
     big = np.take_along_axis(d, np.argmax(np.abs(d), axis=1)[:, None], axis=1)
@@ -155,7 +155,7 @@ def _best_twist(rows: np.ndarray, wrench_n: np.ndarray):
         null_mask = np.arange(6)[None, :] >= rank[:, None]
         sv_m = np.any(_near(sv, thr), axis=1)
     null = vt * null_mask[..., None]
-    proj = np.einsum("nki,nk->ni", null, np.einsum("nki,ni->nk", null, wrench_n))
+    proj = (np.swapaxes(null, 1, 2) @ (null @ wrench_n[:, :, None]))[:, :, 0]
     nn = np.linalg.norm(proj, axis=1)
     t = swap_halves(np.divide(proj, nn[:, None], out=np.zeros_like(proj),
                               where=nn[:, None] > 0))
@@ -177,7 +177,7 @@ def _duals(full: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     clear = ((np.linalg.norm(full, axis=2) > 0).sum(axis=1) == 6) & (
         sv[:, 5] > MARGIN * 1e-6 * np.maximum(1.0, sv[:, 0]))
     inv = np.divide(1.0, sv, out=np.zeros_like(sv), where=sv > 0)
-    return np.einsum("nki,nk,njk->nij", vt[:, :6], inv, u[:, :, :6]), clear
+    return (np.swapaxes(vt[:, :6], 1, 2) * inv[:, None, :]) @ np.swapaxes(u[:, :, :6], 1, 2), clear
 
 
 def _reciprocal_twist(full, duals, clear, j, rows, target):
@@ -270,7 +270,7 @@ def _elimination(w: np.ndarray, c: np.ndarray, tol: float) -> tuple[np.ndarray, 
     """
     if w.shape[1] == 0:
         return np.zeros((w.shape[0], 6)), np.zeros(w.shape[0], bool)
-    resid = w - np.einsum("nik,nkl->nil", np.einsum("nij,nkj->nik", w, c), c)
+    resid = w - (w @ np.swapaxes(c, 1, 2)) @ c
     sv, vt = rd.svd(resid)
     v = vt[:, 0]
     big = np.take_along_axis(v, np.argmax(np.abs(v), axis=1)[:, None], axis=1)
@@ -349,7 +349,7 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
             perp = plan.dual(k, r, nrows, tol)
             found = np.linalg.norm(perp, axis=1) > 0.5
             m = swap_halves(motions[k])
-            locked = swap_halves(m - np.einsum("nk,nj->nkj", _dot(m, perp[:, None]), perp))
+            locked = swap_halves(m - (m @ perp[:, :, None]) * perp[:, None, :])
         else:
             wb, wm = plan.limb_constraint(k, nrows, tol, locked=[r])
             perp, found = _elimination(_rows(wb, wm), c_rows[k], tol)
@@ -482,9 +482,9 @@ def _largest_effort(plan, q, sas, perps, c_rows, centres, load, load_point):
     rank = keep.sum(axis=1)
     fb = np.any(_near(sv / top, STATICS_TOL), axis=1)
     inv = np.divide(1.0, sv, out=np.zeros_like(sv), where=keep)
-    coef = np.einsum("nik,ni->nk", u[:, :, : sv.shape[1]], b) * inv
-    x0 = np.einsum("nk,nkj->nj", coef, vt[:, : sv.shape[1]])
-    resid = np.linalg.norm(b - np.einsum("nij,nj->ni", a, x0), axis=1)
+    coef = (b[:, None, :] @ u[:, :, : sv.shape[1]])[:, 0] * inv
+    x0 = (coef[:, None, :] @ vt[:, : sv.shape[1]])[:, 0]
+    resid = np.linalg.norm(b - (a @ x0[:, :, None])[:, :, 0], axis=1)
     bnorm = np.maximum(np.linalg.norm(b, axis=1), 1e-300)
     unbalanced = resid > 1e-7 * bnorm
     fb |= _near(resid / bnorm, 1e-7)
@@ -495,6 +495,6 @@ def _largest_effort(plan, q, sas, perps, c_rows, centres, load, load_point):
         thr = 1e-6 * np.maximum(1.0, sv2[:, :1])
         span = vt2[:, : sv2.shape[1]] * (sv2 > thr)[..., None]
         fb |= np.any(_near(sv2, thr), axis=1) & ~unbalanced
-        tau = tau0 - np.einsum("nki,nk->ni", span, np.einsum("nki,ni->nk", span, tau0))
+        tau = tau0 - (np.swapaxes(span, 1, 2) @ (span @ tau0[:, :, None]))[:, :, 0]
     largest = np.max(np.abs(tau * units), axis=1)
     return np.where(unbalanced, np.inf, largest), fb
