@@ -34,7 +34,7 @@ def test_report_outputs_and_stored_keys(rps_run):
     # P3 is on no axis and not --fix'ed: held at the drawn value, which the report says (the
     # bundled 3-RPS is drawn assembled at q = 0, so P3 = 0).
     assert "held P3 = 0;" in out
-    assert "not reachable: 9 cell(s): the loops cannot be closed" in out
+    assert "not reachable: 9 cells: the loops cannot be closed" in out
     assert "boundary points: 6 DKS (6 on the reachable set's edge)" in out
     assert "the reachable set ends here along P" in out
     assert f"wrote {d / 'm.npz'}" in out and f"wrote {d / 'm.png'}" in out
@@ -105,7 +105,7 @@ def test_rerun_with_the_same_out_resumes(rps_run):
         before = {k: data[k] for k in ("reachable", "index_direct", "q")}
     again = run(*RPS, "--out", str(d / "m.npz"), "--quiet")
     assert again.returncode == 0, again.stderr
-    assert "resumed: 1 finished chunk(s) read back from the output" in again.stdout
+    assert "resumed: 1 finished chunk read back from the output" in again.stdout
     with np.load(d / "m.npz") as data:
         for k, v in before.items():
             assert np.array_equal(data[k], v, equal_nan=True)

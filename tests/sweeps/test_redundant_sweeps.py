@@ -79,6 +79,6 @@ def test_an_actuator_path_that_over_determines_says_so():
         st = mech.assemble(q=q)
         ends.append([mech.joint_value(st.q, j) for j in acts])
     res = us.sweep(mech, us.linear_path("actuators", ends[0], ends[1], steps=4), acts)
-    assert any("the 3 actuators over-determine the freedoms they control (1 relation(s)" in n
+    assert any("the 3 actuators over-determine the freedoms they control (1 relation among" in n
                for n in res.notes)
     assert all("over-determine" in m for _, m in res.failed)

@@ -12,6 +12,7 @@ import sys
 import numpy as np
 
 from ..errors import UsageError, require
+from ..screws.wording import counted
 from .common import (
     add_configuration_options,
     check_outputs,
@@ -163,8 +164,8 @@ def performance_lines(result, perf) -> list[str]:
                         f" for a revolute actuator) at {at}", "  ")
         bad = int(np.sum(np.isinf(eff)))
         if bad:
-            out += wrap(f"the load cannot be balanced at {bad} cell(s) (a singularity: efforts"
-                        " without bound)", "  ")
+            out += wrap(f"the load cannot be balanced at {counted(bad, 'cell')} (a singularity:"
+                        " efforts without bound)", "  ")
     return out
 
 
@@ -179,7 +180,7 @@ def _phases(show):
 
     def phase(done: int, total: int) -> None:
         if done == 0:
-            sys.stderr.write(f"searching {total} grid line(s) for boundary points\n")
+            sys.stderr.write(f"searching {counted(total, 'grid line')} for boundary points\n")
         show(done, total)
 
     return phase
@@ -202,17 +203,17 @@ def format_map(result) -> list[str]:
         head += f"; generic platform constraint order {result.generic_constraint_order}"
     out = wrap(head, "")
     if result.resumed_chunks:
-        out += wrap(f"resumed: {result.resumed_chunks} finished chunk(s) read back from the"
-                     " output", "  ")
+        out += wrap(f"resumed: {counted(result.resumed_chunks, 'finished chunk')} read back"
+                     " from the output", "  ")
     from ..maps.cells import REASONS
 
     for code, (count, msg) in sorted(result.unreachable.items()):
-        out += wrap(f"not reachable: {count} cell(s): {REASONS[code]}; first error: {msg}",
+        out += wrap(f"not reachable: {counted(count, 'cell')}: {REASONS[code]}; first error: {msg}",
                      "  ")
     if n_ok:
         dof = np.asarray(result.dof)[reach]
         vals, counts = np.unique(dof, return_counts=True)
-        out += wrap("DOF: " + ", ".join(f"{v} at {c} cell(s)" for v, c in
+        out += wrap("DOF: " + ", ".join(f"{v} at {counted(int(c), 'cell')}" for v, c in
                                         zip(vals, counts, strict=True)), "  ")
         for key, abbr in (("inverse", "IKS"), ("direct", "DKS"), ("constraint", "CS")):
             idx = np.asarray(getattr(result, f"index_{key}"), dtype=float)
@@ -226,7 +227,7 @@ def format_map(result) -> list[str]:
             flagged = int(np.asarray(getattr(result, key))[reach].sum())
             out += wrap(f"{key} index ({abbr}): {np.nanmin(idx[good]):.3g} to"
                          f" {np.nanmax(idx[good]):.3g} (smallest at {at}); flagged at"
-                         f" {flagged} cell(s)", "  ")
+                         f" {counted(flagged, 'cell')}", "  ")
     pts = result.boundaries
     if pts:
         kinds = sorted({p.kind for p in pts})

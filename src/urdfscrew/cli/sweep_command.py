@@ -7,6 +7,7 @@ import sys
 from typing import TYPE_CHECKING
 
 from ..errors import UsageError, require
+from ..screws.wording import counted
 from .common import (
     POSE_HELP,
     PoseAction,
@@ -117,7 +118,7 @@ def format_sweep(result: SweepResult) -> list[str]:
     for r in result.failed_runs:
         where = (f"t = {r.first:.10g}" if r.count == 1 else
                  f"t = {r.first:.10g} .. {r.last:.10g}")
-        out += wrap(f"failed: {r.count} sample(s) at {where}: {r.cause}; first error:"
+        out += wrap(f"failed: {counted(r.count, 'sample')} at {where}: {r.cause}; first error:"
                      f" {r.message}", "  ")
     for note in result.notes:
         out += wrap(f"note: {note}", "  ")
@@ -157,8 +158,9 @@ def performance_lines(result: SweepResult, good: float = 0.7) -> list[str]:
             out += wrap(f"largest actuator effort for the load: {eff[k]:.4g} (N, or N·m for a"
                         f" revolute actuator) at t = {result.t[k]:.6g}", "  ")
         if (~finite & ~np.isnan(eff)).any():
-            out += wrap(f"the load cannot be balanced at {int(np.sum(np.isinf(eff)))} sample(s)"
-                        " (a singularity: efforts without bound)", "  ")
+            bad = counted(int(np.sum(np.isinf(eff))), "sample")
+            out += wrap(f"the load cannot be balanced at {bad} (a singularity: efforts without"
+                        " bound)", "  ")
     return out
 
 

@@ -34,6 +34,7 @@ import re
 import xml.etree.ElementTree as ET
 
 from ..errors import ModelError
+from ..screws.wording import counted
 from .mechanism_format import (
     MechanismDescription,
     parse_numbers,
@@ -173,8 +174,8 @@ def _coupling(el: ET.Element, links: list[str], joints: dict[str, ET.Element],
     js = _path_joints(succ, nca, parent_of)
     if len(jp) != 1 or len(js) != 1:
         raise ModelError(
-            f"<coupling name='{name}'> couples {len(jp)} movable joint(s) on the predecessor"
-            f" side and {len(js)} on the successor side (from their common ancestor"
+            f"<coupling name='{name}'> couples {counted(len(jp), 'movable joint')} on the"
+            f" predecessor side and {len(js)} on the successor side (from their common ancestor"
             f" '{nca}'); only one joint on each side maps onto a mimic joint", src)
     return js[0], jp[0], ratio
 

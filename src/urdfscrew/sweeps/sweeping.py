@@ -32,6 +32,7 @@ from ..closure.continuation import Continuation
 from ..errors import AssemblyError, UsageError
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws.systems import DEFAULT_TOL
+from ..screws.wording import counted
 from .events import AssembledStates, SweepEvent, find_events
 from .failures import FailedRun, failed_runs
 from .paths import Path, assemble_at
@@ -479,11 +480,11 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
                      " (start it from another configuration with start=/--q)")
     over = over_determined(mech, first, acts, tol) if first is not None and acts else 0
     if path.kind == "actuators" and over:
-        notes.append(f"the {len(acts)} actuators over-determine the freedoms they control ({over}"
-                     " relation(s) among their values): a path linear in their values keeps to"
-                     " the relations only where they are linear, and samples off them by more"
-                     " than 1e-6 are refused; sweep a --trajectory of consistent values, a pose"
-                     " path, or fewer actuators")
+        notes.append(f"the {len(acts)} actuators over-determine the freedoms they control ("
+                     f"{counted(over, 'relation')} among their values): a path linear in their"
+                     " values keeps to the relations only where they are linear, and samples off"
+                     " them by more than 1e-6 are refused; sweep a --trajectory of consistent"
+                     " values, a pose path, or fewer actuators")
     gco = generic.generic_constraint_order
     from ..mechanism.pinocchio_adapter import q_names
 
