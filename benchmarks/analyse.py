@@ -20,6 +20,9 @@ the calls, what replaced the older ones:
    faster than the code it stands for; what ``analyse`` has gained since (the transmission
    indices of issue 28, about 3 ms) is in all three paths;
 3. **now**; and ``us.analyse_many`` per configuration, for N = 1 and for a batch of N.
+   Its generic orders are the orders here where those are at their bounds with a clear
+   margin (``mechanism_analysis.orders_at_bounds``: no nearby configuration closed); the
+   JSON of "now" with that shortcut refused (the nearby probes always) is checked too.
 
 Rounds are interleaved (before, start, now, many, ...) and the medians are printed, with the
 ratios and their range over the rounds; the JSON of the three single paths is compared on the
@@ -112,6 +115,17 @@ def before_issue23():
             us.Mechanism.memoised, ma.generic_orders_here = memo, here
 
 
+@contextlib.contextmanager
+def probes_always():
+    """Today's analysis with the generic orders always from the nearby probes."""
+    saved = ma.orders_at_bounds
+    ma.orders_at_bounds = lambda *args: False
+    try:
+        yield
+    finally:
+        ma.orders_at_bounds = saved
+
+
 def per_call(fn, states, repeat: int) -> float:
     """CPU seconds per call of ``fn(state)``, over ``repeat`` passes of ``states``."""
     t = time.process_time()
@@ -176,6 +190,8 @@ def main() -> int:
         start = [analyse(st).to_dict() for st in checked]
     with before_issue23():
         before = [analyse(st).to_dict() for st in checked]
+    with probes_always():
+        probed = [analyse(st).to_dict() for st in checked]
     us.analyse_many(mech, batch[:2])
     us.analyse_many(mech, batch)  # the compiled kernels load on the first large batch
     times: dict[str, list[float]] = {"before": [], "start": [], "now": [], "many1": [],
@@ -216,8 +232,9 @@ def main() -> int:
         print("  stages (µs per configuration, inclusive):   start      now")
         for name in at_now:
             print(f"    {name:<40s} {at_start.get(name, 0.0) * 1e6:8.0f} {at_now[name] * 1e6:8.0f}")
-    same = now == start == before
-    print(f"  identical JSON (now, start, before; {len(checked)} configurations): {same}")
+    same = now == probed == start == before
+    print(f"  identical JSON (now, now with the probes always, start, before;"
+          f" {len(checked)} configurations): {same}")
     return 0 if same else 1
 
 
