@@ -106,6 +106,10 @@ def test_rerun_with_the_same_out_resumes(rps_run):
     again = run(*RPS, "--out", str(d / "m.npz"), "--quiet")
     assert again.returncode == 0, again.stderr
     assert "resumed: 1 finished chunk read back from the output" in again.stdout
+    # the file held the map complete: nothing was written, and the report says so
+    assert "wrote" not in again.stdout
+    assert f"{d / 'm.npz'} already held this map complete: read back, not written again" \
+        in again.stdout
     with np.load(d / "m.npz") as data:
         for k, v in before.items():
             assert np.array_equal(data[k], v, equal_nan=True)

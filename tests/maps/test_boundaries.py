@@ -168,7 +168,8 @@ def test_a_rerun_of_a_finished_npz_map_reads_its_boundaries_back(rpr, tmp_path, 
     assert out.read_bytes() == written
     chunks = len(Grid(tuple(parse_axis(a) for a in axes)).chunks(6))
     assert (first.resumed_chunks, again.resumed_chunks) == (0, chunks)
-    assert {**again.to_dict(), "resumed_chunks": 0} == first.to_dict()
+    assert (first.read_back, again.read_back) == (False, True)
+    assert {**again.to_dict(), "resumed_chunks": 0, "read_back": False} == first.to_dict()
     assert np.array_equal(again.q, first.q, equal_nan=True)
 
 

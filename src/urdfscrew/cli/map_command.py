@@ -113,7 +113,8 @@ def _cmd_map(args: argparse.Namespace) -> int:
         return status
     lines = format_map(result) + ([] if perf is None else performance_lines(result, perf))
     if args.out:
-        lines.append(f"wrote {args.out}")
+        lines.append(f"{args.out} already held this map complete: read back, not written again"
+                     if result.read_back else f"wrote {args.out}")
     if args.plot:
         lines.append(f"wrote {args.plot}")
     if html_line:

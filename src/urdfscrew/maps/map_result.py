@@ -61,6 +61,8 @@ class MapResult:
             not reachable); None otherwise, or as ``platform_pose``.
         boundaries_searched: False when the grid's edges were not searched for boundary
             points (``boundaries=False``, ``--no-boundaries``): ``boundaries`` is then empty.
+        read_back: True when the output already held this map complete: it was read back
+            whole, nothing was computed and the file was not written again.
     """
 
     model: str
@@ -96,6 +98,7 @@ class MapResult:
     platform_pose: np.ndarray | None = None
     pose_deviation: np.ndarray | None = None
     boundaries_searched: bool = True
+    read_back: bool = False
 
     def __repr__(self) -> str:
         """A short summary (the arrays are not printed)."""
@@ -139,6 +142,7 @@ class MapResult:
         out["cells"] = int(reach.size)
         out["reachable_cells"] = int(reach.sum())
         out["boundaries"] = [p.to_dict() for p in self.boundaries]
+        out["read_back"] = self.read_back
         if arrays:
             out["arrays"] = {}
             extra = [n for n in ("platform_pose", "pose_deviation")

@@ -442,8 +442,8 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
                        *(arrays[name] for name in ARRAYS), arrays["q"], tuple(points),
                        None if gco is None else int(gco), job.tol, float(mech.length),
                        unreachable, tuple(note_out), job.chunk_cells, len(done), followed,
-                       poses, deviations, bool(boundaries))
-    if store is not None and not (complete and not searched):  # a complete map: nothing new
+                       poses, deviations, bool(boundaries), complete and not searched)
+    if not result.read_back and store is not None:  # a complete map: nothing new to write
         store.finish(result.keys(definition))
     return result
 
