@@ -51,6 +51,9 @@ def test_sweep_json_keys_and_event(sweep_json):
     for key in ("kind", "t", "configuration", "index", "motions", "text"):
         assert key in e, key
     assert abs(e["t"] - t_star) < 1e-6
+    # the path moves yaw alone: the event's coordinate is yaw there, φ* = arccos(rp / rb)
+    assert d["coordinate"]["name"] == "yaw"
+    assert abs(e["coordinate"] - rpr_concurrent_phi()) < 1e-6
     assert len(e["configuration"]["q"]) == 7
     assert e["motions"][0]["kind"] == "line"
     assert same_screw(e["motions"][0]["plucker"], line(Z, [0, 0, 0]), tol=1e-6)
@@ -74,6 +77,9 @@ def test_sweep_human_output_names_the_event(capsys):
     out = capsys.readouterr().out
     assert out.startswith("3rpr: 7 samples, 7 assembled, 0 failed")
     assert "DKS at t = 0.375" in out
+    # and at the path's own coordinate (the plot's abscissa): yaw = φ* = arccos(rp / rb)
+    where = out.split("DKS at t = ")[1].split(", index")[0]
+    assert abs(float(where.split("yaw = ")[1]) - rpr_concurrent_phi()) < 1e-8
 
 
 def test_sweep_without_singularity_says_so(capsys):

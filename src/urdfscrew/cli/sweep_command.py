@@ -123,10 +123,13 @@ def format_sweep(result: SweepResult) -> list[str]:
     for note in result.notes:
         out += wrap(f"note: {note}", "  ")
     out += performance_lines(result)
+    name = result.coordinate[0]
     for e in result.events:
         where = f"t = {e.t:.10g}"
         if e.t_accuracy:
             where += f" (±{e.t_accuracy:.1g})"
+        if name != "t":  # the path's own coordinate, which the plot's x axis shows
+            where += f", {name} = {float(result.coordinate_at(e.t)):.10g}"
         out += wrap(f"{e.kind} at {where}, index {e.index:.2g}: {e.text}", "  ")
     if n_bad == n:
         out.append("no sample could be assembled: nothing was analysed")

@@ -199,7 +199,8 @@ class SweepResult:
                 "coordinate": {"name": name, "values": values.tolist()},
                 "actuator_values": acts,
                 "series": {k: clean(v) for k, v in self.series.items()},
-                "events": [e.to_dict() for e in self.events],
+                "events": [{**e.to_dict(), "coordinate": float(self.coordinate_at(e.t))}
+                           for e in self.events],
                 "failed": [{"t": t, "message": m} for t, m in self.failed],
                 "failed_runs": [r.to_dict() for r in self.failed_runs],
                 "complete": self.complete, "notes": list(self.notes),
