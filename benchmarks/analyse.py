@@ -58,6 +58,7 @@ import numpy as np  # noqa: E402
 import urdfscrew as us  # noqa: E402
 import urdfscrew.analysis.mechanism_analysis as ma  # noqa: E402
 import urdfscrew.analysis.singularities as sg  # noqa: E402
+import urdfscrew.analysis.transmission as tr  # noqa: E402
 import urdfscrew.screws.systems as systems  # noqa: E402
 
 #: The stages of ``analyse`` timed by ``--stages`` (functions of mechanism_analysis).
@@ -79,7 +80,7 @@ class _NothingKept(dict):
 def issue23_start():
     """The analysis as this round found it (module docstring, 2)."""
     mech_cls, screw_cls = us.Mechanism, systems.ScrewSystem
-    saved = (sg.by_mechanism, ma.generic_orders_here, mech_cls.edge_screws,
+    saved = (sg.by_mechanism, tr.by_mechanism, ma.generic_orders_here, mech_cls.edge_screws,
              mech_cls.normalised_edge_screws, screw_cls._derived, sg._closed_as_is)
     derived = screw_cls._derived
 
@@ -87,7 +88,7 @@ def issue23_start():
         derived(self)
         self._cache = _NothingKept()
 
-    sg.by_mechanism = lambda mech, name, key, build: build()
+    sg.by_mechanism = tr.by_mechanism = lambda mech, name, key, build: build()
     ma.generic_orders_here = lambda mech, state, tol, freedoms=None: (
         ma.generic_orders(mech, state, tol), None)
     mech_cls.edge_screws = mech_cls.edge_screws.__wrapped__
@@ -97,7 +98,7 @@ def issue23_start():
     try:
         yield
     finally:
-        (sg.by_mechanism, ma.generic_orders_here, mech_cls.edge_screws,
+        (sg.by_mechanism, tr.by_mechanism, ma.generic_orders_here, mech_cls.edge_screws,
          mech_cls.normalised_edge_screws, screw_cls._derived, sg._closed_as_is) = saved
 
 

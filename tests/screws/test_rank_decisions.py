@@ -237,3 +237,18 @@ def test_compiled_svd_is_homogeneous_in_the_scale_of_the_matrix(scale):
     assert np.all(s2[:, 4] / scale < 1e-14 * s1[:, 0])
     np.testing.assert_allclose(np.abs(np.einsum("nij,nij->ni", vt1[:, :4], vt2[:, :4])), 1.0,
                                atol=1e-10)
+
+
+def test_index_ratio_of_one_order_is_the_general_rule_to_the_bit():
+    # index_ratio reads σ_g directly when one int order applies to every matrix; the values
+    # must be those of the general (per-matrix order) rule, bit for bit, for both rules.
+    rng = np.random.default_rng(11)
+    sv = -np.sort(-rng.uniform(0.0, 3.0, size=(7, 5)), axis=1)
+    sv[2] = 0.0
+    for g in range(0, 7):
+        for absolute in (False, True):
+            fast = rd.index_ratio(sv, g, absolute=absolute)
+            general = rd.index_ratio(sv, np.full(7, g), absolute=absolute)
+            assert np.array_equal(fast, general), (g, absolute)
+            assert np.array_equal(rd.index_ratio(sv[0], g, absolute=absolute),
+                                  rd.index_ratio(sv[0], np.array(g), absolute=absolute))

@@ -347,8 +347,8 @@ def generic_orders_here(mech: Mechanism, state: Configuration, tol: float,
 
 
 #: The smallest index ``σ_r / σ_1`` of a decision at its bound for which
-#: :func:`orders_at_bounds` holds (the nearby configurations are ``1e-2`` away: 50 times
-#: the largest change of these indices seen over such a step on the bundled models, 1e-3).
+#: :func:`orders_at_bounds` holds (the nearby configurations are ``1e-2`` away: about 8 times
+#: the largest change of these indices seen over such a step on the bundled models, 6e-3).
 NEAR_MARGIN = 0.05
 
 

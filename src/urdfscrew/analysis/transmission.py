@@ -49,6 +49,7 @@ import numpy as np
 from ..batch.redundant_limbs import redundant_limbs
 from ..closure.freedoms import mechanism_freedoms
 from ..mechanism.mechanism import Configuration, Mechanism
+from ..mechanism.memo import by_mechanism
 from ..screws.screw import Screw, couple, line, swap_halves
 from ..screws.systems import ScrewSystem
 from ..screws.wording import screw_to_dict
@@ -241,7 +242,9 @@ def application_points(mech: Mechanism, state: Configuration, edges: Sequence[in
     actuator on its platform side. None where the limb has no such centre.
     """
     centres = mech.joint_centres(state)
-    dist = _platform_distances(mech, edges)
+    # structural (the graph alone): kept on the mechanism
+    dist = by_mechanism(mech, "platform distances", tuple(edges),
+                        lambda: _platform_distances(mech, edges))
     located = sorted((dist[i], i) for i in edges if centres[i] is not None and i != actuator)
     out = located[0][1] if located else None
     after = [(d, i) for d, i in located if actuator in dist and d < dist[actuator]]

@@ -261,8 +261,12 @@ def index_ratio(sv: np.ndarray, g: int | np.ndarray, absolute: bool = False) -> 
     """
     sv = np.asarray(sv, dtype=float)
     lead = sv.shape[:-1]
-    g = np.broadcast_to(np.asarray(g), lead)
     m = sv.shape[-1]
+    if isinstance(g, (int, np.integer)) and 0 < g <= m:
+        # one order for every matrix: the same values divided (the same bits), read directly
+        ref = np.maximum(1.0, sv[..., 0]) if absolute else sv[..., 0]
+        return np.divide(sv[..., g - 1], ref, out=np.zeros(lead), where=ref > 0)[()]
+    g = np.broadcast_to(np.asarray(g), lead)
     if m == 0:
         return np.where(g <= 0, 1.0, 0.0)[()]
     ref = np.maximum(1.0, sv[..., 0]) if absolute else sv[..., 0]
