@@ -28,11 +28,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..batch.plan import BatchPlan
+from ..closure.continuation import Continuation
+from ..closure.pose_solve import generic_motion
 from ..mechanism.mechanism import Configuration
 from ..screws.screw import Screw
 from ..screws.wording import screw_to_dict
 from ..sweeps.events import KINDS, find_events
 from ..sweeps.paths import Path
+from .dip_events import dip_events
 from .edge_search import LineSearch, run_lockstep, searches
 
 #: Index minima below this are refined (the sweep's event threshold).
@@ -160,27 +163,46 @@ def lines_points(job, axis: int, items: Sequence[tuple]) -> tuple[list[BoundaryP
     by :func:`line_points` from what the refinements found.
     """
     t_tol = T_TOL * (job.grid.axes[axis].hi - job.grid.axes[axis].lo)
+    g = job.generic
+    # The fast dip searches need the generic orders, and no generic limit (under-actuation)
+    dips_ok = g.generic_constraint_order is not None and g.generic_limb_orders is not None \
+        and len(job.actuators) >= 6 - g.generic_constraint_order
+    # The searches' continuations: a pose map's closure rank found once, where its cells' are
+    # (the drawn configuration: each line's homing starts there)
+    rank = generic_motion(job.mech, job.drawn_q, job.mech.rate_reduction()).closure_rank \
+        if job.over == "pose" else None
+
+    def continuation() -> Continuation:
+        return job.continuation(rank)
+
     searched = []
     for outer, qs, series in items:
-        passes = _passes(job, axis, outer, qs, series)
-        searched.append([LineSearch(path, pq, pok, ser, searches(path.t, ser, pok, job.tol,
-                                                                 THRESHOLD, t_tol),
-                                    job.continuation)
-                         for path, pq, pok, ser in passes])
+        line = []
+        for path, pq, pok, ser in _passes(job, axis, outer, qs, series):
+            fast = dips_ok and bool(pok.all()) and not any(
+                np.any(ser[key] == 1.0) for key in KINDS)
+            line.append(LineSearch(path, pq, pok, ser, searches(path.t, ser, pok, job.tol,
+                                                                THRESHOLD, t_tol, fast),
+                                   continuation))
+            line[-1].fast = fast
+        searched.append(line)
     run_lockstep([s for line in searched for s in line], BatchPlan(job.mech, job.actuators),
                  job.tol, job.generic)
     points: list[BoundaryPoint] = []
     notes: list[str] = []
     for (outer, qs, series), line in zip(items, searched, strict=True):
+        found = [dip_events(job, s.qs, s.ok, s.results, s.known, t_tol, ZERO_TOL)
+                 if s.fast else None for s in line]
         p, n = line_points(job, axis, outer, qs, series,
-                           [s.known if s.found or not s.quiet else None for s in line])
+                           [s.known if s.found or not s.quiet else None for s in line], found)
         points += p
         notes += n
     return points, notes
 
 
 def line_points(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
-                series: dict[str, np.ndarray], known: Sequence[dict] | None = None
+                series: dict[str, np.ndarray], known: Sequence[dict] | None = None,
+                found: Sequence[tuple[list, list[str]] | None] | None = None
                 ) -> tuple[list[BoundaryPoint], list[str]]:
     """The boundary points on the line through ``outer`` along ``axis``.
 
@@ -194,6 +216,8 @@ def line_points(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
             (:mod:`urdfscrew.maps.edge_search`), or None for a pass with nothing to find
             (every cell reachable, no search, no flag at its first cell: the sweep's rules
             locate nothing there); default none: the refinement computes each.
+        found: per pass, its events and notes already found (:mod:`urdfscrew.maps.dip_events`),
+            or None where :func:`~urdfscrew.sweeps.events.find_events` finds them.
 
     Returns:
         (the points, sorted along the line; notes of the refinement).
@@ -209,10 +233,14 @@ def line_points(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
         flip = k == 1
         if known is not None and known[k] is None:
             continue
-        states = [Configuration(q, 0.0) if o else None for q, o in zip(pq, pok, strict=True)]
-        events, nts = find_events(job.mech, path, job.actuators, job.tol, job.generic, ser,
-                                  states, True, THRESHOLD, ZERO_TOL, t_tol,
-                                  None if known is None else known[k])
+        if found is not None and found[k] is not None:
+            events, nts = found[k]
+        else:
+            states = [Configuration(q, 0.0) if o else None
+                      for q, o in zip(pq, pok, strict=True)]
+            events, nts = find_events(job.mech, path, job.actuators, job.tol, job.generic, ser,
+                                      states, True, THRESHOLD, ZERO_TOL, t_tol,
+                                      None if known is None else known[k])
         notes += nts
         for e in events:
             if e.t_accuracy == 0.0:

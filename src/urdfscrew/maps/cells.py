@@ -106,11 +106,16 @@ class MapJob:
         out[:, self.axis_columns[axis]] = ax.values
         return out
 
-    def continuation(self) -> Continuation:
-        """A fresh continuation of the map's kind (a pose map's: its given coordinates)."""
+    def continuation(self, closure_rank: int | None = None) -> Continuation:
+        """A fresh continuation of the map's kind (a pose map's: its given coordinates).
+
+        ``closure_rank``: a pose map's closure rank, when known (default: found at the first
+        guess, :class:`~urdfscrew.closure.continuation.Continuation`).
+        """
         named = self.over == "pose" and len(self.columns) < 6
         return Continuation(self.mech, self.over,
-                            self.columns if self.over == "actuators" or named else ())
+                            self.columns if self.over == "actuators" or named else (),
+                            closure_rank=closure_rank)
 
     def home(self, target: np.ndarray) -> Configuration:
         """The cell with driven values ``target`` (m,), reached from the drawn configuration.

@@ -99,8 +99,135 @@ def _onset(lo: float, hi: float, key: str, t_tol: float) -> Search:
             lo = mid
 
 
+#: Most points a fast dip search asks for (its safeguards make it shrink far sooner).
+MAX_FAST_STEPS = 80
+
+
+def _line(t0: float, f0: float, t1: float, f1: float) -> tuple[float, float]:
+    """Slope and intercept of the line through two points."""
+    k = (f1 - f0) / (t1 - t0)
+    return k, f0 - k * t0
+
+
+def _tip(ts: Sequence[float], fs: Sequence[float], j: int) -> list[float]:
+    """Where the V through the points nearest the lowest, ``j`` (not at an end), has its tip.
+
+    The lowest point is on the branch whose secant to it is the steeper; that branch's line
+    (through the lowest point and its neighbour on the branch) reaches 0 at the singular point
+    of an index that falls to 0 (first guess). Where the index does not reach 0 that guess
+    overshoots the minimum; the second is where that line meets the other branch's (through
+    its two points nearest the tip). Empty if the slopes do not fall then rise.
+    """
+    sl = (fs[j] - fs[j - 1]) / (ts[j] - ts[j - 1])
+    sr = (fs[j + 1] - fs[j]) / (ts[j + 1] - ts[j])
+    if not (sl < 0.0 < sr and np.isfinite(sl) and np.isfinite(sr)):
+        return []
+    if abs(sl) >= abs(sr):  # the lowest on the falling branch
+        own = _line(ts[j - 1], fs[j - 1], ts[j], fs[j])
+        other = (_line(ts[j + 1], fs[j + 1], ts[j + 2], fs[j + 2])
+                 if j + 2 < len(ts) and np.isfinite(fs[j + 2]) else None)
+    else:
+        own = _line(ts[j], fs[j], ts[j + 1], fs[j + 1])
+        other = (_line(ts[j - 2], fs[j - 2], ts[j - 1], fs[j - 1])
+                 if j >= 2 and np.isfinite(fs[j - 2]) else None)
+    out = [-own[1] / own[0]]
+    if other is not None and own[0] * other[0] < 0.0:
+        out.append((other[1] - own[1]) / (own[0] - other[0]))
+    return out
+
+
+def _fast_dip(cells: Sequence[tuple[float, float]], key: str, tol: float, t_tol: float
+              ) -> Search:
+    """The singular point of a dip in few points: V-fit steps, safeguarded; returns its ``t``.
+
+    ``cells``: the cells bracketing the dip, ``(t, index)`` sorted by ``t`` (two or three:
+    the dip's cell and its neighbours on the line; the index there is the cells' own).
+
+    Near a singular point an index falls linearly to 0 from both sides (a V), so each step
+    fits the V to the lowest point ``c`` and its neighbours ``a < c < b``: the side whose
+    secant is steeper holds two points of one branch; its slope, mirrored through the point
+    on the other side, puts the V's tip (its minimum, 0 or not). The tip is asked for, kept
+    inside the bracket and at least ``t_tol / 4`` from the points known; a step that does not
+    halve the bracket within three is replaced by a golden-section one, so the search never
+    does worse than the sweep's golden section. It stops when the points either side of the
+    lowest are at most ``t_tol`` apart (the tip located to ``t_tol / 2``: closed by asking
+    ``c ± t_tol / 2`` once the fit lands on ``c``). Where the index reads below ``tol`` (a
+    floor, of a rank decision), the floor's edges are bisected to ``t_tol`` and its centre is
+    the point (:func:`~urdfscrew.sweeps.events.find_events`' rule). The point returned has
+    been asked for (its value is known).
+    """
+    g2 = (3.0 - math.sqrt(5.0)) / 2.0  # the golden section's inner fraction
+    pts = dict(cells)
+    quarter = 0.25 * t_tol
+    width0 = max(pts) - min(pts)
+    stalls, best_width = 0, width0
+    for _ in range(MAX_FAST_STEPS):
+        ts = sorted(pts)
+        j = min(range(len(ts)), key=lambda k: (pts[ts[k]], k))
+        c, fc = ts[j], pts[ts[j]]
+        a = ts[j - 1] if j > 0 else None
+        b = ts[j + 1] if j + 1 < len(ts) else None
+        lo_t, hi_t = (c if a is None else a), (c if b is None else b)
+        width = hi_t - lo_t
+        if width <= t_tol or not np.isfinite(fc):
+            break
+        if width <= 0.5 * best_width:
+            best_width, stalls = width, 0
+        else:
+            stalls += 1
+        x = None
+        if a is not None and b is not None and stalls < 3:
+            for guess in _tip(ts, [pts[t] for t in ts], j):
+                if abs(guess - c) < 0.5 * t_tol:  # the fit lands on c: close the bracket
+                    x = c - 0.5 * t_tol if c - lo_t > hi_t - c else c + 0.5 * t_tol
+                elif np.isfinite(guess) and lo_t + quarter <= guess <= hi_t - quarter \
+                        and min(abs(guess - t) for t in ts) >= quarter:
+                    x = guess
+                if x is not None:
+                    break
+        if x is None or not lo_t + quarter <= x <= hi_t - quarter \
+                or min(abs(x - t) for t in ts) < quarter:
+            stalls = 0  # a golden step into the larger side of the bracket
+            x = c + g2 * (hi_t - c) if hi_t - c >= c - lo_t else c - g2 * (c - lo_t)
+        pts[x] = yield x, key, "index"
+    ts = sorted(pts)
+    j = min(range(len(ts)), key=lambda k: (pts[ts[k]], k))
+    t = ts[j]
+    if pts[t] < tol:  # a floor: its centre, each edge bisected to t_tol
+
+        def edge(k: int, step: int) -> Search:
+            inside = ts[k]
+            while 0 <= k + step < len(ts) and pts[ts[k + step]] < tol:
+                k += step
+                inside = ts[k]
+            if not 0 <= k + step < len(ts):
+                return inside  # the floor reaches the bracket's end
+            outside, reach = ts[k + step], t_tol
+            while abs(outside - inside) > 2.0 * reach:  # outwards, doubling, to the edge
+                probe = inside + step * reach
+                v = yield probe, key, "index"
+                if not v < tol:
+                    outside = probe
+                    break
+                inside, reach = probe, 2.0 * reach
+            while abs(outside - inside) > t_tol:
+                mid = 0.5 * (inside + outside)
+                v = yield mid, key, "index"
+                if v < tol:
+                    inside = mid
+                else:
+                    outside = mid
+            return inside
+
+        left = yield from edge(j, -1)
+        right = yield from edge(j, 1)
+        t = 0.5 * (left + right)
+    yield t, key, "index"
+    return t
+
+
 def searches(ts: np.ndarray, series: dict[str, np.ndarray], ok: np.ndarray, tol: float,
-             threshold: float, t_tol: float) -> list[Search]:
+             threshold: float, t_tol: float, fast: bool = False) -> list[Search]:
     """The searches :func:`~urdfscrew.sweeps.events.find_events` runs on a sampled line.
 
     Args:
@@ -109,6 +236,8 @@ def searches(ts: np.ndarray, series: dict[str, np.ndarray], ok: np.ndarray, tol:
         ok: shape (n,): the assembled samples.
         tol, threshold, t_tol: the rank tolerance, the dip threshold and the refinement's
             tolerance on ``t``.
+        fast: dips searched by :func:`_fast_dip` (each returns its point: ``(i, key,
+            search)``, ``i`` the dip's cell) rather than the sweep's golden section.
     """
     n = ts.size
     okl = [bool(x) for x in ok]
@@ -130,7 +259,13 @@ def searches(ts: np.ndarray, series: dict[str, np.ndarray], ok: np.ndarray, tol:
                 continue
             lo = float(ts[i - 1]) if prev_ok else float(ts[i])
             hi = float(ts[i + 1]) if i + 1 < n else float(ts[i])
-            if hi > lo:
+            if hi > lo and fast:
+                near = [j for j in (i - 1, i, i + 1) if 0 <= j < n and okl[j]
+                        and lo <= float(ts[j]) <= hi]
+                cells = [(float(ts[j]), float(idx[j]) if np.isfinite(idx[j]) else np.inf)
+                         for j in near]
+                out.append((i, key, _fast_dip(cells, key, tol, t_tol)))
+            elif hi > lo:
                 out.append(_dip(lo, hi, key, tol, t_tol))
     return out
 
@@ -139,12 +274,19 @@ class LineSearch:
     """The searches of one sampled line (a :class:`~urdfscrew.sweeps.paths.Path`).
 
     ``known`` holds what they found: the points assembled and analysed, by ``t`` (``known``
-    of :func:`~urdfscrew.sweeps.events.find_events`).
+    of :func:`~urdfscrew.sweeps.events.find_events`). ``found`` (of :func:`searches`): the
+    searches, or ``(i, key, search)`` for a fast dip search, whose point ``t`` is kept in
+    ``results`` as ``(i, key, t)`` when it ends.
     """
 
     def __init__(self, path: Path, qs: np.ndarray, ok: np.ndarray, series: dict[str, np.ndarray],
-                 found: list[Search], continuation: Callable[[], Continuation]) -> None:
-        self.path, self.found = path, found
+                 found: list, continuation: Callable[[], Continuation]) -> None:
+        self.path, self.qs, self.ok = path, qs, ok
+        #: dips searched fast (:mod:`urdfscrew.maps.dip_events` describes them)
+        self.fast = False
+        self.found: list[Search] = [f[2] if isinstance(f, tuple) else f for f in found]
+        self._tags = {id(f[2]): f[:2] for f in found if isinstance(f, tuple)}
+        self.results: list[tuple[int, str, float]] = []
         #: Every cell reachable and no flag on at the first: with no search, nothing to find.
         self.quiet = bool(ok.all()) and not any(
             bool(ok[0]) and series[key][0] == 1.0 for key in KINDS)
@@ -248,6 +390,8 @@ def run_lockstep(lines: Sequence[LineSearch], plan: BatchPlan, tol: float, gener
         for ln, s, (t, key, what) in active:
             try:
                 nxt.append((ln, s, s.send(_value(ln.known[t], key, what))))
-            except StopIteration:
-                continue
+            except StopIteration as end:
+                tag = ln._tags.get(id(s))
+                if tag is not None:
+                    ln.results.append((tag[0], tag[1], float(end.value)))
         active = nxt
