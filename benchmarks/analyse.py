@@ -16,9 +16,10 @@ the calls, what replaced the older ones:
    configuration in a second batched pass, and every nearby configuration re-assembled after
    its Gauss-Newton closure. The changes that cannot be switched off (the same bits by
    construction: the closure template of ``solve_motion``, the axes of the joint centres in one
-   pass, ``screws.screw.cross`` for ``numpy.cross``) are in both, so this baseline is a little
-   faster than the code it stands for; what ``analyse`` has gained since (the transmission
-   indices of issue 28, about 3 ms) is in all three paths;
+   pass, ``screws.screw.cross`` for ``numpy.cross``, a screw's kind decided once,
+   ``index_ratio`` reading ``σ_g`` directly, flat memo keys as they are) are in both, so
+   this baseline is a little faster than the code it stands for; what ``analyse`` has
+   gained since (the transmission indices of issue 28, about 3 ms) is in all three paths;
 3. **now**; and ``us.analyse_many`` per configuration, for N = 1 and for a batch of N.
    Its generic orders are the orders here where those are at their bounds with a clear
    margin (``mechanism_analysis.orders_at_bounds``: no nearby configuration closed); the

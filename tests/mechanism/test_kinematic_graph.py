@@ -181,3 +181,35 @@ def test_triangle_of_parallel_revolutes_is_rigid():
     sol = solve_motion(3, [edge("r1", 0, 1, 0), edge("r2", 1, 2, 1), edge("r3", 2, 0, 2)],
                        [s1[None], s2[None], s3[None]], 0, 3, 1e-9)
     assert np.abs(sol.twists).max(initial=0.0) < 1e-12  # a triangle does not move
+
+
+def test_two_freedoms_of_one_edge_on_one_rate_add_up():
+    # An edge whose two screws share rate 0 (the screws add, one entry of the closure matrix):
+    # the body moves along S_Z + C_X, one motion, as with the sum written as one screw.
+    two = Edge("c", 0, 1, ("c1", "c2"), ((0, 1.0), (0, 1.0)))
+    sol = solve_motion(2, [two], [np.array([S_Z, C_X])], 0, 1, 1e-9)
+    one = solve_motion(2, [edge("c", 0, 1, 0)], [(S_Z + C_X)[None]], 0, 1, 1e-9)
+    assert sol.rates.shape == (1, 1)
+    assert same_span(sol.twists[:, 1, :], [S_Z + C_X])
+    np.testing.assert_allclose(np.abs(sol.twists), np.abs(one.twists), atol=1e-15)
+
+
+def test_screws_written_at_once_are_the_loop_bit_for_bit(monkeypatch):
+    # solve_motion writes every screw into its closure matrix in one indexed step where no
+    # two share an entry; the matrix, hence its SVD, is the one of writing them one by one
+    # (the same products and differences). Compared on the bundled 3-RPS and rdelta.
+    import urdfscrew.mechanism.kinematic_graph as kg
+
+    template = kg._closure_template.__wrapped__
+    meches = [us.load(name) for name in ("3rps", "rdelta")]
+    states = [m.assemble() for m in meches]
+
+    def solve(m, st):
+        return m.motion_solution(st, list(range(len(m.graph.edges))), 1e-9)[0]
+
+    fast = [solve(m, st) for m, st in zip(meches, states, strict=True)]
+    monkeypatch.setattr(kg, "_closure_template", lambda *args: (*template(*args)[:2], None))
+    slow = [solve(m, st) for m, st in zip(meches, states, strict=True)]
+    for a, b in zip(fast, slow, strict=True):
+        assert np.array_equal(a.twists, b.twists)
+        assert np.array_equal(a.singular_values, b.singular_values)

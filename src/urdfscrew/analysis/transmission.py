@@ -50,7 +50,7 @@ from ..batch.redundant_limbs import redundant_limbs
 from ..closure.freedoms import mechanism_freedoms
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.memo import by_mechanism
-from ..screws.screw import Screw, couple, line, swap_halves
+from ..screws.screw import Screw, couple, cross, line, swap_halves
 from ..screws.systems import ScrewSystem
 from ..screws.wording import screw_to_dict
 from .actuation import Actuation
@@ -143,7 +143,7 @@ def power_coefficient(wrench: np.ndarray, twist: np.ndarray, point: np.ndarray |
                                             + float(np.linalg.norm(v)) / length)
     else:
         h = float(f @ m) / nf ** 2
-        vp = v + np.cross(w, point) + h * w
+        vp = v + cross(w, point) + h * w
         top = nf * float(np.linalg.norm(vp))
         scale = nf * (float(np.linalg.norm(vp)) + float(np.linalg.norm(w)) * length)
     if top <= 1e-12 * scale or top == 0.0:
@@ -168,7 +168,7 @@ def _velocities(system: ScrewSystem, point: np.ndarray, length: float) -> tuple[
     rows = system.normalised_basis
     c = np.asarray(scale.centre)
     w = rows[:, :3]
-    vp = rows[:, 3:] + np.cross(w, point - c) / length
+    vp = rows[:, 3:] + cross(w, point - c) / length
     return vp, w
 
 

@@ -181,12 +181,14 @@ class MotionSolution:
 
 @functools.lru_cache(maxsize=256)
 def _closure_template(n_bodies: int, edges: tuple[Edge, ...], fixed: int, n_rates: int
-                      ) -> tuple[np.ndarray, np.ndarray]:
+                      ) -> tuple[np.ndarray, np.ndarray, tuple | None]:
     """The velocity-closure matrix of :func:`solve_motion` without its screws, and its columns.
 
     It depends on the edges alone (read-only, kept): shape (6 edges, 6 bodies + rates), the
-    body-twist blocks ``+I`` (child) and ``−I`` (parent); and the mask of the columns kept
-    (not the fixed body's, not an untouched body's, not an unused rate's).
+    body-twist blocks ``+I`` (child) and ``−I`` (parent); the mask of the columns kept (not
+    the fixed body's, not an untouched body's, not an unused rate's); and where each screw
+    goes, ``(rows (m, 6), columns (m, 1), multipliers (m, 1))`` for the m screws of the edges
+    in order, or None where two screws of one edge share a rate (they add up in one entry).
     """
     nb = 6 * n_bodies
     a = np.zeros((6 * len(edges), nb + n_rates))
@@ -209,7 +211,15 @@ def _closure_template(n_bodies: int, edges: tuple[Edge, ...], fixed: int, n_rate
             keep[6 * b: 6 * b + 6] = False
     a.setflags(write=False)
     keep.setflags(write=False)
-    return a, keep
+    slots = [(k, ri, mult) for k, e in enumerate(edges) for ri, mult in e.rates]
+    fill = None
+    if len({(k, ri) for k, ri, _ in slots}) == len(slots):
+        rows = np.array([np.arange(6 * k, 6 * k + 6) for k, _, _ in slots],
+                        dtype=np.intp).reshape(-1, 6)
+        cols = np.array([nb + ri for _, ri, _ in slots], dtype=np.intp).reshape(-1, 1)
+        mults = np.array([m for _, _, m in slots], dtype=float).reshape(-1, 1)
+        fill = (rows, cols, mults)
+    return a, keep, fill
 
 
 def solve_motion(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarray], fixed: int,
@@ -225,12 +235,18 @@ def solve_motion(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarray]
         tol: relative tolerance on singular values.
     """
     nb = 6 * n_bodies
-    template, keep = _closure_template(n_bodies, tuple(edges), fixed, n_rates)
+    template, keep, fill = _closure_template(n_bodies, tuple(edges), fixed, n_rates)
     a = template.copy()
-    for k, (e, s) in enumerate(zip(edges, edge_screws, strict=True)):
-        rows = slice(6 * k, 6 * k + 6)
-        for (ri, mult), screw in zip(e.rates, s, strict=True):
-            a[rows, nb + ri] -= mult * screw
+    screws = (np.concatenate([np.zeros((0, 6)), *edge_screws]) if fill is not None
+              and len(edge_screws) == len(edges) else None)
+    if screws is not None and screws.shape[0] == fill[0].shape[0]:
+        # every entry written once: the products and differences of the loop below, at once
+        a[fill[0], fill[1]] -= fill[2] * screws
+    else:
+        for k, (e, s) in enumerate(zip(edges, edge_screws, strict=True)):
+            rows = slice(6 * k, 6 * k + 6)
+            for (ri, mult), screw in zip(e.rates, s, strict=True):
+                a[rows, nb + ri] -= mult * screw
     sub = a[:, keep]
     if sub.shape[0] == 0 or sub.shape[1] == 0:
         null = np.eye(sub.shape[1])

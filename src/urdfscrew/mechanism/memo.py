@@ -28,6 +28,8 @@ import numpy as np
 
 def _frozen(value: object) -> object:
     if isinstance(value, (list, tuple, range)):
+        if all(isinstance(v, (int, float, str)) for v in value):  # flat: as it is (hashable)
+            return tuple(value)
         return tuple(_frozen(v) for v in value)
     return value
 

@@ -19,6 +19,7 @@ are classified alike when the caller passes the mechanism's own length.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Literal
@@ -144,9 +145,12 @@ class Screw:
             return "line"
         return "screw"
 
-    @property
+    @functools.cached_property
     def kind(self) -> Kind:
-        """``"line"``, ``"couple"`` or ``"screw"``, by :meth:`classify` with its defaults."""
+        """``"line"``, ``"couple"`` or ``"screw"``, by :meth:`classify` with its defaults.
+
+        Decided once (the screw is immutable: its arrays are read-only).
+        """
         return self.classify()
 
     @property
