@@ -211,7 +211,9 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
 
     The systems of one configuration are derived once per call
     (:meth:`~urdfscrew.mechanism.mechanism.Mechanism.memoised`), and the generic orders are
-    decided in one batch (:func:`generic_orders`); for many configurations,
+    decided in one batch (:func:`generic_orders`), or taken as the orders here where those
+    are at their structural bounds with a clear margin (:func:`orders_at_bounds`: no nearby
+    configuration closed); for many configurations,
     :func:`~urdfscrew.analysis.many.analyse_many` runs the batched engine on all of them.
     """
     with mech.memoised():
