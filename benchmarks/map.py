@@ -15,7 +15,8 @@ map and of the largest worker (target: under 1 GB). Ratios come from the same ru
 shared machine affects every side alike.
 
 Then the **phases**, serial, with boundary points on: the cell phase (assembly and analysis)
-and the boundary phase (the search of the grid's edges), each as cells/s and µs per cell, on
+and the boundary phase (the search of the grid's edges), each as cells/s and µs per cell of
+process CPU time (the machine is shared), and their ratio (target: boundaries / cells <= 1), on
 the same 3-RPS grid and on the README's 3-RPR pose map (``x, y`` in [-0.3, 0.3] at yaw 0.3,
 40 × 40), now and for the code before issue 26's map work (:data:`BASELINE`, extracted with
 ``git archive`` and run in a subprocess in the same run; ``--no-baseline`` skips it).
@@ -84,11 +85,11 @@ mark = {}
 
 def progress(done, total):
     if done == cells and total == cells and "cells" not in mark:
-        mark["cells"] = time.perf_counter()
+        mark["cells"] = time.process_time()
 
-t0 = time.perf_counter()
+t0 = time.process_time()
 m = us.workspace_map(mech, axes, progress=progress, **kw)
-t1 = time.perf_counter()
+t1 = time.process_time()
 tc = mark.get("cells", t1) - t0
 print(json.dumps({"cells": cells, "t_cells": tc, "t_boundaries": t1 - t0 - tc,
                   "points": len(m.boundaries), "reachable": int(np.asarray(m.reachable).sum())}))
@@ -125,7 +126,8 @@ def baseline_source(d: str) -> str | None:
 
 
 def show_phases(cases: list[tuple[str, int]], baseline: bool) -> None:
-    print("phases, serial, boundary points on (cells/s and µs per cell of each phase):")
+    print("phases, serial, boundary points on (process CPU time; cells/s and µs per cell of"
+          " each phase; boundaries / cells: the boundary phase's time over the cells'):")
     with tempfile.TemporaryDirectory() as d:
         base = baseline_source(d) if baseline else None
         if baseline and base is None:
@@ -142,7 +144,8 @@ def show_phases(cases: list[tuple[str, int]], baseline: bool) -> None:
                 print(f"  {case} {c} cells, {label:<17} cells {r['t_cells']:8.2f} s"
                       f" ({c / r['t_cells']:8.1f} cells/s, {1e6 * r['t_cells'] / c:7.0f} µs),"
                       f" boundaries {tb:8.2f} s ({c / tb:8.1f} cells/s,"
-                      f" {1e6 * tb / c:7.0f} µs), whole map {c / (r['t_cells'] + tb):8.1f}"
+                      f" {1e6 * tb / c:7.0f} µs), boundaries / cells {tb / r['t_cells']:5.2f},"
+                      f" whole map {c / (r['t_cells'] + tb):8.1f}"
                       f" cells/s; {r['points']} points, {r['reachable']} reachable")
 
 

@@ -11,10 +11,11 @@ min(DESCRIBE_MAX, DESCRIBE_FACTOR × index))``); every other kind flagged at the
 reported with it.
 
 A point whose batched analysis shows no flag and an index above ``SKIP × zero_tol`` is not
-singular and is dropped without its full analysis. Where a full analysis shows a constraint
-singularity, or the actuation is under the generic freedoms, the description needs the
-sweep's nearby configuration on the path (the generic limit): :func:`dip_events` returns None
-and the line is searched by the sweep's own rules instead.
+singular and is dropped without its full analysis; one with no flag and an index below
+``zero_tol`` is analysed once, at the raised tolerance (the indices do not depend on it). Where
+a full analysis shows a constraint singularity, or the actuation is under the generic freedoms,
+the description needs the sweep's nearby configuration on the path (the generic limit):
+:func:`dip_events` returns None and the line is searched by the sweep's own rules instead.
 """
 
 from __future__ import annotations
@@ -45,19 +46,21 @@ def on_branch(model, q: np.ndarray, qs: np.ndarray, ok: np.ndarray, i: int) -> b
 
 
 def _describe(job, key: str, t: float, st: Configuration, sing, accuracy: float,
-              zero_tol: float) -> SweepEvent | None | bool:
-    """The event of kind ``key`` at ``t``, None if not singular, False if it needs the path."""
+              zero_tol: float, dtol: float) -> SweepEvent | None | bool:
+    """The event of kind ``key`` at ``t``, None if not singular, False if it needs the path.
+
+    ``sing`` was read with the rank tolerance ``dtol`` (``job.tol``, or already raised).
+    """
     val = float(sing.indices.get(key, np.inf))
     if not (getattr(sing, key) or val < zero_tol):
         return None
-    dtol = job.tol
-    if not getattr(sing, key):
+    if not getattr(sing, key) and dtol == job.tol:
         dtol = max(job.tol, min(DESCRIBE_MAX, DESCRIBE_FACTOR * val))
         sing = evaluate(job.mech, st, job.actuators, dtol, job.generic).singularity
         if sing.constraint:
             return False
-        if not getattr(sing, key):
-            return None
+    if not getattr(sing, key):
+        return None
     motions = {"constraint": getattr(sing, "gained", sing.motions),
                "direct": getattr(sing, "uncontrolled", sing.motions)}.get(key, ())
     return SweepEvent(KINDS[key], float(t), st.q.copy(), val, tuple(motions),
@@ -98,13 +101,16 @@ def dip_events(job, qs: np.ndarray, ok: np.ndarray, results: Sequence[tuple[int,
         idx = float(getattr(b, f"index_{key}")[0])
         if not flagged and not idx < SKIP * zero_tol:
             continue
-        a = evaluate(job.mech, st, job.actuators, job.tol, job.generic)
+        tol = job.tol
+        if not flagged and idx < zero_tol:  # read at the limit at once (the index is the same)
+            tol = max(job.tol, min(DESCRIBE_MAX, DESCRIBE_FACTOR * idx))
+        a = evaluate(job.mech, st, job.actuators, tol, job.generic)
         if a.singularity.constraint:
             return None
         for other in KINDS:
-            if other != key and not getattr(a.singularity, other):
+            if other != key and (tol != job.tol or not getattr(a.singularity, other)):
                 continue
-            ev = _describe(job, other, t, st, a.singularity, 0.5 * t_tol, zero_tol)
+            ev = _describe(job, other, t, st, a.singularity, 0.5 * t_tol, zero_tol, tol)
             if ev is False:
                 return None
             if ev is None:

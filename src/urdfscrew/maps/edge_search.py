@@ -101,6 +101,12 @@ def _onset(lo: float, hi: float, key: str, t_tol: float) -> Search:
 
 #: Most points a fast dip search asks for (its safeguards make it shrink far sooner).
 MAX_FAST_STEPS = 80
+#: A dip whose lowest index is above this, and above ``FLAT ×`` (the steepest secant to its
+#: neighbours) ``×`` (the bracket's width), is not singular: the search ends there. A zero
+#: inside the bracket would need the index to fall ``FLAT`` times more steeply than it does
+#: either side (an index is smooth away from its zero, where it falls linearly: a V).
+FLAT_ABOVE = 1e-4
+FLAT = 100.0
 
 
 def _line(t0: float, f0: float, t1: float, f1: float) -> tuple[float, float]:
@@ -149,7 +155,8 @@ def _fast_dip(cells: Sequence[tuple[float, float]], key: str, tol: float, t_tol:
     on the other side, puts the V's tip (its minimum, 0 or not). The tip is asked for, kept
     inside the bracket and at least ``t_tol / 4`` from the points known; a step that does not
     halve the bracket within three is replaced by a golden-section one, so the search never
-    does worse than the sweep's golden section. It stops when the points either side of the
+    does worse than the sweep's golden section. A minimum well above 0 (:data:`FLAT_ABOVE`,
+    :data:`FLAT`) ends the search at once. Else it stops when the points either side of the
     lowest are at most ``t_tol`` apart (the tip located to ``t_tol / 2``: closed by asking
     ``c ± t_tol / 2`` once the fit lands on ``c``). Where the index reads below ``tol`` (a
     floor, of a rank decision), the floor's edges are bisected to ``t_tol`` and its centre is
@@ -175,6 +182,10 @@ def _fast_dip(cells: Sequence[tuple[float, float]], key: str, tol: float, t_tol:
             best_width, stalls = width, 0
         else:
             stalls += 1
+        if a is not None and b is not None and fc > FLAT_ABOVE:
+            steepest = max(abs(fc - pts[a]) / (c - a), abs(pts[b] - fc) / (b - c))
+            if fc > FLAT * steepest * width:
+                break  # a minimum well above 0: not a singular point
         x = None
         if a is not None and b is not None and stalls < 3:
             for guess in _tip(ts, [pts[t] for t in ts], j):
