@@ -168,3 +168,28 @@ def test_a_dip_is_refined_in_few_points(rpr_map):
     _, asked, searches = rpr_map
     assert searches >= 8
     assert asked <= 15 * searches  # the sweep's golden section and floor: about 64 a dip
+
+
+def wrapped_distance(model, q0, q1):
+    """Joint-space distance with revolute angles compared modulo 2 pi."""
+    d = np.asarray(q1, dtype=float) - np.asarray(q0, dtype=float)
+    for j in model.joints[1:]:
+        if j.shortname().startswith("JointModelR") and j.nq == 1:
+            d[j.idx_q] = (d[j.idx_q] + math.pi) % (2.0 * math.pi) - math.pi
+    return float(np.linalg.norm(d))
+
+
+def test_the_refinement_stays_on_the_branch_of_the_edge_cells(rpr_map):
+    # Near a leg passing close to its base anchor the leg swings fast between two cells; a
+    # guess interpolated between them led the solve onto the leg's other branch (its length
+    # of the other sign), and the point was dropped with a note
+    m, _, _ = rpr_map
+    model = us.load("3rpr", {"actuation": "P"}).model
+    assert not any("assembly branch" in n for n in m.notes)
+    q = np.asarray(m.q)
+    for p in m.boundaries:
+        c0 = tuple(p.cell)
+        c1 = tuple(c + (k == (0 if p.axis == "x" else 1)) for k, c in enumerate(c0))
+        edge = wrapped_distance(model, q[c0], q[c1])
+        assert min(wrapped_distance(model, q[c0], p.q),
+                   wrapped_distance(model, q[c1], p.q)) <= edge + 1e-9

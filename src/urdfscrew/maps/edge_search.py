@@ -27,7 +27,6 @@ import math
 from collections.abc import Callable, Generator, Sequence
 
 import numpy as np
-import pinocchio as pin
 
 from ..batch.batch_result import BatchResult
 from ..batch.plan import BatchPlan
@@ -306,25 +305,19 @@ class LineSearch:
         self._t = [float(t) for t, o in zip(path.t, ok, strict=True) if o]
         self._q = [q for q, o in zip(qs, ok, strict=True) if o]
         self._new = continuation
-        self.model = continuation().mech.model
-        # Between two cells, the branch may turn: interpolate only inside a cell spacing.
-        self._spacing = float(np.min(np.diff(path.t))) if path.t.size > 1 else np.inf
         # One continuation per search: its operator stays where that search's bracket shrinks.
         self._conts: dict[int, Continuation] = {}
 
     def guess(self, t: float) -> np.ndarray:
-        """A guess at ``t``: interpolated between the assembled points either side of it.
+        """A guess at ``t``: the assembled point nearest it (a continuation step from it).
 
-        Beyond the points, or where they are a cell spacing or more apart, the nearest one.
+        Not interpolated between the points either side: where the configuration turns fast
+        between two cells (a leg passing close to its base anchor swings through a large
+        angle), the interpolated configuration can lead the solve onto another assembly
+        branch than the cells' (the other sign of that leg's length).
         """
         ts, qs = self._t, self._q
         i = bisect.bisect_left(ts, t)
-        if i < len(ts) and ts[i] == t:
-            return qs[i]
-        if 0 < i < len(ts):
-            lo, hi = ts[i - 1], ts[i]
-            if hi - lo <= (1.0 + 1e-9) * self._spacing:
-                return pin.interpolate(self.model, qs[i - 1], qs[i], (t - lo) / (hi - lo))
         j = min((k for k in (i - 1, i) if 0 <= k < len(ts)), key=lambda k: abs(ts[k] - t))
         return qs[j]
 
