@@ -5,6 +5,20 @@ columns of a rate reduction: held joints fixed, mimic joints following), so from
 iteration converges to the nearest assembly mode; ``μ`` shrinks after a successful step and
 grows after a failed one. :func:`urdfscrew.closure.assembly.assemble` (actuators, poses,
 mounting, folds) and :func:`urdfscrew.closure.mounting.mount` both close their loops here.
+
+**A target out of reach** (a sweep or map past a fold, a loop that cannot close) makes the
+iteration settle on the least-squares minimum of the residual, where it is not zero: ``|r|``
+then converges linearly to that minimum, each accepted step taking a smaller fraction of it,
+and the iteration ran to its limit (about 95 of 100 iterations, 140 evaluations of the closure,
+for each such sample). It stops instead after :data:`STALL_STEPS` accepted steps in a row that
+each reduce ``|r|`` by less than :data:`STALL_DECREASE` of itself, each by less than the one
+before. An iteration converging to a closure does the opposite: Newton reduces ``|r|`` by a
+growing fraction (quadratic convergence), or by about half at each step next to a fold (a
+double root, where it converges linearly to zero); a heavily damped step after rejected ones
+is followed by larger ones as the damping falls tenfold per accepted step. Decreases that are
+small and shrinking step after step are those of a limit above zero, which no further step
+reaches (a run that kept its last rate for the rest of the 100 steps would take off under 10 %
+of ``|r|``, never the factor of ``10⁹`` to the threshold).
 """
 
 from __future__ import annotations
@@ -15,6 +29,14 @@ import pinocchio as pin
 from ..errors import AssemblyError
 from ..mechanism.mechanism import Configuration, Mechanism
 from .equations import closure_equations
+
+#: Accepted steps in a row each reducing ``|r|`` by less than :data:`STALL_DECREASE` of
+#: itself and by less than the step before, with the residual above the threshold: the
+#: iteration is settling on a least-squares minimum that is not a closure (module docstring),
+#: and stops.
+STALL_STEPS = 3
+#: The relative decrease of ``|r|`` below which an accepted step counts towards a stall.
+STALL_DECREASE = 1e-3
 
 
 def close_loops(mech: Mechanism, q0: np.ndarray, red: np.ndarray, thresh: float,
@@ -39,8 +61,8 @@ def close_loops(mech: Mechanism, q0: np.ndarray, red: np.ndarray, thresh: float,
     thresh = max(thresh, mech.closure_floor)
     eq = closure_equations(mech, q0)
     err = float(np.abs(eq.residual).max(initial=0.0))
-    mu, it = 1e-12, 0
-    while err > thresh and it < max_iter:
+    mu, it, stalled, last = 1e-12, 0, 0, 1.0
+    while err > thresh and it < max_iter and stalled < STALL_STEPS:
         it += 1
         jac = eq.jacobian @ red
         jjt = jac @ jac.T
@@ -54,7 +76,11 @@ def close_loops(mech: Mechanism, q0: np.ndarray, red: np.ndarray, thresh: float,
         q1 = mech.apply_mimic(pin.integrate(mech.model, q0, red @ step))
         eq1 = closure_equations(mech, q1, jacobian=False)
         err1 = float(np.abs(eq1.residual).max(initial=0.0))
-        if np.linalg.norm(eq1.residual) < np.linalg.norm(eq.residual):
+        norm0, norm1 = np.linalg.norm(eq.residual), np.linalg.norm(eq1.residual)
+        if norm1 < norm0:
+            rel = (norm0 - norm1) / norm0
+            stalled = stalled + 1 if rel < min(STALL_DECREASE, last) else 0
+            last = rel
             q0, err = q1, err1
             # The Jacobian is needed only if another step follows.
             eq = eq1 if err1 <= thresh else closure_equations(mech, q1)
