@@ -16,7 +16,9 @@ shared machine affects every side alike.
 
 Then the **phases**, serial, with boundary points on: the cell phase (assembly and analysis)
 and the boundary phase (the search of the grid's edges), each as cells/s and µs per cell of
-process CPU time (the machine is shared), and their ratio (target: boundaries / cells <= 1), on
+process CPU time (the machine is shared), and their ratio (target: boundaries / cells <= 1): the
+boundary phase from the search's first progress report to its last (the code before it had
+none: then all after the cells), the finish (the cells' platform poses, the result) apart; on
 the same 3-RPS grid and on the README's 3-RPR pose map (``x, y`` in [-0.3, 0.3] at yaw 0.3,
 40 × 40), now and for the code before issue 26's map work (:data:`BASELINE`, extracted with
 ``git archive`` and run in a subprocess in the same run; ``--no-baseline`` skips it).
@@ -84,14 +86,24 @@ cells = int(np.prod([int(a.rsplit(":", 1)[1]) for a in axes]))
 mark = {}
 
 def progress(done, total):
-    if done == cells and total == cells and "cells" not in mark:
-        mark["cells"] = time.process_time()
+    now = time.process_time()
+    if "cells" not in mark:
+        if done == cells and total == cells:
+            mark["cells"] = now
+        return
+    if done == 0 and "b0" not in mark:  # the boundary search starts (counted in lines)
+        mark["b0"] = now
+    mark["b1"] = now
 
 t0 = time.process_time()
 m = us.workspace_map(mech, axes, progress=progress, **kw)
 t1 = time.process_time()
-tc = mark.get("cells", t1) - t0
-print(json.dumps({"cells": cells, "t_cells": tc, "t_boundaries": t1 - t0 - tc,
+tc = mark.get("cells", t1)
+if "b0" in mark:  # the search from its first to its last progress; the rest: the finish
+    tb, tf = mark["b1"] - mark["b0"], (mark["b0"] - tc) + (t1 - mark["b1"])
+else:  # no progress of the search (none to search, or code before it had one)
+    tb, tf = t1 - tc, 0.0
+print(json.dumps({"cells": cells, "t_cells": tc - t0, "t_boundaries": tb, "t_finish": tf,
                   "points": len(m.boundaries), "reachable": int(np.asarray(m.reachable).sum())}))
 """
 
@@ -145,8 +157,9 @@ def show_phases(cases: list[tuple[str, int]], baseline: bool) -> None:
                       f" ({c / r['t_cells']:8.1f} cells/s, {1e6 * r['t_cells'] / c:7.0f} µs),"
                       f" boundaries {tb:8.2f} s ({c / tb:8.1f} cells/s,"
                       f" {1e6 * tb / c:7.0f} µs), boundaries / cells {tb / r['t_cells']:5.2f},"
-                      f" whole map {c / (r['t_cells'] + tb):8.1f}"
-                      f" cells/s; {r['points']} points, {r['reachable']} reachable")
+                      f" finish {r['t_finish']:5.2f} s, whole map"
+                      f" {c / (r['t_cells'] + tb + r['t_finish']):8.1f} cells/s;"
+                      f" {r['points']} points, {r['reachable']} reachable")
 
 
 def same(a, b) -> bool:

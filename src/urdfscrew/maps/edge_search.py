@@ -27,6 +27,7 @@ import math
 from collections.abc import Callable, Generator, Sequence
 
 import numpy as np
+import pinocchio as pin
 
 from ..batch.batch_result import BatchResult
 from ..batch.plan import BatchPlan
@@ -98,6 +99,9 @@ def _onset(lo: float, hi: float, key: str, t_tol: float) -> Search:
             lo = mid
 
 
+#: A refinement point is interpolated between the assembled points either side of it only
+#: when they are at most this many cell spacings apart (else solved from the nearest).
+INTERPOLATE = 1e-2
 #: Most points a fast dip search asks for (its safeguards make it shrink far sooner).
 MAX_FAST_STEPS = 80
 #: A dip whose lowest index is above this, and above ``FLAT ×`` (the steepest secant to its
@@ -305,19 +309,27 @@ class LineSearch:
         self._t = [float(t) for t, o in zip(path.t, ok, strict=True) if o]
         self._q = [q for q, o in zip(qs, ok, strict=True) if o]
         self._new = continuation
+        self._model = continuation().mech.model
+        self._spacing = float(np.min(np.diff(path.t))) if path.t.size > 1 else np.inf
         # One continuation per search: its operator stays where that search's bracket shrinks.
         self._conts: dict[int, Continuation] = {}
 
     def guess(self, t: float) -> np.ndarray:
         """A guess at ``t``: the assembled point nearest it (a continuation step from it).
 
-        Not interpolated between the points either side: where the configuration turns fast
-        between two cells (a leg passing close to its base anchor swings through a large
-        angle), the interpolated configuration can lead the solve onto another assembly
+        Interpolated between the points either side only when they are within
+        :data:`INTERPOLATE` cell spacings: where the configuration turns fast between two
+        cells (a leg passing close to its base anchor swings through a large angle), a
+        configuration interpolated between them can lead the solve onto another assembly
         branch than the cells' (the other sign of that leg's length).
         """
         ts, qs = self._t, self._q
         i = bisect.bisect_left(ts, t)
+        if i < len(ts) and ts[i] == t:
+            return qs[i]
+        if 0 < i < len(ts) and ts[i] - ts[i - 1] <= INTERPOLATE * self._spacing:
+            lo, hi = ts[i - 1], ts[i]
+            return pin.interpolate(self._model, qs[i - 1], qs[i], (t - lo) / (hi - lo))
         j = min((k for k in (i - 1, i) if 0 <= k < len(ts)), key=lambda k: abs(ts[k] - t))
         return qs[j]
 
