@@ -111,3 +111,43 @@ def test_follow_picks_the_compiled_loop_by_the_rule():
 def test_the_cache_state_is_known_once_compiled():
     assert ck.available()
     assert ck.kernels_cached() is True
+
+
+@pytest.mark.parametrize(("name", "args", "values"), [
+    ("fourbar", {"rocker": "0.1"}, [np.pi - 1.0]),  # out of reach (tests/closure/test_closing)
+    ("fourbar", {"rocker": "0.1"}, [0.5]),
+    ("3rps", None, [0.1, -0.1, 0.05]),
+    ("3rps", None, [0.3, -0.3, 0.3]),  # past its folds
+    ("6ups", None, list(0.05 * np.sin(np.arange(6)))),
+    ("3prs", None, [-0.15, 0.0, 0.0]),  # past the fold of models/3prs/README.md
+])
+def test_the_compiled_damped_newton_closes_as_the_reference(name, args, values):
+    # close_loops(compiled=True) runs the same iteration in the kernel: the same outcome from
+    # the same guess, q to the closure tolerance, and a failure naming the same loop.
+    from urdfscrew.closure.assembly import hold_actuators
+    from urdfscrew.closure.closing import close_loops
+    from urdfscrew.errors import AssemblyError
+
+    mech = us.load(name, args=args)
+    q0 = mech.reference_q()
+    held = hold_actuators(mech, dict(zip(mech.actuators, values, strict=True)), q0)
+    q0 = mech.apply_mimic(q0)
+    red, thresh = mech.rate_reduction(held), ASSEMBLY_TOL * mech.length
+    out = []
+    for compiled in (False, True):
+        try:
+            out.append(close_loops(mech, q0.copy(), red, thresh, 100, compiled=compiled))
+        except AssemblyError as exc:
+            out.append(exc)
+    ref, run = out
+    assert type(run) is type(ref)
+    if isinstance(ref, AssemblyError):
+        # every loop's residual alike (the worst may be a tie: the 3-PRS's S2 and S3 are
+        # symmetric past its fold, and round-off names one or the other)
+        assert run.residuals.keys() == ref.residuals.keys()
+        for loop, r in ref.residuals.items():
+            assert run.residuals[loop] == pytest.approx(r, rel=1e-3, abs=1e-12), loop
+        assert abs(run.iterations - ref.iterations) <= 2
+    else:
+        assert run.residual <= thresh and run.iterations == ref.iterations
+        np.testing.assert_allclose(run.q, ref.q, rtol=0, atol=1e-8)

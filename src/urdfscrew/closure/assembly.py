@@ -87,7 +87,7 @@ def hold_actuators(mech: Mechanism, actuators: object, q: np.ndarray) -> list[st
 def assemble(mech: Mechanism, q: object | None = None, actuators: object | None = None,
              pose: object | None = None, tol: float = ASSEMBLY_TOL, max_iter: int = 100,
              hold: Sequence[str] = (), pose_tol: float = POSE_TOL,
-             continuation: bool = True) -> Configuration:
+             continuation: bool = True, compiled: bool = False) -> Configuration:
     """Close every loop of ``mech``, starting from ``q``.
 
     Args:
@@ -114,6 +114,9 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
             of the driven pose coordinates from ``q``, then from perturbed starts
             (:mod:`urdfscrew.closure.pose_solve`), and check that a named pose names free
             coordinates; False: Newton only, unchecked (a sweep's samples after its first).
+        compiled: close the loops (no pose given) with the compiled iteration
+            (:func:`~urdfscrew.closure.closing.close_loops`'s ``compiled``), for callers
+            already running compiled kernels.
 
     Returns:
         The assembled :class:`~urdfscrew.mechanism.mechanism.Configuration` (with ``pose_deviation``
@@ -155,7 +158,7 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
             done = _at_fold(mech, done, held, goal.se3 if goal.se3 is not None else goal, tol)
         return done
     try:
-        done = close_loops(mech, q0, red, thresh, max_iter)
+        done = close_loops(mech, q0, red, thresh, max_iter, compiled)
     except AssemblyError:
         if q is None and not held and mech.mounting is None:
             # The drawn configuration of a file closing only to its rounding
@@ -167,7 +170,7 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
         # More actuator values than the freedoms they control: met in least squares
         # (urdfscrew.closure.overdetermined); otherwise the closure error stands.
         given = {a: mech.joint_value(q0, a) for a in held if a not in hold}
-        lsq = hold_least_squares(mech, q0, given, thresh, max_iter) if given else None
+        lsq = hold_least_squares(mech, q0, given, thresh, max_iter, compiled) if given else None
         if lsq is None:
             raise
         return lsq

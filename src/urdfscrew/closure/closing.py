@@ -40,7 +40,7 @@ STALL_DECREASE = 1e-3
 
 
 def close_loops(mech: Mechanism, q0: np.ndarray, red: np.ndarray, thresh: float,
-                max_iter: int = 100) -> Configuration:
+                max_iter: int = 100, compiled: bool = False) -> Configuration:
     """Close every loop of ``mech`` from ``q0``, moving only along the columns of ``red``.
 
     Args:
@@ -51,6 +51,11 @@ def close_loops(mech: Mechanism, q0: np.ndarray, red: np.ndarray, thresh: float,
             mechanism's ``closure_floor`` (a file accepted at its precision:
             :mod:`urdfscrew.closure.mounting`).
         max_iter: Newton iteration limit.
+        compiled: run the iteration compiled
+            (:func:`~urdfscrew.closure.continuation_kernels.close_compiled`: the same steps
+            and rules, the residual to round-off), where the kernel takes the mechanism and
+            numba is loaded; for callers already running the compiled continuation (a sweep
+            or map's robust assembly of a sample), so no first use compiles here.
 
     Returns:
         The assembled configuration (residual per loop joint, iterations used).
@@ -59,6 +64,15 @@ def close_loops(mech: Mechanism, q0: np.ndarray, red: np.ndarray, thresh: float,
         AssemblyError: the residual stays above ``thresh`` (or is NaN); names the worst loop.
     """
     thresh = max(thresh, mech.closure_floor)
+    got = None
+    if compiled:
+        from .continuation_kernels import close_compiled
+
+        got = close_compiled(mech, q0, red, thresh, max_iter, STALL_STEPS, STALL_DECREASE)
+    if got is not None:
+        q, _, it = got  # the residual decided as the reference evaluates it (round-off apart)
+        eq = closure_equations(mech, q, jacobian=False)
+        return _closed(mech, eq, q, float(np.abs(eq.residual).max(initial=0.0)), thresh, it)
     eq = closure_equations(mech, q0)
     err = float(np.abs(eq.residual).max(initial=0.0))
     mu, it, stalled, last = 1e-12, 0, 0, 1.0
@@ -89,6 +103,12 @@ def close_loops(mech: Mechanism, q0: np.ndarray, red: np.ndarray, thresh: float,
             mu *= 10.0
             if mu > 1e8:
                 break
+    return _closed(mech, eq, q0, err, thresh, it)
+
+
+def _closed(mech: Mechanism, eq, q0: np.ndarray, err: float, thresh: float,
+            it: int) -> Configuration:
+    """The configuration ``q0`` closed to ``err``, or the AssemblyError naming its worst loop."""
     residuals = {name: float(np.linalg.norm(eq.residual[s])) for name, s in eq.slices.items()}
     if not err <= thresh:  # also a NaN residual: never return it as assembled
         worst = max(residuals, key=residuals.get) if residuals else "?"

@@ -218,12 +218,14 @@ class Continuation:
                            self.mech.reference_q())
             self._first = False
 
-    def fallback(self, values: np.ndarray, guess: np.ndarray) -> Configuration:
+    def fallback(self, values: np.ndarray, guess: np.ndarray,
+                 compiled: bool = False) -> Configuration:
         """The robust assembly of a sample from ``guess``, when the chord steps do not converge.
 
         Forgets the step operator (:meth:`reset`), then
         :func:`~urdfscrew.closure.assembly.assemble` from ``guess`` holding the sample's values
-        (for a pose: Newton only, the samples are close; for a q: the loops nearest it).
+        (for a pose: Newton only, the samples are close; for a q: the loops nearest it);
+        ``compiled``: its damped Newton compiled (the compiled continuation calls it so).
 
         Raises:
             AssemblyError: when even the robust assembly cannot close the loops.
@@ -231,11 +233,12 @@ class Continuation:
         mech = self.mech
         self.reset()
         if self.kind == "actuators":
-            return assemble(mech, q=guess, actuators=dict(zip(self.columns, values, strict=True)))
+            return assemble(mech, q=guess, actuators=dict(zip(self.columns, values, strict=True)),
+                            compiled=compiled)
         if self.kind == "pose":
             return assemble(mech, q=guess, pose=self.pose(values), pose_tol=self.pose_tol,
                             continuation=False)
-        return assemble(mech, q=values)
+        return assemble(mech, q=values, compiled=compiled)
 
     def follow(self, values: np.ndarray, guess: np.ndarray, secant: bool = True,
                compiled: bool | None = None) -> Followed:

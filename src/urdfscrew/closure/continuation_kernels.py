@@ -25,7 +25,10 @@ warm-started from the last: :mod:`urdfscrew.closure.continuation_kernels_numba`)
 
 A sample that does not converge returns to Python: the robust assembly of
 :meth:`Continuation.fallback <urdfscrew.closure.continuation.Continuation.fallback>` takes it
-(or records why it fails), and the loop resumes at the next sample with a fresh Jacobian.
+(or records why it fails), and the loop resumes at the next sample with a fresh Jacobian. Its
+damped Newton iterations run compiled too (:func:`close_compiled`: the iteration of
+:func:`urdfscrew.closure.closing.close_loops`, the same steps, damping and stop rules): a path
+that leaves the reachable set costs a robust attempt per sample there.
 
 The API is :meth:`Continuation.follow <urdfscrew.closure.continuation.Continuation.follow>`
 (its docstring and the module docstring of :mod:`urdfscrew.closure.continuation`), which calls
@@ -281,7 +284,7 @@ def follow_compiled(cont, values: np.ndarray, guess: np.ndarray, secant: bool) -
             break
         # the chord steps did not converge: the robust assembly from the same guess
         try:
-            st = cont.fallback(values[i], state_q.copy())
+            st = cont.fallback(values[i], state_q.copy(), compiled=True)
         except AssemblyError as exc:
             errors[i] = str(exc)
             flags[0] = 0
@@ -318,7 +321,41 @@ def kernels_cached() -> bool | None:
         from . import continuation_kernels_numba as kn
     except Exception:  # noqa: BLE001 - no numba: nothing will compile
         return None
-    return numba_cached(kn.strand)
+    cached = [numba_cached(k) for k in (kn.strand, kn.close_damped)]
+    return None if None in cached else all(cached)
+
+
+def close_compiled(mech: Mechanism, q0: np.ndarray, red: np.ndarray, thresh: float,
+                   max_iter: int, stall_steps: int, stall_decrease: float
+                   ) -> tuple[np.ndarray, float, int] | None:
+    """:func:`~urdfscrew.closure.closing.close_loops`'s iteration compiled, from ``q0`` (nq,).
+
+    Args: those of ``close_loops`` (``red`` (nv, n) the rate reduction, ``thresh`` in length
+    units), and its stall rule (:data:`~urdfscrew.closure.closing.STALL_STEPS`,
+    :data:`~urdfscrew.closure.closing.STALL_DECREASE`).
+
+    Returns:
+        (q, the largest ``|r|`` there, iterations), or None when the kernel cannot take the
+        mechanism (:func:`continuation_tables`) or numba is not available: the caller iterates.
+    """
+    t = tables_of(mech)
+    fn = _close_kernel()
+    if t is None or fn is None:
+        return None
+    q = np.array(q0, dtype=float)
+    err, it = fn(q, t.m, t.mimic_q, t.mimic_src, t.mimic_mult, t.mimic_off,
+                 np.ascontiguousarray(red, dtype=float), t.v_to_q, *t[:21], float(mech.length),
+                 float(thresh), int(max_iter), int(stall_steps), float(stall_decrease))
+    return q, float(err), int(it)
+
+
+def _close_kernel():
+    """The compiled close_damped, once :func:`_get` has compiled (or loaded) the kernels."""
+    if _get() is None:
+        return None
+    from . import continuation_kernels_numba as kn
+
+    return kn.close_damped
 
 
 def numba_cached(dispatcher) -> bool | None:
@@ -341,6 +378,7 @@ def _get():
             from . import continuation_kernels_numba as kn
 
             _warm(kn.strand)
+            _warm_close(kn.close_damped)
             _kernel["fn"] = kn.strand
         except Exception:  # noqa: BLE001 - any failure of numba means: the reference
             _kernel["fn"] = None
@@ -362,3 +400,17 @@ def _warm(fn) -> None:
        np.array([False]), np.zeros((1, 3)), np.zeros((1, 3)), 1.0, 1e-10, 6, 0, eye,
        np.zeros(3), np.zeros((1, 1)), np.zeros(1), np.zeros(1, i64), np.zeros((1, 3, 3)),
        np.zeros((1, 3)))
+
+
+def _warm_close(fn) -> None:
+    """Compile (or load the cache of) ``fn``, close_damped, on the chain of :func:`_warm`."""
+    i64 = np.int64
+    eye = np.eye(3)
+    fn(np.zeros(1), 3, np.zeros(0, i64), np.zeros(0, i64), np.zeros(0), np.zeros(0), np.eye(1),
+       np.zeros(1, i64), np.array([0, 0], i64), np.array([False, True]), np.array([0, 0], i64),
+       np.array([0, 0], i64), eye[:2].copy(), np.stack([eye, eye]), np.zeros((2, 3)),
+       np.zeros((2, 3, 3)), np.zeros((2, 3, 3)), eye[:2].copy(), np.array([[0, 1]], i64),
+       np.stack([eye, eye])[None], np.zeros((1, 2, 3)),
+       np.array([[[False, False], [False, True]]]), np.zeros(1, i64), np.array([3], i64),
+       np.eye(6)[None], np.array([True]), np.array([False]), np.zeros((1, 3)),
+       np.zeros((1, 3)), 1.0, 1e-10, 5, 3, 1e-3)

@@ -420,3 +420,132 @@ def closure_at(q, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k, r0k2, r0a,
               loop_log, loop_universal, loop_a, loop_a2, length, rot, pos, res, jac,
               np.empty((5, 3, 3)))
     return res, jac
+
+
+@numba.njit
+def _damped_solve(jr, r, mu, y):  # pragma: no cover - compiled
+    """Set y (m,) to (J Jᵀ + μ s I)⁻¹ r, J = jr (m, n), s = max(1, tr(J Jᵀ)/m) (Cholesky).
+
+    The damped system of :func:`urdfscrew.closure.closing.close_loops`. Returns False when
+    ``J Jᵀ + μ s I`` is not positive definite (non-finite entries).
+    """
+    m, n = jr.shape
+    g = np.empty((m, m))
+    trace = 0.0
+    for i in range(m):
+        for k in range(i + 1):
+            acc = 0.0
+            for f in range(n):
+                acc += jr[i, f] * jr[k, f]
+            g[i, k] = acc
+        trace += g[i, i]
+    damp = mu * max(1.0, trace / max(1, m))
+    for i in range(m):  # Cholesky in the lower triangle
+        g[i, i] += damp
+        for k in range(i + 1):
+            acc = g[i, k]
+            for p in range(k):
+                acc -= g[i, p] * g[k, p]
+            if i == k:
+                if not acc > 0.0:
+                    return False
+                g[i, i] = np.sqrt(acc)
+            else:
+                g[i, k] = acc / g[k, k]
+    for i in range(m):
+        acc = r[i]
+        for p in range(i):
+            acc -= g[i, p] * y[p]
+        y[i] = acc / g[i, i]
+    for i in range(m - 1, -1, -1):
+        acc = y[i]
+        for p in range(i + 1, m):
+            acc -= g[p, i] * y[p]
+        y[i] = acc / g[i, i]
+    return np.isfinite(y).all()
+
+
+@numba.njit(cache=True, error_model="numpy", nogil=True)
+def close_damped(q, m, mimic_q, mimic_src, mimic_mult, mimic_off, red, v_to_q, parent,
+                 prismatic, idx_q, idx_v, axis, r0, p0, r0k, r0k2, r0a, frame_joint,
+                 frame_rot, frame_pos, support, loop_start, loop_nsel, loop_sel, loop_log,
+                 loop_universal, loop_a, loop_a2, length, thresh, max_iter, stall_steps,
+                 stall_decrease):  # pragma: no cover - compiled
+    """:func:`urdfscrew.closure.closing.close_loops`'s iteration on q (nq,), in place.
+
+    The same damped Newton (Levenberg–Marquardt) steps ``Δ = −Jᵀ (J Jᵀ + μ s I)⁻¹ r`` in the
+    free rates (the columns of ``red``), the same acceptance, damping schedule, stall rule
+    and limits. Returns (the largest ``|r|`` at the returned q, the iterations used).
+    """
+    nj = parent.shape[0]
+    nv = red.shape[0]
+    nfree = red.shape[1]
+    rot = np.zeros((nj, 3, 3))
+    pos = np.zeros((nj, 3))
+    for k in range(3):
+        rot[0, k, k] = 1.0
+    sc = np.empty((5, 3, 3))
+    r = np.empty(m)
+    r1 = np.empty(m)
+    jac = np.empty((m, nv))
+    jr = np.empty((m, nfree))
+    y = np.empty(m)
+    q1 = np.empty(q.shape[0])
+    err = _evaluate(q, True, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k, r0k2, r0a,
+                    frame_joint, frame_rot, frame_pos, support, loop_start, loop_nsel,
+                    loop_sel, loop_log, loop_universal, loop_a, loop_a2, length, rot, pos, r,
+                    jac, sc)
+    mu, it, stalled, last = 1e-12, 0, 0, 1.0
+    while err > thresh and it < max_iter and stalled < stall_steps:
+        it += 1
+        for i in range(m):
+            for f in range(nfree):
+                acc = 0.0
+                for c in range(nv):
+                    acc += jac[i, c] * red[c, f]
+                jr[i, f] = acc
+        if not _damped_solve(jr, r, mu, y):
+            mu *= 100.0
+            continue
+        for c in range(q.shape[0]):
+            q1[c] = q[c]
+        for c in range(nv):  # q1 = q + red (−Jᵀ y) (one-freedom joints: integrate is a sum)
+            acc = 0.0
+            for f in range(nfree):
+                step = 0.0
+                for i in range(m):
+                    step -= jr[i, f] * y[i]
+                acc += red[c, f] * step
+            q1[v_to_q[c]] += acc
+        for e in range(mimic_q.shape[0]):
+            q1[mimic_q[e]] = mimic_mult[e] * q1[mimic_src[e]] + mimic_off[e]
+        err1 = _evaluate(q1, False, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k, r0k2,
+                         r0a, frame_joint, frame_rot, frame_pos, support, loop_start,
+                         loop_nsel, loop_sel, loop_log, loop_universal, loop_a, loop_a2,
+                         length, rot, pos, r1, jac, sc)
+        norm0, norm1 = 0.0, 0.0
+        for i in range(m):
+            norm0 += r[i] * r[i]
+            norm1 += r1[i] * r1[i]
+        norm0, norm1 = np.sqrt(norm0), np.sqrt(norm1)
+        if norm1 < norm0:
+            rel = (norm0 - norm1) / norm0
+            stalled = stalled + 1 if rel < min(stall_decrease, last) else 0
+            last = rel
+            for c in range(q.shape[0]):
+                q[c] = q1[c]
+            err = err1
+            if err1 <= thresh:
+                for i in range(m):
+                    r[i] = r1[i]
+            else:  # the Jacobian only if another step follows
+                err = _evaluate(q, True, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k,
+                                r0k2, r0a, frame_joint, frame_rot, frame_pos, support,
+                                loop_start, loop_nsel, loop_sel, loop_log, loop_universal,
+                                loop_a, loop_a2, length, rot, pos, r, jac, sc)
+            mu = max(mu / 10.0, 1e-15)
+        else:
+            mu *= 10.0
+            if mu > 1e8:
+                break
+    return err, it

@@ -62,7 +62,8 @@ def _pinv(a: np.ndarray) -> tuple[np.ndarray, int, np.ndarray]:
 
 
 def _start(mech: Mechanism, q0: np.ndarray, names: list[str], red: np.ndarray,
-           thresh: float, max_iter: int) -> tuple[np.ndarray, int] | None:
+           thresh: float, max_iter: int, compiled: bool = False
+           ) -> tuple[np.ndarray, int] | None:
     """``q0`` closed holding an independent subset of the actuators ``names`` (module doc).
 
     Returns:
@@ -72,7 +73,7 @@ def _start(mech: Mechanism, q0: np.ndarray, names: list[str], red: np.ndarray,
         where the actuators lose rank only at the fold itself).
     """
     try:
-        free = close_loops(mech, q0, red, thresh, max_iter).q
+        free = close_loops(mech, q0, red, thresh, max_iter, compiled).q
     except AssemblyError:
         return None
     theta, _ = mechanism_freedoms(mech, free, RANK_CUT)
@@ -93,13 +94,15 @@ def _start(mech: Mechanism, q0: np.ndarray, names: list[str], red: np.ndarray,
         return None
     held = [names[i] for i in keep]
     try:
-        return close_loops(mech, q0, mech.rate_reduction(held), thresh, max_iter).q, len(keep)
+        return (close_loops(mech, q0, mech.rate_reduction(held), thresh, max_iter, compiled).q,
+                len(keep))
     except AssemblyError:
         return None
 
 
 def hold_least_squares(mech: Mechanism, q0: np.ndarray, targets: Mapping[str, float],
-                       thresh: float, max_iter: int = 100) -> Configuration | None:
+                       thresh: float, max_iter: int = 100,
+                       compiled: bool = False) -> Configuration | None:
     """Close the loops with ``targets`` met in least squares, if they over-determine (module doc).
 
     Args:
@@ -108,6 +111,8 @@ def hold_least_squares(mech: Mechanism, q0: np.ndarray, targets: Mapping[str, fl
         targets: actuated joint -> value (rad or length units).
         thresh: the closure tolerance (length units).
         max_iter: iteration limit.
+        compiled: close the loops of the start compiled
+            (:func:`~urdfscrew.closure.closing.close_loops`'s ``compiled``).
 
     Returns:
         The configuration, with ``actuator_deviation`` per actuator; None when the values do not
@@ -126,7 +131,7 @@ def hold_least_squares(mech: Mechanism, q0: np.ndarray, targets: Mapping[str, fl
     goal = np.array([float(targets[a]) for a in names])
     g = np.zeros((len(cols), red.shape[1]))
     g[np.arange(len(cols)), cols] = 1.0 / unit
-    start = _start(mech, np.asarray(q0, dtype=float), names, red, thresh, max_iter)
+    start = _start(mech, np.asarray(q0, dtype=float), names, red, thresh, max_iter, compiled)
     if start is None:
         return None
     q, rank = start
