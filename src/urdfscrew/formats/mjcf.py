@@ -55,7 +55,6 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import MissingDependency, ModelError
-from ..screws.wording import counted
 from .mechanism_format import MAX_COORDINATE, MechanismDescription, number_text, vector_text
 from .mjcf_assets import WithoutAssets, compile_without_missing_assets
 from .translation import read_translated
@@ -450,8 +449,9 @@ def read(source, text: str, options) -> MechanismDescription:
                      + ('<axis xyz="0 0 1"/>' if ltype == "revolute" else "")
                      + "</loop_joint>")
     if m.ntendon:
-        w.warnings.append(f"{counted(m.ntendon, 'tendon')} ignored: tendons close no loop (only"
-                          " their equalities would, and those are refused)")
+        tendons = f"{m.ntendon} tendon" + ("" if m.ntendon == 1 else "s")
+        w.warnings.append(f"{tendons} ignored: tendons close no loop (only their equalities"
+                          " would, and those are refused)")
     acts: list[str] = []
     trn = mj.mjtTrn
     for a in range(m.nu):

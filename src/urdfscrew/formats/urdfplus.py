@@ -34,7 +34,6 @@ import re
 import xml.etree.ElementTree as ET
 
 from ..errors import ModelError
-from ..screws.wording import counted
 from .mechanism_format import (
     MechanismDescription,
     parse_numbers,
@@ -173,10 +172,11 @@ def _coupling(el: ET.Element, links: list[str], joints: dict[str, ET.Element],
     jp = _path_joints(pred, nca, parent_of)
     js = _path_joints(succ, nca, parent_of)
     if len(jp) != 1 or len(js) != 1:
+        joints = f"{len(jp)} movable joint" + ("" if len(jp) == 1 else "s")
         raise ModelError(
-            f"<coupling name='{name}'> couples {counted(len(jp), 'movable joint')} on the"
-            f" predecessor side and {len(js)} on the successor side (from their common ancestor"
-            f" '{nca}'); only one joint on each side maps onto a mimic joint", src)
+            f"<coupling name='{name}'> couples {joints} on the predecessor side and {len(js)}"
+            f" on the successor side (from their common ancestor '{nca}'); only one joint on"
+            " each side maps onto a mimic joint", src)
     return js[0], jp[0], ratio
 
 
