@@ -17,8 +17,9 @@ shared machine affects every side alike.
 Then the **phases**, serial, with boundary points on: the cell phase (assembly and analysis)
 and the boundary phase (the search of the grid's edges), each as cells/s and µs per cell of
 process CPU time (the machine is shared), and their ratio (target: boundaries / cells <= 1): the
-boundary phase from the search's first progress report to its last (the code before it had
-none: then all after the cells), the finish (the cells' platform poses, the result) apart; on
+boundary phase from the cells' end to the search's last progress report (the lines to search
+chosen, then searched; the code before issue 26 had no such report: then all after the cells),
+the finish (the cells' platform poses, the result) apart; on
 the same 3-RPS grid and on the README's 3-RPR pose map (``x, y`` in [-0.3, 0.3] at yaw 0.3,
 40 × 40), now and for the code before issue 26's map work (:data:`BASELINE`, extracted with
 ``git archive`` and run in a subprocess in the same run; ``--no-baseline`` skips it).
@@ -99,8 +100,8 @@ t0 = time.process_time()
 m = us.workspace_map(mech, axes, progress=progress, **kw)
 t1 = time.process_time()
 tc = mark.get("cells", t1)
-if "b0" in mark:  # the search from its first to its last progress; the rest: the finish
-    tb, tf = mark["b1"] - mark["b0"], (mark["b0"] - tc) + (t1 - mark["b1"])
+if "b0" in mark:  # the search (its lines chosen, then searched) to its last progress
+    tb, tf = mark["b1"] - tc, t1 - mark["b1"]
 else:  # no progress of the search (none to search, or code before it had one)
     tb, tf = t1 - tc, 0.0
 print(json.dumps({"cells": cells, "t_cells": tc - t0, "t_boundaries": tb, "t_finish": tf,

@@ -99,8 +99,8 @@ def _onset(lo: float, hi: float, key: str, t_tol: float) -> Search:
             lo = mid
 
 
-#: A refinement point is interpolated between the assembled points either side of it only
-#: when they are at most this many cell spacings apart (else solved from the nearest).
+#: A refinement point is guessed on the line through the two assembled points nearest it only
+#: when both are at most this many cell spacings from it (else solved from the nearest).
 INTERPOLATE = 1e-2
 #: Most points a fast dip search asks for (its safeguards make it shrink far sooner).
 MAX_FAST_STEPS = 80
@@ -317,8 +317,9 @@ class LineSearch:
     def guess(self, t: float) -> np.ndarray:
         """A guess at ``t``: the assembled point nearest it (a continuation step from it).
 
-        Interpolated between the points either side only when they are within
-        :data:`INTERPOLATE` cell spacings: where the configuration turns fast between two
+        Where the two assembled points nearest ``t`` are both within :data:`INTERPOLATE` cell
+        spacings of it, the line through them (interpolated or extrapolated: second-order
+        accurate). Not from farther points: where the configuration turns fast between two
         cells (a leg passing close to its base anchor swings through a large angle), a
         configuration interpolated between them can lead the solve onto another assembly
         branch than the cells' (the other sign of that leg's length).
@@ -327,11 +328,13 @@ class LineSearch:
         i = bisect.bisect_left(ts, t)
         if i < len(ts) and ts[i] == t:
             return qs[i]
-        if 0 < i < len(ts) and ts[i] - ts[i - 1] <= INTERPOLATE * self._spacing:
-            lo, hi = ts[i - 1], ts[i]
-            return pin.interpolate(self._model, qs[i - 1], qs[i], (t - lo) / (hi - lo))
-        j = min((k for k in (i - 1, i) if 0 <= k < len(ts)), key=lambda k: abs(ts[k] - t))
-        return qs[j]
+        near = sorted((k for k in range(i - 2, i + 2) if 0 <= k < len(ts)),
+                      key=lambda k: abs(ts[k] - t))[:2]
+        reach = INTERPOLATE * self._spacing
+        if len(near) == 2 and all(abs(ts[k] - t) <= reach for k in near):
+            a, b = near
+            return pin.interpolate(self._model, qs[a], qs[b], (t - ts[a]) / (ts[b] - ts[a]))
+        return qs[near[0]]
 
     def assemble(self, t: float, search: int) -> Configuration | None:
         """The configuration at ``t`` by continuation from the nearest one (None: not reached).
