@@ -72,6 +72,8 @@ def test_json(tmp_path):
     (["--axis", "P1=0:0.1:3", "--axis", "P2=0:0.1:3", "--axis", "P3=0:0.1:3", "--plot",
       "m.png"], "give --slice NAME=VALUE for all but two"),
     (["--axis", "P1=0:0.1:3", "--workers", "0"], "--workers must be at least 1"),
+    (["--axis", "P1=0:0.1:3", "--over", "q", "--axis", "q99=0:1:3"],
+     "'q99' is not a coordinate of the map (--over q); accepted: a joint of one coordinate"),
     ([], "--axis"),  # required (argparse's words; the option named)
 ])
 def test_usage_errors(tmp_path, capsys, extra, match):
@@ -90,6 +92,26 @@ def test_unreachable_scheduler_fails_fast():
     assert res.returncode == 2
     assert "cannot reach a Dask scheduler" in res.stderr
     assert res.stderr.count("\n") == 1 and "Traceback" not in res.stderr
+
+
+@pytest.mark.parametrize("over", ["actuators", "q", "pose"])
+def test_a_linkage_without_platform_is_one_line_exit_1(capsys, over):
+    axis = "x=0:0.1:3" if over == "pose" else "RA=0:0.5:3"
+    code = main(["map", "fourbar", "--over", over, "--axis", axis, "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert "fourbar: no platform" in err and "--platform" in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_a_q_map_report_holds_only_what_is_held(capsys):
+    # The fivebar moves in two freedoms: an axis over R1_base (q0) holds one more joint, the
+    # other actuator R2_base, at its drawn value (0); the elbows follow.
+    code = main(["map", "fivebar", "--over", "q", "--axis", "q0=-0.3:0.3:5", "--quiet"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert code == 0
+    assert "held R2_base = 0;" in out and "R1_elbow, R2_elbow follow" in out
+    assert "held q" not in out
 
 
 def test_no_reachable_cell_exits_1(capsys):

@@ -266,7 +266,8 @@ def add_parser(sub) -> None:
                    " roll pitch yaw, as sweep: unless all six are named by --axis and --fix,"
                    " only coordinates the platform moves in freely, the free ones not named"
                    " held at the drawn configuration's values and the others following the"
-                   " motion), or q coordinates")
+                   " motion), or joints of one coordinate (q: by name or q<i>, held"
+                   " exactly, the others solved)")
     p.add_argument("--axis", action="append", metavar="NAME=LO:HI:N", required=True,
                    help="a grid axis, e.g. x=-0.1:0.1:41 (at least one; repeat for more axes)")
     p.add_argument("--fix", action="append", metavar="NAME=VALUE",

@@ -59,9 +59,10 @@ class MapJob:
 
     Attributes:
         mech: the mechanism.
-        over: "actuators", "pose" or "q".
+        over: how the cells are assembled: "actuators" (``columns`` are joints held at the
+            cells' values: the actuators, or the joints a q map holds) or "pose".
         grid: the grid.
-        columns: the names of the driven values (the actuators, the pose names, ``q0..``).
+        columns: the names of the driven values (the held joints, or the pose names).
         axis_columns: per axis, its index in ``columns``.
         base: shape (m,): the driven values of every cell before its axis values are set (the
             ``fixed`` values, else the drawn configuration's).
@@ -71,6 +72,8 @@ class MapJob:
         tol: rank tolerance.
         generic: the map's generic orders.
         chunk_cells: cells per chunk (:meth:`~urdfscrew.maps.grids.Grid.chunks`).
+        asked: the kind the map was asked over when not ``over`` ("q": a q map, assembled as
+            an actuator map of the joints it holds); empty otherwise.
     """
 
     mech: Mechanism
@@ -85,6 +88,7 @@ class MapJob:
     tol: float
     generic: GenericOrders
     chunk_cells: int
+    asked: str = ""
 
     def values(self, index: tuple[int, ...]) -> np.ndarray:
         """Shape (m,): the driven values of the cell at ``index``."""
@@ -128,8 +132,6 @@ class MapJob:
             AssemblyError: a point of the path cannot be assembled.
         """
         cont = self.continuation()
-        if self.over == "q":
-            return cont.solve(target, self.drawn_q)
         delta = np.abs(target - self.drawn_values)
         scale = HOMING_MAX * self.units()
         for a, c in zip(self.grid.axes, self.axis_columns, strict=True):

@@ -33,7 +33,7 @@ class MapResult:
         over: "actuators", "pose" or "q".
         axes: the grid's axes.
         fixed: the held value of every coordinate not on an axis, by name (the value given,
-            else the drawn configuration's).
+            else the drawn configuration's); for a q map, the joints held besides the axes'.
         actuators: the actuated joints of the analysis.
         reachable: bools: the cell was assembled.
         reason: int8: 0 where reachable, else the :data:`~urdfscrew.maps.cells.REASONS` code.
@@ -52,7 +52,8 @@ class MapResult:
         chunk_cells: cells per chunk.
         resumed_chunks: chunks read back from the output of an earlier run.
         followed: for a pose map of named coordinates, the pose coordinates not given, which
-            followed the motion (empty otherwise).
+            followed the motion; for a q map, the free joints not held (solved at each cell);
+            empty otherwise.
         platform_pose: grid + (6,), float64: each cell's platform pose ``x y z roll pitch
             yaw`` (the pose convention; NaN where not reachable), derived from ``q`` when the
             arrays are in memory (kept in a ``.npz``; None for a map kept in a ``.zarr``).

@@ -16,9 +16,16 @@ Grids of the three kinds (``over``):
   coordinates of the platform, the free coordinates named by neither are held at the drawn
   configuration's values, and the others follow the motion (``followed``);
 - ``"actuators"``: axes named by actuated joints (radians or length units);
-- ``"q"``: axes named by 1-coordinate joints or ``q<i>`` (the loops are closed nearest).
+- ``"q"``: axes named by joints of one coordinate (by name, or as ``q<i>``: the joint whose
+  coordinate is ``q[i]``). The axis joints and the ``fixed`` ones are held exactly at their
+  values (as actuators are: the other joints are solved, a cell whose loops cannot close is
+  not reachable); when they are fewer than the freedoms of the mechanism near the drawn
+  configuration, more joints are held at the drawn values (the actuators first, then the
+  joints the motion moves most: :func:`q_chart`), and the others follow (``followed``).
 
 Coordinates not on an axis are held at ``fixed`` values, else at the drawn configuration's.
+A q map is assembled as an actuator map of the joints it holds (:class:`MapJob` ``over``
+"actuators", ``asked`` "q").
 
 A map kept in an output remembers its definition (:func:`map_definition`: everything its
 numbers depend on, the mechanism by its :func:`mechanism_fingerprint`); a re-run resumes it
@@ -40,7 +47,7 @@ import pinocchio as pin
 from ..analysis.singularities import GenericOrders, generic_platform
 from ..closure.continuation_kernels import xyzrpy
 from ..closure.pose_solve import check_given, generic_motion
-from ..errors import UsageError
+from ..errors import AnalysisError, UsageError
 from ..mechanism.batched_kinematics import BatchedKinematics
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.poses import PoseGoal, complete_chart
@@ -58,31 +65,108 @@ OVER = ("actuators", "pose", "q")
 
 def _columns(mech: Mechanism, over: str, acts: tuple[str, ...]) -> tuple[str, ...]:
     if over == "pose":
-        if mech.platform is None:
-            raise UsageError(f"{mech.name} has no platform: a pose map needs one (use --over"
-                             " actuators or q)")
         return POSE_COLUMNS
     if over == "actuators":
         if not acts:
             raise UsageError(f"{mech.name} has no actuators: name them with --actuators (or"
                              " map over pose or q)")
         return acts
-    return tuple(f"q{i}" for i in range(mech.model.nq))
+    raise UsageError(f"over must be one of {', '.join(OVER)}, got {over!r}")  # q: q_chart
+
+
+def _one_coordinate_joints(mech: Mechanism) -> list[str]:
+    """The free joints of one freedom (revolute, prismatic, continuous), in q order."""
+    model = mech.model
+    ones = [j for j in mech.free_joints if model.joints[model.getJointId(j)].nv == 1]
+    return sorted(ones, key=lambda j: model.joints[model.getJointId(j)].idx_q)
+
+
+def _q_joint(mech: Mechanism, name: str, what: str) -> str:
+    """The joint a q map's axis or fixed value ``name`` holds: a joint name or ``q<i>``.
+
+    Raises:
+        UsageError: not a free joint of one coordinate, nor the ``q<i>`` of one.
+    """
+    model = mech.model
+    ones = _one_coordinate_joints(mech)
+    if name in ones:
+        return name
+    m = re.fullmatch(r"q(0|[1-9][0-9]*)", name)
+    for j in ones if m else ():
+        jm = model.joints[model.getJointId(j)]
+        if jm.nq == 1 and jm.idx_q == int(m.group(1)):
+            return j
+    accepted = ", ".join(j + (f" (q{model.joints[model.getJointId(j)].idx_q})"
+                              if model.joints[model.getJointId(j)].nq == 1 else "")
+                         for j in ones)
+    raise UsageError(f"{what} '{name}' is not a coordinate of the map (--over q); accepted: a"
+                     f" joint of one coordinate that is not a mimic joint, by name or as q<i>:"
+                     f" {accepted or 'none'}")
+
+
+#: Least share of a joint's rate in the mechanism's remaining freedoms for it to be held
+#: independently of the joints already held (:func:`q_chart`; the shares are in [0, 1]).
+CHART_MIN = 1e-9
+
+
+def q_chart(mech: Mechanism, q: np.ndarray, named: Sequence[str],
+            actuators: Sequence[str], tol: float) -> tuple[str, ...]:
+    """The joints a q map holds: ``named``, completed to a chart of the motion near ``q``.
+
+    The first-order freedoms at ``q`` (:func:`~urdfscrew.closure.freedoms.mechanism_freedoms`,
+    orthonormal in coordinates scaled to angles) give each free joint's share of the motion
+    left once the joints already chosen are held (its leverage, in [0, 1]). The ``named``
+    joints are held whatever their share (a dependent one can make cells unreachable); while
+    the chosen ones are fewer than the freedoms, the ``actuators`` are added first (in order)
+    then, greedily, the joint of largest share, each only if its share exceeds
+    :data:`CHART_MIN`. Returns the held joints in q order.
+    """
+    from ..closure.freedoms import mechanism_freedoms
+
+    theta, _ = mechanism_freedoms(mech, q, tol)  # (m, n_free)
+    free = list(mech.free_joints)
+    lev = theta.T @ theta  # the projector onto the freedoms, in free-joint coordinates
+    chosen: list[str] = []
+    independent = 0
+
+    def take(j: str) -> bool:
+        nonlocal lev, independent
+        i = free.index(j)
+        if lev[i, i] <= CHART_MIN:
+            return False
+        col = lev[:, i] / math.sqrt(lev[i, i])
+        lev = lev - np.outer(col, col)
+        independent += 1
+        return True
+
+    for j in named:
+        take(j)
+        chosen.append(j)
+    ones = _one_coordinate_joints(mech)
+    for j in [a for a in actuators if a in ones]:
+        if independent >= theta.shape[0]:
+            break
+        if j not in chosen and take(j):
+            chosen.append(j)
+    while independent < theta.shape[0]:
+        rest = [j for j in ones if j not in chosen]
+        if not rest:
+            break
+        j = max(rest, key=lambda j: lev[free.index(j), free.index(j)])
+        if not take(j):
+            break
+        chosen.append(j)
+    model = mech.model
+    return tuple(sorted(chosen, key=lambda j: model.joints[model.getJointId(j)].idx_q))
 
 
 def _column_of(mech: Mechanism, over: str, columns: tuple[str, ...], name: str,
                what: str) -> int:
     if name in columns:
         return columns.index(name)
-    if over == "q" and name in mech.free_joints:
-        jm = mech.model.joints[mech.model.getJointId(name)]
-        if jm.nq == 1:
-            return int(jm.idx_q)
     accepted = {"pose": "the pose coordinates " + " ".join(POSE_COLUMNS),
                 "actuators": "the actuators " + ", ".join(columns) + " (name others with"
-                             " --actuators)",
-                "q": "q0..q" + str(mech.model.nq - 1) + " or a 1-coordinate joint ("
-                     + ", ".join(mech.free_joints) + ")"}[over]
+                             " --actuators, or map over q)"}[over]
     raise UsageError(f"{what} '{name}' is not a coordinate of the map (--over {over}); accepted:"
                      f" {accepted}")
 
@@ -108,9 +192,7 @@ def _drawn_values(mech: Mechanism, over: str, columns: tuple[str, ...], q: np.nd
     if over == "pose":
         pose = mech.platform_xyzrpy(q)
         return np.array([pose[POSE_COLUMNS.index(c)] for c in columns])
-    if over == "actuators":
-        return np.array([mech.joint_value(q, c) for c in columns])
-    return q.copy()
+    return np.array([mech.joint_value(q, c) for c in columns])  # actuators, or q's joints
 
 
 def make_job(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose",
@@ -124,28 +206,57 @@ def make_job(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose",
         UsageError: an unknown kind, axis or fixed name, a name both on an axis and fixed, or
             (a pose map naming fewer than six coordinates) a coordinate the platform does not
             move in freely.
+        AnalysisError: the mechanism has no platform (a linkage: the cells' batched analysis
+            follows a platform).
     """
     if over not in OVER:
         raise UsageError(f"over must be one of {', '.join(OVER)}, got {over!r}")
     grid = Grid(tuple(a if isinstance(a, Axis) else parse_axis(a) for a in axes))
     if int(chunk_cells) < 1:
         raise UsageError(f"chunk_cells must be at least 1, got {chunk_cells}")
+    if mech.platform is None:  # the cells' batched analysis follows a platform
+        raise AnalysisError(f"{mech.name}: no platform; a map's cells are analysed in batches,"
+                            " which follow a platform (name one with --platform LINK, or"
+                            " analyse the linkage at one configuration)")
     acts = mech.resolve_actuators(actuators)
-    columns = _columns(mech, over, acts)
-    axis_cols = tuple(_column_of(mech, over, columns, a.name, "axis") for a in grid.axes)
-    if len(set(axis_cols)) < len(axis_cols):
-        raise UsageError("two axes name the same coordinate")
-    for name in fixed or {}:
-        if columns[_column_of(mech, over, columns, name, "fixed value")] in grid.names:
-            raise UsageError(f"'{name}' is both on an axis and fixed; give it one or the other")
+    if over == "q":  # the joints held: named by the axes and fixed values (q<i> or names)
+        axis_joints = [_q_joint(mech, a.name, "axis") for a in grid.axes]
+        if len(set(axis_joints)) < len(axis_joints):
+            raise UsageError("two axes name the same coordinate")
+        fixed_joints = {}
+        for name, val in (fixed or {}).items():
+            joint = _q_joint(mech, name, "fixed value")
+            if joint in axis_joints or joint in fixed_joints:
+                raise UsageError(f"'{name}' is both on an axis and fixed; give it one or the"
+                                 " other" if joint in axis_joints else
+                                 f"'{name}' is fixed twice (as {joint} and q<i>)")
+            fixed_joints[joint] = val
+        fixed = fixed_joints
+        columns = ()
+    else:
+        columns = _columns(mech, over, acts)
+        axis_cols = tuple(_column_of(mech, over, columns, a.name, "axis") for a in grid.axes)
+        if len(set(axis_cols)) < len(axis_cols):
+            raise UsageError("two axes name the same coordinate")
+        for name in fixed or {}:
+            if columns[_column_of(mech, over, columns, name, "fixed value")] in grid.names:
+                raise UsageError(f"'{name}' is both on an axis and fixed; give it one or the"
+                                 " other")
     if start is None:  # the drawn configuration (mounted first when the file draws it open)
         state = mech.assemble()
     else:
         q0 = start.q if isinstance(start, Configuration) else mech.check_q(start)
         state = mech.assemble(q=q0)
+    tol = DEFAULT_TOL if tol is None else float(tol)
+    tol = max(tol, mech.rank_floor)  # decisions above a file's rounding (closure.mounting)
+    asked = "q" if over == "q" else ""
     if over == "pose":  # the coordinates given; the others follow the motion
         columns = _pose_columns(mech, state.q, [a.name for a in grid.axes] + list(fixed or {}))
         axis_cols = tuple(columns.index(a.name) for a in grid.axes)
+    if over == "q":  # held joints: assembled as an actuator map of them
+        columns = q_chart(mech, state.q, [*axis_joints, *fixed], acts, tol)
+        axis_cols = tuple(columns.index(j) for j in axis_joints)
+        over = "actuators"
     drawn = _drawn_values(mech, over, columns, state.q)
     base = drawn.copy()
     for name, val in (fixed or {}).items():
@@ -155,12 +266,10 @@ def make_job(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose",
         if not math.isfinite(float(val)):
             raise UsageError(f"fixed value {name} must be finite, got {val}")
         base[c] = float(val)
-    tol = DEFAULT_TOL if tol is None else float(tol)
-    tol = max(tol, mech.rank_floor)  # decisions above a file's rounding (closure.mounting)
     generic = (GenericOrders(generic_constraint_order) if generic_constraint_order is not None
                else generic_platform(mech, state, tol))
     return MapJob(mech, over, grid, columns, axis_cols, base, drawn, state.q.copy(), acts, tol,
-                  generic, int(chunk_cells))
+                  generic, int(chunk_cells), asked)
 
 
 def mechanism_fingerprint(mech: Mechanism) -> str:
@@ -206,7 +315,8 @@ def map_definition(job: MapJob, fixed: Mapping[str, float]) -> dict:
     g = job.generic.generic_constraint_order
     desc = job.mech.description
     return {"model": job.mech.name, "mechanism": mechanism_fingerprint(job.mech),
-            "xacro_args": dict(desc.args) if desc is not None else {}, "over": job.over,
+            "xacro_args": dict(desc.args) if desc is not None else {},
+            "over": job.asked or job.over,
             "axes": [a.to_dict() for a in job.grid.axes],
             "fixed": {k: float(v) for k, v in sorted(fixed.items())},
             "actuators": list(job.actuators), "tol": job.tol, "chunk_cells": job.chunk_cells,
@@ -436,7 +546,8 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
     gco = job.generic.generic_constraint_order
     held = {job.columns[c]: float(job.base[c]) for c in range(len(job.columns))
             if c not in job.axis_columns}
-    followed = tuple(c for c in POSE_COLUMNS if c not in job.columns) if over == "pose" else ()
+    followed = (tuple(c for c in POSE_COLUMNS if c not in job.columns) if over == "pose" else
+                tuple(j for j in mech.free_joints if j not in job.columns) if over == "q" else ())
     poses, deviations = (None, None) if zarr_store else pose_arrays(job, arrays)
     result = MapResult(mech.name, over, grid.axes, held, job.actuators,
                        *(arrays[name] for name in ARRAYS), arrays["q"], tuple(points),
