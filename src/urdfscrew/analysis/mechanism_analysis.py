@@ -14,6 +14,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..batch.coupled_limbs import coupling_note, cross_limb_mimics
 from ..batch.redundant_limbs import limb_freedoms, serial_limbs
 from ..closure.equations import check_closed
 from ..closure.freedoms import mechanism_freedoms
@@ -22,6 +23,7 @@ from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws import rank_decisions as rd
 from ..screws.systems import DEFAULT_TOL, ScrewSystem, check_tol
 from .actuation import Actuation, actuation
+from .coupled_analysis import analyse_coupled
 from .file_precision import PrecisionReport, file_precision_report
 from .finite_motion import finite_motion
 from .linkage import LinkageMobility, linkage_mobility
@@ -257,6 +259,9 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
     }
     if finite:
         extra["finite"] = finite_motion(mech, state, tol)
+    if cross_limb_mimics(mech):  # limbs coupled by a mimic joint: the limb-wise rule fails
+        return _coupled(mech, state, limbs, acts, tol, theta, sv, generic_constraint_order,
+                        singularities, extra)
     result = combine_limbs(limbs, tol, mech.length, **extra)
     result = _with_idle(result)
     kinds, redundancy = idle_and_redundancy(mech, state, result.idle or 0, result.dof, acts, tol)
@@ -292,6 +297,22 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
                     transmission=trans)
 
 
+def _coupled(mech: Mechanism, state: Configuration, limbs: list, acts: tuple[str, ...],
+             tol: float, theta: np.ndarray, sv: np.ndarray, generic_constraint_order,
+             singularities: bool, extra: dict) -> Analysis:
+    """:func:`analyse` of limbs coupled by mimic joints (:mod:`.coupled_analysis`)."""
+    result, sing = analyse_coupled(mech, state, limbs, acts, tol, theta, sv,
+                                   generic_constraint_order, singularities, **extra)
+    kinds, redundancy = idle_and_redundancy(mech, state, result.idle, result.dof, acts, tol)
+    result = replace(result, idle_kinds=kinds, redundancy=redundancy)
+    if (sing is not None and result.dof == 0
+            and not (sing.inverse or sing.direct or sing.constraint)):
+        sing = replace(sing, text=structure_text(result.mechanism, acts))
+    return Analysis(mech.name, state, acts, result, None, sing, reader=mech.reader,
+                    warnings=(*mech.warnings, coupling_note(mech)), mounting=mech.mounting,
+                    platform_pose=tuple(float(v) for v in mech.platform_xyzrpy(state.q)))
+
+
 def structure_text(mechanism: int | None, actuators: Sequence[str]) -> str:
     """The singularity text where the platform has 0 DOF (no singularity can be told there).
 
@@ -311,8 +332,12 @@ def generic_orders(mech: Mechanism, state: Configuration, tol: float) -> Generic
     their platform constraint and limb motion orders decided in one batch by the engine of
     sweeps and maps (:class:`~urdfscrew.batch.plan.BatchPlan`: the rank rules of one
     configuration) instead of one screw system at a time. The generic motion is not kept: the
-    classification finds it again where it needs it (at a constraint singularity).
+    classification finds it again where it needs it (at a constraint singularity). Where a
+    mimic joint couples limbs, :func:`~urdfscrew.analysis.singularities.generic_platform` (its
+    platform constraint is the coupled one; the batch's limb-wise union does not apply).
     """
+    if cross_limb_mimics(mech):
+        return generic_platform(mech, state, tol)._replace(generic_motion=None, nearby=None)
     return _generic_orders(mech, state, tol, None, False)[0]
 
 
@@ -449,4 +474,9 @@ def locked_motion(mech: Mechanism, state: Configuration, acts: Sequence[str],
 
 
 def _with_idle(r: MobilityResult) -> MobilityResult:
-    return replace(r, idle=None if r.mechanism is None else r.mechanism - r.dof)
+    """``r`` with ``idle = mechanism − dof``; never negative (an internal error if it were)."""
+    idle = None if r.mechanism is None else r.mechanism - r.dof
+    if idle is not None and idle < 0:
+        raise AnalysisError(f"internal error: platform DOF {r.dof} above the mechanism's"
+                            f" mobility {r.mechanism} (idle {idle}); please report this model")
+    return replace(r, idle=idle)

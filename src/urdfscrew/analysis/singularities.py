@@ -52,6 +52,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from ..batch.coupled_limbs import coupled_platform, cross_limb_mimics
 from ..batch.direct_decision import direct_decision
 from ..batch.plan import BatchPlan
 from ..batch.redundant_limbs import actuation_wrenches, counted_rows, redundant_limbs
@@ -246,8 +247,15 @@ class GenericOrders(NamedTuple):
 
 def platform_constraint(mech: Mechanism, state: Configuration, tol: float
                         ) -> tuple[ScrewSystem, tuple[int, ...]]:
-    """The platform constraint system at ``state`` and the limb motion orders."""
+    """The platform constraint system at ``state`` and the limb motion orders.
+
+    Where a mimic joint couples limbs, the reciprocal of the coupled platform motion
+    (:mod:`urdfscrew.batch.coupled_limbs`), not the union of the limb constraints.
+    """
     motions = [mech.limb_motion(state, lb, tol) for lb in mech.limbs]
+    if cross_limb_mimics(mech):
+        return (coupled_platform(mech, state.q, tol).motion.reciprocal(),
+                tuple(m.order for m in motions))
     pc = motions[0].reciprocal()
     for m in motions[1:]:
         pc = pc.union(m.reciprocal())

@@ -39,6 +39,7 @@ from ..screws.screw import swap_halves
 from ..screws.systems import DEFAULT_TOL, check_tol, normalise_rows
 from . import kinematics_kernels as kk
 from .batch_result import BatchResult
+from .coupled_batch import analyse_coupled, cross_limb_mimics
 from .direct_decision import direct_decision
 from .limb_decisions import LimbDecisions, limb_index
 from .redundant_limbs import actuation_wrenches, counted_rows, redundant_limbs, serial_limbs
@@ -442,6 +443,8 @@ class BatchPlan:
             raise UsageError(f"qs must have shape (N, {self.mech.model.nq}), got {q.shape}")
         if not np.all(np.isfinite(q)):
             raise UsageError("qs must be finite (no NaN or inf)")
+        if q.shape[0] and cross_limb_mimics(self.mech):  # limbs coupled: .coupled_batch
+            return analyse_coupled(self, q, tol, generic_constraint_order, generic_limb_orders)
         parts = [self._analyse_chunk(q[i: i + chunk], tol, generic_constraint_order,
                                      generic_limb_orders) for i in range(0, q.shape[0], chunk)]
         if not parts:
@@ -479,7 +482,7 @@ class BatchPlan:
         cond = np.broadcast_to(rd.conditioning(sv_stack, c_order), (n,))
         rotations = rd.direction_counts(motion, None, tol, cond)
         translations = dof - rotations
-        lie = self._lie_closed(motion, motion_mask, tol)
+        lie = rd.lie_closed(motion, motion_mask, tol)
         generic = int(c_order.max()) if generic_constraint_order is None \
             else int(generic_constraint_order)
         cs_index = _cs_index(sv_stack, generic)
@@ -504,9 +507,6 @@ class BatchPlan:
                            res["inverse"], res["direct"], c_order < generic,
                            res["underactuated"], c_orders, limb_idx, generic, tol,
                            _pad(sv_stack, stack.shape[1] if stack.shape[1] < 6 else 6))
-
-    def _lie_closed(self, motion, mask, tol):
-        return rd.lie_closed(motion, mask, tol)
 
     def _actuated(self, nrows, limb_c, ub, um, dof, generic, tol, res, generic_limb_orders):
         n = nrows.shape[0]
