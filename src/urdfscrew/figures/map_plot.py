@@ -3,8 +3,9 @@
 The index is drawn on a logarithmic colour scale (values below :data:`FLOOR` at the floor),
 unreachable cells in grey, and the boundary points over it by kind (DKS, IKS, CS; filled where
 the point is on the reachable set's edge). A grid of 3 or more axes is cut to a 2-D section by
-``section`` (each other axis at the grid value nearest the one asked for); a 1-axis grid is
-drawn as one row.
+``section`` (each other axis at the grid value nearest the one asked for). A 1-axis grid is
+drawn as a line: the index against the axis on a logarithmic scale (gaps where not reachable),
+the boundary points on it at their index (at least :data:`FLOOR`).
 """
 
 from __future__ import annotations
@@ -55,12 +56,16 @@ def section_index(axes: Sequence[Axis], section: Mapping[str, float]) -> tuple[
 
     Raises:
         UsageError: an unknown axis, a section of a plotted axis, or not exactly 2 axes left
-            on a grid of 3 or more axes.
+            on a grid of 3 or more axes (of the only axis of a 1-axis grid: it is drawn
+            whole).
     """
     names = [a.name for a in axes]
     for name in section:
         if name not in names:
             raise UsageError(f"--slice {name}: not an axis of the map; axes: {', '.join(names)}")
+    if len(axes) == 1 and section:
+        raise UsageError(f"the map has one axis ({names[0]}): it is drawn whole; --slice"
+                         " picks the section of a map of 3 or more axes")
     idx: list[int | slice] = []
     free = []
     for i, a in enumerate(axes):
@@ -99,13 +104,13 @@ def plot_map(result: MapResult, index: str = "direct",
     grid = fields[index] if index in fields else getattr(result, f"index_{index}")
     vals = np.asarray(grid[idx], dtype=float)
     vals = np.where(np.isinf(vals), np.nan, vals)  # an effort without bound: drawn grey
-    if vals.ndim == 1:  # one axis: one row
-        vals, free = vals[:, None], (free[0] if free else 0, None)
+    if vals.ndim == 1:  # one axis: the index against it
+        return _plot_line(result, index, vals)
     fig = new_figure()
     ax = fig.add_subplot()
     xa = result.axes[free[0]]
     xs = xa.values
-    ys = result.axes[free[1]].values if free[1] is not None else np.array([0.0])
+    ys = result.axes[free[1]].values
     vals = vals.T  # rows: the second axis (vertical), columns: the first (horizontal)
     data = np.ma.masked_invalid(np.maximum(vals, FLOOR))
     cmap = colormaps["viridis"].with_extremes(bad="0.7")
@@ -117,7 +122,7 @@ def plot_map(result: MapResult, index: str = "direct",
                  + (" grey: not reachable or unbalanced)" if index == "effort" else
                     " 0 = singular; grey: not reachable)"))
     fixed_axes = [i for i, s in enumerate(idx) if not isinstance(s, slice)]
-    plotted = {result.axes[i].name for i in free if i is not None}
+    plotted = {result.axes[i].name for i in free}
     shown = 0
     for kind, (marker, colour) in MARKERS.items():
         pts = [p for p in result.boundaries if p.kind == kind and p.axis in plotted and all(
@@ -126,7 +131,7 @@ def plot_map(result: MapResult, index: str = "direct",
             continue
         shown += len(pts)
         px = [p.coordinates[free[0]] for p in pts]
-        py = [p.coordinates[free[1]] if free[1] is not None else 0.0 for p in pts]
+        py = [p.coordinates[free[1]] for p in pts]
         edge = [p.reachable_edge for p in pts]
         ax.scatter([x for x, e in zip(px, edge, strict=True) if e],
                    [y for y, e in zip(py, edge, strict=True) if e], marker=marker, s=36,
@@ -136,9 +141,15 @@ def plot_map(result: MapResult, index: str = "direct",
                    [y for y, e in zip(py, edge, strict=True) if not e], marker=marker, s=36,
                    facecolors="none", edgecolors=colour, linewidths=1.2, label=kind)
     ax.set_xlabel(xa.name)
-    ax.set_ylabel(result.axes[free[1]].name if free[1] is not None else "")
+    ax.set_ylabel(result.axes[free[1]].name)
     cut = ", ".join(f"{result.axes[i].name} = {result.axes[i].values[idx[i]]:.6g}"
                     for i in fixed_axes)
+    _finish(fig, ax, result, index, cut, shown, "heatmap")
+    return fig
+
+
+def _finish(fig, ax, result: MapResult, index: str, cut: str, shown: int, what: str) -> None:
+    """The title (the section and the held values), the legend and the figure's words."""
     held = ", ".join(f"{k} = {v + 0.0:.6g}" for k, v in result.fixed.items())  # no -0
     extra = "; ".join(s for s in (cut, held) if s)
     ax.set_title(f"{result.model}: {index} index over {result.over}" + (
@@ -146,7 +157,67 @@ def plot_map(result: MapResult, index: str = "direct",
     if shown:
         handles, labels = ax.get_legend_handles_labels()
         keep = [(h, lab) for h, lab in zip(handles, labels, strict=True)
-                if len(h.get_offsets())]
+                if not hasattr(h, "get_offsets") or len(h.get_offsets())]
         ax.legend([h for h, _ in keep], [lab for _, lab in keep], loc="best", fontsize=9)
-    fig.urdfscrew = Drawing((), f"{index} index heatmap; {shown} boundary points drawn")
+    fig.urdfscrew = Drawing((), f"{index} index {what}; {shown} boundary points drawn")
+
+
+def _plot_line(result: MapResult, index: str, vals: np.ndarray) -> Figure:
+    """A 1-axis map: the index (n,) against the axis, log scale, and its boundary points."""
+    fig = new_figure()
+    ax = fig.add_subplot()
+    xa = result.axes[0]
+    reach = np.asarray(result.reachable, bool) & np.isfinite(vals)
+    ys = np.where(reach, np.maximum(vals, FLOOR), np.nan)  # NaN: a gap in the line
+    what = {"transmission": "LTI", "effort": "largest actuator effort (N, or N·m)"}
+    ax.plot(xa.values, ys, "-", color="#440154", marker=".", label=what.get(
+        index, f"{index} index"))
+    if (~reach).any():  # the cells not reachable (or unbalanced): crosses along the bottom
+        ax.plot(xa.values[~reach], np.full(int((~reach).sum()), 0.03), "x", color="0.5",
+                linestyle="none", transform=ax.get_xaxis_transform(),
+                label="not reachable" + (" or unbalanced" if index == "effort" else ""))
+    low, top = colour_range(vals, reach)
+    ax.set_yscale("log")
+    shown = 0
+    for kind, (marker, colour) in MARKERS.items():
+        pts = [p for p in result.boundaries if p.kind == kind]
+        if not pts:
+            continue
+        shown += len(pts)
+        for edge in (True, False):
+            sel = [p for p in pts if p.reachable_edge == edge]
+            if not sel:
+                continue
+            px = [p.coordinates[0] for p in sel]
+            py = [_point_value(kind, p.index, index, vals, xa, p.coordinates[0]) for p in sel]
+            low = min(low, *py)
+            face = {"color": colour, "edgecolors": "k", "linewidths": 0.5} if edge else {
+                "facecolors": "none", "edgecolors": colour, "linewidths": 1.2}
+            ax.scatter(px, py, marker=marker, s=36, zorder=3, **face,
+                       label=f"{kind} (on the reachable set's edge)" if edge else kind)
+    ax.set_ylim(low / 2, 2 * top)  # the curve and the points (a singular one: at the floor)
+    ax.set_xlabel(xa.name)
+    ax.set_ylabel(what.get(index, f"{index} index") + " (log scale; 0 = singular)")
+    _finish(fig, ax, result, index, "", shown, "line")
+    if not shown and (~reach).any():  # no point, but the unreachable cells' markers
+        ax.legend(loc="best", fontsize=9)
     return fig
+
+
+#: The index of each kind of boundary point.
+KIND_INDEX = {"DKS": "direct", "IKS": "inverse", "CS": "constraint"}
+
+
+def _point_value(kind: str, point_index: float, index: str, vals: np.ndarray,
+                 axis: Axis, t: float) -> float:
+    """Where a boundary point is drawn on a 1-axis map's line (at least :data:`FLOOR`).
+
+    At its own index when the line is the index of its kind (``point_index``: about 0),
+    else on the line: interpolated between the cells either side (:data:`FLOOR` when one of
+    them is not reachable).
+    """
+    if KIND_INDEX[kind] == index:
+        v = float(point_index)
+    else:
+        v = float(np.interp(t, axis.values, vals))
+    return max(v, FLOOR) if np.isfinite(v) else FLOOR
