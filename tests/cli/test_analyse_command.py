@@ -510,3 +510,15 @@ def test_analyse_q_with_pose_picks_the_assembly_mode(tmp_path, capsys):
         assert rc == 0
         q = json.loads(out)["configuration"]["q"]
         assert q[1] == pytest.approx(sign * math.pi / 2, abs=1e-9)
+
+
+def test_values_past_a_fold_from_the_start_are_reached_by_newton_with_a_note(capsys):
+    # tests/closure/test_actuator_walk.py: the four-bar with rocker 0.1 closes only where
+    # cos θ >= -1/6; from the drawn θ = 1.0 to θ = 2π - 1.2 the values cross the unreachable
+    # arc (1.7382, 4.5450) at (1.7382 - 1) / (2π - 2.2) = 18 % of the way.
+    value = 2 * math.pi - 2.2
+    assert main(["analyse", "fourbar", "--arg", "rocker:=0.1", "--actuator-values",
+                 repr(value)]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "note: the straight path of actuator values from the start leaves the reachable" \
+        " set of its assembly mode 18 % of the way" in out

@@ -309,7 +309,7 @@ def test_configuration_to_dict():
     mech = us.load("fourbar")
     d = mech.assemble(actuators=[0.1]).to_dict()
     assert set(d) == {"q", "residual", "residuals", "iterations", "pose_deviation",
-                      "pose_target", "actuator_deviation", "pose_held"}
+                      "pose_target", "actuator_deviation", "pose_held", "note"}
     assert len(d["q"]) == 3 and set(d["residuals"]) == {"RD"}
     assert d["pose_deviation"] is None and d["pose_target"] is None  # not assembled to a pose
     assert d["pose_held"] is None

@@ -36,8 +36,8 @@ def test_a_target_out_of_reach_stops_on_its_least_squares_gap(short_rocker, monk
     real = closing.closure_equations
     monkeypatch.setattr(closing, "closure_equations",
                         lambda *a, **k: calls.append(1) or real(*a, **k))
-    with pytest.raises(AssemblyError) as err:
-        short_rocker.assemble(actuators=[np.pi - 1.0])
+    with pytest.raises(AssemblyError) as err:  # Newton from the drawing (no walk to it)
+        short_rocker.assemble(actuators=[np.pi - 1.0], continuation=False)
     # the gap of the module docstring, to the precision the stop leaves (decreases < 1e-3)
     assert err.value.residuals["RD"] == pytest.approx(0.1, rel=0.02)
     # stopped on the stall, well before the 100-iteration limit it used to run to (about 90

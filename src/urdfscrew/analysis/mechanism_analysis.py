@@ -153,6 +153,7 @@ class Analysis:
                                "mounting": (None if self.mounting is None
                                             else self.mounting.to_dict()),
                                "actuator_deviation": self.configuration.actuator_deviation,
+                               "note": self.configuration.note,
                                **self.pose_dict()},
              "actuators": list(self.actuators)}
         if self.mobility is None:

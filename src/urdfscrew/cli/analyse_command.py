@@ -82,6 +82,8 @@ def format_analysis(a: Analysis, pairs: Sequence[Pair] = ()) -> str:
                 f" {c.residual:.2g}"
                 f" ({c.iterations} iterations){dev}; characteristic length {r.length:.4g}")
     out += wrap(f"reader: {a.reader}", "  ") + mounting_lines(a) + pose_lines(a)
+    if c.note:
+        out += wrap(f"note: {c.note}", "  ")
     if c.actuator_deviation is not None:
         each = ", ".join(f"{j} {v:+.2g}" for j, v in c.actuator_deviation.items())
         out += wrap(f"actuator values: {len(c.actuator_deviation)} values over-determine the"
@@ -195,6 +197,8 @@ def format_linkage(a: Analysis) -> str:
                 f" with residual {c.residual:.2g} ({c.iterations} iterations); characteristic"
                 f" length {k.length:.4g}")
     out += wrap(f"reader: {a.reader}", "  ") + mounting_lines(a)
+    if c.note:
+        out += wrap(f"note: {c.note}", "  ")
     if a.platform_fallback is not None:
         out += wrap(a.platform_fallback, "  ")
     out.append(f"  mechanism mobility: {k.mechanism} (idle {k.idle}); Grübler–Kutzbach:"

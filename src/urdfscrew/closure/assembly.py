@@ -37,6 +37,7 @@ from ..errors import AssemblyError, UsageError
 from ..formats.mechanism_format import MAX_COORDINATE
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.poses import PoseGoal
+from .actuator_walk import walk_actuators
 from .closing import close_loops
 from .equations import ASSEMBLY_TOL
 from .folds import polish_fold
@@ -113,7 +114,11 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
         continuation: when Newton from ``q`` does not reach the pose, follow the straight path
             of the driven pose coordinates from ``q``, then from perturbed starts
             (:mod:`urdfscrew.closure.pose_solve`), and check that a named pose names free
-            coordinates; False: Newton only, unchecked (a sweep's samples after its first).
+            coordinates; actuator values more than a step from ``q``'s are walked to along the
+            straight path of values (:mod:`urdfscrew.closure.actuator_walk`: the assembly mode
+            a sweep from ``q`` ends in), Newton from ``q`` only where that path leaves its
+            mode (said in ``note``); False: Newton only, unchecked (a sweep's samples after its
+            first).
         compiled: close the loops (no pose given) with the compiled iteration
             (:func:`~urdfscrew.closure.closing.close_loops`'s ``compiled``), for callers
             already running compiled kernels.
@@ -139,6 +144,7 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
         if actuators is None and pose is None and not hold:
             return mounted
     q0 = mech.reference_q() if q is None else mech.check_q(q).copy()
+    q_start = mech.apply_mimic(q0.copy())
     for name in hold:
         if name not in mech.free_joints:
             raise UsageError(f"cannot hold unknown or mimic joint '{name}'; free joints are: "
@@ -157,8 +163,11 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
                 goal = PoseGoal.of({**done.pose_target, **done.pose_held})
             done = _at_fold(mech, done, held, goal.se3 if goal.se3 is not None else goal, tol)
         return done
+    walked, left_at = (walk_actuators(mech, q_start, {a: mech.joint_value(q0, a) for a in held},
+                                      red, thresh, max_iter)
+                       if continuation and held and actuators is not None else (None, None))
     try:
-        done = close_loops(mech, q0, red, thresh, max_iter, compiled)
+        done = walked or close_loops(mech, q0, red, thresh, max_iter, compiled)
     except AssemblyError:
         if q is None and not held and mech.mounting is None:
             # The drawn configuration of a file closing only to its rounding
@@ -174,6 +183,12 @@ def assemble(mech: Mechanism, q: object | None = None, actuators: object | None 
         if lsq is None:
             raise
         return lsq
+    if left_at is not None:
+        done = replace(done, note=(
+            "the straight path of actuator values from the start leaves the reachable set of"
+            f" its assembly mode {100 * left_at:.0f} % of the way (a fold: a sweep from the"
+            " start stops there); these values were reached by Newton from the start instead,"
+            " in whichever assembly mode it converged to"))
     return _at_fold(mech, done, held, None, tol) if held else done
 
 

@@ -234,7 +234,7 @@ class Continuation:
         self.reset()
         if self.kind == "actuators":
             return assemble(mech, q=guess, actuators=dict(zip(self.columns, values, strict=True)),
-                            compiled=compiled)
+                            compiled=compiled, continuation=False)
         if self.kind == "pose":
             return assemble(mech, q=guess, pose=self.pose(values), pose_tol=self.pose_tol,
                             continuation=False)

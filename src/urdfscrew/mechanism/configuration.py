@@ -32,6 +32,10 @@ class Configuration:
             (more actuators than the freedoms they control), per actuator the value reached
             minus the value given (rad or length units; :mod:`urdfscrew.closure.overdetermined`);
             None otherwise.
+        note: how actuator values were reached when it is not along the straight path of
+            values from the start (:mod:`urdfscrew.closure.actuator_walk`: that path leaves the
+            start's assembly mode, so Newton from the start decided the mode), in words; None
+            otherwise.
     """
 
     q: np.ndarray
@@ -42,6 +46,7 @@ class Configuration:
     pose_target: dict[str, float] | None = None
     actuator_deviation: dict[str, float] | None = None
     pose_held: dict[str, float] | None = None
+    note: str | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready form."""
@@ -51,7 +56,8 @@ class Configuration:
                 "pose_target": None if self.pose_target is None else dict(self.pose_target),
                 "actuator_deviation": (None if self.actuator_deviation is None
                                        else dict(self.actuator_deviation)),
-                "pose_held": None if self.pose_held is None else dict(self.pose_held)}
+                "pose_held": None if self.pose_held is None else dict(self.pose_held),
+                "note": self.note}
 
 
 @dataclass(frozen=True)
