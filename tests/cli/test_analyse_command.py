@@ -522,3 +522,15 @@ def test_values_past_a_fold_from_the_start_are_reached_by_newton_with_a_note(cap
     out = " ".join(capsys.readouterr().out.split())
     assert "note: the straight path of actuator values from the start leaves the reachable" \
         " set of its assembly mode 18 % of the way" in out
+
+
+def test_a_one_dof_platform_is_lie_closed_only_trivially(capsys):
+    # The four-bar's coupler turns about its instantaneous centre, where the crank and rocker
+    # lines meet: a 1-system, closed under the bracket whatever it is, though the centre moves
+    # as the crank turns (not a persistent motion type). The report must not claim it persists.
+    assert main(["analyse", "fourbar", "--platform", "coupler"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "1 DOF: 0T1R" in out
+    assert "Lie closed: trivially (one screw: whether it persists as the platform moves is" \
+        " not tested)" in out
+    assert "persists)" not in out

@@ -10,8 +10,9 @@ The procedure of the seed's Fig. 9, at one configuration:
 
 Beyond that, for a mechanism: its own mobility from all loop-closure equations at once, the idle
 DOF (mechanism − platform), the spatial Grübler–Kutzbach count, whether the platform motion
-system is closed under the Lie bracket (the motion type persists: 3T, spherical, Schoenflies,
-planar) and a finite-motion check (:mod:`urdfscrew.analysis.finite_motion`).
+system is closed under the Lie bracket (a subalgebra, as the motions of a subgroup are: 3T,
+spherical, Schoenflies, planar; necessary for the motion type to persist, not sufficient: a
+1-system is always closed) and a finite-motion check (:mod:`urdfscrew.analysis.finite_motion`).
 
 The Lie bracket of twists ``(ω ; v)`` is ``[ξ1, ξ2] = (ω1 × ω2 ; ω1 × v2 − ω2 × v1)``; it is
 tested in the normalised frame of the system (a shift of origin and a change of unit are Lie

@@ -107,7 +107,11 @@ def format_analysis(a: Analysis, pairs: Sequence[Pair] = ()) -> str:
     kinds = "" if not r.idle or r.idle_kinds is None else f": {r.idle_kinds.words()}"
     out += wrap(f"mechanism mobility: {r.mechanism} (idle {r.idle}{kinds});"
                 f" Grübler–Kutzbach: {r.grubler_kutzbach}", "  ")
-    lie = {None: "yes (the motion type persists)",
+    lie = {None: ("trivially (no motion)" if r.dof == 0 else
+                  "trivially (one screw: whether it persists as the platform moves is not"
+                  " tested)" if r.dof == 1 else
+                  "yes (a subalgebra, as the motions of a persistent type are: 3T, spherical,"
+                  " Schoenflies, planar)"),
            "parasitic": "no (axes move with the pose: parasitic motion)",
            "singular": "no, at a singular configuration: the bracket test sees the motion lost"
                        " or gained here, not parasitic motion"}[a.lie_reason]
@@ -247,6 +251,9 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError("--load needs a platform (the load acts on it): name one with"
                              " --platform LINK")
         if result.actuation is None:
+            from ..batch.coupled_limbs import refuse_coupled
+
+            refuse_coupled(mech, "--load (the actuator efforts) is")  # limbs coupled by mimics
             raise UsageError("--load needs actuators (the model's <actuator>s or --actuators)")
         balance = statics(mech, result.configuration, result.mobility, result.actuation,
                           args.load, args.load_point)
