@@ -152,7 +152,9 @@ def _finish(fig, ax, result: MapResult, index: str, cut: str, shown: int, what: 
     """The title (the section and the held values), the legend and the figure's words."""
     held = ", ".join(f"{k} = {v + 0.0:.6g}" for k, v in result.fixed.items())  # no -0
     extra = "; ".join(s for s in (cut, held) if s)
-    ax.set_title(f"{result.model}: {index} index over {result.over}" + (
+    name = {"transmission": "transmission (LTI)", "effort": "largest actuator effort"}.get(
+        index, f"{index} index")
+    ax.set_title(f"{result.model}: {name} over {result.over}" + (
         f" ({extra})" if extra else ""))
     if shown:
         handles, labels = ax.get_legend_handles_labels()
@@ -197,7 +199,8 @@ def _plot_line(result: MapResult, index: str, vals: np.ndarray) -> Figure:
                        label=f"{kind} (on the reachable set's edge)" if edge else kind)
     ax.set_ylim(low / 2, 2 * top)  # the curve and the points (a singular one: at the floor)
     ax.set_xlabel(xa.name)
-    ax.set_ylabel(what.get(index, f"{index} index") + " (log scale; 0 = singular)")
+    ax.set_ylabel(what.get(index, f"{index} index") + (" (log scale)" if index == "effort"
+                                                        else " (log scale; 0 = singular)"))
     _finish(fig, ax, result, index, "", shown, "line")
     if not shown and (~reach).any():  # no point, but the unreachable cells' markers
         ax.legend(loc="best", fontsize=9)
@@ -213,11 +216,11 @@ def _point_value(kind: str, point_index: float, index: str, vals: np.ndarray,
     """Where a boundary point is drawn on a 1-axis map's line (at least :data:`FLOOR`).
 
     At its own index when the line is the index of its kind (``point_index``: about 0),
-    else on the line: interpolated between the cells either side (:data:`FLOOR` when one of
-    them is not reachable).
+    else on the line: interpolated between the cells either side, straight on the log scale
+    as the line is drawn (:data:`FLOOR` when one of them is not reachable).
     """
     if KIND_INDEX[kind] == index:
         v = float(point_index)
     else:
-        v = float(np.interp(t, axis.values, vals))
+        v = float(np.exp(np.interp(t, axis.values, np.log(np.maximum(vals, FLOOR)))))
     return max(v, FLOOR) if np.isfinite(v) else FLOOR
