@@ -72,7 +72,7 @@ def test_srs7_straight_elbow_is_an_inverse_singularity_with_every_joint_actuated
     mech = us.Mechanism.from_urdf_string(srs7(actuators=",".join(ALL7)))
     s = us.analyse(mech, mech.assemble(q=q), finite=False).singularity
     assert s.inverse
-    assert "limb 1 loses 1 motion(s) (its motion order drops from 6 to 5)" in s.text
+    assert "limb 1 loses 1 motion (its motion order drops from 6 to 5)" in s.text
     assert s.indices["inverse"] < 1e-12
     # 7 joints, rank 5: two idle freedoms, both self-motions of the (serial) arm: the elbow
     # swing and the straight arm turning about its own line, which moves no joint centre but
@@ -192,3 +192,22 @@ def test_rssr_coupler_spin_is_an_idle_spin_in_a_loop():
     assert (m.dof, m.mechanism, m.idle, m.grubler_kutzbach) == (1, 2, 1, 2)
     assert m.idle_kinds.to_dict() == {"self_motion": 0, "appendage": 0, "loop_spin": 1}
     assert m.redundancy is None  # one actuator for one DOF
+
+
+def test_a_platform_without_motion_at_a_dead_point_is_not_said_to_lock_its_actuator(tmp_path):
+    # The slider-crank of tests/closure/test_actuator_walk.py at its dead point (θ = 0: crank
+    # and rod in line, the slider at its farthest, x = a + b): to first order the crank turns
+    # with the slider still (dx/dθ = -a sin θ (1 + a cos θ / √(b² - a² sin² θ)) = 0), so the
+    # platform (the slider) has 0 DOF there while the actuator still moves: it drives no motion
+    # of the platform, it is not locked.
+    from slider_crank_loop import SLIDER_CRANK, TH0
+
+    path = tmp_path / "slider_crank.urdf"
+    path.write_text(SLIDER_CRANK)
+    mech = us.load(str(path))
+    st = mech.assemble(actuators=[-TH0])
+    a = us.analyse(mech, st)
+    assert a.mobility.dof == 0 and a.mobility.mechanism == 1
+    head = a.mobility.redundancy.headline
+    assert "locked" not in head
+    assert "the platform cannot move here, so the actuator drives no motion of it" in head

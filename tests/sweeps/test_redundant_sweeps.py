@@ -43,7 +43,7 @@ def test_srs7_straight_elbow_found_at_t_075_with_every_joint_actuated():
     res = us.sweep(mech, us.linear_path("actuators", Q_FROM, Q_TO, steps=20))
     assert [e.kind for e in res.events] == ["IKS"]
     assert abs(res.events[0].t - 0.75) < 1e-8
-    assert "limb 1 loses 1 motion(s)" in res.events[0].text
+    assert "limb 1 loses 1 motion" in res.events[0].text
     # the direct index stays 1: locked, the arm is rigid at every sample
     assert np.allclose(res.series["index_direct"], 1.0)
     free = us.sweep(us.Mechanism.from_urdf_string(srs7()),

@@ -96,8 +96,8 @@ def classify_coupled(mech: Mechanism, result: MobilityResult, cp: CoupledPlatfor
         under = n_act < generic
         if under:
             texts.append(("underactuated", f"under-actuated: {counted(n_act, 'actuator')} for"
-                          f" {generic} DOF ({generic - n_act} motion(s) uncontrolled by"
-                          " design)"))
+                          f" {generic} DOF ({counted(generic - n_act, 'motion')} uncontrolled"
+                          " by design)"))
         indices = {"direct": cp.index_direct, "inverse": cp.index_inverse}
     text = "; ".join(t for _, t in texts) if texts else "no singularity"
     return Singularity(iks, dks, cs, under, indices, 6 - generic, unc, (), text, mech.length,

@@ -113,8 +113,9 @@ class ActuationRedundancy:
         n = len(self.actuators)
         many = f"{n} {'actuator' if n == 1 else 'actuators'} for {self.dof} DOF"
         if self.dof == 0:  # a structure, or a platform that cannot move: none can be driven
-            return (f"actuation redundant: {many} (the platform cannot move: the"
-                    f" {'actuator is' if n == 1 else 'actuators are'} locked){where}")
+            return (f"actuation redundant: {many} (the platform cannot move here, so"
+                    f" {'the actuator drives no' if n == 1 else 'no actuator drives a'} motion"
+                    f" of it){where}")
         return f"actuation redundant: {many} ({self.redundant} redundant){where}"
 
     def details(self) -> list[str]:

@@ -420,7 +420,7 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
         limb_indices = tuple(float(x) for x in limb_here[1])
         for lb, g, order in zip(mobility.limbs, limb_generic, limb_here[0], strict=True):
             if order < g:
-                losing.append(f"{lb.name} loses {g - order} motion(s) (its motion"
+                losing.append(f"{lb.name} loses {counted(int(g - order), 'motion')} (its motion"
                               f" order drops from {g} to {order})")
     n_act = 0 if act is None else len(act.actuators)
     generic_dof = 6 - generic_order
@@ -475,8 +475,8 @@ def classify(mech: Mechanism, state: Configuration, mobility: MobilityResult,
                           + ": " + _describe(unc, mobility.platform_motion, mech.length)))
         if under:
             texts.append(("underactuated", f"under-actuated: {counted(n_act, 'actuator')} for"
-                          f" {generic_dof} DOF ({generic_dof - n_act} motion(s) uncontrolled"
-                          " by design)"))
+                          f" {generic_dof} DOF ({counted(generic_dof - n_act, 'motion')}"
+                          " uncontrolled by design)"))
     text = "; ".join(t for _, t in texts) if texts else "no singularity"
     return Singularity(iks, dks, cs, under, indices, generic_order, gained + unc,
                        tuple(lost), text, mech.length, limb_indices, gained, unc, limit,

@@ -59,7 +59,8 @@ def pose_lines(a: Analysis) -> list[str]:
     held = [(k, pose[k]) for k in pose if k in d["pose_held"]]
     followed = list(d["pose_followed"].items())
     line = f"platform pose: {text(given)} given"
-    line += f"; {text(held)} held at their starting values" if held else ""
+    line += (f"; {text(held)} held at " + ("its starting value" if len(held) == 1 else
+                                           "their starting values")) if held else ""
     line += f"; {text(followed)} followed the motion" if followed else ""
     line += f" (length units, rad; pose deviation {a.configuration.pose_deviation:.2g})"
     return wrap(line, "  ")

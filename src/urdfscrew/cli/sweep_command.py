@@ -194,7 +194,8 @@ def pose_lines(result: SweepResult) -> list[str]:
                   for c in held}
         line += "; " + ", ".join(f"{c} {0.0 if abs(v) < floors[c] else v:.6g}"
                                  for c, v in held.items())
-        line += " held at their starting values"
+        line += " held at " + ("its starting value" if len(held) == 1 else
+                               "their starting values")
     if result.pose_followed:
         line += f"; {', '.join(result.pose_followed)} followed the motion{took}"
     return wrap(line, "  ")
