@@ -36,7 +36,11 @@ from scipy.optimize import brentq
 
 from urdfscrew import Mechanism, analyse
 from urdfscrew.analysis.many import analyse_many
+from urdfscrew.analysis.performance import PerformanceSeries
+from urdfscrew.analysis.singularities import generic_platform
 from urdfscrew.batch.coupled_limbs import cross_limb_mimics
+from urdfscrew.batch.plan import BatchPlan
+from urdfscrew.errors import AnalysisError
 from urdfscrew.mechanism.mechanism import Configuration
 from urdfscrew.screws.screw import line
 
@@ -187,3 +191,23 @@ def test_batch_agrees_with_analyse(mech):
         s = analyse(mech, Configuration(q, 0.0)).singularity
         assert b.index_direct[i] == pytest.approx(s.indices["direct"], abs=1e-12)
         assert b.index_inverse[i] == pytest.approx(s.indices["inverse"], abs=1e-12)
+
+
+def test_sweep_engine_sees_one_dof_and_the_dks(mech):
+    # What a sweep runs: the generic orders near its first sample, then BatchPlan.analyse.
+    st = mech.assemble()
+    generic = generic_platform(mech, st, 1e-9)
+    assert generic.generic_constraint_order == 5
+    t = t_dks()
+    b1, b2 = elbows(t)
+    qs = np.array([st.q, q_of(mech, t, (b1 + b2) / 2)])
+    b = BatchPlan(mech, ("R1_base",)).analyse(qs, 1e-9, generic.generic_constraint_order,
+                                              generic.generic_limb_orders)
+    assert b.dof.tolist() == [1, 1] and b.underactuated.tolist() == [False, False]
+    assert b.direct.tolist() == [False, True]
+
+
+def test_transmission_series_refused(mech):
+    perf = PerformanceSeries(("R1_base",), 5)
+    with pytest.raises(AnalysisError, match="mimic"):
+        perf.compute(mech, mech.assemble().q[None], 1e-9)

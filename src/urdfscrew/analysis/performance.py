@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..batch.coupled_limbs import refuse_coupled
 from ..batch.plan import BatchPlan
 from ..batch.transmission_batch import transmission_batch
 from ..errors import UsageError
@@ -77,6 +78,7 @@ class PerformanceSeries:
         a plan of ``self.actuators``); the configurations it leaves (near a decision's
         threshold: at and near singularities) one by one through :meth:`at`, the reference.
         """
+        refuse_coupled(mech, "the transmission series is")
         n = qs.shape[0]
         out = {name: np.full(n, np.nan) for name in self.names}
         if n == 0:
@@ -102,6 +104,7 @@ class PerformanceSeries:
 
         ``plan`` is not used (the signature of :meth:`compute`).
         """
+        refuse_coupled(mech, "the transmission series is")
         n = qs.shape[0]
         out = {name: np.full(n, np.nan) for name in self.names}
         for i in range(n):
@@ -112,6 +115,7 @@ class PerformanceSeries:
 
     def at(self, mech: Mechanism, state: Configuration, tol: float) -> dict[str, float]:
         """The series' values at one assembled configuration."""
+        refuse_coupled(mech, "the transmission series is")
         with mech.memoised():
             limbs = []
             for lb in mech.limbs:

@@ -221,3 +221,17 @@ def _sigma(rows: np.ndarray, k: int) -> float:
     if rows.shape[0] < k:
         return 0.0
     return float(np.linalg.svd(rows, compute_uv=False)[k - 1])
+
+
+def refuse_coupled(mech: Mechanism, what: str) -> None:
+    """Raise where ``what`` (a limb-wise computation) does not apply: limbs coupled by mimics.
+
+    Raises:
+        AnalysisError: one line naming the couplings and what is not computed.
+    """
+    pairs = cross_limb_mimics(mech)
+    if pairs:
+        names = ", ".join(f"{m} mimics {t}" for m, t in pairs)
+        raise AnalysisError(f"{mech.name}: {what} not defined where mimic joints couple limbs"
+                            f" ({names}): its limb-wise rule does not apply; analyse, sweeps"
+                            " and maps give the mobility and singularities without it")
