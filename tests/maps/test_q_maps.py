@@ -9,6 +9,8 @@ loses its effect (an IKS) at the dead point where crank and rod are aligned, ``�
 ``RA = −TH0`` (there ``dx/dθ = −A sin θ (1 + A cos θ / sqrt(...)) = 0``).
 """
 
+import json
+
 import numpy as np
 import pytest
 
@@ -16,6 +18,7 @@ import urdfscrew as us
 from slider_crank import SLIDER_CRANK, TH0, slider_value
 from urdfscrew.closure.equations import closure_residual
 from urdfscrew.errors import UsageError
+from urdfscrew.maps.storage import differences
 from urdfscrew.maps.workspace import workspace_map
 
 
@@ -109,3 +112,16 @@ def test_bad_q_axes(crank, axes, match):
     axes = [a.format(ra=joint_q(crank, "RA")) for a in axes]
     with pytest.raises(UsageError, match=match):
         workspace_map(crank, axes, over="q")
+
+
+def test_a_q_map_store_of_other_held_joints_is_not_resumed(crank, tmp_path):
+    out = str(tmp_path / "m.npz")
+    workspace_map(crank, ["RA=-1.0:-0.5:3"], over="q", out=out, boundaries=False)
+    with np.load(out) as data:
+        meta = json.loads(str(data["meta_json"]))
+    # what the numbers depend on: the joints held (a store of a q map that held other
+    # joints, or none as q maps did before they held their axes, is another map)
+    assert meta["definition"]["held"] == ["RA"]
+    old = {k: v for k, v in meta["definition"].items() if k != "held"}
+    assert differences(old, meta["definition"]) == [
+        "the joints held differ (the map was started holding none)"]

@@ -87,6 +87,7 @@ def _mechanism_phrase(old: Mapping, new: Mapping) -> str:
 _WORDS = {"over": "the kind of map (over) differs: it was started over {}",
           "fixed": "the held values (fixed) differ from the ones the map was started with",
           "actuators": "the actuators differ (the map was started with {})",
+          "held": "the joints held differ (the map was started holding {})",
           "tol": "the rank tolerance differs (the map was started with {})",
           "chunk_cells": "the chunk size differs (the map was started with {} cells per chunk)",
           "generic_constraint_order": "the generic platform constraint order differs (the map"

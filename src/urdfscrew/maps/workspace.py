@@ -310,10 +310,13 @@ def map_definition(job: MapJob, fixed: Mapping[str, float]) -> dict:
 
     The mechanism (:func:`mechanism_fingerprint`; its name and xacro arguments are kept to
     explain a difference), the kind, axes, held values, actuators, tolerance, chunk size,
-    drawn configuration, generic order and the software versions (:func:`software_versions`).
+    drawn configuration, generic order and the software versions (:func:`software_versions`);
+    for a q map, the joints it holds (``held``: a store of a q map made before q maps held
+    their axes, which closed the loops nearest each q, is not resumed).
     """
     g = job.generic.generic_constraint_order
     desc = job.mech.description
+    held = {"held": list(job.columns)} if job.asked == "q" else {}  # a q map's joints held
     return {"model": job.mech.name, "mechanism": mechanism_fingerprint(job.mech),
             "xacro_args": dict(desc.args) if desc is not None else {},
             "over": job.asked or job.over,
@@ -322,7 +325,7 @@ def map_definition(job: MapJob, fixed: Mapping[str, float]) -> dict:
             "actuators": list(job.actuators), "tol": job.tol, "chunk_cells": job.chunk_cells,
             "nq": int(job.mech.model.nq), "drawn_q": [float(x) for x in job.drawn_q],
             "generic_constraint_order": None if g is None else int(g),
-            "software": software_versions()}
+            "software": software_versions(), **held}
 
 
 def _line_series(arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
