@@ -211,3 +211,15 @@ def test_transmission_series_refused(mech):
     perf = PerformanceSeries(("R1_base",), 5)
     with pytest.raises(AnalysisError, match="mimic"):
         perf.compute(mech, mech.assemble().q[None], 1e-9)
+
+
+@pytest.mark.parametrize("k", [2.0, 0.5, -3.0])
+def test_other_gear_ratios_rotate_about_their_kennedy_centre(k):
+    # R2_base = k R1_base: I25 is the point X of line A1A2 with X − A1 = k (X − A2).
+    mech = Mechanism.from_urdf_string(GEARED.replace('multiplier="-1"', f'multiplier="{k}"'))
+    r = analyse(mech, mech.assemble()).mobility
+    assert r.dof == 1 and r.mechanism == 1 and r.locked_dof == 0
+    x = (A1 - k * A2) / (1 - k)
+    i35 = meet(P0, B20 - P0, B10, x - B10)
+    i13 = meet(A1, B10 - A1, A2, i35 - A2)
+    assert r.platform_motion.contains(line([0, 0, 1], [*i13, 0.0]))
