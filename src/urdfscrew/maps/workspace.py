@@ -21,7 +21,8 @@ Grids of the three kinds (``over``):
   values (as actuators are: the other joints are solved, a cell whose loops cannot close is
   not reachable); when they are fewer than the freedoms of the mechanism near the drawn
   configuration, more joints are held at the drawn values (the actuators first, then the
-  joints the motion moves most: :func:`q_chart`), and the others follow (``followed``).
+  joints the motion moves most: :func:`~urdfscrew.maps.q_axes.q_chart`), and the others
+  follow (``followed``).
 
 Coordinates not on an axis are held at ``fixed`` values, else at the drawn configuration's.
 A q map is assembled as an actuator map of the joints it holds (:class:`MapJob` ``over``
@@ -58,6 +59,7 @@ from .cells import BOOL_SERIES, FLOAT_SERIES, INT_SERIES, REASONS, MapJob, empty
 from .execution import run_tasks
 from .grids import CHUNK_CELLS, Axis, Grid, parse_axis
 from .map_result import ARRAYS, MapResult
+from .q_axes import q_chart, q_joint
 from .storage import lines_digest, open_store
 
 OVER = ("actuators", "pose", "q")
@@ -72,92 +74,6 @@ def _columns(mech: Mechanism, over: str, acts: tuple[str, ...]) -> tuple[str, ..
                              " map over pose or q)")
         return acts
     raise UsageError(f"over must be one of {', '.join(OVER)}, got {over!r}")  # q: q_chart
-
-
-def _one_coordinate_joints(mech: Mechanism) -> list[str]:
-    """The free joints of one freedom (revolute, prismatic, continuous), in q order."""
-    model = mech.model
-    ones = [j for j in mech.free_joints if model.joints[model.getJointId(j)].nv == 1]
-    return sorted(ones, key=lambda j: model.joints[model.getJointId(j)].idx_q)
-
-
-def _q_joint(mech: Mechanism, name: str, what: str) -> str:
-    """The joint a q map's axis or fixed value ``name`` holds: a joint name or ``q<i>``.
-
-    Raises:
-        UsageError: not a free joint of one coordinate, nor the ``q<i>`` of one.
-    """
-    model = mech.model
-    ones = _one_coordinate_joints(mech)
-    if name in ones:
-        return name
-    m = re.fullmatch(r"q(0|[1-9][0-9]*)", name)
-    for j in ones if m else ():
-        jm = model.joints[model.getJointId(j)]
-        if jm.nq == 1 and jm.idx_q == int(m.group(1)):
-            return j
-    accepted = ", ".join(j + (f" (q{model.joints[model.getJointId(j)].idx_q})"
-                              if model.joints[model.getJointId(j)].nq == 1 else "")
-                         for j in ones)
-    raise UsageError(f"{what} '{name}' is not a coordinate of the map (--over q); accepted: a"
-                     f" joint of one coordinate that is not a mimic joint, by name or as q<i>:"
-                     f" {accepted or 'none'}")
-
-
-#: Least share of a joint's rate in the mechanism's remaining freedoms for it to be held
-#: independently of the joints already held (:func:`q_chart`; the shares are in [0, 1]).
-CHART_MIN = 1e-9
-
-
-def q_chart(mech: Mechanism, q: np.ndarray, named: Sequence[str],
-            actuators: Sequence[str], tol: float) -> tuple[str, ...]:
-    """The joints a q map holds: ``named``, completed to a chart of the motion near ``q``.
-
-    The first-order freedoms at ``q`` (:func:`~urdfscrew.closure.freedoms.mechanism_freedoms`,
-    orthonormal in coordinates scaled to angles) give each free joint's share of the motion
-    left once the joints already chosen are held (its leverage, in [0, 1]). The ``named``
-    joints are held whatever their share (a dependent one can make cells unreachable); while
-    the chosen ones are fewer than the freedoms, the ``actuators`` are added first (in order)
-    then, greedily, the joint of largest share, each only if its share exceeds
-    :data:`CHART_MIN`. Returns the held joints in q order.
-    """
-    from ..closure.freedoms import mechanism_freedoms
-
-    theta, _ = mechanism_freedoms(mech, q, tol)  # (m, n_free)
-    free = list(mech.free_joints)
-    lev = theta.T @ theta  # the projector onto the freedoms, in free-joint coordinates
-    chosen: list[str] = []
-    independent = 0
-
-    def take(j: str) -> bool:
-        nonlocal lev, independent
-        i = free.index(j)
-        if lev[i, i] <= CHART_MIN:
-            return False
-        col = lev[:, i] / math.sqrt(lev[i, i])
-        lev = lev - np.outer(col, col)
-        independent += 1
-        return True
-
-    for j in named:
-        take(j)
-        chosen.append(j)
-    ones = _one_coordinate_joints(mech)
-    for j in [a for a in actuators if a in ones]:
-        if independent >= theta.shape[0]:
-            break
-        if j not in chosen and take(j):
-            chosen.append(j)
-    while independent < theta.shape[0]:
-        rest = [j for j in ones if j not in chosen]
-        if not rest:
-            break
-        j = max(rest, key=lambda j: lev[free.index(j), free.index(j)])
-        if not take(j):
-            break
-        chosen.append(j)
-    model = mech.model
-    return tuple(sorted(chosen, key=lambda j: model.joints[model.getJointId(j)].idx_q))
 
 
 def _column_of(mech: Mechanism, over: str, columns: tuple[str, ...], name: str,
@@ -220,12 +136,12 @@ def make_job(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose",
                             " analyse the linkage at one configuration)")
     acts = mech.resolve_actuators(actuators)
     if over == "q":  # the joints held: named by the axes and fixed values (q<i> or names)
-        axis_joints = [_q_joint(mech, a.name, "axis") for a in grid.axes]
+        axis_joints = [q_joint(mech, a.name, "axis") for a in grid.axes]
         if len(set(axis_joints)) < len(axis_joints):
             raise UsageError("two axes name the same coordinate")
         fixed_joints = {}
         for name, val in (fixed or {}).items():
-            joint = _q_joint(mech, name, "fixed value")
+            joint = q_joint(mech, name, "fixed value")
             if joint in axis_joints or joint in fixed_joints:
                 raise UsageError(f"'{name}' is both on an axis and fixed; give it one or the"
                                  " other" if joint in axis_joints else
