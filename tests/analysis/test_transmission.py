@@ -228,3 +228,27 @@ def test_3rps_seed_example_9_dks_zero_output_index():
     a = us.analyse(mech, assemble_rps(mech, *rps_example9_r_pose())[0], ["R1", "R2", "R3"],
                    finite=False)
     assert a.singularity.direct and min(a.transmission.output) < 1e-6
+
+
+def test_an_rssr_crank_transmits_along_its_coupler_though_the_rod_spins_idle():
+    # The RSSR of tests/redundant_mechanisms.py: crank R1 about x at the origin, S1 at
+    # (0, 0.2, 0); rocker R2 about y at (0.5, 0, 0), S2 at (0.5, 0, 0.3). Its limb (R1, S1, S2)
+    # has 7 freedoms for 6 motions (the coupler spins about S1 S2), but with R1 locked the two
+    # S span only 5: the crank keeps its elimination screw, the force along S1 S2,
+    # d = (0.5, -0.2, 0.3) / √0.38. λ: S1 moves along R1's x × (0, 0.2, 0) = (0, 0, 0.2), so
+    # λ = |d_z| = 0.3 / √0.38; η: S2 moves along R2's y × (0, 0, 0.3) = (0.3, 0, 0), so
+    # η = |d_x| = 0.5 / √0.38. (The S written as three revolutes has its centre at S1, where
+    # its axes meet: not half-way to the crank's pivot, where R1's axis meets S1x's.)
+    from redundant_mechanisms import rssr
+
+    mech = us.Mechanism.from_urdf_string(rssr())
+    a = us.analyse(mech, mech.assemble(), finite=False)
+    t = a.transmission
+    assert t.reason is None
+    assert t.input[0] == pytest.approx(0.3 / np.sqrt(0.38), abs=1e-9)
+    assert t.output[0] == pytest.approx(0.5 / np.sqrt(0.38), abs=1e-9)
+    assert t.lti == pytest.approx(0.3 / np.sqrt(0.38), abs=1e-9)
+    centres = mech.joint_centres(mech.assemble())
+    names = [e.name for e in mech.graph.edges]
+    for j in ("S1x", "S1y", "S1z"):
+        np.testing.assert_allclose(centres[names.index(j)], [0.0, 0.2, 0.0], atol=1e-12)

@@ -534,3 +534,31 @@ def test_a_one_dof_platform_is_lie_closed_only_trivially(capsys):
     assert "Lie closed: trivially (one screw: whether it persists as the platform moves is" \
         " not tested)" in out
     assert "persists)" not in out
+
+
+def test_the_constraint_index_at_a_dks_says_what_it_measures_there(capsys):
+    # The 3-PRS at its fold (models/3prs/README.md: P1 = 0.2 - 0.05 √34, the others 0), a DKS:
+    # with one constraint dropped, the rest and the transmission wrenches are reciprocal to the
+    # locked motion, so κ is 0 for a limb whose constraint that motion also satisfies, though
+    # no constraint singularity is flagged (docs/analysis.md).
+    p1 = 0.2 - 0.05 * math.sqrt(34.0)
+    assert main(["analyse", "3prs", "--actuator-values", repr(p1), "0", "0"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "direct kinematic singularity" in out and "constraint singularity" not in out
+    assert "constraint index: 0 (" in out
+    assert "at a DKS it vanishes with the locked motion, whatever the constraints" in out
+
+
+def test_a_configuration_next_to_a_dks_is_said_to_be_near_one(capsys):
+    # The 3-RPR at x = y = 0 turned 1e-7 rad past φ* = arccos(rp / rb), its DKS (seed Example 8;
+    # tests/parallel_geometry.py): the direct index is of the order of the offset, above the
+    # rank tolerance, so no DKS is flagged; the report says the point is next to one.
+    from parallel_geometry import rpr_concurrent_phi
+
+    phi = rpr_concurrent_phi() + 1e-7
+    assert main(["analyse", "3rpr", "--pose", "0", "0", "0", "0", "0", repr(phi)]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "singularity: no singularity" in out
+    assert "near a singularity: direct index" in out
+    assert main(["analyse", "3rpr", "--pose", "0", "0", "0", "0", "0", "0.3"]) == 0
+    assert "near a singularity" not in capsys.readouterr().out

@@ -278,6 +278,31 @@ def _world_twist(scale, row_n: np.ndarray) -> np.ndarray:
     return scale.denormalise(row_n[None])[0]
 
 
+def moves_in_self_motion(mech: Mechanism, state: Configuration, limb, joint: str) -> bool:
+    """Whether a self-motion of the serial ``limb`` at ``state`` moves ``joint``.
+
+    The self-motions are the joint rates whose twists cancel (the null space of the limb's
+    unit joint screws in the normalised frame, at ``1e-9`` of the largest singular value); the
+    joint moves in one when its rate there is above ``1e-6`` (the rates are a unit basis).
+    True too where the screws span fewer than ``min(6, n)`` (the limb has lost a motion here:
+    these are not its generic self-motions).
+    """
+    screws = mech.normalised_edge_screws(state)
+    cols, names = [], []
+    for i in limb.edges:
+        for r in screws[i]:
+            cols.append(r / max(float(np.linalg.norm(r)), 1e-300))
+            names.append(mech.graph.edges[i].name)
+    m = np.array(cols).T
+    _, sv, vt = np.linalg.svd(m, full_matrices=True)
+    rank = int(np.sum(sv > 1e-9 * max(float(sv[0]), 1e-300))) if sv.size else 0
+    if rank < min(6, len(names)):
+        return True
+    null = vt[rank:]
+    at = [k for k, n in enumerate(names) if n == joint]
+    return bool(null.size and np.abs(null[:, at]).max() > 1e-6)
+
+
 def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult,
                  act: Actuation, generic_constraint_order: int | None,
                  tol: float, freedoms: np.ndarray | None = None) -> Transmission:
@@ -312,7 +337,13 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
     for a, limb_name, sa, se in zip(act.actuators, act.limbs, act.actuation_screws,
                                     act.elimination_screws, strict=True):
         lb = mech.limbs[limb_no[limb_name]]
-        if red[limb_no[limb_name]]:
+        # A limb with more joint freedoms than motions whose self-motions leave the actuator
+        # still (an RSSR's S-S rod spinning idle) keeps an elimination screw: the crank
+        # transmits along the rod, as any limb; where a self-motion moves the actuator (a 7R
+        # arm's elbow swivel) it has no transmission wrench of its own.
+        if red[limb_no[limb_name]] and (se is None or moves_in_self_motion(mech, state, lb, a)):
+            # (also at a configuration where the limb has lost a motion: its self-motions
+            # there are not the generic ones)
             wrenches.append(None)
             points.append(None)
             inputs.append(None)

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..mechanism.kinematic_graph import edge_groups
+from ..mechanism.pairs import centre_structure
 from ..screws.decision_frame import MEET_ANGLE, MEET_DISTANCE, axes
 from ..screws.screw import cross
 
@@ -82,7 +82,7 @@ def joint_centres_batch(mech, edge_rows: Sequence[slice], rows: np.ndarray, cent
     located = [False] * n_tree + [lj.type in ("spherical", "universal") for lj in mech.loop_joints]
     has_axis = [True] * n_tree + [lj.type in ("revolute", "continuous", "cylindrical")
                                   for lj in mech.loop_joints]
-    groups, adjacent = edge_groups(mech.graph)
+    groups, adjacent = centre_structure(mech)
     axis = [ax and not loc and lines[i][0].shape[1] > 0
             for i, (ax, loc) in enumerate(zip(has_axis, located, strict=True))]
     memo: dict[int, tuple[np.ndarray, np.ndarray] | None] = {}

@@ -150,6 +150,13 @@ def format_analysis(a: Analysis, pairs: Sequence[Pair] = ()) -> str:
         out += wrap(f"singularity: {s.text}", "  ")
         if r.dof or s.inverse or s.direct or s.constraint:  # none to tell on 0 DOF
             out += wrap(f"indices (0 = singular, unit-free): {idx}", "    ")
+        flagged = {"inverse": s.inverse, "direct": s.direct, "constraint": s.constraint}
+        near = [f"{k} index {v:.2g}" for k, v in sorted(s.indices.items())
+                if v is not None and v < NEAR_INDEX and not flagged.get(k, True)]
+        if r.dof and near:
+            out += wrap(f"near a singularity: {', '.join(near)}, below {NEAR_INDEX:g} but not"
+                        " below the rank tolerance that flags one (a singular point located by"
+                        " a sweep or map and given to 8 digits reads so)", "    ")
     out += transmission_lines(a)
     if r.marginal:
         out.append("warning: a rank decision lies within a factor 100 of the tolerance"
@@ -160,6 +167,10 @@ def format_analysis(a: Analysis, pairs: Sequence[Pair] = ()) -> str:
                     + ", ".join(d.system for d in fp.decisions) + "): the answer may depend on"
                     f" digits beyond it; {fp.remedy()} (see --json 'file_precision')", "")
     return "\n".join(out)
+
+
+#: An index below this, not flagged at the rank tolerance, is reported as near a singularity.
+NEAR_INDEX = 1e-6
 
 
 def transmission_lines(a: Analysis) -> list[str]:
@@ -189,6 +200,9 @@ def transmission_lines(a: Analysis) -> list[str]:
     else:
         ci = f"{t.ci:.3g} (" + ", ".join(f"{lb} {v:.3g}" for lb, v in zip(
             t.constraint_limbs, t.constraint, strict=True)) + ")"
+        if a.singularity is not None and a.singularity.direct:
+            ci += ("; at a DKS it vanishes with the locked motion, whatever the constraints"
+                   " (docs/analysis.md)")
     out += wrap(f"constraint index: {ci}", "    ")
     return out
 

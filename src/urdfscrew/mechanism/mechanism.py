@@ -43,6 +43,7 @@ from .free_flyer import lock_free_flyer
 from .kinematic_graph import Edge, Limb, edge_groups, graph_of_model, solve_motion
 from .loop_joints import placement, screw_rows
 from .memo import by_configuration, by_mechanism, memoised
+from .pairs import centre_structure
 from .pinocchio_adapter import model_from_urdf_xml, model_mimics, twists_from_jacobian
 
 
@@ -427,7 +428,7 @@ class Mechanism:
             m1, _ = self.loop_frames(k)
             points.append(m1.translation.copy() if k in self._located else None)
             axial.append(lj.type in ("revolute", "continuous", "cylindrical"))
-        groups, adjacent = by_mechanism(self, "edge groups", None, lambda: edge_groups(self.graph))
+        groups, adjacent = by_mechanism(self, "edge groups", None, lambda: centre_structure(self))
         return joint_centres(screws, points, axial, groups, adjacent, centre, self.length)
 
     def edge_points(self, state: Configuration | np.ndarray) -> list[np.ndarray]:

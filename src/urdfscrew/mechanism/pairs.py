@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
+from .kinematic_graph import edge_groups
 from .memo import by_mechanism
 from .pinocchio_adapter import joint_kind
 
@@ -87,6 +88,25 @@ def joint_pairs(mech: Mechanism) -> tuple[Pair, ...]:
     untouched).
     """
     return by_mechanism(mech, "joint_pairs", None, lambda: _recognise(mech))
+
+
+def centre_structure(mech: Mechanism) -> tuple[list[tuple[int, ...]], list[tuple[int, ...]]]:
+    """:func:`~urdfscrew.mechanism.kinematic_graph.edge_groups`, the pairs' joints kept together.
+
+    A joint of an S or U written as revolutes has its centre where its axis meets the other
+    axes of its pair (they meet at one point, the pair's centre), not where it meets every
+    axis next to it: an RSSR's S written ``SB_x, SB_y, SB_z`` after the crank ``RA`` has
+    ``SB_x``'s axis meeting ``RA``'s at the crank's pivot too, and the mean of the two meetings
+    put its centre half-way along the crank. So each such joint's neighbours (``adjacent``)
+    are its pair's other joints; ``groups`` (its limb) is unchanged.
+    """
+    groups, adjacent = edge_groups(mech.graph)
+    adjacent = list(adjacent)
+    for p in joint_pairs(mech):
+        if p.kind in ("S", "U") and len(p.edges) > 1:
+            for i in p.edges:
+                adjacent[i] = tuple(j for j in p.edges if j != i)
+    return list(groups), adjacent
 
 
 def pair_names(joints: Sequence[str], pairs: Sequence[Pair]) -> list[str]:
