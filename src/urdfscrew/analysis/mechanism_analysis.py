@@ -19,6 +19,7 @@ from ..batch.redundant_limbs import limb_freedoms, serial_limbs
 from ..closure.equations import check_closed
 from ..closure.freedoms import mechanism_freedoms
 from ..errors import AnalysisError
+from ..mechanism.joint_limits import outside_limits
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws import rank_decisions as rd
 from ..screws.systems import DEFAULT_TOL, ScrewSystem, check_tol
@@ -184,7 +185,8 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
             actuators: Sequence[str] | None = None, tol: float | None = None,
             finite: bool = True, singularities: bool = True,
             generic_constraint_order: int | None = None,
-            generic_limb_orders: Sequence[int] | None = None) -> Analysis:
+            generic_limb_orders: Sequence[int] | None = None,
+            transmission_indices: bool = True) -> Analysis:
     """Mobility analysis of ``mech`` at ``state`` (default: assembled from the drawn pose).
 
     Args:
@@ -202,6 +204,9 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
         generic_limb_orders: per limb, its motion order away from singularities (with a given
             ``generic_constraint_order``; default: found from nearby configurations, or not
             checked when ``generic_constraint_order`` is given).
+        transmission_indices: compute the transmission and constraint indices
+            (``transmission``; False: None there, as for a sweep's event descriptions, which
+            do not use them).
 
     Without a platform the result holds the linkage analysis (:mod:`urdfscrew.analysis.linkage`) in
     ``linkage`` and ``mobility`` is None.
@@ -221,13 +226,14 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
     """
     with mech.memoised():
         return _analyse(mech, state, actuators, tol, finite, singularities,
-                        generic_constraint_order, generic_limb_orders)
+                        generic_constraint_order, generic_limb_orders, transmission_indices)
 
 
 def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[str] | None,
              tol: float | None, finite: bool, singularities: bool,
              generic_constraint_order: int | None,
-             generic_limb_orders: Sequence[int] | None) -> Analysis:
+             generic_limb_orders: Sequence[int] | None,
+             transmission_indices: bool = True) -> Analysis:
     """:func:`analyse` (its arguments, in order)."""
     tol = check_tol(tol if tol is not None else DEFAULT_TOL)
     if mech.platform is None and not mech.free_joints:
@@ -244,8 +250,8 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
         fm = finite_motion(mech, state, tol) if finite else None
         return Analysis(mech.name, state, acts, None,
                         linkage=linkage_mobility(mech, state, acts, tol, fm),
-                        reader=mech.reader, warnings=mech.warnings, mounting=mech.mounting,
-                        platform_fallback=mech.platform_fallback)
+                        reader=mech.reader, warnings=_warnings(mech, state),
+                        mounting=mech.mounting, platform_fallback=mech.platform_fallback)
     limbs = []
     for lb in mech.limbs:
         motion = mech.limb_motion(state, lb, tol)
@@ -284,18 +290,32 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
     if (result.redundancy is not None and sing is not None
             and (sing.inverse or sing.direct or sing.constraint)):
         result = replace(result, redundancy=replace(result.redundancy, at_singularity=True))
-    trans = None if act is None else transmission(mech, state, result, act,
-                                                  sing.generic_constraint_order, tol, theta)
+    trans = None if act is None or not transmission_indices else transmission(
+        mech, state, result, act, sing.generic_constraint_order, tol, theta)
     if (sing is not None and result.dof == 0
             and not (sing.inverse or sing.direct or sing.constraint)):
         sing = replace(sing, text=structure_text(result.mechanism, acts))
     precision = file_precision_report(mech, state, result, tol)
     line = None if precision is None else precision.warning()
     return Analysis(mech.name, state, acts, result, act, sing, reader=mech.reader,
-                    warnings=(*mech.warnings, line) if line else mech.warnings,
-                    mounting=mech.mounting, file_precision=precision,
+                    warnings=_warnings(mech, state, line), mounting=mech.mounting,
+                    file_precision=precision,
                     platform_pose=tuple(float(v) for v in mech.platform_xyzrpy(state.q)),
                     transmission=trans)
+
+
+def _warnings(mech: Mechanism, state: Configuration, *lines: str | None) -> tuple[str, ...]:
+    """The warnings of an analysis: the mechanism's, ``lines``, then the joints off limits.
+
+    ``lines`` None are left out; the joints beyond their file's limits
+    (:mod:`urdfscrew.mechanism.joint_limits`) in one line, which says limits are not imposed.
+    """
+    out = [*mech.warnings, *(x for x in lines if x)]
+    beyond = outside_limits(mech, state.q)
+    if beyond:
+        out.append("; ".join(b.words() for b in beyond) + ": joint limits are not imposed (the"
+                   " analysis is of the kinematics; start from --q within them to stay there)")
+    return tuple(out)
 
 
 def _coupled(mech: Mechanism, state: Configuration, limbs: list, acts: tuple[str, ...],
@@ -310,7 +330,7 @@ def _coupled(mech: Mechanism, state: Configuration, limbs: list, acts: tuple[str
             and not (sing.inverse or sing.direct or sing.constraint)):
         sing = replace(sing, text=structure_text(result.mechanism, acts))
     return Analysis(mech.name, state, acts, result, None, sing, reader=mech.reader,
-                    warnings=(*mech.warnings, coupling_note(mech)), mounting=mech.mounting,
+                    warnings=_warnings(mech, state, coupling_note(mech)), mounting=mech.mounting,
                     platform_pose=tuple(float(v) for v in mech.platform_xyzrpy(state.q)))
 
 

@@ -105,10 +105,14 @@ class SweepEvent:
 
 def evaluate(mech: Mechanism, state: Configuration, acts: Sequence[str], tol: float,
              generic: GenericOrders) -> Analysis:
-    """The analysis of a sweep sample (no finite-motion check; the sweep's generic orders)."""
+    """The analysis of a sweep sample (the sweep's generic orders).
+
+    Without the finite-motion check and the transmission indices: an event's description and
+    location use neither (its series come from the batch).
+    """
     return analyse(mech, state, acts, tol=tol, finite=False, singularities=True,
                    generic_constraint_order=generic.generic_constraint_order,
-                   generic_limb_orders=generic.generic_limb_orders)
+                   generic_limb_orders=generic.generic_limb_orders, transmission_indices=False)
 
 
 def golden_section(f: Callable[[float], float], a: float, b: float, t_tol: float
