@@ -45,7 +45,8 @@ from collections.abc import Callable, Mapping, Sequence
 import numpy as np
 import pinocchio as pin
 
-from ..analysis.singularities import GenericOrders, generic_platform
+from ..analysis.mechanism_analysis import generic_orders_here
+from ..analysis.singularities import GenericOrders
 from ..closure.continuation_kernels import xyzrpy
 from ..closure.pose_solve import check_given, generic_motion
 from ..errors import AnalysisError, UsageError
@@ -183,7 +184,7 @@ def make_job(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose",
             raise UsageError(f"fixed value {name} must be finite, got {val}")
         base[c] = float(val)
     generic = (GenericOrders(generic_constraint_order) if generic_constraint_order is not None
-               else generic_platform(mech, state, tol))
+               else generic_orders_here(mech, state, tol)[0])  # as analyse and sweeps
     return MapJob(mech, over, grid, columns, axis_cols, base, drawn, state.q.copy(), acts, tol,
                   generic, int(chunk_cells), asked)
 

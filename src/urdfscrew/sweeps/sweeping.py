@@ -24,9 +24,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..analysis.mechanism_analysis import generic_orders_here
 from ..analysis.performance import PerformanceSeries
 from ..analysis.redundancy import over_determined
-from ..analysis.singularities import GenericOrders, generic_platform
+from ..analysis.singularities import GenericOrders
 from ..batch.plan import BatchPlan
 from ..closure.continuation import Continuation
 from ..errors import AssemblyError, UsageError
@@ -428,8 +429,10 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
     generic = GenericOrders(generic_constraint_order)
     if generic_constraint_order is None and first is not None:
         # Near the first sample that assembles (the generic limb orders too: a limb losing
-        # motion is an inverse singularity with or without actuators).
-        generic = generic_platform(mech, first, tol)
+        # motion is an inverse singularity with or without actuators), as analyse decides them
+        # (batched; no probe where the orders there are at their bounds). The generic motion
+        # is found again by an event that needs it (a constraint singularity).
+        generic = generic_orders_here(mech, first, tol)[0]
     if performance is not None:
         from dataclasses import replace
 
