@@ -76,3 +76,18 @@ def test_cli_reports_the_deviation_and_refuses_inconsistent_values(tmp_path):
     lines = bad.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("urdfscrew: error: ")
     assert "over-determine" in lines[0] and "Traceback" not in bad.stderr
+
+
+def test_no_more_actuators_than_rates_less_equations_needs_no_closure(monkeypatch):
+    # The 3-RPS: 9 free rates (R, P per limb, the S of limb 1 as three revolutes) and two
+    # spherical loop joints (3 equations each): at least 9 - 6 = 3 freedoms everywhere, so its
+    # 3 actuators never over-determine it; the values past its reach are refused without the
+    # closures of the start (a sweep past a fold asked this at every sample).
+    import urdfscrew.closure.overdetermined as od
+
+    mech = us.load("3rps")
+    calls = []
+    monkeypatch.setattr(od, "close_loops", lambda *a, **k: calls.append(1))
+    q0 = mech.reference_q()
+    got = od.hold_least_squares(mech, q0, {"P1": 0.3, "P2": -0.3, "P3": 0.3}, 1e-11)
+    assert got is None and calls == []

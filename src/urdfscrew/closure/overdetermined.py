@@ -36,6 +36,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import AssemblyError
+from ..mechanism.loop_joints import EQUATIONS
 from ..mechanism.mechanism import Configuration, Mechanism
 from .closing import close_loops
 from .equations import closure_equations
@@ -72,6 +73,13 @@ def _start(mech: Mechanism, q0: np.ndarray, names: list[str], red: np.ndarray,
         values that cannot be met are out of reach, as past a fold of the forward kinematics,
         where the actuators lose rank only at the fold itself).
     """
+    # The freedoms are at least the free rates less the closure equations (the Jacobian's
+    # rank is at most its rows): no more actuators than that cannot over-determine, whatever
+    # the configuration; so no closure is needed to tell (the robust assembly of each sample of
+    # a sweep past a fold asked this of every one).
+    equations = sum(EQUATIONS.get(lj.type, 6) for lj in mech.loop_joints)
+    if len(names) <= red.shape[1] - equations:
+        return None
     try:
         free = close_loops(mech, q0, red, thresh, max_iter, compiled).q
     except AssemblyError:
