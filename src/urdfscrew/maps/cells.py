@@ -30,6 +30,7 @@ from ..batch.plan import BatchPlan
 from ..closure.continuation import Continuation
 from ..errors import AssemblyError
 from ..mechanism.mechanism import Configuration, Mechanism
+from ..mechanism.memo import by_mechanism
 from ..mechanism.pinocchio_adapter import joint_kind
 from .grids import Grid
 
@@ -117,9 +118,16 @@ class MapJob:
         guess, :class:`~urdfscrew.closure.continuation.Continuation`).
         """
         named = self.over == "pose" and len(self.columns) < 6
-        return Continuation(self.mech, self.over,
-                            self.columns if self.over == "actuators" or named else (),
-                            closure_rank=closure_rank)
+        cols = self.columns if self.over == "actuators" or named else ()
+        if self.over == "pose" or closure_rank is not None:
+            return Continuation(self.mech, self.over, cols, closure_rank=closure_rank)
+        # one per mechanism and kind, its cached Jacobian forgotten: a line's runs start as a
+        # fresh one's (its set-up and the first value's check, ~0.1 ms, once per map, not
+        # three times per line)
+        cont = by_mechanism(self.mech, "map continuation", (self.over, cols),
+                            lambda: Continuation(self.mech, self.over, cols))
+        cont.reset()
+        return cont
 
     def home(self, target: np.ndarray) -> Configuration:
         """The cell with driven values ``target`` (m,), reached from the drawn configuration.
