@@ -502,3 +502,25 @@ def test_3rps_analyse_sweep_and_map_agree_on_a_named_pose_from_a_tilted_start():
     np.testing.assert_allclose(res.platform_pose[0], want, atol=1e-10)
     np.testing.assert_allclose(grid.platform_pose[0], want, atol=1e-10)
     assert res.pose_held == pytest.approx({"roll": 0.1, "pitch": -0.05}, abs=1e-10)
+
+
+def test_a_sweep_says_where_joints_leave_their_file_limits():
+    # tests/mechanism/test_joint_limits.py's slider-crank, RB limited to [-0.5, 0.5]: with the
+    # crank at θ = TH0 + RA, RB = -asin(A sin θ / B) - θ; sweeping RA from -TH0 to 0 (θ from 0
+    # to TH0) RB leaves its limits where θ + asin(A sin θ / B) > 0.5.
+    import math
+
+    from slider_crank import A, B, SLIDER_CRANK, TH0
+
+    mech = us.Mechanism.from_urdf_string(
+        SLIDER_CRANK.replace('<limit lower="-6.3" upper="6.3"', '<limit lower="-0.5" upper="0.5"'))
+    t = np.linspace(0.0, 1.0, 21)
+    ra = -TH0 + TH0 * t
+    res = us.sweep(mech, us.Path("actuators", t, ra[:, None], ("RA",)), refine=False)
+    theta = TH0 + ra
+    beyond = theta + np.arcsin(A * np.sin(theta) / B) > 0.5
+    assert 0 < beyond.sum() < t.size
+    (note,) = [n for n in res.notes if "beyond their file's limits" in n]
+    assert f"RB at {int(beyond.sum())} samples (t = {t[beyond].min():.6g} to 1)" in note
+    assert "limits are not imposed" in note
+    assert math.isclose(res.t[-1], 1.0)

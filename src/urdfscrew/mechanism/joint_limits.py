@@ -39,6 +39,38 @@ class OutsideLimit(NamedTuple):
                 f" [{self.lower:.4g}, {self.upper:.4g}]")
 
 
+def limit_masks(mech: Mechanism, qs: np.ndarray) -> dict[str, np.ndarray]:
+    """Per joint beyond its limits at some row of ``qs`` (N, nq), the rows where it is (N,).
+
+    The rule of :func:`outside_limits` (module docstring); rows of NaN (samples not
+    assembled) are never outside. Joints within their limits everywhere are left out.
+    """
+    model = mech.model
+    qs = np.atleast_2d(np.asarray(qs, dtype=float))
+    lo, hi = np.asarray(model.lowerPositionLimit), np.asarray(model.upperPositionLimit)
+    out = {}
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        kind = joint_kind(jm).type
+        if jm.nq != 1 or kind not in ("revolute", "prismatic"):
+            continue
+        a, b = float(lo[jm.idx_q]), float(hi[jm.idx_q])
+        if not (np.isfinite(a) and np.isfinite(b)) or a > b:
+            continue
+        v = qs[:, jm.idx_q]
+        slack = LIMIT_SLACK * (mech.length if kind == "prismatic" else 1.0)
+        with np.errstate(invalid="ignore"):
+            if kind == "revolute":  # the turn of v nearest above a: inside if it is <= b
+                k = np.ceil((a - slack - v) / (2.0 * np.pi))
+                beyond = v + 2.0 * np.pi * k > b + slack
+            else:
+                beyond = (v < a - slack) | (v > b + slack)
+        beyond &= np.isfinite(v)
+        if beyond.any():
+            out[model.names[j]] = beyond
+    return out
+
+
 def outside_limits(mech: Mechanism, q: np.ndarray) -> tuple[OutsideLimit, ...]:
     """The one-coordinate revolute and prismatic tree joints of ``q`` beyond their limits.
 
@@ -49,26 +81,11 @@ def outside_limits(mech: Mechanism, q: np.ndarray) -> tuple[OutsideLimit, ...]:
         Per joint outside (module docstring), in the model's order.
     """
     model = mech.model
-    lo, hi = np.asarray(model.lowerPositionLimit), np.asarray(model.upperPositionLimit)
     out = []
-    for j in range(1, model.njoints):
-        jm = model.joints[j]
-        if jm.nq != 1:
-            continue
+    for name in limit_masks(mech, np.asarray(q, dtype=float)[None]):
+        jm = model.joints[model.getJointId(name)]
         kind = joint_kind(jm).type
-        if kind not in ("revolute", "prismatic"):
-            continue
-        a, b, v = float(lo[jm.idx_q]), float(hi[jm.idx_q]), float(q[jm.idx_q])
-        if not (np.isfinite(a) and np.isfinite(b)) or a > b:
-            continue
-        slack = LIMIT_SLACK * (mech.length if kind == "prismatic" else 1.0)
-        if kind == "revolute":
-            # the turn of v nearest the interval: inside if any lies in [a, b]
-            k = np.ceil((a - slack - v) / (2.0 * np.pi))
-            inside = v + 2.0 * np.pi * k <= b + slack
-        else:
-            inside = a - slack <= v <= b + slack
-        if not inside:
-            out.append(OutsideLimit(model.names[j], v, a, b,
-                                    "rad" if kind == "revolute" else "length"))
+        out.append(OutsideLimit(name, float(q[jm.idx_q]), float(model.lowerPositionLimit[jm.idx_q]),
+                                float(model.upperPositionLimit[jm.idx_q]),
+                                "rad" if kind == "revolute" else "length"))
     return tuple(out)

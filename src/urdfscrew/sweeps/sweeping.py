@@ -31,6 +31,7 @@ from ..analysis.singularities import GenericOrders
 from ..batch.plan import BatchPlan
 from ..closure.continuation import Continuation
 from ..errors import AssemblyError, UsageError
+from ..mechanism.joint_limits import limit_masks
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..screws.systems import DEFAULT_TOL
 from ..screws.wording import counted
@@ -489,6 +490,12 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
                      " values keeps to the relations only where they are linear, and samples off"
                      " them by more than 1e-6 are refused; sweep a --trajectory of consistent"
                      " values, a pose path, or fewer actuators")
+    beyond = limit_masks(mech, qs)
+    if beyond:  # not imposed: said, with where
+        notes.append("joints beyond their file's limits (limits are not imposed: the sweep"
+                     " follows the kinematics): " + "; ".join(
+                         f"{name} at {counted(int(m.sum()), 'sample')} (t = {path.t[m].min():.6g}"
+                         f" to {path.t[m].max():.6g})" for name, m in beyond.items()))
     gco = generic.generic_constraint_order
     from ..mechanism.pinocchio_adapter import q_names
 
