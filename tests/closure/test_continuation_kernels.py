@@ -87,6 +87,24 @@ def test_compiled_and_reference_assemble_alike(case, secant):
                                    rtol=0, atol=1e-12)
 
 
+@pytest.mark.parametrize("compiled", [True, False])
+def test_runs_without_poses_assemble_the_same_configurations(compiled):
+    # poses=False only leaves the platform poses out: the same samples, iteration and errors
+    # (the issue's path fails past its folds), also when one continuation runs again after
+    # reset() (its compiled arguments kept) as a fresh one would
+    mech = us.load("3rps")
+    values, guess = issue_path(30), mech.reference_q()
+    ref = Continuation(mech, "actuators", mech.actuators).follow(values, guess,
+                                                                 compiled=compiled)
+    cont = Continuation(mech, "actuators", mech.actuators)
+    for _ in range(2):
+        cont.reset()
+        run = cont.follow(values, guess, compiled=compiled, poses=False)
+        assert run.platform_pose is None and ref.platform_pose is not None
+        assert run.compiled == compiled and run.errors == ref.errors and ref.errors
+        np.testing.assert_array_equal(run.q, ref.q)
+
+
 def test_q_paths_close_the_loops_nearest_each_q():
     mech = us.load("3rpr")
     rng = np.random.default_rng(3)

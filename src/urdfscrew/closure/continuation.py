@@ -94,6 +94,9 @@ class Continuation:
         self._free: tuple[int, ...] | None = None  # pose kind: the free pose coordinates
         self._rank = closure_rank
         self._first = True
+        #: the compiled kernel's arguments that are the same for every run (built at the
+        #: first compiled run, :mod:`urdfscrew.closure.continuation_kernels`), or None
+        self.compiled_args: tuple | None = None
 
     def pose(self, values: np.ndarray) -> object:
         """The pose of a sample's ``values``: the six numbers, or named by :attr:`columns`."""
@@ -241,7 +244,7 @@ class Continuation:
         return assemble(mech, q=values, compiled=compiled)
 
     def follow(self, values: np.ndarray, guess: np.ndarray, secant: bool = True,
-               compiled: bool | None = None) -> Followed:
+               compiled: bool | None = None, poses: bool = True) -> Followed:
         """Assemble a run of samples in order, each warm-started from the last assembled ones.
 
         The assembly along a line of samples shared by sweeps (each chunk) and maps (each grid
@@ -261,16 +264,18 @@ class Continuation:
             secant: predict each guess from the last two assembled samples.
             compiled: None (the rule above), False (the reference), True (compiled whenever
                 the mechanism and the kind allow, whatever ``n``).
+            poses: the platform poses (False: ``platform_pose`` None, for callers that need
+                only the configurations).
 
         Returns:
             The configurations (NaN rows where not assembled), pose deviations, errors and
-            the platform poses.
+            the platform poses (None without a platform or with ``poses=False``).
         """
         from . import continuation_kernels as ck  # the kernels' module imports this one's
 
         n = len(values)
         if compiled is not False and ck.compiled_for(self, n, force=bool(compiled)):
-            run = ck.follow_compiled(self, values, guess, secant)
+            run = ck.follow_compiled(self, values, guess, secant, poses)
             return Followed(run.q, np.full(n, np.nan), run.errors, run.platform_pose, True)
         model = self.mech.model
         qs = np.full((n, model.nq), np.nan)
@@ -290,12 +295,12 @@ class Continuation:
             guess = st.q if prev is None or not secant else pin.integrate(
                 model, st.q, pin.difference(model, prev, st.q))
             prev = st.q
-        poses = None
-        if self.mech.platform is not None:
-            poses = np.full((n, 6), np.nan)
+        out = None
+        if poses and self.mech.platform is not None:
+            out = np.full((n, 6), np.nan)
             for i in np.flatnonzero(~np.isnan(qs[:, 0]) if model.nq else np.ones(n, bool)):
-                poses[i] = self.mech.platform_xyzrpy(qs[i])
-        return Followed(qs, dev, errors, poses)
+                out[i] = self.mech.platform_xyzrpy(qs[i])
+        return Followed(qs, dev, errors, out)
 
 
 @dataclass(frozen=True)

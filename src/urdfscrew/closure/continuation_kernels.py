@@ -242,17 +242,20 @@ def compiled_for(cont, n: int, force: bool = False) -> bool:
     return tables_of(cont.mech) is not None and available()
 
 
-def follow_compiled(cont, values: np.ndarray, guess: np.ndarray, secant: bool) -> Compiled:
+def follow_compiled(cont, values: np.ndarray, guess: np.ndarray, secant: bool,
+                    poses: bool = True) -> Compiled:
     """The samples ``values`` (n, k) of ``cont`` (a Continuation), in order, from ``guess``.
 
     The compiled loop of the module docstring; a sample it cannot close goes to
-    ``cont.fallback`` (the robust assembly), and the loop resumes after it.
+    ``cont.fallback`` (the robust assembly), and the loop resumes after it. ``poses=False``:
+    no platform poses (``platform_pose`` None), for callers that need only q.
 
     Raises:
         UsageError: a held value out of range (the first sample's check of
             :func:`~urdfscrew.closure.assembly.hold_actuators`).
     """
-    mech, t, fn = cont.mech, tables_of(cont.mech), _get()
+    mech, fn = cont.mech, _get()
+    head, tail = _arguments(cont)
     values = np.ascontiguousarray(values, dtype=float).reshape(len(values), -1)
     n, nq = values.shape[0], mech.model.nq
     if cont.kind == "q" and n:  # each q checked as the reference checks it (check_q raises)
@@ -261,25 +264,21 @@ def follow_compiled(cont, values: np.ndarray, guess: np.ndarray, secant: bool) -
         if bad.any():
             mech.check_q(values[int(np.argmax(bad))])
     qs = np.full((n, nq), np.nan)
-    err, iters = np.full(n, np.nan), np.zeros(n, np.int64)
-    rot, pos = np.full((n, 3, 3), np.nan), np.full((n, 3), np.nan)
+    # written by the kernel at each assembled sample (only those are read)
+    err, iters = np.empty(n), np.empty(n, np.int64)
+    rot, pos = np.empty((n, 3, 3)), np.empty((n, 3))
     if n:
         cont.validate(values[0])
     state_q = np.array(guess, dtype=float)
     state_prev = state_q.copy()
-    flags = np.zeros(2, np.int64)
-    red = np.array(cont.red, dtype=float)  # writable: numba types read-only arrays apart
-    op = np.zeros((red.shape[1], t.m))
-    held = cont.held_q if cont.held_q is not None else np.zeros(0, np.int64)
-    thresh = cont.tol * mech.length
+    flags = np.zeros(2, np.int64)  # flags[1] = 0: a fresh step operator first
+    op = np.zeros((cont.red.shape[1], head[0]))  # per run: threads may share a continuation
+    platform = poses and mech.platform is not None
     errors: dict[int, str] = {}
     i = 0
     while i < n:
-        i = int(fn(values, i, state_q, state_prev, flags, op, t.m, cont.kind == "q", secant,
-                   np.asarray(held, np.int64), t.mimic_q, t.mimic_src, t.mimic_mult,
-                   t.mimic_off, red, t.v_to_q, *t[:21], float(mech.length), float(thresh),
-                   int(cont.max_chord), t.platform_joint, t.platform_rot, t.platform_pos, qs,
-                   err, iters, rot, pos))
+        i = int(fn(values, i, state_q, state_prev, flags, op, *head, secant, *tail, qs, err,
+                   iters, rot, pos))
         if i >= n:
             break
         # the chord steps did not converge: the robust assembly from the same guess
@@ -290,7 +289,7 @@ def follow_compiled(cont, values: np.ndarray, guess: np.ndarray, secant: bool) -
             flags[0] = 0
         else:
             qs[i] = st.q
-            if mech.platform is not None:
+            if platform:
                 m = mech.platform_pose(st.q)
                 rot[i], pos[i] = m[:3, :3], m[:3, 3]
             state_q[:] = st.q + (st.q - state_prev) if (secant and flags[0]) else st.q
@@ -298,12 +297,33 @@ def follow_compiled(cont, values: np.ndarray, guess: np.ndarray, secant: bool) -
             flags[0] = 1
         flags[1] = 0
         i += 1
-    poses = None
-    if mech.platform is not None:
-        poses = np.full((n, 6), np.nan)
+    out = None
+    if platform:
+        out = np.full((n, 6), np.nan)
         done = ~np.isnan(qs[:, 0]) if nq else np.ones(n, bool)
-        poses[done] = xyzrpy(rot[done], pos[done])
-    return Compiled(qs, errors, poses)
+        out[done] = xyzrpy(rot[done], pos[done])
+    return Compiled(qs, errors, out)
+
+
+def _arguments(cont) -> tuple[tuple, tuple]:
+    """The strand kernel's arguments that do not change from run to run of ``cont``.
+
+    ``(m, kind_q)`` and ``(held_q, mimic tables, red, v_to_q, joint and loop tables, length,
+    thresh, max_chord, platform frame)`` (the kernel takes ``secant`` between them), built at
+    its first compiled run and kept in :attr:`Continuation.compiled_args`.
+    """
+    if cont.compiled_args is None:
+        mech, t = cont.mech, tables_of(cont.mech)
+        red = np.array(cont.red, dtype=float)  # writable: numba types read-only arrays apart
+        held = cont.held_q if cont.held_q is not None else np.zeros(0, np.int64)
+        head = (t.m, cont.kind == "q")
+        cont.compiled_args = (
+            head, (np.asarray(held, np.int64), t.mimic_q, t.mimic_src, t.mimic_mult,
+                   t.mimic_off, red, t.v_to_q, *t[:21], float(mech.length),
+                   float(cont.tol * mech.length), int(cont.max_chord), t.platform_joint,
+                   t.platform_rot, t.platform_pos))
+    head, tail = cont.compiled_args
+    return head, tail
 
 
 def available() -> bool:

@@ -129,29 +129,43 @@ class MapJob:
         cont.reset()
         return cont
 
-    def home(self, target: np.ndarray) -> Configuration:
+    def home(self, target: np.ndarray, cont: Continuation | None = None,
+             scale: np.ndarray | None = None) -> Configuration:
         """The cell with driven values ``target`` (m,), reached from the drawn configuration.
 
         Continuation along the straight path from :attr:`drawn_values`, in steps of at most
         :data:`HOMING_SPACING` grid spacings of every axis and at most :data:`HOMING_MAX` ``L``
         (lengths) or radians (angles) of every value.
 
+        ``cont``, ``scale``: the map's shared continuation (:meth:`continuation`, reset here;
+        default: :meth:`continuation`) and :meth:`homing_scale`, when the caller has them.
+
         Raises:
             AssemblyError: a point of the path cannot be assembled.
         """
-        cont = self.continuation()
+        if cont is None:
+            cont = self.continuation()
+        else:
+            cont.reset()
         delta = np.abs(target - self.drawn_values)
-        scale = HOMING_MAX * self.units()
-        for a, c in zip(self.grid.axes, self.axis_columns, strict=True):
-            scale[c] = min(scale[c], HOMING_SPACING * a.step)
+        if scale is None:
+            scale = self.homing_scale()
         steps = int(min(MAX_HOMING, max(1, math.ceil(float(np.max(delta / scale))))))
         frac = np.arange(1, steps + 1)[:, None] / steps
         path = self.drawn_values + frac * (target - self.drawn_values)
         # The sweep's run of samples (compiled where it can be, however short: one per line)
-        run = cont.follow(path, self.drawn_q.copy(), compiled=None if steps >= 16 else True)
+        run = cont.follow(path, self.drawn_q.copy(), compiled=None if steps >= 16 else True,
+                          poses=False)
         if run.errors:  # the first point of the path that cannot be assembled
             raise AssemblyError(run.errors[min(run.errors)])
         return Configuration(run.q[-1], 0.0)
+
+    def homing_scale(self) -> np.ndarray:
+        """Shape (m,): per driven value, the largest step of a homing path (:meth:`home`)."""
+        scale = HOMING_MAX * self.units()
+        for a, c in zip(self.grid.axes, self.axis_columns, strict=True):
+            scale[c] = min(scale[c], HOMING_SPACING * a.step)
+        return scale
 
     def units(self) -> np.ndarray:
         """Shape (m,): per driven value, ``L`` for a length and 1 for an angle (radians)."""
@@ -183,9 +197,13 @@ class MapJob:
         j0 = int(np.clip(round((drawn - ax.lo) / ax.step), 0, n - 1))
         order = sorted(range(n), key=lambda j: (abs(j - j0), j))
         seed = None
+        scale = self.homing_scale()
+        # the map's one continuation, reset per run; a pose map's: a fresh one per run (its
+        # free coordinates and closure rank carry from sample to sample)
+        cont = None if self.over == "pose" else self.continuation()
         for j in order:
             try:
-                st = self.home(vals[j])
+                st = self.home(vals[j], cont, scale)
             except AssemblyError as exc:
                 reason[j], messages[j] = reason_code(str(exc)), str(exc)
                 continue
@@ -196,7 +214,10 @@ class MapJob:
             for idx in (np.arange(seed + 1, n), np.arange(seed - 1, -1, -1)):
                 if not idx.size:
                     continue
-                run = self.continuation().follow(vals[idx], qs[seed].copy())
+                if cont is not None:
+                    cont.reset()
+                run = (cont or self.continuation()).follow(vals[idx], qs[seed].copy(),
+                                                           poses=False)
                 qs[idx] = run.q
                 reason[idx] = 0
                 for j in idx[run.ok]:
