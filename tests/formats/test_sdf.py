@@ -421,3 +421,56 @@ BAD = {
 def test_bad_input_is_one_line_exit_1(tmp_path, capsys, case):
     text, phrases = BAD[case]
     one_line_error(capsys, write(tmp_path, text), *phrases)
+
+
+def slider_crank_sdf(slide_first: bool) -> str:
+    """An in-line slider-crank: crank a = 0.1 about z at the origin, drawn at 60°; coupler
+    b = 0.3 from the crank tip (0.05, 0.1·sin 60°) to the slider pin on the x axis at
+    x₀ = 0.05 + √(0.3² − 0.0075) = 0.3372281323; the slider on a prismatic joint along x
+    from the world. Its joints are ordered so that the spanning tree (depth first from the
+    world, in file order) cuts the loop at the slide (last) or at the crank (slide first)."""
+    h = 0.1 * math.sin(math.pi / 3)
+    x0 = 0.05 + math.sqrt(0.3 ** 2 - h ** 2)
+    links = (f'<link name="crank"/><link name="coupler"><pose>0.05 {h!r} 0 0 0 0</pose></link>'
+             f'<link name="slider"><pose>{x0!r} 0 0 0 0 0</pose></link>')
+    lim = "<limit><lower>-3</lower><upper>3</upper></limit>"
+    crank = (f'<joint name="crank_joint" type="revolute"><parent>world</parent><child>crank'
+             f"</child><axis><xyz>0 0 1</xyz>{lim}</axis></joint>")
+    slide = (f'<joint name="slide" type="prismatic"><parent>world</parent><child>slider'
+             f"</child><axis><xyz>1 0 0</xyz>{lim}</axis></joint>")
+    pins = "".join(f'<joint name="{n}" type="revolute"><parent>{p}</parent><child>{c}</child>'
+                   "<axis><xyz>0 0 1</xyz></axis></joint>"
+                   for n, p, c in (("pin_a", "crank", "coupler"), ("pin_b", "coupler", "slider")))
+    joints = slide + pins + crank if slide_first else crank + pins + slide
+    return f'<sdf version="1.9"><model name="slider_crank">{links}{joints}</model></sdf>'
+
+
+def test_an_actuated_loop_joint_is_refused_with_how_to_cut_the_loop_elsewhere(tmp_path, capsys):
+    # The slide written last closes the loop: not a joint the tree holds, so it cannot be an
+    # actuator. The one-line usage error says how to make it one in an SDF file.
+    path = write(tmp_path, slider_crank_sdf(slide_first=False))
+    assert main(["sweep", path, "--actuators", "slide", "--from-actuators", "0",
+                 "--to-actuators", "0.05", "--steps", "4"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0
+    assert "actuator 'slide' is a loop joint" in err and "write 'slide' before" in err
+
+
+def test_the_slide_written_first_is_actuated_and_meets_the_dead_centre(tmp_path, capsys):
+    # Written first, the slide is a tree joint and the crank joint closes the loop. Driving the
+    # slider out from x₀ meets the dead centre where crank and coupler line up: x = a + b = 0.4,
+    # slide = 0.4 − x₀; there, with the slide locked, the coupler turns about the slider pin
+    # (0.4, 0, 0): a DKS, after which the samples cannot be assembled.
+    h = 0.1 * math.sin(math.pi / 3)
+    x0 = 0.05 + math.sqrt(0.3 ** 2 - h ** 2)
+    path = write(tmp_path, slider_crank_sdf(slide_first=True))
+    assert main(["sweep", path, "--actuators", "slide", "--from-actuators", "0",
+                 "--to-actuators", "0.07", "--steps", "40", "--json"]) == 1
+    doc = json.loads(capsys.readouterr().out)
+    dks = [e for e in doc["events"] if e["kind"] == "DKS"]
+    assert len(dks) == 1
+    assert dks[0]["coordinate"] == pytest.approx(0.4 - x0, abs=1e-8)  # the path's slide value
+    (motion,) = dks[0]["motions"]
+    assert motion["kind"] == "line"
+    assert np.allclose(motion["point"], (0.4, 0.0, 0.0), atol=1e-8)
+    assert np.allclose(np.abs(motion["direction"]), (0.0, 0.0, 1.0), atol=1e-8)

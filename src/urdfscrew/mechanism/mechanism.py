@@ -269,7 +269,7 @@ class Mechanism:
         for a in acts:
             if a in loops:
                 raise UsageError(f"actuator '{a}' is a loop joint; actuators are tree joints:"
-                                 f" {', '.join(self.free_joints)}")
+                                 f" {', '.join(self.free_joints)} ({self._loop_cut_hint(a)})")
             if a not in self.free_joints:
                 raise UsageError(f"unknown actuator '{a}'; movable joints are: "
                                  + ", ".join(self.free_joints))
@@ -277,6 +277,14 @@ class Mechanism:
         if twice:
             raise UsageError(f"actuator '{twice[0]}' is listed twice")
         return acts
+
+    def _loop_cut_hint(self, joint: str) -> str:
+        """How to make the loop joint ``joint`` a tree joint, for the reader that read the file."""
+        if self.reader == "sdf":
+            return ("an SDF file's loop joints are those its spanning tree, grown depth first from"
+                    f" the base in file order, leaves over: write '{joint}' before the other"
+                    " joints of its loop to actuate it")
+        return "to actuate it, close the loop at another of its joints instead"
 
     def rate_reduction(self, held: Sequence[str] = ()) -> np.ndarray:
         """Shape (nv, n_free): joint velocities from the free rates.
