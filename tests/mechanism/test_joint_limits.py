@@ -15,7 +15,7 @@ import math
 import pytest
 
 import urdfscrew as us
-from slider_crank import A, B, SLIDER_CRANK, TH0
+from slider_crank import SLIDER_CRANK, TH0, A, B
 from urdfscrew.mechanism.joint_limits import outside_limits
 
 LIMITED = SLIDER_CRANK.replace('<limit lower="-6.3" upper="6.3"', '<limit lower="-0.5" upper="0.5"')

@@ -510,7 +510,7 @@ def test_a_sweep_says_where_joints_leave_their_file_limits():
     # to TH0) RB leaves its limits where θ + asin(A sin θ / B) > 0.5.
     import math
 
-    from slider_crank import A, B, SLIDER_CRANK, TH0
+    from slider_crank import SLIDER_CRANK, TH0, A, B
 
     mech = us.Mechanism.from_urdf_string(
         SLIDER_CRANK.replace('<limit lower="-6.3" upper="6.3"', '<limit lower="-0.5" upper="0.5"'))

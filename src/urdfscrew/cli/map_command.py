@@ -87,18 +87,18 @@ def _cmd_map(args: argparse.Namespace) -> int:
         perf = performance_map(mech, result, load=args.load, load_point=args.load_point,
                                threshold=0.7 if args.good_transmission is None
                                else args.good_transmission)
+    fields = {} if perf is None else {"transmission": perf.lti, "effort": perf.max_effort}
     if args.plot:
         from ..figures.map_plot import plot_map
         from ..figures.pictures import save
 
-        fields = {} if perf is None else {"transmission": perf.lti, "effort": perf.max_effort}
         save(plot_map(result, args.index, section, fields), args.plot)
 
     html_line = None
     if args.html and np.asarray(result.reachable).any():
         from .view_command import write_map_view
 
-        html_line = write_map_view(mech, result, args.html, args.index, section)
+        html_line = write_map_view(mech, result, args.html, args.index, section, fields)
     status = 0 if np.asarray(result.reachable).any() else 1
     if args.json:
         size = int(np.asarray(result.reachable).size)
@@ -136,9 +136,6 @@ def check_performance_options(args: argparse.Namespace) -> None:
         from ..analysis.statics import check_load
 
         check_load(args.load, args.load_point)
-    if args.html and args.index in ("transmission", "effort"):
-        raise UsageError(f"--index {args.index} is drawn by --plot; --html draws the"
-                         " singularity indices (direct, inverse, constraint)")
 
 
 def performance_lines(result, perf) -> list[str]:
@@ -276,13 +273,14 @@ def add_parser(sub) -> None:
                    " --pose give)")
     p.add_argument("--out", metavar="MAP.npz|MAP.zarr",
                    help="keep the map (a re-run with the same map resumes)")
-    p.add_argument("--plot", metavar="MAP.png", help="heatmap of an index")
-    p.add_argument("--html", metavar="OUT.html", help="interactive view: the heatmap beside the"
-                   " mechanism, drawn at the cell clicked (sub-grid); needs plotly")
+    p.add_argument("--plot", metavar="MAP.png", help="heatmap of an index (a line for a map of"
+                   " one axis)")
+    p.add_argument("--html", metavar="OUT.html", help="interactive view: the --plot picture"
+                   " beside the mechanism, drawn at the cell clicked (sub-grid); needs plotly")
     p.add_argument("--index", choices=("direct", "inverse", "constraint", "transmission",
                                         "effort"), default="direct",
                    help="the index drawn by --plot and --html (default direct); transmission"
-                        " (the LTI) and effort (with --load) by --plot")
+                        " is the LTI, effort the largest actuator effort (needs --load)")
     p.add_argument("--good-transmission", type=float, metavar="T",
                    help="report the share of reachable cells with LTI ≥ T (default 0.7 when"
                         " --index transmission or --load is given)")

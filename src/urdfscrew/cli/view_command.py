@@ -51,11 +51,15 @@ def write_sweep_view(mech, result, path: str, show=None, visuals: bool = True) -
     return _report(fig, path)
 
 
-def write_map_view(mech, result, path: str, index: str = "direct", section=None) -> str:
-    """Write the view of a map to ``path``; returns the line the CLI prints."""
+def write_map_view(mech, result, path: str, index: str = "direct", section=None,
+                   fields=None) -> str:
+    """Write the view of a map to ``path``; returns the line the CLI prints.
+
+    ``fields``: the grid's further arrays by name, as for ``view_map``.
+    """
     from ..figures.map_view import view_map
 
-    fig = view_map(mech, result, index, section, html_path=path)
+    fig = view_map(mech, result, index, section, html_path=path, fields=fields)
     return _report(fig, path)
 
 

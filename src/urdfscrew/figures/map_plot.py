@@ -191,7 +191,7 @@ def _plot_line(result: MapResult, index: str, vals: np.ndarray) -> Figure:
             if not sel:
                 continue
             px = [p.coordinates[0] for p in sel]
-            py = [_point_value(kind, p.index, index, vals, xa, p.coordinates[0]) for p in sel]
+            py = [point_value(kind, p.index, index, vals, xa, p.coordinates[0]) for p in sel]
             low = min(low, *py)
             face = {"color": colour, "edgecolors": "k", "linewidths": 0.5} if edge else {
                 "facecolors": "none", "edgecolors": colour, "linewidths": 1.2}
@@ -211,7 +211,7 @@ def _plot_line(result: MapResult, index: str, vals: np.ndarray) -> Figure:
 KIND_INDEX = {"DKS": "direct", "IKS": "inverse", "CS": "constraint"}
 
 
-def _point_value(kind: str, point_index: float, index: str, vals: np.ndarray,
+def point_value(kind: str, point_index: float, index: str, vals: np.ndarray,
                  axis: Axis, t: float) -> float:
     """Where a boundary point is drawn on a 1-axis map's line (at least :data:`FLOOR`).
 

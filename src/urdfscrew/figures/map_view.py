@@ -1,12 +1,15 @@
-"""The interactive view of a workspace map: its index heatmap beside the mechanism.
+"""The interactive view of a workspace map: its index beside the mechanism.
 
 The heatmap shows one index of a 2-D map (a section of a larger one, as in
-:mod:`urdfscrew.figures.map_plot`) on a log scale, with the boundary points by kind; hovering a cell
-shows its coordinates and index, hovering a boundary point its finding in words. The mechanism
-beside it is drawn (as in :mod:`urdfscrew.figures.interactive`) at the cells of a coarse sub-grid,
-one
-animation frame each: clicking a reachable cell shows the mechanism at the nearest drawn cell
-(marked on the heatmap).
+:mod:`urdfscrew.figures.map_plot`) on a log scale, with the boundary points by kind; a 1-axis
+map is drawn as :func:`~urdfscrew.figures.map_plot.plot_map` draws it, the index against the
+axis (a line on a log scale, grey crosses at the bottom where a cell is not reachable, the
+boundary points on the line). The index is a singularity index of the map or a field of its
+grid (the LTI, the largest actuator effort: :mod:`urdfscrew.maps.performance_map`). Hovering a
+cell shows its coordinates and index, hovering a boundary point its finding in words. The
+mechanism beside it is drawn (as in :mod:`urdfscrew.figures.interactive`) at the cells of a
+coarse sub-grid, one animation frame each: clicking a reachable cell shows the mechanism at the
+nearest drawn cell (marked on the heatmap or the line).
 """
 
 from __future__ import annotations
@@ -32,16 +35,20 @@ _KIND_STYLE = {"DKS": ("circle", "#d62728"), "IKS": ("square", "#1f77b4"),
 
 def view_map(mech: Mechanism, result: MapResult, index: str = "direct",
              section: Mapping[str, float] | None = None, show=None,
-             html_path: str | None = None):
+             html_path: str | None = None, fields: Mapping[str, np.ndarray] | None = None):
     """The interactive view of a map; returns a :class:`~urdfscrew.figures.interactive.ViewFigure`.
 
     Args:
         mech: the mechanism the map is of.
         result: the map.
-        index: "direct", "inverse" or "constraint".
+        index: "direct", "inverse" or "constraint", or the name of one of ``fields``.
         section: for a grid of 3 or more axes, the value of every axis but two.
         show: systems visible at first (as for :func:`urdfscrew.figures.interactive.view`).
         html_path: also write the self-contained HTML there.
+        fields: further arrays of the grid's shape by name, as for
+            :func:`~urdfscrew.figures.map_plot.plot_map` (``transmission``: the LTI, unit-free;
+            ``effort``: the largest actuator effort, N or N·m; an infinite effort, unbalanced,
+            is drawn as not reachable).
 
     Raises:
         UsageError: plotly missing, an unknown index, a bad section, or a map of another model.
@@ -49,19 +56,24 @@ def view_map(mech: Mechanism, result: MapResult, index: str = "direct",
     from ..analysis.mechanism_analysis import analyse
     from ..mechanism.mechanism import Configuration
     from .interactive import write_html
-    from .map_plot import FLOOR, INDICES, colour_range, section_index
+    from .map_plot import FLOOR, INDICES, colour_range, point_value, section_index
     from .plotly_traces import TraceBuilder, ViewDrawing, figure_class, scene_layout
 
-    if index not in INDICES:
-        raise UsageError(f"index must be one of {', '.join(INDICES)}, got {index!r}")
+    fields = dict(fields or {})
+    if index not in INDICES and index not in fields:
+        raise UsageError(f"index must be one of {', '.join((*INDICES, *fields))}, got"
+                         f" {index!r}")
     if result.model != mech.name:
         raise UsageError(f"the map is of {result.model!r}, not of {mech.name!r}")
     keys = check_show(show)
     idx, free = section_index(result.axes, section or {})
     if len(result.axes) == 1:
         free = (0,)
-    values = np.asarray(getattr(result, f"index_{index}"))[idx]
+    grid = fields[index] if index in fields else getattr(result, f"index_{index}")
+    values = np.asarray(grid, dtype=float)[idx]
+    values = np.where(np.isinf(values), np.nan, values)  # an effort without bound: not drawn
     reach = np.asarray(result.reachable)[idx]
+    one_axis = values.ndim == 1
     qs = np.asarray(result.q)[idx]
     if values.ndim == 1:
         values, reach, qs = values[:, None], reach[:, None], qs[:, None, :]
@@ -94,49 +106,86 @@ def view_map(mech: Mechanism, result: MapResult, index: str = "direct",
     pts = np.array(drawn, dtype=float)
     nearest = [[name[drawn[int(np.argmin(((pts - [i, j]) ** 2).sum(axis=1)))]]
                 for i in range(n0)] for j in range(n1)]
-    z = [[None if not reach[i, j] or math.isnan(values[i, j])
-          else math.log10(max(float(values[i, j]), FLOOR)) for i in range(n0)]
-         for j in range(n1)]
+    what = {"transmission": "LTI", "effort": "largest actuator effort (N, or N·m)"}.get(
+        index, f"{index} index")
+    drawable = reach & np.isfinite(values)
     label1 = ax1.name if ax1 is not None else ""
     hover = [[f"{ax0.name} = {ax0.values[i]:.6g}" + (f", {label1} = {ax1.values[j]:.6g}"
                                                       if ax1 is not None else "")
-              + (f"<br>{index} index {values[i, j]:.3g}" if reach[i, j] else
-                 "<br>not reachable") for i in range(n0)] for j in range(n1)]
-    y_vals = ax1.values.tolist() if ax1 is not None else [0.0]
+              + (f"<br>{what} {values[i, j]:.3g}" if drawable[i, j] else
+                 "<br>not reachable" if not reach[i, j] else "<br>unbalanced")
+              for i in range(n0)] for j in range(n1)]
     low, top = colour_range(values, reach)  # the PNG's scale (map_plot.colour_range)
+    points = {kind: [p for p in result.boundaries if p.kind == kind and _in_section(p, idx, free)]
+              for kind in _KIND_STYLE}
+    if one_axis:  # the index against the axis, as map_plot draws a 1-axis map
+        line = [max(float(values[i, 0]), FLOOR) if drawable[i, 0] else None for i in range(n0)]
+        point_y = {kind: [point_value(kind, p.index, index, values[:, 0], ax0,
+                                      float(p.coordinates[0])) for p in bps]
+                   for kind, bps in points.items()}
+        bottom = min([low, *(y for ys in point_y.values() for y in ys)]) / 2
+        y_vals = [v if v is not None else bottom for v in line]
+        plot_axes = {"xaxis": {"domain": [0.62, 0.98], "anchor": "y", "title": ax0.name},
+                     "yaxis": {"domain": [0.5, 1.0], "anchor": "x", "type": "log",
+                               "title": what + " (log scale)",
+                               "range": [math.log10(bottom) - 0.1, math.log10(2 * top)]}}
+    else:
+        y_vals = ax1.values.tolist()
+        plot_axes = {"xaxis": {"domain": [0.62, 0.92], "anchor": "y", "title": ax0.name},
+                     "yaxis": {"domain": [0.5, 1.0], "anchor": "x", "title": label1}}
     fig = figure_class()(data=data, layout={
-        "title": {"text": f"{mech.name}: {index} index over {result.over}<br><sub>{LEGEND}</sub>",
+        "title": {"text": f"{mech.name}: {what} over {result.over}<br><sub>{LEGEND}</sub>",
                   "x": 0.01},
         "autosize": True, "margin": {"l": 10, "r": 10, "t": 70, "b": 10},
         "legend": {"groupclick": "togglegroup", "x": 0.62, "y": 0.42, "yanchor": "top",
                    "font": {"size": 9}, "tracegroupgap": 0},
         "hoverlabel": {"align": "left"}, "uirevision": "keep",
-        "scene": scene_layout(scenes, {"x": [0, 0.5], "y": [0, 1]}, mech.length),
-        "xaxis": {"domain": [0.62, 0.92], "anchor": "y", "title": ax0.name},
-        "yaxis": {"domain": [0.5, 1.0], "anchor": "x", "title": label1}})
+        "scene": scene_layout(scenes, {"x": [0, 0.5], "y": [0, 1]}, mech.length), **plot_axes})
     n3d = len(fig.data)
-    fig.add_heatmap(x=ax0.values.tolist(), y=y_vals, z=z, customdata=nearest, hovertext=hover,
-                    hovertemplate="%{hovertext}<extra>click: draw it</extra>",
-                    colorscale="Viridis", zmin=math.log10(low), zmax=math.log10(top),
-                    colorbar={"title": {"text": f"log10 {index}"}, "x": 0.94, "len": 0.5,
-                              "y": 0.75},
-                    meta={"system": "cells", "part": "cells"})
+    if one_axis:
+        fig.add_scatter(x=ax0.values.tolist(), y=line, mode="lines+markers", name=what,
+                        line={"color": "#440154"}, marker={"size": 5},
+                        customdata=[nearest[0][i] for i in range(n0)], hovertext=hover[0],
+                        hovertemplate="%{hovertext}<extra>click: draw it</extra>",
+                        meta={"system": "cells", "part": "cells"})
+        gone = [i for i in range(n0) if not drawable[i, 0]]
+        if gone:
+            fig.add_scatter(x=[float(ax0.values[i]) for i in gone], y=[bottom] * len(gone),
+                            mode="markers", name="not reachable" + (
+                                " or unbalanced" if index == "effort" else ""),
+                            marker={"symbol": "x", "size": 7, "color": "#999999"},
+                            hovertext=[hover[0][i] for i in gone],
+                            hovertemplate="%{hovertext}<extra></extra>",
+                            meta={"system": "not reachable", "part": "unreachable"})
+    else:
+        z = [[None if not drawable[i, j] else math.log10(max(float(values[i, j]), FLOOR))
+              for i in range(n0)] for j in range(n1)]
+        fig.add_heatmap(x=ax0.values.tolist(), y=y_vals, z=z, customdata=nearest,
+                        hovertext=hover,
+                        hovertemplate="%{hovertext}<extra>click: draw it</extra>",
+                        colorscale="Viridis", zmin=math.log10(low), zmax=math.log10(top),
+                        colorbar={"title": {"text": f"log10 {what}"}, "x": 0.94, "len": 0.5,
+                                  "y": 0.75},
+                        meta={"system": "cells", "part": "cells"})
     for kind, (symbol, colour) in _KIND_STYLE.items():
-        bps = [p for p in result.boundaries if p.kind == kind and _in_section(p, idx, free)]
+        bps = points[kind]
         if not bps:
             continue
-        fig.add_scatter(x=[float(p.coordinates[free[0]]) for p in bps],
-                        y=[float(p.coordinates[free[1]]) if ax1 is not None else 0.0
-                           for p in bps],
+        # on the line of a 1-axis map, as the PNG draws them
+        ys = point_y[kind] if one_axis else [float(p.coordinates[free[1]]) for p in bps]
+        fig.add_scatter(x=[float(p.coordinates[free[0]]) for p in bps], y=ys,
                         mode="markers", name=f"{kind} boundary points",
-                        marker={"symbol": symbol, "size": 6, "color": colour,
-                                "line": {"color": "#ffffff", "width": 0.5}},
+                        marker={"symbol": symbol, "size": 6 if not one_axis else 9,
+                                "color": colour, "line": {"color": "#ffffff", "width": 0.5}},
                         hovertext=[p.text for p in bps],
                         hovertemplate="%{hovertext}<extra></extra>",
                         meta={"system": f"{kind} boundary points", "part": "boundary"})
     here = len(fig.data)
     i0, j0 = drawn[0]
-    fig.add_scatter(x=[float(ax0.values[i0])], y=[y_vals[j0]], mode="markers",
+    def marker_y(cell: tuple[int, int]) -> float:
+        return y_vals[cell[0]] if one_axis else y_vals[cell[1]]
+
+    fig.add_scatter(x=[float(ax0.values[i0])], y=[marker_y((i0, j0))], mode="markers",
                     name="drawn cell", marker={"symbol": "x", "size": 12, "color": "#ff00ff"},
                     hoverinfo="skip", meta={"system": "drawn cell", "part": "marker"})
     per_frame = [b.traces(sc) for sc in scenes]
@@ -144,7 +193,7 @@ def view_map(mech: Mechanism, result: MapResult, index: str = "direct",
     fig.frames = [{"name": name[c], "traces": [*varying, here],
                    "data": [per_frame[f][k] for k in varying]
                    + [{"type": "scatter", "x": [float(ax0.values[c[0]])],
-                       "y": [y_vals[c[1]]]}],
+                       "y": [marker_y(c)]}],
                    "layout": {"title": {"text": f"{mech.name}: {_where(ax0, ax1, c)}:"
                                         f" {scenes[f].summary}<br><sub>{LEGEND}</sub>"}}}
                   for f, c in enumerate(drawn)]
