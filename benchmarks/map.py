@@ -22,7 +22,19 @@ chosen, then searched; the code before issue 26 had no such report: then all aft
 the finish (the cells' platform poses, the result) apart; on
 the same 3-RPS grid and on the README's 3-RPR pose map (``x, y`` in [-0.3, 0.3] at yaw 0.3,
 40 × 40), now and for the code before issue 26's map work (:data:`BASELINE`, extracted with
-``git archive`` and run in a subprocess in the same run; ``--no-baseline`` skips it).
+``git archive`` and run in a subprocess in the same run; ``--no-baseline`` skips it). Each
+phase run first makes a small map of its case, large enough that its batches load the compiled
+kernels (numba's import and cache load, about a second, is not a phase's cost).
+
+Beside the 3-RPS cell phase, the same process times a 3-RPS **sweep** (N = 10^4, the path of
+``benchmarks/sweep.py``, kernels warm; twice before the map and twice after it, the median of
+the four in process CPU time) and prints the cell phase's µs per cell over the sweep's µs per
+sample (target: cells / sweep sample <= 1: a map's configuration costs no more than a sweep's).
+
+One BLAS thread (as ``benchmarks/analyse.py``; a caller's setting is kept): on a loaded
+machine OpenBLAS's threads make a mid-sized SVD (the 3-RPR's 54 × 51 velocity closure in each
+boundary point's analysis: 0.43 ms alone) take 1.5 to 70 ms of CPU time, which turned the
+3-RPR boundaries / cells ratio into noise (0.9 to 4.9 between runs of the same code).
 
 Usage::
 
@@ -34,16 +46,20 @@ Usage::
 
 from __future__ import annotations
 
-import argparse
 import os
-import resource
-import sys
-import tempfile
-import time
 
-import numpy as np
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-import urdfscrew as us
+import argparse  # noqa: E402
+import resource  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+import urdfscrew as us  # noqa: E402
 
 
 def peak_mb(who: int = resource.RUSAGE_SELF) -> float:
@@ -69,10 +85,10 @@ def timed(label: str, mech, n: int, **kwargs):
 BASELINE = "29d1f938699c5e2f6ba67cfd285801e4672e72a1"
 
 PHASES_SCRIPT = r"""
-import json, sys, time
+import importlib.util, json, sys, time
 import numpy as np
 import urdfscrew as us
-case, n = sys.argv[1], int(sys.argv[2])
+case, n, sweep_py, n_sweep = sys.argv[1], int(sys.argv[2]), sys.argv[3], int(sys.argv[4])
 if case == "3rps":
     mech = us.load("3rps")
     axes, kw = [f"P{i}=-0.05:0.05:{n}" for i in (1, 2, 3)], {"over": "actuators"}
@@ -81,8 +97,24 @@ else:
     mech = us.load("3rpr", {"actuation": "P"})
     axes = [f"x=-0.3:0.3:{n}", f"y=-0.3:0.3:{n}"]
     kw = {"over": "pose", "fixed": {"yaw": 0.3}}
-    small = ["x=-0.3:0.3:3", "y=-0.3:0.3:3"]
-us.workspace_map(mech, small, **kw)  # compiled kernels warm
+    small = ["x=-0.3:0.3:5", "y=-0.3:0.3:5"]
+# compiled kernels warm: at least 16 cells, so that the cells' batch loads them
+us.workspace_map(mech, small, **kw)
+sweeps = []
+if n_sweep:  # benchmarks/sweep.py's path and warm-up
+    spec = importlib.util.spec_from_file_location("sweep_benchmark", sweep_py)
+    sweep_benchmark = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(sweep_benchmark)
+    path = sweep_benchmark.actuator_path(mech, n_sweep)
+    us.sweep(mech, sweep_benchmark.actuator_path(mech, 64))
+
+def sweep_cpu():
+    t = time.process_time()
+    us.sweep(mech, path)
+    sweeps.append((time.process_time() - t) / n_sweep)
+
+for _ in range(2 if n_sweep else 0):
+    sweep_cpu()
 cells = int(np.prod([int(a.rsplit(":", 1)[1]) for a in axes]))
 mark = {}
 
@@ -99,25 +131,37 @@ def progress(done, total):
 t0 = time.process_time()
 m = us.workspace_map(mech, axes, progress=progress, **kw)
 t1 = time.process_time()
+for _ in range(2 if n_sweep else 0):
+    sweep_cpu()
 tc = mark.get("cells", t1)
 if "b0" in mark:  # the search (its lines chosen, then searched) to its last progress
     tb, tf = mark["b1"] - tc, t1 - mark["b1"]
 else:  # no progress of the search (none to search, or code before it had one)
     tb, tf = t1 - tc, 0.0
 print(json.dumps({"cells": cells, "t_cells": tc - t0, "t_boundaries": tb, "t_finish": tf,
-                  "points": len(m.boundaries), "reachable": int(np.asarray(m.reachable).sum())}))
+                  "points": len(m.boundaries), "reachable": int(np.asarray(m.reachable).sum()),
+                  "sweep_sample": float(np.median(sweeps)) if sweeps else None,
+                  "n_sweep": n_sweep}))
 """
 
+#: Samples of the 3-RPS sweep timed beside the map's cell phase (``--quick``: 1 000).
+SWEEP_N = 10_000
 
-def phases(case: str, n: int, src: str | None) -> dict | None:
-    """The phases of one serial map with boundaries, run on ``src`` (None: this tree)."""
+
+def phases(case: str, n: int, src: str | None, n_sweep: int = 0) -> dict | None:
+    """The phases of one serial map with boundaries, run on ``src`` (None: this tree).
+
+    ``n_sweep``: also the CPU time per sample of a sweep of that many samples (0: none).
+    """
     import json
     import subprocess
 
     env = dict(os.environ)
     if src is not None:
         env["PYTHONPATH"] = src
-    res = subprocess.run([sys.executable, "-c", PHASES_SCRIPT, case, str(n)],
+    sweep_py = os.path.join(os.path.dirname(os.path.abspath(__file__)), "sweep.py")
+    res = subprocess.run([sys.executable, "-c", PHASES_SCRIPT, case, str(n), sweep_py,
+                          str(n_sweep)],
                          capture_output=True, text=True, env=env, timeout=7200)
     if res.returncode:
         print(f"  {case}: failed ({(res.stderr.strip().splitlines() or ['?'])[-1]})")
@@ -138,7 +182,7 @@ def baseline_source(d: str) -> str | None:
     return os.path.join(d, "src")
 
 
-def show_phases(cases: list[tuple[str, int]], baseline: bool) -> None:
+def show_phases(cases: list[tuple[str, int]], baseline: bool, n_sweep: int = SWEEP_N) -> None:
     print("phases, serial, boundary points on (process CPU time; cells/s and µs per cell of"
           " each phase; boundaries / cells: the boundary phase's time over the cells'):")
     with tempfile.TemporaryDirectory() as d:
@@ -146,9 +190,10 @@ def show_phases(cases: list[tuple[str, int]], baseline: bool) -> None:
         if baseline and base is None:
             print(f"  baseline {BASELINE[:10]}: not available (git archive failed)")
         for case, n in cases:
-            runs = [("now", phases(case, n, None))]
+            ns = n_sweep if case == "3rps" else 0
+            runs = [("now", phases(case, n, None, ns))]
             if base is not None:
-                runs.append((f"baseline {BASELINE[:7]}", phases(case, n, base)))
+                runs.append((f"baseline {BASELINE[:7]}", phases(case, n, base, ns)))
             for label, r in runs:
                 if r is None:
                     continue
@@ -161,6 +206,12 @@ def show_phases(cases: list[tuple[str, int]], baseline: bool) -> None:
                       f" finish {r['t_finish']:5.2f} s, whole map"
                       f" {c / (r['t_cells'] + tb + r['t_finish']):8.1f} cells/s;"
                       f" {r['points']} points, {r['reachable']} reachable")
+                if r.get("sweep_sample"):
+                    us_cell, us_sample = 1e6 * r["t_cells"] / c, 1e6 * r["sweep_sample"]
+                    print(f"  {case} {'':<{len(str(c)) + 6}} {label:<17} sweep N={r['n_sweep']}"
+                          f" {us_sample:7.1f} µs a sample (same process, median of 4),"
+                          f" map cells {us_cell:7.1f} µs a cell:"
+                          f" cells / sweep sample {us_cell / us_sample:5.2f} (target <= 1)")
 
 
 def same(a, b) -> bool:
@@ -225,8 +276,9 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     n = 6 if args.quick else 47
     cases = [("3rps", n), ("3rpr", 6 if args.quick else 40)]
+    n_sweep = 1000 if args.quick else SWEEP_N
     if args.phases_only:
-        show_phases(cases, not args.no_baseline)
+        show_phases(cases, not args.no_baseline, n_sweep)
         return 0
     mech = us.load("3rps")
     print(f"3rps actuator map, grid {n}^3 = {n ** 3} cells (boundary points off)")
@@ -246,7 +298,7 @@ def main(argv=None) -> int:
           f" dask overhead vs workers=2: {100 * overhead:+.1f} % (target <= 25 %);"
           f" identical arrays: {agree}")
     print(f"  peak resident memory: {peak_mb():.0f} MB here")
-    show_phases(cases, not (args.no_baseline or args.quick))
+    show_phases(cases, not (args.no_baseline or args.quick), n_sweep)
     print("  " + million_cell_memory(serial))
     if args.million:
         with tempfile.TemporaryDirectory() as d:
