@@ -141,3 +141,40 @@ def test_a_file_error_no_command_reported_names_the_file(monkeypatch, capsys):
     assert main(["pairs"]) == 1
     (line,) = capsys.readouterr().err.splitlines()
     assert line == "urdfscrew: error: /gone/m.npz.partial/x.json: No such file or directory"
+
+
+def _blas_threads() -> list[int]:
+    from threadpoolctl import threadpool_info
+
+    return [p["num_threads"] for p in threadpool_info() if p["user_api"] == "blas"]
+
+
+def test_a_command_runs_blas_on_one_thread_and_gives_the_callers_setting_back(monkeypatch,
+                                                                            capsys):
+    from threadpoolctl import threadpool_limits
+
+    cli_main = sys.modules["urdfscrew.cli.main"]  # the module (the package exports main)
+
+    for v in cli_main.BLAS_THREAD_VARIABLES:
+        monkeypatch.delenv(v, raising=False)
+    seen = []
+    monkeypatch.setattr(cli_main, "_run", lambda *a: seen.append(_blas_threads()) or 0)
+    with threadpool_limits(limits=2, user_api="blas"):  # the caller's setting
+        before = _blas_threads()
+        assert main(["models"]) == 0
+        assert _blas_threads() == before
+    assert seen and seen[0] and set(seen[0]) == {1}
+
+
+def test_the_environments_blas_threads_are_left_as_set(monkeypatch):
+    from threadpoolctl import threadpool_limits
+
+    cli_main = sys.modules["urdfscrew.cli.main"]  # the module (the package exports main)
+
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "2")
+    seen = []
+    monkeypatch.setattr(cli_main, "_run", lambda *a: seen.append(_blas_threads()) or 0)
+    with threadpool_limits(limits=2, user_api="blas"):
+        before = _blas_threads()
+        assert main(["models"]) == 0
+    assert seen == [before]

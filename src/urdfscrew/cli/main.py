@@ -16,6 +16,7 @@ MODEL ``-`` reads the model from the standard input
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
 import tempfile
@@ -66,12 +67,32 @@ def get_argument_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: The environment variables by which a user sets the BLAS threads (then left to them).
+BLAS_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+                         "BLIS_NUM_THREADS", "VECLIB_MAXIMUM_THREADS")
+
+
+def blas_threads() -> contextlib.AbstractContextManager:
+    """One BLAS thread while a command runs, unless the environment sets the thread count.
+
+    The screw systems are 6-column matrices: BLAS threads cost more than they give on them
+    (a 3-RPS sweep of 2 000 samples took 1.70 s with OpenBLAS's default threads and 1.39 s with
+    one, on 2 loaded cores). A context manager (threadpoolctl), so that :func:`main` called
+    from Python leaves the caller's setting as it found it.
+    """
+    if any(v in os.environ for v in BLAS_THREAD_VARIABLES):
+        return contextlib.nullcontext()
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
-    with tempfile.TemporaryDirectory(prefix="urdfscrew-") as folder:  # MODEL '-' goes here
-        return _run(argv, folder, [], debug)
+    with blas_threads(), tempfile.TemporaryDirectory(prefix="urdfscrew-") as folder:
+        return _run(argv, folder, [], debug)  # MODEL '-' is written into the folder
 
 
 def _shown(exc: BaseException | str, stdin_model: list[str]) -> str:
