@@ -23,12 +23,22 @@ the calls, what replaced the older ones:
 3. **now**; and ``us.analyse_many`` per configuration, for N = 1 and for a batch of N.
    Its generic orders are the orders here where those are at their bounds with a clear
    margin (``mechanism_analysis.orders_at_bounds``: no nearby configuration closed); the
-   JSON of "now" with that shortcut refused (the nearby probes always) is checked too.
+   JSON of "now" with that shortcut refused (the nearby probes always) is checked too;
+4. the shortcuts of "now" that change numbers by round-off (switched off in 1 and 2 as
+   well, which did not have them), whose JSON is checked against "now": the locked limb
+   systems of the elimination screws and transmission wrenches from the limb's null space
+   (``actuation.rates_held``) instead of a locked closure each, the actuators' redundancy
+   without the SVD of the whole closure where its rank is certain
+   (``redundancy.certain_motion``), and the limb decisions here on the mechanism's own
+   screws (``mechanism_analysis.decisions_here``) instead of a batched forward kinematics.
 
 Rounds are interleaved (before, start, now, many, ...) and the medians are printed, with the
-ratios and their range over the rounds; the JSON of the three single paths is compared on the
-configurations: it must be identical (the speed-ups change no result; the tests compare them
-at singular configurations too, ``tests/analysis/test_mechanism_analysis.py``). ``--stages``
+ratios and their range over the rounds; the JSON of "now" is compared with the other single
+paths on the configurations (``urdfscrew.analysis.agreement.differences``): every decision
+(flag, order, count, type, text) must be equal and every float equal to round-off
+(``ROUND_OFF`` = 1e-12 of the vector it is in, at least 1); the largest difference is printed,
+and whether they are bit-identical. The tests compare the paths at singular configurations
+too (``tests/analysis/test_mechanism_analysis.py``). ``--stages``
 adds the time of each stage of ``analyse`` (µs per configuration, inclusive, from timers
 wrapped around the stage functions in a separate instrumented run) for the start and now. One
 BLAS thread: tiny SVDs on a loaded machine are slower threaded. Times are process CPU times
@@ -57,10 +67,13 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 import urdfscrew as us  # noqa: E402
+import urdfscrew.analysis.actuation as ac  # noqa: E402
 import urdfscrew.analysis.mechanism_analysis as ma  # noqa: E402
+import urdfscrew.analysis.redundancy as rdy  # noqa: E402
 import urdfscrew.analysis.singularities as sg  # noqa: E402
 import urdfscrew.analysis.transmission as tr  # noqa: E402
 import urdfscrew.screws.systems as systems  # noqa: E402
+from urdfscrew.analysis.agreement import ROUND_OFF, differences, largest_difference  # noqa: E402
 
 #: The stages of ``analyse`` timed by ``--stages`` (functions of mechanism_analysis).
 STAGES = ("check_closed", "mechanism_freedoms", "combine_limbs", "idle_and_redundancy",
@@ -75,6 +88,19 @@ class _NothingKept(dict):
 
     def __contains__(self, key) -> bool:
         return False
+
+
+@contextlib.contextmanager
+def round_off_shortcuts_off():
+    """Today's analysis without the shortcuts equal to round-off (module docstring, 4)."""
+    saved = ac.rates_held, rdy.certain_motion, ma.decisions_here
+    ac.rates_held = rdy.certain_motion = lambda *args: None
+    ma.decisions_here = lambda mech, state, tol: sg.batch_plan(mech).limb_decisions(
+        state.q[None], tol)
+    try:
+        yield
+    finally:
+        ac.rates_held, rdy.certain_motion, ma.decisions_here = saved
 
 
 @contextlib.contextmanager
@@ -97,7 +123,8 @@ def issue23_start():
     screw_cls._derived = derived_nothing_kept
     sg._closed_as_is = lambda mech, q, eq: None
     try:
-        yield
+        with round_off_shortcuts_off():
+            yield
     finally:
         (sg.by_mechanism, tr.by_mechanism, ma.generic_orders_here, mech_cls.edge_screws,
          mech_cls.normalised_edge_screws, screw_cls._derived, sg._closed_as_is) = saved
@@ -194,6 +221,8 @@ def main() -> int:
         before = [analyse(st).to_dict() for st in checked]
     with probes_always():
         probed = [analyse(st).to_dict() for st in checked]
+    with round_off_shortcuts_off():
+        exact = [analyse(st).to_dict() for st in checked]
     us.analyse_many(mech, batch[:2])
     us.analyse_many(mech, batch)  # the compiled kernels load on the first large batch
     times: dict[str, list[float]] = {"before": [], "start": [], "now": [], "many1": [],
@@ -234,10 +263,16 @@ def main() -> int:
         print("  stages (µs per configuration, inclusive):   start      now")
         for name in at_now:
             print(f"    {name:<40s} {at_start.get(name, 0.0) * 1e6:8.0f} {at_now[name] * 1e6:8.0f}")
-    same = now == probed == start == before
-    print(f"  identical JSON (now, now with the probes always, start, before;"
-          f" {len(checked)} configurations): {same}")
-    return 0 if same else 1
+    others = {"probes always": probed, "round-off shortcuts off": exact, "start": start,
+              "before": before}
+    diff = [line for other in others.values() for line in differences(now, other, ROUND_OFF)]
+    print(f"  JSON of now against {', '.join(others)} ({len(checked)} configurations): same"
+          f" decisions, floats within {ROUND_OFF:g}: {not diff}; largest difference"
+          f" {max(largest_difference(now, o) for o in others.values()):.1e};"
+          f" bit-identical: {all(now == o for o in others.values())}")
+    for line in diff[:10]:
+        print(f"    {line}")
+    return 0 if not diff else 1
 
 
 if __name__ == "__main__":

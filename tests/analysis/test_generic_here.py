@@ -13,6 +13,7 @@ import pytest
 import urdfscrew as us
 import urdfscrew.analysis.mechanism_analysis as ma
 from parallel_geometry import assemble_rps, rps_example9_p_pose, rps_example10_pose
+from urdfscrew.analysis.agreement import differences
 from urdfscrew.analysis.singularities import batch_plan
 from urdfscrew.closure.freedoms import mechanism_freedoms
 
@@ -32,10 +33,17 @@ def _probed(mech, st):
 
 
 def _same(a, b) -> bool:
+    """The same orders, and limb indices equal to round-off.
+
+    The shortcut decides on the mechanism's own screws at the configuration (Pinocchio's
+    forward kinematics), the probes on the batch's (its batched forward kinematics): the
+    same joint screws to round-off, so the same decisions and indices to ~1e-16 relative
+    (the indices are ratios of singular values of unit rows, well conditioned).
+    """
     (ga, ha), (gb, hb) = a, b
     return (ga.generic_constraint_order == gb.generic_constraint_order
             and ga.generic_limb_orders == gb.generic_limb_orders
-            and np.array_equal(ha[0], hb[0]) and np.array_equal(ha[1], hb[1]))
+            and np.array_equal(ha[0], hb[0]) and np.allclose(ha[1], hb[1], rtol=1e-12, atol=0))
 
 
 def _rps_states(mech):
@@ -134,4 +142,6 @@ def test_analysis_with_the_shortcut_is_the_analysis_with_the_probes(name, monkey
         assert not fast[0]["singularity"]["direct"] and not fast[0]["singularity"]["constraint"]
     monkeypatch.setattr(ma, "orders_at_bounds", lambda *args: False)
     slow = [us.analyse(mech, st, finite=False).to_dict() for st in states]
-    assert fast == slow
+    # the same decisions; the limb indices here to round-off (the shortcut decides on the
+    # mechanism's own screws, the probes' batch on its batched forward kinematics)
+    assert differences(fast, slow) == []

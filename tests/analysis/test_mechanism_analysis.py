@@ -593,3 +593,90 @@ def test_analysis_speedups_change_no_result(name, monkeypatch):
     monkeypatch.setattr(sg, "by_mechanism", lambda mech, name, key, build: build())
     slow = [us.analyse(mech, st, finite=False).to_dict() for st in states]
     assert fast == slow
+
+
+def _singular_cases():
+    """(model, xacro args, how to assemble, actuators, the flag expected) at singularities.
+
+    From tests/parallel_geometry.py (the derivations are in tests/analysis/
+    test_singularities.py): the 3-RPS at Example 9 (limb 2 in the platform plane: a direct
+    singularity with P actuated; the plane ABC perpendicular to limb 2: one with R actuated)
+    and Example 10 (the constraint singularity); the 3-RPR with the legs' perpendiculars
+    concurrent at the centre (Example 8, direct) and with its legs through the centre under
+    P actuation (direct); the 3-RRR with limb 1 stretched (inverse).
+    """
+    from parallel_geometry import (
+        RRR,
+        assemble_rps,
+        rpr_concurrent_phi,
+        rps_example9_p_pose,
+        rps_example9_r_pose,
+        rps_example10_pose,
+    )
+
+    def rps(pose):
+        return lambda mech: assemble_rps(mech, *pose[:2])[0]
+
+    stretched = RRR["rb"] - RRR["rp"] - (RRR["l1"] + RRR["l2"])
+    return [
+        ("3rps", None, rps(rps_example9_p_pose()), None, "direct"),
+        ("3rps", None, rps(rps_example9_r_pose()), ["R1", "R2", "R3"], "direct"),
+        ("3rps", None, rps(rps_example10_pose()), None, "constraint"),
+        ("3rps", None, rps(rps_example10_pose()), ["R1", "R2", "R3"], "constraint"),
+        ("3rpr", None, lambda m: m.assemble(pose=[0, 0, 0, 0, 0, rpr_concurrent_phi()]), None,
+         "direct"),
+        ("3rpr", None, lambda m: m.assemble(pose=[0, 0, 0, 0, 0, 0]), ["P1", "P2", "P3"],
+         "direct"),
+        ("3rrr", {"x": repr(stretched), "y": 0, "phi": 0}, lambda m: m.assemble(), None,
+         "inverse"),
+    ]
+
+
+@pytest.mark.parametrize("case", range(len(_singular_cases())))
+def test_round_off_shortcuts_change_no_decision_at_singularities(case, monkeypatch):
+    # The shortcuts of analyse that change numbers by round-off only (the locked limb
+    # systems from the limb's null space, the actuation redundancy without the whole
+    # closure's SVD where its rank is certain, the limb decisions here on the mechanism's
+    # own screws) against the computations they replace, at singular configurations where a
+    # decision is on its edge: every flag, order, count, type and text the same, every float
+    # within 1e-12 of its vector (urdfscrew.analysis.agreement).
+    import urdfscrew.analysis.actuation as ac
+    import urdfscrew.analysis.mechanism_analysis as ma
+    import urdfscrew.analysis.redundancy as rdy
+    from urdfscrew.analysis.agreement import differences
+    from urdfscrew.analysis.singularities import batch_plan
+
+    name, args, assemble, acts, flag = _singular_cases()[case]
+    mech = us.load(name, args)
+    st = assemble(mech)
+    fast = us.analyse(mech, st, actuators=acts, finite=False).to_dict()
+    assert fast["singularity"][flag]
+    monkeypatch.setattr(ac, "rates_held", lambda *a: None)
+    monkeypatch.setattr(rdy, "certain_motion", lambda *a: None)
+    monkeypatch.setattr(ma, "decisions_here", lambda m, s, t: batch_plan(m).limb_decisions(
+        s.q[None], t))
+    exact = us.analyse(mech, st, actuators=acts, finite=False).to_dict()
+    assert differences(fast, exact) == []
+
+
+@pytest.mark.parametrize("name", ["3rps", "3upu", "6ups", "agileeye", "rdelta", "3prs"])
+def test_round_off_shortcuts_change_no_decision_at_regular_configurations(name, monkeypatch):
+    # As above, at the drawn configuration and one moved by the actuators.
+    import urdfscrew.analysis.actuation as ac
+    import urdfscrew.analysis.mechanism_analysis as ma
+    import urdfscrew.analysis.redundancy as rdy
+    from urdfscrew.analysis.agreement import differences
+    from urdfscrew.analysis.singularities import batch_plan
+
+    mech = us.load(name)
+    rng = np.random.default_rng(9)
+    acts = {a: mech.joint_value(mech.reference_q(), a) + rng.uniform(-0.02, 0.02)
+            for a in mech.actuators}
+    states = [mech.assemble(), mech.assemble(actuators=acts)]
+    fast = [us.analyse(mech, st, finite=False).to_dict() for st in states]
+    monkeypatch.setattr(ac, "rates_held", lambda *a: None)
+    monkeypatch.setattr(rdy, "certain_motion", lambda *a: None)
+    monkeypatch.setattr(ma, "decisions_here", lambda m, s, t: batch_plan(m).limb_decisions(
+        s.q[None], t))
+    exact = [us.analyse(mech, st, finite=False).to_dict() for st in states]
+    assert differences(fast, exact) == []

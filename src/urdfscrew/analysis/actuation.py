@@ -32,8 +32,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import UsageError
+from ..mechanism.closure_shortcuts import rates_held
 from ..mechanism.kinematic_graph import Limb
 from ..mechanism.mechanism import Configuration, Mechanism
+from ..mechanism.memo import by_configuration
 from ..screws.screw import Screw, line, swap_halves
 from ..screws.systems import ScrewSystem
 from ..screws.wording import screw_to_dict
@@ -117,6 +119,34 @@ def canonical_elimination(w: np.ndarray, c: np.ndarray, tol: float) -> np.ndarra
     return v if v[j] >= 0 else -v
 
 
+@by_configuration
+def locked_limb_motion(mech: Mechanism, state: Configuration, limb: Limb, actuator: str,
+                       tol: float) -> ScrewSystem:
+    """The platform twists ``limb`` allows with ``actuator`` locked (memoised per configuration).
+
+    The system of ``mech.limb_motion(state, limb, tol, locked=[actuator])``, from the limb's
+    own velocity-closure solution with the actuator's rates held at zero
+    (:func:`~urdfscrew.mechanism.kinematic_graph.rates_held`) instead of a closure solved
+    again: for a serial limb (no internal loop, no rate shared by two of its joints) that
+    is the same null space, so the order and singular values are those of the locked solve
+    to round-off; its basis is another orthonormal basis of the same span. Used where only
+    the span counts (membership, projections, orders); a limb with internal loops or a
+    mimic joint, or columns that do not pass :func:`rates_held`'s check, solves the locked
+    closure.
+    """
+    g = mech.graph
+    edges = [g.edges[i] for i in limb.edges]
+    rates = [ri for e in edges for ri, _ in e.rates]
+    cols = [ri for e in edges if e.name == actuator for ri, _ in e.rates]
+    if limb.internal_loops == 0 and cols and len(set(rates)) == len(rates):
+        full, scale, tol = mech.motion_solution(state, list(limb.edges), tol, ())
+        # full row rank (the serial case): one freedom per rate
+        held = rates_held(full, cols) if full.rates.shape[0] == len(rates) else None
+        if held is not None:
+            return ScrewSystem.from_normalised_rows(held.twists[:, g.platform, :], scale, tol)
+    return mech.limb_motion(state, limb, tol, locked=[actuator])
+
+
 def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | str,
                       actuator: str,
                       tol: float) -> tuple[Screw | None, Screw, float, np.ndarray | None]:
@@ -128,8 +158,7 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | 
     lb = mech.limb(limb)
     scale = mech.scale(state)
     full = mech.limb_motion(state, lb, tol)
-    locked = mech.limb_motion(state, lb, tol, locked=[actuator])
-    c, w = full.reciprocal(), locked.reciprocal()
+    c, w = full.reciprocal(), locked_limb_motion(mech, state, lb, actuator, tol).reciprocal()
     edges = [mech.graph.edges[i] for i in lb.edges]
     screws = mech.edge_screws(state)
     pts_all = mech.joint_centres(state)
@@ -159,7 +188,9 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | 
     for cand in _candidates(points, dirs, mech.length):
         if w.contains(cand) and c.residual(cand) > 1e-6 and score(cand) > 1e3 * tol:
             return cand, sa, transmission, perp
-    basis = w.interpretable_basis()
+    # the interpretable basis depends on the basis of W, not only on its span: the locked
+    # closure's, as it always was
+    basis = mech.limb_motion(state, lb, tol, locked=[actuator]).reciprocal().interpretable_basis()
     best = max(basis, key=lambda b: (c.residual(b), b.classify(length=mech.length) == "line"))
     return best, sa, transmission, perp
 

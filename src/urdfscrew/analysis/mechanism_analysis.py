@@ -385,13 +385,24 @@ def generic_orders_here(mech: Mechanism, state: Configuration, tol: float,
     """
     theta = mechanism_freedoms(mech, state.q, tol)[0] if freedoms is None else freedoms
     if theta.shape[0] and all(serial_limbs(mech)):
-        b = batch_plan(mech).limb_decisions(state.q[None], tol)
+        b = decisions_here(mech, state, tol)
         limbs = tuple(int(o) for o in b.limb_orders[0])
         indices = b.indices(limbs)[0]
         if orders_at_bounds(mech, state, b, indices, tol):
             return (GenericOrders(int(b.constraint_order[0]), None, limbs),
                     (np.asarray(b.limb_orders, dtype=int)[0], indices))
     return _generic_orders(mech, state, tol, theta, True)
+
+
+def decisions_here(mech: Mechanism, state: Configuration, tol: float):
+    """The batch's limb decisions at ``state`` alone, on the mechanism's own screws there.
+
+    :meth:`~urdfscrew.batch.plan.BatchPlan.limb_decisions` of ``state.q`` without its forward
+    kinematics: the rows are ``mech.normalised_edge_screws(state)``, already computed
+    (Pinocchio's; the batch's own agree to round-off).
+    """
+    rows = np.concatenate(mech.normalised_edge_screws(state))[None]
+    return batch_plan(mech).normalised_limb_decisions(rows, tol)
 
 
 #: The smallest index ``σ_r / σ_1`` of a decision at its bound for which

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..mechanism.closure_shortcuts import certain_motion
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.memo import by_mechanism
 from .linkage import loop_groups, point_velocities, rank_of
@@ -220,6 +221,8 @@ def idle_and_redundancy(mech: Mechanism, state: Configuration, idle: int, dof: i
         (kinds, redundancy or None when there are no actuators or none is redundant).
     """
     g = mech.graph
+    if idle == 0:  # nothing to classify; the actuators' part needs only the span of the rates
+        return IdleKinds(0, 0, 0), _redundancy_without_idle(mech, state, dof, actuators, tol)
     sol, scale, tol = mech.motion_solution(state, list(range(len(g.edges))), tol)
     n = sol.twists.shape[0]
     plat = sol.twists[:, g.platform, :] if n else np.zeros((0, 6))
@@ -241,11 +244,49 @@ def idle_and_redundancy(mech: Mechanism, state: Configuration, idle: int, dof: i
     both = _null(np.hstack([vel, rates[:, off_loops], rates[:, on_limbs]]), tol)
     spin_only = spins.shape[0] - both.shape[0]
     kinds = IdleKinds(k - appendage.shape[0] - spin_only, appendage.shape[0], spin_only)
+    return kinds, _redundancy(mech, sol, rates, dof, actuators, tol)
+
+
+def _redundancy_without_idle(mech: Mechanism, state: Configuration, dof: int,
+                             actuators: Sequence[str], tol: float) -> ActuationRedundancy | None:
+    """:func:`idle_and_redundancy`'s redundancy where no freedom is idle (no self-motion).
+
+    Only the actuators' rates over the freedoms count then: a span. Where the closure's
+    rank is certain (:func:`~urdfscrew.mechanism.closure_shortcuts.certain_motion`) and
+    the actuators are independent over it, there is no redundancy, found without the SVD of
+    the whole closure; otherwise (over-determined actuators: their relations are reported)
+    the closure is solved as it always was.
+    """
     if not actuators:
-        return kinds, None
+        return None
+    cols = by_mechanism(mech, "rate columns", None, lambda: _rate_indices(mech))[2]
     act_cols = [cols[a] for a in actuators if a in cols]
     if len(act_cols) != len(actuators):
-        return kinds, None
+        return None
+    g = mech.graph
+    fast = certain_motion(len(g.bodies), list(g.edges), mech.normalised_edge_screws(state),
+                          g.base, g.n_rates, tol)
+    if (fast is not None and fast.rates.shape[0]
+            and rank_of(np.linalg.svd(fast.rates[:, act_cols], compute_uv=False), tol)
+            == len(act_cols)):
+        return None
+    sol, _, tol = mech.motion_solution(state, list(range(len(g.edges))), tol)
+    return _redundancy(mech, sol, np.zeros((0, sol.rates.shape[1])), dof, actuators, tol)
+
+
+def _redundancy(mech: Mechanism, sol, rates: np.ndarray, dof: int, actuators: Sequence[str],
+                tol: float) -> ActuationRedundancy | None:
+    """The actuation redundancy (or None) from the closure's solution ``sol``.
+
+    ``rates`` (k, rates) are the joint rates of the idle freedoms.
+    """
+    if not actuators:
+        return None
+    cols = by_mechanism(mech, "rate columns", None, lambda: _rate_indices(mech))[2]
+    act_cols = [cols[a] for a in actuators if a in cols]
+    if len(act_cols) != len(actuators):
+        return None
+    n = sol.twists.shape[0]
     a_all = sol.rates[:, act_cols] if n else np.zeros((1, len(act_cols)))
     _, sv, vt = np.linalg.svd(a_all, full_matrices=True)
     over = len(actuators) - (rank_of(sv, tol) if n else 0)
@@ -260,9 +301,8 @@ def idle_and_redundancy(mech: Mechanism, state: Configuration, idle: int, dof: i
     self_motions = tuple({j: float(r[cols[j]]) for j in names} for r in moving)
     redundant = over + len(self_motions)
     if redundant <= 0:
-        return kinds, None
-    return kinds, ActuationRedundancy(tuple(actuators), dof, redundant, over, relations,
-                                      self_motions)
+        return None
+    return ActuationRedundancy(tuple(actuators), dof, redundant, over, relations, self_motions)
 
 
 def over_determined(mech: Mechanism, state: Configuration, actuators: Sequence[str],

@@ -53,7 +53,7 @@ from ..mechanism.memo import by_mechanism
 from ..screws.screw import Screw, couple, cross, line, swap_halves
 from ..screws.systems import ScrewSystem
 from ..screws.wording import screw_to_dict
-from .actuation import Actuation
+from .actuation import Actuation, locked_limb_motion
 from .mobility import MobilityResult
 
 #: The share of the maximum below which a direction is dropped from a span (unit-free).
@@ -353,7 +353,7 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
         wrench = None
         if se is not None:
             full = mobility.limbs[limb_no[limb_name]].motion.rescaled(scale)
-            locked = mech.limb_motion(state, lb, tol, locked=[a]).rescaled(scale)
+            locked = locked_limb_motion(mech, state, lb, a, tol).rescaled(scale)
             if p_out is not None:
                 wrench = transmission_wrench(full, locked, p_out, L)
             if wrench is None:

@@ -261,7 +261,7 @@ class BatchPlan:
         if plan.serial:
             keep = [r for r in plan.rows if r not in set(locked)]
             if not locked:
-                return self._serial(k, nrows, tol)[:2]
+                return self.serial_decomposition(k, nrows, tol)[:2]
             vt, rmask, _, _ = _reciprocal_of_rows(nrows[:, keep], tol)
             return vt, rmask
         if not locked:
@@ -295,10 +295,10 @@ class BatchPlan:
     def _limb_singular_values(self, k: int, nrows: np.ndarray, tol: float) -> np.ndarray:
         """The singular values (N, m) behind limb ``k``'s motion decision (cached per pass)."""
         if self.limbs[k].serial:
-            return self._serial(k, nrows, tol)[3]
+            return self.serial_decomposition(k, nrows, tol)[3]
         return self._graph_unlocked(k, nrows, tol)[2]
 
-    def _serial(self, k: int, nrows: np.ndarray, tol: float):
+    def serial_decomposition(self, k: int, nrows: np.ndarray, tol: float):
         """SVD of a serial limb's swapped unit screw rows (cached per call of :meth:`analyse`).
 
         Returns (vt, reciprocal mask, u, σ, rank, rows, unit rows): the reciprocal
@@ -323,7 +323,7 @@ class BatchPlan:
         reciprocal to every other joint of the limb and orthogonal to its constraints, so
         ``e / |e|`` is the canonical elimination screw, and ``1 / |e|`` the transmission.
         """
-        vt, _, u, sv, rank, rows, a = self._serial(k, nrows, tol)
+        vt, _, u, sv, rank, rows, a = self.serial_decomposition(k, nrows, tol)
         pos = rows.index(row)
         m = sv.shape[1]
         keep = np.arange(m)[None, :] < rank[:, None]
@@ -411,7 +411,17 @@ class BatchPlan:
         """
         q = np.asarray(qs, dtype=float).reshape(-1, self.mech.model.nq)
         rows, centres = self.gather(q)
-        nrows = self.joint_bases(self.normalise(rows, centres))
+        return self.normalised_limb_decisions(self.normalise(rows, centres), tol)
+
+    def normalised_limb_decisions(self, normalised: np.ndarray, tol: float) -> LimbDecisions:
+        """:meth:`limb_decisions` of normalised screw rows (N, rows, 6) already at hand.
+
+        The rows of :meth:`gather` after :meth:`normalise`; one configuration's are its
+        :meth:`~urdfscrew.mechanism.mechanism.Mechanism.normalised_edge_screws` stacked (the
+        same joint screws, from Pinocchio's forward kinematics rather than the batched one:
+        equal to round-off).
+        """
+        nrows = self.joint_bases(normalised)
         self._cache = {}
         limb_c = [self.limb_constraint(k, nrows, tol) for k in range(len(self.limbs))]
         stack = np.concatenate([_masked(b, m) for b, m in limb_c], axis=1)

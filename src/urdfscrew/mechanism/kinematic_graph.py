@@ -222,17 +222,14 @@ def _closure_template(n_bodies: int, edges: tuple[Edge, ...], fixed: int, n_rate
     return a, keep, fill
 
 
-def solve_motion(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarray], fixed: int,
-                 n_rates: int, tol: float) -> MotionSolution:
-    """Null space of the velocity-closure equations of the given edges.
+def closure_matrix(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarray], fixed: int,
+                   n_rates: int) -> tuple[np.ndarray, np.ndarray]:
+    """The velocity-closure matrix of :func:`solve_motion` (its arguments) and its columns.
 
-    Args:
-        n_bodies: number of bodies (twist unknowns; ``fixed`` has zero twist).
-        edges: the edges taking part.
-        edge_screws: per edge, shape (dofs, 6): its screws (normalised frame, unit rows).
-        fixed: the body held still.
-        n_rates: number of rate unknowns (indices used by edges' ``rates``).
-        tol: relative tolerance on singular values.
+    Returns:
+        (A, keep): ``A`` shape (6 edges, kept columns), the columns kept being the twists of
+        the bodies the edges touch (not the fixed one's), in body order, then the rates they
+        use, in rate order; ``keep`` the mask of those columns among ``6 n_bodies + n_rates``.
     """
     nb = 6 * n_bodies
     template, keep, fill = _closure_template(n_bodies, tuple(edges), fixed, n_rates)
@@ -247,7 +244,23 @@ def solve_motion(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarray]
             rows = slice(6 * k, 6 * k + 6)
             for (ri, mult), screw in zip(e.rates, s, strict=True):
                 a[rows, nb + ri] -= mult * screw
-    sub = a[:, keep]
+    return a[:, keep], keep
+
+
+def solve_motion(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarray], fixed: int,
+                 n_rates: int, tol: float) -> MotionSolution:
+    """Null space of the velocity-closure equations of the given edges.
+
+    Args:
+        n_bodies: number of bodies (twist unknowns; ``fixed`` has zero twist).
+        edges: the edges taking part.
+        edge_screws: per edge, shape (dofs, 6): its screws (normalised frame, unit rows).
+        fixed: the body held still.
+        n_rates: number of rate unknowns (indices used by edges' ``rates``).
+        tol: relative tolerance on singular values.
+    """
+    nb = 6 * n_bodies
+    sub, keep = closure_matrix(n_bodies, edges, edge_screws, fixed, n_rates)
     if sub.shape[0] == 0 or sub.shape[1] == 0:
         null = np.eye(sub.shape[1])
         sv = np.zeros(0)

@@ -486,6 +486,7 @@ class Mechanism:
         return out
 
     # -- motion systems ---------------------------------------------------------------------
+    @by_configuration
     def motion_solution(self, state: Configuration | np.ndarray, edge_idx: Sequence[int],
                         tol: float | None, locked: Sequence[str] = ()):
         """The motions of every body allowed by the given edges, in the normalised frame.
