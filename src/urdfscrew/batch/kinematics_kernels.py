@@ -190,20 +190,28 @@ def compile_pending() -> bool:
     return any(ck.numba_cached(k) is False for k in kernels)
 
 
-def prepare(notice: Callable[[float], None] | None = None) -> bool:
+def prepare(notice: Callable[[float], None] | None = None, transmission: bool = False) -> bool:
     """Load every compiled kernel now, compiling those not cached, before the work uses them.
 
     The hook for "no silent compile": the library never prints, so a caller that wants to say
     why the first run waits passes ``notice``, called with :data:`COMPILE_SECONDS` before
-    anything compiles (only when :func:`compile_pending`); the CLI writes it on stderr.
+    anything compiles (only when :func:`compile_pending`); the CLI writes it on stderr. With
+    ``transmission`` also the transmission series' kernels
+    (:mod:`urdfscrew.batch.transmission_kernels`, their seconds added when they compile).
 
     Returns:
         True when the compiled kernels run (else NumPy and the reference continuation do).
     """
-    if notice is not None and compile_pending():
-        notice(COMPILE_SECONDS)
+    from . import transmission_kernels as tk
+
+    pending = compile_pending()
+    extra = transmission and tk.compile_pending()
+    if notice is not None and (pending or extra):
+        notice((COMPILE_SECONDS if pending else 0.0) + (tk.COMPILE_SECONDS if extra else 0.0))
     if rd.backend() != "compiled":
         return False
+    if transmission:
+        tk.available()
     return available() and ck.available()
 
 

@@ -33,10 +33,16 @@ configuration of a mechanism with a kinematically redundant limb (its wrench an 
 equilibrium) or without actuators. Near singularities, therefore, and at them (the zeros and
 the undefined indices) the values are those of the per-configuration path, which stays the
 reference; elsewhere they agree with it to round-off (tests/batch/test_transmission_batch.py).
+
+On the compiled backend (batches of at least its minimum) the configurations whose decisions
+are all clear go through one compiled loop instead (:mod:`.transmission_kernels`: closed forms
+and 6 × 6 eliminations for the SVDs here, the same numbers to round-off); what it declines is
+done here.
 """
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -45,6 +51,7 @@ import numpy as np
 from ..screws import rank_decisions as rd
 from ..screws.decision_frame import axes
 from ..screws.screw import cross, swap_halves
+from . import transmission_kernels as tk
 from .joint_centres_batch import joint_centres_batch
 from .plan import BatchPlan
 from .redundant_limbs import redundant_limbs
@@ -292,7 +299,8 @@ def _load_points(plan: BatchPlan, q: np.ndarray, point) -> np.ndarray:
 def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
                        generic_constraint_order: int | None = None,
                        load: Sequence[float] | None = None,
-                       load_point: Sequence[float] | None = None) -> TransmissionBatch:
+                       load_point: Sequence[float] | None = None, *,
+                       compiled: bool | None = None) -> TransmissionBatch:
     """The transmission indices (and the largest effort for ``load``) of ``qs`` (N, nq).
 
     Args:
@@ -303,6 +311,9 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
             limb constraints are redundant); None: each configuration's.
         load: shape (6,), ``(f ; m_p)`` about ``load_point`` (world frame), or None.
         load_point: shape (3,), or None: the platform frame's origin at each configuration.
+        compiled: the compiled kernel for the clear configurations
+            (:mod:`urdfscrew.batch.transmission_kernels`, the others here); None: where
+            :func:`~urdfscrew.batch.transmission_kernels.wanted`; False: NumPy only.
 
     Returns:
         The indices; ``fallback`` marks what is left to the per-configuration path (module
@@ -311,33 +322,85 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
     mech = plan.mech
     q = np.asarray(qs, dtype=float).reshape(-1, mech.model.nq)
     n, na = q.shape[0], len(plan.actuator_plans)
-    nan = np.full(n, np.nan)
-    fb = np.zeros(n, bool)
     if n == 0 or na == 0 or any(redundant_limbs(mech)) or mech.graph.platform is None:
-        return TransmissionBatch(np.full((n, na), np.nan), np.full((n, na), np.nan), nan,
-                                 nan.copy(), None if load is None else nan.copy(), ~fb)
+        return _undecided(n, na, load)
     rows, centres, nrows = plan.start_pass(q, tol)
-    L = mech.length
-    nl = len(plan.limbs)
-    cons = [plan.limb_constraint(k, nrows, tol) for k in range(nl)]
-    c_rows = [_rows(b, m) for b, m in cons]
-    motions = [swap_halves(_rows(b, ~m)) for b, m in cons]
-    # which joints have a centre: S and U loop joints, and joints with an axis line
+    line0 = axes(rows[:1])[3][0]
+    refs, limb_out = _references(plan, line0)
+    if any(r[0] is None for r in refs):  # no output point: the elimination screw, one by one
+        return _undecided(n, na, load)
+    use = tk.wanted(n) if compiled is None else bool(compiled) and tk.available()
+    clear = tk.transmission_clear(plan, q, rows, centres, nrows, tol, generic_constraint_order,
+                                  load, load_point, refs, limb_out, line0) if use else None
+    if clear is None:
+        return _transmission_numpy(plan, q, tol, generic_constraint_order, load, load_point,
+                                   (rows, centres, nrows), refs, limb_out, line0)
+    fb = np.zeros(n, bool)
+    out = TransmissionBatch(clear.input, clear.output, clear.lti, clear.constraint_index,
+                            clear.max_effort if load is not None else None, fb)
+    rest = np.flatnonzero(~clear.ok)
+    if rest.size:  # the declined ones in NumPy (a new pass: the plan's cache is the batch's)
+        sub = transmission_batch(plan, q[rest], tol, generic_constraint_order, load,
+                                 load_point, compiled=False)
+        for name in ("input", "output", "lti", "constraint_index", "max_effort", "fallback"):
+            if getattr(out, name) is not None:
+                getattr(out, name)[rest] = getattr(sub, name)
+    return out
+
+
+def _undecided(n: int, na: int, load) -> TransmissionBatch:
+    """Every configuration left to the per-configuration path."""
+    nan = np.full(n, np.nan)
+    return TransmissionBatch(np.full((n, na), np.nan), np.full((n, na), np.nan), nan,
+                             nan.copy(), None if load is None else nan.copy(),
+                             np.ones(n, bool))
+
+
+def _references(plan: BatchPlan, line0: np.ndarray):
+    """Per actuator its (output, input) reference edges, per limb its output edge.
+
+    Which joints have a centre: S and U loop joints, and joints with an axis line (at the
+    batch's first configuration, ``line0`` (rows,)).
+    """
+    memo = _references_memo.setdefault(plan, {})
+    key = line0.tobytes()
+    if key not in memo:
+        memo[key] = _find_references(plan, line0)
+    return memo[key]
+
+
+# per plan, per pattern of line rows: the reference edges (structure, found once)
+_references_memo: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _find_references(plan: BatchPlan, line0: np.ndarray):
+    mech = plan.mech
     n_tree = mech.model.njoints - 1
     kinds = [None] * n_tree + [lj.type for lj in mech.loop_joints]
-    line0 = axes(rows[:1])[3][0]
     has_centre = [t in ("spherical", "universal") or (
         t in (None, "revolute", "continuous", "cylindrical") and bool(line0[sl].any()))
         for t, sl in zip(kinds, plan.edge_rows, strict=True)]
     refs = [_points(mech, plan.limbs[ap.limb].limb.edges, ap.edge, has_centre)
             for ap in plan.actuator_plans]
     limb_out = [_points(mech, lp.limb.edges, None, has_centre)[0] for lp in plan.limbs]
+    return refs, limb_out
+
+
+def _transmission_numpy(plan, q, tol, generic_constraint_order, load, load_point, passed,
+                        refs, limb_out, line0) -> TransmissionBatch:
+    """:func:`transmission_batch` in NumPy, on the plan's pass ``passed`` at ``q``."""
+    mech = plan.mech
+    n, na = q.shape[0], len(plan.actuator_plans)
+    fb = np.zeros(n, bool)
+    rows, centres, nrows = passed
+    L = mech.length
+    nl = len(plan.limbs)
+    cons = [plan.limb_constraint(k, nrows, tol) for k in range(nl)]
+    c_rows = [_rows(b, m) for b, m in cons]
+    motions = [swap_halves(_rows(b, ~m)) for b, m in cons]
     wanted = sorted({e for r in refs for e in r if e is not None}
                     | {e for e in limb_out if e is not None})
     pts, irregular = joint_centres_batch(mech, plan.edge_rows, rows, centres, wanted)
-    if any(r[0] is None for r in refs):  # no output point: the elimination screw, one by one
-        return TransmissionBatch(np.full((n, na), np.nan), np.full((n, na), np.nan), nan,
-                                 nan.copy(), None if load is None else nan.copy(), ~fb)
     fb |= irregular
     sas, perps, wrenches, inputs, points = [], [], [], [], []
     for ap, (e_out, e_in) in zip(plan.actuator_plans, refs, strict=True):

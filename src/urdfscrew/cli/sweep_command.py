@@ -83,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
         from ..batch.kinematics_kernels import prepare
 
         prepare(lambda s: print(f"urdfscrew: compiling kernels, once: ~{s:.0f} s",
-                                file=sys.stderr, flush=True))
+                                file=sys.stderr, flush=True), transmission=perf is not None)
     result = sweep(mech, path, acts, tol=args.tol, progress=show, workers=args.workers,
                    csv_path=args.csv, start=start, performance=perf)
     if args.plot:
