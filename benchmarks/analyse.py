@@ -36,7 +36,7 @@ Rounds are interleaved (before, start, now, many, ...) and the medians are print
 ratios and their range over the rounds; the JSON of "now" is compared with the other single
 paths on the configurations (``urdfscrew.analysis.agreement.differences``): every decision
 (flag, order, count, type, text) must be equal and every float equal to round-off
-(``ROUND_OFF`` = 1e-12 of the vector it is in, at least 1); the largest difference is printed,
+(``ROUND_OFF`` = 1e-11 of the vector it is in, at least 1); the largest difference is printed,
 and whether they are bit-identical. The tests compare the paths at singular configurations
 too (``tests/analysis/test_mechanism_analysis.py``). ``--stages``
 adds the time of each stage of ``analyse`` (µs per configuration, inclusive, from timers

@@ -56,4 +56,4 @@ def test_analyse_benchmark_quick_mode_runs_and_changes_no_result():
     assert "start/now" in out and "before/now" in out
     assert "analyse_many, N=1:" in out and "analyse_many, N=20:" in out
     assert ("JSON of now against probes always, round-off shortcuts off, start, before"
-            " (5 configurations): same decisions, floats within 1e-12: True") in out
+            " (5 configurations): same decisions, floats within 1e-11: True") in out

@@ -25,15 +25,16 @@ def test_a_flag_an_order_a_text_or_a_key_that_changes_is_a_difference():
 
 def test_floats_agree_to_the_tolerance_relative_to_their_vector():
     # A point (228, 140, 3.1e-10): the last coordinate is round-off of a vector of size 228;
-    # moving it by 4.4e-11 changes the vector by 4.4e-11 / 228 = 1.9e-13 < 1e-12 of it.
+    # moving it by 4.4e-11 changes the vector by 4.4e-11 / 228 = 1.9e-13 < 1e-11 of it.
     a = {"point": [-227.97718951753114, 140.09197157548752, 3.1162124702828457e-10]}
     b = {"point": [-227.97718951738244, 140.09197157538114, 3.5572295998962017e-10]}
     assert differences(a, b) == []
     # (−227.97718951753114 + 227.97718951738244) / 227.977... = 6.5e-13, the largest
     assert math.isclose(largest_difference(a, b), 1.487e-10 / 227.97718951753114, rel_tol=1e-3)
-    # a lone float: relative to itself (at least 1): 2.0 vs 2.0 (1 + 1e-11) differs by 1e-11
-    assert differences({"x": 2.0}, {"x": 2.0 * (1 + 1e-11)})
-    assert differences({"x": 2.0}, {"x": 2.0 * (1 + 1e-13)}) == []
+    # a lone float: relative to itself (at least 1): 2.0 vs 2.0 (1 + 1e-10) differs by 1e-10
+    assert differences({"x": 2.0}, {"x": 2.0 * (1 + 1e-10)})
+    assert differences({"x": 2.0}, {"x": 2.0 * (1 + 1e-12)}) == []
+    assert differences({"x": 2.0}, {"x": 2.0 * (1 + 1e-12)}, rtol=1e-13)
     # below 1 the floor is 1: 1e-14 vs 2e-14 is a change of 1e-14 of 1
     assert differences({"x": 1e-14}, {"x": 2e-14}) == []
     assert differences({"x": 1e-3}, {"x": 1e-3 + 2 * ROUND_OFF})

@@ -639,7 +639,7 @@ def test_round_off_shortcuts_change_no_decision_at_singularities(case, monkeypat
     # closure's SVD where its rank is certain, the limb decisions here on the mechanism's
     # own screws) against the computations they replace, at singular configurations where a
     # decision is on its edge: every flag, order, count, type and text the same, every float
-    # within 1e-12 of its vector (urdfscrew.analysis.agreement).
+    # within 1e-11 of its vector (urdfscrew.analysis.agreement: ~1e-12 at worst seen).
     import urdfscrew.analysis.actuation as ac
     import urdfscrew.analysis.mechanism_analysis as ma
     import urdfscrew.analysis.redundancy as rdy

@@ -44,7 +44,9 @@ def test_a_limb_with_its_prismatic_joint_held_is_the_locked_closure():
     with mech.memoised():
         full = mech.motion_solution(st, list(lb.edges), TOL)[0]
         locked = mech.motion_solution(st, list(lb.edges), TOL, ["P1"])[0]
-    held = rates_held(full, [p1.rates[0][0]])
+    coeffs = rates_held(full, [p1.rates[0][0]])
+    held = MotionSolution(coeffs @ full.rates, np.einsum("kn,nbd->kbd", coeffs, full.twists),
+                          full.singular_values)
     assert full.rates.shape[0] == 5 and held.rates.shape[0] == locked.rates.shape[0] == 4
     assert np.allclose(held.rates[:, p1.rates[0][0]], 0.0, atol=1e-15)
     assert np.allclose(held.rates @ held.rates.T + np.einsum(
@@ -57,7 +59,17 @@ def test_rates_held_refuses_a_rate_that_never_moves():
     rates = np.array([[1.0, 0.0], [0.0, 0.0]])
     sol = MotionSolution(rates, np.zeros((2, 1, 6)), np.zeros(0))
     assert rates_held(sol, [1]) is None
-    assert rates_held(sol, []) is sol
+    assert np.array_equal(rates_held(sol, []), np.eye(2))
+    # the first column, [1, 0], is held: the second row is left, [0, 0] (a zero freedom)
+    assert np.allclose(np.abs(rates_held(sol, [0])), [[0.0, 1.0]])
+
+
+def test_rates_held_of_two_columns_keeps_their_complement():
+    # Three orthonormal freedoms over three rates (the identity): holding rates 0 and 2
+    # leaves the second freedom alone.
+    sol = MotionSolution(np.eye(3), np.zeros((3, 1, 6)), np.zeros(0))
+    keep = rates_held(sol, [0, 2])
+    assert keep.shape == (1, 3) and np.allclose(np.abs(keep), [[0.0, 1.0, 0.0]])
 
 
 @pytest.mark.parametrize(("name", "dim"), [

@@ -36,7 +36,7 @@ from ..mechanism.closure_shortcuts import rates_held
 from ..mechanism.kinematic_graph import Limb
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.memo import by_configuration
-from ..screws.screw import Screw, line, swap_halves
+from ..screws.screw import Screw, line, swap_halves, vector_norm
 from ..screws.systems import ScrewSystem
 from ..screws.wording import screw_to_dict
 
@@ -89,14 +89,14 @@ class Actuation:
 
 def _unit_normalised(system_scale, x: np.ndarray) -> np.ndarray:
     v = system_scale.normalise(x[None, :])[0]
-    n = float(np.linalg.norm(v))
+    n = vector_norm(v)
     return v / n if n > 0 else v
 
 
 def _candidates(points: list[np.ndarray], dirs: list[np.ndarray], length: float):
     for p1, p2 in itertools.combinations(points, 2):
         d = p2 - p1
-        if float(np.linalg.norm(d)) > 1e-6 * length:
+        if vector_norm(d) > 1e-6 * length:
             yield line(d, p1)
     for p in points:
         for d in dirs:
@@ -143,7 +143,8 @@ def locked_limb_motion(mech: Mechanism, state: Configuration, limb: Limb, actuat
         # full row rank (the serial case): one freedom per rate
         held = rates_held(full, cols) if full.rates.shape[0] == len(rates) else None
         if held is not None:
-            return ScrewSystem.from_normalised_rows(held.twists[:, g.platform, :], scale, tol)
+            return ScrewSystem.from_normalised_rows(held @ full.twists[:, g.platform, :], scale,
+                                                    tol)
     return mech.limb_motion(state, limb, tol, locked=[actuator])
 
 
@@ -174,13 +175,13 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | 
         if e.name == actuator:
             continue
         p = pts_all[i]
-        if p is not None and not any(float(np.linalg.norm(p - q)) <= 1e-9 * mech.length
+        if p is not None and not any(vector_norm(p - q) <= 1e-9 * mech.length
                                      for q in points):
             points.append(p)
         for row in screws[i]:
-            d = row[:3] if float(np.linalg.norm(row[:3])) > 1e-12 else row[3:]
-            if not any(abs(abs(float(d @ q) / np.linalg.norm(d))) > 1 - 1e-12 for q in dirs):
-                dirs.append(d / np.linalg.norm(d))
+            d = row[:3] if vector_norm(row[:3]) > 1e-12 else row[3:]
+            if not any(abs(abs(float(d @ q) / vector_norm(d))) > 1 - 1e-12 for q in dirs):
+                dirs.append(d / vector_norm(d))
 
     def score(cand: Screw) -> float:
         return abs(float(sa_n @ swap_halves(_unit_normalised(scale, cand.vector))))

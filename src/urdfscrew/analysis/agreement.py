@@ -22,8 +22,12 @@ from __future__ import annotations
 import math
 from numbers import Real
 
-#: The default relative tolerance of :func:`differences`.
-ROUND_OFF = 1e-12
+#: The default relative tolerance of :func:`differences`. Round-off of the inputs (~1e-16)
+#: reaches a result amplified by its condition: the largest differences seen between the
+#: shortcuts of ``analyse`` and the computations they replace are ~1e-12, in the axis point
+#: and pitch of a screw that is nearly a pure translation (a 3-UPU output twist of pitch
+#: 80 L through a point 900 L away); most numbers agree to ~1e-15.
+ROUND_OFF = 1e-11
 
 
 def _is_float(x: object) -> bool:

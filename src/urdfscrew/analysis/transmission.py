@@ -50,7 +50,7 @@ from ..batch.redundant_limbs import redundant_limbs
 from ..closure.freedoms import mechanism_freedoms
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.memo import by_mechanism
-from ..screws.screw import Screw, couple, cross, line, swap_halves
+from ..screws.screw import Screw, couple, cross, line, swap_halves, vector_norm
 from ..screws.systems import ScrewSystem
 from ..screws.wording import screw_to_dict
 from .actuation import Actuation, locked_limb_motion
@@ -136,16 +136,16 @@ def power_coefficient(wrench: np.ndarray, twist: np.ndarray, point: np.ndarray |
     f, m = wrench[:3], wrench[3:]
     w, v = twist[:3], twist[3:]
     power = abs(float(f @ v + m @ w))
-    nf = float(np.linalg.norm(f))
-    if nf <= 1e-12 * float(np.linalg.norm(m)) / length or point is None:
-        top = float(np.linalg.norm(m)) * float(np.linalg.norm(w))
-        scale = float(np.linalg.norm(m)) * (float(np.linalg.norm(w))
-                                            + float(np.linalg.norm(v)) / length)
+    nf = vector_norm(f)
+    if nf <= 1e-12 * vector_norm(m) / length or point is None:
+        top = vector_norm(m) * vector_norm(w)
+        scale = vector_norm(m) * (vector_norm(w)
+                                            + vector_norm(v) / length)
     else:
         h = float(f @ m) / nf ** 2
         vp = v + cross(w, point) + h * w
-        top = nf * float(np.linalg.norm(vp))
-        scale = nf * (float(np.linalg.norm(vp)) + float(np.linalg.norm(w)) * length)
+        top = nf * vector_norm(vp)
+        scale = nf * (vector_norm(vp) + vector_norm(w) * length)
     if top <= 1e-12 * scale or top == 0.0:
         return 0.0
     return min(1.0, power / top)
@@ -267,10 +267,10 @@ def _best_twist(rows: np.ndarray, wrench_n: np.ndarray) -> np.ndarray | None:
     if null.shape[0] == 0:
         return None
     n = null.T @ (null @ wrench_n)
-    nn = float(np.linalg.norm(n))
+    nn = vector_norm(n)
     if nn <= 1e-14:
         n = null[0]
-        nn = float(np.linalg.norm(n))
+        nn = vector_norm(n)
     return swap_halves(n / nn)
 
 
@@ -291,7 +291,7 @@ def moves_in_self_motion(mech: Mechanism, state: Configuration, limb, joint: str
     cols, names = [], []
     for i in limb.edges:
         for r in screws[i]:
-            cols.append(r / max(float(np.linalg.norm(r)), 1e-300))
+            cols.append(r / max(vector_norm(r), 1e-300))
             names.append(mech.graph.edges[i].name)
     m = np.array(cols).T
     _, sv, vt = np.linalg.svd(m, full_matrices=True)
@@ -378,7 +378,7 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
         others = [w_rows[j] for j in range(len(wrenches)) if j != i]
         rows = np.vstack([c_rows, *others]) if others else c_rows
         rows = rows[np.linalg.norm(rows, axis=1) > 0] if rows.size else rows.reshape(0, 6)
-        t = _best_twist(rows, w_rows[i] / np.linalg.norm(w_rows[i]))
+        t = _best_twist(rows, w_rows[i] / vector_norm(w_rows[i]))
         if t is None:
             outputs.append(None)
             twists.append(None)
@@ -417,7 +417,7 @@ def immobile_actuators(mech: Mechanism, state: Configuration, actuators: Sequenc
     theta = mechanism_freedoms(mech, state.q, tol)[0] if freedoms is None else freedoms
     col = {n: j for j, n in enumerate(mech.free_joints)}
     return tuple(a for a in actuators if a in col and (
-        theta.shape[0] == 0 or float(np.linalg.norm(theta[:, col[a]])) < IMMOBILE_TOL))
+        theta.shape[0] == 0 or vector_norm(theta[:, col[a]]) < IMMOBILE_TOL))
 
 
 def _constraint_indices(mech: Mechanism, state: Configuration, mobility: MobilityResult,
@@ -450,7 +450,7 @@ def _constraint_indices(mech: Mechanism, state: Configuration, mobility: Mobilit
         others = [rows_n[i] for i in range(len(bases)) if i != j]
         rows = np.vstack([*others, *w_rows]) if others or w_rows else np.zeros((0, 6))
         rows = rows[np.linalg.norm(rows, axis=1) > 0]
-        t = _best_twist(rows, rows_n[j] / np.linalg.norm(rows_n[j]))
+        t = _best_twist(rows, rows_n[j] / vector_norm(rows_n[j]))
         if t is None:
             out.append(0.0)
             continue

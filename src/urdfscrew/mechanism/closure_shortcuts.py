@@ -6,7 +6,7 @@ singular values and takes the null space from its full SVD: for the whole 3-RPS 
 66 x 69 matrix, the largest decomposition of an analysis. Two of its uses need less:
 
 - :func:`rates_held`: the null space with some joints locked is the part of a null space
-  already known where their rates are zero;
+  already known where their rates are zero (a reflector's rows away from them);
 - :func:`certain_motion`: where the rank decision is certain to find full row rank (from a
   lower bound on ``A``'s smallest singular value, built from the graph and a small matrix),
   the null space follows from that small matrix.
@@ -24,6 +24,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..screws.rank_decisions import MARGIN_FACTOR
+from ..screws.screw import vector_norm
 from .kinematic_graph import Edge, MotionSolution, closure_matrix
 
 #: :func:`rates_held` refuses rate columns whose smallest singular value is below this (the
@@ -31,39 +32,44 @@ from .kinematic_graph import Edge, MotionSolution, closure_matrix
 HELD_RATES_MIN = 1e-6
 
 
-def rates_held(sol: MotionSolution, columns: Sequence[int]) -> MotionSolution | None:
-    """The part of ``sol``'s solution space where the rates ``columns`` are zero.
+def rates_held(sol: MotionSolution, columns: Sequence[int]) -> np.ndarray | None:
+    """Coefficients of ``sol``'s rows spanning the part of its space where ``columns`` are 0.
 
     Locking the joints of those rates (:func:`~urdfscrew.mechanism.kinematic_graph.solve_motion`
     with their edges' screws left out) deletes their columns from the closure matrix, so its
-    null space is exactly the members of ``sol``'s with those rates zero:
-    ``y · sol.rates[:, columns] = 0`` for the coefficients ``y`` of its rows. The rows
-    returned are ``N @ sol`` with ``N`` an orthonormal basis (from a complete QR) of the
-    complement of those columns: orthonormal again, spanning the space the locked closure
-    spans.
+    null space is exactly the members of ``sol``'s with those rates zero: ``y · c = 0`` for the
+    coefficients ``y`` of its rows, ``c = sol.rates[:, columns]``. The rows ``N`` returned, shape
+    (n − m, n) for n rows and m columns, are an orthonormal basis of the complement of the
+    columns of ``c`` (the rows of a Householder reflector past the first for one column, of a
+    complete QR's ``Q`` for several), so ``N @ sol.rates`` and ``N @ sol.twists`` are an
+    orthonormal basis of the space the locked closure spans.
 
     Valid where the null-space dimension of the locked closure is that of ``sol`` less
     ``len(columns)``: where the closure matrix keeps full row rank (a serial limb: its
     body-twist block is invertible, so it always does) and the columns are independent,
     checked here (None when their smallest singular value, a single column's norm, is below
     :data:`HELD_RATES_MIN`; the caller then solves the locked closure itself).
-    ``singular_values`` are ``sol``'s (those of the closure matrix before locking).
     """
     cols = list(columns)
     c = sol.rates[:, cols]
     n, m = c.shape
     if m == 0:
-        return sol
+        return np.eye(n)
     if n < m:
         return None
-    least = (float(np.linalg.norm(c)) if m == 1
-             else float(np.linalg.svd(c, compute_uv=False)[-1]))
-    if least < HELD_RATES_MIN:
+    if m == 1:
+        v = c[:, 0]
+        nv = vector_norm(v)
+        if nv < HELD_RATES_MIN:
+            return None
+        u = v / nv
+        u[0] += 1.0 if u[0] >= 0 else -1.0  # H = I − 2 u uᵀ / (u·u) sends v to ∓|v| e₁
+        h = np.eye(n) - np.outer(u, u) * (2.0 / float(u @ u))
+        return h[1:]
+    if float(np.linalg.svd(c, compute_uv=False)[-1]) < HELD_RATES_MIN:
         return None
     q, _ = np.linalg.qr(c, mode="complete")
-    keep = q[:, m:].T
-    twists = np.einsum("kn,nbd->kbd", keep, sol.twists)
-    return MotionSolution(keep @ sol.rates, twists, sol.singular_values)
+    return q[:, m:].T
 
 
 @functools.lru_cache(maxsize=64)

@@ -26,11 +26,14 @@ from collections.abc import Callable, Hashable, Iterator
 import numpy as np
 
 
+#: Types a key holds as they are (hashable leaves).
+_LEAVES = frozenset((int, float, str, bool, type(None)))
+
+
 def _frozen(value: object) -> object:
+    """``value`` with its lists (and tuples, ranges) made tuples, recursively: a key part."""
     if isinstance(value, (list, tuple, range)):
-        if all(isinstance(v, (int, float, str)) for v in value):  # flat: as it is (hashable)
-            return tuple(value)
-        return tuple(_frozen(v) for v in value)
+        return tuple(v if type(v) in _LEAVES else _frozen(v) for v in value)
     return value
 
 
@@ -54,14 +57,18 @@ def by_configuration(method: Callable | None = None, *, refresh: bool = False) -
     if method is None:
         return functools.partial(by_configuration, refresh=refresh)
 
+    name = method.__name__
+
     @functools.wraps(method)
     def wrapper(self, state, *args, **kwargs):
         memo = getattr(self, "_memo", None)
         if memo is None:
             return method(self, state, *args, **kwargs)
-        q = np.asarray(getattr(state, "q", state), dtype=float)
-        key = (method.__name__, q.tobytes(), self.length, _frozen(args),
-               tuple(sorted((k, _frozen(v)) for k, v in kwargs.items())))
+        q = getattr(state, "q", state)
+        if type(q) is not np.ndarray or q.dtype != np.float64:
+            q = np.asarray(q, dtype=float)
+        key = (name, q.tobytes(), self.length, _frozen(args),
+               tuple(sorted((k, _frozen(v)) for k, v in kwargs.items())) if kwargs else ())
         if key not in memo:
             value = method(self, state, *args, **kwargs)
             memo[key] = _read_only(value) if refresh else value

@@ -45,6 +45,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .screw import cross as cross3
+from .screw import vector_norm
 
 #: Relative threshold of "not determined" directions and of round-off spreads.
 DEGENERATE = 1e-9
@@ -197,7 +198,7 @@ def _meeting(u: np.ndarray, f: np.ndarray, ou: np.ndarray, of: np.ndarray,
              length: float) -> float | None:
     """The parameter ``t`` of the point ``f + t u`` where the two axes meet, or None."""
     cross = cross3(u, ou)
-    sin = float(np.linalg.norm(cross))
+    sin = vector_norm(cross)
     if sin <= MEET_ANGLE:
         return None
     d = of - f

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .screw import cross
+from .screw import cross, vector_norm
 
 
 def _orthonormal_rows(rows: np.ndarray) -> np.ndarray:
@@ -62,12 +62,12 @@ def nice_directions(dirs: np.ndarray) -> np.ndarray:
     if d == 0:
         return dirs
     proj = dirs.T @ dirs
-    cands = sorted((proj @ e for e in np.eye(3)), key=lambda v: -float(np.linalg.norm(v)))
+    cands = sorted((proj @ e for e in np.eye(3)), key=lambda v: -vector_norm(v))
     out: list[np.ndarray] = []
     for v in cands:
         for u in out:
             v = v - u * float(u @ v)
-        n = float(np.linalg.norm(v))
+        n = vector_norm(v)
         if n > 1e-6:
             out.append(v / n)
         if len(out) == d:
@@ -104,8 +104,8 @@ def common_point(members: np.ndarray, couple_dirs: np.ndarray, tol: float) -> np
     # has a singular value of round-off size, not exactly 0: cut at ``tol``, so the point stays
     # the minimum-norm one instead of jumping along it by round-off / round-off.
     p, *_ = np.linalg.lstsq(a, b, rcond=max(float(tol), 1e-12))
-    res = float(np.linalg.norm(a @ p - b))
-    if res > 1e3 * tol * max(1.0, float(np.linalg.norm(b)), float(np.linalg.norm(p))):
+    res = vector_norm(a @ p - b)
+    if res > 1e3 * tol * max(1.0, vector_norm(b), vector_norm(p)):
         return None
     return p
 
@@ -139,7 +139,7 @@ def interpretable_rows(nbasis: np.ndarray, tol: float) -> list[tuple[str, np.nda
     sw, mw = w[:, :3], w[:, 3:]
     cdirs = couples[:, 3:]  # (t, 3) orthonormal couple directions
     g = cdirs @ sw.T  # (t, r): the couple components of each member's direction
-    if g.size and np.linalg.norm(g) > tol:
+    if g.size and vector_norm(g) > tol:
         # Some directions lean on a couple of S: every member can be made a line.
         _, gsv, gvt = np.linalg.svd(g, full_matrices=True)
         gr = int(np.sum(gsv > tol))

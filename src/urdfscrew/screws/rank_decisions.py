@@ -176,6 +176,13 @@ def rank(sv: np.ndarray, tol: float, absolute: bool = False) -> np.ndarray:
     Returns:
         int array of shape (...,) (a NumPy integer for one matrix).
     """
+    if type(sv) is np.ndarray and sv.ndim == 1 and sv.dtype == np.float64:
+        # one matrix: the same comparisons, without the broadcasting machinery
+        if sv.shape[0] == 0:
+            return np.int64(0)
+        top = sv[0]
+        ref = (1.0 if top <= 1.0 else top) if absolute else top  # np.maximum(1, top), NaN kept
+        return np.int64(np.count_nonzero(sv > tol * ref) if top > 0 else 0)
     sv = np.asarray(sv, dtype=float)
     if sv.shape[-1] == 0:
         return np.zeros(sv.shape[:-1], dtype=np.int64)[()]
@@ -219,6 +226,13 @@ def complement(basis: np.ndarray) -> np.ndarray:
 
 def conditioning(sv: np.ndarray, order: np.ndarray | int) -> np.ndarray:
     """``σ₁ / σ_order`` (..., ) of a decision; 1 for order 0 or without values."""
+    if (type(sv) is np.ndarray and sv.ndim == 1 and sv.dtype == np.float64
+            and isinstance(order, (int, np.integer))):  # one decision: the same division
+        m = sv.shape[0]
+        if m == 0:
+            return np.float64(1.0)
+        top, smallest = sv[0], sv[min(max(int(order) - 1, 0), m - 1)]
+        return top / smallest if 0 < order <= m and top > 0 and smallest > 0 else np.float64(1.0)
     sv = np.asarray(sv, dtype=float)
     order = np.asarray(order)
     if sv.shape[-1] == 0:
@@ -259,6 +273,11 @@ def index_ratio(sv: np.ndarray, g: int | np.ndarray, absolute: bool = False) -> 
     1 where ``g ≤ 0``; 0 where fewer than ``g`` values or ``ref = 0``. ``g`` may vary per
     matrix (an int array broadcasting against ``sv.shape[:-1]``).
     """
+    if (type(sv) is np.ndarray and sv.ndim == 1 and sv.dtype == np.float64
+            and isinstance(g, (int, np.integer)) and 0 < g <= sv.shape[0]):
+        top = sv[0]  # one matrix: the same division
+        ref = (1.0 if top <= 1.0 else top) if absolute else top  # np.maximum(1, top)
+        return sv[g - 1] / ref if ref > 0 else np.float64(0.0)
     sv = np.asarray(sv, dtype=float)
     lead = sv.shape[:-1]
     m = sv.shape[-1]

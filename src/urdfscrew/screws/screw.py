@@ -34,12 +34,30 @@ KIND_TOL = 1e-9
 Kind = Literal["line", "couple", "screw"]
 
 
+def vector_norm(v: object) -> float:
+    """``float(numpy.linalg.norm(v))`` of a real array: the same bits, without its overhead.
+
+    The 2-norm of a vector (the Frobenius norm of a matrix): ``sqrt(x · x)`` of the array
+    flattened, which is how NumPy computes it.
+    """
+    x = np.asarray(v)
+    if x.dtype != np.float64:
+        x = x.astype(float)
+    x = x.ravel(order="K")
+    return math.sqrt(x.dot(x))
+
+
 def check_vector(value: object, size: int, name: str) -> np.ndarray:
     """Return ``value`` as a finite float array of shape ``(size,)``.
 
     Raises:
         ScrewError: if the shape is wrong or an entry is NaN or infinite.
     """
+    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (size,):
+        # an array already: the finiteness of its entries as floats (the common case)
+        if all(math.isfinite(x) for x in value.tolist()):
+            return value
+        raise ScrewError(f"{name} must be finite, got {value.tolist()}")
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -85,7 +103,7 @@ def unit_vector(direction: object, name: str) -> np.ndarray:
         ScrewError: not a finite, non-zero 3-vector (the message names ``name``).
     """
     d = check_vector(direction, 3, name)
-    n = float(np.linalg.norm(d))
+    n = vector_norm(d)
     if n == 0.0 or not math.isfinite(n):
         raise ScrewError(f"{name} must be a non-zero 3-vector, got {d.tolist()}")
     return d / n
@@ -136,7 +154,7 @@ class Screw:
             ScrewError: for the zero screw, which has no kind.
         """
         m = self.s0 / float(length)
-        ns, nm = float(np.linalg.norm(self.s)), float(np.linalg.norm(m))
+        ns, nm = vector_norm(self.s), vector_norm(m)
         if ns == 0.0 and nm == 0.0:
             raise ScrewError("the zero screw has no kind (line, couple or screw)")
         if ns <= tol * nm:
@@ -164,14 +182,14 @@ class Screw:
     def amplitude(self) -> float:
         """``|s|``, or ``|s0|`` for a couple (rad/s, m/s, N or N·m by role)."""
         if self.kind == "couple":
-            return float(np.linalg.norm(self.s0))
-        return float(np.linalg.norm(self.s))
+            return vector_norm(self.s0)
+        return vector_norm(self.s)
 
     @property
     def direction(self) -> np.ndarray:
         """Shape (3,): unit direction of the axis (of ``s0`` for a couple)."""
         v = self.s0 if self.kind == "couple" else self.s
-        return v / float(np.linalg.norm(v))
+        return v / vector_norm(v)
 
     @property
     def point(self) -> np.ndarray | None:
@@ -308,6 +326,20 @@ def swap_halves(rows: np.ndarray) -> np.ndarray:
     return np.concatenate([rows[..., 3:], rows[..., :3]], axis=-1)
 
 
+def _broadcast(sa: tuple[int, ...], sb: tuple[int, ...]) -> tuple[int, ...]:
+    """:func:`numpy.broadcast_shapes` of two shapes, without its cost (it builds iterators)."""
+    if sa == sb:
+        return sa
+    n = max(len(sa), len(sb))
+    pa, pb = (1,) * (n - len(sa)) + tuple(sa), (1,) * (n - len(sb)) + tuple(sb)
+    out = []
+    for x, y in zip(pa, pb, strict=True):
+        if x != y and x != 1 and y != 1:
+            raise ValueError(f"shapes {sa} and {sb} do not broadcast")
+        out.append(y if x == 1 else x)
+    return tuple(out)
+
+
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Shape (..., 3): ``a × b`` of 3-vectors broadcast against each other.
 
@@ -320,8 +352,20 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         a0, a1, a2 = a.tolist()
         b0, b1, b2 = b.tolist()
         return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    if a.size == 3 and a.ndim <= b.ndim:  # one 3-vector against many: its entries as floats
+        out = np.empty(_broadcast(a.shape, b.shape))
+        a0, a1, a2 = a.ravel().tolist()
+    elif b.size == 3 and b.ndim <= a.ndim:
+        out = np.empty(_broadcast(a.shape, b.shape))
+        b0, b1, b2 = b.ravel().tolist()
+        a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+        np.subtract(a1 * b2, a2 * b1, out=out[..., 0])
+        np.subtract(a2 * b0, a0 * b2, out=out[..., 1])
+        np.subtract(a0 * b1, a1 * b0, out=out[..., 2])
+        return out
+    else:
+        out = np.empty(_broadcast(a.shape, b.shape))
+        a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     np.subtract(a1 * b2, a2 * b1, out=out[..., 0])
     np.subtract(a2 * b0, a0 * b2, out=out[..., 1])

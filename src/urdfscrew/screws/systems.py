@@ -34,7 +34,7 @@ from ..errors import ScrewError
 from . import rank_decisions as rd
 from .decision_frame import axes, axis_spread, decision_centres
 from .rank_decisions import DEFAULT_TOL, DIRECTION_ERROR_FACTOR, MARGIN_FACTOR
-from .screw import Screw, as_vector, check_rows, check_vector, cross
+from .screw import Screw, as_vector, check_rows, check_vector, cross, vector_norm
 
 __all__ = ["DEFAULT_TOL", "DIRECTION_ERROR_FACTOR", "MARGIN_FACTOR", "Scale", "ScrewSystem",
            "check_tol", "normalise_rows"]
@@ -238,11 +238,19 @@ class ScrewSystem:
 
     def _derived(self) -> None:
         self._nbasis.setflags(write=False)
-        self.basis = self.scale.denormalise(self._nbasis)
-        self.basis.setflags(write=False)
+        self._basis: np.ndarray | None = None  # the world basis, made when first asked for
         self.singular_values.setflags(write=False)
         # A system is immutable (read-only arrays): what is derived from it is kept on it.
         self._cache: dict = {}
+
+    @property
+    def basis(self) -> np.ndarray:
+        """Shape (order, 6): the basis in world ray coordinates (read-only)."""
+        if self._basis is None:
+            b = self.scale.denormalise(self._nbasis)
+            b.setflags(write=False)
+            self._basis = b
+        return self._basis
 
     # -- sizes ------------------------------------------------------------------------------
     @property
@@ -350,11 +358,11 @@ class ScrewSystem:
     def residual(self, x: object) -> float:
         """Distance of the unit-normalised screw ``x`` from S in the normalised frame (0..1)."""
         v = self.scale.normalise(as_vector(x)[None, :])[0]
-        n = float(np.linalg.norm(v))
+        n = vector_norm(v)
         if n == 0.0:
             return 0.0
         v = v / n
-        return float(np.linalg.norm(v - self._nbasis.T @ (self._nbasis @ v)))
+        return vector_norm(v - self._nbasis.T @ (self._nbasis @ v))
 
     def contains(self, x: object) -> bool:
         """True if the screw ``x`` (a Screw or a 6-vector) lies in S, to the tolerance."""
@@ -394,9 +402,9 @@ class ScrewSystem:
             w = self.scale.denormalise(row[None, :])[0]
             s, s0 = w[:3], w[3:]
             if kind == "couple":
-                out.append(Screw(np.zeros(3), s0 / np.linalg.norm(s0)))
+                out.append(Screw(np.zeros(3), s0 / vector_norm(s0)))
                 continue
-            ns = float(np.linalg.norm(s))
+            ns = vector_norm(s)
             s, s0 = s / ns, s0 / ns
             if kind == "line":
                 s0 = s0 - s * float(s @ s0)
@@ -444,7 +452,7 @@ class ScrewSystem:
         )
         length = self.scale.length
         if not self.scale.explicit:
-            length = max(length, _RESOLVABLE * float(np.linalg.norm(c)))
+            length = max(length, _RESOLVABLE * vector_norm(c))
         scale = Scale(tuple(float(x) for x in c), length, self.scale.explicit)
         return ScrewSystem(rows, tol=self.tol, scale=scale)
 
