@@ -135,3 +135,23 @@ def test_axes_meeting_far_from_the_joints_are_no_pair():
     # The Agile Eye's revolute axes all meet at its centre, but its joints sit on links apart
     # (models/README.md: "spherical 3-RRR wrist"): 9 revolutes, no S and no U
     assert Counter(p.kind for p in joint_pairs(us.load("agileeye"))) == Counter({"R": 9})
+
+
+def test_two_groups_whose_joints_share_a_prefix_keep_their_own_names():
+    # A Panda-like serial arm: two U groups written as j1, j2 and j5, j6 (each pair of axes
+    # meeting at one point, no link length), j3, j4 revolutes with link lengths. "j" begins
+    # every joint's name, so neither group is named by it: each keeps its joints' names, and
+    # every joint of the limb appears once in its report.
+    text = robot(*(link(n) for n in ("base", "l1", "l2", "l3", "l4", "l5", "c")),
+                 joint("j1", "revolute", "base", "l1", axis="0 0 1"),
+                 joint("j2", "revolute", "l1", "l2", axis="0 1 0"),
+                 joint("j3", "revolute", "l2", "l3", xyz="0 0 0.3", axis="0 1 0"),
+                 joint("j4", "revolute", "l3", "l4", xyz="0 0 0.3", axis="0 1 0"),
+                 joint("j5", "revolute", "l4", "l5", xyz="0 0 0.2", axis="1 0 0"),
+                 joint("j6", "revolute", "l5", "c", axis="0 1 0"),
+                 '<mechanism base="base" platform="c"/>')
+    mech = us.Mechanism.from_urdf_string(text)
+    pairs = joint_pairs(mech)
+    assert [(p.name, p.kind) for p in pairs] == [("j1+j2", "U"), ("j3", "R"), ("j4", "R"),
+                                                  ("j5+j6", "U")]
+    assert pair_names(mech.joint_names, pairs) == ["j1+j2", "j3", "j4", "j5+j6"]

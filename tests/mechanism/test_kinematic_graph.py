@@ -120,6 +120,53 @@ def test_components_touching_one_side_are_appendages():
     assert [ap.name for ap in apps] == ["appendage 1", "appendage 2"]
 
 
+def test_a_branch_off_a_limbs_body_is_an_appendage_not_part_of_the_limb():
+    # bodies 0 base, 1 platform; the limb 0-2-3-1; off body 2 a chain 2-4-5 and off body 3 a
+    # closed loop 3-6, 6-7, 7-3 (three edges on one cycle through 3 only). No simple path from
+    # 0 to 1 passes through 4, 5, 6 or 7 (each is reached from the limb through one body, and
+    # a simple path cannot leave and re-enter at the same body): the limb is a, b, c; the
+    # branches are appendages, the loop one with its internal loop (3 edges, 2 bodies + the
+    # body 3 it hangs from: 3 - (2 + 1 - 1) = 1).
+    edges = [e("a", 0, 2), e("b", 2, 3), e("c", 3, 1), e("d", 2, 4), e("f", 4, 5),
+             e("g", 3, 6), e("h", 6, 7), e("k", 7, 3)]
+    limbs, apps = split_limbs(8, edges, 0, 1)
+    assert [(lb.joints, lb.bodies, lb.internal_loops) for lb in limbs] == [
+        (("a", "b", "c"), (2, 3), 0)]
+    assert [(ap.joints, ap.bodies, ap.internal_loops) for ap in apps] == [
+        (("d", "f"), (4, 5), 0), (("g", "h", "k"), (6, 7), 1)]
+
+
+def test_a_loop_on_the_path_stays_in_the_limb_with_its_parallel_edges():
+    # 0-2, then two routes 2-3 (edges b, c: parallel) and 2-4-3 (d, f), then 3-1: every edge
+    # is on a simple path from 0 to 1 (through b, through c, or through d and f).
+    edges = [e("a", 0, 2), e("b", 2, 3), e("c", 2, 3), e("d", 2, 4), e("f", 4, 3),
+             e("g", 3, 1)]
+    (lb,), apps = split_limbs(5, edges, 0, 1)
+    assert lb.joints == ("a", "b", "c", "d", "f", "g") and apps == []
+    assert lb.internal_loops == 2  # 6 edges, 3 bodies + base + platform: 6 - (5 - 1)
+
+
+def test_a_side_branch_s_freedom_is_an_appendage_in_the_analysis():
+    # A planar 2R arm (j1 at the origin, j2 at x = 0.3, both about z) to the platform 'tip',
+    # and a revolute j3 about x on the first link carrying a side link: the platform moves
+    # with the 2R alone (2 DOF); j3 moves only the side link: 1 idle freedom, an appendage.
+    lim = 'lower="-3" upper="3"'
+    text = robot(*(link(n) for n in ("base", "l1", "tip", "side")),
+                 joint("j1", "revolute", "base", "l1", axis="0 0 1").replace(
+                     'lower="-6.3" upper="6.3"', lim),
+                 joint("j2", "revolute", "l1", "tip", xyz="0.3 0 0", axis="0 0 1"),
+                 joint("j3", "revolute", "l1", "side", xyz="0.1 0 0", axis="1 0 0"),
+                 '<mechanism base="base" platform="tip"/>')
+    mech = us.Mechanism.from_urdf_string(text)
+    (lb,) = mech.graph.limbs
+    assert lb.joints == ("j1", "j2")
+    assert [ap.joints for ap in mech.graph.appendages] == [("j3",)]
+    a = us.analyse(mech, mech.assemble(), finite=False)
+    assert a.mobility.platform_motion.order == 2 and a.mobility.mechanism == 3
+    assert a.mobility.idle_kinds.to_dict() == {"self_motion": 0, "appendage": 1,
+                                               "loop_spin": 0}
+
+
 def test_no_platform_every_component_is_an_appendage():
     limbs, apps = split_limbs(3, [e("a", 0, 1), e("b", 1, 2), e("c", 2, 0)], 0, None)
     assert limbs == []

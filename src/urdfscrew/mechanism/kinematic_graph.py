@@ -7,7 +7,9 @@ the twist of the second body relative to the first is ``Σ θ_k S_k``.
 Removing the base and the platform bodies splits the rest into connected components; a
 component touching both is a **limb**, one touching only one of them (or neither) an
 **appendage** (e.g. gripper fingers on an end effector). An edge joining base and platform
-directly is a limb of its own.
+directly is a limb of its own. A limb holds only the edges on some simple path from the base
+to the platform (through the limb's bodies); a branch hanging off a limb's body (a humanoid's
+other arm and head off the torso of the chain from the floor to one hand) is an appendage.
 
 Velocity closure (:func:`solve_motion`): unknowns are every body's twist ``V_b`` (the fixed
 body's is zero) and every joint rate; each edge ``u → v`` gives ``V_v − V_u − Σ θ_k S_k = 0``.
@@ -131,12 +133,23 @@ def split_limbs(bodies: int, edges: list[Edge], base: int,
     for i, e in enumerate(edges):
         if e.parent in removed and e.child in removed:
             comps.append((i, [], [i]))
-    comps.sort(key=lambda c: c[0])
-    limbs, apps = [], []
-    for _, members, eidx in comps:
+    pieces: list[tuple[int, list[int], list[int], bool]] = []
+    for first, members, eidx in comps:
         touched = {b for i in eidx for b in (edges[i].parent, edges[i].child)} & removed
-        is_limb = platform is not None and touched == {base, platform}
-        # A spanning tree of the component plus the removed bodies it touches has
+        if platform is None or touched != {base, platform}:
+            pieces.append((first, members, eidx, False))
+            continue
+        core = on_paths([(edges[i].parent, edges[i].child) for i in eidx], base, platform)
+        limb_edges = [i for k, i in enumerate(eidx) if k in core]
+        bodies = {b for i in limb_edges for b in (edges[i].parent, edges[i].child)} - removed
+        pieces.append((min(limb_edges), sorted(bodies), limb_edges, True))
+        pieces += _branches([i for k, i in enumerate(eidx) if k not in core], edges,
+                            bodies | removed)
+    pieces.sort(key=lambda c: c[0])
+    limbs, apps = [], []
+    for _, members, eidx, is_limb in pieces:
+        touched = {b for i in eidx for b in (edges[i].parent, edges[i].child)} - set(members)
+        # A spanning tree of the piece plus the other bodies it touches has
         # (members + touched - 1) edges; every further edge closes an internal loop.
         loops = len(eidx) - (len(members) + len(touched) - 1)
         target = limbs if is_limb else apps
@@ -144,6 +157,86 @@ def split_limbs(bodies: int, edges: list[Edge], base: int,
         target.append(Limb(name, tuple(sorted(members)), tuple(eidx),
                            tuple(dict.fromkeys(edges[i].name for i in eidx)), max(0, loops)))
     return limbs, apps
+
+
+def on_paths(links: Sequence[tuple[int, int]], s: int, t: int) -> set[int]:
+    """The edges ``links`` (body pairs, parallel ones allowed) on a simple path from ``s`` to ``t``.
+
+    They are the edges of the biconnected block that holds a virtual edge ``s``–``t``: an edge
+    is on a simple ``s``–``t`` path exactly when it lies on a cycle with that edge. The blocks
+    come from one depth-first search (Hopcroft–Tarjan, iterative, with a stack of edges).
+
+    Returns:
+        Indices into ``links``.
+    """
+    virtual = len(links)
+    ends = [*links, (s, t)]
+    adj: dict[int, list[tuple[int, int]]] = {}
+    for k, (a, b) in enumerate(ends):
+        adj.setdefault(a, []).append((b, k))
+        adj.setdefault(b, []).append((a, k))
+    disc, low = {s: 0}, {s: 0}
+    stack: list[int] = []
+    todo = [(s, -1, iter(adj[s]))]
+    while todo:
+        u, via, it = todo[-1]
+        step = next(((v, k) for v, k in it if k != via), None)
+        if step is not None:
+            v, k = step
+            if v not in disc:
+                disc[v] = low[v] = len(disc)
+                stack.append(k)
+                todo.append((v, k, iter(adj[v])))
+            elif disc[v] < disc[u]:  # a back edge to an ancestor
+                stack.append(k)
+                low[u] = min(low[u], disc[v])
+            continue
+        todo.pop()
+        if not todo:
+            break
+        p = todo[-1][0]
+        low[p] = min(low[p], low[u])
+        if low[u] >= disc[p]:  # p separates the block through the edge p-u: pop it
+            block = []
+            while True:
+                k = stack.pop()
+                block.append(k)
+                if k == via:
+                    break
+            if virtual in block:
+                return {k for k in block if k != virtual}
+    return set()
+
+
+def _branches(eidx: list[int], edges: Sequence[Edge], outside: set[int]
+              ) -> list[tuple[int, list[int], list[int], bool]]:
+    """The edges of a limb's component off its base-platform paths, as appendages.
+
+    Grouped by the bodies they share (not through ``outside``: the limb's bodies, base and
+    platform).
+    """
+    group: dict[int, int] = {}
+    parent = {i: i for i in eidx}
+
+    def find(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i in eidx:
+        for b in (edges[i].parent, edges[i].child):
+            if b in outside:
+                continue
+            if b in group:
+                parent[find(i)] = find(group[b])
+            else:
+                group[b] = i
+    out: dict[int, list[int]] = {}
+    for i in eidx:
+        out.setdefault(find(i), []).append(i)
+    return [(min(es), sorted({b for i in es for b in (edges[i].parent, edges[i].child)}
+                             - outside), es, False) for es in out.values()]
 
 
 def edge_groups(graph: KinematicGraph) -> tuple[list[tuple[int, ...]], list[tuple[int, ...]]]:

@@ -200,12 +200,19 @@ def _pair_kind(lines: list[tuple[str, np.ndarray, np.ndarray]], length: float) -
 
 
 def _group_name(joints: tuple[str, ...], names: set[str]) -> str:
-    """The joints' common name (their common prefix without a trailing ``_ - .``)."""
+    """The joints' common name (their common prefix without a trailing ``_ - .``).
+
+    Only where the prefix is the group's own: no joint outside the group begins with it (nor
+    is named it), so that two groups never share a name (a Panda's ``panda_joint1, 2`` and
+    ``panda_joint5, 6`` are ``panda_joint1+panda_joint2`` and ``panda_joint5+panda_joint6``,
+    not both ``panda_joint``); else the joints' names joined by ``+``.
+    """
     prefix = joints[0]
     for j in joints[1:]:
         while not j.startswith(prefix):
             prefix = prefix[:-1]
     prefix = re.sub(r"[_\-.\s]+$", "", prefix)
-    if not prefix or prefix in names:
+    if not prefix or prefix in names or any(
+            n.startswith(prefix) for n in names if n not in joints):
         return "+".join(joints)
     return prefix
