@@ -32,11 +32,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import UsageError
+from ..linalg.lapack_svd import svd as lapack_svd
 from ..mechanism.closure_shortcuts import rates_held
 from ..mechanism.kinematic_graph import Limb
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.memo import by_configuration
-from ..screws.screw import Screw, line, swap_halves, vector_norm
+from ..screws.screw import Screw, cross, swap_halves, vector_norm
 from ..screws.systems import ScrewSystem
 from ..screws.wording import screw_to_dict
 
@@ -94,13 +95,20 @@ def _unit_normalised(system_scale, x: np.ndarray) -> np.ndarray:
 
 
 def _candidates(points: list[np.ndarray], dirs: list[np.ndarray], length: float):
+    """The candidate lines in the order of the module docstring, as (unit s, moment s0).
+
+    ``line(d, p)``'s coordinates, the same arithmetic without the Screw (made for the one
+    chosen only).
+    """
     for p1, p2 in itertools.combinations(points, 2):
         d = p2 - p1
         if vector_norm(d) > 1e-6 * length:
-            yield line(d, p1)
+            s = d / vector_norm(d)
+            yield s, cross(p1, s)
     for p in points:
         for d in dirs:
-            yield line(d, p)
+            s = d / vector_norm(d)
+            yield s, cross(p, s)
 
 
 def canonical_elimination(w: np.ndarray, c: np.ndarray, tol: float) -> np.ndarray | None:
@@ -111,7 +119,7 @@ def canonical_elimination(w: np.ndarray, c: np.ndarray, tol: float) -> np.ndarra
     resid = w - (w @ c.T) @ c if c.size else w
     if resid.shape[0] == 0:
         return None
-    _, sv, vt = np.linalg.svd(resid, full_matrices=False)
+    _, sv, vt = lapack_svd(resid, full_matrices=False)
     if sv[0] <= max(tol, 1e-12) * 10.0:
         return None
     v = vt[0]
@@ -180,15 +188,23 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | 
             points.append(p)
         for row in screws[i]:
             d = row[:3] if vector_norm(row[:3]) > 1e-12 else row[3:]
-            if not any(abs(abs(float(d @ q) / vector_norm(d))) > 1 - 1e-12 for q in dirs):
-                dirs.append(d / vector_norm(d))
-
-    def score(cand: Screw) -> float:
-        return abs(float(sa_n @ swap_halves(_unit_normalised(scale, cand.vector))))
-
-    for cand in _candidates(points, dirs, mech.length):
-        if w.contains(cand) and c.residual(cand) > 1e-6 and score(cand) > 1e3 * tol:
-            return cand, sa, transmission, perp
+            nd = vector_norm(d)
+            if not any(abs(abs(float(d @ q) / nd)) > 1 - 1e-12 for q in dirs):
+                dirs.append(d / nd)
+    # A candidate x is in W (w.contains), off C (c.residual) and transmits (its unit
+    # normalised row against Sa's): the three tests of its one normalised row.
+    bw, bc, inside = w.normalised_basis, c.normalised_basis, max(w.tol, 1e-12) * 10.0
+    for sv, s0 in _candidates(points, dirs, mech.length):
+        v = scale.normalise(np.concatenate([sv, s0])[None, :])[0]
+        n = vector_norm(v)
+        if n == 0.0:
+            r_w = r_c = 0.0
+        else:
+            v = v / n
+            r_w = vector_norm(v - bw.T @ (bw @ v))
+            r_c = vector_norm(v - bc.T @ (bc @ v))
+        if r_w <= inside and r_c > 1e-6 and abs(float(sa_n @ swap_halves(v))) > 1e3 * tol:
+            return Screw(sv, s0), sa, transmission, perp
     # the interpretable basis depends on the basis of W, not only on its span: the locked
     # closure's, as it always was
     basis = mech.limb_motion(state, lb, tol, locked=[actuator]).reciprocal().interpretable_basis()

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..linalg.lapack_svd import svd as lapack_svd
 from ..mechanism.closure_shortcuts import certain_motion
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.memo import by_mechanism
@@ -172,7 +173,7 @@ def _null(a: np.ndarray, tol: float) -> np.ndarray:
         return np.zeros((0, 0))
     if a.shape[1] == 0:
         return np.eye(a.shape[0])
-    u, sv, _ = np.linalg.svd(a, full_matrices=True)
+    u, sv, _ = lapack_svd(a, full_matrices=True)
     return u[:, rank_of(sv, tol):].T
 
 
@@ -229,7 +230,7 @@ def idle_and_redundancy(mech: Mechanism, state: Configuration, idle: int, dof: i
     k = max(0, min(idle, n))
     coeffs = np.zeros((0, n))
     if n and k:
-        u, _, _ = np.linalg.svd(plat, full_matrices=True)
+        u, _, _ = lapack_svd(plat, full_matrices=True)
         coeffs = u[:, n - k:].T  # the freedoms moving the platform least: the idle ones
     rates = coeffs @ sol.rates  # (k, n_rates)
     on_limbs, off_loops, cols = by_mechanism(mech, "rate columns", None,
@@ -267,7 +268,7 @@ def _redundancy_without_idle(mech: Mechanism, state: Configuration, dof: int,
     fast = certain_motion(len(g.bodies), list(g.edges), mech.normalised_edge_screws(state),
                           g.base, g.n_rates, tol)
     if (fast is not None and fast.rates.shape[0]
-            and rank_of(np.linalg.svd(fast.rates[:, act_cols], compute_uv=False), tol)
+            and rank_of(lapack_svd(fast.rates[:, act_cols], compute_uv=False), tol)
             == len(act_cols)):
         return None
     sol, _, tol = mech.motion_solution(state, list(range(len(g.edges))), tol)
@@ -288,14 +289,14 @@ def _redundancy(mech: Mechanism, sol, rates: np.ndarray, dof: int, actuators: Se
         return None
     n = sol.twists.shape[0]
     a_all = sol.rates[:, act_cols] if n else np.zeros((1, len(act_cols)))
-    _, sv, vt = np.linalg.svd(a_all, full_matrices=True)
+    _, sv, vt = lapack_svd(a_all, full_matrices=True)
     over = len(actuators) - (rank_of(sv, tol) if n else 0)
     relations = tuple({a: float(c) for a, c in zip(actuators, _unit_max(row), strict=True)}
                       for row in vt[len(actuators) - over:])
     a_idle = rates[:, act_cols]
     moving = []
     if a_idle.size:
-        u2, sv2, _ = np.linalg.svd(a_idle, full_matrices=False)
+        u2, sv2, _ = lapack_svd(a_idle, full_matrices=False)
         moving = [_unit_max(u2[:, j] @ rates) for j in range(rank_of(sv2, tol))]
     names = [j for j in mech.free_joints if j in cols]
     self_motions = tuple({j: float(r[cols[j]]) for j in names} for r in moving)
@@ -319,5 +320,5 @@ def over_determined(mech: Mechanism, state: Configuration, actuators: Sequence[s
     sol, _, tol = mech.motion_solution(state, list(range(len(mech.graph.edges))), tol)
     if sol.rates.shape[0] == 0:
         return len(act_cols)
-    return len(act_cols) - rank_of(np.linalg.svd(sol.rates[:, act_cols], compute_uv=False), tol)
+    return len(act_cols) - rank_of(lapack_svd(sol.rates[:, act_cols], compute_uv=False), tol)
 

@@ -48,6 +48,7 @@ import numpy as np
 
 from ..batch.redundant_limbs import redundant_limbs
 from ..closure.freedoms import mechanism_freedoms
+from ..linalg.lapack_svd import svd as lapack_svd
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.memo import by_mechanism
 from ..screws.screw import Screw, couple, cross, line, swap_halves, vector_norm
@@ -155,7 +156,7 @@ def _span(rows: np.ndarray) -> np.ndarray:
     """Orthonormal rows spanning ``rows`` (directions below ``SPAN_TOL`` × the largest dropped)."""
     if rows.shape[0] == 0:
         return np.zeros((0, rows.shape[1]))
-    _, sv, vt = np.linalg.svd(rows, full_matrices=False)
+    _, sv, vt = lapack_svd(rows, full_matrices=False)
     if sv.size == 0 or sv[0] <= 0.0:
         return np.zeros((0, rows.shape[1]))
     return vt[: int(np.sum(sv > SPAN_TOL * max(1.0, sv[0])))]
@@ -179,7 +180,7 @@ def _orthogonal_in(full: np.ndarray, locked: np.ndarray) -> np.ndarray | None:
     resid = b - (b @ q.T) @ q if q.size else b
     if resid.shape[0] == 0:
         return None
-    _, sv, vt = np.linalg.svd(resid, full_matrices=False)
+    _, sv, vt = lapack_svd(resid, full_matrices=False)
     if sv[0] <= 1e-6:
         return None
     d = vt[0]
@@ -259,7 +260,7 @@ def _best_twist(rows: np.ndarray, wrench_n: np.ndarray) -> np.ndarray | None:
     ``rows`` and ``wrench_n`` are normalised-frame wrenches. None when ``rows`` leave no twist.
     """
     if rows.shape[0]:
-        _, sv, vt = np.linalg.svd(rows, full_matrices=True)
+        _, sv, vt = lapack_svd(rows, full_matrices=True)
         rank = int(np.sum(sv > SPAN_TOL * max(1.0, float(sv[0])) * 1e3))
         null = vt[rank:]
     else:
@@ -294,7 +295,7 @@ def moves_in_self_motion(mech: Mechanism, state: Configuration, limb, joint: str
             cols.append(r / max(vector_norm(r), 1e-300))
             names.append(mech.graph.edges[i].name)
     m = np.array(cols).T
-    _, sv, vt = np.linalg.svd(m, full_matrices=True)
+    _, sv, vt = lapack_svd(m, full_matrices=True)
     rank = int(np.sum(sv > 1e-9 * max(float(sv[0]), 1e-300))) if sv.size else 0
     if rank < min(6, len(names)):
         return True

@@ -23,6 +23,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..linalg.lapack_svd import svd as lapack_svd
 from ..screws.rank_decisions import MARGIN_FACTOR
 from ..screws.screw import vector_norm
 from .kinematic_graph import Edge, MotionSolution, closure_matrix
@@ -66,7 +67,7 @@ def rates_held(sol: MotionSolution, columns: Sequence[int]) -> np.ndarray | None
         u[0] += 1.0 if u[0] >= 0 else -1.0  # H = I − 2 u uᵀ / (u·u) sends v to ∓|v| e₁
         h = np.eye(n) - np.outer(u, u) * (2.0 / float(u @ u))
         return h[1:]
-    if float(np.linalg.svd(c, compute_uv=False)[-1]) < HELD_RATES_MIN:
+    if float(lapack_svd(c, compute_uv=False)[-1]) < HELD_RATES_MIN:
         return None
     q, _ = np.linalg.qr(c, mode="complete")
     return q[:, m:].T
@@ -87,7 +88,7 @@ def _body_block(n_bodies: int, edges: tuple[Edge, ...], fixed: int, n_rates: int
     b = a[:, :nbk]
     if b.shape[0] == 0 or nbk == 0:
         return None
-    u, sv, vt = np.linalg.svd(b, full_matrices=True)
+    u, sv, vt = lapack_svd(b, full_matrices=True)
     rank = int(np.sum(sv > 1e-9 * sv[0]))
     if rank < nbk:
         return None
@@ -129,7 +130,7 @@ def certain_motion(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarra
     if nr <= nz:
         return None  # no free rate left, or A has more rows than the bound can certify
     s = float(np.sqrt(np.sum(c * c)))
-    _, sv, vt = np.linalg.svd(z.T @ c, full_matrices=True) if nz else (None, None, np.eye(nr))
+    _, sv, vt = lapack_svd(z.T @ c, full_matrices=True) if nz else (None, None, np.eye(nr))
     mu = float(sv[nz - 1]) if nz else np.inf
     lower = beta if not nz else beta * mu / (beta + s + mu)
     if not lower > MARGIN_FACTOR * tol * max(1.0, bnorm + s):

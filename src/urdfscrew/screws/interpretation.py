@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..linalg.lapack_svd import svd as lapack_svd
 from .screw import cross, vector_norm
 
 
@@ -125,7 +126,7 @@ def interpretable_rows(nbasis: np.ndarray, tol: float) -> list[tuple[str, np.nda
     if k == 0:
         return []
     a = nbasis[:, :3]
-    u, sv, _ = np.linalg.svd(a, full_matrices=True)
+    u, sv, _ = lapack_svd(a, full_matrices=True)
     r = int(np.sum(sv > tol))
     couples = u[:, r:].T @ nbasis
     couples[:, :3] = 0.0
@@ -141,7 +142,7 @@ def interpretable_rows(nbasis: np.ndarray, tol: float) -> list[tuple[str, np.nda
     g = cdirs @ sw.T  # (t, r): the couple components of each member's direction
     if g.size and vector_norm(g) > tol:
         # Some directions lean on a couple of S: every member can be made a line.
-        _, gsv, gvt = np.linalg.svd(g, full_matrices=True)
+        _, gsv, gvt = lapack_svd(g, full_matrices=True)
         gr = int(np.sum(gsv > tol))
         a0 = gvt[0]
         coeffs = [gvt[i] for i in range(gr)] + [gvt[i] + a0 for i in range(gr, r)]

@@ -38,6 +38,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..linalg.lapack_svd import svd as lapack_svd
 from .interpretation import common_point, nice_directions
 from .screw import Screw
 from .systems import ScrewSystem
@@ -100,14 +101,14 @@ def snap_couples(limit: ScrewSystem, here: ScrewSystem, tol: float) -> ScrewSyst
     h = here.normalised_basis
     if lim.shape[0] == 0 or h.shape[0] == 0:
         return limit
-    hu, hs, _ = np.linalg.svd(h[:, :3], full_matrices=True)
+    hu, hs, _ = lapack_svd(h[:, :3], full_matrices=True)
     hs = np.concatenate([hs, np.zeros(h.shape[0] - hs.size)])
     couples = hu[:, hs <= here.direction_threshold].T @ h
     if couples.shape[0] == 0:
         return limit
     couples[:, :3] = 0.0
-    _, _, cv = np.linalg.svd(couples, full_matrices=False)
-    lu, ls, _ = np.linalg.svd(lim[:, :3], full_matrices=True)
+    _, _, cv = lapack_svd(couples, full_matrices=False)
+    lu, ls, _ = lapack_svd(lim[:, :3], full_matrices=True)
     ls = np.concatenate([ls, np.zeros(lim.shape[0] - ls.size)])
     near = ls <= tol
     if not near.any():
@@ -123,7 +124,7 @@ def _couple_directions(system: ScrewSystem) -> np.ndarray:
                                           strict=True) if k == "couple"]
     if not dirs:
         return np.zeros((0, 3))
-    _, _, vt = np.linalg.svd(np.array(dirs))
+    _, _, vt = lapack_svd(np.array(dirs))
     return vt[: len(dirs)]
 
 
@@ -131,7 +132,7 @@ def _direction_space(system: ScrewSystem) -> np.ndarray:
     """Shape (r, 3): orthonormal basis of the directions ``s`` of the members of ``system``."""
     if system.order == 0:
         return np.zeros((0, 3))
-    _, _, vt = np.linalg.svd(system.normalised_basis[:, :3])
+    _, _, vt = lapack_svd(system.normalised_basis[:, :3])
     return vt[: system.rotations]
 
 
@@ -140,7 +141,7 @@ def _complement(space: np.ndarray, sub: np.ndarray, count: int) -> np.ndarray:
     if count <= 0 or space.shape[0] == 0:
         return np.zeros((0, 3))
     rest = space - (space @ sub.T) @ sub if sub.shape[0] else space
-    _, sv, vt = np.linalg.svd(rest)
+    _, sv, vt = lapack_svd(rest)
     keep = min(count, int(np.sum(sv > _ANGLE_TOL)))
     return nice_directions(vt[:keep]) if keep else np.zeros((0, 3))
 

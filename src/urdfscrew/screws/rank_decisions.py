@@ -37,6 +37,7 @@ import os
 import numpy as np
 
 from ..errors import UsageError
+from ..linalg.lapack_svd import svd as lapack_svd
 from .screw import swap_halves
 
 #: Default relative tolerance of rank decisions (on singular values of unit-normalised rows).
@@ -159,8 +160,8 @@ def svd(a: np.ndarray, compute_uv: bool = True, compute_u: bool = False):
         vt = vt.reshape(*lead, n, n)
         return (u.reshape(*lead, k, -1), s, vt) if compute_u else (s, vt)
     if not compute_uv:
-        return np.linalg.svd(a, compute_uv=False)
-    u, s, vt = np.linalg.svd(a, full_matrices=True)
+        return lapack_svd(a, compute_uv=False)
+    u, s, vt = lapack_svd(a, full_matrices=True)
     return (u[..., : min(k, n)], s, vt) if compute_u else (s, vt)
 
 

@@ -352,6 +352,18 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         a0, a1, a2 = a.tolist()
         b0, b1, b2 = b.tolist()
         return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+    if a.size == 3 and b.size <= 48 or b.size == 3 and a.size <= 48:
+        # one 3-vector against a few (at most 16): in Python floats, then one array
+        shape = _broadcast(a.shape, b.shape)
+        if a.size == 3:
+            a0, a1, a2 = a.ravel().tolist()
+            rows = [[a1 * z - a2 * y, a2 * x - a0 * z, a0 * y - a1 * x]
+                    for x, y, z in b.reshape(-1, 3).tolist()]
+        else:
+            b0, b1, b2 = b.ravel().tolist()
+            rows = [[y * b2 - z * b1, z * b0 - x * b2, x * b1 - y * b0]
+                    for x, y, z in a.reshape(-1, 3).tolist()]
+        return np.array(rows, dtype=float).reshape(shape)
     if a.size == 3 and a.ndim <= b.ndim:  # one 3-vector against many: its entries as floats
         out = np.empty(_broadcast(a.shape, b.shape))
         a0, a1, a2 = a.ravel().tolist()
