@@ -73,6 +73,13 @@ def main(argv=None) -> int:
     if not os.path.exists(CHROMIUM):
         print(f"{CHROMIUM} not found: apt-get install -y chromium", file=sys.stderr)
         return 2
+    try:
+        import playwright.sync_api  # noqa: F401
+        import plotly  # noqa: F401
+    except ImportError as exc:
+        print(f"the benchmark needs playwright and plotly ({exc}): pip install '.[test]'",
+              file=sys.stderr)
+        return 2
     mech = us.load("6ups")
     path = us.linear_path("pose", [0, 0, 0.35, 0, 0, 0], [0.05, 0.02, 0.40, 0.2, 0.1, 0.6],
                           samples - 1)

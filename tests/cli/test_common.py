@@ -177,3 +177,34 @@ def test_an_existing_writable_output_needs_no_writable_folder(tmp_path, monkeypa
     with pytest.raises(common.UsageError, match="old.csv: cannot write the CSV: no permission"
                                                 " to write it"):
         common.check_output_path(str(tmp_path / "old.csv"), "--csv")
+
+
+def test_words_left_over_point_to_the_subcommands_help(capsys):
+    from urdfscrew.cli.main import main
+
+    assert main(["analyse", "3rps", "--bogus"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.endswith("(see 'urdfscrew analyse --help')") and "--bogus" in err
+
+
+def test_a_pose_list_that_swallowed_a_positional_word_names_it(capsys, tmp_path):
+    from urdfscrew.cli.main import main
+
+    out = str(tmp_path / "o.urdf")
+    assert main(["convert", "3rps", "--pose", "z=0.3", "roll=0.1", out]) == 2
+    err = capsys.readouterr().err
+    assert f"'{out}' is neither a number nor NAME=VALUE" in err and "positional" in err
+
+
+def test_a_sweep_of_actuators_on_a_model_without_any_says_how_to_choose_them(capsys, tmp_path):
+    # A two-joint serial arm declares no actuators: the actuator path cannot be read.
+    from urdf_builders import joint, link, robot
+    from urdfscrew.cli.main import main
+
+    path = tmp_path / "arm.urdf"
+    path.write_text(robot(link("base"), link("a"), link("b"),
+                          joint("q1", "revolute", "base", "a", axis="0 0 1"),
+                          joint("q2", "revolute", "a", "b", xyz="0.3 0 0", axis="0 0 1")))
+    assert main(["sweep", str(path), "--from-actuators", "0", "--to-actuators", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "declares no actuators: choose them with --actuators" in err and "q1, q2" in err

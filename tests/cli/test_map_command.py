@@ -188,3 +188,17 @@ def test_held_pose_coordinate_at_zero_prints_without_a_sign(capsys):
     assert main(argv) == 0
     out = capsys.readouterr().out.replace("\n    ", " ")
     assert "; held pitch = 0; x, y, yaw follow the motion" in out
+
+
+def test_an_index_equal_at_every_cell_names_no_smallest_cell(capsys):
+    # The planar 3-RPR's constraint index is that of a plane-bound platform: its constraint
+    # wrenches (two moments and a force out of the plane) are the same at every pose, so it is
+    # one value over the map: "at every reachable cell", not a cell picked by round-off.
+    from urdfscrew.cli.main import main
+
+    assert main(["map", "3rpr", "--over", "pose", "--axis", "x=-0.1:0.1:3", "--fix",
+                 "yaw=0.3"]) == 0
+    out = capsys.readouterr().out
+    (line,) = [ln for ln in out.splitlines() if "constraint index (CS)" in ln]
+    assert "at every reachable cell" in line and "smallest at" not in line
+    assert "smallest at x =" in next(ln for ln in out.splitlines() if "direct index" in ln)

@@ -36,6 +36,15 @@ class Parser(argparse.ArgumentParser):
         """Raise the message as a UsageError (exit 2) instead of printing usage and exiting."""
         raise UsageError(f"{message} (see '{self.prog} --help')")
 
+    def parse_args(self, args=None, namespace=None):  # type: ignore[override]
+        """As argparse's, but words left over point to the subcommand's own help."""
+        parsed, extras = self.parse_known_args(args, namespace)
+        if extras:
+            command = getattr(parsed, "command", None)
+            prog = f"{self.prog} {command}" if command else self.prog
+            raise UsageError(f"unrecognized arguments: {' '.join(extras)} (see '{prog} --help')")
+        return parsed
+
 
 def parse_args_kv(items: Sequence[str] | None) -> dict[str, str]:
     """``--arg name:=value`` items as a mapping (a UsageError otherwise)."""
@@ -382,6 +391,14 @@ class PoseAction(argparse.Action):
         setattr(namespace, self.dest, parse_pose_tokens(values, self))
 
 
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def parse_pose_tokens(tokens: Sequence[str], action: argparse.Action | None = None):
     """Six numbers (a list) or ``NAME=VALUE`` tokens (a dict; names checked by the library).
 
@@ -396,6 +413,11 @@ def parse_pose_tokens(tokens: Sequence[str], action: argparse.Action | None = No
                 " the platform moves in freely (x y z roll pitch yaw)")
     named = ["=" in t for t in tokens]
     if any(named) and not all(named):
+        odd = [t for t, n in zip(tokens, named, strict=True) if not n and not _is_number(t)]
+        if odd:  # e.g. an output file after the pose: the option took the words up to the next
+            fail(f"{odd[0]!r} is neither a number nor NAME=VALUE (an option given a list takes"
+                 f" the words up to the next option: put the positional arguments first);"
+                 f" {accepted}")
         fail(f"mixes numbers and NAME=VALUE pairs; {accepted}")
     if not any(named):
         if len(tokens) != 6:

@@ -223,9 +223,11 @@ def format_map(result) -> list[str]:
             at = ", ".join(f"{a.name} = {a.values[i]:.6g}" for a, i in
                            zip(result.axes, where, strict=True))
             flagged = int(np.asarray(getattr(result, key))[reach].sum())
-            out += wrap(f"{key} index ({abbr}): {np.nanmin(idx[good]):.3g} to"
-                         f" {np.nanmax(idx[good]):.3g} (smallest at {at}); flagged at"
-                         f" {counted(flagged, 'cell')}", "  ")
+            low, top = f"{np.nanmin(idx[good]):.3g}", f"{np.nanmax(idx[good]):.3g}"
+            spread = (f"{low} at every reachable cell (to 3 digits)" if low == top else
+                      f"{low} to {top} (smallest at {at})")
+            out += wrap(f"{key} index ({abbr}): {spread}; flagged at"
+                        f" {counted(flagged, 'cell')}", "  ")
     pts = result.boundaries
     if pts:
         kinds = sorted({p.kind for p in pts})

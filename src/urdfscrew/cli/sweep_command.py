@@ -59,6 +59,10 @@ def run(args: argparse.Namespace) -> int:
         if args.from_actuators is None or args.to_actuators is None:
             raise UsageError("--from-actuators and --to-actuators go together")
         names = list(mech.actuators) if acts is None else acts
+        if not names:
+            raise UsageError("the model declares no actuators: choose them with --actuators"
+                             " JOINT [JOINT ...] (its movable joints: "
+                             + ", ".join(mech.free_joints) + ")")
         if len(args.from_actuators) != len(names) or len(args.to_actuators) != len(names):
             raise UsageError(f"--from-actuators/--to-actuators need {len(names)} values each"
                              f" ({', '.join(names) or 'no actuators'})")
