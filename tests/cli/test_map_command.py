@@ -202,3 +202,15 @@ def test_an_index_equal_at_every_cell_names_no_smallest_cell(capsys):
     (line,) = [ln for ln in out.splitlines() if "constraint index (CS)" in ln]
     assert "at every reachable cell" in line and "smallest at" not in line
     assert "smallest at x =" in next(ln for ln in out.splitlines() if "direct index" in ln)
+
+
+def test_a_slice_between_grid_values_says_which_value_is_drawn(tmp_path, capsys):
+    # P3 over 8 values from -0.05 to 0.05 (spacing 0.1/7): 0 is not one of them; the nearest
+    # are ±0.05/7 = ±0.00714286 (argmin takes the first, the negative one).
+    from urdfscrew.cli.main import main
+
+    assert main(["map", "3rps", "--over", "actuators", "--axis", "P1=-0.05:0.05:2", "--axis",
+                 "P2=-0.05:0.05:2", "--axis", "P3=-0.05:0.05:8", "--slice", "P3=0",
+                 "--no-boundaries", "--plot", str(tmp_path / "m.png")]) == 0
+    err = capsys.readouterr().err
+    assert "--slice P3=0: drawn at the nearest grid value, P3 = -0.00714286" in err

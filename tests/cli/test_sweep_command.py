@@ -308,3 +308,26 @@ def test_a_first_use_of_the_compiled_kernels_says_so_on_stderr(capsys, monkeypat
     assert err.count("urdfscrew: compiling kernels, once: ~") == 1
     assert main([*argv, "--steps", "4"]) == 0  # too few samples to compile anything
     assert "compiling" not in capsys.readouterr().err
+
+
+def test_the_text_report_names_the_files_written(tmp_path, capsys):
+    from urdfscrew.cli.main import main
+
+    csv, png = tmp_path / "s.csv", tmp_path / "s.png"
+    assert main(["sweep", "3rps", "--from-actuators", "0", "0", "0", "--to-actuators", "0.01",
+                 "0", "0", "--steps", "3", "--csv", str(csv), "--plot", str(png)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[-2:] == [f"wrote {csv}", f"wrote {png}"]
+    assert csv.exists() and png.exists()
+
+
+def test_steps_with_a_trajectory_is_a_usage_error(tmp_path, capsys):
+    # A trajectory's samples are its rows: --steps (the intervals of a linear path) would be
+    # silently ignored.
+    from urdfscrew.cli.main import main
+
+    tr = tmp_path / "t.csv"
+    tr.write_text("t,P1,P2,P3\n0,0,0,0\n1,0.01,0,0\n")
+    assert main(["sweep", "3rps", "--trajectory", str(tr), "--steps", "5"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "--steps sets the intervals of a linear path" in err

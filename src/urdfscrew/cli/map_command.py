@@ -22,6 +22,7 @@ from .common import (
     start_configuration,
     wrap,
 )
+from .conventions import NOTES
 from .json_output import print_json
 
 #: Boundary points listed in the text report (all are in --json and --out).
@@ -51,6 +52,12 @@ def _cmd_map(args: argparse.Namespace) -> int:
         from ..figures.map_plot import section_index  # checked before the map runs: fail fast
 
         section_index(axes, section)
+        for name, value in section.items():  # the section is at the nearest grid value: say so
+            ax = next(a for a in axes if a.name == name)
+            near = float(ax.values[int(np.argmin(np.abs(ax.values - value)))])
+            if abs(near - value) > 1e-9 * max(abs(ax.hi - ax.lo), 1e-300):
+                NOTES.append(f"--slice {name}={value:g}: drawn at the nearest grid value,"
+                             f" {name} = {near:.6g}")
     if args.html:  # the extras, before the map (not after it)
         require("plotly", "--html (the interactive view)")
     if args.out and args.out.rstrip("/").lower().endswith(".zarr"):

@@ -44,6 +44,7 @@ def run(args: argparse.Namespace) -> int:
     ends = {"pose": (args.from_pose, args.to_pose),
             "actuators": (args.from_actuators, args.to_actuators)}
     given = [k for k, (a, b) in ends.items() if a is not None or b is not None]
+    steps = 50 if args.steps is None else args.steps
     if len(given) > 1:
         raise UsageError("give one kind of path: --from-pose/--to-pose or"
                          " --from-actuators/--to-actuators, not both")
@@ -54,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
         if isinstance(a, dict) != isinstance(b, dict) or (isinstance(a, dict) and set(a) != set(b)):
             raise UsageError("--from-pose and --to-pose must both be six numbers, or both name"
                              " the same coordinates (e.g. z=0.35 roll=0 pitch=0)")
-        path = linear_path("pose", a, b, args.steps)
+        path = linear_path("pose", a, b, steps)
     elif args.from_actuators is not None or args.to_actuators is not None:
         if args.from_actuators is None or args.to_actuators is None:
             raise UsageError("--from-actuators and --to-actuators go together")
@@ -66,9 +67,12 @@ def run(args: argparse.Namespace) -> int:
         if len(args.from_actuators) != len(names) or len(args.to_actuators) != len(names):
             raise UsageError(f"--from-actuators/--to-actuators need {len(names)} values each"
                              f" ({', '.join(names) or 'no actuators'})")
-        path = linear_path("actuators", args.from_actuators, args.to_actuators, args.steps,
+        path = linear_path("actuators", args.from_actuators, args.to_actuators, steps,
                            names)
     elif args.trajectory is not None:
+        if args.steps is not None:
+            raise UsageError("--steps sets the intervals of a linear path; a --trajectory's"
+                             " samples are its rows")
         path = read_trajectory(args.trajectory, mech, acts or mech.actuators)
     else:
         raise UsageError("give a path: --from-pose/--to-pose, --from-actuators/--to-actuators"
@@ -104,9 +108,9 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json(result.to_dict())
         return status
-    print("\n".join(format_sweep(result)))
-    if html_line:
-        print(html_line)
+    lines = format_sweep(result)
+    lines += [f"wrote {f}" for f in (args.csv, args.plot) if f]
+    print("\n".join(lines + ([html_line] if html_line else [])))
     return status
 
 
@@ -229,7 +233,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    " all of it: a continuous joint takes two entries; each row is closed"
                    " nearest); one number per column per row (docs/analysis.md, 'Trajectory"
                    " files')")
-    p.add_argument("--steps", type=int, default=50, help="intervals of a linear path (50)")
+    p.add_argument("--steps", type=int, default=None,
+                   help="intervals of a linear path (default 50)")
     add_deprecated(p, "--start-q", "q", "--q (the configuration the sweep starts from)",
                    nargs="+", type=float, metavar="Q")
     p.add_argument("--csv", metavar="OUT.csv", help="write the series to CSV (streamed)")
