@@ -169,3 +169,68 @@ def test_the_compiled_damped_newton_closes_as_the_reference(name, args, values):
     else:
         assert run.residual <= thresh and run.iterations == ref.iterations
         np.testing.assert_allclose(run.q, ref.q, rtol=0, atol=1e-8)
+
+
+def alone(mech, kind, columns, values, bounds, guesses, compiled):
+    """Each run by a fresh continuation of its own: the reference of follow_runs."""
+    q = np.full((len(values), mech.model.nq), np.nan)
+    errors = {}
+    for r in range(len(bounds) - 1):
+        a, b = bounds[r], bounds[r + 1]
+        if a < b:
+            run = Continuation(mech, kind, columns).follow(values[a:b], guesses[r],
+                                                           compiled=compiled, poses=False)
+            q[a:b] = run.q
+            errors.update({a + i: m for i, m in run.errors.items()})
+    return q, errors
+
+
+@pytest.mark.parametrize("first_error_ends", [False, True])
+def test_runs_followed_together_are_the_runs_followed_alone(first_error_ends):
+    # one kernel call for several runs (a map's grid lines) must give each run exactly what
+    # a fresh continuation gives it alone, failures included: the issue's path fails past
+    # its folds (t = 0.139 and 0.671), so the runs cut from it start inside and outside the
+    # reachable set, each from its own guess; one run is empty
+    mech = us.load("3rps")
+    values = issue_path(90)
+    bounds = [0, 30, 30, 47, 90]
+    guesses = [mech.reference_q(), mech.reference_q(), mech.reference_q() + 0.01,
+               mech.reference_q()]
+    ref_q, ref_errors = alone(mech, "actuators", mech.actuators, values, bounds, guesses, True)
+    assert ref_errors and (~np.isnan(ref_q[:, 0])).any()
+    cont = Continuation(mech, "actuators", mech.actuators)
+    for _ in range(2):  # and again from the same continuation
+        run = cont.follow_runs(values, np.array(bounds), np.array(guesses),
+                               first_error_ends=first_error_ends)
+        assert run.compiled
+        if not first_error_ends:
+            np.testing.assert_array_equal(run.q, ref_q)
+            assert run.errors == ref_errors
+            continue
+        # a run's first failure ends it: its samples up to that one as alone, NaN after
+        firsts = {}
+        for i in sorted(ref_errors):
+            r = int(np.searchsorted(bounds, i, side="right")) - 1
+            firsts.setdefault(r, i)
+        assert len(firsts) >= 2 and run.errors == {i: ref_errors[i] for i in firsts.values()}
+        for r in range(len(bounds) - 1):
+            a, b = bounds[r], bounds[r + 1]
+            stop = firsts.get(r, b - 1) + 1
+            np.testing.assert_array_equal(run.q[a:stop], ref_q[a:stop])
+            assert np.isnan(run.q[stop:b]).all()
+
+
+def test_runs_of_pose_samples_follow_the_reference_run_by_run():
+    # a pose continuation has no compiled loop: follow_runs is then reset + follow per run
+    mech = us.load("3rpr", {"actuation": "P"})
+    q0 = mech.assemble().q
+    x0, y0, yaw0 = (mech.platform_xyzrpy(q0)[i] for i in (0, 1, 5))
+    t = np.linspace(0.0, 1.0, 12)[:, None]
+    values = np.hstack([x0 + 0.05 * t, y0 - 0.03 * t, np.full_like(t, yaw0)])
+    bounds, guesses = [0, 5, 12], [q0, q0]
+    cont = Continuation(mech, "pose", ("x", "y", "yaw"))
+    run = cont.follow_runs(values, np.array(bounds), np.array(guesses))
+    assert not run.compiled
+    ref_q, ref_errors = alone(mech, "pose", ("x", "y", "yaw"), values, bounds, guesses, False)
+    np.testing.assert_array_equal(run.q, ref_q)
+    assert run.errors == ref_errors == {}

@@ -34,6 +34,8 @@ of at least 16 samples it runs compiled (:mod:`urdfscrew.closure.continuation_ke
 same iteration in one numba loop, a few microseconds a sample; ``compiled=False`` forces this
 module's reference, ``compiled=True`` the kernel whatever the run's length); pose runs use the
 reference. Use one Continuation per run: its step operator carries from sample to sample.
+``follow_runs(values, bounds, guesses)`` assembles several runs (a map's grid lines) in one
+call of the compiled loop, each as a fresh ``follow`` would.
 """
 
 from __future__ import annotations
@@ -274,7 +276,7 @@ class Continuation:
         from . import continuation_kernels as ck  # the kernels' module imports this one's
 
         n = len(values)
-        if compiled is not False and ck.compiled_for(self, n, force=bool(compiled)):
+        if compiled is not False and self.compiles(n, force=bool(compiled)):
             run = ck.follow_compiled(self, values, guess, secant, poses)
             return Followed(run.q, np.full(n, np.nan), run.errors, run.platform_pose, True)
         model = self.mech.model
@@ -301,6 +303,54 @@ class Continuation:
             for i in np.flatnonzero(~np.isnan(qs[:, 0]) if model.nq else np.ones(n, bool)):
                 out[i] = self.mech.platform_xyzrpy(qs[i])
         return Followed(qs, dev, errors, out)
+
+    def compiles(self, n: int, force: bool = False) -> bool:
+        """Whether :meth:`follow` of ``n`` samples runs compiled.
+
+        With ``compiled=None`` (``force``: ``compiled=True``), the rule of
+        :func:`urdfscrew.closure.continuation_kernels.compiled_for`.
+        """
+        from . import continuation_kernels as ck
+
+        return ck.compiled_for(self, n, force=force)
+
+    def follow_runs(self, values: np.ndarray, bounds: np.ndarray, guesses: np.ndarray,
+                    secant: bool = True, first_error_ends: bool = False) -> Followed:
+        """Several runs of samples, each assembled as a fresh :meth:`follow` would assemble it.
+
+        Run ``r`` is ``values[bounds[r]:bounds[r + 1]]`` (``values`` (n, m); ``bounds`` (runs
+        + 1,) non-decreasing from 0 to n) from ``guesses[r]`` (``guesses`` (runs, nq)): its
+        result is that of :meth:`reset` then ``follow(run, guesses[r], secant, compiled=True,
+        poses=False)``. Compiled (one call of the kernel for every run: a map's grid lines,
+        :mod:`urdfscrew.closure.continuation_kernels`) where ``follow`` would be with
+        ``compiled=True``, else run by run. ``first_error_ends``: a sample not assembled ends
+        its run (the rest of the run NaN and without errors: a map's homing path, of which
+        only the end is used).
+
+        Returns:
+            The configurations (n, nq) (NaN rows where not assembled) and the errors by
+            index in ``values``; no poses, no pose deviations (NaN).
+        """
+        from . import continuation_kernels as ck
+
+        n = len(values)
+        if self.compiles(n, force=True):
+            run = ck.follow_runs_compiled(self, values, bounds, guesses, secant, False,
+                                          first_error_ends)
+            return Followed(run.q, np.full(n, np.nan), run.errors, None, True)
+        qs = np.full((n, self.mech.model.nq), np.nan)
+        errors: dict[int, str] = {}
+        for r in range(len(bounds) - 1):
+            a, b = int(bounds[r]), int(bounds[r + 1])
+            if a == b:
+                continue
+            self.reset()
+            got = self.follow(values[a:b], np.array(guesses[r], dtype=float), secant,
+                              compiled=False, poses=False)
+            stop = min(got.errors, default=b - a) + 1 if first_error_ends else b - a
+            qs[a:a + stop] = got.q[:stop]
+            errors.update({a + i: m for i, m in got.errors.items() if i < stop})
+        return Followed(qs, np.full(n, np.nan), errors, None, False)
 
 
 @dataclass(frozen=True)

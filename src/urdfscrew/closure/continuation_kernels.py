@@ -20,8 +20,12 @@ warm-started from the last: :mod:`urdfscrew.closure.continuation_kernels_numba`)
    a fresh Jacobian when one does not, at most two per sample; exactly the iteration of
    :meth:`Continuation.solve <urdfscrew.closure.continuation.Continuation.solve>`, to the same
    tolerance (``tol × L``);
-5. the platform placement at the assembled q, and the next guess: the secant predictor ``q +
-   (q − q_prev)`` (``secant=True``, uniform steps), else the assembled q.
+5. the platform placement at the assembled q (from the forward kinematics of its residual,
+   the last one evaluated), and the next guess: the secant predictor ``q + (q − q_prev)``
+   (``secant=True``, uniform steps), else the assembled q.
+
+One call takes several strands (runs, :func:`follow_runs_compiled`: a map's grid lines), each
+from its own guess and a fresh state, as separate calls would.
 
 A sample that does not converge returns to Python: the robust assembly of
 :meth:`Continuation.fallback <urdfscrew.closure.continuation.Continuation.fallback>` takes it
@@ -254,9 +258,35 @@ def follow_compiled(cont, values: np.ndarray, guess: np.ndarray, secant: bool,
         UsageError: a held value out of range (the first sample's check of
             :func:`~urdfscrew.closure.assembly.hold_actuators`).
     """
+    values = np.ascontiguousarray(values, dtype=float).reshape(len(values), -1)
+    return follow_runs_compiled(cont, values, np.array([0, len(values)], np.int64),
+                                np.asarray(guess, dtype=float)[None], secant, poses)
+
+
+def follow_runs_compiled(cont, values: np.ndarray, bounds: np.ndarray, guesses: np.ndarray,
+                         secant: bool, poses: bool = True, first_error_ends: bool = False
+                         ) -> Compiled:
+    """Runs of samples of ``cont``, each as :func:`follow_compiled` assembles it alone.
+
+    Run ``r`` is ``values[bounds[r]:bounds[r + 1]]`` (``values`` (n, k), ``bounds`` (runs + 1,)
+    non-decreasing from 0 to n), from ``guesses[r]`` (``guesses`` (runs, nq)): one compiled
+    call takes them all, each from a fresh state (no step operator, no secant before its
+    second sample), so the result is that of a :func:`follow_compiled` per run. A sample the
+    loop cannot close goes to ``cont.fallback``; ``first_error_ends``: a sample not assembled
+    ends its run (the rest of it is left NaN, without errors).
+
+    Returns:
+        q (n, nq), the errors by sample index (of ``values``), the platform poses.
+
+    Raises:
+        UsageError: a held value out of range (the first sample's check of
+            :func:`~urdfscrew.closure.assembly.hold_actuators`).
+    """
     mech, fn = cont.mech, _get()
     head, tail = _arguments(cont)
     values = np.ascontiguousarray(values, dtype=float).reshape(len(values), -1)
+    bounds = np.ascontiguousarray(bounds, dtype=np.int64)
+    guesses = np.ascontiguousarray(guesses, dtype=float)
     n, nq = values.shape[0], mech.model.nq
     if cont.kind == "q" and n:  # each q checked as the reference checks it (check_q raises)
         bad = ~(np.isfinite(values).all(axis=1) & (np.abs(values).max(axis=1) <= MAX_COORDINATE)
@@ -269,16 +299,15 @@ def follow_compiled(cont, values: np.ndarray, guess: np.ndarray, secant: bool,
     rot, pos = np.empty((n, 3, 3)), np.empty((n, 3))
     if n:
         cont.validate(values[0])
-    state_q = np.array(guess, dtype=float)
-    state_prev = state_q.copy()
+    state_q, state_prev = np.empty(nq), np.empty(nq)  # set by the kernel at each run's start
     flags = np.zeros(2, np.int64)  # flags[1] = 0: a fresh step operator first
-    op = np.zeros((cont.red.shape[1], head[0]))  # per run: threads may share a continuation
+    op = np.zeros((cont.red.shape[1], head[0]))  # per call: threads may share a continuation
     platform = poses and mech.platform is not None
     errors: dict[int, str] = {}
     i = 0
     while i < n:
-        i = int(fn(values, i, state_q, state_prev, flags, op, *head, secant, *tail, qs, err,
-                   iters, rot, pos))
+        i = int(fn(values, bounds, guesses, i, state_q, state_prev, flags, op, *head, secant,
+                   *tail, qs, err, iters, rot, pos))
         if i >= n:
             break
         # the chord steps did not converge: the robust assembly from the same guess
@@ -287,6 +316,8 @@ def follow_compiled(cont, values: np.ndarray, guess: np.ndarray, secant: bool,
         except AssemblyError as exc:
             errors[i] = str(exc)
             flags[0] = 0
+            if first_error_ends:  # on at the next run's first sample
+                i = int(bounds[np.searchsorted(bounds, i, side="right")]) - 1
         else:
             qs[i] = st.q
             if platform:
@@ -409,8 +440,9 @@ def _warm(fn) -> None:
     """Compile (or load the cache of) ``fn`` now, on a one-joint chain with one loop joint."""
     i64 = np.int64
     eye = np.eye(3)
-    fn(np.zeros((1, 1)), 0, np.zeros(1), np.zeros(1), np.zeros(2, i64), np.zeros((1, 3)), 3,
-       False, False, np.zeros(0, i64), np.zeros(0, i64), np.zeros(0, i64), np.zeros(0),
+    fn(np.zeros((1, 1)), np.array([0, 1], i64), np.zeros((1, 1)), 0, np.zeros(1), np.zeros(1),
+       np.zeros(2, i64), np.zeros((1, 3)), 3, False, False, np.zeros(0, i64),
+       np.zeros(0, i64), np.zeros(0, i64), np.zeros(0),
        np.zeros(0), np.eye(1), np.zeros(1, i64), np.array([0, 0], i64),
        np.array([False, True]), np.array([0, 0], i64), np.array([0, 0], i64), eye[:2].copy(),
        np.stack([eye, eye]), np.zeros((2, 3)), np.zeros((2, 3, 3)), np.zeros((2, 3, 3)),

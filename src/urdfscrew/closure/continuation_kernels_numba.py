@@ -39,12 +39,15 @@ def _fk(q, parent, prismatic, idx_q, r0, p0, r0k, r0k2, r0a, rot, pos):  # pragm
                               + rot[pj, r, 2] * r0a[j, 2]) * x
         else:
             s, c1 = np.sin(x), 1.0 - np.cos(x)
-            for r in range(3):
-                for c in range(3):
+            for c in range(3):  # column c of the joint's rotation, once for the three rows
+                a0 = r0[j, 0, c] + s * r0k[j, 0, c] + c1 * r0k2[j, 0, c]
+                a1 = r0[j, 1, c] + s * r0k[j, 1, c] + c1 * r0k2[j, 1, c]
+                a2 = r0[j, 2, c] + s * r0k[j, 2, c] + c1 * r0k2[j, 2, c]
+                for r in range(3):
                     acc = 0.0
-                    for k in range(3):
-                        acc += rot[pj, r, k] * (r0[j, k, c] + s * r0k[j, k, c]
-                                                + c1 * r0k2[j, k, c])
+                    acc += rot[pj, r, 0] * a0
+                    acc += rot[pj, r, 1] * a1
+                    acc += rot[pj, r, 2] * a2
                     rot[j, r, c] = acc
 
 
@@ -119,7 +122,7 @@ def _jlog3(theta, w, jl):  # pragma: no cover - compiled
 @numba.njit
 def _evaluate(q, want_jac, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k, r0k2, r0a,
               frame_joint, frame_rot, frame_pos, support, loop_start, loop_nsel, loop_sel,
-              loop_log, loop_universal, loop_a, loop_a2, length, rot, pos, res, jac, sc
+              loop_log, loop_universal, loop_a, loop_a2, length, rot, pos, res, jac, sc, vs
               ):  # pragma: no cover - compiled
     """The closure residual res (m,) at q (and its Jacobian jac (m, nv) with ``want_jac``).
 
@@ -133,9 +136,9 @@ def _evaluate(q, want_jac, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k, r
     r1, r2, rr = sc[0], sc[1], sc[2]
     jl = sc[3]
     vec = sc[4]  # rows: p1, p2, p, w, (scratch)
-    full = np.empty(6)
-    ra = np.empty(3)  # Rᵀ a (universal)
-    xi = np.empty(3)
+    full = vs[0]
+    ra = vs[1]  # Rᵀ a (universal), its first 3
+    xi = vs[2]  # its first 3
     if want_jac:
         for i in range(jac.shape[0]):
             for c in range(jac.shape[1]):
@@ -225,22 +228,23 @@ def _evaluate(q, want_jac, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k, r
 
 
 @numba.njit
-def _operator(jac, red, op):  # pragma: no cover - compiled
+def _operator(jac, red, op, jr, g, xs):  # pragma: no cover - compiled
     """Set op (n, m) to −Jᵀ (J Jᵀ + μ I)⁻¹ of J = jac · red, μ = 1e-12 max(1, tr(J Jᵀ)/m).
 
     The damped minimum-norm step of :class:`urdfscrew.closure.continuation.Continuation`,
     by a Cholesky factorisation of ``J Jᵀ + μ I``. Returns False when it is not positive
-    definite (non-finite entries).
+    definite (non-finite entries). ``jr`` (m, n), ``g`` (m, m), ``xs`` (m,): scratch.
     """
     m, n = jac.shape[0], red.shape[1]
-    jr = np.zeros((m, n))
+    for i in range(m):
+        for f in range(n):
+            jr[i, f] = 0.0
     for i in range(m):
         for c in range(jac.shape[1]):
             x = jac[i, c]
             if x != 0.0:
                 for f in range(n):
                     jr[i, f] += x * red[c, f]
-    g = np.empty((m, m))
     trace = 0.0
     for i in range(m):
         for k in range(i + 1):
@@ -262,41 +266,47 @@ def _operator(jac, red, op):  # pragma: no cover - compiled
                 g[i, i] = np.sqrt(acc)
             else:
                 g[i, k] = acc / g[k, k]
-    x = np.empty(m)
+    finite = True
     for f in range(n):  # op[f] = −(g⁻¹ jr[:, f])ᵀ
         for i in range(m):
             acc = jr[i, f]
             for p in range(i):
-                acc -= g[i, p] * x[p]
-            x[i] = acc / g[i, i]
+                acc -= g[i, p] * xs[p]
+            xs[i] = acc / g[i, i]
         for i in range(m - 1, -1, -1):
-            acc = x[i]
+            acc = xs[i]
             for p in range(i + 1, m):
-                acc -= g[p, i] * x[p]
-            x[i] = acc / g[i, i]
+                acc -= g[p, i] * xs[p]
+            xs[i] = acc / g[i, i]
         for i in range(m):
-            op[f, i] = -x[i]
-    return np.isfinite(op).all()
+            op[f, i] = -xs[i]
+            finite = finite and np.isfinite(op[f, i])
+    return finite
 
 
 @numba.njit(cache=True, error_model="numpy", nogil=True)
-def strand(values, start, state_q, state_prev, flags, op, m, kind_q, secant, held_q, mimic_q,
-           mimic_src, mimic_mult, mimic_off, red, v_to_q, parent, prismatic, idx_q, idx_v,
-           axis, r0, p0, r0k, r0k2, r0a, frame_joint, frame_rot, frame_pos, support,
-           loop_start, loop_nsel, loop_sel, loop_log, loop_universal, loop_a, loop_a2, length,
-           thresh, max_chord, platform_joint, platform_rot, platform_pos, out_q, out_err,
-           out_iter, out_rot, out_pos):  # pragma: no cover - compiled
-    """Samples ``start, start + 1, ...`` of a strand, until one does not converge.
+def strand(values, bounds, guesses, start, state_q, state_prev, flags, op, m, kind_q, secant,
+           held_q, mimic_q, mimic_src, mimic_mult, mimic_off, red, v_to_q, parent, prismatic,
+           idx_q, idx_v, axis, r0, p0, r0k, r0k2, r0a, frame_joint, frame_rot, frame_pos,
+           support, loop_start, loop_nsel, loop_sel, loop_log, loop_universal, loop_a, loop_a2,
+           length, thresh, max_chord, platform_joint, platform_rot, platform_pos, out_q,
+           out_err, out_iter, out_rot, out_pos):  # pragma: no cover - compiled
+    """Samples ``start, start + 1, ...`` of one or more strands, until one does not converge.
 
-    State (in and out): ``state_q`` the guess of the next sample, ``state_prev`` the last
-    assembled q, ``flags[0]`` 1 when ``state_prev`` holds one (secant predictor), ``flags[1]``
-    1 when ``op`` holds a step operator. Each assembled sample ``i`` writes ``out_q[i]``,
-    ``out_err[i]``, ``out_iter[i]`` and the platform placement ``out_rot[i]``, ``out_pos[i]``.
+    The strands (runs) are ``values[bounds[r]:bounds[r + 1]]``, each from its guess
+    ``guesses[r]`` (nq,): at a run's first sample the state is set as a fresh run's
+    (``state_q = state_prev = guesses[r]``, ``flags = 0``), so the runs are assembled as
+    separate calls would assemble them. State (in and out): ``state_q`` the guess of the next
+    sample, ``state_prev`` the last assembled q, ``flags[0]`` 1 when ``state_prev`` holds one
+    (secant predictor), ``flags[1]`` 1 when ``op`` holds a step operator. Each assembled sample
+    ``i`` writes ``out_q[i]``, ``out_err[i]``, ``out_iter[i]`` and the platform placement
+    ``out_rot[i]``, ``out_pos[i]``.
 
     Returns:
         the first sample that did not converge (its guess left in ``state_q``), or ``n``.
     """
     n = values.shape[0]
+    run = 0
     nj = parent.shape[0]
     nv = red.shape[0]
     nfree = red.shape[1]
@@ -305,6 +315,8 @@ def strand(values, start, state_q, state_prev, flags, op, m, kind_q, secant, hel
     for k in range(3):
         rot[0, k, k] = 1.0
     sc = np.empty((5, 3, 3))
+    vs = np.empty((3, 6))
+    jr, g, xs = np.empty((m, nfree)), np.empty((m, m)), np.empty(m)  # _operator's scratch
     r = np.empty(m)
     r1 = np.empty(m)
     dr = np.empty(m)
@@ -313,6 +325,14 @@ def strand(values, start, state_q, state_prev, flags, op, m, kind_q, secant, hel
     q = np.empty(state_q.shape[0])
     q1 = np.empty(state_q.shape[0])
     for i in range(start, n):
+        while bounds[run + 1] <= i:  # the run holding sample i (past empty ones)
+            run += 1
+        if i == bounds[run]:  # a run's first sample: a fresh start from its guess
+            for c in range(q.shape[0]):
+                state_q[c] = guesses[run, c]
+                state_prev[c] = guesses[run, c]
+            flags[0] = 0
+            flags[1] = 0
         for c in range(q.shape[0]):
             q[c] = values[i, c] if kind_q else state_q[c]
         if not kind_q:
@@ -324,7 +344,7 @@ def strand(values, start, state_q, state_prev, flags, op, m, kind_q, secant, hel
         err = _evaluate(q, False, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k, r0k2,
                         r0a, frame_joint, frame_rot, frame_pos, support, loop_start,
                         loop_nsel, loop_sel, loop_log, loop_universal, loop_a, loop_a2,
-                        length, rot, pos, r, jac, sc)
+                        length, rot, pos, r, jac, sc, vs)
         while err > thresh:
             if flags[1] == 0 or chord >= max_chord:
                 if refreshes >= 2:
@@ -332,8 +352,8 @@ def strand(values, start, state_q, state_prev, flags, op, m, kind_q, secant, hel
                 err = _evaluate(q, True, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k,
                                 r0k2, r0a, frame_joint, frame_rot, frame_pos, support,
                                 loop_start, loop_nsel, loop_sel, loop_log, loop_universal,
-                                loop_a, loop_a2, length, rot, pos, r, jac, sc)
-                flags[1] = 1 if _operator(jac, red, op) else 0
+                                loop_a, loop_a2, length, rot, pos, r, jac, sc, vs)
+                flags[1] = 1 if _operator(jac, red, op, jr, g, xs) else 0
                 refreshes, chord = refreshes + 1, 0
                 if flags[1] == 0:
                     break
@@ -354,7 +374,7 @@ def strand(values, start, state_q, state_prev, flags, op, m, kind_q, secant, hel
             err1 = _evaluate(q1, False, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k,
                              r0k2, r0a, frame_joint, frame_rot, frame_pos, support,
                              loop_start, loop_nsel, loop_sel, loop_log, loop_universal,
-                             loop_a, loop_a2, length, rot, pos, r1, jac, sc)
+                             loop_a, loop_a2, length, rot, pos, r1, jac, sc, vs)
             chord, total = chord + 1, total + 1
             fast = np.isfinite(err1) and err1 <= 0.5 * err
             if fast:  # "bad" Broyden: op += (−dx − op dr) drᵀ / drᵀdr
@@ -381,7 +401,7 @@ def strand(values, start, state_q, state_prev, flags, op, m, kind_q, secant, hel
         if not err <= thresh:
             flags[1] = 0  # the caller's robust assembly takes this sample; then a fresh start
             return i
-        _fk(q, parent, prismatic, idx_q, r0, p0, r0k, r0k2, r0a, rot, pos)
+        # rot, pos: the placements at q (its residual was the last evaluated: err is its)
         for a in range(3):
             for b in range(3):
                 out_rot[i, a, b] = (rot[platform_joint, a, 0] * platform_rot[0, b]
@@ -418,7 +438,7 @@ def closure_at(q, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k, r0k2, r0a,
     _evaluate(q, True, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k, r0k2, r0a,
               frame_joint, frame_rot, frame_pos, support, loop_start, loop_nsel, loop_sel,
               loop_log, loop_universal, loop_a, loop_a2, length, rot, pos, res, jac,
-              np.empty((5, 3, 3)))
+              np.empty((5, 3, 3)), np.empty((3, 6)))
     return res, jac
 
 
@@ -485,6 +505,7 @@ def close_damped(q, m, mimic_q, mimic_src, mimic_mult, mimic_off, red, v_to_q, p
     for k in range(3):
         rot[0, k, k] = 1.0
     sc = np.empty((5, 3, 3))
+    vs = np.empty((3, 6))
     r = np.empty(m)
     r1 = np.empty(m)
     jac = np.empty((m, nv))
@@ -494,7 +515,7 @@ def close_damped(q, m, mimic_q, mimic_src, mimic_mult, mimic_off, red, v_to_q, p
     err = _evaluate(q, True, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k, r0k2, r0a,
                     frame_joint, frame_rot, frame_pos, support, loop_start, loop_nsel,
                     loop_sel, loop_log, loop_universal, loop_a, loop_a2, length, rot, pos, r,
-                    jac, sc)
+                    jac, sc, vs)
     mu, it, stalled, last = 1e-12, 0, 0, 1.0
     while err > thresh and it < max_iter and stalled < stall_steps:
         it += 1
@@ -522,7 +543,7 @@ def close_damped(q, m, mimic_q, mimic_src, mimic_mult, mimic_off, red, v_to_q, p
         err1 = _evaluate(q1, False, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k, r0k2,
                          r0a, frame_joint, frame_rot, frame_pos, support, loop_start,
                          loop_nsel, loop_sel, loop_log, loop_universal, loop_a, loop_a2,
-                         length, rot, pos, r1, jac, sc)
+                         length, rot, pos, r1, jac, sc, vs)
         norm0, norm1 = 0.0, 0.0
         for i in range(m):
             norm0 += r[i] * r[i]
@@ -542,7 +563,7 @@ def close_damped(q, m, mimic_q, mimic_src, mimic_mult, mimic_off, red, v_to_q, p
                 err = _evaluate(q, True, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k,
                                 r0k2, r0a, frame_joint, frame_rot, frame_pos, support,
                                 loop_start, loop_nsel, loop_sel, loop_log, loop_universal,
-                                loop_a, loop_a2, length, rot, pos, r, jac, sc)
+                                loop_a, loop_a2, length, rot, pos, r, jac, sc, vs)
             mu = max(mu / 10.0, 1e-15)
         else:
             mu *= 10.0
