@@ -12,8 +12,13 @@ Dask workers). Each **line** of the grid (the cells along the last axis) is asse
 
 A cell's numbers depend only on its line, never on another line's result, on how lines are
 grouped into chunks, on the number of processes or on the scheduler: maps are bit-for-bit
-reproducible. Every assembled cell of a chunk is then analysed in one batch
-(:class:`~urdfscrew.batch.plan.BatchPlan`) with the map's generic orders.
+reproducible. A chunk's lines are assembled together (:meth:`MapJob.lines`): where the
+continuation runs compiled, every line's homing path is one run of one call of the compiled
+continuation, and every march another's (the sweep's loop,
+:meth:`~urdfscrew.closure.continuation.Continuation.follow_runs`), each run from a fresh
+state, so the numbers are those of the lines assembled one by one (:meth:`MapJob.line`, the
+reference, and the path of pose maps). Every assembled cell of a chunk is then analysed in
+one batch (:class:`~urdfscrew.batch.plan.BatchPlan`) with the map's generic orders.
 
 Unreachable cells are masked with their reason (:data:`REASONS`).
 """
@@ -21,6 +26,7 @@ Unreachable cells are masked with their reason (:data:`REASONS`).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -180,6 +186,24 @@ class MapJob:
                 out[i] = length if kind == "prismatic" else 1.0
         return out
 
+    def lines_values(self, outers: np.ndarray) -> np.ndarray:
+        """Shape (L, n, m): :meth:`line_values` of the lines through ``outers`` (L, axes − 1)."""
+        axes = self.grid.axes
+        out = np.repeat(self.base[None, None, :], len(outers) * axes[-1].n, axis=0).reshape(
+            len(outers), axes[-1].n, len(self.base))
+        for a, c, i in zip(axes[:-1], self.axis_columns[:-1], np.asarray(outers).T,
+                           strict=True):
+            out[:, :, c] = a.values[i][:, None]
+        out[:, :, self.axis_columns[-1]] = axes[-1].values
+        return out
+
+    def seed_order(self) -> np.ndarray:
+        """Shape (n,): a line's cells in the order their homing is tried (:meth:`line`)."""
+        ax = self.grid.axes[-1]
+        drawn = float(self.drawn_values[self.axis_columns[-1]])
+        j0 = int(np.clip(round((drawn - ax.lo) / ax.step), 0, ax.n - 1))
+        return np.array(sorted(range(ax.n), key=lambda j: (abs(j - j0), j)), dtype=np.int64)
+
     def line(self, outer: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, dict[int, str]]:
         """Assemble the line through ``outer`` (along the last axis; module docstring).
 
@@ -192,16 +216,12 @@ class MapJob:
         qs = np.full((n, nq), np.nan)
         reason = np.zeros(n, dtype=np.int8)
         messages: dict[int, str] = {}
-        ax = self.grid.axes[-1]
-        drawn = float(self.drawn_values[self.axis_columns[-1]])
-        j0 = int(np.clip(round((drawn - ax.lo) / ax.step), 0, n - 1))
-        order = sorted(range(n), key=lambda j: (abs(j - j0), j))
         seed = None
         scale = self.homing_scale()
         # the map's one continuation, reset per run; a pose map's: a fresh one per run (its
         # free coordinates and closure rank carry from sample to sample)
         cont = None if self.over == "pose" else self.continuation()
-        for j in order:
+        for j in self.seed_order().tolist():
             try:
                 st = self.home(vals[j], cont, scale)
             except AssemblyError as exc:
@@ -226,29 +246,149 @@ class MapJob:
                     reason[idx[i]], messages[int(idx[i])] = reason_code(msg), msg
         return qs, reason, messages
 
+    def lines(self, outers: Sequence[tuple[int, ...]]
+              ) -> tuple[np.ndarray, np.ndarray, dict[int, dict[int, str]]]:
+        """:meth:`line` of every line through ``outers``, assembled together.
+
+        Where the map's continuation runs compiled (actuator and q maps, compiled backend),
+        every line's homing path is one run of one call of the compiled continuation
+        (:meth:`~urdfscrew.closure.continuation.Continuation.follow_runs`; a line whose
+        homing fails tries its next cell in the next call), then every march outwards from
+        the seeds is a run of another: the runs, guesses and rules of :meth:`line` (a march
+        too short to compile there, below the compiled minimum, runs as there), so the same
+        numbers. Else line by line.
+
+        Returns:
+            q shape (L, n, nq), reason codes shape (L, n), and the error messages of the
+            lines with a cell not assembled: by line, by index on the line.
+        """
+        n, nq = self.grid.axes[-1].n, self.mech.model.nq
+        big = len(outers)
+        cont = None if self.over == "pose" else self.continuation()
+        if cont is None or not cont.compiles(16):  # home(): every homing path compiled
+            got = [self.line(o) for o in outers]
+            return (np.array([g[0] for g in got]).reshape(big, n, nq),
+                    np.array([g[1] for g in got], dtype=np.int8).reshape(big, n),
+                    {i: g[2] for i, g in enumerate(got) if g[2]})
+        vals = self.lines_values(np.array(outers, dtype=np.int64).reshape(big, -1))
+        qs = np.full((big, n, nq), np.nan)
+        reason = np.zeros((big, n), dtype=np.int8)
+        messages: dict[int, dict[int, str]] = {}
+        seed = self._home_lines(cont, vals, qs, reason, messages)
+        # the marches, forwards then backwards from each seed: (line, first cell, step, count)
+        seeded = np.flatnonzero(seed >= 0)
+        runs = np.concatenate([
+            np.column_stack([seeded, seed[seeded] + 1, np.ones_like(seeded),
+                             n - 1 - seed[seeded]]),
+            np.column_stack([seeded, seed[seeded] - 1, -np.ones_like(seeded), seed[seeded]])])
+        runs = runs[runs[:, 3] > 0]
+        compiles = {int(c): cont.compiles(int(c)) for c in np.unique(runs[:, 3])}
+        fast = np.array([compiles[int(c)] for c in runs[:, 3]], dtype=bool)
+        for line, first, step, count in runs[~fast].tolist():  # the reference, as line()
+            idx = first + step * np.arange(count)
+            cont.reset()
+            run = cont.follow(vals[line, idx], qs[line, seed[line]].copy(), poses=False)
+            self._place(line, idx, run.q, run.errors, qs, reason, messages)
+        runs = runs[fast]
+        if len(runs):
+            bounds = np.concatenate([[0], np.cumsum(runs[:, 3])])
+            which = np.repeat(np.arange(len(runs)), runs[:, 3])
+            lines = runs[which, 0]
+            cells = runs[which, 1] + runs[which, 2] * (np.arange(bounds[-1]) - bounds[which])
+            run = cont.follow_runs(vals[lines, cells], bounds,
+                                   qs[runs[:, 0], seed[runs[:, 0]]])
+            qs[lines, cells] = run.q
+            reason[lines, cells] = 0
+            touched = set(messages) | {int(lines[i]) for i in run.errors}
+            for line in sorted(touched):  # lines with a cell not assembled (rare)
+                at = np.flatnonzero(lines == line)
+                self._place(line, cells[at], run.q[at],
+                            {int(np.searchsorted(at, i)): m for i, m in run.errors.items()
+                             if lines[i] == line}, qs, reason, messages)
+        return qs, reason, messages
+
+    def _home_lines(self, cont: Continuation, vals: np.ndarray, qs: np.ndarray,
+                    reason: np.ndarray, messages: dict[int, dict[int, str]]) -> np.ndarray:
+        """The seeds of the lines of values ``vals`` (L, n, m) (:meth:`lines`), in place.
+
+        Each round homes every line without a seed to its next cell of :meth:`seed_order`,
+        all the paths of :meth:`home` in one call. Returns each line's seed (-1: none).
+        """
+        big = vals.shape[0]
+        seed = np.full(big, -1, dtype=np.int64)
+        scale = self.homing_scale()
+        for j in self.seed_order().tolist():
+            todo = np.flatnonzero(seed < 0)
+            if not todo.size:
+                break
+            target = vals[todo, j]
+            # home()'s paths, each line's arithmetic as there
+            steps = np.minimum(MAX_HOMING, np.maximum(1, np.ceil(np.max(
+                np.abs(target - self.drawn_values) / scale, axis=1)))).astype(np.int64)
+            bounds = np.concatenate([[0], np.cumsum(steps)])
+            which = np.repeat(np.arange(todo.size), steps)
+            frac = (np.arange(bounds[-1]) - bounds[which] + 1) / steps[which]
+            path = self.drawn_values + frac[:, None] * (target - self.drawn_values)[which]
+            run = cont.follow_runs(path, bounds, np.repeat(self.drawn_q[None], todo.size, 0),
+                                   first_error_ends=True)
+            failed = {}
+            for i in sorted(run.errors):  # each failed path's first (and only) error
+                failed.setdefault(int(which[i]), run.errors[i])
+            for p, msg in failed.items():
+                line = int(todo[p])
+                reason[line, j] = reason_code(msg)
+                messages.setdefault(line, {})[j] = msg
+            ok = np.ones(todo.size, dtype=bool)
+            ok[list(failed)] = False
+            qs[todo[ok], j] = run.q[bounds[1:][ok] - 1]
+            reason[todo[ok], j] = 0
+            seed[todo[ok]] = j
+        return seed
+
+    @staticmethod
+    def _place(line: int, idx: np.ndarray, q: np.ndarray, errors: dict[int, str],
+               qs: np.ndarray, reason: np.ndarray, messages: dict[int, dict[int, str]]
+               ) -> None:
+        """Place a march's cells ``idx`` of ``line`` as :meth:`line` does.
+
+        ``q`` (len(idx), nq) and ``errors`` (by index in ``idx``): the march's; a cell reached
+        loses the message of an earlier homing that failed there.
+        """
+        qs[line, idx] = q
+        reason[line, idx] = 0
+        msgs = messages.get(line, {})
+        for j in idx[~np.isnan(q[:, 0]) if q.shape[1] else np.ones(len(idx), bool)]:
+            msgs.pop(int(j), None)
+        for i, msg in errors.items():
+            reason[line, idx[i]], msgs[int(idx[i])] = reason_code(msg), msg
+        if msgs:
+            messages[line] = msgs
+        else:
+            messages.pop(line, None)
+
     def run(self, k: int) -> ChunkResult:
         """Assemble and analyse chunk ``k`` of the grid (module docstring)."""
-        block = self.grid.chunks(self.chunk_cells)[k]
+        block = self.grid.chunk(k, self.chunk_cells)
         shape = tuple(s.stop - s.start for s in block)
         nq = self.mech.model.nq
         qs = np.full((*shape, nq), np.nan)
         reason = np.zeros(shape, dtype=np.int8)
         first: dict[int, str] = {}
-        starts = tuple(s.start for s in block[:-1])
-        for outer in self.grid.chunk_lines(block):
-            local = tuple(i - s for i, s in zip(outer, starts, strict=True))
-            lq, lr, lm = self.line(outer)
-            qs[local] = lq
-            reason[local] = lr
-            for j in sorted(lm):
-                first.setdefault(int(lr[j]), lm[j])
+        lq, lr, lm = self.lines(list(self.grid.chunk_lines(block)))
+        qs[...] = lq.reshape(qs.shape)  # the lines in C order: the chunk's own
+        reason[...] = lr.reshape(shape)
+        for line in sorted(lm):
+            for j in sorted(lm[line]):
+                first.setdefault(int(lr[line, j]), lm[line][j])
         arrays = empty_arrays(shape, nq)
         arrays["q"], arrays["reason"] = qs, reason
         ok = reason == 0
         arrays["reachable"] = ok
         if ok.any():
             g = self.generic
-            plan = BatchPlan(self.mech, self.actuators)
+            # one plan per mechanism and actuators, as a sweep's for all its chunks
+            plan = by_mechanism(self.mech, "map plan", self.actuators,
+                                lambda: BatchPlan(self.mech, self.actuators))
             b = plan.analyse(qs[ok], self.tol, g.generic_constraint_order, g.generic_limb_orders)
             for name in (*INT_SERIES, *FLOAT_SERIES, *BOOL_SERIES):
                 arrays[name][ok] = np.asarray(getattr(b, name))

@@ -188,6 +188,14 @@ class Grid:
                              for i, c, n in zip(idx, cs, self.shape, strict=True)))
         return out
 
+    def chunk(self, k: int, chunk_cells: int = CHUNK_CELLS) -> tuple[slice, ...]:
+        """Chunk ``k`` of :meth:`chunks` (its slices), without listing the others."""
+        cs = self.chunk_shape(chunk_cells)
+        counts = [math.ceil(n / c) for n, c in zip(self.shape, cs, strict=True)]
+        idx = np.unravel_index(k, counts)
+        return tuple(slice(int(i) * c, min(n, (int(i) + 1) * c))
+                     for i, c, n in zip(idx, cs, self.shape, strict=True))
+
     def chunk_lines(self, block: tuple[slice, ...]) -> Iterator[tuple[int, ...]]:
         """The outer indices of the lines of a chunk, in C order."""
         ranges = [range(s.start, s.stop) for s in block[:-1]]

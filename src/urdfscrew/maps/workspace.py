@@ -371,7 +371,7 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
                      mech.model.nq, out)  # before any work
     job = make_job(mech, axes, over, fixed, actuators, tol, generic_constraint_order, start,
                    chunk_cells)
-    definition = map_definition(job, fixed)
+    definition = map_definition(job, fixed) if out else None  # kept in a store only
     store = open_store(out, definition) if out else None
     grid = job.grid
     blocks = grid.chunks(job.chunk_cells)

@@ -1,0 +1,65 @@
+"""A map chunk's lines assembled together (MapJob.lines) are its lines assembled one by one.
+
+MapJob.line is the reference: a line is homed from the drawn configuration to its cell nearest
+the drawn value of the last axis (the next nearest when that homing fails), then marched
+outwards from that seed, each way, by a fresh continuation. MapJob.lines runs the same runs
+(every line's homing path in one call of the compiled continuation, then every march in
+another; a march too short to compile by the rule of Continuation.follow as line runs it), so
+the configurations, reason codes and messages must be identical, bit for bit. The grids reach
+past the 3-RPS folds, so that lines whose first homing fails, lines with no seed and marches
+that fail part of the way are all compared.
+"""
+
+import numpy as np
+import pytest
+
+import urdfscrew as us
+from urdfscrew.closure import continuation_kernels as ck
+from urdfscrew.closure.continuation import Continuation
+from urdfscrew.maps.workspace import make_job
+
+pytestmark = pytest.mark.skipif(not ck.available(), reason="numba (the fast extra) is missing")
+
+GRIDS = {
+    # drawn P3 = 0 at the middle of 40 values: marches of 19 and 20 cells (compiled)
+    "3rps past its folds": ("3rps", ["P1=-0.25:0.25:4", "P2=-0.25:0.25:4",
+                                     "P3=-0.3:0.3:40"], "actuators"),
+    # drawn P3 = 0 at cell 2 of 30: a march of 2 cells (the reference) and one of 27
+    "3rps near an end": ("3rps", ["P1=-0.2:0.2:3", "P2=-0.05:0.05:3", "P3=-0.02:0.3:30"],
+                         "actuators"),
+    "fivebar q map": ("fivebar", ["q0=-0.3:0.3:3", "q1=-0.6:0.6:24"], "q"),
+}
+
+
+@pytest.mark.parametrize("grid", sorted(GRIDS))
+def test_lines_together_are_the_lines_one_by_one(grid, monkeypatch):
+    name, axes, over = GRIDS[grid]
+    mech = us.load(name)
+    job = make_job(mech, axes, over, {}, None, None, None, None, 4096)
+    shape = job.grid.shape[:-1]
+    outers = [tuple(int(i) for i in np.unravel_index(k, shape)) for k in range(np.prod(shape))]
+    ref = [job.line(o) for o in outers]
+    calls = []
+    original = Continuation.follow_runs
+
+    def counted(self, *args, **kwargs):
+        calls.append(len(args[1]) - 1)
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(Continuation, "follow_runs", counted)
+    q, reason, messages = job.lines(outers)
+    # the homing rounds and the marches together: a call takes many lines' runs
+    assert calls and max(calls) >= len(outers)
+    for i, (rq, rr, rm) in enumerate(ref):
+        np.testing.assert_array_equal(q[i], rq)
+        np.testing.assert_array_equal(reason[i], rr)
+        assert messages.get(i, {}) == rm
+    j0 = int(job.seed_order()[0])
+    reached = (reason == 0).any(axis=1)
+    if grid == "3rps past its folds":  # what the comparison is meant to cover is there
+        assert (~reached).any() and (reached & (reason[:, j0] != 0)).any()
+        assert (reached & (reason != 0).any(axis=1)).any()
+        assert messages and all(reason[i, j] != 0 for i, m in messages.items() for j in m)
+    if grid == "3rps near an end":
+        # a line seeded at cell 2, both marches assembled: 2 cells back, 27 on
+        assert j0 == 2 and ((reason == 0).sum(axis=1) == 30).any()
