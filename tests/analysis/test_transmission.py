@@ -252,3 +252,34 @@ def test_an_rssr_crank_transmits_along_its_coupler_though_the_rod_spins_idle():
     names = [e.name for e in mech.graph.edges]
     for j in ("S1x", "S1y", "S1z"):
         np.testing.assert_allclose(centres[names.index(j)], [0.0, 0.2, 0.0], atol=1e-12)
+
+
+def test_restricted_twists_are_each_the_twist_the_other_five_rows_leave():
+    # Six independent rows F: the twist reciprocal (x ∘ y = swap(x) · y) to every row but i
+    # is swap of F⁻¹'s column i (F g = e_i), signed so that row i does positive power: the
+    # one _best_twist finds from the other five rows one at a time.
+    from urdfscrew.analysis.transmission import _best_twist, restricted_twists
+    from urdfscrew.screws.screw import swap_halves
+
+    rows = np.random.default_rng(4).standard_normal((6, 6))
+    twists = restricted_twists(rows)
+    for i in range(6):
+        others = np.delete(rows, i, axis=0)
+        assert np.abs(others @ swap_halves(twists[i])).max() < 1e-12  # reciprocal to them
+        assert rows[i] @ swap_halves(twists[i]) > 0
+        assert np.allclose(twists[i], _best_twist(others, unit(rows[i])), rtol=0, atol=1e-12)
+    # dependent rows (the sixth a combination of two others): no certain answer
+    rows[5] = rows[0] + 2.0 * rows[1]
+    assert restricted_twists(rows) is None
+
+
+def test_a_plane_of_locked_velocities_gives_its_normal_as_the_residual_does():
+    # span(full) = R³ and span(locked) the plane z = 0 (tilted rows): the unit vector of
+    # span(full) orthogonal to span(locked) is ±z, signed with its largest component positive.
+    from urdfscrew.analysis.transmission import _orthogonal_in
+
+    full = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.3, 0.2, 0.9], [1.0, 1.0, 1.0]])
+    locked = np.array([[1.0, 2.0, 0.0], [0.5, -1.0, 0.0], [3.0, 1.0, 0.0]])
+    assert np.allclose(_orthogonal_in(full, locked), [0.0, 0.0, 1.0], atol=1e-15)
+    assert np.allclose(_orthogonal_in(full, -locked[:2] @ [[0, 1, 0], [0, 0, 1], [1, 0, 0]]),
+                       [1.0, 0.0, 0.0], atol=1e-15)  # the plane x = 0

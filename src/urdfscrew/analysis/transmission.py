@@ -177,6 +177,12 @@ def _orthogonal_in(full: np.ndarray, locked: np.ndarray) -> np.ndarray | None:
     """The unit vector of span(full) orthogonal to span(locked), or None (none stands out)."""
     q = _span(locked)
     b = _span(full)
+    if b.shape[0] == 3 and q.shape[0] == 2:
+        # span(full) is all of R³ and span(locked) a plane: the residual below is (b f) fᵀ
+        # with f the plane's unit normal, its one singular value |b f| = 1
+        d = cross(q[0], q[1])
+        d = d / vector_norm(d)
+        return d if d[int(np.argmax(np.abs(d)))] > 0 else -d
     resid = b - (b @ q.T) @ q if q.size else b
     if resid.shape[0] == 0:
         return None
@@ -275,6 +281,40 @@ def _best_twist(rows: np.ndarray, wrench_n: np.ndarray) -> np.ndarray | None:
     return swap_halves(n / nn)
 
 
+#: :func:`restricted_twists` decides where the smallest singular value of its six rows is
+#: above this multiple of the rank threshold of :func:`_best_twist`.
+RESTRICTED_MARGIN = 100.0
+
+
+def restricted_twists(rows: np.ndarray) -> np.ndarray | None:
+    """Per row ``i`` of six wrench rows, :func:`_best_twist` of the other five and row ``i``.
+
+    Where the six rows ``F`` (normalised frame) are independent, the twists reciprocal to
+    all rows but ``i`` are the multiples of ``F⁻¹``'s column ``i``, ``g_i`` (``F g_i = e_i``),
+    and the one with the most power of row ``i`` is ``g_i / |g_i|`` (its power ``F_i · g_i``
+    is positive): one decomposition of ``F`` for the six twists instead of one per twist.
+    The five rows of each keep full rank, as :func:`_best_twist`'s rule would decide, since
+    their singular values interlace ``F``'s (``σ_5`` of five rows ``≥ σ_6(F)``, ``σ_1 ≤
+    σ_1(F)``): that is certain where ``σ_6(F)`` exceeds :data:`RESTRICTED_MARGIN` times the
+    threshold ``1e3 SPAN_TOL max(1, σ_1(F))``. Elsewhere (near a direct or constraint
+    singularity, where the rows lose rank) None: ask :func:`_best_twist` row by row.
+
+    Args:
+        rows: shape (6, 6), non-zero wrench rows.
+
+    Returns:
+        Shape (6, 6): the unit twists (rows, ray coordinates ``(ω ; v)``), or None.
+    """
+    if rows.shape != (6, 6):
+        return None
+    u, sv, vt = lapack_svd(rows, full_matrices=True)
+    if not sv[5] > RESTRICTED_MARGIN * SPAN_TOL * 1e3 * max(1.0, float(sv[0])):
+        return None
+    g = (vt.T / sv) @ u.T  # F⁻¹: its columns are the g_i
+    g = (g / np.sqrt(np.sum(g * g, axis=0))).T
+    return swap_halves(g)
+
+
 def _world_twist(scale, row_n: np.ndarray) -> np.ndarray:
     return scale.denormalise(row_n[None])[0]
 
@@ -371,15 +411,22 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
     w_rows = [np.zeros(6) if w is None else scale.normalise(w.vector[None])[0]
               for w in wrenches]
     outputs, twists = [], []
+    # every twist at once where the constraints and wrenches are six independent rows
+    nc = c_rows.shape[0]
+    fast = (restricted_twists(np.vstack([c_rows, *w_rows]))
+            if nc + len(w_rows) == 6 and all(w is not None for w in wrenches) else None)
     for i, w in enumerate(wrenches):
         if w is None:
             outputs.append(None if inputs[i] is None else 0.0)
             twists.append(None)
             continue
-        others = [w_rows[j] for j in range(len(wrenches)) if j != i]
-        rows = np.vstack([c_rows, *others]) if others else c_rows
-        rows = rows[np.linalg.norm(rows, axis=1) > 0] if rows.size else rows.reshape(0, 6)
-        t = _best_twist(rows, w_rows[i] / vector_norm(w_rows[i]))
+        if fast is not None:
+            t = fast[nc + i]
+        else:
+            others = [w_rows[j] for j in range(len(wrenches)) if j != i]
+            rows = np.vstack([c_rows, *others]) if others else c_rows
+            rows = rows[np.linalg.norm(rows, axis=1) > 0] if rows.size else rows.reshape(0, 6)
+            t = _best_twist(rows, w_rows[i] / vector_norm(w_rows[i]))
         if t is None:
             outputs.append(None)
             twists.append(None)
@@ -446,8 +493,14 @@ def _constraint_indices(mech: Mechanism, state: Configuration, mobility: Mobilit
     if not bases:
         return [], []
     rows_n = scale.normalise(np.array(bases))
+    all_rows = np.vstack([rows_n, *w_rows])
+    fast = (restricted_twists(all_rows) if all_rows.shape[0] == 6
+            and np.all(np.einsum("ij,ij->i", all_rows, all_rows) > 0) else None)
     out = []
     for j, c in enumerate(bases):
+        if fast is not None:
+            out.append(power_coefficient(c, _world_twist(scale, fast[j]), pts[j], L))
+            continue
         others = [rows_n[i] for i in range(len(bases)) if i != j]
         rows = np.vstack([*others, *w_rows]) if others or w_rows else np.zeros((0, 6))
         rows = rows[np.linalg.norm(rows, axis=1) > 0]

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
+from .memo import by_mechanism
 from .pinocchio_adapter import joint_kind
 
 if TYPE_CHECKING:
@@ -39,16 +40,18 @@ class OutsideLimit(NamedTuple):
                 f" [{self.lower:.4g}, {self.upper:.4g}]")
 
 
-def limit_masks(mech: Mechanism, qs: np.ndarray) -> dict[str, np.ndarray]:
-    """Per joint beyond its limits at some row of ``qs`` (N, nq), the rows where it is (N,).
+def _limit_table(mech: Mechanism) -> tuple[tuple[str, ...], np.ndarray, np.ndarray,
+                                             np.ndarray, np.ndarray, np.ndarray]:
+    """The joints with finite limits: names, q indices, lower, upper, slack, revolute mask.
 
-    The rule of :func:`outside_limits` (module docstring); rows of NaN (samples not
-    assembled) are never outside. Joints within their limits everywhere are left out.
+    The one-coordinate revolute and prismatic tree joints with finite ``lower <= upper``, in
+    the model's order; the slack is :data:`LIMIT_SLACK` (times ``L`` for a prismatic joint).
+    It depends on the mechanism alone (kept on it by
+    :func:`~urdfscrew.mechanism.memo.by_mechanism`).
     """
     model = mech.model
-    qs = np.atleast_2d(np.asarray(qs, dtype=float))
     lo, hi = np.asarray(model.lowerPositionLimit), np.asarray(model.upperPositionLimit)
-    out = {}
+    names, idx, lower, upper, slack, revolute = [], [], [], [], [], []
     for j in range(1, model.njoints):
         jm = model.joints[j]
         kind = joint_kind(jm).type
@@ -57,18 +60,35 @@ def limit_masks(mech: Mechanism, qs: np.ndarray) -> dict[str, np.ndarray]:
         a, b = float(lo[jm.idx_q]), float(hi[jm.idx_q])
         if not (np.isfinite(a) and np.isfinite(b)) or a > b:
             continue
-        v = qs[:, jm.idx_q]
-        slack = LIMIT_SLACK * (mech.length if kind == "prismatic" else 1.0)
-        with np.errstate(invalid="ignore"):
-            if kind == "revolute":  # the turn of v nearest above a: inside if it is <= b
-                k = np.ceil((a - slack - v) / (2.0 * np.pi))
-                beyond = v + 2.0 * np.pi * k > b + slack
-            else:
-                beyond = (v < a - slack) | (v > b + slack)
-        beyond &= np.isfinite(v)
-        if beyond.any():
-            out[model.names[j]] = beyond
-    return out
+        names.append(model.names[j])
+        idx.append(jm.idx_q)
+        lower.append(a)
+        upper.append(b)
+        slack.append(LIMIT_SLACK * (mech.length if kind == "prismatic" else 1.0))
+        revolute.append(kind == "revolute")
+    return (tuple(names), np.array(idx, dtype=np.intp), np.array(lower), np.array(upper),
+            np.array(slack), np.array(revolute, dtype=bool))
+
+
+def limit_masks(mech: Mechanism, qs: np.ndarray) -> dict[str, np.ndarray]:
+    """Per joint beyond its limits at some row of ``qs`` (N, nq), the rows where it is (N,).
+
+    The rule of :func:`outside_limits` (module docstring); rows of NaN (samples not
+    assembled) are never outside. Joints within their limits everywhere are left out.
+    """
+    names, idx, a, b, slack, revolute = by_mechanism(mech, "joint limits", None,
+                                                     lambda: _limit_table(mech))
+    qs = np.atleast_2d(np.asarray(qs, dtype=float))
+    if not names:
+        return {}
+    v = qs[:, idx]
+    with np.errstate(invalid="ignore"):
+        # revolute: the turn of v nearest above a, inside if it is <= b; prismatic: as it is
+        k = np.ceil((a - slack - v) / (2.0 * np.pi))
+        beyond = np.where(revolute, v + 2.0 * np.pi * k > b + slack,
+                          (v < a - slack) | (v > b + slack))
+    beyond &= np.isfinite(v)
+    return {name: beyond[:, j] for j, name in enumerate(names) if beyond[:, j].any()}
 
 
 def outside_limits(mech: Mechanism, q: np.ndarray) -> tuple[OutsideLimit, ...]:
