@@ -19,7 +19,8 @@ and the boundary phase (the search of the grid's edges), each as cells/s and µs
 process CPU time (the machine is shared), and their ratio (target: boundaries / cells <= 1): the
 boundary phase from the cells' end to the search's last progress report (the lines to search
 chosen, then searched; the code before issue 26 had no such report: then all after the cells),
-the finish (the cells' platform poses, the result) apart; on
+the finish (the cells' platform poses, the result) apart, and each phase's stages
+(:data:`STAGES`, µs per cell); on
 the same 3-RPS grid and on the README's 3-RPR pose map (``x, y`` in [-0.3, 0.3] at yaw 0.3,
 40 × 40), now and for the code before issue 26's map work (:data:`BASELINE`, extracted with
 ``git archive`` and run in a subprocess in the same run; ``--no-baseline`` skips it). Each
@@ -117,20 +118,53 @@ for _ in range(2 if n_sweep else 0):
     sweep_cpu()
 cells = int(np.prod([int(a.rsplit(":", 1)[1]) for a in axes]))
 mark = {}
+# the stages: CPU time of the outermost stage call (one whose caller is in no stage), so
+# that what a stage calls is its own; what no stage holds is "other"
+import urdfscrew.analysis.mechanism_analysis as ma
+import urdfscrew.batch.plan as bp
+import urdfscrew.closure.continuation as cc
+spent, depth, undo = {}, [0], []
+
+def wrap(owner, attr, stage):
+    f = getattr(owner, attr, None)
+    if f is None:  # code without it (the baseline)
+        return
+
+    def timed(*a, **k):
+        if depth[0]:
+            return f(*a, **k)
+        depth[0], t = 1, time.process_time()
+        try:
+            return f(*a, **k)
+        finally:
+            spent[stage] = spent.get(stage, 0.0) + time.process_time() - t
+            depth[0] = 0
+
+    setattr(owner, attr, timed)
+    undo.append((owner, attr, f))
+
+for owner, attr, stage in ((cc.Continuation, "follow", "assembly"),
+                           (cc.Continuation, "follow_runs", "assembly"),
+                           (cc.Continuation, "solve", "assembly"),
+                           (bp.BatchPlan, "analyse", "batch analysis"),
+                           (ma, "_analyse", "point analyses")):
+    wrap(owner, attr, stage)
 
 def progress(done, total):
     now = time.process_time()
     if "cells" not in mark:
         if done == cells and total == cells:
-            mark["cells"] = now
+            mark["cells"], mark["s_cells"] = now, dict(spent)
         return
     if done == 0 and "b0" not in mark:  # the boundary search starts (counted in lines)
         mark["b0"] = now
-    mark["b1"] = now
+    mark["b1"], mark["s_b1"] = now, dict(spent)
 
 t0 = time.process_time()
 m = us.workspace_map(mech, axes, progress=progress, **kw)
 t1 = time.process_time()
+for owner, attr, f in undo:
+    setattr(owner, attr, f)
 for _ in range(2 if n_sweep else 0):
     sweep_cpu()
 tc = mark.get("cells", t1)
@@ -141,8 +175,16 @@ else:  # no progress of the search (none to search, or code before it had one)
 print(json.dumps({"cells": cells, "t_cells": tc - t0, "t_boundaries": tb, "t_finish": tf,
                   "points": len(m.boundaries), "reachable": int(np.asarray(m.reachable).sum()),
                   "sweep_sample": float(np.median(sweeps)) if sweeps else None,
-                  "n_sweep": n_sweep}))
+                  "n_sweep": n_sweep, "stages_cells": mark.get("s_cells", dict(spent)),
+                  "stages_boundaries": {k: v - mark.get("s_cells", {}).get(k, 0.0)
+                                        for k, v in mark.get("s_b1", {}).items()}}))
 """
+
+#: The stages of the phases (process CPU time of each, the rest of a phase is "other"):
+#: assembly (the continuation: the cells' lines, the refinements' points, with their robust
+#: fallbacks), the batched analysis (cells, refinement rounds), the full analyses of the
+#: points found (their descriptions).
+STAGES = ("assembly", "batch analysis", "point analyses")
 
 #: Samples of the 3-RPS sweep timed beside the map's cell phase (``--quick``: 1 000).
 SWEEP_N = 10_000
@@ -206,6 +248,14 @@ def show_phases(cases: list[tuple[str, int]], baseline: bool, n_sweep: int = SWE
                       f" finish {r['t_finish']:5.2f} s, whole map"
                       f" {c / (r['t_cells'] + tb + r['t_finish']):8.1f} cells/s;"
                       f" {r['points']} points, {r['reachable']} reachable")
+                text = []
+                for phase, total in (("cells", r["t_cells"]), ("boundaries", tb)):
+                    st = r.get(f"stages_{phase}", {})
+                    parts = [f"{k} {1e6 * st[k] / c:.1f}" for k in STAGES if k in st]
+                    parts.append(f"other {1e6 * (total - sum(st.values())) / c:.1f}")
+                    text.append(f"{phase}: " + ", ".join(parts))
+                print(f"  {case} {'':<{len(str(c)) + 6}} {label:<17} stages (µs per cell): "
+                      + "; ".join(text))
                 if r.get("sweep_sample"):
                     us_cell, us_sample = 1e6 * r["t_cells"] / c, 1e6 * r["sweep_sample"]
                     print(f"  {case} {'':<{len(str(c)) + 6}} {label:<17} sweep N={r['n_sweep']}"
