@@ -167,8 +167,10 @@ def svd(a: np.ndarray, compute_uv: bool = True, compute_u: bool = False):
 
 def unit_rows(rows: np.ndarray) -> np.ndarray:
     """Rows (..., k, n) divided by their norms; zero rows stay zero."""
-    norms = np.linalg.norm(rows, axis=-1, keepdims=True)
-    return np.divide(rows, norms, out=np.zeros_like(rows, dtype=float), where=norms > 0)
+    rows = np.asarray(rows, dtype=float)
+    # numpy.linalg.norm(rows, axis=-1, keepdims=True), as it computes it, without its dispatch
+    norms = np.sqrt(np.add.reduce(rows * rows, axis=-1, keepdims=True))
+    return np.divide(rows, norms, out=np.zeros(rows.shape), where=norms > 0)
 
 
 def rank(sv: np.ndarray, tol: float, absolute: bool = False) -> np.ndarray:
@@ -177,13 +179,17 @@ def rank(sv: np.ndarray, tol: float, absolute: bool = False) -> np.ndarray:
     Returns:
         int array of shape (...,) (a NumPy integer for one matrix).
     """
-    if type(sv) is np.ndarray and sv.ndim == 1 and sv.dtype == np.float64:
+    if type(sv) is np.ndarray and sv.dtype == np.float64 and (
+            sv.ndim == 1 or sv.ndim == 2 and sv.shape[0] == 1):
         # one matrix: the same comparisons, without the broadcasting machinery
-        if sv.shape[0] == 0:
-            return np.int64(0)
-        top = sv[0]
-        ref = (1.0 if top <= 1.0 else top) if absolute else top  # np.maximum(1, top), NaN kept
-        return np.int64(np.count_nonzero(sv > tol * ref) if top > 0 else 0)
+        one = sv if sv.ndim == 1 else sv[0]
+        if one.shape[0] == 0:
+            r = 0
+        else:
+            top = one[0]
+            ref = (1.0 if top <= 1.0 else top) if absolute else top  # np.maximum(1, top)
+            r = int(np.count_nonzero(one > tol * ref)) if top > 0 else 0
+        return np.int64(r) if sv.ndim == 1 else np.array([r], dtype=np.int64)
     sv = np.asarray(sv, dtype=float)
     if sv.shape[-1] == 0:
         return np.zeros(sv.shape[:-1], dtype=np.int64)[()]
