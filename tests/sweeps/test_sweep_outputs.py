@@ -178,3 +178,44 @@ def test_the_plot_shows_the_whole_path_the_failed_part_shaded_and_the_event_at_t
     assert len(marks) == 1
     assert marks[0].get_xdata()[0] == pytest.approx(-0.07)
     assert marks[0].get_ydata()[0] == pytest.approx(floor)
+
+
+def test_a_failed_samples_row_keeps_the_commanded_actuator_values(tmp_path):
+    # The 3-PRS driven from 0 to P1 = -0.15 leaves its reachable set part way (README: a DKS
+    # at t = 0.61): the rows past it are not assembled, yet keep the commanded P1 = -0.15 t
+    # (the linear path) and P2 = P3 = 0, with assembled = false and the pose NaN.
+    mech = us.load("3prs")
+    out = tmp_path / "f.csv"
+    res = us.sweep(mech, us.linear_path("actuators", [0, 0, 0], [-0.15, 0, 0], 20),
+                   refine=False, csv_path=str(out))
+    assert not res.complete
+    with open(out, newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    a1, a2, a3 = mech.actuators
+    failed = [r for r in rows if r["assembled"] == "false"]
+    assert failed and len(failed) == int(np.isnan(res.q).any(axis=1).sum())
+    for r in rows:
+        t = float(r["t"])
+        assert float(r[a1]) == pytest.approx(-0.15 * t, abs=1e-9)
+        assert float(r[a2]) == pytest.approx(0.0, abs=1e-9)
+        assert float(r[a3]) == pytest.approx(0.0, abs=1e-9)
+    assert all(r["x"] == "nan" for r in failed)
+    assert all(r["assembled"] == "true" and r["x"] != "nan" for r in rows
+               if r not in failed)
+    # the result's own CSV writes the same rows
+    again = tmp_path / "g.csv"
+    res.write_csv(str(again))
+    assert again.read_text() == out.read_text()
+
+
+def test_commanded_fills_the_named_pose_coordinates_of_a_failed_row():
+    from urdfscrew.sweeps.series_files import commanded
+
+    ok = np.array([True, False])
+    poses = np.array([[0.1, 0.2, 0.3, 0.0, 0.0, 0.0], [np.nan] * 6])
+    values = np.array([[0.3, 0.0], [0.35, 0.4]])  # z, roll
+    p, a = commanded("pose", ("z", "roll"), values, (), ok, poses, np.zeros((2, 0)))
+    assert np.array_equal(p[0], poses[0])  # an assembled row: as it was
+    assert p[1, 2] == 0.35 and p[1, 3] == 0.4
+    assert np.isnan(p[1, [0, 1, 4, 5]]).all()
+    assert a.shape == (2, 0)

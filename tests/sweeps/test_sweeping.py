@@ -424,7 +424,7 @@ def test_sweep_csv_output_has_a_header_and_one_row_per_sample(tmp_path, rpr):
     with open(out, newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
     assert rows[0] == ["t", "R1_base", "R2_base", "R3_base", "x", "y", "z", "roll", "pitch",
-                       "yaw", "pose_deviation", *res.series]
+                       "yaw", "pose_deviation", *res.series, "assembled"]
     assert len(rows) == 1 + res.t.size
     assert [float(r[0]) for r in rows[1:]] == pytest.approx(list(res.t))
     # the platform pose of each sample, in the convention of the path: (0.02, 0.01, yaw)

@@ -77,6 +77,36 @@ def actuator_columns(actuators: Sequence[str], series: Sequence[str] = SERIES
     return tuple(f"{a} (joint)" if a in taken else a for a in actuators)
 
 
+def commanded(kind: str, columns: Sequence[str] | None, values: np.ndarray | None,
+              actuators: Sequence[str], ok: np.ndarray, poses: np.ndarray,
+              actuator_values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A CSV's poses (n, 6) and actuator values (n, actuators), failed rows as commanded.
+
+    A failed sample's (``ok`` False) are filled with what the path commanded there.
+    ``kind``, ``columns``, ``values`` (n, m): the path's kind, value columns and values at
+    these rows. An actuator path gives its actuators' values, a pose path the coordinates it
+    names (all six, or a named pose path's); the others stay NaN.
+    """
+    poses = np.array(poses, dtype=float)
+    acts = np.array(actuator_values, dtype=float).reshape(len(ok), len(actuators))
+    if values is None or ok.all():
+        return poses, acts
+    values = np.asarray(values, dtype=float).reshape(len(ok), -1)
+    bad = ~np.asarray(ok, bool)
+    if kind == "actuators":
+        cols = list(columns) if columns else list(actuators)  # none named: the actuators
+        for j, a in enumerate(actuators):
+            if a in cols and values.shape[1] == len(cols):
+                acts[bad, j] = values[bad, cols.index(a)]
+    elif kind == "pose":
+        names = ("x", "y", "z", "roll", "pitch", "yaw")
+        cols = list(columns) if columns else list(names)
+        for k, c in enumerate(cols):
+            if c in names and k < values.shape[1]:
+                poses[bad, names.index(c)] = values[bad, k]
+    return poses, acts
+
+
 class SeriesCsv:
     """A CSV file of sweep series, written as chunks arrive.
 
@@ -85,7 +115,9 @@ class SeriesCsv:
     roll-pitch-yaw in radians) and ``pose_deviation`` (NaN where a sample failed, or for a
     path that is not a pose path) (:data:`POSE_SERIES`); then every series of ``series``
     (default :data:`SERIES`) in its type: counts as ints, flags as ``true``/``false`` (empty
-    where a sample failed), indices as floats (:func:`csv_cells`).
+    where a sample failed), indices as floats (:func:`csv_cells`); last ``assembled``
+    (``true``/``false``). A failed sample's row keeps the values the path commanded (the
+    actuator values of an actuator path, the pose coordinates a pose path gives), NaN elsewhere.
 
     Use as a context manager; :meth:`write` appends rows. The header is written through at
     once, so that a file that cannot be written (a full disk, ``/dev/full``) is refused before
@@ -106,7 +138,7 @@ class SeriesCsv:
         self.w = csv.writer(self.fh)
         with self._writing():
             self.w.writerow(["t", *actuator_columns(self.actuators, self.series),
-                             *POSE_SERIES, *self.series])
+                             *POSE_SERIES, *self.series, "assembled"])
             self.fh.flush()
 
     @contextlib.contextmanager
@@ -121,13 +153,15 @@ class SeriesCsv:
 
     def write(self, t: np.ndarray, series: dict[str, np.ndarray],
               poses: np.ndarray | None = None, deviations: np.ndarray | None = None,
-              actuator_values: np.ndarray | None = None) -> None:
+              actuator_values: np.ndarray | None = None,
+              assembled: np.ndarray | None = None) -> None:
         """Append one row per ``t`` (shape (n,)), from ``series`` (each shape (n,)).
 
         ``poses`` shape (n, 6), ``deviations`` shape (n,) and ``actuator_values`` shape
-        (n, actuators) (default NaN).
+        (n, actuators) (default NaN); ``assembled`` shape (n,) bool (default: every sample).
         """
         n = len(t)
+        done = np.ones(n, bool) if assembled is None else np.asarray(assembled, bool)
         poses = np.full((n, 6), np.nan) if poses is None else poses
         deviations = np.full(n, np.nan) if deviations is None else deviations
         acts = (np.full((n, len(self.actuators)), np.nan) if actuator_values is None
@@ -135,7 +169,7 @@ class SeriesCsv:
         cells = [csv_cells(name, series[name]) for name in self.series]
         rows = [[repr(float(tv))] + [repr(float(x)) for x in acts[i]]
                 + [repr(float(x)) for x in poses[i]] + [repr(float(deviations[i]))]
-                + [c[i] for c in cells]
+                + [c[i] for c in cells] + ["true" if done[i] else "false"]
                 for i, tv in enumerate(t)]
         with self._writing():
             self.w.writerows(rows)

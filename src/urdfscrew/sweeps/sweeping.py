@@ -45,6 +45,7 @@ from .series_files import (  # noqa: F401 - the series' names and types, shared 
     SERIES,
     SeriesCsv,
     actuator_columns,
+    commanded,
     csv_cells,
     series_kind,
     typed_series,
@@ -220,9 +221,12 @@ class SweepResult:
 
     def write_csv(self, path: str) -> None:
         """Write the series to CSV (the columns of :class:`SeriesCsv`, as ``sweep --csv``)."""
+        ok = ~np.isnan(self.q).any(axis=1)
+        poses, acts = np.asarray(self.platform_pose), np.asarray(self.actuator_values)
+        poses, acts = commanded(self.path_kind, self.path_columns, self.path_values,
+                                self.actuators, ok, poses, acts)
         with SeriesCsv(path, self.actuators, tuple(self.series)) as out:
-            out.write(self.t, self.series, self.platform_pose, self.pose_deviation,
-                      self.actuator_values)
+            out.write(self.t, self.series, poses, self.pose_deviation, acts, ok)
 
 
 def _anchors(mech: Mechanism, path: Path, n_chunks: int, chunk: int, stride: int,
@@ -463,8 +467,10 @@ def sweep(mech: Mechanism, path: Path, actuators: Sequence[str] | None = None,
             failed += cf
             done += cq.shape[0]
             if writer:
-                writer.write(path.t[lo: lo + cq.shape[0]], cs, cp,
-                             cd if path.kind == "pose" else None, ca)
+                rows = slice(lo, lo + cq.shape[0])
+                ok = ~np.isnan(cq).any(axis=1)
+                cp, ca = commanded(path.kind, path.columns, path.values[rows], acts, ok, cp, ca)
+                writer.write(path.t[rows], cs, cp, cd if path.kind == "pose" else None, ca, ok)
             if progress:
                 progress(done, n)
     except BaseException:  # an interruption or an error: the rows written stay whole
