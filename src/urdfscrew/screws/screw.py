@@ -364,6 +364,11 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
             rows = [[y * b2 - z * b1, z * b0 - x * b2, x * b1 - y * b0]
                     for x, y, z in a.reshape(-1, 3).tolist()]
         return np.array(rows, dtype=float).reshape(shape)
+    if a.shape == b.shape and a.size <= 48:  # a few pairs: in Python floats, then one array
+        rows = [[a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0]
+                for (a0, a1, a2), (b0, b1, b2) in zip(a.reshape(-1, 3).tolist(),
+                                                      b.reshape(-1, 3).tolist(), strict=True)]
+        return np.array(rows, dtype=float).reshape(a.shape)
     if a.size == 3 and a.ndim <= b.ndim:  # one 3-vector against many: its entries as floats
         out = np.empty(_broadcast(a.shape, b.shape))
         a0, a1, a2 = a.ravel().tolist()
