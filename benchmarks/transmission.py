@@ -7,8 +7,9 @@
    lengths: N = 200 (where the sweep's fixed cost, the generic orders and the anchors, is most
    of it) and N = 10 000 (the length of benchmarks/sweep.py, where the per-sample costs
    decide): the series-off sweep is the baseline, and the ratio (target of issue 28: ≤ 1.20)
-   is printed for each, with the series' own cost per sample; once, the short sweep with the
-   series computed one configuration at a time (the reference path,
+   is printed for each (with the range over the rounds), with the series' own cost per sample
+   and how many samples the compiled kernel took (batch.transmission_kernels); once, the short
+   sweep with the series computed one configuration at a time (the reference path,
    ``PerformanceSeries.compute_reference``), for comparison;
 3. ``statics`` of one configuration.
 
@@ -39,6 +40,9 @@ import urdfscrew as us  # noqa: E402
 import urdfscrew.analysis.mechanism_analysis as ma  # noqa: E402
 from urdfscrew.analysis.performance import PerformanceSeries  # noqa: E402
 from urdfscrew.analysis.statics import statics  # noqa: E402
+from urdfscrew.batch.plan import BatchPlan  # noqa: E402
+from urdfscrew.batch.transmission_batch import transmission_batch  # noqa: E402
+from urdfscrew.screws.systems import DEFAULT_TOL  # noqa: E402
 
 
 def timed(fn, repeat: int = 1) -> float:
@@ -96,10 +100,17 @@ def main() -> None:
     for n in lengths:
         off, on = med[f"sweep{n}"], med[f"sweep+{n}"]
         ratio = on / off
+        each = [b / a for a, b in zip(rows[f"sweep{n}"], rows[f"sweep+{n}"], strict=True)]
         print(f"sweep 3rps N={n}: {off:.3f} s with the series off (the baseline),"
               f" {on:.3f} s with --transmission --load (batched): ratio {ratio:.3f}"
-              f" (+{100 * (ratio - 1.0):.0f} %; target <= 1.20); the series"
-              f" {1e6 * (on - off) / n:.1f} us a sample, the sweep {1e6 * off / n:.1f}")
+              f" (+{100 * (ratio - 1.0):.0f} %; target <= 1.20; rounds {min(each):.2f}"
+              f"-{max(each):.2f}); the series {1e6 * (on - off) / n:.1f} us a sample, the sweep"
+              f" {1e6 * off / n:.1f}")
+    r = us.sweep(mech, paths[lengths[-1]], refine=False, performance=perf)
+    plan = BatchPlan(mech, a.actuators)
+    b = transmission_batch(plan, r.q, DEFAULT_TOL, r.generic_constraint_order, perf.load)
+    print(f"  N={lengths[-1]}: the compiled kernel took {int(b.compiled.sum())} samples"
+          f" (batch.transmission_kernels), NumPy {int((~b.compiled).sum())}")
     print(f"  N={lengths[0]}, the series one configuration at a time (reference path):"
           f" {one_by_one:.2f} s (ratio {one_by_one / med[f'sweep{lengths[0]}']:.1f})")
 

@@ -73,15 +73,6 @@ def both(mech: us.Mechanism, qs: np.ndarray, generic=None, load=LOAD, point=None
     return plan, fast, slow
 
 
-def clear_of(plan: BatchPlan, qs: np.ndarray, generic=None, load=LOAD, point=None):
-    """The kernel's own answer (its ok mask and values) on ``qs``."""
-    rows, centres, nrows = plan.start_pass(qs, DEFAULT_TOL)
-    line0 = tb.axes(rows[:1])[3][0]
-    refs, limb_out = tb._references(plan, line0)
-    return tk.transmission_clear(plan, qs, rows, centres, nrows, DEFAULT_TOL, generic, load,
-                                 point, refs, limb_out, line0)
-
-
 def assert_same(got, want, tol: float) -> None:
     for name in NAMES:
         g, w = getattr(got, name), getattr(want, name)
@@ -96,30 +87,29 @@ def assert_same(got, want, tol: float) -> None:
 
 
 def test_the_kernel_equals_the_numpy_path_on_every_bundled_models_sweep():
-    # Where the kernel's structure applies (serial limbs, centres by the located and meeting
-    # rules, C and W six rows: the 3-RPS and the 6-UPS), it takes every generic sample; on
-    # the others it declines and the NumPy path gives the same numbers.
-    takes = {"3rps", "6ups"}
+    # Where the kernel's structure applies (serial limbs, C and W six rows: the 3-RPS, the
+    # 3-PRS, whose R centre is the foot of its S centre, and the 6-UPS), it takes every
+    # generic sample; on the others it declines and the NumPy path gives the same numbers.
+    takes = {"3rps", "3prs", "6ups"}
     for model in ("3rps", "6ups", "3prs", "3upu", "3rrr", "3rpr", "fivebar", "agileeye",
                   "3prrr"):
         mech = us.load(model)
         qs = path_samples(mech, 40)
         plan, fast, slow = both(mech, qs)
         assert_same(fast, slow, 1e-12)
-        clear = clear_of(plan, qs)
-        accepted = np.zeros(len(qs), bool) if clear is None else clear.ok
-        assert accepted.all() == (model in takes), model
+        assert fast.compiled.all() == (model in takes), model
+        assert slow.compiled is None
         assert not slow.fallback.any(), model
 
 
 def test_the_kernel_equals_the_reference_at_random_configurations():
-    for model, spread in (("3rps", 0.08), ("6ups", 0.03)):
+    for model, spread in (("3rps", 0.08), ("3prs", 0.08), ("6ups", 0.03)):
         mech = us.load(model)
         qs = random_samples(mech, 40, spread, seed=7)
         assert len(qs) >= 20
         plan, fast, slow = both(mech, qs)
         assert_same(fast, slow, 1e-11)
-        assert clear_of(plan, qs).ok.mean() > 0.9  # the random draws are mostly clear
+        assert fast.compiled.mean() > 0.9  # the random draws are mostly clear
         perf = PerformanceSeries(tuple(mech.resolve_actuators(None)), load=LOAD)
         want = perf.compute_reference(mech, qs, DEFAULT_TOL)
         got = perf.compute(mech, qs, DEFAULT_TOL, plan)
@@ -135,7 +125,7 @@ def test_the_load_point_given_and_no_load():
     for load, point in ((LOAD, (0.05, -0.02, 0.4)), (None, None)):
         plan, fast, slow = both(mech, qs, 3, load, point)
         assert_same(fast, slow, 1e-12)
-        assert clear_of(plan, qs, 3, load, point).ok.all()
+        assert fast.compiled.all()
     assert fast.max_effort is None
 
 
@@ -156,8 +146,8 @@ def test_the_kernel_declines_singular_configurations_and_the_series_are_the_refe
     generic = path_samples(mech, 20)
     singular = np.array(list(rps_singular_states(mech)))
     qs = np.vstack([generic, singular])
-    plan = BatchPlan(mech, acts)
-    ok = clear_of(plan, qs, 3).ok
+    plan, fast, _ = both(mech, qs, 3)
+    ok = fast.compiled
     assert ok[: len(generic)].all() and not ok[len(generic):].any()
     perf = PerformanceSeries(acts, 3, load=LOAD)
     got = perf.compute(mech, qs, DEFAULT_TOL, plan)
@@ -195,6 +185,12 @@ def test_approaching_a_dks_the_kernel_agrees_or_declines(offset):
         assert np.array_equal(fin, np.isfinite(got[name])), name
         assert got[name][fin] == pytest.approx(want[name][fin], abs=1e-9, rel=1e-9), name
     assert np.all(got["transmission_output"][-2:] < 0.5)  # near the DKS: small
+    # the kernel takes them while its decisions are clear, leaves the closest to NumPy
+    assert fast.compiled[:-2].all()
+    if offset >= 1e-2:
+        assert fast.compiled[-2:].all()
+    if offset <= 1e-5:
+        assert not fast.compiled[-2:].any()
 
 
 def test_small_svd_and_inverse_against_numpy():

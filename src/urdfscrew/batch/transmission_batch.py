@@ -49,7 +49,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..screws import rank_decisions as rd
-from ..screws.decision_frame import axes
 from ..screws.screw import cross, swap_halves
 from . import transmission_kernels as tk
 from .joint_centres_batch import joint_centres_batch
@@ -80,6 +79,8 @@ class TransmissionBatch:
             balanced), or None without a load.
         fallback: shape (N,), bool: configurations this batch leaves to the per-configuration
             path (module docstring); every value above is NaN there.
+        compiled: shape (N,), bool: configurations the compiled kernel computed
+            (:mod:`.transmission_kernels`; the others NumPy, or the fallback); None: all False.
     """
 
     input: np.ndarray
@@ -88,6 +89,7 @@ class TransmissionBatch:
     constraint_index: np.ndarray
     max_effort: np.ndarray | None
     fallback: np.ndarray
+    compiled: np.ndarray | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready form (lists; NaN as None)."""
@@ -95,7 +97,9 @@ class TransmissionBatch:
             return None if a is None else np.where(np.isnan(a), None, a).tolist()
         return {"input": clean(self.input), "output": clean(self.output), "lti": clean(self.lti),
                 "constraint_index": clean(self.constraint_index),
-                "max_effort": clean(self.max_effort), "fallback": self.fallback.tolist()}
+                "max_effort": clean(self.max_effort), "fallback": self.fallback.tolist(),
+                "compiled": (np.zeros_like(self.fallback) if self.compiled is None
+                             else self.compiled).tolist()}
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -325,7 +329,7 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
     if n == 0 or na == 0 or any(redundant_limbs(mech)) or mech.graph.platform is None:
         return _undecided(n, na, load)
     rows, centres, nrows = plan.start_pass(q, tol)
-    line0 = axes(rows[:1])[3][0]
+    line0 = _line_rows(rows[0])
     refs, limb_out = _references(plan, line0)
     if any(r[0] is None for r in refs):  # no output point: the elimination screw, one by one
         return _undecided(n, na, load)
@@ -337,7 +341,7 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
                                    (rows, centres, nrows), refs, limb_out, line0)
     fb = np.zeros(n, bool)
     out = TransmissionBatch(clear.input, clear.output, clear.lti, clear.constraint_index,
-                            clear.max_effort if load is not None else None, fb)
+                            clear.max_effort if load is not None else None, fb, clear.ok)
     rest = np.flatnonzero(~clear.ok)
     if rest.size:  # the declined ones in NumPy (a new pass: the plan's cache is the batch's)
         sub = transmission_batch(plan, q[rest], tol, generic_constraint_order, load,
@@ -346,6 +350,13 @@ def transmission_batch(plan: BatchPlan, qs: np.ndarray, tol: float,
             if getattr(out, name) is not None:
                 getattr(out, name)[rest] = getattr(sub, name)
     return out
+
+
+def _line_rows(rows: np.ndarray) -> np.ndarray:
+    """Shape (k,), bool: which of rows (k, 6) are lines (``axes``' rule, without the axes)."""
+    s2 = np.einsum("...i,...i->...", rows[:, :3], rows[:, :3])
+    m2 = np.einsum("...i,...i->...", rows[:, 3:], rows[:, 3:])
+    return (s2 > 1e-24 * m2) & (s2 > 0)
 
 
 def _undecided(n: int, na: int, load) -> TransmissionBatch:
@@ -362,14 +373,19 @@ def _references(plan: BatchPlan, line0: np.ndarray):
     Which joints have a centre: S and U loop joints, and joints with an axis line (at the
     batch's first configuration, ``line0`` (rows,)).
     """
-    memo = _references_memo.setdefault(plan, {})
-    key = line0.tobytes()
+    mech = plan.mech
+    graph, memo = _references_memo.get(mech, (None, None))
+    if graph is not mech.graph:
+        memo = {}
+        _references_memo[mech] = (mech.graph, memo)
+    key = (tuple(plan.actuators), line0.tobytes())
     if key not in memo:
         memo[key] = _find_references(plan, line0)
     return memo[key]
 
 
-# per plan, per pattern of line rows: the reference edges (structure, found once)
+# per mechanism (and its graph), per actuation and pattern of line rows: the reference edges
+# (structure, found once, not per batch nor per plan)
 _references_memo: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
