@@ -283,3 +283,8 @@ def test_a_plane_of_locked_velocities_gives_its_normal_as_the_residual_does():
     assert np.allclose(_orthogonal_in(full, locked), [0.0, 0.0, 1.0], atol=1e-15)
     assert np.allclose(_orthogonal_in(full, -locked[:2] @ [[0, 1, 0], [0, 0, 1], [1, 0, 0]]),
                        [1.0, 0.0, 0.0], atol=1e-15)  # the plane x = 0
+    # span(full) the plane z = 0, span(locked) the line along (2, 1, 0) in it: the unit
+    # vector of the plane orthogonal to the line is ±(1, −2, 0)/√5, its largest component
+    # positive: (−1, 2, 0)/√5 (the residual's SVD gives the same)
+    assert np.allclose(_orthogonal_in(locked, np.array([[4.0, 2.0, 0.0]])),
+                       np.array([-1.0, 2.0, 0.0]) / np.sqrt(5.0), atol=1e-15)

@@ -177,10 +177,13 @@ def _orthogonal_in(full: np.ndarray, locked: np.ndarray) -> np.ndarray | None:
     """The unit vector of span(full) orthogonal to span(locked), or None (none stands out)."""
     q = _span(locked)
     b = _span(full)
-    if b.shape[0] == 3 and q.shape[0] == 2:
-        # span(full) is all of R³ and span(locked) a plane: the residual below is (b f) fᵀ
-        # with f the plane's unit normal, its one singular value |b f| = 1
-        d = cross(q[0], q[1])
+    if b.shape[1] == 3 and b.shape[0] == q.shape[0] + 1 and q.shape[0] in (1, 2):
+        # span(locked) ⊂ span(full) one dimension smaller (a limb's locked motion is in its
+        # motion): the residual below is (b f) fᵀ, its one singular value |b f| = 1, f the
+        # unit vector of span(full) orthogonal to span(locked): the normal of locked's plane
+        # when full spans R³, else (full a plane, locked a line in it) the plane's normal
+        # crossed with that line
+        d = cross(q[0], q[1]) if q.shape[0] == 2 else cross(cross(b[0], b[1]), q[0])
         d = d / vector_norm(d)
         return d if d[int(np.argmax(np.abs(d)))] > 0 else -d
     resid = b - (b @ q.T) @ q if q.size else b
