@@ -94,17 +94,30 @@ def _unit_normalised(system_scale, x: np.ndarray) -> np.ndarray:
     return v / n if n > 0 else v
 
 
-def _candidates(points: list[np.ndarray], dirs: list[np.ndarray], length: float):
+def _directions(rows: list[np.ndarray]) -> list[np.ndarray]:
+    """The distinct unit directions of joint screw rows (a line's ``s``, a couple's ``s0``)."""
+    dirs: list[np.ndarray] = []
+    for row in rows:
+        d = row[:3] if vector_norm(row[:3]) > 1e-12 else row[3:]
+        nd = vector_norm(d)
+        if not any(abs(abs(float(d @ q) / nd)) > 1 - 1e-12 for q in dirs):
+            dirs.append(d / nd)
+    return dirs
+
+
+def _candidates(points: list[np.ndarray], rows: list[np.ndarray], length: float):
     """The candidate lines in the order of the module docstring, as (unit s, moment s0).
 
     ``line(d, p)``'s coordinates, the same arithmetic without the Screw (made for the one
-    chosen only).
+    chosen only); the directions of ``rows`` (:func:`_directions`) found only if the lines
+    through two centres are not enough.
     """
     for p1, p2 in itertools.combinations(points, 2):
         d = p2 - p1
         if vector_norm(d) > 1e-6 * length:
             s = d / vector_norm(d)
             yield s, cross(p1, s)
+    dirs = _directions(rows)
     for p in points:
         for d in dirs:
             s = d / vector_norm(d)
@@ -178,7 +191,7 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | 
     if w.order <= c.order or perp is None:
         return None, sa, 0.0, None
     transmission = abs(float(sa_n @ swap_halves(perp)))
-    points, dirs = [], []
+    points, rows = [], []
     for i, e in zip(lb.edges, edges, strict=True):
         if e.name == actuator:
             continue
@@ -186,15 +199,11 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | 
         if p is not None and not any(vector_norm(p - q) <= 1e-9 * mech.length
                                      for q in points):
             points.append(p)
-        for row in screws[i]:
-            d = row[:3] if vector_norm(row[:3]) > 1e-12 else row[3:]
-            nd = vector_norm(d)
-            if not any(abs(abs(float(d @ q) / nd)) > 1 - 1e-12 for q in dirs):
-                dirs.append(d / nd)
+        rows.extend(screws[i])
     # A candidate x is in W (w.contains), off C (c.residual) and transmits (its unit
     # normalised row against Sa's): the three tests of its one normalised row.
     bw, bc, inside = w.normalised_basis, c.normalised_basis, max(w.tol, 1e-12) * 10.0
-    for sv, s0 in _candidates(points, dirs, mech.length):
+    for sv, s0 in _candidates(points, rows, mech.length):
         v = scale.normalise(np.concatenate([sv, s0])[None, :])[0]
         n = vector_norm(v)
         if n == 0.0:
