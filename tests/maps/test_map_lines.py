@@ -63,3 +63,33 @@ def test_lines_together_are_the_lines_one_by_one(grid, monkeypatch):
     if grid == "3rps near an end":
         # a line seeded at cell 2, both marches assembled: 2 cells back, 27 on
         assert j0 == 2 and ((reason == 0).sum(axis=1) == 30).any()
+
+
+def test_a_cells_numbers_do_not_depend_on_its_analysis_pass():
+    # a chunk's cells are analysed in near-equal passes of at most PASS_CELLS: that is the
+    # same, bit for bit, as any other split into passes that compile (at least
+    # COMPILED_MIN_BATCH configurations each)
+    from urdfscrew.batch.plan import BatchPlan
+    from urdfscrew.maps.cells import PASS_CELLS
+    from urdfscrew.screws.rank_decisions import COMPILED_MIN_BATCH
+
+    mech = us.load("3rps")
+    axes = ["P1=-0.05:0.05:9", "P2=-0.05:0.05:9", "P3=-0.05:0.05:9"]
+    m = us.workspace_map(mech, axes, over="actuators", boundaries=False)
+    qs = np.asarray(m.q).reshape(-1, mech.model.nq)
+    job = make_job(mech, axes, "actuators", {}, None, None, None, None, 4096)
+    g = job.generic
+    plan = BatchPlan(mech, job.actuators)
+
+    def analysed(chunk):
+        return plan.analyse(qs, job.tol, g.generic_constraint_order, g.generic_limb_orders,
+                            chunk=chunk)
+
+    one = analysed(PASS_CELLS)
+    assert len(qs) == 729 <= PASS_CELLS
+    for chunk in (2048, 300, 100, 2 * COMPILED_MIN_BATCH):  # last passes of 129, 29 and 25
+        assert len(qs) % chunk >= COMPILED_MIN_BATCH or len(qs) % chunk == 0
+        other = analysed(chunk)
+        for name, v in one.__dict__.items():
+            if isinstance(v, np.ndarray):
+                np.testing.assert_array_equal(v, other.__dict__[name], err_msg=name)

@@ -53,6 +53,12 @@ HOMING_SPACING = 2.0
 HOMING_MAX = 0.05
 #: Largest number of steps of a homing path.
 MAX_HOMING = 400
+#: Most cells of a chunk analysed in one batched pass; a chunk of more is analysed in passes
+#: of near-equal size. Each pass has a fixed cost (about 2 ms for the 3-RPS: a chunk of 2209
+#: cells in passes of 2048 and 161 cost 1 us a cell more than in one), and a cell's numbers
+#: do not depend on the pass it is in while the pass compiles (at least
+#: :data:`~urdfscrew.screws.rank_decisions.COMPILED_MIN_BATCH` cells).
+PASS_CELLS = 4096
 
 
 def reason_code(message: str) -> int:
@@ -389,7 +395,10 @@ class MapJob:
             # one plan per mechanism and actuators, as a sweep's for all its chunks
             plan = by_mechanism(self.mech, "map plan", self.actuators,
                                 lambda: BatchPlan(self.mech, self.actuators))
-            b = plan.analyse(qs[ok], self.tol, g.generic_constraint_order, g.generic_limb_orders)
+            n = int(ok.sum())
+            passes = -(-n // PASS_CELLS)  # near-equal passes: none of a few cells
+            b = plan.analyse(qs[ok], self.tol, g.generic_constraint_order, g.generic_limb_orders,
+                             chunk=-(-n // passes))
             for name in (*INT_SERIES, *FLOAT_SERIES, *BOOL_SERIES):
                 arrays[name][ok] = np.asarray(getattr(b, name))
         return ChunkResult(k, arrays, first)
