@@ -13,7 +13,9 @@ A flag that switches off is searched from the other end of the line (the line re
 both ends of a flagged region are located; a flag already on at a line's end cell, and an edge
 whose two cells are both flagged of that kind, hold no boundary.
 Lines where nothing can happen (no flag, no change of reachability, no minimum of an index that
-the sweep's rule would refine) are skipped before any assembly.
+the sweep's rule would refine: below :data:`THRESHOLD`, or falling to it at least as fast as its
+value) are skipped before any assembly, all of a slab's lines at once
+(:func:`lines_candidate`).
 
 Like a sweep's, the search sees what the cells show: a singular curve crossing an edge where the
 index stays above :data:`THRESHOLD` at both cells and does not fall steeply towards it is not
@@ -121,7 +123,10 @@ def line_candidate(reachable: np.ndarray, series: dict[str, np.ndarray]) -> bool
         if idx.size >= 3:
             mid = idx[1:-1]
             dip = (mid < idx[:-2]) & (mid <= idx[2:]) | (mid <= idx[:-2]) & (mid < idx[2:])
-            if np.any(dip & np.isfinite(mid)):
+            # the sweep's rule refines a minimum below THRESHOLD or falling to it at least as
+            # fast as its value (sweeps.events.dips: from its neighbours, at most the top)
+            top = float(np.max(idx, initial=-np.inf, where=np.isfinite(idx)))
+            if np.any(dip & np.isfinite(mid) & ((mid < THRESHOLD) | (top - mid >= mid))):
                 return True
         # A line's end cell below its neighbour, near 0 or falling to 0 within one spacing
         # (the sweep's rule for a minimum at a path's end).
@@ -130,6 +135,27 @@ def line_candidate(reachable: np.ndarray, series: dict[str, np.ndarray]) -> bool
                     here < THRESHOLD or nxt - here >= here):
                 return True
     return False
+
+
+def lines_candidate(reachable: np.ndarray, series: dict[str, np.ndarray]) -> np.ndarray:
+    """Shape (L,): :func:`line_candidate` of every row of ``reachable`` (L, n) and ``series``.
+
+    The same rules on all the lines at once (each series shape (L, n)).
+    """
+    out = reachable.any(axis=1) & ~reachable.all(axis=1)
+    for key in KINDS:
+        out |= np.any(reachable & (series[key] == 1.0), axis=1)
+        idx = series[f"index_{key}"]
+        if idx.shape[1] >= 3:
+            mid, before, after = idx[:, 1:-1], idx[:, :-2], idx[:, 2:]
+            dip = (mid < before) & (mid <= after) | (mid <= before) & (mid < after)
+            top = np.max(idx, axis=1, initial=-np.inf, where=np.isfinite(idx))[:, None]
+            out |= np.any(dip & np.isfinite(mid) & ((mid < THRESHOLD) | (top - mid >= mid)),
+                          axis=1)
+        for here, nxt in ((idx[:, 0], idx[:, 1]), (idx[:, -1], idx[:, -2])):
+            out |= (np.isfinite(here) & np.isfinite(nxt) & (here < nxt)
+                    & ((here < THRESHOLD) | (nxt - here >= here)))
+    return out
 
 
 def _passes(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,

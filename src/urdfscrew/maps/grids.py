@@ -57,8 +57,13 @@ class Axis:
 
     @property
     def values(self) -> np.ndarray:
-        """Shape (n,): the axis values."""
-        return np.linspace(self.lo, self.hi, self.n)
+        """Shape (n,): the axis values (read-only: computed once, shared by every caller)."""
+        v = self.__dict__.get("_values")
+        if v is None:
+            v = np.linspace(self.lo, self.hi, self.n)
+            v.setflags(write=False)
+            object.__setattr__(self, "_values", v)
+        return v
 
     @property
     def step(self) -> float:

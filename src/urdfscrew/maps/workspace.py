@@ -55,7 +55,7 @@ from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.poses import PoseGoal, complete_chart
 from ..screws.systems import DEFAULT_TOL
 from ..sweeps.paths import POSE_COLUMNS
-from .boundaries import BoundaryPoint, line_candidate
+from .boundaries import BoundaryPoint, lines_candidate
 from .cells import BOOL_SERIES, FLOAT_SERIES, INT_SERIES, REASONS, MapJob, empty_arrays
 from .execution import run_tasks
 from .grids import CHUNK_CELLS, Axis, Grid, parse_axis
@@ -246,7 +246,7 @@ def map_definition(job: MapJob, fixed: Mapping[str, float]) -> dict:
 
 
 def _line_series(arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """The sweep-style float series of a line (flags 1.0 / 0.0, NaN where not reachable)."""
+    """The sweep-style float series of lines (rows; flags 1.0 / 0.0, NaN where not reachable)."""
     ok = np.asarray(arrays["reachable"])
     out = {}
     for name in (*FLOAT_SERIES, *BOOL_SERIES):
@@ -275,17 +275,18 @@ def _boundary_tasks(job: MapJob, arrays: Mapping[str, np.ndarray]) -> list[tuple
             # In the slab the slab axis is gone: the line axis moves down by one if after it.
             ax_in = axis - (1 if slab_axis is not None and slab_axis < axis else 0)
             rest = [grid.shape[i] for i in other[1:]]
-            for sub in np.ndindex(*rest):
-                sel = list(sub)
-                sel.insert(ax_in, slice(None))
-                sel_t = tuple(sel)
-                line = {n: slab[n][sel_t] for n in names}
-                series = _line_series(line)
-                if not line_candidate(line["reachable"], series):
-                    continue
+            # the slab's lines as rows, in the order of np.ndindex(*rest), chosen at once
+            n = grid.shape[axis]
+            lines = {nm: np.moveaxis(a, ax_in, -1).reshape(-1, n) for nm, a in slab.items()
+                     if nm != "q"}
+            lines["q"] = np.moveaxis(slab["q"], ax_in, -2).reshape(-1, n, slab["q"].shape[-1])
+            series = _line_series(lines)
+            for j in np.flatnonzero(lines_candidate(lines["reachable"], series)).tolist():
+                sub = np.unravel_index(j, rest) if rest else ()
                 outer = (s, *sub) if slab_axis is not None else ()
-                items.append((tuple(int(i) for i in outer), line["q"], series))
-                cells += grid.shape[axis]
+                items.append((tuple(int(i) for i in outer), lines["q"][j].copy(),  # not the
+                              {k: v[j].copy() for k, v in series.items()}))  # slab's arrays
+                cells += n
                 if cells >= job.chunk_cells:
                     tasks.append(("lines", axis, items))
                     items, cells = [], 0
@@ -497,7 +498,8 @@ def pose_arrays(job: MapJob, arrays: Mapping[str, np.ndarray]
     batched = platform_poses(mech, qs[reach])
     if batched is not None:
         poses[reach] = batched
-    for index in zip(*np.nonzero(reach), strict=True):
+    cells = zip(*np.nonzero(reach), strict=True) if batched is None or devs is not None else ()
+    for index in cells:  # what the batch did not give (none for an actuator or q map)
         q = qs[index]
         if batched is None:
             poses[index] = mech.platform_xyzrpy(q)
