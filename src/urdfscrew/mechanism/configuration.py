@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import UsageError
+from ..formats.mechanism_format import MAX_COORDINATE
 from ..screws.screw import Screw
 
 
@@ -77,3 +80,28 @@ class JointScrew:
     screw: Screw
     loop: bool = False
     mimics: tuple[str, float] | None = None
+
+
+def checked_q(q: object, nq: int, joint_names: Sequence[str]) -> np.ndarray:
+    """A configuration vector validated: shape (nq,), finite, within ±MAX_COORDINATE.
+
+    ``q``: numbers, or a :class:`Configuration` (its q); ``joint_names`` are named in the error.
+
+    Raises:
+        UsageError: not numbers, the wrong count, NaN or inf, or a value out of range.
+    """
+    if isinstance(q, Configuration):
+        q = q.q
+    try:
+        arr = np.asarray(q, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise UsageError(f"q must be {nq} numbers, got {q!r}") from None
+    if arr.shape != (nq,):
+        raise UsageError(f"q has {arr.size} values; this model needs {nq}"
+                         f" (joints: {', '.join(joint_names)})")
+    if not np.all(np.isfinite(arr)):
+        raise UsageError("q must be finite (no NaN or inf)")
+    if arr.size and float(np.abs(arr).max()) > MAX_COORDINATE:
+        raise UsageError(f"q values must lie within ±{MAX_COORDINATE:g} (radians and length"
+                         f" units), got {float(np.abs(arr).max()):g}")
+    return arr

@@ -40,6 +40,15 @@ EQUATIONS = {"fixed": 6, "revolute": 5, "continuous": 5, "prismatic": 5, "cylind
              "universal": 4, "spherical": 3, "planar": 3}
 
 
+def loop_cut_hint(reader: str, joint: str) -> str:
+    """How to make the loop joint ``joint`` a tree joint (to actuate it), for a file's reader."""
+    if reader == "sdf":
+        return ("an SDF file's loop joints are those its spanning tree, grown depth first from"
+                f" the base in file order, leaves over: write '{joint}' before the other joints"
+                " of its loop to actuate it")
+    return "to actuate it, close the loop at another of its joints instead"
+
+
 def triad(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """An orthonormal ``(a, b, c)`` with ``a`` along ``axis`` (shape (3,) each)."""
     a = np.asarray(axis, dtype=float)

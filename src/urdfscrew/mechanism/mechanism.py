@@ -22,8 +22,8 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import ModelError, UsageError
-from ..formats.mechanism_format import (
-    MAX_COORDINATE,
+from ..formats.mechanism_format import (  # MAX_COORDINATE: read from here by closure
+    MAX_COORDINATE,  # noqa: F401
     LoopJointSpec,
     MechanismDescription,
     read_description,
@@ -37,11 +37,11 @@ from ..screws.decision_frame import (
 )
 from ..screws.screw import Screw
 from ..screws.systems import DEFAULT_TOL, Scale, ScrewSystem
-from .configuration import Configuration, JointScrew
+from .configuration import Configuration, JointScrew, checked_q
 from .constraint_models import loop_joint_specs
 from .free_flyer import lock_free_flyer
 from .kinematic_graph import Edge, Limb, edge_groups, graph_of_model, solve_motion
-from .loop_joints import placement, screw_rows
+from .loop_joints import loop_cut_hint, placement, screw_rows
 from .memo import by_configuration, by_mechanism, memoised
 from .pairs import centre_structure
 from .pinocchio_adapter import model_from_urdf_xml, model_mimics, twists_from_jacobian
@@ -269,7 +269,8 @@ class Mechanism:
         for a in acts:
             if a in loops:
                 raise UsageError(f"actuator '{a}' is a loop joint; actuators are tree joints:"
-                                 f" {', '.join(self.free_joints)} ({self._loop_cut_hint(a)})")
+                                 f" {', '.join(self.free_joints)}"
+                                 f" ({loop_cut_hint(self.reader, a)})")
             if a not in self.free_joints:
                 raise UsageError(f"unknown actuator '{a}'; movable joints are: "
                                  + ", ".join(self.free_joints))
@@ -277,14 +278,6 @@ class Mechanism:
         if twice:
             raise UsageError(f"actuator '{twice[0]}' is listed twice")
         return acts
-
-    def _loop_cut_hint(self, joint: str) -> str:
-        """How to make the loop joint ``joint`` a tree joint, for the reader that read the file."""
-        if self.reader == "sdf":
-            return ("an SDF file's loop joints are those its spanning tree, grown depth first from"
-                    f" the base in file order, leaves over: write '{joint}' before the other"
-                    " joints of its loop to actuate it")
-        return "to actuate it, close the loop at another of its joints instead"
 
     def rate_reduction(self, held: Sequence[str] = ()) -> np.ndarray:
         """Shape (nv, n_free): joint velocities from the free rates.
@@ -322,21 +315,7 @@ class Mechanism:
 
     def check_q(self, q: object) -> np.ndarray:
         """Validate a configuration vector (shape (nq,), finite); a Configuration gives its q."""
-        if isinstance(q, Configuration):
-            q = q.q
-        try:
-            arr = np.asarray(q, dtype=float).reshape(-1)
-        except (TypeError, ValueError):
-            raise UsageError(f"q must be {self.model.nq} numbers, got {q!r}") from None
-        if arr.shape != (self.model.nq,):
-            raise UsageError(f"q has {arr.size} values; this model needs {self.model.nq}"
-                             f" (joints: {', '.join(self.joint_names)})")
-        if not np.all(np.isfinite(arr)):
-            raise UsageError("q must be finite (no NaN or inf)")
-        if arr.size and float(np.abs(arr).max()) > MAX_COORDINATE:
-            raise UsageError(f"q values must lie within ±{MAX_COORDINATE:g} (radians and length"
-                             f" units), got {float(np.abs(arr).max()):g}")
-        return arr
+        return checked_q(q, self.model.nq, self.joint_names)
 
     # -- kinematics -------------------------------------------------------------------------
     def update(self, q: np.ndarray) -> None:

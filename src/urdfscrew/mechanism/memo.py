@@ -25,7 +25,6 @@ from collections.abc import Callable, Hashable, Iterator
 
 import numpy as np
 
-
 #: Types a key holds as they are (hashable leaves).
 _LEAVES = frozenset((int, float, str, bool, type(None)))
 
