@@ -27,22 +27,33 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..mechanism.memo import by_mechanism
+
 #: Eigenvalues of ``P_W − P_C`` above this are ``E``'s (the difference of nested projectors has
 #: eigenvalues 0 and 1 up to round-off).
 _HALF = 0.5
 
 
 def serial_limbs(mech) -> tuple[bool, ...]:
-    """Per limb: its motion system is the span of its joint screws (no internal loop, no mimic)."""
-    g = mech.graph
-    return tuple(lb.internal_loops == 0 and not any(g.edges[i].name in mech.mimic
-                                                    for i in lb.edges) for lb in g.limbs)
+    """Per limb: its motion system is the span of its joint screws (no internal loop, no mimic).
+
+    Structural: kept on the mechanism (:func:`~urdfscrew.mechanism.memo.by_mechanism`).
+    """
+    def build() -> tuple[bool, ...]:
+        g = mech.graph
+        return tuple(lb.internal_loops == 0 and not any(g.edges[i].name in mech.mimic
+                                                        for i in lb.edges) for lb in g.limbs)
+
+    return by_mechanism(mech, "serial limbs", None, build)
 
 
 def limb_freedoms(mech) -> tuple[int, ...]:
-    """Per limb: its joint freedoms (screw rows)."""
-    g = mech.graph
-    return tuple(sum(len(g.edges[i].dofs) for i in lb.edges) for lb in g.limbs)
+    """Per limb: its joint freedoms (screw rows); kept on the mechanism."""
+    def build() -> tuple[int, ...]:
+        g = mech.graph
+        return tuple(sum(len(g.edges[i].dofs) for i in lb.edges) for lb in g.limbs)
+
+    return by_mechanism(mech, "limb freedoms", None, build)
 
 
 def redundant_limbs(mech, generic_limb_orders: Sequence[int] | None = None) -> tuple[bool, ...]:
