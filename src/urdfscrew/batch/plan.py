@@ -37,50 +37,13 @@ from ..screws import rank_decisions as rd
 from ..screws.decision_frame import decision_centres
 from ..screws.screw import swap_halves
 from ..screws.systems import DEFAULT_TOL, check_tol, normalise_rows
+from . import batched_rows as br
 from . import kinematics_kernels as kk
 from .batch_result import BatchResult
 from .coupled_batch import analyse_coupled, cross_limb_mimics
 from .direct_decision import direct_decision
 from .limb_decisions import LimbDecisions, limb_index
 from .redundant_limbs import actuation_wrenches, counted_rows, redundant_limbs, serial_limbs
-
-
-def _reciprocal_of_rows(rows: np.ndarray, tol: float, absolute: bool = False):
-    """Batched reciprocal of span(rows) in one SVD of swap(rows) (:func:`rank_decisions.span`).
-
-    Returns (vt (N, 6, 6), reciprocal mask (N, 6), span mask (N, 6), σ (N, m)): the span's
-    basis is ``swap(vt[span mask])``, the reciprocal's ``vt[reciprocal mask]``.
-    """
-    n = rows.shape[0]
-    if rows.shape[1] == 0:
-        return np.broadcast_to(np.eye(6), (n, 6, 6)).copy(), np.ones((n, 6), bool), \
-            np.zeros((n, 6), bool), np.zeros((n, 0))
-    sv, vt, rank = rd.span(rows, tol, absolute=absolute, swap=True)
-    span = np.arange(6)[None, :] < rank[:, None]
-    return vt, ~span, span, sv
-
-
-def _masked(basis, mask):
-    """Rows of ``basis`` (N, 6, 6) kept by ``mask`` (N, 6), others zero: shape (N, r, 6).
-
-    Rows no configuration keeps are left out (zero rows change no span, rank or non-zero
-    singular value), so the SVDs that follow see r ≤ 6 rows.
-    """
-    used = mask.any(axis=0)
-    return basis[:, used] * mask[:, used, None]
-
-
-def _cs_index(sv: np.ndarray, generic: int) -> np.ndarray:
-    """``σ_g / σ_1`` per row of ``sv`` (N, m); 1 for g = 0, 0 when fewer than g values."""
-    return np.broadcast_to(rd.index_ratio(sv, generic), sv.shape[:1]).copy()
-
-
-def _pad(sv: np.ndarray, width: int) -> np.ndarray:
-    """Singular values padded with zeros to ``width`` columns (at least 6)."""
-    width = max(6, width)
-    out = np.zeros((sv.shape[0], width))
-    out[:, : min(width, sv.shape[1])] = sv[:, :width]
-    return out
 
 
 class LimbPlan(NamedTuple):
@@ -262,7 +225,7 @@ class BatchPlan:
             keep = [r for r in plan.rows if r not in set(locked)]
             if not locked:
                 return self.serial_decomposition(k, nrows, tol)[:2]
-            vt, rmask, _, _ = _reciprocal_of_rows(nrows[:, keep], tol)
+            vt, rmask, _, _ = br.reciprocal_of_rows(nrows[:, keep], tol)
             return vt, rmask
         if not locked:
             return self._graph_unlocked(k, nrows, tol)[:2]
@@ -366,7 +329,7 @@ class BatchPlan:
         null_mask = np.arange(nvar)[None, :] >= rank[:, None]
         pc = col_of[g.platform]
         proj = vt[:, :, pc: pc + 6] * null_mask[..., None]
-        vt6, rmask, _, sv6 = _reciprocal_of_rows(proj, tol, absolute=True)
+        vt6, rmask, _, sv6 = br.reciprocal_of_rows(proj, tol, absolute=True)
         return vt6, rmask, sv6
 
     def start_pass(self, qs: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -424,8 +387,8 @@ class BatchPlan:
         nrows = self.joint_bases(normalised)
         self._cache = {}
         limb_c = [self.limb_constraint(k, nrows, tol) for k in range(len(self.limbs))]
-        stack = np.concatenate([_masked(b, m) for b, m in limb_c], axis=1)
-        _, _, um, _ = _reciprocal_of_rows(stack, tol)
+        stack = np.concatenate([br.masked_rows(b, m) for b, m in limb_c], axis=1)
+        _, _, um, _ = br.reciprocal_of_rows(stack, tol)
         return LimbDecisions(
             np.stack([6 - m.sum(axis=1) for _, m in limb_c], axis=1), um.sum(axis=1),
             tuple(self._limb_singular_values(k, nrows, tol) for k in range(len(self.limbs))),
@@ -466,7 +429,7 @@ class BatchPlan:
         generic = (max(p.generic_constraint_order for p in parts)
                    if generic_constraint_order is None else int(generic_constraint_order))
         fields["generic_constraint_order"] = generic
-        fields["index_constraint"] = _cs_index(fields["stack_singular_values"], generic)
+        fields["index_constraint"] = br.cs_index(fields["stack_singular_values"], generic)
         fields["constraint"] = fields["constraint_order"] < generic
         if self.actuators:
             fields["underactuated"] = np.full(q.shape[0], len(self.actuator_plans) < 6 - generic)
@@ -481,12 +444,12 @@ class BatchPlan:
         n = q.shape[0]
         limb_c = [self.limb_constraint(k, nrows, tol) for k in range(len(self.limbs))]
         c_orders = np.stack([m.sum(axis=1) for _, m in limb_c], axis=1)
-        stack = np.concatenate([_masked(b, m) for b, m in limb_c], axis=1)
-        mb, mm, um, sv_stack = _reciprocal_of_rows(stack, tol)
+        stack = np.concatenate([br.masked_rows(b, m) for b, m in limb_c], axis=1)
+        mb, mm, um, sv_stack = br.reciprocal_of_rows(stack, tol)
         ub = swap_halves(mb)
         c_order = um.sum(axis=1)
         dof = mm.sum(axis=1)
-        motion = _masked(mb, mm)
+        motion = br.masked_rows(mb, mm)
         motion_mask = mm[:, mm.any(axis=0)]
         # the motion inherits the conditioning of the union's decision (ScrewSystem.reciprocal)
         cond = np.broadcast_to(rd.conditioning(sv_stack, c_order), (n,))
@@ -495,7 +458,7 @@ class BatchPlan:
         lie = rd.lie_closed(motion, motion_mask, tol)
         generic = int(c_order.max()) if generic_constraint_order is None \
             else int(generic_constraint_order)
-        cs_index = _cs_index(sv_stack, generic)
+        cs_index = br.cs_index(sv_stack, generic)
         nan = np.full(n, np.nan)
         res = dict(locked_dof=np.full(n, -1), index_inverse=nan.copy(), index_direct=nan.copy(),
                    inverse=np.zeros(n, bool), direct=np.zeros(n, bool),
@@ -516,7 +479,7 @@ class BatchPlan:
                            res["index_inverse"], res["index_direct"], cs_index,
                            res["inverse"], res["direct"], c_order < generic,
                            res["underactuated"], c_orders, limb_idx, generic, tol,
-                           _pad(sv_stack, stack.shape[1] if stack.shape[1] < 6 else 6))
+                           br.padded(sv_stack, stack.shape[1] if stack.shape[1] < 6 else 6))
 
     def _actuated(self, nrows, limb_c, ub, um, dof, generic, tol, res, generic_limb_orders):
         n = nrows.shape[0]
@@ -527,8 +490,9 @@ class BatchPlan:
         # and its actuators no transmission (urdfscrew.batch.redundant_limbs).
         redundant = redundant_limbs(self.mech, generic_limb_orders)
         wrenches = {k: iter(np.swapaxes(actuation_wrenches(
-            _masked(*self.limb_constraint(k, nrows, tol, locked=rows)), _masked(*limb_c[k]),
-            len(rows)), 0, 1)) for k, rows in locked_by_limb.items() if redundant[k]}
+            br.masked_rows(*self.limb_constraint(k, nrows, tol, locked=rows)),
+            br.masked_rows(*limb_c[k]), len(rows)), 0, 1))
+            for k, rows in locked_by_limb.items() if redundant[k]}
         trans, perps = [], []
         extra: dict[int, list[np.ndarray]] = {}
         for ap in self.actuator_plans:
@@ -544,7 +508,7 @@ class BatchPlan:
             else:
                 wb, wm = self.limb_constraint(k, nrows, tol, locked=[row])
                 cb, cm = limb_c[k]
-                w_rows, c_rows = _masked(wb, wm), _masked(cb, cm)
+                w_rows, c_rows = br.masked_rows(wb, wm), br.masked_rows(cb, cm)
                 # dim W = dim C + 1: P_W − P_C = Se⊥ Se⊥ᵀ; its largest column, normalised.
                 dp = np.einsum("nki,nkj->nij", w_rows, w_rows) - np.einsum("nki,nkj->nij",
                                                                             c_rows, c_rows)
@@ -561,7 +525,7 @@ class BatchPlan:
         trans = np.stack(trans, axis=1) if trans else np.ones((n, 1))
         res["index_inverse"] = trans.min(axis=1)
         res["inverse"] = trans.min(axis=1) < tol
-        rows = np.concatenate([_masked(ub, um), np.stack(perps, axis=1)], axis=1)
+        rows = np.concatenate([br.masked_rows(ub, um), np.stack(perps, axis=1)], axis=1)
         sv = rd.svd(rows, compute_uv=False)
         # Where every actuator transmits clearly, the locked DOF comes from the wrench matrix
         # behind the direct index (as in analysis.locked_motion); elsewhere from the limbs.
@@ -572,7 +536,8 @@ class BatchPlan:
         locked = 6 - np.where(clear, wrank, lrank)
         # The shared DKS rule, with the constraint here: no generic limit at a CS in a batch.
         res["index_direct"], res["direct"] = direct_decision(
-            _masked(ub, um), np.stack(perps, axis=1), clear, locked, dof, 6 - generic, n_act, tol,
+            br.masked_rows(ub, um), np.stack(perps, axis=1), clear, locked, dof, 6 - generic, n_act,
+            tol,
             singular_values=sv, counted=counted_rows(
                 self.mech, [ap.limb for ap in self.actuator_plans], generic_limb_orders))
         res["locked_dof"] = locked
@@ -593,12 +558,13 @@ class BatchPlan:
             if k in locked_by_limb and self.limbs[k].serial:
                 # Locked serial limb: its constraints plus the elimination screws of its locked
                 # joints span the reciprocal of its other joints.
-                lc.append(np.concatenate([_masked(b[idx], m[idx]),
+                lc.append(np.concatenate([br.masked_rows(b[idx], m[idx]),
                                           np.stack(extra[k], axis=1)[idx]], axis=1))
             elif k in locked_by_limb:
-                lc.append(_masked(*self.limb_constraint(k, nrows[idx], tol, locked_by_limb[k])))
+                lc.append(br.masked_rows(*self.limb_constraint(k, nrows[idx], tol,
+                                                               locked_by_limb[k])))
             else:
-                lc.append(_masked(b[idx], m[idx]))
+                lc.append(br.masked_rows(b[idx], m[idx]))
         out[idx] = rd.rank(rd.svd(np.concatenate(lc, axis=1), compute_uv=False), tol)
         return out
 
