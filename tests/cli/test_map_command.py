@@ -214,3 +214,15 @@ def test_a_slice_between_grid_values_says_which_value_is_drawn(tmp_path, capsys)
                  "--no-boundaries", "--plot", str(tmp_path / "m.png")]) == 0
     err = capsys.readouterr().err
     assert "--slice P3=0: drawn at the nearest grid value, P3 = -0.00714286" in err
+
+
+def test_a_first_use_of_the_compiled_kernels_in_a_map_says_so_on_stderr(capsys, monkeypatch):
+    from urdfscrew.batch import kinematics_kernels as kk
+    from urdfscrew.cli.main import main
+
+    monkeypatch.setattr(kk, "compile_pending", lambda: True)  # as with an empty numba cache
+    argv = ["map", "3rpr", "--over", "pose", "--fix", "yaw=0.3", "--no-boundaries", "--quiet"]
+    assert main([*argv, "--axis", "x=-0.1:0.1:4", "--axis", "y=-0.1:0.1:4"]) == 0
+    assert capsys.readouterr().err.count("urdfscrew: compiling kernels, once: ~") == 1
+    assert main([*argv, "--axis", "x=-0.1:0.1:3"]) == 0  # too few cells to compile anything
+    assert "compiling" not in capsys.readouterr().err

@@ -75,6 +75,13 @@ def _cmd_map(args: argparse.Namespace) -> int:
 
         client = dask_client(args.dask or None, args.workers if args.workers > 1 else 2)
     show = _phases(progress_bar(not args.quiet and sys.stderr.isatty()))
+    if int(np.prod([a.n for a in axes])) >= 16:  # compiled kernels run: a first use says so
+        from ..batch.kinematics_kernels import prepare
+
+        prepare(lambda s: print(f"urdfscrew: compiling kernels, once: ~{s:.0f} s",
+                                file=sys.stderr, flush=True),
+                transmission=args.index in ("transmission", "effort") or args.load is not None
+                or args.good_transmission is not None)
     try:
         result = workspace_map(mech, axes, over=args.over, fixed=fixed, actuators=acts,
                                executor=client, workers=args.workers, tol=args.tol,
