@@ -93,13 +93,14 @@ case, n, sweep_py, n_sweep = sys.argv[1], int(sys.argv[2]), sys.argv[3], int(sys
 if case == "3rps":
     mech = us.load("3rps")
     axes, kw = [f"P{i}=-0.05:0.05:{n}" for i in (1, 2, 3)], {"over": "actuators"}
-    small = [f"P{i}=-0.05:0.05:3" for i in (1, 2, 3)]
+    small = [f"P{i}=-0.05:0.05:4" for i in (1, 2, 3)]
 else:
     mech = us.load("3rpr", {"actuation": "P"})
     axes = [f"x=-0.3:0.3:{n}", f"y=-0.3:0.3:{n}"]
     kw = {"over": "pose", "fixed": {"yaw": 0.3}}
     small = ["x=-0.3:0.3:5", "y=-0.3:0.3:5"]
-# compiled kernels warm: at least 16 cells, so that the cells' batch loads them
+# compiled kernels warm: chunks of at least 16 cells (a 3^3 grid's are lines of 3 x 3 = 9,
+# too few: the batched gather's kernels then loaded in the cell phase timed, ~0.1 s)
 us.workspace_map(mech, small, **kw)
 sweeps = []
 if n_sweep:  # benchmarks/sweep.py's path and warm-up
