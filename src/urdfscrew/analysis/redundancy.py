@@ -196,6 +196,13 @@ def _rate_indices(mech: Mechanism) -> tuple[list[int], list[int], dict[str, int]
     return on_limbs, _off_loop_rates(mech), _rate_columns(mech)
 
 
+def _actuator_columns(mech: Mechanism, actuators: Sequence[str]) -> list[int] | None:
+    """The actuators' rate indices (kept on the mechanism), None when one has none."""
+    cols = by_mechanism(mech, "rate columns", None, lambda: _rate_indices(mech))[2]
+    act_cols = [cols[a] for a in actuators if a in cols]
+    return act_cols if len(act_cols) == len(actuators) else None
+
+
 def _rate_columns(mech: Mechanism) -> dict[str, int]:
     """Per free tree joint with one freedom, its rate index."""
     out = {}
@@ -260,9 +267,8 @@ def _redundancy_without_idle(mech: Mechanism, state: Configuration, dof: int,
     """
     if not actuators:
         return None
-    cols = by_mechanism(mech, "rate columns", None, lambda: _rate_indices(mech))[2]
-    act_cols = [cols[a] for a in actuators if a in cols]
-    if len(act_cols) != len(actuators):
+    act_cols = _actuator_columns(mech, actuators)
+    if act_cols is None:
         return None
     g = mech.graph
     fast = certain_motion(len(g.bodies), list(g.edges), mech.normalised_edge_screws(state),
@@ -284,8 +290,8 @@ def _redundancy(mech: Mechanism, sol, rates: np.ndarray, dof: int, actuators: Se
     if not actuators:
         return None
     cols = by_mechanism(mech, "rate columns", None, lambda: _rate_indices(mech))[2]
-    act_cols = [cols[a] for a in actuators if a in cols]
-    if len(act_cols) != len(actuators):
+    act_cols = _actuator_columns(mech, actuators)
+    if act_cols is None:
         return None
     n = sol.twists.shape[0]
     a_all = sol.rates[:, act_cols] if n else np.zeros((1, len(act_cols)))

@@ -46,6 +46,23 @@ class Parser(argparse.ArgumentParser):
         return parsed
 
 
+def prepare_kernels(count: int, transmission: bool = False) -> None:
+    """Load the compiled kernels before a sweep or map of ``count`` samples or cells.
+
+    A first use compiles them and says so on stderr ("no silent compile"); fewer than
+    :data:`~urdfscrew.screws.rank_decisions.COMPILED_MIN_BATCH` run without them, so nothing
+    is loaded. ``transmission``: also the transmission series' kernels.
+    """
+    from ..screws.rank_decisions import COMPILED_MIN_BATCH
+
+    if count < COMPILED_MIN_BATCH:
+        return
+    from ..batch.kinematics_kernels import prepare
+
+    prepare(lambda s: print(f"urdfscrew: compiling kernels, once: ~{s:.0f} s", file=sys.stderr,
+                            flush=True), transmission=transmission)
+
+
 def parse_args_kv(items: Sequence[str] | None) -> dict[str, str]:
     """``--arg name:=value`` items as a mapping (a UsageError otherwise)."""
     out = {}
@@ -389,14 +406,6 @@ class PoseAction(argparse.Action):
 
     def __call__(self, parser, namespace, values, option_string=None) -> None:  # noqa: D102
         setattr(namespace, self.dest, parse_pose_tokens(values, self))
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def parse_pose_tokens(tokens: Sequence[str], action: argparse.Action | None = None):

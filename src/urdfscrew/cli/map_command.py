@@ -17,6 +17,7 @@ from .common import (
     add_configuration_options,
     check_outputs,
     load_model,
+    prepare_kernels,
     progress_bar,
     split_joints,
     start_configuration,
@@ -75,13 +76,9 @@ def _cmd_map(args: argparse.Namespace) -> int:
 
         client = dask_client(args.dask or None, args.workers if args.workers > 1 else 2)
     show = _phases(progress_bar(not args.quiet and sys.stderr.isatty()))
-    if int(np.prod([a.n for a in axes])) >= 16:  # compiled kernels run: a first use says so
-        from ..batch.kinematics_kernels import prepare
-
-        prepare(lambda s: print(f"urdfscrew: compiling kernels, once: ~{s:.0f} s",
-                                file=sys.stderr, flush=True),
-                transmission=args.index in ("transmission", "effort") or args.load is not None
-                or args.good_transmission is not None)
+    wants_performance = args.index in ("transmission", "effort") or args.load is not None or (
+        args.good_transmission is not None)
+    prepare_kernels(int(np.prod([a.n for a in axes])), transmission=wants_performance)
     try:
         result = workspace_map(mech, axes, over=args.over, fixed=fixed, actuators=acts,
                                executor=client, workers=args.workers, tol=args.tol,
@@ -94,8 +91,7 @@ def _cmd_map(args: argparse.Namespace) -> int:
             if cluster is not None and args.dask == "":
                 cluster.close()
     perf = None
-    if args.index in ("transmission", "effort") or args.load is not None or (
-            args.good_transmission is not None):
+    if wants_performance:
         from ..maps.performance_map import performance_map
 
         perf = performance_map(mech, result, load=args.load, load_point=args.load_point,

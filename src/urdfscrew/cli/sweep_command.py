@@ -14,6 +14,7 @@ from .common import (
     add_configuration_options,
     check_outputs,
     load_model,
+    prepare_kernels,
     progress_bar,
     split_joints,
     start_configuration,
@@ -87,11 +88,7 @@ def run(args: argparse.Namespace) -> int:
                                  None if args.load_point is None else tuple(args.load_point))
     elif args.load_point is not None:
         raise UsageError("--load-point is the point of --load's moment: give --load too")
-    if path.t.size >= 16:  # the compiled kernels run: a first use compiles them, and says so
-        from ..batch.kinematics_kernels import prepare
-
-        prepare(lambda s: print(f"urdfscrew: compiling kernels, once: ~{s:.0f} s",
-                                file=sys.stderr, flush=True), transmission=perf is not None)
+    prepare_kernels(path.t.size, transmission=perf is not None)
     result = sweep(mech, path, acts, tol=args.tol, progress=show, workers=args.workers,
                    csv_path=args.csv, start=start, performance=perf)
     if args.plot:

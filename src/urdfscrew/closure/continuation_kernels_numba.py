@@ -228,6 +228,52 @@ def _evaluate(q, want_jac, parent, prismatic, idx_q, idx_v, axis, r0, p0, r0k, r
 
 
 @numba.njit
+def _damped_cholesky(jr, m, n, mu, g):  # pragma: no cover - compiled
+    """Set the lower triangle of g (m, m) to L, L Lᵀ = J Jᵀ + μ s I, J = jr[:m, :n].
+
+    ``s = max(1, tr(J Jᵀ)/m)``. Returns False when the matrix is not positive definite
+    (non-finite entries).
+    """
+    trace = 0.0
+    for i in range(m):
+        for k in range(i + 1):
+            acc = 0.0
+            for f in range(n):
+                acc += jr[i, f] * jr[k, f]
+            g[i, k] = acc
+        trace += g[i, i]
+    damp = mu * max(1.0, trace / max(1, m))
+    for i in range(m):
+        g[i, i] += damp
+        for k in range(i + 1):
+            acc = g[i, k]
+            for p in range(k):
+                acc -= g[i, p] * g[k, p]
+            if i == k:
+                if not acc > 0.0:
+                    return False
+                g[i, i] = np.sqrt(acc)
+            else:
+                g[i, k] = acc / g[k, k]
+    return True
+
+
+@numba.njit
+def _cholesky_solve(g, m, b, x):  # pragma: no cover - compiled
+    """Set x (m,) to (L Lᵀ)⁻¹ b, L the lower triangle of g (:func:`_damped_cholesky`)."""
+    for i in range(m):
+        acc = b[i]
+        for p in range(i):
+            acc -= g[i, p] * x[p]
+        x[i] = acc / g[i, i]
+    for i in range(m - 1, -1, -1):
+        acc = x[i]
+        for p in range(i + 1, m):
+            acc -= g[p, i] * x[p]
+        x[i] = acc / g[i, i]
+
+
+@numba.njit
 def _operator(jac, red, op, jr, g, xs):  # pragma: no cover - compiled
     """Set op (n, m) to −Jᵀ (J Jᵀ + μ I)⁻¹ of J = jac · red, μ = 1e-12 max(1, tr(J Jᵀ)/m).
 
@@ -245,39 +291,11 @@ def _operator(jac, red, op, jr, g, xs):  # pragma: no cover - compiled
             if x != 0.0:
                 for f in range(n):
                     jr[i, f] += x * red[c, f]
-    trace = 0.0
-    for i in range(m):
-        for k in range(i + 1):
-            acc = 0.0
-            for f in range(n):
-                acc += jr[i, f] * jr[k, f]
-            g[i, k] = acc
-        trace += g[i, i]
-    damp = 1e-12 * max(1.0, trace / max(1, m))
-    for i in range(m):  # Cholesky g = L Lᵀ in the lower triangle
-        g[i, i] += damp
-        for k in range(i + 1):
-            acc = g[i, k]
-            for p in range(k):
-                acc -= g[i, p] * g[k, p]
-            if i == k:
-                if not acc > 0.0:
-                    return False
-                g[i, i] = np.sqrt(acc)
-            else:
-                g[i, k] = acc / g[k, k]
+    if not _damped_cholesky(jr, m, n, 1e-12, g):
+        return False
     finite = True
     for f in range(n):  # op[f] = −(g⁻¹ jr[:, f])ᵀ
-        for i in range(m):
-            acc = jr[i, f]
-            for p in range(i):
-                acc -= g[i, p] * xs[p]
-            xs[i] = acc / g[i, i]
-        for i in range(m - 1, -1, -1):
-            acc = xs[i]
-            for p in range(i + 1, m):
-                acc -= g[p, i] * xs[p]
-            xs[i] = acc / g[i, i]
+        _cholesky_solve(g, m, jr[:, f], xs)
         for i in range(m):
             op[f, i] = -xs[i]
             finite = finite and np.isfinite(op[f, i])
@@ -451,37 +469,9 @@ def _damped_solve(jr, r, mu, y):  # pragma: no cover - compiled
     """
     m, n = jr.shape
     g = np.empty((m, m))
-    trace = 0.0
-    for i in range(m):
-        for k in range(i + 1):
-            acc = 0.0
-            for f in range(n):
-                acc += jr[i, f] * jr[k, f]
-            g[i, k] = acc
-        trace += g[i, i]
-    damp = mu * max(1.0, trace / max(1, m))
-    for i in range(m):  # Cholesky in the lower triangle
-        g[i, i] += damp
-        for k in range(i + 1):
-            acc = g[i, k]
-            for p in range(k):
-                acc -= g[i, p] * g[k, p]
-            if i == k:
-                if not acc > 0.0:
-                    return False
-                g[i, i] = np.sqrt(acc)
-            else:
-                g[i, k] = acc / g[k, k]
-    for i in range(m):
-        acc = r[i]
-        for p in range(i):
-            acc -= g[i, p] * y[p]
-        y[i] = acc / g[i, i]
-    for i in range(m - 1, -1, -1):
-        acc = y[i]
-        for p in range(i + 1, m):
-            acc -= g[p, i] * y[p]
-        y[i] = acc / g[i, i]
+    if not _damped_cholesky(jr, m, n, mu, g):
+        return False
+    _cholesky_solve(g, m, r, y)
     return np.isfinite(y).all()
 
 

@@ -30,6 +30,9 @@ FLOOR = 1e-6
 MARKERS = {"DKS": ("o", "#d62728"), "IKS": ("s", "#1f77b4"), "CS": ("^", "#2ca02c")}
 INDICES = ("direct", "inverse", "constraint")
 
+#: How the fields of a map's grid that are not singularity indices are labelled.
+FIELD_LABELS = {"transmission": "LTI", "effort": "largest actuator effort (N, or N·m)"}
+
 
 def colour_range(values: np.ndarray, reachable: np.ndarray | None = None) -> tuple[float, float]:
     """The colour scale of a map's index, one rule for the PNG and the HTML view.
@@ -117,7 +120,7 @@ def plot_map(result: MapResult, index: str = "direct",
     low, top = colour_range(vals)
     mesh = ax.pcolormesh(xs, ys, data, shading="nearest", cmap=cmap,
                          norm=LogNorm(vmin=low, vmax=top))
-    what = {"transmission": "LTI", "effort": "largest actuator effort (N, or N·m)"}
+    what = FIELD_LABELS
     fig.colorbar(mesh, ax=ax, label=f"{what.get(index, index + ' index')} (log scale;"
                  + (" grey: not reachable or unbalanced)" if index == "effort" else
                     " 0 = singular; grey: not reachable)"))
@@ -171,7 +174,7 @@ def _plot_line(result: MapResult, index: str, vals: np.ndarray) -> Figure:
     xa = result.axes[0]
     reach = np.asarray(result.reachable, bool) & np.isfinite(vals)
     ys = np.where(reach, np.maximum(vals, FLOOR), np.nan)  # NaN: a gap in the line
-    what = {"transmission": "LTI", "effort": "largest actuator effort (N, or N·m)"}
+    what = FIELD_LABELS
     ax.plot(xa.values, ys, "-", color="#440154", marker=".", label=what.get(
         index, f"{index} index"))
     if (~reach).any():  # the cells not reachable (or unbalanced): crosses along the bottom

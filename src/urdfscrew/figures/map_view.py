@@ -56,7 +56,7 @@ def view_map(mech: Mechanism, result: MapResult, index: str = "direct",
     from ..analysis.mechanism_analysis import analyse
     from ..mechanism.mechanism import Configuration
     from .interactive import write_html
-    from .map_plot import FLOOR, INDICES, colour_range, point_value, section_index
+    from .map_plot import FIELD_LABELS, FLOOR, INDICES, colour_range, point_value, section_index
     from .plotly_traces import TraceBuilder, ViewDrawing, figure_class, scene_layout
 
     fields = dict(fields or {})
@@ -106,8 +106,7 @@ def view_map(mech: Mechanism, result: MapResult, index: str = "direct",
     pts = np.array(drawn, dtype=float)
     nearest = [[name[drawn[int(np.argmin(((pts - [i, j]) ** 2).sum(axis=1)))]]
                 for i in range(n0)] for j in range(n1)]
-    what = {"transmission": "LTI", "effort": "largest actuator effort (N, or N·m)"}.get(
-        index, f"{index} index")
+    what = FIELD_LABELS.get(index, f"{index} index")
     drawable = reach & np.isfinite(values)
     label1 = ax1.name if ax1 is not None else ""
     hover = [[f"{ax0.name} = {ax0.values[i]:.6g}" + (f", {label1} = {ax1.values[j]:.6g}"

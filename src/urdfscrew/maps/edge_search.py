@@ -59,6 +59,21 @@ def _golden(a: float, b: float, key: str, t_tol: float) -> Search:
     return 0.5 * (a + b)
 
 
+def _bisect(inside: float, outside: float, key: str, tol: float, t_tol: float) -> Search:
+    """Bisect between ``inside`` (index below ``tol``) and ``outside`` (not) to ``t_tol``.
+
+    Returns the last point inside.
+    """
+    while abs(outside - inside) > t_tol:
+        mid = 0.5 * (inside + outside)
+        v = yield mid, key, "index"
+        if v < tol:
+            inside = mid
+        else:
+            outside = mid
+    return inside
+
+
 def _dip(lo: float, hi: float, key: str, tol: float, t_tol: float) -> Search:
     """A dip's refinement, as :func:`~urdfscrew.sweeps.events.find_events` runs it.
 
@@ -74,14 +89,7 @@ def _dip(lo: float, hi: float, key: str, tol: float, t_tol: float) -> Search:
         v = yield outside, key, "index"
         if v < tol:
             return outside
-        while abs(outside - inside) > t_tol:
-            mid = 0.5 * (inside + outside)
-            v = yield mid, key, "index"
-            if v < tol:
-                inside = mid
-            else:
-                outside = mid
-        return inside
+        return (yield from _bisect(inside, outside, key, tol, t_tol))
 
     left = yield from edge(t, lo)
     right = yield from edge(t, hi)
@@ -224,14 +232,7 @@ def _fast_dip(cells: Sequence[tuple[float, float]], key: str, tol: float, t_tol:
                     outside = probe
                     break
                 inside, reach = probe, 2.0 * reach
-            while abs(outside - inside) > t_tol:
-                mid = 0.5 * (inside + outside)
-                v = yield mid, key, "index"
-                if v < tol:
-                    inside = mid
-                else:
-                    outside = mid
-            return inside
+            return (yield from _bisect(inside, outside, key, tol, t_tol))
 
         left = yield from edge(j, -1)
         right = yield from edge(j, 1)

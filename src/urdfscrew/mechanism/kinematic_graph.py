@@ -106,25 +106,26 @@ class KinematicGraph:
         raise KeyError(link)
 
 
+def _root(parent, i: int) -> int:
+    """Union-find: the root of ``i`` in ``parent`` (a list or dict, compressed on the way)."""
+    while parent[i] != i:
+        parent[i] = parent[parent[i]]
+        i = parent[i]
+    return i
+
+
 def split_limbs(bodies: int, edges: list[Edge], base: int,
                 platform: int | None) -> tuple[list[Limb], list[Limb]]:
     """Limbs and appendages (module docstring)."""
     removed = {base} if platform is None else {base, platform}
     parent = list(range(bodies))
-
-    def find(i: int) -> int:
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
     for e in edges:
         if e.parent not in removed and e.child not in removed:
-            parent[find(e.parent)] = find(e.child)
+            parent[_root(parent, e.parent)] = _root(parent, e.child)
     groups: dict[int, list[int]] = {}
     for b in range(bodies):
         if b not in removed:
-            groups.setdefault(find(b), []).append(b)
+            groups.setdefault(_root(parent, b), []).append(b)
     comps: list[tuple[int, list[int], list[int]]] = []
     for members in groups.values():
         ms = set(members)
@@ -217,24 +218,17 @@ def _branches(eidx: list[int], edges: Sequence[Edge], outside: set[int]
     """
     group: dict[int, int] = {}
     parent = {i: i for i in eidx}
-
-    def find(i: int) -> int:
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
     for i in eidx:
         for b in (edges[i].parent, edges[i].child):
             if b in outside:
                 continue
             if b in group:
-                parent[find(i)] = find(group[b])
+                parent[_root(parent, i)] = _root(parent, group[b])
             else:
                 group[b] = i
     out: dict[int, list[int]] = {}
     for i in eidx:
-        out.setdefault(find(i), []).append(i)
+        out.setdefault(_root(parent, i), []).append(i)
     return [(min(es), sorted({b for i in es for b in (edges[i].parent, edges[i].child)}
                              - outside), es, False) for es in out.values()]
 
