@@ -30,7 +30,9 @@ the calls, what replaced the older ones:
    (``actuation.rates_held``) instead of a locked closure each, the actuators' redundancy
    without the SVD of the whole closure where its rank is certain
    (``redundancy.certain_motion``), and the limb decisions here on the mechanism's own
-   screws (``mechanism_analysis.decisions_here``) instead of a batched forward kinematics.
+   screws (``mechanism_analysis.decisions_here``) instead of a batched forward kinematics,
+   and the transmission indices with the actuators stacked
+   (``transmission_stacked.stacked_transmission``) instead of one actuator at a time.
 
 Rounds are interleaved (before, start, now, many, ...) and the medians are printed, with the
 ratios and their range over the rounds; the JSON of "now" is compared with the other single
@@ -72,6 +74,7 @@ import urdfscrew.analysis.mechanism_analysis as ma  # noqa: E402
 import urdfscrew.analysis.redundancy as rdy  # noqa: E402
 import urdfscrew.analysis.singularities as sg  # noqa: E402
 import urdfscrew.analysis.transmission as tr  # noqa: E402
+import urdfscrew.analysis.transmission_stacked as ts  # noqa: E402
 import urdfscrew.screws.systems as systems  # noqa: E402
 from urdfscrew.analysis.agreement import ROUND_OFF, differences, largest_difference  # noqa: E402
 
@@ -93,14 +96,14 @@ class _NothingKept(dict):
 @contextlib.contextmanager
 def round_off_shortcuts_off():
     """Today's analysis without the shortcuts equal to round-off (module docstring, 4)."""
-    saved = ac.rates_held, rdy.certain_motion, ma.decisions_here
-    ac.rates_held = rdy.certain_motion = lambda *args: None
+    saved = ac.rates_held, rdy.certain_motion, ma.decisions_here, ts.stacked_transmission
+    ac.rates_held = rdy.certain_motion = ts.stacked_transmission = lambda *args: None
     ma.decisions_here = lambda mech, state, tol: sg.batch_plan(mech).limb_decisions(
         state.q[None], tol)
     try:
         yield
     finally:
-        ac.rates_held, rdy.certain_motion, ma.decisions_here = saved
+        ac.rates_held, rdy.certain_motion, ma.decisions_here, ts.stacked_transmission = saved
 
 
 @contextlib.contextmanager

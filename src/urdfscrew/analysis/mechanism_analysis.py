@@ -40,7 +40,8 @@ from .singularities import (
     nearby_configurations,
     ratio_index,
 )
-from .transmission import Transmission, transmission
+from .transmission import Transmission
+from .transmission_stacked import transmission
 
 
 @dataclass(frozen=True)

@@ -365,14 +365,9 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
             here). An actuator whose column is zero cannot move; with 0 platform DOF, or with
             no actuator able to move, no index is defined (``reason`` says why).
     """
-    immobile = immobile_actuators(mech, state, act.actuators, tol, freedoms)
-    reason = ("the platform cannot move: 0 DOF" if mobility.dof == 0 else
-              "the actuated joints cannot move in the mechanism" if act.actuators
-              and len(immobile) == len(act.actuators) else None)
-    if reason is not None:
-        none = (None,) * len(act.actuators)
-        return Transmission(tuple(act.actuators), tuple(act.limbs), none, none, None, None, (),
-                            None, none, none, mech.length, immobile, reason)
+    undefined, immobile = undefined_transmission(mech, state, mobility, act, tol, freedoms)
+    if undefined is not None:
+        return undefined
     scale = mech.scale(state)
     L = mech.length
     limb_no = {lb.name: k for k, lb in enumerate(mech.limbs)}
@@ -448,6 +443,25 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
                         None if constraint is None else tuple(constraint), tuple(c_limbs),
                         None if not constraint else float(min(constraint)),
                         tuple(wrenches), tuple(twists), L, immobile)
+
+
+def undefined_transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult,
+                           act: Actuation, tol: float, freedoms: np.ndarray | None = None
+                           ) -> tuple[Transmission | None, tuple[str, ...]]:
+    """(The transmission where no index is defined, else None; the immobile actuators).
+
+    No index is defined with 0 platform DOF, or when no actuator can move
+    (:func:`immobile_actuators`); the arguments are :func:`transmission`'s.
+    """
+    immobile = immobile_actuators(mech, state, act.actuators, tol, freedoms)
+    reason = ("the platform cannot move: 0 DOF" if mobility.dof == 0 else
+              "the actuated joints cannot move in the mechanism" if act.actuators
+              and len(immobile) == len(act.actuators) else None)
+    if reason is None:
+        return None, immobile
+    none = (None,) * len(act.actuators)
+    return (Transmission(tuple(act.actuators), tuple(act.limbs), none, none, None, None, (),
+                         None, none, none, mech.length, immobile, reason), immobile)
 
 
 #: Below this norm (rows orthonormal, so at most 1) a joint's column of the freedoms is zero.
