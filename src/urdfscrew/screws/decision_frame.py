@@ -40,12 +40,12 @@ change when a revolute joint's frame slides along its axis.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
 
 from .screw import cross as cross3
-from .screw import vector_norm
 
 #: Relative threshold of "not determined" directions and of round-off spreads.
 DEGENERATE = 1e-9
@@ -154,57 +154,81 @@ def joint_centres(edge_rows: Sequence[np.ndarray], points: Sequence[np.ndarray |
         centre: ``c``.
         length: ``L``.
     """
-    # the axes of every edge's rows in one pass (row by row: the same values), split per edge
+    # the axes of every edge's rows in one pass (row by row: the same values), split per edge;
+    # then each edge's few 3-vectors in Python floats (the same products, sums in order)
     blocks = [np.asarray(rows, dtype=float).reshape(-1, 6) for rows in edge_rows]
     u_all, f_all, _, line_all = axes(np.concatenate([np.zeros((0, 6)), *blocks]))
+    u_list, f_list, is_line = u_all.tolist(), f_all.tolist(), line_all.tolist()
     lines = []
     start = 0
     for rows in blocks:
         stop = start + rows.shape[0]
-        keep = line_all[start:stop]
-        lines.append((u_all[start:stop][keep], f_all[start:stop][keep]))
+        lines.append([(u_list[k], f_list[k]) for k in range(start, stop) if is_line[k]])
         start = stop
-    axis = [axial and pt is None and lines[i][0].shape[0] > 0
+    axis = [axial and pt is None and len(lines[i]) > 0
             for i, (pt, axial) in enumerate(zip(points, has_axis, strict=True))]
     # 1. points fixed by the joint type, and where an axis meets its neighbours' axes
-    known: list[np.ndarray | None] = [None if pt is None else np.asarray(pt, dtype=float).copy()
-                                      for pt in points]
+    known: list[list[float] | None] = [
+        None if pt is None else np.asarray(pt, dtype=float).reshape(3).tolist() for pt in points]
     for i in range(len(points)):
         if axis[i]:
-            u, f = lines[i][0][0], lines[i][1][0]
+            u, f = lines[i][0]
             t = [_meeting(u, f, ou, of, length) for j in adjacent[i] if j != i
-                 for ou, of in zip(*lines[j], strict=True)]
+                 for ou, of in lines[j]]
             t = [x for x in t if x is not None]
             if t:
-                known[i] = f + float(np.mean(t)) * u
+                known[i] = _along(f, u, _mean(t))
     # 2. the others: nearest the centres of step 1 in the limb, else its axes, else c
-    out = list(known)
+    out: list[np.ndarray | None] = [None if k is None else np.array(k) for k in known]
     for i in range(len(points)):
         if not axis[i] or known[i] is not None:
             continue
-        u, f = lines[i][0][0], lines[i][1][0]
+        u, f = lines[i][0]
         others = [j for j in groups[i] if j != i]
         pts = [known[j] for j in others if known[j] is not None]
         if pts:
-            out[i] = f + float(np.mean([u @ (p - f) for p in pts])) * u
+            out[i] = np.array(_along(f, u, _mean([
+                u[0] * (p[0] - f[0]) + u[1] * (p[1] - f[1]) + u[2] * (p[2] - f[2])
+                for p in pts])))
             continue
-        ou = np.concatenate([lines[j][0] for j in others] or [np.zeros((0, 3))])
-        of = np.concatenate([lines[j][1] for j in others] or [np.zeros((0, 3))])
-        out[i] = _nearest_on_axis(u, f, ou, of, centre)
+        ou = np.array([a for j in others for a, _ in lines[j]]).reshape(-1, 3)
+        of = np.array([b for j in others for _, b in lines[j]]).reshape(-1, 3)
+        out[i] = _nearest_on_axis(np.array(u), np.array(f), ou, of, centre)
     return out
 
 
-def _meeting(u: np.ndarray, f: np.ndarray, ou: np.ndarray, of: np.ndarray,
+def _mean(values: list[float]) -> float:
+    """The mean of a few floats, summed in order (as NumPy's mean of fewer than 8)."""
+    total = 0.0
+    for v in values:
+        total += v
+    return total / len(values)
+
+
+def _along(f: list[float], u: list[float], t: float) -> list[float]:
+    """``f + t u`` of 3-vectors (floats)."""
+    return [f[0] + t * u[0], f[1] + t * u[1], f[2] + t * u[2]]
+
+
+def _meeting(u: list[float], f: list[float], ou: list[float], of: list[float],
              length: float) -> float | None:
-    """The parameter ``t`` of the point ``f + t u`` where the two axes meet, or None."""
-    cross = cross3(u, ou)
-    sin = vector_norm(cross)
+    """The parameter ``t`` of the point ``f + t u`` where the two axes meet, or None.
+
+    3-vectors as lists of floats.
+    """
+    c0 = u[1] * ou[2] - u[2] * ou[1]
+    c1 = u[2] * ou[0] - u[0] * ou[2]
+    c2 = u[0] * ou[1] - u[1] * ou[0]
+    sin = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
     if sin <= MEET_ANGLE:
         return None
-    d = of - f
-    if abs(float(d @ cross)) / sin > MEET_DISTANCE * length:
+    d0, d1, d2 = of[0] - f[0], of[1] - f[1], of[2] - f[2]
+    if abs(d0 * c0 + d1 * c1 + d2 * c2) / sin > MEET_DISTANCE * length:
         return None
-    return float(cross3(d, ou) @ cross) / sin**2
+    e0 = d1 * ou[2] - d2 * ou[1]
+    e1 = d2 * ou[0] - d0 * ou[2]
+    e2 = d0 * ou[1] - d1 * ou[0]
+    return (e0 * c0 + e1 * c1 + e2 * c2) / sin**2
 
 
 def _nearest_on_axis(u: np.ndarray, f: np.ndarray, ou: np.ndarray, of: np.ndarray,
