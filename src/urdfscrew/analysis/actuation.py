@@ -26,6 +26,7 @@ basis wrench ``c`` of the platform constraint system (``c ∘ ẋ = 0``, zero in
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -94,6 +95,31 @@ def _unit_normalised(system_scale, x: np.ndarray) -> np.ndarray:
     return v / n if n > 0 else v
 
 
+def _dot(a: list[float], b: list[float]) -> float:
+    total = 0.0
+    for x, y in zip(a, b, strict=True):
+        total += x * y
+    return total
+
+
+def _off(v: list[float], basis: list[list[float]]) -> float:
+    """``|v − Bᵀ (B v)|``: the distance of ``v`` (6 floats) from the span of orthonormal B."""
+    coef = [_dot(b, v) for b in basis]
+    r = list(v)
+    for c, b in zip(coef, basis, strict=True):
+        for j in range(6):
+            r[j] -= b[j] * c
+    return math.sqrt(_dot(r, r))
+
+
+def _normalised_row(s: list[float], s0: list[float], centre, length: float) -> list[float]:
+    """:meth:`~urdfscrew.screws.systems.Scale.normalise` of one row ``(s ; s0)``, in floats."""
+    c0, c1, c2 = centre
+    return [s[0], s[1], s[2], (s0[0] - (c1 * s[2] - c2 * s[1])) / length,
+            (s0[1] - (c2 * s[0] - c0 * s[2])) / length,
+            (s0[2] - (c0 * s[1] - c1 * s[0])) / length]
+
+
 def _directions(rows: list[np.ndarray]) -> list[np.ndarray]:
     """The distinct unit directions of joint screw rows (a line's ``s``, a couple's ``s0``)."""
     dirs: list[np.ndarray] = []
@@ -150,8 +176,9 @@ def locked_limb_motion(mech: Mechanism, state: Configuration, limb: Limb, actuat
     (:func:`~urdfscrew.mechanism.kinematic_graph.rates_held`) instead of a closure solved
     again: for a serial limb (no internal loop, no rate shared by two of its joints) that
     is the same null space, so the order and singular values are those of the locked solve
-    to round-off; its basis is another orthonormal basis of the same span. Used where only
-    the span counts (membership, projections, orders); a limb with internal loops or a
+    to round-off; its basis is another orthonormal basis of the same span, and its
+    reciprocal ``W`` comes from the same SVD (``span_reciprocal``). Used where only the span
+    counts (membership, projections, orders); a limb with internal loops or a
     mimic joint, or columns that do not pass :func:`rates_held`'s check, solves the locked
     closure.
     """
@@ -164,8 +191,10 @@ def locked_limb_motion(mech: Mechanism, state: Configuration, limb: Limb, actuat
         # full row rank (the serial case): one freedom per rate
         held = rates_held(full, cols) if full.rates.shape[0] == len(rates) else None
         if held is not None:
+            # its reciprocal W is used through its span (elimination screws: membership,
+            # projections): from the same SVD
             return ScrewSystem.from_normalised_rows(held @ full.twists[:, g.platform, :], scale,
-                                                    tol)
+                                                    tol, span_reciprocal=True)
     return mech.limb_motion(state, limb, tol, locked=[actuator])
 
 
@@ -178,12 +207,17 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | 
         (Se or None, Sa, transmission index, canonical Se⊥ row or None).
     """
     lb = mech.limb(limb)
-    scale = mech.scale(state)
+    return _elimination(mech, state, lb, actuator, tol, mech.scale(state),
+                        mech.edge_screws(state), mech.joint_centres(state))
+
+
+def _elimination(mech: Mechanism, state: Configuration, lb: Limb, actuator: str, tol: float,
+                 scale, screws: list[np.ndarray], pts_all: list[np.ndarray | None]
+                 ) -> tuple[Screw | None, Screw, float, np.ndarray | None]:
+    """:func:`elimination_screw` with the configuration's scale, edge screws and centres."""
     full = mech.limb_motion(state, lb, tol)
     c, w = full.reciprocal(), locked_limb_motion(mech, state, lb, actuator, tol).reciprocal()
     edges = [mech.graph.edges[i] for i in lb.edges]
-    screws = mech.edge_screws(state)
-    pts_all = mech.joint_centres(state)
     ia = next(i for i in lb.edges if mech.graph.edges[i].name == actuator)
     sa = Screw.from_vector(screws[ia][0])
     sa_n = _unit_normalised(scale, sa.vector)
@@ -201,18 +235,21 @@ def elimination_screw(mech: Mechanism, state: Configuration, limb: Limb | int | 
             points.append(p)
         rows.extend(screws[i])
     # A candidate x is in W (w.contains), off C (c.residual) and transmits (its unit
-    # normalised row against Sa's): the three tests of its one normalised row.
-    bw, bc, inside = w.normalised_basis, c.normalised_basis, max(w.tol, 1e-12) * 10.0
+    # normalised row against Sa's): the three tests of its one normalised row, in Python
+    # floats (the same products as the projections' matrix products, summed in order)
+    bw, bc = w.normalised_basis.tolist(), c.normalised_basis.tolist()
+    inside = max(w.tol, 1e-12) * 10.0
+    swapped_sa = swap_halves(sa_n).tolist()
+    centre, length = scale.centre, scale.length
     for sv, s0 in _candidates(points, rows, mech.length):
-        v = scale.normalise(np.concatenate([sv, s0])[None, :])[0]
-        n = vector_norm(v)
+        v = _normalised_row(sv.tolist(), s0.tolist(), centre, length)
+        n = math.sqrt(_dot(v, v))
         if n == 0.0:
             r_w = r_c = 0.0
         else:
-            v = v / n
-            r_w = vector_norm(v - bw.T @ (bw @ v))
-            r_c = vector_norm(v - bc.T @ (bc @ v))
-        if r_w <= inside and r_c > 1e-6 and abs(float(sa_n @ swap_halves(v))) > 1e3 * tol:
+            v = [x / n for x in v]
+            r_w, r_c = _off(v, bw), _off(v, bc)
+        if r_w <= inside and r_c > 1e-6 and abs(_dot(swapped_sa, v)) > 1e3 * tol:
             return Screw(sv, s0), sa, transmission, perp
     # the interpretable basis depends on the basis of W, not only on its span: the locked
     # closure's, as it always was
@@ -233,10 +270,11 @@ def actuation(mech: Mechanism, state: Configuration, actuators: Sequence[str],
         for j in lb.joints:
             limb_of.setdefault(j, lb)
     rows_se, sas, ses, trans, limbs, perps = [], [], [], [], [], []
+    scale, screws, centres = mech.scale(state), mech.edge_screws(state), mech.joint_centres(state)
     for a in actuators:
         if a not in limb_of:
             raise UsageError(f"actuator '{a}' is not in a limb between base and platform")
-        se, sa, t, perp = elimination_screw(mech, state, limb_of[a], a, tol)
+        se, sa, t, perp = _elimination(mech, state, limb_of[a], a, tol, scale, screws, centres)
         perps.append(np.zeros(6) if perp is None else perp)
         sas.append(sa)
         ses.append(se)

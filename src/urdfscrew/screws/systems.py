@@ -206,13 +206,18 @@ class ScrewSystem:
         self._derived()
 
     @classmethod
-    def from_normalised_rows(cls, rows: np.ndarray, scale: Scale, tol: float | None = None
-                             ) -> ScrewSystem:
+    def from_normalised_rows(cls, rows: np.ndarray, scale: Scale, tol: float | None = None,
+                             span_reciprocal: bool = False) -> ScrewSystem:
         """The span of rows already in ``scale``'s normalised frame, *not* unit-normalised.
 
         For rows whose magnitudes carry meaning (e.g. projections of an orthonormal null-space
         basis): a singular value counts if it exceeds ``tol × max(1, σ_max)``, so that rows of
         pure round-off give the zero system.
+
+        With ``span_reciprocal``, its :meth:`reciprocal` is taken from the same decomposition
+        (the swapped right singular vectors past the order: ``(swap S)⊥ = swap(S⊥)``) instead
+        of a second one: the same span, another orthonormal basis of it, for a system whose
+        reciprocal is used through its span only (memberships, projections, orders).
         """
         tol = check_tol(tol)
         arr = np.asarray(rows, dtype=float).reshape(-1, 6)
@@ -220,7 +225,12 @@ class ScrewSystem:
             return cls._from_normalised(np.zeros((0, 6)), scale, tol, np.zeros(0), 1.0)
         sv, vt = rd.svd(arr)
         rank = int(rd.rank(sv, tol, absolute=True))
-        return cls._from_normalised(vt[:rank].copy(), scale, tol, sv, _conditioning(sv, rank))
+        cond = _conditioning(sv, rank)
+        out = cls._from_normalised(vt[:rank].copy(), scale, tol, sv, cond)
+        if span_reciprocal:
+            out._cache["reciprocal"] = cls._from_normalised(
+                np.concatenate([vt[rank:, 3:], vt[rank:, :3]], axis=1), scale, tol, sv, cond)
+        return out
 
     @classmethod
     def _from_normalised(
