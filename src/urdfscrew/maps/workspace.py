@@ -56,6 +56,7 @@ from ..mechanism.poses import PoseGoal, complete_chart
 from ..screws.systems import DEFAULT_TOL
 from ..sweeps.paths import POSE_COLUMNS
 from .boundaries import BoundaryPoint, lines_candidate
+from .cell_limits import is_limits_note, limits_note
 from .cells import BOOL_SERIES, FLOAT_SERIES, INT_SERIES, REASONS, MapJob, empty_arrays
 from .execution import run_tasks
 from .grids import CHUNK_CELLS, Axis, Grid, parse_axis
@@ -464,6 +465,9 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
         note_out.insert(0, DAMAGED_NOTE.format(damaged=damaged, out=out))
     if not np.asarray(arrays["reachable"][...]).any():
         note_out.insert(0, NO_CELL_NOTE)
+    beyond = limits_note(mech, grid, arrays["q"], arrays["reachable"], blocks)
+    if beyond is not None:
+        note_out.insert(0, beyond)
     gco = job.generic.generic_constraint_order
     held = {job.columns[c]: float(job.base[c]) for c in range(len(job.columns))
             if c not in job.axis_columns}
@@ -554,7 +558,8 @@ _DAMAGED_RE = re.compile(re.escape(DAMAGED_NOTE).replace(re.escape("{damaged}"),
 
 def _cell_note(note: str) -> bool:
     """Whether a stored note is one about the cells (recomputed on a re-run, not read back)."""
-    return note == NO_CELL_NOTE or _DAMAGED_RE.fullmatch(note) is not None
+    return (note == NO_CELL_NOTE or _DAMAGED_RE.fullmatch(note) is not None
+            or is_limits_note(note))
 
 
 def _summarise_notes(notes: Sequence[str]) -> list[str]:
