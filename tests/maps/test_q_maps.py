@@ -125,3 +125,48 @@ def test_a_q_map_store_of_other_held_joints_is_not_resumed(crank, tmp_path):
     old = {k: v for k, v in meta["definition"].items() if k != "held"}
     assert differences(old, meta["definition"]) == [
         "the joints held differ (the map was started holding none)"]
+
+
+def test_a_q_map_drawn_at_a_change_point_holds_only_its_axis():
+    # The parallelogram four-bar of tests/redundant_mechanisms.py drawn flat (theta = 0: the
+    # crank along the ground, every pin on the x axis) is at its change point, where the
+    # parallelogram and antiparallelogram branches meet: the velocity closure there has two
+    # freedoms, every configuration around it one (Grübler: 3 (4 - 1) - 2 * 4 = 1). A q map
+    # over the crank RA must hold RA alone, as it does drawn at theta = 0.7; holding a second
+    # joint at its drawn value would leave every cell but RA = 0 unreachable. On the
+    # parallelogram branch the coupler translates and the rocker turns with the crank:
+    # RB = -RA and RC = RA (each joint's angle is its link's relative to its parent's).
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from redundant_mechanisms import parallelogram
+
+    mech = us.Mechanism.from_urdf_string(parallelogram(theta=0.0))
+    m = workspace_map(mech, ["RA=-0.5:0.5:11"], over="q", boundaries=False)
+    assert m.fixed == {}
+    assert set(m.followed) == {"RB", "RC"}
+    assert np.asarray(m.reachable).all()
+    ra, rb, rc = (joint_q(mech, j) for j in ("RA", "RB", "RC"))
+    q = np.asarray(m.q)
+    np.testing.assert_allclose(q[:, ra], m.axes[0].values, atol=1e-12)
+    for row in q:
+        assert np.abs(closure_residual(mech, row)).max() < 1e-9
+    # the branch followed on each side of the change point: the parallelogram's, or the
+    # antiparallelogram's, whose crank pin C is the parallelogram's C1 = D + B mirrored about
+    # the line B-D (the other meeting of the circles |C - B| = 0.4, |C - D| = 0.2); with the
+    # coupler at angle phi = atan2(C - B) and the rocker D->C at beta, RB = phi - RA and
+    # RC = beta - phi (the drawn coupler and rocker both point along +x).
+    d = np.array([0.4, 0.0])
+    for row in q:
+        a = row[ra]
+        b = 0.2 * np.array([np.cos(a), np.sin(a)])
+        c1 = d + b
+        u = (d - b) / np.linalg.norm(d - b)
+        c2 = b + 2.0 * ((c1 - b) @ u) * u - (c1 - b)
+        phi = np.arctan2(*(c2 - b)[::-1])
+        beta = np.arctan2(*(c2 - d)[::-1])
+        para = np.allclose([row[rb], row[rc]], [-a, a], atol=1e-9)
+        anti = np.allclose(np.angle(np.exp(1j * (np.array([row[rb], row[rc]])
+                                                 - [phi - a, beta - phi]))), 0.0, atol=1e-9)
+        assert para or anti

@@ -3,7 +3,9 @@
 A q map (:mod:`urdfscrew.maps.workspace`, ``over="q"``) holds its axis joints and its fixed ones
 exactly, as an actuator map holds the actuators, and solves the others; :func:`q_joint` reads a
 name, :func:`q_chart` completes the named joints to as many independent ones as the mechanism
-has freedoms near the drawn configuration.
+has freedoms near the drawn configuration (the generic motion's: a drawn configuration at a
+change point, with a freedom more than the configurations around it, does not hold one joint
+too many).
 """
 
 from __future__ import annotations
@@ -14,9 +16,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..analysis.singularities import nearby_configurations
 from ..closure.freedoms import mechanism_freedoms
 from ..errors import UsageError
-from ..mechanism.mechanism import Mechanism
+from ..mechanism.mechanism import Configuration, Mechanism
 
 
 def one_coordinate_joints(mech: Mechanism) -> list[str]:
@@ -58,15 +61,23 @@ def q_chart(mech: Mechanism, q: np.ndarray, named: Sequence[str],
             actuators: Sequence[str], tol: float) -> tuple[str, ...]:
     """The joints a q map holds: ``named``, completed to a chart of the motion near ``q``.
 
-    The first-order freedoms at ``q`` (:func:`~urdfscrew.closure.freedoms.mechanism_freedoms`,
-    orthonormal in coordinates scaled to angles) give each free joint's share of the motion
-    left once the joints already chosen are held (its leverage, in [0, 1]). The ``named``
+    The first-order freedoms near ``q`` (:func:`~urdfscrew.closure.freedoms.mechanism_freedoms`,
+    orthonormal in coordinates scaled to angles: at ``q``, or at the configuration nearby with
+    the fewest of them, :func:`~urdfscrew.analysis.singularities.nearby_configurations`, where
+    ``q`` is singular with freedoms the motion around it does not have) give each free joint's
+    share of the motion left once the joints already chosen are held (its leverage, in
+    [0, 1]). The ``named``
     joints are held whatever their share (a dependent one can make cells unreachable); while
     the chosen ones are fewer than the freedoms, the ``actuators`` are added first (in order)
     then, greedily, the joint of largest share, each only if its share exceeds
     :data:`CHART_MIN`. Returns the held joints in q order.
     """
     theta, _ = mechanism_freedoms(mech, q, tol)  # (m, n_free)
+    if theta.shape[0] and mech.loop_joints:  # the generic count, not a change point's
+        for near in nearby_configurations(mech, Configuration(q, 0.0), tol, freedoms=theta):
+            other, _ = mechanism_freedoms(mech, near.q, tol)
+            if other.shape[0] < theta.shape[0]:
+                theta = other
     free = list(mech.free_joints)
     lev = theta.T @ theta  # the projector onto the freedoms, in free-joint coordinates
     chosen: list[str] = []
