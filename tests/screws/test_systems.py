@@ -268,3 +268,24 @@ def test_what_is_derived_from_a_system_is_kept_on_it_and_read_only():
     other = us.Scale.given(2.0, (1.0, 0.0, 0.0))
     assert planar.rescaled(other) is planar.rescaled(other)
     assert planar.rescaled(other) == planar
+
+
+def test_kinds_are_those_of_the_interpretable_basis_in_either_order_of_calls():
+    # A planar motion: translations along x and y (couples) and the rotation about the z line
+    # through (0.2, -0.1, 0) (moment about the origin p x z = (-0.1, -0.2, 0)): two couples and
+    # one line, whichever of kinds() and interpretable_basis() is asked first (they share one
+    # interpretation of the system), and the same basis either way.
+    from urdfscrew.screws.screw import couple
+
+    planar = rows(couple([1, 0, 0]), couple([0, 1, 0]),
+                  Screw([0, 0, 1], [-0.1, -0.2, 0.0]))
+    first_kinds = us.ScrewSystem(planar)
+    kinds = first_kinds.kinds()
+    assert kinds == ("couple", "couple", "line")
+    first_basis = us.ScrewSystem(planar)
+    basis = first_basis.interpretable_basis()
+    assert first_basis.kinds() == kinds
+    again = first_kinds.interpretable_basis()
+    assert all(np.array_equal(a.vector, b.vector) for a, b in zip(basis, again, strict=True))
+    line = basis[2]
+    assert np.allclose(line.s, [0, 0, 1]) and np.allclose(line.s0, [-0.1, -0.2, 0.0])

@@ -279,6 +279,12 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
         generic, here = generic_orders_here(mech, state, tol, theta)
         generic_constraint_order = generic.generic_constraint_order
         generic_limb_orders = generic.generic_limb_orders
+    elif generic_limb_orders is not None and (acts or singularities):
+        # given orders (a sweep's): the limb decisions here on the mechanism's own screws
+        # rather than a forward-kinematics pass of the batch (equal to round-off)
+        b = decisions_here(mech, state, tol)
+        here = (np.asarray(b.limb_orders, dtype=int)[0],
+                b.indices(tuple(int(g) for g in generic_limb_orders))[0])
     if acts:
         act = actuation(mech, state, acts, result.platform_constraint, tol)
         locked = locked_motion(mech, state, acts, result, act, tol)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..linalg.lapack_qr import qr_q
 from ..linalg.lapack_svd import svd as lapack_svd
 from .screw import cross, vector_norm
 
@@ -18,8 +19,7 @@ from .screw import cross, vector_norm
 def _orthonormal_rows(rows: np.ndarray) -> np.ndarray:
     if rows.shape[0] == 0:
         return rows
-    q, _ = np.linalg.qr(rows.T)
-    return q.T[: rows.shape[0]]
+    return qr_q(rows.T).T[: rows.shape[0]]
 
 
 def _isotropic_vectors(q: np.ndarray, tol: float) -> tuple[list[np.ndarray], list[np.ndarray]]:

@@ -404,11 +404,8 @@ class ScrewSystem:
         """
         if "interpretable" in self._cache:
             return self._cache["interpretable"]
-        from .interpretation import interpretable_rows
-
-        rows = interpretable_rows(self._nbasis, self.tol)
         out = []
-        for kind, row in rows:
+        for kind, row in self._interpretable_rows():
             w = self.scale.denormalise(row[None, :])[0]
             s, s0 = w[:3], w[3:]
             if kind == "couple":
@@ -424,9 +421,15 @@ class ScrewSystem:
 
     def kinds(self) -> tuple[str, ...]:
         """The kinds of :meth:`interpretable_basis`, classified in this system's frame."""
-        from .interpretation import interpretable_rows
+        return tuple(k for k, _ in self._interpretable_rows())
 
-        return tuple(k for k, _ in interpretable_rows(self._nbasis, self.tol))
+    def _interpretable_rows(self) -> tuple[tuple[str, np.ndarray], ...]:
+        """:func:`~urdfscrew.screws.interpretation.interpretable_rows` of this system (cached)."""
+        if "interpretable rows" not in self._cache:
+            from .interpretation import interpretable_rows
+
+            self._cache["interpretable rows"] = tuple(interpretable_rows(self._nbasis, self.tol))
+        return self._cache["interpretable rows"]
 
     def name(self, role: str | None = None) -> str:
         """A geometric name for the whole system, e.g. "all forces through (0, 0, 0)".
