@@ -13,11 +13,14 @@ the calls, what replaced the older ones:
    mechanism (``memo.by_mechanism`` builds every time: the batch plan twice per call), nothing
    kept on a screw system (its reciprocal, interpretable basis, ... computed at each request),
    ``edge_screws`` and their normalisation computed at each request, the limb decisions at the
-   configuration in a second batched pass, and every nearby configuration re-assembled after
+   configuration in a second batched pass (the batch's N-configuration path, not
+   ``batch.limb_decisions.decisions_of_one``), and every nearby configuration re-assembled after
    its Gauss-Newton closure. The changes that cannot be switched off (the same bits by
    construction: the closure template of ``solve_motion``, the axes of the joint centres in one
    pass, ``screws.screw.cross`` for ``numpy.cross``, a screw's kind decided once,
-   ``index_ratio`` reading ``σ_g`` directly, flat memo keys as they are) are in both, so
+   ``index_ratio`` reading ``σ_g`` directly, flat memo keys as they are, the edge screws of one
+   configuration without the batched loop-joint rows, the fixed-point levers kept, the closure
+   matrix built on its kept columns, a memo hit without a second check of q) are in both, so
    this baseline is a little faster than the code it stands for; what ``analyse`` has
    gained since (the transmission indices of issue 28, about 3 ms) is in all three paths;
 3. **now**; and ``us.analyse_many`` per configuration, for N = 1 and for a batch of N.
@@ -75,6 +78,7 @@ import urdfscrew.analysis.redundancy as rdy  # noqa: E402
 import urdfscrew.analysis.singularities as sg  # noqa: E402
 import urdfscrew.analysis.transmission as tr  # noqa: E402
 import urdfscrew.analysis.transmission_stacked as ts  # noqa: E402
+import urdfscrew.batch.plan as bplan  # noqa: E402
 import urdfscrew.screws.systems as systems  # noqa: E402
 from urdfscrew.analysis.agreement import ROUND_OFF, differences, largest_difference  # noqa: E402
 
@@ -111,7 +115,8 @@ def issue23_start():
     """The analysis as this round found it (module docstring, 2)."""
     mech_cls, screw_cls = us.Mechanism, systems.ScrewSystem
     saved = (sg.by_mechanism, tr.by_mechanism, ma.generic_orders_here, mech_cls.edge_screws,
-             mech_cls.normalised_edge_screws, screw_cls._derived, sg._closed_as_is)
+             mech_cls.normalised_edge_screws, screw_cls._derived, sg._closed_as_is,
+             bplan.decisions_of_one)
     derived = screw_cls._derived
 
     def derived_nothing_kept(self) -> None:
@@ -125,12 +130,14 @@ def issue23_start():
     mech_cls.normalised_edge_screws = mech_cls.normalised_edge_screws.__wrapped__
     screw_cls._derived = derived_nothing_kept
     sg._closed_as_is = lambda mech, q, eq: None
+    bplan.decisions_of_one = lambda plan, rows, tol: None  # the batch, for N = 1 too
     try:
         with round_off_shortcuts_off():
             yield
     finally:
         (sg.by_mechanism, tr.by_mechanism, ma.generic_orders_here, mech_cls.edge_screws,
-         mech_cls.normalised_edge_screws, screw_cls._derived, sg._closed_as_is) = saved
+         mech_cls.normalised_edge_screws, screw_cls._derived, sg._closed_as_is,
+         bplan.decisions_of_one) = saved
 
 
 @contextlib.contextmanager

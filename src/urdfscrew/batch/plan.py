@@ -42,7 +42,7 @@ from . import kinematics_kernels as kk
 from .batch_result import BatchResult
 from .coupled_batch import analyse_coupled, cross_limb_mimics
 from .direct_decision import direct_decision
-from .limb_decisions import LimbDecisions, limb_index
+from .limb_decisions import LimbDecisions, decisions_of_one, limb_index
 from .redundant_limbs import actuation_wrenches, counted_rows, redundant_limbs, serial_limbs
 
 
@@ -382,8 +382,17 @@ class BatchPlan:
         The rows of :meth:`gather` after :meth:`normalise`; one configuration's are its
         :meth:`~urdfscrew.mechanism.mechanism.Mechanism.normalised_edge_screws` stacked (the
         same joint screws, from Pinocchio's forward kinematics rather than the batched one:
-        equal to round-off).
+        equal to round-off). One configuration of serial limbs is decided without the batch
+        (:func:`~urdfscrew.batch.limb_decisions.decisions_of_one`: the same orders).
         """
+        if normalised.shape[0] == 1:
+            one = decisions_of_one(self, normalised[0], tol)
+            if one is not None:
+                return one
+        return self.batched_limb_decisions(normalised, tol)
+
+    def batched_limb_decisions(self, normalised: np.ndarray, tol: float) -> LimbDecisions:
+        """:meth:`normalised_limb_decisions` in the batch, whatever N."""
         nrows = self.joint_bases(normalised)
         self._cache = {}
         limb_c = [self.limb_constraint(k, nrows, tol) for k in range(len(self.limbs))]

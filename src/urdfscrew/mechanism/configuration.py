@@ -92,6 +92,10 @@ def checked_q(q: object, nq: int, joint_names: Sequence[str]) -> np.ndarray:
     """
     if isinstance(q, Configuration):
         q = q.q
+    if type(q) is np.ndarray and q.dtype == np.float64 and q.shape == (nq,) and nq:
+        # the usual case in one reduction: NaN fails the comparison, inf exceeds the bound
+        if float(np.abs(q).max()) <= MAX_COORDINATE:
+            return q
     try:
         arr = np.asarray(q, dtype=float).reshape(-1)
     except (TypeError, ValueError):

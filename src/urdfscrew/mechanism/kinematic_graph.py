@@ -274,8 +274,9 @@ def _closure_template(n_bodies: int, edges: tuple[Edge, ...], fixed: int, n_rate
     It depends on the edges alone (read-only, kept): shape (6 edges, 6 bodies + rates), the
     body-twist blocks ``+I`` (child) and ``−I`` (parent); the mask of the columns kept (not
     the fixed body's, not an untouched body's, not an unused rate's); and where each screw
-    goes, ``(rows (m, 6), columns (m, 1), multipliers (m, 1))`` for the m screws of the edges
-    in order, or None where two screws of one edge share a rate (they add up in one entry).
+    goes, ``(rows (m, 6), columns (m, 1), multipliers (m, 1), the kept matrix, the columns in
+    it (m, 1))`` for the m screws of the edges in order, or None where two screws of one edge
+    share a rate (they add up in one entry).
     """
     nb = 6 * n_bodies
     a = np.zeros((6 * len(edges), nb + n_rates))
@@ -305,7 +306,11 @@ def _closure_template(n_bodies: int, edges: tuple[Edge, ...], fixed: int, n_rate
                         dtype=np.intp).reshape(-1, 6)
         cols = np.array([nb + ri for _, ri, _ in slots], dtype=np.intp).reshape(-1, 1)
         mults = np.array([m for _, _, m in slots], dtype=float).reshape(-1, 1)
-        fill = (rows, cols, mults)
+        # the kept matrix and the screws' columns in it (every rate an edge uses is kept)
+        kept = a[:, keep]
+        kept.setflags(write=False)
+        kept_cols = (np.cumsum(keep) - 1)[cols]
+        fill = (rows, cols, mults, kept, kept_cols)
     return a, keep, fill
 
 
@@ -320,17 +325,19 @@ def closure_matrix(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarra
     """
     nb = 6 * n_bodies
     template, keep, fill = _closure_template(n_bodies, tuple(edges), fixed, n_rates)
-    a = template.copy()
     screws = (np.concatenate([np.zeros((0, 6)), *edge_screws]) if fill is not None
               and len(edge_screws) == len(edges) else None)
     if screws is not None and screws.shape[0] == fill[0].shape[0]:
-        # every entry written once: the products and differences of the loop below, at once
-        a[fill[0], fill[1]] -= fill[2] * screws
-    else:
-        for k, (e, s) in enumerate(zip(edges, edge_screws, strict=True)):
-            rows = slice(6 * k, 6 * k + 6)
-            for (ri, mult), screw in zip(e.rates, s, strict=True):
-                a[rows, nb + ri] -= mult * screw
+        # every entry written once: the products and differences of the loop below, at once,
+        # on the kept columns only
+        a = fill[3].copy()
+        a[fill[0], fill[4]] -= fill[2] * screws
+        return a, keep
+    a = template.copy()
+    for k, (e, s) in enumerate(zip(edges, edge_screws, strict=True)):
+        rows = slice(6 * k, 6 * k + 6)
+        for (ri, mult), screw in zip(e.rates, s, strict=True):
+            a[rows, nb + ri] -= mult * screw
     return a[:, keep], keep
 
 

@@ -228,6 +228,35 @@ def screw_rows(spec: LoopJointSpec, r1: np.ndarray, p1: np.ndarray, r2: np.ndarr
     return out
 
 
+def loop_screw_rows(spec: LoopJointSpec, r1: np.ndarray, p1: np.ndarray, r2: np.ndarray
+                    ) -> np.ndarray:
+    """:func:`screw_rows` of one configuration: shape (dofs, 6), the same values bit for bit.
+
+    Args:
+        spec: the loop joint.
+        r1: shape (3, 3), rotation of frame F1; p1: shape (3,), its origin; r2: shape (3, 3),
+            rotation of frame F2.
+
+    The directions are the same products (``R d`` by NumPy's matmul, as
+    :func:`~urdfscrew.mechanism.batched_kinematics.times_fixed`), the moments the same
+    differences of products as :func:`urdfscrew.screws.screw.cross`, in Python floats: one
+    array is made, not one per operation.
+    """
+    table = row_table(spec)
+    a0, a1, a2 = np.asarray(p1, dtype=float).reshape(3).tolist()
+    rows = []
+    for is_line, frame, d in table:
+        if frame == WORLD:
+            b0, b1, b2 = d
+        else:
+            b0, b1, b2 = ((r1 if frame == FRAME1 else r2) @ np.asarray(d, dtype=float)).tolist()
+        if is_line:
+            rows.append([b0, b1, b2, a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+        else:
+            rows.append([0.0, 0.0, 0.0, b0, b1, b2])
+    return np.array(rows, dtype=float).reshape(len(table), 6)
+
+
 def joint_screws(spec: LoopJointSpec, m1: pin.SE3, m2: pin.SE3) -> list[tuple[str, Screw]]:
     """World-frame twists of link2 relative to link1 allowed by the (closed) loop joint.
 

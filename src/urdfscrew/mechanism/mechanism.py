@@ -15,6 +15,7 @@ to them, so they depend on the mechanism, not on how its URDF is written.
 
 from __future__ import annotations
 
+import itertools
 import sys
 from collections.abc import Mapping, Sequence
 
@@ -41,7 +42,7 @@ from .configuration import Configuration, JointScrew, checked_q
 from .constraint_models import loop_joint_specs
 from .free_flyer import lock_free_flyer
 from .kinematic_graph import Edge, Limb, edge_groups, graph_of_model, solve_motion
-from .loop_joints import loop_cut_hint, placement, screw_rows
+from .loop_joints import loop_cut_hint, loop_screw_rows, placement
 from .memo import by_configuration, by_mechanism, memoised
 from .pairs import centre_structure
 from .pinocchio_adapter import model_from_urdf_xml, model_mimics, twists_from_jacobian
@@ -84,6 +85,7 @@ class Mechanism:
                                     base_frame, plat_frame, self.name)
         self._joint_names = tuple(self.model.names[j] for j in range(1, self.model.njoints))
         self._free_joints = tuple(n for n in self._joint_names if n not in self.mimic)
+        self._tree_v = tuple(int(jm.idx_v) for jm in list(self.model.joints)[1:])  # rows of J
         self._reductions: dict[tuple[str, ...], np.ndarray] = {}
         self._q_ref = pin.neutral(self.model)
         self._base_frame = self._body_frame(self.base)
@@ -353,33 +355,42 @@ class Mechanism:
         pts = [data.oMi[j].act(lever) for j, lever in levers]
         return np.array(pts, dtype=float).reshape(-1, 3), np.asarray(data.oMi[bj].act(bl))
 
-    def fixed_point_levers(self) -> tuple[list[tuple[int, np.ndarray]], tuple[int, np.ndarray]]:
+    def fixed_point_levers(self) -> tuple[tuple[tuple[int, np.ndarray], ...],
+                                          tuple[int, np.ndarray]]:
         """Where the points of :meth:`fixed_points` sit: (joint id, point (3,) in its frame).
 
         Returns:
-            (one pair per fixed point, in :meth:`fixed_points` order; the base origin's pair).
+            (one pair per fixed point, in :meth:`fixed_points` order; the base origin's pair),
+            kept on the mechanism, the points read-only.
         """
+        return by_mechanism(self, "fixed point levers", None, self._point_levers)
+
+    def _point_levers(self):
         frames = self.model.frames
         levers = [(int(frames[self._frames[k][0]].parentJoint),
                    np.array(frames[self._frames[k][0]].placement.translation))
                   for k in self._located]
         levers += [(int(j), np.array(lever)) for j, lever in self.mass_levers]
         base = frames[self._base_frame]
-        return levers, (int(base.parentJoint), np.array(base.placement.translation))
+        base = (int(base.parentJoint), np.array(base.placement.translation))
+        for _, lever in [*levers, base]:
+            lever.setflags(write=False)
+        return tuple(levers), base
 
     def frame_anchor(self, data: pin.Data | None = None) -> np.ndarray:
         """The anchor (3,) of the decision centre (see :mod:`urdfscrew.screws.decision_frame`)."""
         return anchor_point(*self.fixed_points(data))
 
     def _decision_centre(self, screws: list[np.ndarray]) -> np.ndarray:
+        """The decision centre (3,) of the edge screws (after :meth:`update` at their q)."""
         rows = np.concatenate([np.zeros((0, 6)), *screws])
         return decision_centres(rows[None], self.frame_anchor()[None])[0]
 
     def _characteristic_length(self, q: np.ndarray) -> float:
         screws = self.edge_screws(q)
-        centre = self._decision_centre(screws)
-        return characteristic_length(np.concatenate([np.zeros((0, 6)), *screws]),
-                                     self.fixed_points()[0], self._points(), centre,
+        rows = np.concatenate([np.zeros((0, 6)), *screws])
+        centre = decision_centres(rows[None], self.frame_anchor()[None])[0]
+        return characteristic_length(rows, self.fixed_points()[0], self._points(), centre,
                                      self.round_off)
 
     def set_reference(self, q: np.ndarray) -> None:
@@ -444,13 +455,10 @@ class Mechanism:
         self.update(q)
         # Eigen-to-numpy turns a 6 x 1 Jacobian (nv = 1) into shape (6,): restore the columns.
         twists = twists_from_jacobian(np.asarray(self.data.J).reshape(6, self.model.nv))
-        out = []
-        for j in range(1, self.model.njoints):
-            out.append(twists[[self.model.joints[j].idx_v]])
+        out = [twists[i: i + 1].copy() for i in self._tree_v]  # a row per tree joint
         for k, lj in enumerate(self.loop_joints):
             m1, m2 = self.loop_frames(k)
-            out.append(screw_rows(lj, m1.rotation[None], m1.translation[None],
-                                  m2.rotation[None])[0])
+            out.append(loop_screw_rows(lj, m1.rotation, m1.translation, m2.rotation))
         return out
 
     def joint_screws(self, state: Configuration | np.ndarray) -> list[JointScrew]:
@@ -497,7 +505,8 @@ class Mechanism:
         """Per graph edge, shape (dofs, 6): :meth:`edge_screws` in :meth:`scale`'s frame."""
         screws = self.edge_screws(state)
         rows = self.scale(state).normalise(np.concatenate([np.zeros((0, 6)), *screws]))
-        return np.split(rows, np.cumsum([s.shape[0] for s in screws])[:-1])
+        ends = list(itertools.accumulate(s.shape[0] for s in screws))  # views, as numpy.split
+        return [rows[e - s.shape[0]: e] for s, e in zip(screws, ends, strict=True)]
 
     @by_configuration
     def body_motion(self, state: Configuration | np.ndarray, body: int,

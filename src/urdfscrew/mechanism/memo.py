@@ -29,6 +29,10 @@ import numpy as np
 _LEAVES = frozenset((int, float, str, bool, type(None)))
 
 
+#: What a memo holds for no key.
+_MISSING = object()
+
+
 def _frozen(value: object) -> object:
     """``value`` with its lists (and tuples, ranges) made tuples, recursively: a key part."""
     if isinstance(value, (list, tuple, range)):
@@ -68,13 +72,13 @@ def by_configuration(method: Callable | None = None, *, refresh: bool = False) -
             q = np.asarray(q, dtype=float)
         key = (name, q.tobytes(), self.length, _frozen(args),
                tuple(sorted((k, _frozen(v)) for k, v in kwargs.items())) if kwargs else ())
-        if key not in memo:
+        value = memo.get(key, _MISSING)
+        if value is _MISSING:
             value = method(self, state, *args, **kwargs)
-            memo[key] = _read_only(value) if refresh else value
-        elif refresh:
-            self.update(self.check_q(q))
-        value = memo[key]
-        return list(value) if isinstance(value, list) else value
+            memo[key] = value = _read_only(value) if refresh else value
+        elif refresh:  # q is the key's, validated by the call that filled it
+            self.update(q if q.ndim == 1 else q.reshape(-1))
+        return list(value) if type(value) is list else value
 
     return wrapper
 
@@ -90,8 +94,9 @@ def fingerprint(mech) -> tuple:
     """
     return (id(mech.model), id(mech.data), id(mech.graph), float(mech.length), mech.base,
             mech.platform, tuple(mech.actuators), tuple(mech.loop_joints),
-            tuple(sorted(mech.mimic.items())),
-            tuple(getattr(mech, name, None) for name in PRECISION))
+            tuple(sorted(mech.mimic.items())) if mech.mimic else (),
+            getattr(mech, "round_off", None), getattr(mech, "closure_floor", None),
+            getattr(mech, "rank_floor", None))
 
 
 #: The mechanism's attributes of file precision (:mod:`urdfscrew.closure.mounting`), part of
