@@ -169,3 +169,43 @@ def test_follow_assembles_a_run_and_skips_a_sample_that_cannot_be():
         assert np.abs(r).max() <= ASSEMBLY_TOL * mech.length
         for joint, v in zip(mech.actuators, values[i], strict=True):
             assert mech.joint_value(run.q[i], joint) == pytest.approx(v, abs=1e-12)
+
+
+def test_a_pose_run_updates_its_step_operator_and_reaches_the_same_poses(monkeypatch):
+    # The README's 3-RPS (platform free in z, roll, pitch; x, y, yaw follow) along roll from 0
+    # to 0.2 at z = 0.35: with the chord operator updated by Broyden's rule between refreshes
+    # (as the actuator runs are), each sample reaches the same configuration as with the
+    # operator frozen between refreshes (the solution is isolated: loops closed, z, roll, pitch
+    # met), within the assembly tolerance, in fewer chord steps over the run.
+    mech = us.load("3rps")
+    t = np.linspace(0.0, 1.0, 41)
+    values = np.column_stack([np.full_like(t, 0.35), 0.2 * t, np.zeros_like(t)])
+
+    def run():
+        cont = Continuation(mech, "pose", ("z", "roll", "pitch"))
+        guess = mech.assemble(pose={"z": 0.35, "roll": 0.0, "pitch": 0.0}).q
+        states = []
+        for v in values:
+            st = cont.solve(v, guess)
+            states.append(st)
+            guess = st.q
+        return states
+
+    updated = run()
+    frozen_update = Continuation._broyden
+
+    def frozen(self, dx, dr):  # the operator kept as refreshed (the rule before)
+        return None
+
+    monkeypatch.setattr(Continuation, "_broyden", frozen)
+    frozen_states = run()
+    monkeypatch.setattr(Continuation, "_broyden", frozen_update)
+    fid = mech.model.getFrameId(mech.platform)
+    for a, b, v in zip(updated, frozen_states, values, strict=True):
+        assert np.abs(pin.difference(mech.model, a.q, b.q)).max() < 1e-8
+        assert np.abs(closure_equations(mech, a.q).residual).max() <= ASSEMBLY_TOL * mech.length
+        pin.framesForwardKinematics(mech.model, mech.data, a.q)
+        m = mech.data.oMf[fid]
+        assert m.translation[2] == pytest.approx(v[0], abs=1e-9)
+        np.testing.assert_allclose(pin.rpy.matrixToRpy(m.rotation)[:2], v[1:], atol=1e-9)
+    assert sum(s.iterations for s in updated) < sum(s.iterations for s in frozen_states)

@@ -136,7 +136,11 @@ class Continuation:
         The least-change update of the inverse ("bad" Broyden, ``G += (−dx − G dr) drᵀ /
         drᵀdr``): the operator follows the Jacobian along the path from sample to sample, so a
         sample usually closes in one step instead of two. Deterministic: it depends only on
-        the sequence of samples.
+        the sequence of samples. For a pose sample ``G`` maps the closure residual and the
+        driven coordinates' deviations (the free chart of the last refresh: the same rows
+        until the next) to the step; the update keeps the secant condition on those rows, and
+        the solution it converges to is the same isolated one (the loops closed, the driven
+        coordinates met, the others following), within the assembly tolerance.
         """
         dd = float(dr @ dr)
         if dd > 0.0 and np.isfinite(dd):
@@ -196,7 +200,7 @@ class Continuation:
             err1 = float(np.abs(r1).max(initial=0.0))
             chord, total = chord + 1, total + 1
             fast = bool(np.isfinite(err1) and err1 <= 0.5 * err)
-            if fast and goal is None:
+            if fast:
                 self._broyden(dx, r1 - r)
             if np.isfinite(err1) and err1 < err:
                 q, r, d, err = q1, r1, d1, err1
