@@ -130,3 +130,18 @@ def test_memoised_analyses_q1_q2_q1_equal_fresh_analyses():
         again = [us.analyse(mech, s, finite=False).to_dict() for s in (s1, s2, s1)]
     assert again == fresh
     assert fresh[0] != fresh[1]  # the two configurations differ (the test can fail)
+
+
+def test_memo_keys_of_lists_and_tuples():
+    # A list argument and the tuple of the same items are one key; other items another.
+    mech = us.load("3rps")
+    q = mech.assemble().q
+    plat = mech.graph.platform
+    edges = list(mech.limbs[0].edges)
+    with mech.memoised():
+        a = mech.body_motion(q, plat, edges, 1e-9)
+        assert mech.body_motion(q, plat, tuple(edges), 1e-9) is a
+        assert mech.body_motion(q, plat, edges, 1e-9, locked=[mech.limbs[0].joints[0]]) is not a
+        assert mech.body_motion(q, plat, edges[:-1], 1e-9) is not a
+        with pytest.raises(TypeError):  # an array is no key part (as before)
+            mech.body_motion(q, plat, [np.arange(2)], 1e-9)

@@ -23,6 +23,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..linalg.lapack_qr import qr_q
 from ..linalg.lapack_svd import svd as lapack_svd
 from ..screws.rank_decisions import MARGIN_FACTOR
 from ..screws.screw import vector_norm
@@ -137,7 +138,7 @@ def certain_motion(n_bodies: int, edges: list[Edge], edge_screws: list[np.ndarra
         return None
     r0 = vt[nz:]
     basis = np.hstack([-(pinv @ (c @ r0.T)).T, r0])
-    q, _ = np.linalg.qr(basis.T)
+    q = qr_q(basis.T)  # numpy.linalg.qr's Q without its wrapper (the same bits)
     nb = 6 * n_bodies
     full = np.zeros((q.shape[1], nb + n_rates))
     full[:, keep] = q.T

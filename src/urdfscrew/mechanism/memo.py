@@ -36,7 +36,12 @@ _MISSING = object()
 def _frozen(value: object) -> object:
     """``value`` with its lists (and tuples, ranges) made tuples, recursively: a key part."""
     if isinstance(value, (list, tuple, range)):
-        return tuple(v if type(v) in _LEAVES else _frozen(v) for v in value)
+        flat = tuple(value)
+        try:  # hashable as it is: its items are leaves (or hashable) already
+            hash(flat)
+        except TypeError:
+            return tuple(v if type(v) in _LEAVES else _frozen(v) for v in value)
+        return flat
     return value
 
 
