@@ -93,3 +93,23 @@ def test_a_cells_numbers_do_not_depend_on_its_analysis_pass():
         for name, v in one.__dict__.items():
             if isinstance(v, np.ndarray):
                 np.testing.assert_array_equal(v, other.__dict__[name], err_msg=name)
+
+
+@pytest.mark.parametrize("model, args, axes, fixed", [
+    ("3rpr", {"actuation": "P"}, ["x=-0.3:0.3:6", "y=-0.3:0.3:6"], {"yaw": 0.3}),
+    ("3rps", {}, ["roll=-0.15:0.15:5", "pitch=-0.15:0.15:5"], {"z": 0.35}),
+])
+def test_a_pose_maps_runs_given_the_drawn_closure_rank_are_as_found_per_run(
+        model, args, axes, fixed, monkeypatch):
+    # Each pose run (homing path, march) is given the closure rank found once at the drawn
+    # configuration (MapJob.drawn_rank) instead of finding it at its first guess: the map
+    # must be the same, bit for bit, as with every run finding its own.
+    from urdfscrew.maps.cells import MapJob
+
+    mech = us.load(model, args)
+    given = us.workspace_map(mech, axes, over="pose", fixed=fixed, boundaries=False)
+    monkeypatch.setattr(MapJob, "drawn_rank", lambda self: None)
+    found = us.workspace_map(mech, axes, over="pose", fixed=fixed, boundaries=False)
+    assert np.asarray(given.reachable).sum() > 0
+    np.testing.assert_array_equal(np.asarray(given.q), np.asarray(found.q))
+    np.testing.assert_array_equal(np.asarray(given.reason), np.asarray(found.reason))

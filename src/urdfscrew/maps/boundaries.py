@@ -31,7 +31,6 @@ import numpy as np
 
 from ..batch.plan import BatchPlan
 from ..closure.continuation import Continuation
-from ..closure.pose_solve import generic_motion
 from ..mechanism.mechanism import Configuration
 from ..screws.screw import Screw
 from ..screws.wording import screw_to_dict
@@ -195,8 +194,7 @@ def lines_points(job, axis: int, items: Sequence[tuple]) -> tuple[list[BoundaryP
         and len(job.actuators) >= 6 - g.generic_constraint_order
     # The searches' continuations: a pose map's closure rank found once, where its cells' are
     # (the drawn configuration: each line's homing starts there)
-    rank = generic_motion(job.mech, job.drawn_q, job.mech.rate_reduction()).closure_rank \
-        if job.over == "pose" else None
+    rank = job.drawn_rank() if job.over == "pose" else None
 
     def continuation() -> Continuation:
         return job.continuation(rank)

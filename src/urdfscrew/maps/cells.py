@@ -34,6 +34,7 @@ import numpy as np
 from ..analysis.singularities import GenericOrders
 from ..batch.plan import BatchPlan
 from ..closure.continuation import Continuation
+from ..closure.pose_solve import generic_motion
 from ..errors import AssemblyError
 from ..mechanism.mechanism import Configuration, Mechanism
 from ..mechanism.memo import by_mechanism
@@ -141,6 +142,21 @@ class MapJob:
         cont.reset()
         return cont
 
+    def drawn_rank(self) -> int:
+        """A pose map's closure rank at the drawn configuration, found once per job.
+
+        What a fresh pose continuation finds at its first guess
+        (:func:`~urdfscrew.closure.pose_solve.generic_motion`, the generic rank near it): every
+        homing path starts there, and each march from its line's seed follows the same motion,
+        so each run is given it instead of finding it again (the boundary search's
+        refinements are too, :mod:`urdfscrew.maps.boundaries`).
+        """
+        rank = self.__dict__.get("_drawn_rank")
+        if rank is None:
+            rank = generic_motion(self.mech, self.drawn_q, self.mech.rate_reduction()).closure_rank
+            object.__setattr__(self, "_drawn_rank", rank)
+        return rank
+
     def home(self, target: np.ndarray, cont: Continuation | None = None,
              scale: np.ndarray | None = None) -> Configuration:
         """The cell with driven values ``target`` (m,), reached from the drawn configuration.
@@ -156,7 +172,7 @@ class MapJob:
             AssemblyError: a point of the path cannot be assembled.
         """
         if cont is None:
-            cont = self.continuation()
+            cont = self.continuation(self.drawn_rank() if self.over == "pose" else None)
         else:
             cont.reset()
         delta = np.abs(target - self.drawn_values)
@@ -225,7 +241,8 @@ class MapJob:
         seed = None
         scale = self.homing_scale()
         # the map's one continuation, reset per run; a pose map's: a fresh one per run (its
-        # free coordinates and closure rank carry from sample to sample)
+        # free coordinates carry from sample to sample), given the map's closure rank (the
+        # drawn configuration's: the generic rank of the motion the map follows)
         cont = None if self.over == "pose" else self.continuation()
         for j in self.seed_order().tolist():
             try:
@@ -242,8 +259,8 @@ class MapJob:
                     continue
                 if cont is not None:
                     cont.reset()
-                run = (cont or self.continuation()).follow(vals[idx], qs[seed].copy(),
-                                                           poses=False)
+                run = (cont or self.continuation(self.drawn_rank())).follow(
+                    vals[idx], qs[seed].copy(), poses=False)
                 qs[idx] = run.q
                 reason[idx] = 0
                 for j in idx[run.ok]:
