@@ -88,13 +88,17 @@ STAGES = ("check_closed", "mechanism_freedoms", "combine_limbs", "idle_and_redun
 
 
 class _NothingKept(dict):
-    """A cache that keeps nothing (a screw system's, on the baseline paths)."""
+    """A cache that finds nothing (a screw system's, on the baseline paths).
 
-    def __setitem__(self, key, value) -> None:
-        pass
+    Every look-up misses, so each request computes; what is stored can be read back at once
+    (``cache[k] = v; return cache[k]``), as the code that fills it does.
+    """
 
     def __contains__(self, key) -> bool:
         return False
+
+    def get(self, key, default=None):
+        return default
 
 
 @contextlib.contextmanager
