@@ -261,3 +261,61 @@ def test_unknown_actuator_is_a_usage_error():
     mech = us.load("3rpr")
     with pytest.raises(UsageError):
         us.analyse(mech, actuators=["nonexistent"], finite=False)
+
+
+@pytest.mark.parametrize("model,args,pose", [
+    ("3rps", None, None),
+    ("3rpr", {"actuation": "P"}, [0.05, -0.03, 0, 0, 0, 0.3]),
+    ("3rpr", None, "concurrent"),  # Example 8: a direct singularity
+    ("3rrr", None, None),
+])
+def test_jacobians_are_made_when_first_read_from_the_platform_constraint(model, args, pose,
+                                                                         monkeypatch):
+    # A sweep's or a map's event reads only the elimination screws and transmissions: the
+    # constraint rows of the Jacobians (the interpretable basis of the platform constraint)
+    # are made when first read. Read then, they are the definition of the module docstring:
+    # J_x = [swap(Se_i) ; swap(c_j)], J_θ[i, i] = Sa_i ∘ Se_i, zero elsewhere, with c_j the
+    # interpretable basis of the analysis's own platform constraint system.
+    from parallel_geometry import rpr_concurrent_phi
+    from urdfscrew.screws.systems import ScrewSystem
+
+    mech = us.load(model, args)
+    if pose == "concurrent":
+        pose = [0, 0, 0, 0, 0, rpr_concurrent_phi()]
+    state = mech.assemble() if pose is None else mech.assemble(pose=pose)
+    asked = []
+    basis = ScrewSystem.interpretable_basis
+
+    def counted(self):
+        asked.append(self)
+        return basis(self)
+
+    monkeypatch.setattr(ScrewSystem, "interpretable_basis", counted)
+    a = us.analyse(mech, state, finite=False, transmission_indices=False)
+    act, pc = a.actuation, a.mobility.platform_constraint
+    assert act.platform_constraint is pc
+    assert not any(s is pc for s in asked)  # not made by the analysis
+    cw = act.constraint_wrenches
+    assert any(s is pc for s in asked) and len(cw) == pc.order
+    n = len(act.actuators)
+    assert act.jx.shape == (n + pc.order, 6) and act.jtheta.shape == (n + pc.order, n)
+    for i, (sa, se) in enumerate(zip(act.actuation_screws, act.elimination_screws,
+                                     strict=True)):
+        assert np.array_equal(act.jx[i], np.concatenate([se.vector[3:], se.vector[:3]]))
+        assert act.jtheta[i, i] == float(sa.vector @ np.concatenate([se.vector[3:],
+                                                                     se.vector[:3]]))
+    for j, c in enumerate(cw):
+        assert np.array_equal(act.jx[n + j], np.concatenate([c.vector[3:], c.vector[:3]]))
+    off = act.jtheta.copy()
+    off[np.arange(n), np.arange(n)] = 0.0
+    assert not off.any()
+    assert act.jx is act.jx and act.constraint_wrenches is cw  # made once
+
+
+def test_performance_actuation_has_no_jacobians():
+    # performance indices build an Actuation without Jacobians: no constraint rows, no rows.
+    from urdfscrew.analysis.actuation import Actuation
+
+    act = Actuation(("P1",), ("leg1",), (), (None,), (0.0,), np.zeros((1, 6)), None, 1.0)
+    assert act.constraint_wrenches == ()
+    assert act.jx.shape == (0, 6) and act.jtheta.shape == (0, 1)

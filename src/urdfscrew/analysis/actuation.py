@@ -29,6 +29,7 @@ import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -58,9 +59,16 @@ class Actuation:
             canonical elimination screw: the unit member of ``W`` orthogonal to ``C`` in the
             normalised frame, so the index does not depend on the representative chosen.
         canonical: shape (n_act, 6): the ``Se⊥`` rows (normalised frame; zero rows where none).
-        constraint_wrenches: basis of the platform constraint system.
-        jx: shape (n_act + n_c, 6); jtheta: shape (n_act + n_c, n_act).
+        platform_constraint: the platform constraint system behind ``constraint_wrenches``
+            and the Jacobians' constraint rows; None where no Jacobians are made
+            (:func:`urdfscrew.analysis.performance` indices: ``jx`` and ``jtheta`` then have no
+            rows).
         length: characteristic length used in the normalisation.
+
+    Derived when first asked for (a sweep's or a map's event reads only the elimination
+    screws and transmissions): ``constraint_wrenches``, the interpretable basis of the
+    platform constraint system; ``jx``, shape (n_act + n_c, 6); ``jtheta``, shape
+    (n_act + n_c, n_act).
     """
 
     actuators: tuple[str, ...]
@@ -69,10 +77,37 @@ class Actuation:
     elimination_screws: tuple[Screw | None, ...]
     transmission: tuple[float, ...]
     canonical: np.ndarray
-    constraint_wrenches: tuple[Screw, ...]
-    jx: np.ndarray
-    jtheta: np.ndarray
+    platform_constraint: ScrewSystem | None
     length: float
+
+    @cached_property
+    def constraint_wrenches(self) -> tuple[Screw, ...]:
+        """The interpretable basis of the platform constraint system (``()`` without one)."""
+        pc = self.platform_constraint
+        return () if pc is None else pc.interpretable_basis()
+
+    @cached_property
+    def jx(self) -> np.ndarray:
+        """Shape (n_act + n_c, 6): ``swap(Se)`` per actuator (0 without one), then ``swap(c)``."""
+        if self.platform_constraint is None:
+            return np.zeros((0, 6))
+        rows_se = [np.zeros(6) if se is None else se.vector for se in self.elimination_screws]
+        cw = self.constraint_wrenches
+        return np.vstack([swap_halves(np.array(rows_se).reshape(-1, 6)),
+                          swap_halves(np.array([c.vector for c in cw]).reshape(-1, 6))])
+
+    @cached_property
+    def jtheta(self) -> np.ndarray:
+        """Shape (n_act + n_c, n_act): ``Sa_i ∘ Se_i`` on the diagonal (0 without ``Se_i``)."""
+        n_a = len(self.actuators)
+        if self.platform_constraint is None:
+            return np.zeros((0, n_a))
+        jt = np.zeros((n_a + len(self.constraint_wrenches), n_a))
+        for i, (sa, se) in enumerate(zip(self.actuation_screws, self.elimination_screws,
+                                         strict=True)):
+            if se is not None:
+                jt[i, i] = float(sa.vector @ swap_halves(se.vector))
+        return jt
 
     def to_dict(self) -> dict:
         """JSON-ready form (the "jacobian" key of ``analyse --json``)."""
@@ -269,7 +304,7 @@ def actuation(mech: Mechanism, state: Configuration, actuators: Sequence[str],
     for lb in mech.limbs:
         for j in lb.joints:
             limb_of.setdefault(j, lb)
-    rows_se, sas, ses, trans, limbs, perps = [], [], [], [], [], []
+    sas, ses, trans, limbs, perps = [], [], [], [], []
     scale, screws, centres = mech.scale(state), mech.edge_screws(state), mech.joint_centres(state)
     for a in actuators:
         if a not in limb_of:
@@ -280,14 +315,5 @@ def actuation(mech: Mechanism, state: Configuration, actuators: Sequence[str],
         ses.append(se)
         trans.append(t)
         limbs.append(limb_of[a].name)
-        rows_se.append(np.zeros(6) if se is None else se.vector)
-    cw = platform_constraint.interpretable_basis()
-    n_a = len(actuators)
-    jx = np.vstack([swap_halves(np.array(rows_se).reshape(-1, 6)),
-                    swap_halves(np.array([c.vector for c in cw]).reshape(-1, 6))])
-    jt = np.zeros((n_a + len(cw), n_a))
-    for i, (sa, se) in enumerate(zip(sas, ses, strict=True)):
-        if se is not None:
-            jt[i, i] = float(sa.vector @ swap_halves(se.vector))
     return Actuation(tuple(actuators), tuple(limbs), tuple(sas), tuple(ses), tuple(trans),
-                     np.array(perps).reshape(-1, 6), tuple(cw), jx, jt, mech.length)
+                     np.array(perps).reshape(-1, 6), platform_constraint, mech.length)

@@ -176,10 +176,8 @@ def transmission_actuation(mech: Mechanism, state: Configuration, actuators: Seq
             perps.append(perp)
         sas.append(sa)
         names.append(lb.name)
-    n = len(actuators)
     return Actuation(tuple(actuators), tuple(names), tuple(sas), tuple(ses), tuple(trans),
-                     np.array(perps).reshape(-1, 6), (), np.zeros((0, 6)), np.zeros((0, n)),
-                     mech.length)
+                     np.array(perps).reshape(-1, 6), None, mech.length)
 
 
 def _value(x: float | None) -> float:
