@@ -22,7 +22,7 @@ from parallel_geometry import (
     rps_symmetric_pose,
 )
 from urdfscrew.analysis.singularities import batch_plan
-from urdfscrew.batch.limb_decisions import decisions_of_one, orthonormal_block
+from urdfscrew.batch.limb_decisions import decisions_of_one
 
 TOL = us.DEFAULT_TOL
 
@@ -90,15 +90,6 @@ def test_a_repeated_joint_screw_loses_one_order_on_both_paths(model):
     batched = plan.batched_limb_decisions(rows[None], TOL)
     check_equal(one, batched)
     assert int(one.limb_orders[0, 0]) == min(bound, len(lp.rows) - 1)
-
-
-def test_orthonormal_block_by_hand():
-    # Rows (1, 0, 0, 0, 0, 0) and (1, 1, 0, 0, 0, 0): Gram-Schmidt keeps e1 and makes the
-    # second e2; the third (1, 1, 1, 0, 0, 2) becomes (0, 0, 1, 0, 0, 2) / sqrt(5).
-    out = orthonormal_block(np.array([[1.0, 0, 0, 0, 0, 0], [1.0, 1, 0, 0, 0, 0],
-                                      [1.0, 1, 1, 0, 0, 2]]))
-    assert np.allclose(out, [[1, 0, 0, 0, 0, 0], [0, 1, 0, 0, 0, 0],
-                             np.array([0, 0, 1, 0, 0, 2]) / np.sqrt(5)], atol=1e-15)
 
 
 def test_a_limb_with_an_internal_loop_is_left_to_the_batch():

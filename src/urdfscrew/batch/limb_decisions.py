@@ -15,6 +15,7 @@ import numpy as np
 
 from ..screws import rank_decisions as rd
 from ..screws.screw import swap_halves
+from .kinematics_kernels import orthonormal_rows
 
 
 def limb_index(sv: np.ndarray, generic: int, serial: bool) -> np.ndarray:
@@ -50,19 +51,37 @@ class LimbDecisions(NamedTuple):
             self.singular_values, generic_limb_orders, self.serial, strict=True)], axis=1)
 
 
-def orthonormal_block(rows: np.ndarray) -> np.ndarray:
-    """Modified Gram–Schmidt on a few rows (d, 6): orthonormal rows (d, 6) of the same span.
+class OneLayout(NamedTuple):
+    """Where :func:`decisions_of_one` finds its rows (a plan's structure, made once).
 
-    :func:`urdfscrew.batch.kinematics_kernels.orthonormal_rows` of one configuration: the same
-    operations on one row at a time (its dot products by the same ``einsum`` kernel, over the
-    6 entries of a row), hence the same bits.
+    Attributes:
+        spherical: the rows of the spherical loop joints, 3 each, in order (int array).
+        other_loops: the row slices of the other loop joints of several freedoms.
+        groups: the limbs with one row count, and their rows stacked (limbs, rows) per group.
+        serial: every limb is serial.
     """
-    out = np.array(rows, dtype=float)
-    for i in range(out.shape[0]):
-        for j in range(i):
-            out[i] -= np.einsum("k,k->", out[j], out[i]) * out[j]
-        out[i] /= np.sqrt(np.einsum("k,k->", out[i], out[i]))
-    return out
+
+    spherical: np.ndarray
+    other_loops: tuple[slice, ...]
+    groups: tuple[tuple[tuple[int, ...], np.ndarray], ...]
+    serial: bool
+
+
+def one_layout(plan) -> OneLayout:
+    """The :class:`OneLayout` of a :class:`~urdfscrew.batch.plan.BatchPlan`."""
+    starts, _ = plan.spherical_blocks  # a spherical joint has 3 rows (loop_joints.row_table)
+    others = []
+    for k, lj in enumerate(plan.mech.loop_joints):
+        sl = plan.edge_rows[plan.n_tree + k]
+        if sl.stop - sl.start > 1 and lj.type != "spherical":
+            others.append(sl)
+    by_count: dict[int, list[int]] = {}
+    for k, lp in enumerate(plan.limbs):
+        by_count.setdefault(len(lp.rows), []).append(k)
+    groups = tuple((tuple(ks), np.stack([plan.limbs[k].rows for k in ks]))
+                   for ks in by_count.values())
+    return OneLayout((starts[:, None] + np.arange(3)[None, :]).ravel(), tuple(others), groups,
+                     all(lp.serial for lp in plan.limbs))
 
 
 def decisions_of_one(plan, normalised: np.ndarray, tol: float) -> LimbDecisions | None:
@@ -75,35 +94,32 @@ def decisions_of_one(plan, normalised: np.ndarray, tol: float) -> LimbDecisions 
 
     Returns:
         The decisions (N = 1): the same joint bases (the spherical loop joints' rows
-        orthonormalised by :func:`orthonormal_block`, the other multi-freedom loop joints'
-        replaced by their leading right singular vectors), the same SVDs of the limbs' swapped
-        unit rows and of the stacked limb constraints, the same rank rules: the batch's
-        orders and singular values, bit for bit. None where a limb is not serial (its
+        orthonormalised by :func:`~urdfscrew.batch.kinematics_kernels.orthonormal_rows`, all
+        at once, the other multi-freedom loop joints' replaced by their leading right
+        singular vectors), the same SVDs of the limbs' swapped unit rows (the limbs of one row
+        count in one call) and of the stacked limb constraints, the same rank rules: the
+        batch's orders and singular values, bit for bit (each row's products and each
+        matrix's decomposition are those of the batch). None where a limb is not serial (its
         velocity closure is the batch's to decide).
     """
-    if not all(lp.serial for lp in plan.limbs):
+    layout = plan.one_layout
+    if not layout.serial:
         return None
     nrows = np.array(normalised, dtype=float)
-    starts, sizes = plan.spherical_blocks
-    for start, size in zip(starts.tolist(), sizes.tolist(), strict=True):
-        nrows[start: start + size] = orthonormal_block(nrows[start: start + size])
-    for k, lj in enumerate(plan.mech.loop_joints):
-        sl = plan.edge_rows[plan.n_tree + k]
-        d = sl.stop - sl.start
-        if d > 1 and lj.type != "spherical":  # the leading right singular vectors
-            nrows[sl] = rd.svd(nrows[sl])[1][:d]
-    orders, values, constraints = [], [], []
-    for lp in plan.limbs:
-        unit = rd.unit_rows(nrows[lp.rows])
-        sv, vt = rd.svd(swap_halves(unit))
-        rank = int(rd.rank(sv, tol))
-        orders.append(rank)
-        values.append(sv[None])
-        constraints.append(vt[rank:])
-    stack = np.concatenate(constraints, axis=0)
-    if stack.shape[0] == 0:
-        c_order = 0
-    else:
-        c_order = int(rd.span(stack, tol, swap=True)[2])  # the order of their union
+    rows = layout.spherical
+    if rows.size:
+        nrows[rows] = orthonormal_rows(nrows[rows].reshape(-1, 3, 6)).reshape(-1, 6)
+    for sl in layout.other_loops:  # the leading right singular vectors
+        nrows[sl] = rd.svd(nrows[sl])[1][: sl.stop - sl.start]
+    n = len(plan.limbs)
+    orders, values, bases = [0] * n, [None] * n, [None] * n
+    for ks, stacked in layout.groups:
+        sv, vt = rd.svd(swap_halves(rd.unit_rows(nrows[stacked])))
+        for i, k in enumerate(ks):
+            orders[k] = r = int(rd.rank(sv[i], tol))
+            values[k] = sv[i: i + 1]
+            bases[k] = vt[i, r:]
+    stack = np.concatenate(bases, axis=0)
+    c_order = int(rd.span(stack, tol, swap=True)[2]) if stack.shape[0] else 0  # their union's
     return LimbDecisions(np.array([orders], dtype=np.int64), np.array([c_order], dtype=np.int64),
                          tuple(values), tuple(lp.serial for lp in plan.limbs))

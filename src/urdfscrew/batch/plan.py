@@ -42,7 +42,7 @@ from . import kinematics_kernels as kk
 from .batch_result import BatchResult
 from .coupled_batch import analyse_coupled, cross_limb_mimics
 from .direct_decision import direct_decision
-from .limb_decisions import LimbDecisions, decisions_of_one, limb_index
+from .limb_decisions import LimbDecisions, decisions_of_one, limb_index, one_layout
 from .redundant_limbs import actuation_wrenches, counted_rows, redundant_limbs, serial_limbs
 
 
@@ -104,6 +104,9 @@ class BatchPlan:
         for lb, serial in zip(g.limbs, serial_limbs(mech), strict=True):
             rows = np.concatenate([np.arange(self.n_rows)[slices[i]] for i in lb.edges])
             self.limbs.append(LimbPlan(lb, serial, rows))
+        #: For one configuration (limb_decisions.decisions_of_one): the spherical loop joints'
+        #: rows, the other multi-freedom loop joints' row slices, the limbs by row count.
+        self.one_layout = one_layout(self)
         self.actuator_plans: list[ActuatorPlan] = []
         for a in self.actuators:
             for k, plan in enumerate(self.limbs):
