@@ -18,6 +18,7 @@ def test_the_same_q_as_numpy(shape):
         assert np.allclose(q.T @ q, np.eye(k), atol=1e-14)  # orthonormal columns
 
 
+@pytest.mark.filterwarnings("error")  # nothing said on stderr, as NumPy's own call
 def test_rank_deficient_and_other_inputs_go_as_numpy():
     a = np.array([[1.0, 2.0], [2.0, 4.0], [0.0, 0.0]])  # rank 1: still NumPy's Q
     assert np.array_equal(qr_q(a), np.linalg.qr(a)[0])

@@ -35,9 +35,8 @@ def qr_q(a: np.ndarray) -> np.ndarray:
             or a.size == 0):
         return np.linalg.qr(a)[0]
     work = a.astype(np.float64, copy=True)  # as NumPy copies it (its memory order kept)
-    with np.errstate(invalid="ignore", over="ignore", divide="ignore", under="ignore"):
-        tau = _QR_RAW(work, signature="d->d")
-        q = _QR_REDUCED(work, tau, signature="dd->d")
+    tau = _QR_RAW(work, signature="d->d")
+    q = _QR_REDUCED(work, tau, signature="dd->d")
     if not math.isfinite(float(q.sum())):  # not finite, or failed: NumPy's own call
         return np.linalg.qr(a)[0]
     return q

@@ -11,9 +11,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..linalg.lapack_lstsq import lstsq
 from ..linalg.lapack_qr import qr_q
 from ..linalg.lapack_svd import svd as lapack_svd
 from .screw import cross, vector_norm
+
+#: The 3 x 3 identity (read-only): the coordinate axes of :func:`nice_directions`.
+_EYE3 = np.eye(3)
+_EYE3.setflags(write=False)
+
+
+def _row_norms(x: np.ndarray) -> np.ndarray:
+    """``numpy.linalg.norm(x, axis=1)`` as NumPy computes it, without its dispatch."""
+    return np.sqrt(np.add.reduce(x * x, axis=1))
 
 
 def _orthonormal_rows(rows: np.ndarray) -> np.ndarray:
@@ -63,7 +73,7 @@ def nice_directions(dirs: np.ndarray) -> np.ndarray:
     if d == 0:
         return dirs
     proj = dirs.T @ dirs
-    cands = sorted((proj @ e for e in np.eye(3)), key=lambda v: -vector_norm(v))
+    cands = sorted((proj @ e for e in _EYE3), key=lambda v: -vector_norm(v))
     out: list[np.ndarray] = []
     for v in cands:
         for u in out:
@@ -74,15 +84,17 @@ def nice_directions(dirs: np.ndarray) -> np.ndarray:
         if len(out) == d:
             break
     res = np.array(out)
-    for i in range(d):
-        j = int(np.argmax(np.abs(res[i])))
-        if res[i, j] < 0:
+    for i, row in enumerate(res.tolist()):
+        mags = [abs(x) for x in row]
+        j = mags.index(max(mags))  # the first largest, as numpy.argmax
+        if row[j] < 0:
             res[i] = -res[i]
     return res
 
 
 def _skew(v: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+    x, y, z = v.tolist()
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
 def common_point(members: np.ndarray, couple_dirs: np.ndarray, tol: float) -> np.ndarray | None:
@@ -95,16 +107,16 @@ def common_point(members: np.ndarray, couple_dirs: np.ndarray, tol: float) -> np
     """
     if members.shape[0] == 0:
         return None
-    proj = np.eye(3)
+    proj = _EYE3
     if couple_dirs.shape[0]:
         proj = proj - couple_dirs.T @ couple_dirs
-    scale = np.linalg.norm(members[:, :3], axis=1)
+    scale = _row_norms(members[:, :3])
     a = np.vstack([proj @ _skew(row[:3]) / n for row, n in zip(members, scale, strict=True)])
     b = np.concatenate([-proj @ row[3:] / n for row, n in zip(members, scale, strict=True)])
     # A direction the members leave free (parallel lines: along them; a couple's direction)
     # has a singular value of round-off size, not exactly 0: cut at ``tol``, so the point stays
     # the minimum-norm one instead of jumping along it by round-off / round-off.
-    p, *_ = np.linalg.lstsq(a, b, rcond=max(float(tol), 1e-12))
+    p = lstsq(a, b, max(float(tol), 1e-12))
     res = vector_norm(a @ p - b)
     if res > 1e3 * tol * max(1.0, vector_norm(b), vector_norm(p)):
         return None
@@ -127,7 +139,7 @@ def interpretable_rows(nbasis: np.ndarray, tol: float) -> list[tuple[str, np.nda
         return []
     a = nbasis[:, :3]
     u, sv, _ = lapack_svd(a, full_matrices=True)
-    r = int(np.sum(sv > tol))
+    r = sum(1 for x in sv.tolist() if x > tol)
     couples = u[:, r:].T @ nbasis
     couples[:, :3] = 0.0
     couples = _orthonormal_rows(couples)
@@ -143,7 +155,7 @@ def interpretable_rows(nbasis: np.ndarray, tol: float) -> list[tuple[str, np.nda
     if g.size and vector_norm(g) > tol:
         # Some directions lean on a couple of S: every member can be made a line.
         _, gsv, gvt = lapack_svd(g, full_matrices=True)
-        gr = int(np.sum(gsv > tol))
+        gr = sum(1 for x in gsv.tolist() if x > tol)
         a0 = gvt[0]
         coeffs = [gvt[i] for i in range(gr)] + [gvt[i] + a0 for i in range(gr, r)]
         lines = []
@@ -168,6 +180,6 @@ def _tidy_lines(lines: np.ndarray, cdirs: np.ndarray, tol: float) -> list[tuple[
     p = common_point(lines, cdirs, tol)
     if p is None:
         return [("line", x) for x in lines]
-    s = lines[:, :3] / np.linalg.norm(lines[:, :3], axis=1)[:, None]
+    s = lines[:, :3] / _row_norms(lines[:, :3])[:, None]
     dirs = nice_directions(_orthonormal_rows(s))
     return [("line", np.concatenate([d, cross(p, d)])) for d in dirs]
