@@ -65,6 +65,28 @@ def test_lie_closure_of_known_algebras():
     assert rd.lie_closed(batch, np.ones((2, 3), bool), 1e-9).tolist() == [True, False]
 
 
+def test_lie_closure_of_one_system_is_the_batched_rule():
+    # One system without a mask takes its own path (the same steps on one basis): the same
+    # decision, and the same type, as the batched rule (a mask of every row) on known algebras.
+    # Closed: se(2) (above); the rotations about a point p (so(3) moved: the lines through p);
+    # the three translations; one screw of pitch 0.2; all twists. Not closed: rotations about x
+    # and y (above); rotations about two skew lines (their bracket is a third screw); a rotation
+    # about z with a translation along x ([ωz, vx] = vy leaves the span).
+    p = np.array([0.3, -0.1, 0.2])
+    about_p = np.array([np.concatenate([e, np.cross(p, e)]) for e in np.eye(3)])
+    skew = np.array([[0, 0, 1, 0, 0, 0], [1, 0, 0, 0, 0.5, 0]], float)
+    cases = {"about p": (about_p, True), "translations": (np.eye(6)[3:], True),
+             "one screw": (np.array([[0, 0, 1, 0, 0, 0.2]], float), True),
+             "all": (np.eye(6), True), "x and y": (np.eye(6)[:2], False),
+             "skew lines": (skew, False), "z and x": (np.eye(6)[[2, 3]], False)}
+    for name, (rows, closed) in cases.items():
+        basis = us.ScrewSystem(rows).normalised_basis
+        one = rd.lie_closed(basis, None, 1e-9)
+        batched = rd.lie_closed(basis[None], np.ones((1, basis.shape[0]), bool), 1e-9)[0]
+        assert bool(one) is closed and bool(batched) is closed, name
+        assert type(one) is type(batched) is np.bool_, name
+
+
 def test_unknown_backend_is_a_usage_error(backend, monkeypatch):
     with pytest.raises(us.UsageError, match="unknown kernel backend 'lapack'"):
         backend("lapack")

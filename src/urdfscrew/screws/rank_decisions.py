@@ -333,6 +333,12 @@ def clearly_above(values: np.ndarray, tol: float) -> np.ndarray:
     return np.asarray(values) > MARGIN_FACTOR * tol
 
 
+#: Per order k < 6, the pairs ``i < j`` of rows :func:`lie_closed` brackets (read-only).
+_PAIRS = {k: tuple(ix.copy() for ix in np.triu_indices(k, 1)) for k in range(2, 6)}
+for _ix in (ix for pair in _PAIRS.values() for ix in pair):
+    _ix.setflags(write=False)
+
+
 def lie_closed(basis: np.ndarray, mask: np.ndarray | None, tol: float) -> np.ndarray:
     """Whether the span of orthonormal rows (..., k, 6) is closed under the Lie bracket.
 
@@ -344,6 +350,16 @@ def lie_closed(basis: np.ndarray, mask: np.ndarray | None, tol: float) -> np.nda
 
     b = np.asarray(basis, dtype=float)
     k = b.shape[-2]
+    if mask is None and b.ndim == 2:  # one system, every row kept: the same steps, fewer
+        if k < 2 or k >= 6:
+            return np.True_
+        first, second = _PAIRS[k]
+        br = lie_bracket(b[first], b[second])
+        nb = np.sqrt(np.add.reduce(br * br, axis=-1))  # numpy.linalg.norm(br, axis=-1)
+        d = br - np.einsum("...pk,...kd->...pd", np.einsum("...kd,...pd->...pk", b, br), b)
+        res = np.sqrt(np.add.reduce(d * d, axis=-1))
+        leaves = res > LIE_RESIDUAL_FACTOR * tol * np.maximum(1.0, nb)
+        return np.bool_(not np.any((nb > tol) & leaves))
     if mask is None:
         mask = np.ones(b.shape[:-1], dtype=bool)
     closed = np.ones(b.shape[:-2], dtype=bool)
