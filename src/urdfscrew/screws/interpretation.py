@@ -115,8 +115,16 @@ def common_point(members: np.ndarray, couple_dirs: np.ndarray, tol: float) -> np
     b = np.concatenate([-proj @ row[3:] / n for row, n in zip(members, scale, strict=True)])
     # A direction the members leave free (parallel lines: along them; a couple's direction)
     # has a singular value of round-off size, not exactly 0: cut at ``tol``, so the point stays
-    # the minimum-norm one instead of jumping along it by round-off / round-off.
-    p = lstsq(a, b, max(float(tol), 1e-12))
+    # the minimum-norm one instead of jumping along it by round-off / round-off. The rows are
+    # of unit scale (unit directions, projected), so the cut is absolute: where every singular
+    # value is round-off (lines along the couples' complement, e.g. a planar motion's z-lines
+    # beside its in-plane couples: any point will do) the point is the frame's centre, not
+    # round-off over round-off.
+    cut = max(float(tol), 1e-12)
+    if vector_norm(a.reshape(-1)) <= cut:
+        p = np.zeros(3)
+    else:
+        p = lstsq(a, b, cut)
     res = vector_norm(a @ p - b)
     if res > 1e3 * tol * max(1.0, vector_norm(b), vector_norm(p)):
         return None
