@@ -32,6 +32,7 @@ from ..formats.mechanism_format import (  # MAX_COORDINATE: read from here by cl
 from ..screws.decision_frame import (
     DEGENERATE,
     anchor_point,
+    axes,
     characteristic_length,
     decision_centres,
     joint_centres,
@@ -381,14 +382,8 @@ class Mechanism:
         """The anchor (3,) of the decision centre (see :mod:`urdfscrew.screws.decision_frame`)."""
         return anchor_point(*self.fixed_points(data))
 
-    def _decision_centre(self, screws: list[np.ndarray]) -> np.ndarray:
-        """The decision centre (3,) of the edge screws (after :meth:`update` at their q)."""
-        rows = np.concatenate([np.zeros((0, 6)), *screws])
-        return decision_centres(rows[None], self.frame_anchor()[None])[0]
-
     def _characteristic_length(self, q: np.ndarray) -> float:
-        screws = self.edge_screws(q)
-        rows = np.concatenate([np.zeros((0, 6)), *screws])
+        rows = np.concatenate([np.zeros((0, 6)), *self.edge_screws(q)])
         centre = decision_centres(rows[None], self.frame_anchor()[None])[0]
         return characteristic_length(rows, self.fixed_points()[0], self._points(), centre,
                                      self.round_off)
@@ -405,8 +400,15 @@ class Mechanism:
     @by_configuration
     def scale(self, state: Configuration | np.ndarray) -> Scale:
         """The :class:`Scale` of rank decisions at a configuration (centre from the axes)."""
-        c = self._decision_centre(self.edge_screws(state))
+        rows = np.concatenate([np.zeros((0, 6)), *self.edge_screws(state)])  # data at q
+        lines = tuple(None if x is None else x[None] for x in self.edge_lines(state))
+        c = decision_centres(rows[None], self.frame_anchor()[None], lines)[0]
         return Scale(tuple(float(x) for x in c), self.length, True)
+
+    @by_configuration
+    def edge_lines(self, state: Configuration | np.ndarray) -> tuple:
+        """The :func:`~urdfscrew.screws.decision_frame.axes` of :meth:`edge_screws` stacked."""
+        return axes(np.concatenate([np.zeros((0, 6)), *self.edge_screws(state)]), False)
 
     @by_configuration
     def joint_centres(self, state: Configuration | np.ndarray) -> list[np.ndarray | None]:
@@ -427,7 +429,8 @@ class Mechanism:
             points.append(m1.translation.copy() if k in self._located else None)
             axial.append(lj.type in ("revolute", "continuous", "cylindrical"))
         groups, adjacent = by_mechanism(self, "edge groups", None, lambda: centre_structure(self))
-        return joint_centres(screws, points, axial, groups, adjacent, centre, self.length)
+        return joint_centres(screws, points, axial, groups, adjacent, centre, self.length,
+                             self.edge_lines(state))
 
     def edge_points(self, state: Configuration | np.ndarray) -> list[np.ndarray]:
         """Per graph edge, shape (3,): where the joint is drawn.

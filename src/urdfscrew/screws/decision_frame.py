@@ -56,13 +56,15 @@ MEET_ANGLE = 1e-6
 MEET_DISTANCE = 1e-9
 
 
-def axes(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def axes(rows: np.ndarray, pitches: bool = True
+         ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray]:
     """The axes of screw rows ``(..., k, 6)``.
 
     Returns:
         (u, f, pitch, is_line): unit directions and feet (points nearest the frame origin),
-        shape (..., k, 3); pitches and the mask of rows with a direction, shape (..., k).
-        Couples (and zero rows) have ``is_line`` False and zeros elsewhere.
+        shape (..., k, 3); pitches (None without ``pitches``) and the mask of rows with a
+        direction, shape (..., k). Couples (and zero rows) have ``is_line`` False and zeros
+        elsewhere. Each row's values do not depend on the leading shape.
     """
     s, s0 = rows[..., :3], rows[..., 3:]
     ns2 = np.einsum("...i,...i->...", s, s)
@@ -71,6 +73,8 @@ def axes(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
     safe = np.where(is_line, ns2, 1.0)
     u = s / np.sqrt(safe)[..., None] * is_line[..., None]
     f = cross3(s, s0) / safe[..., None] * is_line[..., None]
+    if not pitches:
+        return u, f, None, is_line
     pitch = np.einsum("...i,...i->...", s, s0) / safe * is_line
     return u, f, pitch, is_line
 
@@ -80,9 +84,13 @@ def anchor_point(fixed: np.ndarray, base: np.ndarray) -> np.ndarray:
     return fixed.mean(axis=0) if fixed.shape[0] else np.asarray(base, dtype=float)
 
 
-def decision_centres(rows: np.ndarray, anchors: np.ndarray) -> np.ndarray:
-    """Centres ``c`` (N, 3) of joint screw rows (N, k, 6), with anchors (N, 3) (module doc)."""
-    u, f, _, is_line = axes(rows)  # u and f are zero where not a line
+def decision_centres(rows: np.ndarray, anchors: np.ndarray, lines: tuple | None = None
+                     ) -> np.ndarray:
+    """Centres ``c`` (N, 3) of joint screw rows (N, k, 6), with anchors (N, 3) (module doc).
+
+    ``lines``: the rows' :func:`axes` when known (``pitches`` not needed).
+    """
+    u, f, _, is_line = axes(rows, pitches=False) if lines is None else lines  # 0 off lines
     # a = Σ_lines (I − u uᵀ), b = Σ_lines (I − u uᵀ) f, without the (N, k, 3, 3) stack
     a = is_line.sum(axis=1)[:, None, None] * np.eye(3) - np.einsum("nki,nkj->nij", u, u)
     b = f.sum(axis=1) - np.einsum("nki,nk->ni", u, np.einsum("nkj,nkj->nk", u, f))
@@ -141,7 +149,7 @@ def _rms_distance(points: np.ndarray, centre: np.ndarray) -> float:
 def joint_centres(edge_rows: Sequence[np.ndarray], points: Sequence[np.ndarray | None],
                   has_axis: Sequence[bool], groups: Sequence[Sequence[int]],
                   adjacent: Sequence[Sequence[int]], centre: np.ndarray,
-                  length: float) -> list[np.ndarray | None]:
+                  length: float, lines: tuple | None = None) -> list[np.ndarray | None]:
     """Per edge, its centre (module docstring), or None for a joint without one.
 
     Args:
@@ -153,11 +161,13 @@ def joint_centres(edge_rows: Sequence[np.ndarray], points: Sequence[np.ndarray |
             and its own are fixed in that body, so whether they meet does not depend on q.
         centre: ``c``.
         length: ``L``.
+        lines: the :func:`axes` of the edges' rows stacked, when known.
     """
     # the axes of every edge's rows in one pass (row by row: the same values), split per edge;
     # then each edge's few 3-vectors in Python floats (the same products, sums in order)
     blocks = [np.asarray(rows, dtype=float).reshape(-1, 6) for rows in edge_rows]
-    u_all, f_all, _, line_all = axes(np.concatenate([np.zeros((0, 6)), *blocks]))
+    u_all, f_all, _, line_all = (axes(np.concatenate([np.zeros((0, 6)), *blocks]), False)
+                                 if lines is None else lines)
     u_list, f_list, is_line = u_all.tolist(), f_all.tolist(), line_all.tolist()
     lines = []
     start = 0
