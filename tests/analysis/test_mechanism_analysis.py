@@ -680,3 +680,33 @@ def test_round_off_shortcuts_change_no_decision_at_regular_configurations(name, 
         s.q[None], t))
     exact = [us.analyse(mech, st, finite=False).to_dict() for st in states]
     assert differences(fast, exact) == []
+
+
+def test_the_singularity_does_not_depend_on_the_redundancy_search():
+    # analyse(redundancy=False) (a sweep's or a map's event description) leaves the idle
+    # kinds and the actuation redundancy out; the classification must be the same as the
+    # full analysis's at the seed's singular configurations (Example 9: a DKS of the 3-RPS
+    # with P actuated; Example 10: its CS; Example 8: the 3-RPR with concurrent legs) and at a
+    # regular one.
+    from parallel_geometry import (
+        assemble_rps,
+        rpr_concurrent_phi,
+        rps_example9_p_pose,
+        rps_example10_pose,
+    )
+
+    rps = us.load("3rps")
+    rpr = us.load("3rpr")
+    cases = [(rps, assemble_rps(rps, *rps_example9_p_pose())[0]),
+             (rps, assemble_rps(rps, *rps_example10_pose()[:2])[0]),
+             (rpr, rpr.assemble(pose=[0, 0, 0, 0, 0, rpr_concurrent_phi()])),
+             (rpr, rpr.assemble(pose=[0.05, -0.03, 0, 0, 0, 0.3]))]
+    flagged = 0
+    for mech, st in cases:
+        full = us.analyse(mech, st, finite=False, transmission_indices=False)
+        lean = us.analyse(mech, st, finite=False, transmission_indices=False,
+                          redundancy=False)
+        assert lean.mobility.redundancy is None and lean.mobility.idle_kinds is None
+        assert lean.singularity.to_dict() == full.singularity.to_dict()
+        flagged += bool(full.singularity.direct or full.singularity.constraint)
+    assert flagged == 3  # the three seed examples are singular

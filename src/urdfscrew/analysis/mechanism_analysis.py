@@ -187,7 +187,7 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
             finite: bool = True, singularities: bool = True,
             generic_constraint_order: int | None = None,
             generic_limb_orders: Sequence[int] | None = None,
-            transmission_indices: bool = True) -> Analysis:
+            transmission_indices: bool = True, redundancy: bool = True) -> Analysis:
     """Mobility analysis of ``mech`` at ``state`` (default: assembled from the drawn pose).
 
     Args:
@@ -208,6 +208,10 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
         transmission_indices: compute the transmission and constraint indices
             (``transmission``; False: None there, as for a sweep's event descriptions, which
             do not use them).
+        redundancy: find the idle motions' kinds and the actuation's redundancy
+            (``mobility.idle_kinds``, ``mobility.redundancy``; False: left empty and None, as
+            for a sweep's or a map's event descriptions, which read only the singularity; the
+            classification does not depend on them).
 
     Without a platform the result holds the linkage analysis (:mod:`urdfscrew.analysis.linkage`) in
     ``linkage`` and ``mobility`` is None.
@@ -227,14 +231,15 @@ def analyse(mech: Mechanism, state: Configuration | None = None,
     """
     with mech.memoised():
         return _analyse(mech, state, actuators, tol, finite, singularities,
-                        generic_constraint_order, generic_limb_orders, transmission_indices)
+                        generic_constraint_order, generic_limb_orders, transmission_indices,
+                        redundancy)
 
 
 def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[str] | None,
              tol: float | None, finite: bool, singularities: bool,
              generic_constraint_order: int | None,
              generic_limb_orders: Sequence[int] | None,
-             transmission_indices: bool = True) -> Analysis:
+             transmission_indices: bool = True, redundancy: bool = True) -> Analysis:
     """:func:`analyse` (its arguments, in order)."""
     tol = check_tol(tol if tol is not None else DEFAULT_TOL)
     if mech.platform is None and not mech.free_joints:
@@ -272,8 +277,9 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
                         singularities, extra)
     result = combine_limbs(limbs, tol, mech.length, **extra)
     result = _with_idle(result)
-    kinds, redundancy = idle_and_redundancy(mech, state, result.idle or 0, result.dof, acts, tol)
-    result = replace(result, idle_kinds=kinds, redundancy=redundancy)
+    if redundancy:
+        kinds, found = idle_and_redundancy(mech, state, result.idle or 0, result.dof, acts, tol)
+        result = replace(result, idle_kinds=kinds, redundancy=found)
     act = sing = here = None
     if generic_constraint_order is None and (acts or singularities):
         generic, here = generic_orders_here(mech, state, tol, theta)

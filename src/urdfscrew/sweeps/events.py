@@ -107,12 +107,14 @@ def evaluate(mech: Mechanism, state: Configuration, acts: Sequence[str], tol: fl
              generic: GenericOrders) -> Analysis:
     """The analysis of a sweep sample (the sweep's generic orders).
 
-    Without the finite-motion check and the transmission indices: an event's description and
-    location use neither (its series come from the batch).
+    Without the finite-motion check, the transmission indices and the redundancy: an event's
+    description and location use none of them (its series come from the batch; it reads only
+    the singularity).
     """
     return analyse(mech, state, acts, tol=tol, finite=False, singularities=True,
                    generic_constraint_order=generic.generic_constraint_order,
-                   generic_limb_orders=generic.generic_limb_orders, transmission_indices=False)
+                   generic_limb_orders=generic.generic_limb_orders, transmission_indices=False,
+                   redundancy=False)
 
 
 def golden_section(f: Callable[[float], float], a: float, b: float, t_tol: float
