@@ -432,17 +432,31 @@ def transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult
         tw = _world_twist(scale, t)
         twists.append(Screw.from_vector(tw).normalized())
         outputs.append(power_coefficient(w.vector, tw, points[i], L))
-    for i, a in enumerate(act.actuators):
-        if a in immobile:  # its rate is zero in every motion: no power through it
-            inputs[i] = outputs[i] = None
     constraint, c_limbs = _constraint_indices(mech, state, mobility, w_rows,
                                               generic_constraint_order, scale)
+    return transmission_result(act, inputs, outputs, constraint, c_limbs, wrenches, twists, L,
+                               immobile)
+
+
+def transmission_result(act: Actuation, inputs: list, outputs: list, constraint: list | None,
+                        c_limbs: list, wrenches: list, twists: list, length: float,
+                        immobile: tuple[str, ...]) -> Transmission:
+    """The :class:`Transmission` of the indices found, with the immobile actuators' undefined.
+
+    ``inputs``, ``outputs``: per actuator (changed here: None for an immobile one, whose rate is
+    zero in every motion, so no power passes through it); ``constraint`` per limb of order one
+    (None: not defined), ``c_limbs`` their names; the LTI and the constraint index are the
+    smallest defined.
+    """
+    for i, a in enumerate(act.actuators):
+        if a in immobile:
+            inputs[i] = outputs[i] = None
     defined = [v for v in (*inputs, *outputs) if v is not None]
     return Transmission(tuple(act.actuators), tuple(act.limbs), tuple(inputs), tuple(outputs),
                         float(min(defined)) if defined else None,
                         None if constraint is None else tuple(constraint), tuple(c_limbs),
                         None if not constraint else float(min(constraint)),
-                        tuple(wrenches), tuple(twists), L, immobile)
+                        tuple(wrenches), tuple(twists), length, immobile)
 
 
 def undefined_transmission(mech: Mechanism, state: Configuration, mobility: MobilityResult,

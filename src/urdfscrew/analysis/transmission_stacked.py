@@ -46,6 +46,7 @@ from .transmission import (
     Transmission,
     application_points,
     restricted_twists,
+    transmission_result,
     transmission_wrench,
     undefined_transmission,
 )
@@ -221,19 +222,12 @@ def stacked_transmission(mech: Mechanism, state: Configuration, mobility: Mobili
     tw = scale.denormalise(fast[nc:])
     twists = [Screw.from_vector(t).normalized() for t in tw]
     outputs = power_coefficients(w_world, tw, points, L)
-    for i, a in enumerate(act.actuators):
-        if a in immobile:  # its rate is zero in every motion: no power through it
-            inputs[i] = outputs[i] = None
     constraint, c_limbs = _constraint_indices(mech, state, mobility, w_rows,
                                               generic_constraint_order, scale)
     if constraint is False:
         return None
-    defined = [v for v in (*inputs, *outputs) if v is not None]
-    return Transmission(tuple(act.actuators), tuple(act.limbs), tuple(inputs), tuple(outputs),
-                        float(min(defined)) if defined else None,
-                        None if constraint is None else tuple(constraint), tuple(c_limbs),
-                        None if not constraint else float(min(constraint)),
-                        tuple(wrenches), tuple(twists), L, immobile)
+    return transmission_result(act, inputs, outputs, constraint, c_limbs, wrenches, twists, L,
+                               immobile)
 
 
 def _constraint_indices(mech: Mechanism, state: Configuration, mobility: MobilityResult,
