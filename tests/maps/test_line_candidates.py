@@ -1,11 +1,11 @@
-"""Which grid lines the boundary search takes (boundaries.line_candidate, lines_candidate).
+"""Which grid lines the boundary search takes (boundaries.lines_candidate).
 
 A line is searched when something can happen on it by the sweep's rules: reachability changes
 along it, a flag is on at a cell, or an index has a minimum the sweep refines
 (sweeps.events.dips: below THRESHOLD, or falling to it at least as fast as its own value), at
-a line's end too. Checked: the rules on hand-made lines (the answers reasoned here), the rules
-for all lines at once equal to the rule line by line on every line of real maps, and that on
-every line not taken the sweep's own search (line_points with nothing known) finds nothing.
+a line's end too. Checked: the rules on hand-made lines (the answers reasoned here), every line
+of real maps decided in the stack as when decided alone, and that on every line not taken the
+sweep's own search (line_points with nothing known) finds nothing.
 """
 
 import numpy as np
@@ -50,7 +50,6 @@ CASES = [
 @pytest.mark.parametrize(("name", "case", "expected"), CASES, ids=[c[0] for c in CASES])
 def test_the_rules_on_hand_made_lines(name, case, expected):
     ok, series = case
-    assert bd.line_candidate(ok, series) == expected
     got = bd.lines_candidate(ok[None], {k: v[None] for k, v in series.items()})
     assert got.tolist() == [expected]
     if name == "shallow minimum":  # the sweep's rule agrees: no dip to refine at the minimum
@@ -97,7 +96,8 @@ def test_lines_not_taken_hold_nothing_the_sweep_would_find(name):
         taken = bd.lines_candidate(ok, series)
         for j, outer in enumerate(outers):
             one = {k: v[j] for k, v in series.items()}
-            assert bool(taken[j]) == bd.line_candidate(ok[j], one)
+            alone = bd.lines_candidate(ok[j:j + 1], {k: v[j:j + 1] for k, v in series.items()})
+            assert bool(taken[j]) == bool(alone[0])
             if taken[j]:
                 continue
             points, _ = bd.line_points(job, axis, outer, q[j], one)  # the sweep's own rules

@@ -120,8 +120,7 @@ def plot_map(result: MapResult, index: str = "direct",
     low, top = colour_range(vals)
     mesh = ax.pcolormesh(xs, ys, data, shading="nearest", cmap=cmap,
                          norm=LogNorm(vmin=low, vmax=top))
-    what = FIELD_LABELS
-    fig.colorbar(mesh, ax=ax, label=f"{what.get(index, index + ' index')} (log scale;"
+    fig.colorbar(mesh, ax=ax, label=f"{FIELD_LABELS.get(index, index + ' index')} (log scale;"
                  + (" grey: not reachable or unbalanced)" if index == "effort" else
                     " 0 = singular; grey: not reachable)"))
     fixed_axes = [i for i, s in enumerate(idx) if not isinstance(s, slice)]
@@ -174,9 +173,8 @@ def _plot_line(result: MapResult, index: str, vals: np.ndarray) -> Figure:
     xa = result.axes[0]
     reach = np.asarray(result.reachable, bool) & np.isfinite(vals)
     ys = np.where(reach, np.maximum(vals, FLOOR), np.nan)  # NaN: a gap in the line
-    what = FIELD_LABELS
-    ax.plot(xa.values, ys, "-", color="#440154", marker=".", label=what.get(
-        index, f"{index} index"))
+    ax.plot(xa.values, ys, "-", color="#440154", marker=".",
+            label=FIELD_LABELS.get(index, f"{index} index"))
     if (~reach).any():  # the cells not reachable (or unbalanced): crosses along the bottom
         ax.plot(xa.values[~reach], np.full(int((~reach).sum()), 0.03), "x", color="0.5",
                 linestyle="none", transform=ax.get_xaxis_transform(),
@@ -202,8 +200,8 @@ def _plot_line(result: MapResult, index: str, vals: np.ndarray) -> Figure:
                        label=f"{kind} (on the reachable set's edge)" if edge else kind)
     ax.set_ylim(low / 2, 2 * top)  # the curve and the points (a singular one: at the floor)
     ax.set_xlabel(xa.name)
-    ax.set_ylabel(what.get(index, f"{index} index") + (" (log scale)" if index == "effort"
-                                                        else " (log scale; 0 = singular)"))
+    ax.set_ylabel(FIELD_LABELS.get(index, f"{index} index")
+                  + (" (log scale)" if index == "effort" else " (log scale; 0 = singular)"))
     _finish(fig, ax, result, index, "", shown, "line")
     if not shown and (~reach).any():  # no point, but the unreachable cells' markers
         ax.legend(loc="best", fontsize=9)

@@ -111,35 +111,15 @@ class BoundaryPoint:
                    np.array(d["configuration"]["q"], dtype=float), d["accuracy"], float(length))
 
 
-def line_candidate(reachable: np.ndarray, series: dict[str, np.ndarray]) -> bool:
-    """Whether a line (arrays shape (n,)) can hold a boundary point (module docstring)."""
-    if reachable.any() and not reachable.all():
-        return True
-    for key in KINDS:
-        if np.any(series[key][reachable] == 1.0):
-            return True
-        idx = series[f"index_{key}"]
-        if idx.size >= 3:
-            mid = idx[1:-1]
-            dip = (mid < idx[:-2]) & (mid <= idx[2:]) | (mid <= idx[:-2]) & (mid < idx[2:])
-            # the sweep's rule refines a minimum below THRESHOLD or falling to it at least as
-            # fast as its value (sweeps.events.dips: from its neighbours, at most the top)
-            top = float(np.max(idx, initial=-np.inf, where=np.isfinite(idx)))
-            if np.any(dip & np.isfinite(mid) & ((mid < THRESHOLD) | (top - mid >= mid))):
-                return True
-        # A line's end cell below its neighbour, near 0 or falling to 0 within one spacing
-        # (the sweep's rule for a minimum at a path's end).
-        for here, nxt in ((idx[0], idx[1]), (idx[-1], idx[-2])):
-            if np.isfinite(here) and np.isfinite(nxt) and here < nxt and (
-                    here < THRESHOLD or nxt - here >= here):
-                return True
-    return False
-
-
 def lines_candidate(reachable: np.ndarray, series: dict[str, np.ndarray]) -> np.ndarray:
-    """Shape (L,): :func:`line_candidate` of every row of ``reachable`` (L, n) and ``series``.
+    """Shape (L,): whether each line can hold a boundary point (module docstring).
 
-    The same rules on all the lines at once (each series shape (L, n)).
+    ``reachable`` (L, n) and each of ``series`` (L, n): a line a row. By the sweep's rules, on
+    all the lines at once: reachability changes along the line, a flag is on at a reachable
+    cell, or an index has a minimum the sweep refines (:func:`~urdfscrew.sweeps.events.dips`:
+    below :data:`THRESHOLD`, or falling to it from its neighbours at least as fast as its
+    value, at most the line's top), a line's end cell too (below its neighbour, near 0 or
+    falling to 0 within one spacing).
     """
     out = reachable.any(axis=1) & ~reachable.all(axis=1)
     for key in KINDS:

@@ -25,7 +25,6 @@ Unreachable cells are masked with their reason (:data:`REASONS`).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -175,18 +174,30 @@ class MapJob:
             cont = self.continuation(self.drawn_rank() if self.over == "pose" else None)
         else:
             cont.reset()
-        delta = np.abs(target - self.drawn_values)
-        if scale is None:
-            scale = self.homing_scale()
-        steps = int(min(MAX_HOMING, max(1, math.ceil(float(np.max(delta / scale))))))
-        frac = np.arange(1, steps + 1)[:, None] / steps
-        path = self.drawn_values + frac * (target - self.drawn_values)
+        path, _ = self.homing_paths(np.asarray(target, dtype=float)[None],
+                                    self.homing_scale() if scale is None else scale)
         # The sweep's run of samples (compiled where it can be, however short: one per line)
-        run = cont.follow(path, self.drawn_q.copy(), compiled=None if steps >= 16 else True,
+        run = cont.follow(path, self.drawn_q.copy(), compiled=None if len(path) >= 16 else True,
                           poses=False)
         if run.errors:  # the first point of the path that cannot be assembled
             raise AssemblyError(run.errors[min(run.errors)])
         return Configuration(run.q[-1], 0.0)
+
+    def homing_paths(self, targets: np.ndarray, scale: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray]:
+        """The homing paths of :meth:`home` to ``targets`` (k, m), one after the other.
+
+        Each is the straight path from :attr:`drawn_values` in ``ceil(max(|Δ| / scale))``
+        equal steps (at least 1, at most :data:`MAX_HOMING`), its target last; ``scale``:
+        :meth:`homing_scale`. Returns (the samples (N, m), bounds (k + 1,): path ``p`` is
+        ``samples[bounds[p]:bounds[p + 1]]``).
+        """
+        steps = np.minimum(MAX_HOMING, np.maximum(1, np.ceil(np.max(
+            np.abs(targets - self.drawn_values) / scale, axis=1)))).astype(np.int64)
+        bounds = np.concatenate([[0], np.cumsum(steps)])
+        which = np.repeat(np.arange(len(targets)), steps)
+        frac = (np.arange(bounds[-1]) - bounds[which] + 1) / steps[which]
+        return self.drawn_values + frac[:, None] * (targets - self.drawn_values)[which], bounds
 
     def homing_scale(self) -> np.ndarray:
         """Shape (m,): per driven value, the largest step of a homing path (:meth:`home`)."""
@@ -344,14 +355,8 @@ class MapJob:
             todo = np.flatnonzero(seed < 0)
             if not todo.size:
                 break
-            target = vals[todo, j]
-            # home()'s paths, each line's arithmetic as there
-            steps = np.minimum(MAX_HOMING, np.maximum(1, np.ceil(np.max(
-                np.abs(target - self.drawn_values) / scale, axis=1)))).astype(np.int64)
-            bounds = np.concatenate([[0], np.cumsum(steps)])
-            which = np.repeat(np.arange(todo.size), steps)
-            frac = (np.arange(bounds[-1]) - bounds[which] + 1) / steps[which]
-            path = self.drawn_values + frac[:, None] * (target - self.drawn_values)[which]
+            path, bounds = self.homing_paths(vals[todo, j], scale)  # home()'s paths
+            which = np.repeat(np.arange(todo.size), np.diff(bounds))
             run = cont.follow_runs(path, bounds, np.repeat(self.drawn_q[None], todo.size, 0),
                                    first_error_ends=True)
             failed = {}

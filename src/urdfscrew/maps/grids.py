@@ -183,21 +183,20 @@ class Grid:
         return (1,) * (len(self.shape) - 2) + (self.lines_per_chunk(chunk_cells),
                                                self.shape[-1])
 
+    def chunk_counts(self, chunk_cells: int = CHUNK_CELLS) -> list[int]:
+        """Chunks along each axis (:meth:`chunk_shape` blocks, the last ones maybe smaller)."""
+        cs = self.chunk_shape(chunk_cells)
+        return [math.ceil(n / c) for n, c in zip(self.shape, cs, strict=True)]
+
     def chunks(self, chunk_cells: int = CHUNK_CELLS) -> list[tuple[slice, ...]]:
         """The chunks, each as the slices of the grid it covers (C order of the chunks)."""
-        cs = self.chunk_shape(chunk_cells)
-        counts = [math.ceil(n / c) for n, c in zip(self.shape, cs, strict=True)]
-        out = []
-        for idx in np.ndindex(*counts):
-            out.append(tuple(slice(i * c, min(n, (i + 1) * c))
-                             for i, c, n in zip(idx, cs, self.shape, strict=True)))
-        return out
+        return [self.chunk(k, chunk_cells)
+                for k in range(math.prod(self.chunk_counts(chunk_cells)))]
 
     def chunk(self, k: int, chunk_cells: int = CHUNK_CELLS) -> tuple[slice, ...]:
         """Chunk ``k`` of :meth:`chunks` (its slices), without listing the others."""
         cs = self.chunk_shape(chunk_cells)
-        counts = [math.ceil(n / c) for n, c in zip(self.shape, cs, strict=True)]
-        idx = np.unravel_index(k, counts)
+        idx = np.unravel_index(k, self.chunk_counts(chunk_cells))
         return tuple(slice(int(i) * c, min(n, (int(i) + 1) * c))
                      for i, c, n in zip(idx, cs, self.shape, strict=True))
 
