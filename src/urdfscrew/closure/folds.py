@@ -37,6 +37,14 @@ NEAR_FOLD = 1e-3
 #: Largest move from ``q`` to the fold (free coordinates, rad or length / L): Newton stops
 #: ``O(√(tol))`` from a fold, so anything farther is another singular point.
 MAX_MOVE = 1e-3
+#: Gauss–Newton iterations without the extended residual halving, while it is still far from
+#: an accepted fold, after which there is no fold to find: at a regular solution (a fold) the
+#: iteration converges quadratically; it stalls only at a least-squares point with a nonzero
+#: residual, where the target lies next to a fold but not on it (two close solutions).
+STALL = 3
+#: "Far": the closure residual above this many times the tolerance, or the lost direction's
+#: image ``|J v| / σ₁`` above this many times the accepted ``1e-9``.
+FAR = 1e3
 
 
 class FoldPoint(NamedTuple):
@@ -73,7 +81,8 @@ def polish_fold(mech: Mechanism, q: np.ndarray, held: Sequence[str] = (),
     Returns:
         The fold (residuals below ``tol × L``, the held Jacobian's lost singular value below
         ``1e-9`` of the largest) and its parameter, or None when the held Jacobian is not near
-        a fold (:data:`NEAR_FOLD`) or the extended system has no solution near ``q``.
+        a fold (:data:`NEAR_FOLD`) or the extended system has no solution near ``q`` (also
+        when its iteration stalls far from one: :data:`STALL`).
     """
     red = mech.rate_reduction(held)
     n = red.shape[1]
@@ -110,6 +119,7 @@ def polish_fold(mech: Mechanism, q: np.ndarray, held: Sequence[str] = (),
     nt = 0 if drive is None else 1
     h, ht = 1e-7, 1e-7 * max(1.0, abs(t))
     x, tv = at(q, t)[0], float(t)
+    sizes: list[float] = []  # the extended residual's norm at each iteration
     for _ in range(max_iter):
         xt, goal = at(x, tv)
         eq = closure_equations(mech, xt, goal)
@@ -140,6 +150,12 @@ def polish_fold(mech: Mechanism, q: np.ndarray, held: Sequence[str] = (),
         big[-1, n:2 * n] = 2.0 * v
         rhs = np.concatenate([eq.residual, jv / top, null0 @ v, np.zeros(k0), [v @ v - 1.0]])
         big[m:2 * m] /= top
+        size = float(np.linalg.norm(rhs))
+        sizes.append(size)
+        if (len(sizes) > STALL and size > 0.5 * sizes[-1 - STALL]
+                and (float(np.abs(eq.residual).max(initial=0.0)) > FAR * thresh
+                     or float(np.linalg.norm(jv)) > FAR * 1e-9 * top)):
+            return None
         step = np.linalg.lstsq(big, -rhs, rcond=None)[0]
         x = mech.apply_mimic(pin.integrate(mech.model, xt, red @ step[:n]))
         v = v + step[n:2 * n]
