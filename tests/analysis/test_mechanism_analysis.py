@@ -710,3 +710,47 @@ def test_the_singularity_does_not_depend_on_the_redundancy_search():
         assert lean.singularity.to_dict() == full.singularity.to_dict()
         flagged += bool(full.singularity.direct or full.singularity.constraint)
     assert flagged == 3  # the three seed examples are singular
+
+
+def test_singularity_at_is_the_analysis_singularity(tmp_path):
+    # singularity_at (a sweep's or a map's event description) computes the singularity
+    # without the mechanism's freedoms, the transmission, the redundancy or the warnings: it
+    # must be the full analysis's, bit for bit, at the seed's singular configurations
+    # (Example 9: a DKS of the 3-RPS with P actuated; Example 10: its CS; Example 8: the
+    # 3-RPR with concurrent legs), a regular one, with the generic orders given (as sweeps
+    # give them) and found here (None), on the 6-UPS, and on a structure (the generic
+    # spatial 4R of tests/structure_fixtures.py, mobility 0 by tests/analysis/
+    # test_structure.py's derivation: the text says so, from the mechanism's freedoms).
+    from parallel_geometry import (
+        assemble_rps,
+        rpr_concurrent_phi,
+        rps_example9_p_pose,
+        rps_example10_pose,
+    )
+    from structure_fixtures import skew_4r
+    from urdfscrew.analysis.mechanism_analysis import generic_orders, singularity_at
+
+    rps = us.load("3rps")
+    rpr = us.load("3rpr")
+    cases = [(rps, assemble_rps(rps, *rps_example9_p_pose())[0], ["P1", "P2", "P3"]),
+             (rps, assemble_rps(rps, *rps_example10_pose()[:2])[0], None),
+             (rpr, rpr.assemble(pose=[0, 0, 0, 0, 0, rpr_concurrent_phi()]), None),
+             (rpr, rpr.assemble(pose=[0.05, -0.03, 0, 0, 0, 0.3]), ["P1", "P2", "P3"])]
+    ups = us.load("6ups")
+    cases.append((ups, ups.assemble(), None))
+    rigid = us.load(skew_4r(tmp_path), platform="L2")
+    cases.append((rigid, rigid.assemble(), None))
+    flagged = 0
+    for mech, st, acts in cases:
+        full_acts = mech.resolve_actuators(acts)
+        for given in (None, generic_orders(mech, st, 1e-6)):
+            gco = None if given is None else given.generic_constraint_order
+            glo = None if given is None else given.generic_limb_orders
+            full = us.analyse(mech, st, acts, finite=False, generic_constraint_order=gco,
+                              generic_limb_orders=glo)
+            lean = singularity_at(mech, st, full_acts, None, gco, glo)
+            assert lean.to_dict() == full.singularity.to_dict(), mech.name
+        if mech is rigid:
+            assert "a structure" in lean.text
+        flagged += bool(full.singularity.direct or full.singularity.constraint)
+    assert flagged == 3  # the three seed examples are singular

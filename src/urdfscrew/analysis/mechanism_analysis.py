@@ -258,12 +258,7 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
                         linkage=linkage_mobility(mech, state, acts, tol, fm),
                         reader=mech.reader, warnings=_warnings(mech, state),
                         mounting=mech.mounting, platform_fallback=mech.platform_fallback)
-    limbs = []
-    for lb in mech.limbs:
-        motion = mech.limb_motion(state, lb, tol)
-        limbs.append(LimbMobility(lb.name, lb.joints, motion, motion.reciprocal()))
-    if not limbs:
-        raise AnalysisError(f"{mech.name}: no limb joins the base to the platform")
+    limbs = _limb_mobilities(mech, state, tol)
     theta, sv = mechanism_freedoms(mech, state.q, tol)
     extra: dict = {
         "mechanism": int(theta.shape[0]),
@@ -280,6 +275,85 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
     if redundancy:
         kinds, found = idle_and_redundancy(mech, state, result.idle or 0, result.dof, acts, tol)
         result = replace(result, idle_kinds=kinds, redundancy=found)
+    result, act, sing = _classification(mech, state, result, acts, tol, singularities,
+                                        generic_constraint_order, generic_limb_orders, theta)
+    if (result.redundancy is not None and sing is not None
+            and (sing.inverse or sing.direct or sing.constraint)):
+        result = replace(result, redundancy=replace(result.redundancy, at_singularity=True))
+    trans = None if act is None or not transmission_indices else transmission(
+        mech, state, result, act, sing.generic_constraint_order, tol, theta)
+    if (sing is not None and result.dof == 0
+            and not (sing.inverse or sing.direct or sing.constraint)):
+        sing = replace(sing, text=structure_text(result.mechanism, acts))
+    precision = file_precision_report(mech, state, result, tol)
+    line = None if precision is None else precision.warning()
+    return Analysis(mech.name, state, acts, result, act, sing, reader=mech.reader,
+                    warnings=_warnings(mech, state, line), mounting=mech.mounting,
+                    file_precision=precision,
+                    platform_pose=tuple(float(v) for v in mech.platform_xyzrpy(state.q)),
+                    transmission=trans)
+
+
+def singularity_at(mech: Mechanism, state: Configuration, actuators: Sequence[str],
+                   tol: float, generic_constraint_order: int | None,
+                   generic_limb_orders: Sequence[int] | None) -> Singularity | None:
+    """The singularity :func:`analyse` finds at ``state``, computed alone.
+
+    ``analyse(mech, state, actuators, tol, finite=False, singularities=True, ...)`` with the
+    given generic orders, its ``singularity`` only: the limb systems, their union, the
+    actuation and the classification, without what the classification does not read (the
+    mechanism's own freedoms, needed only for a structure's text; the transmission indices,
+    the redundancy, the warnings, the platform pose). The same functions on the same inputs,
+    so the same result (a sweep's or a map's event description reads only this). Limbs coupled
+    by a mimic joint, or no platform: the full analysis' singularity.
+
+    Raises:
+        as :func:`analyse`.
+    """
+    with mech.memoised():
+        tol = check_tol(tol if tol is not None else DEFAULT_TOL)
+        if mech.platform is None or cross_limb_mimics(mech):
+            return _analyse(mech, state, actuators, tol, False, True, generic_constraint_order,
+                            generic_limb_orders, False, False).singularity
+        check_closed(mech, mech.check_q(state.q))
+        tol = max(tol, mech.rank_floor)
+        acts = mech.resolve_actuators(actuators)
+        result = combine_limbs(_limb_mobilities(mech, state, tol), tol, mech.length)
+        result, _, sing = _classification(mech, state, result, acts, tol, True,
+                                          generic_constraint_order, generic_limb_orders, None)
+        if (sing is not None and result.dof == 0
+                and not (sing.inverse or sing.direct or sing.constraint)):
+            theta = mechanism_freedoms(mech, state.q, tol)[0]
+            sing = replace(sing, text=structure_text(int(theta.shape[0]), acts))
+        return sing
+
+
+def _limb_mobilities(mech: Mechanism, state: Configuration, tol: float) -> list[LimbMobility]:
+    """Each limb's motion and constraint systems at ``state`` (step 1 of the procedure).
+
+    Raises:
+        AnalysisError: no limb joins the base to the platform.
+    """
+    limbs = []
+    for lb in mech.limbs:
+        motion = mech.limb_motion(state, lb, tol)
+        limbs.append(LimbMobility(lb.name, lb.joints, motion, motion.reciprocal()))
+    if not limbs:
+        raise AnalysisError(f"{mech.name}: no limb joins the base to the platform")
+    return limbs
+
+
+def _classification(mech: Mechanism, state: Configuration, result: MobilityResult,
+                    acts: tuple[str, ...], tol: float, singularities: bool,
+                    generic_constraint_order: int | None,
+                    generic_limb_orders: Sequence[int] | None, theta: np.ndarray | None
+                    ) -> tuple[MobilityResult, Actuation | None, Singularity | None]:
+    """The actuation, the locked motion and the singularity of :func:`analyse`.
+
+    ``theta``: the first-order freedoms at ``state``, when known (else found where the generic
+    orders are). Returns ``result`` with the locked motion, the actuation (None without
+    actuators) and the singularity (None without actuators unless ``singularities``).
+    """
     act = sing = here = None
     if generic_constraint_order is None and (acts or singularities):
         generic, here = generic_orders_here(mech, state, tol, theta)
@@ -300,21 +374,7 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
     elif singularities:
         sing = classify(mech, state, result, None, tol, generic_constraint_order,
                         generic_limb_orders=generic_limb_orders, limb_here=here)
-    if (result.redundancy is not None and sing is not None
-            and (sing.inverse or sing.direct or sing.constraint)):
-        result = replace(result, redundancy=replace(result.redundancy, at_singularity=True))
-    trans = None if act is None or not transmission_indices else transmission(
-        mech, state, result, act, sing.generic_constraint_order, tol, theta)
-    if (sing is not None and result.dof == 0
-            and not (sing.inverse or sing.direct or sing.constraint)):
-        sing = replace(sing, text=structure_text(result.mechanism, acts))
-    precision = file_precision_report(mech, state, result, tol)
-    line = None if precision is None else precision.warning()
-    return Analysis(mech.name, state, acts, result, act, sing, reader=mech.reader,
-                    warnings=_warnings(mech, state, line), mounting=mech.mounting,
-                    file_precision=precision,
-                    platform_pose=tuple(float(v) for v in mech.platform_xyzrpy(state.q)),
-                    transmission=trans)
+    return result, act, sing
 
 
 def _warnings(mech: Mechanism, state: Configuration, *lines: str | None) -> tuple[str, ...]:

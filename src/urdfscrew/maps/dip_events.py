@@ -56,7 +56,7 @@ def _describe(job, key: str, t: float, st: Configuration, sing, accuracy: float,
         return None
     if not getattr(sing, key) and dtol == job.tol:
         dtol = max(job.tol, min(DESCRIBE_MAX, DESCRIBE_FACTOR * val))
-        sing = evaluate(job.mech, st, job.actuators, dtol, job.generic).singularity
+        sing = evaluate(job.mech, st, job.actuators, dtol, job.generic)
         if sing.constraint:
             return False
     if not getattr(sing, key):
@@ -104,13 +104,13 @@ def dip_events(job, qs: np.ndarray, ok: np.ndarray, results: Sequence[tuple[int,
         tol = job.tol
         if not flagged and idx < zero_tol:  # read at the limit at once (the index is the same)
             tol = max(job.tol, min(DESCRIBE_MAX, DESCRIBE_FACTOR * idx))
-        a = evaluate(job.mech, st, job.actuators, tol, job.generic)
-        if a.singularity.constraint:
+        sing = evaluate(job.mech, st, job.actuators, tol, job.generic)
+        if sing.constraint:
             return None
         for other in KINDS:
-            if other != key and (tol != job.tol or not getattr(a.singularity, other)):
+            if other != key and (tol != job.tol or not getattr(sing, other)):
                 continue
-            ev = _describe(job, other, t, st, a.singularity, 0.5 * t_tol, zero_tol, tol)
+            ev = _describe(job, other, t, st, sing, 0.5 * t_tol, zero_tol, tol)
             if ev is False:
                 return None
             if ev is None:

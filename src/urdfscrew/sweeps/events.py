@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..analysis.mechanism_analysis import Analysis, analyse
+from ..analysis.mechanism_analysis import singularity_at
 from ..analysis.singularities import (
     GenericOrders,
     Singularity,
@@ -104,17 +104,16 @@ class SweepEvent:
 
 
 def evaluate(mech: Mechanism, state: Configuration, acts: Sequence[str], tol: float,
-             generic: GenericOrders) -> Analysis:
-    """The analysis of a sweep sample (the sweep's generic orders).
+             generic: GenericOrders) -> Singularity | None:
+    """The singularity at a sweep sample (the sweep's generic orders).
 
-    Without the finite-motion check, the transmission indices and the redundancy: an event's
-    description and location use none of them (its series come from the batch; it reads only
-    the singularity).
+    :func:`~urdfscrew.analysis.mechanism_analysis.singularity_at`: the analysis' singularity
+    without the rest of it (the finite-motion check, the transmission indices, the
+    redundancy, the mechanism's freedoms): an event's description and location read only the
+    singularity (its series come from the batch).
     """
-    return analyse(mech, state, acts, tol=tol, finite=False, singularities=True,
-                   generic_constraint_order=generic.generic_constraint_order,
-                   generic_limb_orders=generic.generic_limb_orders, transmission_indices=False,
-                   redundancy=False)
+    return singularity_at(mech, state, acts, tol, generic.generic_constraint_order,
+                          generic.generic_limb_orders)
 
 
 def golden_section(f: Callable[[float], float], a: float, b: float, t_tol: float
@@ -143,7 +142,7 @@ class _Probe:
                  generic: GenericOrders) -> None:
         self.mech, self.path, self.acts, self.tol, self.generic = mech, path, acts, tol, generic
         self.plan = BatchPlan(mech, acts)
-        self.seen: dict[float, tuple[Configuration, Analysis]] = {}
+        self.seen: dict[float, tuple[Configuration, Singularity]] = {}
         self.quick: dict[float, tuple[Configuration, BatchResult] | None] = {}
 
     def batched(self, t: float, guess: np.ndarray) -> tuple[Configuration, BatchResult] | None:
@@ -161,8 +160,8 @@ class _Probe:
         except AssemblyError:
             return None
 
-    def analysis(self, t: float, guess: np.ndarray) -> tuple[Configuration, Analysis] | None:
-        """The state at ``t`` and its full analysis (the state of :meth:`batched` reused)."""
+    def analysis(self, t: float, guess: np.ndarray) -> tuple[Configuration, Singularity] | None:
+        """The state at ``t`` and its singularity (the state of :meth:`batched` reused)."""
         if t not in self.seen:
             quick = self.quick.get(t)
             st = quick[0] if quick is not None else self.state(t, guess)
@@ -239,18 +238,17 @@ class _Probe:
         return (t, st) if fold is None else (fold.t, fold.state)
 
 
-def _describe(probe: _Probe, key: str, kind: str, t: float, st: Configuration, a: Analysis,
-              accuracy: float, boundary: str | None, zero_tol: float) -> SweepEvent | None:
+def _describe(probe: _Probe, key: str, kind: str, t: float, st: Configuration,
+              sing: Singularity, accuracy: float, boundary: str | None, zero_tol: float
+              ) -> SweepEvent | None:
     """The event of kind ``key`` at ``t`` if it is singular there (or in the limit)."""
-    sing = a.singularity
     val = float(sing.indices.get(key, np.inf))
     if not (getattr(sing, key) or val < zero_tol):
         return None
     dtol = probe.tol
     if not getattr(sing, key):
         dtol = max(probe.tol, min(DESCRIBE_MAX, DESCRIBE_FACTOR * val))
-        sing = evaluate(probe.mech, st, probe.acts, dtol,
-                        probe.local_generic(t, st)).singularity
+        sing = evaluate(probe.mech, st, probe.acts, dtol, probe.local_generic(t, st))
         if not getattr(sing, key):
             # The index dips without the singularity in the limit (e.g. the direct index of a
             # serial robot at its inverse singularity, where elimination screws degenerate).
@@ -266,7 +264,7 @@ def _describe(probe: _Probe, key: str, kind: str, t: float, st: Configuration, a
                       probe.mech.length, float(accuracy), boundary, float(dtol))
 
 
-def _describe_all(probe: _Probe, key: str, t: float, st: Configuration, a: Analysis,
+def _describe_all(probe: _Probe, key: str, t: float, st: Configuration, sing: Singularity,
                   accuracy: float, zero_tol: float, inside: frozenset[str] = frozenset()
                   ) -> list[SweepEvent]:
     """The event of kind ``key`` at ``t``, and of every other kind whose flag is on there.
@@ -278,8 +276,8 @@ def _describe_all(probe: _Probe, key: str, t: float, st: Configuration, a: Analy
     """
     out = []
     for other, kind in KINDS.items():
-        if other == key or (getattr(a.singularity, other) and other not in inside):
-            ev = _describe(probe, other, kind, t, st, a, accuracy, None, zero_tol)
+        if other == key or (getattr(sing, other) and other not in inside):
+            ev = _describe(probe, other, kind, t, st, sing, accuracy, None, zero_tol)
             if ev is not None:
                 out.append(ev)
     return out
