@@ -148,7 +148,8 @@ for owner, attr, stage in ((cc.Continuation, "follow", "assembly"),
                            (cc.Continuation, "follow_runs", "assembly"),
                            (cc.Continuation, "solve", "assembly"),
                            (bp.BatchPlan, "analyse", "batch analysis"),
-                           (ma, "_analyse", "point analyses")):
+                           (ma, "_analyse", "point analyses"),
+                           (ma, "_singularity", "point analyses")):
     wrap(owner, attr, stage)
 
 def progress(done, total):
@@ -183,8 +184,9 @@ print(json.dumps({"cells": cells, "t_cells": tc - t0, "t_boundaries": tb, "t_fin
 
 #: The stages of the phases (process CPU time of each, the rest of a phase is "other"):
 #: assembly (the continuation: the cells' lines, the refinements' points, with their robust
-#: fallbacks), the batched analysis (cells, refinement rounds), the full analyses of the
-#: points found (their descriptions).
+#: fallbacks), the batched analysis (cells, refinement rounds), the analyses of the points
+#: found (their descriptions: the singularity of each, ``singularity_at``; in older code a
+#: full ``analyse``).
 STAGES = ("assembly", "batch analysis", "point analyses")
 
 #: Samples of the 3-RPS sweep timed beside the map's cell phase (``--quick``: 1 000).

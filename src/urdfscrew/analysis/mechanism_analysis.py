@@ -311,21 +311,29 @@ def singularity_at(mech: Mechanism, state: Configuration, actuators: Sequence[st
         as :func:`analyse`.
     """
     with mech.memoised():
-        tol = check_tol(tol if tol is not None else DEFAULT_TOL)
-        if mech.platform is None or cross_limb_mimics(mech):
-            return _analyse(mech, state, actuators, tol, False, True, generic_constraint_order,
-                            generic_limb_orders, False, False).singularity
-        check_closed(mech, mech.check_q(state.q))
-        tol = max(tol, mech.rank_floor)
-        acts = mech.resolve_actuators(actuators)
-        result = combine_limbs(_limb_mobilities(mech, state, tol), tol, mech.length)
-        result, _, sing = _classification(mech, state, result, acts, tol, True,
-                                          generic_constraint_order, generic_limb_orders, None)
-        if (sing is not None and result.dof == 0
-                and not (sing.inverse or sing.direct or sing.constraint)):
-            theta = mechanism_freedoms(mech, state.q, tol)[0]
-            sing = replace(sing, text=structure_text(int(theta.shape[0]), acts))
-        return sing
+        return _singularity(mech, state, actuators, tol, generic_constraint_order,
+                            generic_limb_orders)
+
+
+def _singularity(mech: Mechanism, state: Configuration, actuators: Sequence[str],
+                 tol: float | None, generic_constraint_order: int | None,
+                 generic_limb_orders: Sequence[int] | None) -> Singularity | None:
+    """:func:`singularity_at` (its arguments, in order), within its memo."""
+    tol = check_tol(tol if tol is not None else DEFAULT_TOL)
+    if mech.platform is None or cross_limb_mimics(mech):
+        return _analyse(mech, state, actuators, tol, False, True, generic_constraint_order,
+                        generic_limb_orders, False, False).singularity
+    check_closed(mech, mech.check_q(state.q))
+    tol = max(tol, mech.rank_floor)
+    acts = mech.resolve_actuators(actuators)
+    result = combine_limbs(_limb_mobilities(mech, state, tol), tol, mech.length)
+    result, _, sing = _classification(mech, state, result, acts, tol, True,
+                                      generic_constraint_order, generic_limb_orders, None)
+    if (sing is not None and result.dof == 0
+            and not (sing.inverse or sing.direct or sing.constraint)):
+        theta = mechanism_freedoms(mech, state.q, tol)[0]
+        sing = replace(sing, text=structure_text(int(theta.shape[0]), acts))
+    return sing
 
 
 def _limb_mobilities(mech: Mechanism, state: Configuration, tol: float) -> list[LimbMobility]:
