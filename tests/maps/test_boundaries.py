@@ -31,18 +31,25 @@ def reference_execute(job, task, lockstep=execution.execute):
     if task[0] == "chunk":
         return lockstep(job, task)
     points, notes = [], []
-    for outer, qs, series in task[2]:
-        p, n = bd.line_points(job, task[1], outer, qs, series)
-        points += p
-        notes += n
+    for axis, items in task[1]:
+        for outer, qs, series in items:
+            p, n = bd.line_points(job, axis, outer, qs, series)
+            points += p
+            notes += n
     return points, notes
 
 
-def test_lockstep_search_finds_the_reference_points(rpr, monkeypatch):
-    fast = workspace_map(rpr, RPR_AXES, over="pose", fixed=HELD)
+@pytest.mark.parametrize("axes, held", [
+    (RPR_AXES, HELD),
+    # both axes: the lines along x and along y searched in one task's lockstep
+    (["x=0.12:0.24:4", "y=0.12:0.24:4"], {"yaw": 0.3}),
+])
+def test_lockstep_search_finds_the_reference_points(rpr, monkeypatch, axes, held):
+    fast = workspace_map(rpr, axes, over="pose", fixed=held)
     monkeypatch.setattr(execution, "execute", reference_execute)
-    ref = workspace_map(rpr, RPR_AXES, over="pose", fixed=HELD)
+    ref = workspace_map(rpr, axes, over="pose", fixed=held)
     assert len(ref.boundaries) >= 1  # the curve crosses the grid: the test tests something
+    assert len({p.axis for p in ref.boundaries}) == len(axes)  # on lines of every axis
     assert len(fast.boundaries) == len(ref.boundaries)
     for a, b in zip(fast.boundaries, ref.boundaries, strict=True):
         assert (a.kind, a.axis, a.cell, a.change, a.text) == (b.kind, b.axis, b.cell, b.change,

@@ -159,15 +159,15 @@ def _passes(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
     return out
 
 
-def lines_points(job, axis: int, items: Sequence[tuple]) -> tuple[list[BoundaryPoint],
-                                                                   list[str]]:
-    """The boundary points of several lines along ``axis`` (``(outer, qs, series)`` each).
+def lines_points(job, groups: Sequence[tuple[int, Sequence[tuple]]]
+                 ) -> tuple[list[BoundaryPoint], list[str]]:
+    """The boundary points of several lines, ``groups`` of ``(axis, items)``.
 
-    Their refinements run in lockstep, every round's points analysed in one batch
+    Each item ``(outer, qs, series)`` is a line along its group's axis. Their refinements run
+    in lockstep, all axes together, every round's points analysed in one batch
     (:mod:`urdfscrew.maps.edge_search`); then each line's points are located and described
-    by :func:`line_points` from what the refinements found.
+    by :func:`line_points` from what the refinements found, in the order of ``groups``.
     """
-    t_tol = T_TOL * (job.grid.axes[axis].hi - job.grid.axes[axis].lo)
     g = job.generic
     # The fast dip searches need the generic orders, and no generic limit (under-actuation)
     dips_ok = g.generic_constraint_order is not None and g.generic_limb_orders is not None \
@@ -180,21 +180,24 @@ def lines_points(job, axis: int, items: Sequence[tuple]) -> tuple[list[BoundaryP
         return job.continuation(rank)
 
     searched = []
-    for outer, qs, series in items:
-        line = []
-        for path, pq, pok, ser in _passes(job, axis, outer, qs, series):
-            fast = dips_ok and bool(pok.all()) and not any(
-                np.any(ser[key] == 1.0) for key in KINDS)
-            line.append(LineSearch(path, pq, pok, ser, searches(path.t, ser, pok, job.tol,
-                                                                THRESHOLD, t_tol, fast),
-                                   continuation))
-            line[-1].fast = fast
-        searched.append(line)
-    run_lockstep([s for line in searched for s in line], BatchPlan(job.mech, job.actuators),
-                 job.tol, job.generic)
+    for axis, items in groups:
+        t_tol = T_TOL * (job.grid.axes[axis].hi - job.grid.axes[axis].lo)
+        for outer, qs, series in items:
+            line = []
+            for path, pq, pok, ser in _passes(job, axis, outer, qs, series):
+                fast = dips_ok and bool(pok.all()) and not any(
+                    np.any(ser[key] == 1.0) for key in KINDS)
+                line.append(LineSearch(path, pq, pok, ser,
+                                       searches(path.t, ser, pok, job.tol, THRESHOLD, t_tol,
+                                                fast), continuation))
+                line[-1].fast = fast
+            searched.append((axis, t_tol, line))
+    run_lockstep([s for _, _, line in searched for s in line],
+                 BatchPlan(job.mech, job.actuators), job.tol, job.generic)
     points: list[BoundaryPoint] = []
     notes: list[str] = []
-    for (outer, qs, series), line in zip(items, searched, strict=True):
+    items_all = [(axis, item) for axis, items in groups for item in items]
+    for (axis, (outer, qs, series)), (_, t_tol, line) in zip(items_all, searched, strict=True):
         found = [dip_events(job, s.qs, s.ok, s.results, s.known, t_tol, ZERO_TOL)
                  if s.fast else None for s in line]
         p, n = line_points(job, axis, outer, qs, series,

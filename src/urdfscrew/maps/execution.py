@@ -2,7 +2,8 @@
 
 A task is a tuple: ``("chunk", k, store)`` assembles and analyses chunk ``k`` (and, with a
 store, writes it there; a Zarr store keeps the arrays, which are then not returned);
-``("lines", axis, items)`` locates the boundary points of some grid lines. :func:`run_tasks`
+``("lines", groups)`` locates the boundary points of some grid lines (``(axis, items)`` per
+group: the lines along ``axis``, searched together with the other groups'). :func:`run_tasks`
 yields ``(task number, result)`` as tasks finish; the caller places each result by its number,
 so the order of completion never matters.
 
@@ -42,8 +43,7 @@ def execute(job, task: tuple):
         return res
     from .boundaries import lines_points
 
-    _, axis, items = task
-    return lines_points(job, axis, items)
+    return lines_points(job, task[1])
 
 
 _WORKER_JOB = None  # set in each worker process by the pool's initializer

@@ -449,11 +449,13 @@ def _atomic_text(path: str, text: str) -> None:
 
 
 def lines_digest(task: tuple) -> str:
-    """The SHA-256 (hex) of a boundary task ``("lines", axis, items)``: what it searches."""
-    h = hashlib.sha256(f"{task[1]}:{len(task[2])};".encode())
-    for outer, qs, series in task[2]:
-        h.update(repr(tuple(outer)).encode())
-        h.update(chunk_digest({"q": qs, **series}).encode())
+    """The SHA-256 (hex) of a boundary task ``("lines", groups)``: what it searches."""
+    h = hashlib.sha256(f"{len(task[1])};".encode())
+    for axis, items in task[1]:
+        h.update(f"{axis}:{len(items)};".encode())
+        for outer, qs, series in items:
+            h.update(repr(tuple(outer)).encode())
+            h.update(chunk_digest({"q": qs, **series}).encode())
     return h.hexdigest()
 
 

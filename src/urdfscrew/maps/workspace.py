@@ -258,15 +258,22 @@ def _line_series(arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
 
 
 def _boundary_tasks(job: MapJob, arrays: Mapping[str, np.ndarray]) -> list[tuple]:
-    """Tasks locating the boundary points on the candidate lines along every axis."""
+    """Tasks locating the boundary points on the candidate lines along every axis.
+
+    Each task ``("lines", groups)`` holds up to ``job.chunk_cells`` cells of lines, ``(axis,
+    items)`` per axis it reaches: the lines of consecutive axes share a task (their searches
+    then share the batched analyses of each refinement round).
+    """
     grid = job.grid
     tasks: list[tuple] = []
     names = ("reachable", *FLOAT_SERIES, *BOOL_SERIES, "q")
+    groups: list[tuple[int, list]] = []
+    cells = 0
     for axis in range(len(grid.axes)):
         other = [i for i in range(len(grid.axes)) if i != axis]
         slab_axis = other[0] if other else None
         items: list = []
-        cells = 0
+        groups.append((axis, items))
         for s in range(grid.shape[slab_axis] if slab_axis is not None else 1):
             if slab_axis is None:
                 slab = {n: np.asarray(arrays[n][...]) for n in names}
@@ -289,11 +296,17 @@ def _boundary_tasks(job: MapJob, arrays: Mapping[str, np.ndarray]) -> list[tuple
                               {k: v[j].copy() for k, v in series.items()}))  # slab's arrays
                 cells += n
                 if cells >= job.chunk_cells:
-                    tasks.append(("lines", axis, items))
+                    tasks.append(("lines", tuple((a, tuple(it)) for a, it in groups if it)))
                     items, cells = [], 0
-        if items:
-            tasks.append(("lines", axis, items))
+                    groups = [(axis, items)]
+    if any(it for _, it in groups):
+        tasks.append(("lines", tuple((a, tuple(it)) for a, it in groups if it)))
     return tasks
+
+
+def _task_lines(task: tuple) -> int:
+    """The number of grid lines a boundary task searches."""
+    return sum(len(items) for _, items in task[1])
 
 
 #: Most memory (bytes) a map may hold: 4 GB. A larger map is kept in a Zarr store.
@@ -437,8 +450,8 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
             if kept is not None:
                 found[i] = ([BoundaryPoint.from_dict(p, mech.length) for p in kept["points"]],
                             list(kept["notes"]))
-        n_lines = sum(len(t[2]) for t in btasks)
-        lines_done = sum(len(btasks[i][2]) for i in found)
+        n_lines = sum(_task_lines(t) for t in btasks)
+        lines_done = sum(_task_lines(btasks[i]) for i in found)
         if progress and n_lines:
             progress(0, n_lines)  # the boundary search starts: counted in lines searched
             if lines_done:
@@ -450,7 +463,7 @@ def workspace_map(mech: Mechanism, axes: Sequence[Axis | str], over: str = "pose
             if store is not None:
                 store.write_lines(i, digests[i], {"points": [p.to_dict() for p in res[0]],
                                                   "notes": list(res[1])})
-            lines_done += len(btasks[i][2])
+            lines_done += _task_lines(btasks[i])
             if progress:
                 progress(lines_done, n_lines)
         for i in range(len(btasks)):
