@@ -369,12 +369,24 @@ def _value(row: tuple[Configuration, BatchResult] | None, key: str, what: str) -
     return np.inf if np.isnan(val) else val
 
 
-def _row(b: BatchResult, i: int) -> BatchResult:
-    """Configuration ``i`` of a batched result, as a result of one configuration."""
-    n = len(b.dof)
-    fields = {k: (v[i:i + 1] if isinstance(v, np.ndarray) and v.ndim and v.shape[0] == n
-                  else v) for k, v in b.__dict__.items()}
-    return BatchResult(**fields)
+class BatchRow:
+    """Configuration ``i`` of a batched result, read as a result of one configuration.
+
+    ``row.name`` is ``b.name[i:i + 1]`` for the per-configuration arrays of ``b`` (the
+    others as they are), sliced when read: a search reads two or three of the result's
+    fields at a point, not all of them.
+    """
+
+    __slots__ = ("_b", "_i", "_n")
+
+    def __init__(self, b: BatchResult, i: int) -> None:
+        self._b, self._i, self._n = b, i, len(b.dof)
+
+    def __getattr__(self, name: str):
+        v = getattr(self._b, name)
+        if isinstance(v, np.ndarray) and v.ndim and v.shape[0] == self._n:
+            return v[self._i:self._i + 1]
+        return v
 
 
 def run_lockstep(lines: Sequence[LineSearch], plan: BatchPlan, tol: float, generic) -> None:
@@ -405,7 +417,7 @@ def run_lockstep(lines: Sequence[LineSearch], plan: BatchPlan, tol: float, gener
                              g.generic_constraint_order, g.generic_limb_orders)
             by_id = {id(ln): ln for ln, _, _ in active}
             for i, ((lid, t), st) in enumerate(new.items()):
-                by_id[lid].known[t] = (st, _row(b, i))
+                by_id[lid].known[t] = (st, BatchRow(b, i))
         nxt = []
         for ln, s, (t, key, what) in active:
             try:
