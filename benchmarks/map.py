@@ -25,7 +25,11 @@ the same 3-RPS grid and on the README's 3-RPR pose map (``x, y`` in [-0.3, 0.3] 
 40 × 40), now and for the code before issue 26's map work (:data:`BASELINE`, extracted with
 ``git archive`` and run in a subprocess in the same run; ``--no-baseline`` skips it). Each
 phase run first makes a small map of its case, large enough that its batches load the compiled
-kernels (numba's import and cache load, about a second, is not a phase's cost).
+kernels (numba's import and cache load, about a second, is not a phase's cost). Each
+measurement runs ``--repeat`` times (default 3), interleaved with the baseline's, and each phase
+is reported from its least-disturbed run (a shared machine only ever slows a run down: the
+3-RPR ratio of one code read 0.60 to 1.31 over single runs of one session), with every run's
+own ratio beside it.
 
 Beside the 3-RPS cell phase, the same process times a 3-RPS **sweep** (N = 10^4, the path of
 ``benchmarks/sweep.py``, kernels warm; twice before the map and twice after it, the median of
@@ -43,6 +47,7 @@ Usage::
     python benchmarks/map.py --quick    # 6^3 cells (used by the tests so the script cannot rot)
     python benchmarks/map.py --million  # also the 10^6-cell map's memory
     python benchmarks/map.py --phases-only  # only the phases (now and baseline)
+    python benchmarks/map.py --phases-only --repeat 5  # each phase the least of 5 runs
 """
 
 from __future__ import annotations
@@ -227,28 +232,55 @@ def baseline_source(d: str) -> str | None:
     return os.path.join(d, "src")
 
 
-def show_phases(cases: list[tuple[str, int]], baseline: bool, n_sweep: int = SWEEP_N) -> None:
+def fastest(runs: list[dict]) -> dict:
+    """One phases record from several runs of the same code: each phase's least-disturbed run.
+
+    The cell phase, its stages and the sweep from the run with the smallest cell time; the
+    boundary phase and its stages from the run with the smallest boundary time (on a shared
+    machine a run is only ever slowed down: the minimum is the cost, as ``timeit`` reports);
+    ``ratios``: every run's own boundaries / cells.
+    """
+    c = min(runs, key=lambda r: r["t_cells"])
+    b = min(runs, key=lambda r: r["t_boundaries"])
+    out = dict(c)
+    out.update(t_boundaries=b["t_boundaries"], stages_boundaries=b["stages_boundaries"],
+               t_finish=min(r["t_finish"] for r in runs),
+               ratios=[r["t_boundaries"] / r["t_cells"] for r in runs])
+    return out
+
+
+def show_phases(cases: list[tuple[str, int]], baseline: bool, n_sweep: int = SWEEP_N,
+                repeat: int = 1) -> None:
     print("phases, serial, boundary points on (process CPU time; cells/s and µs per cell of"
-          " each phase; boundaries / cells: the boundary phase's time over the cells'):")
+          " each phase; boundaries / cells: the boundary phase's time over the cells'"
+          + (f"; each phase the least of {repeat} runs, interleaved with the baseline's, and"
+             " every run's own ratio" if repeat > 1 else "") + "):")
     with tempfile.TemporaryDirectory() as d:
         base = baseline_source(d) if baseline else None
         if baseline and base is None:
             print(f"  baseline {BASELINE[:10]}: not available (git archive failed)")
         for case, n in cases:
             ns = n_sweep if case == "3rps" else 0
-            runs = [("now", phases(case, n, None, ns))]
+            sources = [("now", None)]
             if base is not None:
-                runs.append((f"baseline {BASELINE[:7]}", phases(case, n, base, ns)))
+                sources.append((f"baseline {BASELINE[:7]}", base))
+            got: dict[str, list[dict]] = {label: [] for label, _ in sources}
+            for _ in range(repeat):
+                for label, src in sources:
+                    r = phases(case, n, src, ns)
+                    if r is not None:
+                        got[label].append(r)
+            runs = [(label, fastest(rs)) for label, rs in got.items() if rs]
             for label, r in runs:
-                if r is None:
-                    continue
                 c = r["cells"]
                 tb = max(r["t_boundaries"], 1e-9)
+                each = (" (runs: " + ", ".join(f"{x:.2f}" for x in r["ratios"]) + ")"
+                        if len(r["ratios"]) > 1 else "")
                 print(f"  {case} {c} cells, {label:<17} cells {r['t_cells']:8.2f} s"
                       f" ({c / r['t_cells']:8.1f} cells/s, {1e6 * r['t_cells'] / c:7.0f} µs),"
                       f" boundaries {tb:8.2f} s ({c / tb:8.1f} cells/s,"
-                      f" {1e6 * tb / c:7.0f} µs), boundaries / cells {tb / r['t_cells']:5.2f},"
-                      f" finish {r['t_finish']:5.2f} s, whole map"
+                      f" {1e6 * tb / c:7.0f} µs), boundaries / cells {tb / r['t_cells']:5.2f}"
+                      f"{each}, finish {r['t_finish']:5.2f} s, whole map"
                       f" {c / (r['t_cells'] + tb + r['t_finish']):8.1f} cells/s;"
                       f" {r['points']} points, {r['reachable']} reachable")
                 text = []
@@ -326,12 +358,17 @@ def main(argv=None) -> int:
     ap.add_argument("--million", action="store_true", help="also a 10^6-cell map's memory")
     ap.add_argument("--no-baseline", action="store_true", help="phases without the baseline")
     ap.add_argument("--phases-only", action="store_true", help="only the phases")
+    ap.add_argument("--repeat", type=int, default=None,
+                    help="runs of each phase measurement, the least taken (default 3; --quick 1)")
     args = ap.parse_args(argv)
+    repeat = args.repeat if args.repeat is not None else (1 if args.quick else 3)
+    if repeat < 1:
+        ap.error("--repeat must be at least 1")
     n = 6 if args.quick else 47
     cases = [("3rps", n), ("3rpr", 6 if args.quick else 40)]
     n_sweep = 1000 if args.quick else SWEEP_N
     if args.phases_only:
-        show_phases(cases, not args.no_baseline, n_sweep)
+        show_phases(cases, not args.no_baseline, n_sweep, repeat)
         return 0
     mech = us.load("3rps")
     print(f"3rps actuator map, grid {n}^3 = {n ** 3} cells (boundary points off)")
@@ -351,7 +388,7 @@ def main(argv=None) -> int:
           f" dask overhead vs workers=2: {100 * overhead:+.1f} % (target <= 25 %);"
           f" identical arrays: {agree}")
     print(f"  peak resident memory: {peak_mb():.0f} MB here")
-    show_phases(cases, not (args.no_baseline or args.quick), n_sweep)
+    show_phases(cases, not (args.no_baseline or args.quick), n_sweep, repeat)
     print("  " + million_cell_memory(serial))
     if args.million:
         with tempfile.TemporaryDirectory() as d:

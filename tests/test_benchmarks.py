@@ -57,3 +57,22 @@ def test_analyse_benchmark_quick_mode_runs_and_changes_no_result():
     assert "analyse_many, N=1:" in out and "analyse_many, N=20:" in out
     assert ("JSON of now against probes always, round-off shortcuts off, start, before"
             " (5 configurations): same decisions, floats within 1e-11: True") in out
+
+
+def test_map_benchmark_takes_each_phase_from_its_least_disturbed_run():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("map_benchmark", MAP_SCRIPT)
+    mb = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mb)
+    runs = [{"t_cells": 2.0, "t_boundaries": 1.0, "t_finish": 0.2, "stages_cells": {"a": 1},
+             "stages_boundaries": {"b": 1}},
+            {"t_cells": 1.0, "t_boundaries": 1.5, "t_finish": 0.1, "stages_cells": {"a": 2},
+             "stages_boundaries": {"b": 2}},
+            {"t_cells": 1.5, "t_boundaries": 0.9, "t_finish": 0.3, "stages_cells": {"a": 3},
+             "stages_boundaries": {"b": 3}}]
+    r = mb.fastest(runs)
+    assert (r["t_cells"], r["stages_cells"]) == (1.0, {"a": 2})  # the second run's cells
+    assert (r["t_boundaries"], r["stages_boundaries"]) == (0.9, {"b": 3})  # the third's search
+    assert r["t_finish"] == 0.1
+    assert r["ratios"] == [0.5, 1.5, 0.6]  # every run's own boundaries / cells
