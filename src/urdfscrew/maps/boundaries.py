@@ -184,24 +184,27 @@ def lines_points(job, groups: Sequence[tuple[int, Sequence[tuple]]]
         t_tol = T_TOL * (job.grid.axes[axis].hi - job.grid.axes[axis].lo)
         for outer, qs, series in items:
             line = []
-            for path, pq, pok, ser in _passes(job, axis, outer, qs, series):
+            passes = _passes(job, axis, outer, qs, series)
+            for path, pq, pok, ser in passes:
                 fast = dips_ok and bool(pok.all()) and not any(
                     np.any(ser[key] == 1.0) for key in KINDS)
                 line.append(LineSearch(path, pq, pok, ser,
                                        searches(path.t, ser, pok, job.tol, THRESHOLD, t_tol,
                                                 fast), continuation))
                 line[-1].fast = fast
-            searched.append((axis, t_tol, line))
-    run_lockstep([s for _, _, line in searched for s in line],
+            searched.append((axis, t_tol, line, passes))
+    run_lockstep([s for _, _, line, _ in searched for s in line],
                  BatchPlan(job.mech, job.actuators), job.tol, job.generic)
     points: list[BoundaryPoint] = []
     notes: list[str] = []
     items_all = [(axis, item) for axis, items in groups for item in items]
-    for (axis, (outer, qs, series)), (_, t_tol, line) in zip(items_all, searched, strict=True):
+    for (axis, (outer, qs, series)), (_, t_tol, line, passes) in zip(items_all, searched,
+                                                                      strict=True):
         found = [dip_events(job, s.qs, s.ok, s.results, s.known, t_tol, ZERO_TOL)
                  if s.fast else None for s in line]
         p, n = line_points(job, axis, outer, qs, series,
-                           [s.known if s.found or not s.quiet else None for s in line], found)
+                           [s.known if s.found or not s.quiet else None for s in line], found,
+                           passes)
         points += p
         notes += n
     return points, notes
@@ -209,8 +212,8 @@ def lines_points(job, groups: Sequence[tuple[int, Sequence[tuple]]]
 
 def line_points(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
                 series: dict[str, np.ndarray], known: Sequence[dict] | None = None,
-                found: Sequence[tuple[list, list[str]] | None] | None = None
-                ) -> tuple[list[BoundaryPoint], list[str]]:
+                found: Sequence[tuple[list, list[str]] | None] | None = None,
+                passes: list[tuple] | None = None) -> tuple[list[BoundaryPoint], list[str]]:
     """The boundary points on the line through ``outer`` along ``axis``.
 
     Args:
@@ -225,6 +228,7 @@ def line_points(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
             locate nothing there); default none: the refinement computes each.
         found: per pass, its events and notes already found (:mod:`urdfscrew.maps.dip_events`),
             or None where :func:`~urdfscrew.sweeps.events.find_events` finds them.
+        passes: the line's passes (:func:`_passes`), when already made.
 
     Returns:
         (the points, sorted along the line; notes of the refinement).
@@ -236,7 +240,9 @@ def line_points(job, axis: int, outer: tuple[int, ...], qs: np.ndarray,
     notes: list[str] = []
     t_tol = T_TOL * (ax.hi - ax.lo)
     flags = {key: np.asarray(series[key], dtype=float) == 1.0 for key in KINDS}
-    for k, (path, pq, pok, ser) in enumerate(_passes(job, axis, outer, qs, series)):
+    if passes is None:
+        passes = _passes(job, axis, outer, qs, series)
+    for k, (path, pq, pok, ser) in enumerate(passes):
         flip = k == 1
         if known is not None and known[k] is None:
             continue
