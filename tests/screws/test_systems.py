@@ -246,6 +246,32 @@ def test_transformed_default_scale_resolves_no_round_off():
     assert given.transformed(np.eye(3), np.array([0.0, 0.0, 0.5])).scale.centre == (0, 0, 0.5)
 
 
+def test_a_tiny_pitch_does_not_set_the_default_length():
+    # Two proportional screws (the second 1.888 times the first, exactly to round-off in
+    # world units) span one freedom: order 1, whatever their pitch. With pitch 1e-9 and
+    # coordinates about 1 (the axis 1.1 from the origin), their RMS pitch 1e-9 is the spread
+    # the default length would take; the moments' round-off (~2e-16) over that length reads
+    # 2e-7, far above the rank tolerance 1e-9, and the two were found independent (order 2,
+    # a couple). A length below ε / tol = 2.2e-7 of the largest coordinate reads round-off at
+    # the tolerance: the largest coordinate is then the length. (Found by the property test of
+    # tests/screws/test_screw_axioms.py when the editable install fed the library's constants
+    # to Hypothesis.)
+    u = np.array([1.0, 2.0, -1.8])
+    u /= np.linalg.norm(u)
+    p = np.array([0.8829, -0.5597, -0.1236])
+    pitch = 1e-9
+    a = np.concatenate([u, np.cross(p, u) + pitch * u])
+    b = Screw.from_vector(1.8884283175337622 * a)
+    sys_ = us.ScrewSystem(rows(Screw.from_vector(a), b))
+    assert sys_.order == 1 and sys_.translations == 0
+    assert sys_.scale.length > 2.2e-7 * np.abs(p).max()
+    # Geometry above that scale is still told apart: a parallel line 1e-7 away is a second
+    # freedom (the line and a couple: rotations 1, translations 1).
+    off = p + 1e-7 * np.cross(u, [0.0, 0.0, 1.0]) / np.linalg.norm(np.cross(u, [0, 0, 1.0]))
+    two = us.ScrewSystem(rows(us.line(u, p), us.line(u, off)))
+    assert (two.order, two.rotations, two.translations) == (2, 1, 1)
+
+
 def test_what_is_derived_from_a_system_is_kept_on_it_and_read_only():
     # A system is immutable, so its reciprocal, its interpretable basis and its direction
     # singular values are computed once. The reciprocal of the planar motion (z-rotations

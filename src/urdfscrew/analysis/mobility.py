@@ -260,7 +260,7 @@ def platform_mobility(limbs: Sequence[object], actuated: Sequence[Sequence[int]]
         raise UsageError("platform_mobility needs at least one limb")
     allrows = np.vstack(rows)
     if length is None:
-        scale = Scale.from_rows(allrows)
+        scale = Scale.from_rows(allrows, tol)
         if centre is not None:
             scale = Scale.given(scale.length, centre)
     else:

@@ -12,8 +12,10 @@ By default ``c`` is the point nearest to all the screws' axes in the least-squar
 moves with the screws under rigid motions; along directions where that point is not determined,
 such as the common direction of parallel axes, moments do not depend on it), and ``L`` is the
 larger of the RMS distance from ``c`` to the axes and the RMS pitch. When that is negligible
-(below 1e-9 of the largest coordinate or pitch in the data: all axes through one point, zero
-pitch), ``L`` is that largest length, and 1 model unit when every length is below 1e-12 (then
+(at most ``max(1e-9, ε / tol)`` of the largest coordinate or pitch in the data, ε the float
+precision: all axes through one point, zero pitch; a finer length would turn the moments'
+round-off, about ε times the coordinates, into geometry at the rank tolerance), ``L`` is that
+largest length, and 1 model unit when every length is below 1e-12 (then
 every moment about ``c`` is zero and ``L`` does not matter). A mechanism passes its own
 ``length`` and ``centre`` so that all its systems share one frame. The default frame reads a
 row whose direction part nearly cancels (``|s|`` below ~1e-6 of ``|s0|``, e.g. a combination of
@@ -70,8 +72,12 @@ class Scale:
     explicit: bool = False
 
     @classmethod
-    def from_rows(cls, rows: np.ndarray) -> Scale:
+    def from_rows(cls, rows: np.ndarray, tol: float | None = None) -> Scale:
         """The default scale of a set of screws (see the module docstring).
+
+        ``tol``: the rank tolerance the scale serves (default :data:`DEFAULT_TOL`): the length
+        is never below ``ε / tol`` of the largest coordinate or pitch (ε the float precision),
+        where the moments' round-off would reach the tolerance.
 
         The centre and spread are those of :mod:`urdfscrew.screws.decision_frame` (the point nearest
         the axes, free directions taken from the origin; RMS distance to the axes or pitch).
@@ -87,8 +93,8 @@ class Scale:
         if largest <= 1e-12:
             return cls(tuple(float(x) for x in centre), 1.0)
         spread = max(axis_spread(rows, centre))
-        if spread <= 1e-9 * largest:
-            spread = largest
+        if spread <= max(1e-9, _ROUNDOFF / check_tol(tol)) * largest:
+            spread = largest  # a finer length would read the moments' round-off as geometry
         return cls(tuple(float(x) for x in centre), spread)
 
     @classmethod
@@ -139,12 +145,19 @@ def _common_scale(a: ScrewSystem, b: ScrewSystem) -> Scale:
         nb = sys_.normalised_basis.copy()
         nb[np.linalg.norm(nb[:, :3], axis=1) <= _COUPLE_ROUNDOFF, :3] = 0.0
         rows.append(sys_.scale.denormalise(nb))
-    return Scale.from_rows(np.vstack(rows))
+    return Scale.from_rows(np.vstack(rows), min(a.tol, b.tol))
 
 
 #: The smallest default length a moved system keeps, relative to its centre's distance from
 #: the origin (:meth:`ScrewSystem.transformed`).
 _RESOLVABLE = 1e-6
+
+#: The float precision: moments carry a round-off of about this times the coordinates, so a
+#: default length below ``_ROUNDOFF / tol`` of them would read it at the rank tolerance
+#: (:meth:`Scale.from_rows`): with a pitch of 1e-9 beside unit coordinates as the length, the
+#: round-off read 2e-7 against the default tolerance 1e-9, and two proportional screws were
+#: found independent.
+_ROUNDOFF = float(np.finfo(float).eps)
 
 #: In a normalised frame (unit rows), a direction part this small is round-off: a couple.
 _COUPLE_ROUNDOFF = 1e-9
@@ -185,9 +198,10 @@ class ScrewSystem:
         arr = check_rows(rows)
         if scale is None:
             if length is None and centre is None:
-                scale = Scale.from_rows(arr)
+                scale = Scale.from_rows(arr, tol)
             elif length is None:
-                scale = Scale(tuple(check_vector(centre, 3, "centre")), Scale.from_rows(arr).length)
+                scale = Scale(tuple(check_vector(centre, 3, "centre")),
+                              Scale.from_rows(arr, tol).length)
             else:
                 scale = Scale.given(length, (0.0, 0.0, 0.0) if centre is None else centre)
         self.tol = check_tol(tol)
