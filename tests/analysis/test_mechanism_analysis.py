@@ -682,12 +682,9 @@ def test_round_off_shortcuts_change_no_decision_at_regular_configurations(name, 
     assert differences(fast, exact) == []
 
 
-def test_the_singularity_does_not_depend_on_the_redundancy_search():
-    # analyse(redundancy=False) (a sweep's or a map's event description) leaves the idle
-    # kinds and the actuation redundancy out; the classification must be the same as the
-    # full analysis's at the seed's singular configurations (Example 9: a DKS of the 3-RPS
-    # with P actuated; Example 10: its CS; Example 8: the 3-RPR with concurrent legs) and at a
-    # regular one.
+def seed_singular_cases() -> list:
+    """(mechanism, configuration): the seed's Example 9 (a DKS of the 3-RPS with P actuated),
+    Example 10 (its CS), Example 8 (the 3-RPR with concurrent legs) and a regular 3-RPR pose."""
     from parallel_geometry import (
         assemble_rps,
         rpr_concurrent_phi,
@@ -697,12 +694,20 @@ def test_the_singularity_does_not_depend_on_the_redundancy_search():
 
     rps = us.load("3rps")
     rpr = us.load("3rpr")
-    cases = [(rps, assemble_rps(rps, *rps_example9_p_pose())[0]),
-             (rps, assemble_rps(rps, *rps_example10_pose()[:2])[0]),
-             (rpr, rpr.assemble(pose=[0, 0, 0, 0, 0, rpr_concurrent_phi()])),
-             (rpr, rpr.assemble(pose=[0.05, -0.03, 0, 0, 0, 0.3]))]
+    return [(rps, assemble_rps(rps, *rps_example9_p_pose())[0]),
+            (rps, assemble_rps(rps, *rps_example10_pose()[:2])[0]),
+            (rpr, rpr.assemble(pose=[0, 0, 0, 0, 0, rpr_concurrent_phi()])),
+            (rpr, rpr.assemble(pose=[0.05, -0.03, 0, 0, 0, 0.3]))]
+
+
+def test_the_singularity_does_not_depend_on_the_redundancy_search():
+    # analyse(redundancy=False) (a sweep's or a map's event description) leaves the idle
+    # kinds and the actuation redundancy out; the classification must be the same as the
+    # full analysis's at the seed's singular configurations (Example 9: a DKS of the 3-RPS
+    # with P actuated; Example 10: its CS; Example 8: the 3-RPR with concurrent legs) and at a
+    # regular one.
     flagged = 0
-    for mech, st in cases:
+    for mech, st in seed_singular_cases():
         full = us.analyse(mech, st, finite=False, transmission_indices=False)
         lean = us.analyse(mech, st, finite=False, transmission_indices=False,
                           redundancy=False)
@@ -721,21 +726,11 @@ def test_singularity_at_is_the_analysis_singularity(tmp_path):
     # give them) and found here (None), on the 6-UPS, and on a structure (the generic
     # spatial 4R of tests/structure_fixtures.py, mobility 0 by tests/analysis/
     # test_structure.py's derivation: the text says so, from the mechanism's freedoms).
-    from parallel_geometry import (
-        assemble_rps,
-        rpr_concurrent_phi,
-        rps_example9_p_pose,
-        rps_example10_pose,
-    )
     from structure_fixtures import skew_4r
     from urdfscrew.analysis.mechanism_analysis import generic_orders, singularity_at
 
-    rps = us.load("3rps")
-    rpr = us.load("3rpr")
-    cases = [(rps, assemble_rps(rps, *rps_example9_p_pose())[0], ["P1", "P2", "P3"]),
-             (rps, assemble_rps(rps, *rps_example10_pose()[:2])[0], None),
-             (rpr, rpr.assemble(pose=[0, 0, 0, 0, 0, rpr_concurrent_phi()]), None),
-             (rpr, rpr.assemble(pose=[0.05, -0.03, 0, 0, 0, 0.3]), ["P1", "P2", "P3"])]
+    acts = [["P1", "P2", "P3"], None, None, ["P1", "P2", "P3"]]
+    cases = [(m, st, a) for (m, st), a in zip(seed_singular_cases(), acts, strict=True)]
     ups = us.load("6ups")
     cases.append((ups, ups.assemble(), None))
     rigid = us.load(skew_4r(tmp_path), platform="L2")
