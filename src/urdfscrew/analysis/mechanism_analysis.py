@@ -282,8 +282,7 @@ def _analyse(mech: Mechanism, state: Configuration | None, actuators: Sequence[s
         result = replace(result, redundancy=replace(result.redundancy, at_singularity=True))
     trans = None if act is None or not transmission_indices else transmission(
         mech, state, result, act, sing.generic_constraint_order, tol, theta)
-    if (sing is not None and result.dof == 0
-            and not (sing.inverse or sing.direct or sing.constraint)):
+    if _nothing_to_tell(sing, result.dof):
         sing = replace(sing, text=structure_text(result.mechanism, acts))
     precision = file_precision_report(mech, state, result, tol)
     line = None if precision is None else precision.warning()
@@ -329,8 +328,7 @@ def _singularity(mech: Mechanism, state: Configuration, actuators: Sequence[str]
     result = combine_limbs(_limb_mobilities(mech, state, tol), tol, mech.length)
     result, _, sing = _classification(mech, state, result, acts, tol, True,
                                       generic_constraint_order, generic_limb_orders, None)
-    if (sing is not None and result.dof == 0
-            and not (sing.inverse or sing.direct or sing.constraint)):
+    if _nothing_to_tell(sing, result.dof):
         theta = mechanism_freedoms(mech, state.q, tol)[0]
         sing = replace(sing, text=structure_text(int(theta.shape[0]), acts))
     return sing
@@ -407,12 +405,17 @@ def _coupled(mech: Mechanism, state: Configuration, limbs: list, acts: tuple[str
                                    generic_constraint_order, singularities, **extra)
     kinds, redundancy = idle_and_redundancy(mech, state, result.idle, result.dof, acts, tol)
     result = replace(result, idle_kinds=kinds, redundancy=redundancy)
-    if (sing is not None and result.dof == 0
-            and not (sing.inverse or sing.direct or sing.constraint)):
+    if _nothing_to_tell(sing, result.dof):
         sing = replace(sing, text=structure_text(result.mechanism, acts))
     return Analysis(mech.name, state, acts, result, None, sing, reader=mech.reader,
                     warnings=_warnings(mech, state, coupling_note(mech)), mounting=mech.mounting,
                     platform_pose=tuple(float(v) for v in mech.platform_xyzrpy(state.q)))
+
+
+def _nothing_to_tell(sing: Singularity | None, dof: int) -> bool:
+    """Whether the platform cannot move and nothing is singular (:func:`structure_text`)."""
+    return (sing is not None and dof == 0
+            and not (sing.inverse or sing.direct or sing.constraint))
 
 
 def structure_text(mechanism: int | None, actuators: Sequence[str]) -> str:

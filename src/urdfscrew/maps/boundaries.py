@@ -192,14 +192,12 @@ def lines_points(job, groups: Sequence[tuple[int, Sequence[tuple]]]
                                        searches(path.t, ser, pok, job.tol, THRESHOLD, t_tol,
                                                 fast), continuation))
                 line[-1].fast = fast
-            searched.append((axis, t_tol, line, passes))
-    run_lockstep([s for _, _, line, _ in searched for s in line],
+            searched.append((axis, t_tol, (outer, qs, series), line, passes))
+    run_lockstep([s for *_, line, _ in searched for s in line],
                  BatchPlan(job.mech, job.actuators), job.tol, job.generic)
     points: list[BoundaryPoint] = []
     notes: list[str] = []
-    items_all = [(axis, item) for axis, items in groups for item in items]
-    for (axis, (outer, qs, series)), (_, t_tol, line, passes) in zip(items_all, searched,
-                                                                      strict=True):
+    for axis, t_tol, (outer, qs, series), line, passes in searched:
         found = [dip_events(job, s.qs, s.ok, s.results, s.known, t_tol, ZERO_TOL)
                  if s.fast else None for s in line]
         p, n = line_points(job, axis, outer, qs, series,

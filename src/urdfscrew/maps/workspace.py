@@ -269,6 +269,10 @@ def _boundary_tasks(job: MapJob, arrays: Mapping[str, np.ndarray]) -> list[tuple
     names = ("reachable", *FLOAT_SERIES, *BOOL_SERIES, "q")
     groups: list[tuple[int, list]] = []
     cells = 0
+
+    def task() -> tuple:  # the lines gathered so far, by axis
+        return ("lines", tuple((a, tuple(it)) for a, it in groups if it))
+
     for axis in range(len(grid.axes)):
         other = [i for i in range(len(grid.axes)) if i != axis]
         slab_axis = other[0] if other else None
@@ -296,11 +300,11 @@ def _boundary_tasks(job: MapJob, arrays: Mapping[str, np.ndarray]) -> list[tuple
                               {k: v[j].copy() for k, v in series.items()}))  # slab's arrays
                 cells += n
                 if cells >= job.chunk_cells:
-                    tasks.append(("lines", tuple((a, tuple(it)) for a, it in groups if it)))
+                    tasks.append(task())
                     items, cells = [], 0
                     groups = [(axis, items)]
     if any(it for _, it in groups):
-        tasks.append(("lines", tuple((a, tuple(it)) for a, it in groups if it)))
+        tasks.append(task())
     return tasks
 
 
